@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(anpc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ANPC_WERROR "Treat warnings as errors" OFF)
+option(ANPC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ANPC_BUILD_TESTS "Build the tests" ON)
+option(ANPC_BUILD_BENCH "Build the benchmarks" ON)
+option(ANPC_BUILD_APPS "Build the command-line tool" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Warnings and sanitizers go on every target of ours through this interface library.
+add_library(anpc_options INTERFACE)
+target_compile_options(anpc_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+if(ANPC_WERROR)
+  target_compile_options(anpc_options INTERFACE -Werror)
+endif()
+if(ANPC_SANITIZE)
+  target_compile_options(anpc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
+  target_link_options(anpc_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The library: one folder per part of the system; every .cpp under src/ belongs to it.
+file(GLOB_RECURSE ANPC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(anpc ${ANPC_SOURCES})
+add_library(anpc::anpc ALIAS anpc)
+target_include_directories(anpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                       $<INSTALL_INTERFACE:include>)
+target_link_libraries(anpc PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:anpc_options>)
+target_compile_definitions(anpc PUBLIC ANPC_VERSION="${PROJECT_VERSION}")
+set_target_properties(anpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(ANPC_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(ANPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ANPC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# Install and export, so that find_package(anpc) works.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS anpc EXPORT anpcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/anpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT anpcTargets NAMESPACE anpc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anpc)
+configure_package_config_file(cmake/anpcConfig.cmake.in ${PROJECT_BINARY_DIR}/anpcConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anpc)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/anpcConfigVersion.cmake
+                                 COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/anpcConfig.cmake ${PROJECT_BINARY_DIR}/anpcConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anpc)

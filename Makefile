@@ -1,0 +1,43 @@
+# Quick start: `make demo` and `make test`. Both install what is missing, then build.
+BUILD ?= build
+BUILD_TYPE ?= Release
+WERROR ?= OFF
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build test test-asan demo bench bench-smoke clean format
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DANPC_WERROR=$(WERROR) $(CMAKE_FLAGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# AddressSanitizer and UBSan build of everything, tests run under it.
+test-asan:
+	@$(MAKE) --no-print-directory test BUILD=build-asan BUILD_TYPE=RelWithDebInfo \
+	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_BUILD_BENCH=OFF"
+
+demo: build
+	@bash scripts/demo.sh $(BUILD)
+
+bench: build
+	@$(BUILD)/anpc_bench
+
+# Runs every benchmark once, briefly, so that they keep compiling and running.
+bench-smoke: build
+	@$(BUILD)/anpc_bench --benchmark_min_time=0.001 >/dev/null
+
+format:
+	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	@rm -rf build build-asan

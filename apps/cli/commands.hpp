@@ -1,0 +1,6 @@
+#pragma once
+
+namespace anpc::cli {
+/// Runs the `anpc` command line; returns the process exit code (0 ok, 2 bad input, 1 failure).
+int run(int argc, char** argv);
+}  // namespace anpc::cli

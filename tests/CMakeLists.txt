@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers (finite differences, Eigen-aware assertions, allocation counting).
+add_library(anpc_test_support INTERFACE)
+target_include_directories(anpc_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# One executable per test file: tests/<part>/<name>_test.cpp -> test_<part>_<name>.
+file(GLOB_RECURSE ANPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${ANPC_TEST_SOURCES})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+  string(REGEX REPLACE "\\.cpp$" "" name ${rel})
+  string(REPLACE "/" "_" name ${name})
+  add_executable(test_${name} ${src})
+  target_link_libraries(test_${name} PRIVATE anpc::anpc anpc_test_support anpc_options GTest::gtest
+                                             GTest::gtest_main)
+  if(TARGET anpc_cli_lib)
+    target_link_libraries(test_${name} PRIVATE anpc_cli_lib)
+  endif()
+  target_compile_definitions(test_${name} PRIVATE ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                  ANPC_CLI="$<TARGET_FILE:anpc_cli>")
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                       "ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
