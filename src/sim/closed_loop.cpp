@@ -1,0 +1,137 @@
+#include "anpc/sim/closed_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace anpc::sim {
+
+void ClosedLoopSettings::validate() const {
+  if (!std::isfinite(sample_time_s) || sample_time_s <= 0.0) {
+    throw std::invalid_argument("sample_time_s must be a finite positive number");
+  }
+  if (!std::isfinite(duration_s) || duration_s < 0.0) {
+    throw std::invalid_argument("duration_s must be finite and >= 0");
+  }
+  if (!initial_pose.allFinite()) throw std::invalid_argument("initial_pose must be finite");
+  if (!std::isfinite(transient_s) || transient_s < 0.0) {
+    throw std::invalid_argument("transient_s must be finite and >= 0");
+  }
+  sensor.validate();
+}
+
+RunResult run_closed_loop(const ClosedLoopSettings& settings,
+                          const trajectory::Trajectory& reference,
+                          control::Controller& controller) {
+  settings.validate();
+  plant::Robot robot(settings.robot);
+  plant::PoseSensor sensor(settings.sensor);
+  const double ts = settings.sample_time_s;
+  const auto steps = static_cast<int>(std::llround(settings.duration_s / ts));
+  const int panels = settings.robot.panels_per_sample;
+
+  robot.reset({settings.initial_pose.x(), settings.initial_pose.y(), settings.initial_pose.z(), 0,
+               0});
+  sensor.reset(settings.initial_pose);
+  controller.reset(settings.initial_pose);
+
+  std::vector<Pose> window(static_cast<std::size_t>(controller.horizon()) + 1);
+  std::vector<Pose> substeps(static_cast<std::size_t>(panels));
+  RunResult result;
+  result.samples.reserve(static_cast<std::size_t>(steps) + 1);
+  Torques last_applied = Torques::Zero();
+
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * ts;
+    const PlantState& s = robot.state();
+    SampleRecord rec;
+    rec.t_s = t;
+    rec.reference = reference.pose(t);
+    rec.state = s;
+    rec.measured = sensor.measure(s.pose());
+    rec.error = pose_error(rec.reference, s.pose());
+
+    reference.sample(t, ts, window);
+    control::ControlInput input;
+    input.t_s = t;
+    input.measured_pose = rec.measured;
+    input.measured_velocity = {s.v_mps, s.omega_radps};
+    input.reference = window;
+    input.last_applied = last_applied;
+    control::ControlOutput output;
+    const auto start = std::chrono::steady_clock::now();
+    rec.status = controller.step(input, output);
+    const auto stop = std::chrono::steady_clock::now();
+    rec.compute_us = std::chrono::duration<double, std::micro>(stop - start).count();
+    rec.iterations = output.iterations;
+    rec.tau_ref = output.tau_ref;
+    rec.tau_feedback = output.tau_feedback;
+
+    if (k < steps) {
+      rec.tau = robot.step(output.tau.allFinite() ? output.tau : Torques::Zero(), ts, substeps);
+      double worst = 0.0;
+      for (int j = 0; j < panels; ++j) {
+        const Pose r = reference.pose(t + (j + 1) * ts / panels);
+        worst = std::max(worst, std::hypot(r.x() - substeps[j].x(), r.y() - substeps[j].y()));
+      }
+      rec.max_position_error_between_m = worst;
+      last_applied = rec.tau;
+    } else {
+      rec.tau = settings.robot.limits.clamp(output.tau.allFinite() ? output.tau : Torques::Zero());
+    }
+    result.samples.push_back(rec);
+  }
+  result.metrics = compute_metrics(result.samples, settings.transient_s);
+  return result;
+}
+
+Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transient_s) {
+  Metrics m;
+  m.samples = static_cast<int>(samples.size());
+  if (samples.empty()) return m;
+  int after = 0;
+  double last_v_sign = 0.0;
+  std::vector<double> times;
+  times.reserve(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const SampleRecord& r = samples[k];
+    const Pose e2 = r.error.cwiseAbs2();
+    m.mse += e2;
+    m.max_abs_torque = m.max_abs_torque.cwiseMax(r.tau.cwiseAbs());
+    m.control_effort += r.tau.squaredNorm();
+    if (k > 0) m.torque_total_variation += (r.tau - samples[k - 1].tau).cwiseAbs().sum();
+    m.status_counts[static_cast<std::size_t>(r.status)] += 1;
+    times.push_back(r.compute_us);
+    if (r.t_s + 1e-9 >= transient_s) {
+      ++after;
+      m.rms_after_transient += e2;
+      m.max_abs_error_after_transient = m.max_abs_error_after_transient.cwiseMax(r.error.cwiseAbs());
+      m.max_position_error_at_samples_after_transient_m =
+          std::max(m.max_position_error_at_samples_after_transient_m, r.error.head<2>().norm());
+      if (k + 1 < samples.size()) {
+        m.max_position_error_between_samples_m =
+            std::max(m.max_position_error_between_samples_m, r.max_position_error_between_m);
+      }
+      const double v = r.state.v_mps;
+      const double sign = v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
+      if (sign != 0.0) {
+        if (last_v_sign != 0.0 && sign != last_v_sign) ++m.velocity_reversals;
+        last_v_sign = sign;
+      }
+    }
+  }
+  m.mse /= static_cast<double>(samples.size());
+  if (after > 0) m.rms_after_transient = (m.rms_after_transient / after).cwiseSqrt();
+  std::sort(times.begin(), times.end());
+  const auto at = [&](double q) {
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(times.size())) - 1);
+    return times[std::min(i, times.size() - 1)];
+  };
+  m.compute_us_median = times[times.size() / 2];
+  m.compute_us_p99 = at(0.99);
+  m.compute_us_max = times.back();
+  return m;
+}
+
+}  // namespace anpc::sim
