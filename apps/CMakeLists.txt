@@ -1,6 +1,7 @@
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Everything the command does, as a library so that tests can call it in-process.
 file(GLOB_RECURSE ANPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -8,7 +9,7 @@ list(REMOVE_ITEM ANPC_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(anpc_cli_lib STATIC ${ANPC_CLI_SOURCES})
 target_include_directories(anpc_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anpc_cli_lib PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
-                                          CLI11::CLI11 PRIVATE anpc_options)
+                                          CLI11::CLI11 Threads::Threads PRIVATE anpc_options)
 
 add_executable(anpc_cli main.cpp)
 target_link_libraries(anpc_cli PRIVATE anpc_cli_lib anpc_options)

@@ -1,13 +1,48 @@
 #include "cli/commands.hpp"
 
 #include <CLI/CLI.hpp>
+#include <exception>
+#include <functional>
 #include <iostream>
+#include <map>
+
+#include "cli/common.hpp"
+#include "cli/simulate.hpp"
+#include "io/error.hpp"
 
 namespace anpc::cli {
+
 int run(int argc, char** argv) {
-  CLI::App app{"anpc: adaptive neural predictive control for mobile robots"};
-  app.set_version_flag("--version", ANPC_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  CLI::App app{"anpc: adaptive neural predictive control of a differential-drive robot "
+               "(Al-Araji, Abbod and Al-Raweshidy, IJSSST 12(3), 2011)"};
+  app.set_version_flag("--version", std::string("anpc ") + ANPC_VERSION);
+  app.require_subcommand(1);
+  std::map<std::string, std::function<void(const std::vector<std::string>&)>> commands;
+  commands["simulate"] = add_simulate(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+      return app.exit(e);
+    }
+    std::cerr << "anpc: " << e.what() << " (see anpc --help)\n";
+    return 2;
+  }
+  const std::vector<std::string> args = arguments_of(argc, argv);
+  try {
+    for (auto* sub : app.get_subcommands()) commands.at(sub->get_name())(args);
+  } catch (const io::InputError& e) {
+    std::cerr << "anpc: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "anpc: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "anpc: error: " << e.what() << "\n";
+    return 1;
+  }
   return 0;
 }
+
 }  // namespace anpc::cli

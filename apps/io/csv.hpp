@@ -1,0 +1,50 @@
+#pragma once
+// CSV input (fast-cpp-csv-parser) and output, and files written atomically.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "anpc/core/types.hpp"
+#include "anpc/trajectory/trajectory.hpp"
+
+namespace anpc::io {
+
+/// A torque schedule: torque[i] is applied from t[i] until t[i+1].
+struct TorqueSchedule {
+  std::vector<double> t_s;
+  std::vector<Torques> torque;
+  /// The torque in force at time t (held; before the first row, the first row's).
+  [[nodiscard]] Torques at(double t) const;
+};
+
+/// Reads `t,tau_r,tau_l` (header required, other columns ignored). Throws InputError naming the
+/// file, the line and the column on a missing column, a value that is not a finite number, or a
+/// time that does not increase.
+[[nodiscard]] TorqueSchedule read_torque_file(const std::string& path);
+
+/// Reads `t,x,y` and optional `theta` into a sampled trajectory. Same checks as above.
+[[nodiscard]] trajectory::Sampled read_trajectory_file(const std::string& path);
+
+/// Writes `content` to `path` through a temporary file in the same folder and a rename, so that
+/// a reader never sees a half-written file. Throws InputError when the folder is not writable.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+/// Creates the output folder (and parents); throws InputError when that fails.
+void make_output_dir(const std::filesystem::path& dir);
+
+/// Builds CSV text with a header; numbers are written in the shortest form that reads back
+/// exactly.
+class CsvText {
+ public:
+  explicit CsvText(const std::vector<std::string>& columns);
+  CsvText& row(std::initializer_list<double> values);
+  CsvText& row(const std::vector<double>& values);
+  [[nodiscard]] const std::string& str() const { return text_; }
+
+ private:
+  std::size_t columns_;
+  std::string text_;
+};
+
+}  // namespace anpc::io

@@ -1,0 +1,319 @@
+#include "io/scenario_yaml.hpp"
+
+#include <filesystem>
+#include <limits>
+#include <numbers>
+
+#include "io/yaml_reader.hpp"
+
+namespace anpc::io {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kBig = 1e9;
+
+void read_parameters(const YamlReader& r, plant::Parameters& p) {
+  p.mass_kg = r.number_or("mass_kg", p.mass_kg, 1e-6, kBig);
+  p.inertia_kgm2 = r.number_or("inertia_kgm2", p.inertia_kgm2, 1e-9, kBig);
+  p.axle_length_m = r.number_or("axle_length_m", p.axle_length_m, 1e-6, kBig);
+  p.wheel_radius_m = r.number_or("wheel_radius_m", p.wheel_radius_m, 1e-6, kBig);
+}
+
+plant::DisturbanceTerm read_term(const YamlReader& r) {
+  r.allow_only({"kind", "amplitude", "frequency_radps", "phase_rad", "start_s"});
+  const auto kind = r.string("kind");
+  if (!kind) throw r.error("kind", "expected one of: constant, step, sine");
+  plant::DisturbanceTerm t;
+  if (*kind == "constant") {
+    t.kind = plant::DisturbanceTerm::Kind::Constant;
+  } else if (*kind == "step") {
+    t.kind = plant::DisturbanceTerm::Kind::Step;
+  } else if (*kind == "sine") {
+    t.kind = plant::DisturbanceTerm::Kind::Sine;
+  } else {
+    throw r.error("kind", "expected one of: constant, step, sine, got '" + *kind + "'");
+  }
+  t.amplitude = r.number_or("amplitude", 0.0, -kBig, kBig);
+  t.frequency_radps = r.number_or("frequency_radps", 0.0, 0.0, kBig);
+  t.phase_rad = r.number_or("phase_rad", 0.0, -kBig, kBig);
+  t.start_s = r.number_or("start_s", 0.0, -kBig, kBig);
+  return t;
+}
+
+plant::Disturbance read_disturbance(const YamlReader& root) {
+  const YamlReader r = root.child("disturbance");
+  if (r.is_scalar()) {
+    const std::string name = r.scalar();
+    if (name == "none") return plant::Disturbance::none();
+    if (name == "paper") return plant::Disturbance::paper();
+    throw root.error("disturbance", "expected 'none', 'paper' or a mapping with linear/angular "
+                                    "term lists, got '" + name + "'");
+  }
+  r.allow_only({"linear", "angular"});
+  plant::Disturbance d;
+  for (const char* channel : {"linear", "angular"}) {
+    if (!r.has(channel)) continue;
+    const YamlReader list = r.child(channel);
+    if (!list.is_sequence()) throw r.error(channel, "expected a list of terms");
+    auto& terms = std::string(channel) == "linear" ? d.linear : d.angular;
+    for (std::size_t i = 0; i < list.size(); ++i) terms.push_back(read_term(list.element(i)));
+  }
+  return d;
+}
+
+void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
+  const YamlReader r = root.child("trajectory");
+  if (r.is_scalar()) {
+    const auto kind = sim::trajectory_kind_from_string(r.scalar());
+    if (!kind || *kind == sim::TrajectorySpec::Kind::File) {
+      throw root.error("trajectory", "expected one of: lemniscate, square, circle, line, or a "
+                                     "mapping with kind: file and file: PATH");
+    }
+    spec.kind = *kind;
+    return;
+  }
+  const auto kind_name = r.string("kind");
+  if (!kind_name) throw r.error("kind", "expected one of: lemniscate, square, circle, line, file");
+  const auto kind = sim::trajectory_kind_from_string(*kind_name);
+  if (!kind) {
+    throw r.error("kind", "expected one of: lemniscate, square, circle, line, file, got '" +
+                              *kind_name + "'");
+  }
+  spec.kind = *kind;
+  switch (*kind) {
+    case sim::TrajectorySpec::Kind::Lemniscate: {
+      r.allow_only({"kind", "center_x_m", "center_y_m", "amplitude_x_m", "amplitude_y_m",
+                    "period_s"});
+      auto& s = spec.lemniscate;
+      s.center_x_m = r.number_or("center_x_m", s.center_x_m, -kBig, kBig);
+      s.center_y_m = r.number_or("center_y_m", s.center_y_m, -kBig, kBig);
+      s.amplitude_x_m = r.number_or("amplitude_x_m", s.amplitude_x_m, -kBig, kBig);
+      s.amplitude_y_m = r.number_or("amplitude_y_m", s.amplitude_y_m, -kBig, kBig);
+      s.period_s = r.number_or("period_s", s.period_s, 1e-3, kBig);
+      break;
+    }
+    case sim::TrajectorySpec::Kind::Square: {
+      r.allow_only({"kind", "origin_x_m", "origin_y_m", "side_m", "speed_mps"});
+      auto& s = spec.square;
+      s.origin_x_m = r.number_or("origin_x_m", s.origin_x_m, -kBig, kBig);
+      s.origin_y_m = r.number_or("origin_y_m", s.origin_y_m, -kBig, kBig);
+      s.side_m = r.number_or("side_m", s.side_m, 1e-6, kBig);
+      s.speed_mps = r.number_or("speed_mps", s.speed_mps, 1e-6, kBig);
+      break;
+    }
+    case sim::TrajectorySpec::Kind::Circle: {
+      r.allow_only({"kind", "center_x_m", "center_y_m", "radius_m", "period_s", "phase_rad"});
+      auto& s = spec.circle;
+      s.center_x_m = r.number_or("center_x_m", s.center_x_m, -kBig, kBig);
+      s.center_y_m = r.number_or("center_y_m", s.center_y_m, -kBig, kBig);
+      s.radius_m = r.number_or("radius_m", s.radius_m, 1e-6, kBig);
+      s.period_s = r.number_or("period_s", s.period_s, 1e-3, kBig);
+      s.phase_rad = r.number_or("phase_rad", s.phase_rad, -kBig, kBig);
+      break;
+    }
+    case sim::TrajectorySpec::Kind::Line: {
+      r.allow_only({"kind", "start_x_m", "start_y_m", "heading_rad", "speed_mps", "length_m"});
+      auto& s = spec.line;
+      s.start_x_m = r.number_or("start_x_m", s.start_x_m, -kBig, kBig);
+      s.start_y_m = r.number_or("start_y_m", s.start_y_m, -kBig, kBig);
+      s.heading_rad = r.number_or("heading_rad", s.heading_rad, -kBig, kBig);
+      s.speed_mps = r.number_or("speed_mps", s.speed_mps, 1e-6, kBig);
+      s.length_m = r.number_or("length_m", s.length_m, 1e-6, kBig);
+      break;
+    }
+    case sim::TrajectorySpec::Kind::File: {
+      r.allow_only({"kind", "file"});
+      const auto file = r.string("file");
+      if (!file || file->empty()) throw r.error("file", "expected the path of a CSV file");
+      // Relative paths are relative to the scenario file.
+      const std::filesystem::path p(*file);
+      spec.file = p.is_absolute()
+                      ? p.string()
+                      : (std::filesystem::path(root.file()).parent_path() / p).string();
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) {
+  const YamlReader r = YamlReader::load_file(path);
+  r.allow_only({"name", "sample_time_s", "duration_s", "transient_s", "seed", "trajectory",
+                "initial_pose", "plant", "disturbance", "torque_limits", "sensor", "events",
+                "excitation"});
+  sim::Scenario s = base;
+  s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
+  s.sample_time_s = r.number_or("sample_time_s", s.sample_time_s, 1e-4, 100.0);
+  if (auto d = r.number("duration_s", 0.0, 1e6)) s.duration_s = *d;
+  s.transient_s = r.number_or("transient_s", s.transient_s, 0.0, 1e6);
+  if (auto seed = r.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) {
+    s.seed = static_cast<std::uint64_t>(*seed);
+  }
+  if (r.has("trajectory")) {
+    const auto previous = s.trajectory.kind;
+    read_trajectory(r, s.trajectory);
+    // The base's initial pose belongs to the base's trajectory.
+    if (s.trajectory.kind != previous && !r.has("initial_pose")) s.initial_pose.reset();
+  }
+  if (auto q = r.numbers("initial_pose", 3)) s.initial_pose = Pose((*q)[0], (*q)[1], (*q)[2]);
+  if (r.has("plant")) {
+    const YamlReader p = r.child("plant");
+    p.allow_only({"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m",
+                  "panels_per_sample"});
+    read_parameters(p, s.robot.parameters);
+    if (auto n = p.integer("panels_per_sample", 1, 10000)) {
+      s.robot.panels_per_sample = static_cast<int>(*n);
+    }
+  }
+  if (r.has("disturbance")) s.robot.disturbance = read_disturbance(r);
+  if (r.has("torque_limits")) {
+    const YamlReader l = r.child("torque_limits");
+    l.allow_only({"right_Nm", "left_Nm"});
+    s.robot.limits.max_abs_right_Nm = l.number_or("right_Nm", kInf, 1e-9, kBig);
+    s.robot.limits.max_abs_left_Nm = l.number_or("left_Nm", kInf, 1e-9, kBig);
+  }
+  if (r.has("sensor")) {
+    const YamlReader n = r.child("sensor");
+    n.allow_only({"noise_std_position_m", "noise_std_heading_rad", "delay_samples"});
+    s.sensor.noise_std_position_m = n.number_or("noise_std_position_m", 0.0, 0.0, 100.0);
+    s.sensor.noise_std_heading_rad = n.number_or("noise_std_heading_rad", 0.0, 0.0, 100.0);
+    s.sensor.delay_samples = static_cast<int>(n.integer("delay_samples", 0, 1000).value_or(0));
+  }
+  if (r.has("events")) {
+    const YamlReader list = r.child("events");
+    if (!list.is_sequence()) throw r.error("events", "expected a list of parameter changes");
+    s.robot.events.clear();
+    plant::Parameters current = s.robot.parameters;
+    double last_time = -kInf;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YamlReader e = list.element(i);
+      e.allow_only({"time_s", "mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m"});
+      const auto t = e.number("time_s", 0.0, 1e9);
+      if (!t) throw e.error("time_s", "expected the time of the change [s]");
+      if (*t < last_time) throw e.error("time_s", "expected events in time order");
+      last_time = *t;
+      read_parameters(e, current);  // a change keeps what it does not name
+      s.robot.events.push_back({*t, current});
+    }
+  }
+  if (r.has("excitation")) {
+    const YamlReader x = r.child("excitation");
+    x.allow_only({"sample_time_s", "amplitude_Nm", "offset_Nm", "switch_probability",
+                  "min_hold_samples"});
+    auto& e = s.excitation;
+    e.sample_time_s = x.number_or("sample_time_s", e.sample_time_s, 1e-4, 1e4);
+    if (auto a = x.numbers("amplitude_Nm", 2)) e.amplitude_Nm = Torques((*a)[0], (*a)[1]);
+    if (auto o = x.numbers("offset_Nm", 2)) e.offset_Nm = Torques((*o)[0], (*o)[1]);
+    if ((e.amplitude_Nm.array() < 0).any()) {
+      throw x.error("amplitude_Nm", "expected two amplitudes >= 0");
+    }
+    e.switch_probability = x.number_or("switch_probability", e.switch_probability, 1e-6, 1.0);
+    e.min_hold_samples = static_cast<int>(
+        x.integer("min_hold_samples", 1, 1000000).value_or(e.min_hold_samples));
+  }
+  return s;
+}
+
+sim::Scenario scenario_by_name_or_file(const std::string& name_or_path) {
+  if (name_or_path == "lemniscate") return sim::paper_lemniscate();
+  if (name_or_path == "square") return sim::paper_square();
+  return load_scenario(name_or_path);
+}
+
+namespace {
+nlohmann::json to_json(const plant::Parameters& p) {
+  return {{"mass_kg", p.mass_kg},
+          {"inertia_kgm2", p.inertia_kgm2},
+          {"axle_length_m", p.axle_length_m},
+          {"wheel_radius_m", p.wheel_radius_m}};
+}
+
+nlohmann::json to_json(const std::vector<plant::DisturbanceTerm>& terms) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& t : terms) {
+    const char* kind = t.kind == plant::DisturbanceTerm::Kind::Constant ? "constant"
+                       : t.kind == plant::DisturbanceTerm::Kind::Step   ? "step"
+                                                                        : "sine";
+    out.push_back({{"kind", kind},
+                   {"amplitude", t.amplitude},
+                   {"frequency_radps", t.frequency_radps},
+                   {"phase_rad", t.phase_rad},
+                   {"start_s", t.start_s}});
+  }
+  return out;
+}
+
+nlohmann::json limit(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+nlohmann::json to_json(const sim::Scenario& s) {
+  nlohmann::json j;
+  j["name"] = s.name;
+  j["sample_time_s"] = s.sample_time_s;
+  j["duration_s"] = s.duration_s ? nlohmann::json(*s.duration_s) : nlohmann::json(nullptr);
+  j["transient_s"] = s.transient_s;
+  j["seed"] = s.seed;
+  nlohmann::json t;
+  t["kind"] = std::string(sim::to_string(s.trajectory.kind));
+  switch (s.trajectory.kind) {
+    case sim::TrajectorySpec::Kind::Lemniscate: {
+      const auto& l = s.trajectory.lemniscate;
+      t.update({{"center_x_m", l.center_x_m}, {"center_y_m", l.center_y_m},
+                {"amplitude_x_m", l.amplitude_x_m}, {"amplitude_y_m", l.amplitude_y_m},
+                {"period_s", l.period_s}});
+      break;
+    }
+    case sim::TrajectorySpec::Kind::Square: {
+      const auto& q = s.trajectory.square;
+      t.update({{"origin_x_m", q.origin_x_m}, {"origin_y_m", q.origin_y_m},
+                {"side_m", q.side_m}, {"speed_mps", q.speed_mps}});
+      break;
+    }
+    case sim::TrajectorySpec::Kind::Circle: {
+      const auto& c = s.trajectory.circle;
+      t.update({{"center_x_m", c.center_x_m}, {"center_y_m", c.center_y_m},
+                {"radius_m", c.radius_m}, {"period_s", c.period_s}, {"phase_rad", c.phase_rad}});
+      break;
+    }
+    case sim::TrajectorySpec::Kind::Line: {
+      const auto& l = s.trajectory.line;
+      t.update({{"start_x_m", l.start_x_m}, {"start_y_m", l.start_y_m},
+                {"heading_rad", l.heading_rad}, {"speed_mps", l.speed_mps},
+                {"length_m", l.length_m}});
+      break;
+    }
+    case sim::TrajectorySpec::Kind::File: t["file"] = s.trajectory.file; break;
+  }
+  j["trajectory"] = t;
+  j["initial_pose"] = s.initial_pose ? nlohmann::json({s.initial_pose->x(), s.initial_pose->y(),
+                                                       s.initial_pose->z()})
+                                     : nlohmann::json(nullptr);
+  j["plant"] = to_json(s.robot.parameters);
+  j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
+  j["disturbance"] = {{"linear", to_json(s.robot.disturbance.linear)},
+                      {"angular", to_json(s.robot.disturbance.angular)}};
+  j["torque_limits"] = {{"right_Nm", limit(s.robot.limits.max_abs_right_Nm)},
+                        {"left_Nm", limit(s.robot.limits.max_abs_left_Nm)}};
+  j["sensor"] = {{"noise_std_position_m", s.sensor.noise_std_position_m},
+                 {"noise_std_heading_rad", s.sensor.noise_std_heading_rad},
+                 {"delay_samples", s.sensor.delay_samples}};
+  j["events"] = nlohmann::json::array();
+  for (const auto& e : s.robot.events) {
+    nlohmann::json ej = to_json(e.parameters);
+    ej["time_s"] = e.time_s;
+    j["events"].push_back(ej);
+  }
+  const auto& x = s.excitation;
+  j["excitation"] = {{"sample_time_s", x.sample_time_s},
+                     {"amplitude_Nm", {x.amplitude_Nm.x(), x.amplitude_Nm.y()}},
+                     {"offset_Nm", {x.offset_Nm.x(), x.offset_Nm.y()}},
+                     {"switch_probability", x.switch_probability},
+                     {"min_hold_samples", x.min_hold_samples}};
+  return j;
+}
+
+}  // namespace anpc::io

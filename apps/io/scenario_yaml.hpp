@@ -1,0 +1,24 @@
+#pragma once
+// Scenario files (YAML) <-> sim::Scenario, and the scenario as JSON for run records.
+// Every key is documented in docs/scenarios.md.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "anpc/sim/scenario.hpp"
+
+namespace anpc::io {
+
+/// Reads a scenario file; unknown keys, wrong types and out-of-range values throw InputError
+/// naming the file, the key and what was expected. Keys absent from the file keep the defaults
+/// of `base` (by default the paper's lemniscate case).
+[[nodiscard]] sim::Scenario load_scenario(const std::string& path,
+                                          const sim::Scenario& base = sim::paper_lemniscate());
+
+/// A built-in scenario by name ("lemniscate", "square"), or a file path.
+[[nodiscard]] sim::Scenario scenario_by_name_or_file(const std::string& name_or_path);
+
+/// The resolved scenario as JSON (what run.json records).
+[[nodiscard]] nlohmann::json to_json(const sim::Scenario& s);
+
+}  // namespace anpc::io

@@ -1,0 +1,158 @@
+#include "io/yaml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace anpc::io {
+
+namespace {
+std::string line_of(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.line >= 0 ? " (line " + std::to_string(mark.line + 1) + ")" : "";
+}
+}  // namespace
+
+YamlReader YamlReader::load_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!std::filesystem::is_regular_file(path) || !in) {
+    throw input_error(path, "", "cannot read the file");
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    YAML::Node root = YAML::Load(buffer.str());
+    if (!root.IsMap()) throw input_error(path, "", "expected a YAML mapping at the top level");
+    return YamlReader(root, path, "");
+  } catch (const YAML::Exception& e) {
+    throw input_error(path, "",
+                      "not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+std::string YamlReader::key_path(const std::string& key) const {
+  if (path_.empty()) return key;
+  if (key.empty()) return path_;
+  return path_ + "." + key;
+}
+
+InputError YamlReader::error(const std::string& key, const std::string& expectation) const {
+  YAML::Node at = node_;
+  if (!key.empty() && node_.IsMap() && node_[key]) at = node_[key];
+  return input_error(file_, key_path(key), expectation + line_of(at));
+}
+
+void YamlReader::allow_only(std::initializer_list<const char*> allowed) const {
+  if (!node_.IsMap()) throw error("", "expected a mapping");
+  for (const auto& item : node_) {
+    const std::string key = item.first.as<std::string>();
+    const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                   [&](const char* a) { return key == a; });
+    if (!known) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw input_error(file_, key_path(key), "unknown key; expected one of: " + list +
+                                                   line_of(item.first));
+    }
+  }
+}
+
+bool YamlReader::has(const std::string& key) const {
+  return node_.IsMap() && static_cast<bool>(node_[key]);
+}
+
+YamlReader YamlReader::child(const std::string& key) const {
+  return YamlReader(node_[key], file_, key_path(key));
+}
+
+YamlReader YamlReader::element(std::size_t index) const {
+  return YamlReader(node_[index], file_, key_path("") + "[" + std::to_string(index) + "]");
+}
+
+std::string YamlReader::scalar() const {
+  if (!node_.IsScalar()) throw error("", "expected a single value");
+  return node_.as<std::string>();
+}
+
+std::optional<double> YamlReader::number(const std::string& key, double min, double max) const {
+  if (!has(key)) return std::nullopt;
+  const YAML::Node v = node_[key];
+  double value = 0.0;
+  std::ostringstream range;
+  range << "a number in [" << min << ", " << max << "]";
+  if (!v.IsScalar()) throw error(key, "expected " + range.str());
+  try {
+    value = v.as<double>();
+  } catch (const YAML::Exception&) {
+    throw error(key, "expected " + range.str() + ", got '" + v.as<std::string>() + "'");
+  }
+  if (!std::isfinite(value) || value < min || value > max) {
+    throw error(key, "expected " + range.str() + ", got " + v.as<std::string>());
+  }
+  return value;
+}
+
+double YamlReader::number_or(const std::string& key, double fallback, double min,
+                             double max) const {
+  return number(key, min, max).value_or(fallback);
+}
+
+std::optional<std::int64_t> YamlReader::integer(const std::string& key, std::int64_t min,
+                                                std::int64_t max) const {
+  if (!has(key)) return std::nullopt;
+  const YAML::Node v = node_[key];
+  const std::string expect =
+      "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (!v.IsScalar()) throw error(key, "expected " + expect);
+  std::int64_t value = 0;
+  try {
+    value = v.as<std::int64_t>();
+  } catch (const YAML::Exception&) {
+    throw error(key, "expected " + expect + ", got '" + v.as<std::string>() + "'");
+  }
+  if (value < min || value > max) throw error(key, "expected " + expect + ", got " + v.as<std::string>());
+  return value;
+}
+
+std::optional<std::string> YamlReader::string(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  const YAML::Node v = node_[key];
+  if (!v.IsScalar()) throw error(key, "expected a string");
+  return v.as<std::string>();
+}
+
+std::optional<bool> YamlReader::boolean(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  const YAML::Node v = node_[key];
+  try {
+    if (!v.IsScalar()) throw YAML::Exception(v.Mark(), "");
+    return v.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw error(key, "expected true or false");
+  }
+}
+
+std::optional<std::vector<double>> YamlReader::numbers(const std::string& key,
+                                                       std::size_t n) const {
+  if (!has(key)) return std::nullopt;
+  const YAML::Node v = node_[key];
+  const std::string expect = "a list of " + std::to_string(n) + " numbers";
+  if (!v.IsSequence() || v.size() != n) throw error(key, "expected " + expect);
+  std::vector<double> out;
+  for (const auto& item : v) {
+    try {
+      out.push_back(item.as<double>());
+    } catch (const YAML::Exception&) {
+      throw error(key, "expected " + expect + ", got '" + item.as<std::string>() + "'");
+    }
+    if (!std::isfinite(out.back())) throw error(key, "expected " + expect + " (finite)");
+  }
+  return out;
+}
+
+}  // namespace anpc::io

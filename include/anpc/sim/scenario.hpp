@@ -1,0 +1,65 @@
+#pragma once
+// A scenario: everything that defines an experiment, as plain data. The CLI reads it from YAML
+// (docs/scenarios.md); the library only turns it into settings and objects.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "anpc/excitation/prbs.hpp"
+#include "anpc/plant/robot.hpp"
+#include "anpc/plant/sensor.hpp"
+#include "anpc/sim/closed_loop.hpp"
+#include "anpc/trajectory/trajectory.hpp"
+
+namespace anpc::sim {
+
+struct TrajectorySpec {
+  enum class Kind { Lemniscate, Square, Circle, Line, File };
+  Kind kind = Kind::Lemniscate;
+  trajectory::LemniscateSettings lemniscate;
+  trajectory::SquareSettings square;
+  trajectory::CircleSettings circle;
+  trajectory::LineSettings line;
+  std::string file;  ///< kind File: a CSV with t,x,y[,theta]; the CLI loads it
+};
+
+[[nodiscard]] std::string_view to_string(TrajectorySpec::Kind kind);
+/// "lemniscate", "square", "circle", "line", "file"; std::nullopt for anything else.
+[[nodiscard]] std::optional<TrajectorySpec::Kind> trajectory_kind_from_string(std::string_view s);
+
+struct Scenario {
+  std::string name = "lemniscate";
+  double sample_time_s = 0.5;
+  std::optional<double> duration_s;  ///< default: one lap of the trajectory
+  double transient_s = 10.0;
+  std::uint64_t seed = 1;
+  TrajectorySpec trajectory;
+  std::optional<Pose> initial_pose;  ///< default: the paper's for its cases, else q_r(0)
+  plant::Robot::Settings robot;      ///< parameters, disturbance, limits, events, accuracy
+  plant::SensorSettings sensor;      ///< its seed is derived from `seed`
+  excitation::PrbsSettings excitation;
+};
+
+/// The paper's two cases (READING.md sec. 2 and 6): lemniscate for 50 s from (0.75, -0.25, pi/2)
+/// and square for 80 s from (0, -0.1, 0), both with the paper's disturbance and Ts = 0.5 s.
+[[nodiscard]] Scenario paper_lemniscate();
+[[nodiscard]] Scenario paper_square();
+
+/// Builds an analytic trajectory; throws std::invalid_argument for kind File (the caller loads
+/// the file and builds a trajectory::Sampled).
+[[nodiscard]] std::unique_ptr<trajectory::Trajectory> make_trajectory(const TrajectorySpec& spec);
+
+/// The initial pose: the scenario's, else the paper's for the lemniscate and the square, else
+/// the reference pose at t = 0.
+[[nodiscard]] Pose initial_pose(const Scenario& s, const trajectory::Trajectory& reference);
+
+/// The run length: the scenario's, else one lap of the reference.
+[[nodiscard]] double duration(const Scenario& s, const trajectory::Trajectory& reference);
+
+/// Closed-loop settings from a scenario; the sensor seed is derived from the scenario's seed.
+[[nodiscard]] ClosedLoopSettings closed_loop_settings(const Scenario& s,
+                                                      const trajectory::Trajectory& reference);
+
+}  // namespace anpc::sim
