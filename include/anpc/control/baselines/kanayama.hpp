@@ -1,0 +1,54 @@
+#pragma once
+// Kanayama, Kimura, Miyazaki, Noguchi (1990), "A stable tracking control method for an
+// autonomous mobile robot", followed by a computed-torque stage on the nominal model.
+//
+// With the pose error in the robot frame e = (e_x, e_y, e_theta) (eq. 27 of the paper) and the
+// reference velocities (v_r, omega_r) estimated from the reference window:
+//   v_c     = v_r cos(e_theta) + k_x e_x
+//   omega_c = omega_r + v_r (k_y e_y + k_theta sin(e_theta))
+// then the torque stage of torque_stage.hpp turns (v_c, omega_c) into wheel torques.
+
+#include <string_view>
+
+#include "anpc/control/baselines/torque_stage.hpp"
+#include "anpc/control/controller.hpp"
+#include "anpc/plant/robot.hpp"
+
+namespace anpc::control {
+
+struct KanayamaSettings {
+  double k_x_per_s = 0.5;         ///< k_x [1/s]
+  double k_y_per_m2 = 36.0;       ///< k_y [1/m^2]
+  double k_theta_per_m = 8.0;     ///< k_theta [1/m]
+  double velocity_loop_gain = 1;  ///< fraction of the deadbeat velocity loop, in (0, 1]
+  double sample_time_s = 0.5;     ///< Ts the controller runs at
+  plant::Parameters nominal;      ///< the model the torque stage inverts
+  plant::TorqueLimits limits;     ///< wheel torque limits the output respects
+  /// Throws std::invalid_argument naming the offending setting.
+  void validate() const;
+};
+
+class Kanayama final : public Controller {
+ public:
+  using Settings = KanayamaSettings;
+  /// Throws std::invalid_argument on bad settings.
+  explicit Kanayama(Settings settings = {});
+
+  void reset(const Pose& initial_pose) override;
+  /// Allocation-free and exception-free. On a non-finite input the output is zero torque with
+  /// Status::InvalidInput.
+  Status step(const ControlInput& input, ControlOutput& output) noexcept override;
+  /// Two future samples: the reference velocity at now and the acceleration over the sample.
+  [[nodiscard]] int horizon() const override { return 2; }
+  [[nodiscard]] std::string_view name() const override { return "kanayama"; }
+  [[nodiscard]] const Settings& settings() const { return settings_; }
+
+  /// The velocity law alone: (v_c, omega_c) from the robot-frame error and (v_r, omega_r).
+  [[nodiscard]] Eigen::Vector2d velocity_command(const Pose& error_robot_frame,
+                                                 const Eigen::Vector2d& reference_velocity) const;
+
+ private:
+  Settings settings_;
+};
+
+}  // namespace anpc::control

@@ -1,0 +1,62 @@
+#include "anpc/control/baselines/kanayama.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace anpc::control {
+
+namespace {
+void require(bool ok, const char* setting, const char* expected) {
+  if (!ok) throw std::invalid_argument(std::string("KanayamaSettings.") + setting + " " + expected);
+}
+}  // namespace
+
+void KanayamaSettings::validate() const {
+  require(std::isfinite(k_x_per_s) && k_x_per_s > 0, "k_x_per_s", "must be finite and > 0");
+  require(std::isfinite(k_y_per_m2) && k_y_per_m2 > 0, "k_y_per_m2", "must be finite and > 0");
+  require(std::isfinite(k_theta_per_m) && k_theta_per_m > 0, "k_theta_per_m",
+          "must be finite and > 0");
+  require(std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
+          "velocity_loop_gain", "must be in (0, 1]");
+  require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
+          "must be finite and > 0");
+  nominal.validate();
+  limits.validate();
+}
+
+Kanayama::Kanayama(Settings settings) : settings_(settings) { settings_.validate(); }
+
+void Kanayama::reset(const Pose&) {}  // the law has no state
+
+Eigen::Vector2d Kanayama::velocity_command(const Pose& e, const Eigen::Vector2d& ref) const {
+  const auto& s = settings_;
+  return {ref.x() * std::cos(e.z()) + s.k_x_per_s * e.x(),
+          ref.y() + ref.x() * (s.k_y_per_m2 * e.y() + s.k_theta_per_m * std::sin(e.z()))};
+}
+
+Status Kanayama::step(const ControlInput& input, ControlOutput& output) noexcept {
+  output = ControlOutput{};
+  if (!baselines::input_is_finite(input.measured_pose, input.measured_velocity, input.reference,
+                                  3)) {
+    output.status = Status::InvalidInput;
+    return output.status;
+  }
+  const double ts = settings_.sample_time_s;
+  const Pose e = pose_error_robot_frame(input.reference[0], input.measured_pose);
+  const baselines::ReferenceMotion ref = baselines::reference_motion(input.reference, 0, ts);
+  const Eigen::Vector2d command = velocity_command(e, ref.velocity);
+  const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
+      settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command,
+      input.measured_velocity, ref.acceleration);
+  output.tau = t.tau;
+  output.tau_ref = t.tau_ref;
+  output.tau_feedback = t.tau - t.tau_ref;
+  if (!output.tau.allFinite()) {  // only a degenerate setting could get here; fail safe
+    output = ControlOutput{};
+    output.status = Status::NonFinite;
+  }
+  return output.status;
+}
+
+}  // namespace anpc::control

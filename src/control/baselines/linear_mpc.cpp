@@ -1,0 +1,275 @@
+#include "anpc/control/baselines/linear_mpc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace anpc::control {
+
+namespace {
+
+void require(bool ok, const char* setting, const char* expected) {
+  if (!ok)
+    throw std::invalid_argument(std::string("LinearMpcSettings.") + setting + " " + expected);
+}
+
+bool finite_nonnegative(const auto& v) { return v.allFinite() && (v.array() >= 0.0).all(); }
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+LinearMpcSettings LinearMpcSettings::kinematic() {
+  LinearMpcSettings s;
+  s.model = MpcModel::Kinematic;
+  s.pose_weight = {1.0, 1.0, 0.01};
+  s.input_weight = {0.1, 0.1};
+  return s;
+}
+
+void LinearMpcSettings::validate() const {
+  require(horizon >= 1 && horizon <= 200, "horizon", "must be in [1, 200]");
+  require(finite_nonnegative(pose_weight), "pose_weight", "must be finite and >= 0");
+  require(finite_nonnegative(velocity_weight), "velocity_weight", "must be finite and >= 0");
+  require(input_weight.allFinite() && (input_weight.array() > 0.0).all(), "input_weight",
+          "must be finite and > 0");
+  require(std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
+          "velocity_loop_gain", "must be in (0, 1]");
+  require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
+          "must be finite and > 0");
+  require(qp_max_sweeps >= 1, "qp_max_sweeps", "must be >= 1");
+  require(std::isfinite(qp_tolerance_Nm) && qp_tolerance_Nm > 0, "qp_tolerance_Nm",
+          "must be finite and > 0");
+  nominal.validate();
+  limits.validate();
+}
+
+void discretise_zoh(const LinearMpc::StateMatrix& a_continuous,
+                    const LinearMpc::InputMatrix& b_continuous, double ts_s,
+                    LinearMpc::StateMatrix& a_discrete, LinearMpc::InputMatrix& b_discrete) {
+  using M = LinearMpc::StateMatrix;
+  // Halve the interval until ||A h|| <= 1/2, sum the series of Phi(h) = exp(A h) and
+  // Psi(h) = int_0^h exp(A s) ds = h sum (A h)^k / (k + 1)!, then double back up with
+  // Phi(2h) = Phi(h)^2 and Psi(2h) = (I + Phi(h)) Psi(h).
+  const double norm = (a_continuous * ts_s).cwiseAbs().rowwise().sum().maxCoeff();
+  int doublings = 0;
+  if (norm > 0.5) doublings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
+  const double h = std::ldexp(ts_s, -doublings);
+  const M ah = a_continuous * h;
+  M power = M::Identity();  // (A h)^k / k!
+  M phi = M::Identity();
+  M psi = M::Identity() * h;
+  for (int k = 1; k <= 16; ++k) {  // 0.5^17 / 17! < 1e-19
+    power = (power * ah) / static_cast<double>(k);
+    phi += power;
+    psi += power * (h / static_cast<double>(k + 1));
+  }
+  for (int i = 0; i < doublings; ++i) {
+    psi = ((M::Identity() + phi) * psi).eval();
+    phi = (phi * phi).eval();
+  }
+  a_discrete = phi;
+  b_discrete = psi * b_continuous;
+}
+
+LinearMpc::LinearMpc(Settings settings) : settings_(std::move(settings)) {
+  settings_.validate();
+  const auto n = static_cast<std::size_t>(settings_.horizon);
+  const Eigen::Index states = kStates * settings_.horizon;
+  const Eigen::Index inputs = kInputs * settings_.horizon;
+  a_.assign(n, StateMatrix::Zero());
+  b_.assign(n, InputMatrix::Zero());
+  tau_ref_.assign(n, Torques::Zero());
+  z_free_ = Eigen::VectorXd::Zero(states);
+  gamma_ = Eigen::MatrixXd::Zero(states, inputs);
+  q_gamma_ = Eigen::MatrixXd::Zero(states, inputs);
+  hessian_ = Eigen::MatrixXd::Zero(inputs, inputs);
+  gradient_ = Eigen::VectorXd::Zero(inputs);
+  inputs_ = Eigen::VectorXd::Zero(inputs);
+  lower_ = Eigen::VectorXd::Constant(inputs, -kInf);
+  upper_ = Eigen::VectorXd::Constant(inputs, kInf);
+  cholesky_ = Eigen::LLT<Eigen::MatrixXd>(inputs);
+  cholesky_.compute(Eigen::MatrixXd::Identity(inputs, inputs));  // sizes its storage once
+  q_diagonal_.head<3>() = settings_.pose_weight;
+  if (settings_.model == MpcModel::VelocityAugmented) {
+    q_diagonal_.tail<2>() = settings_.velocity_weight;
+  }
+}
+
+void LinearMpc::reset(const Pose&) {
+  inputs_.setZero();
+  lower_.setConstant(-kInf);
+  upper_.setConstant(kInf);
+}
+
+std::span<const double> LinearMpc::last_inputs() const {
+  return {inputs_.data(), static_cast<std::size_t>(inputs_.size())};
+}
+std::span<const double> LinearMpc::last_lower() const {
+  return {lower_.data(), static_cast<std::size_t>(lower_.size())};
+}
+std::span<const double> LinearMpc::last_upper() const {
+  return {upper_.data(), static_cast<std::size_t>(upper_.size())};
+}
+
+// The error model linearised about the reference of each predicted sample, discretised exactly.
+void LinearMpc::discretise_horizon(std::span<const Pose> reference) {
+  const double ts = settings_.sample_time_s;
+  const bool augmented = settings_.model == MpcModel::VelocityAugmented;
+  const plant::Parameters& p = settings_.nominal;
+  for (int i = 0; i < settings_.horizon; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Vector2d mean = baselines::interval_velocity(reference[k], reference[k + 1], ts);
+    StateMatrix a = StateMatrix::Zero();
+    InputMatrix b = InputMatrix::Zero();
+    a(0, 1) = mean.y();   // e_x' = omega_r e_y + ...
+    a(1, 0) = -mean.y();  // e_y' = -omega_r e_x + v_r e_theta
+    a(1, 2) = mean.x();
+    if (augmented) {
+      a(0, 3) = 1.0;  // ... + eps_v
+      a(2, 4) = 1.0;  // e_theta' = eps_omega
+      // eps' = -(accelerations of tau'), columns (tau'_R, tau'_L).
+      b(3, 0) = -p.linear_gain();
+      b(3, 1) = -p.linear_gain();
+      b(4, 0) = p.angular_gain();
+      b(4, 1) = -p.angular_gain();
+      tau_ref_[k] = baselines::torques_for_accelerations(
+          p, baselines::reference_motion(reference, i, ts).acceleration);
+    } else {
+      b(0, 0) = 1.0;  // u_1
+      b(2, 1) = 1.0;  // u_2
+    }
+    discretise_zoh(a, b, ts, a_[k], b_[k]);
+  }
+}
+
+// Z = z_free + Gamma U over the horizon; H = Gamma' Q Gamma + R, g = Gamma' Q z_free.
+void LinearMpc::build_batch() {
+  const int n = settings_.horizon;
+  State z = z0_;
+  for (int i = 0; i < n; ++i) {
+    z = a_[static_cast<std::size_t>(i)] * z;
+    z_free_.segment<kStates>(kStates * i) = z;
+  }
+  for (int j = 0; j < n; ++j) {
+    InputMatrix block = b_[static_cast<std::size_t>(j)];  // effect of u_j on z_{j+1}
+    for (int i = j; i < n; ++i) {
+      if (i > j) block = a_[static_cast<std::size_t>(i)] * block;
+      gamma_.block<kStates, kInputs>(kStates * i, kInputs * j) = block;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    q_gamma_.middleRows<kStates>(kStates * i) =
+        q_diagonal_.asDiagonal() * gamma_.middleRows<kStates>(kStates * i);
+  }
+  hessian_.noalias() = gamma_.transpose() * q_gamma_;
+  for (int j = 0; j < n; ++j) {
+    hessian_(kInputs * j, kInputs * j) += settings_.input_weight.x();
+    hessian_(kInputs * j + 1, kInputs * j + 1) += settings_.input_weight.y();
+  }
+  gradient_.noalias() = q_gamma_.transpose() * z_free_;
+}
+
+// min 1/2 U' H U + g' U on lower <= U <= upper by projected Gauss-Seidel (converges for H > 0),
+// started from the clipped unconstrained minimiser in inputs_. Returns the sweeps used, or -1
+// when the sweep limit was reached.
+int LinearMpc::solve_box_qp() {
+  inputs_ = inputs_.cwiseMax(lower_).cwiseMin(upper_);
+  for (int sweep = 1; sweep <= settings_.qp_max_sweeps; ++sweep) {
+    double largest_move = 0.0;
+    for (Eigen::Index j = 0; j < inputs_.size(); ++j) {
+      const double residual = hessian_.col(j).dot(inputs_) + gradient_(j);  // H symmetric
+      const double updated =
+          std::clamp(inputs_(j) - residual / hessian_(j, j), lower_(j), upper_(j));
+      largest_move = std::max(largest_move, std::abs(updated - inputs_(j)));
+      inputs_(j) = updated;
+    }
+    if (largest_move <= settings_.qp_tolerance_Nm) return sweep;
+  }
+  return -1;
+}
+
+double LinearMpc::evaluate_cost(std::span<const double> inputs) const {
+  const int n = settings_.horizon;
+  State z = z0_;
+  double cost = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Vector2d u(inputs[2 * k], inputs[2 * k + 1]);
+    cost += 0.5 * (u.x() * u.x() * settings_.input_weight.x() +
+                   u.y() * u.y() * settings_.input_weight.y());
+    z = a_[k] * z + b_[k] * u;
+    cost += 0.5 * z.dot(q_diagonal_.asDiagonal() * z);
+  }
+  return cost;
+}
+
+Status LinearMpc::step(const ControlInput& input, ControlOutput& output) noexcept {
+  output = ControlOutput{};
+  const auto window = static_cast<std::size_t>(settings_.horizon) + 2;
+  if (!baselines::input_is_finite(input.measured_pose, input.measured_velocity, input.reference,
+                                  window)) {
+    output.status = Status::InvalidInput;
+    return output.status;
+  }
+  const double ts = settings_.sample_time_s;
+  const bool augmented = settings_.model == MpcModel::VelocityAugmented;
+  const Pose e = pose_error_robot_frame(input.reference[0], input.measured_pose);
+  const baselines::ReferenceMotion now = baselines::reference_motion(input.reference, 0, ts);
+
+  z0_.setZero();
+  z0_.head<3>() = e;
+  if (augmented) z0_.tail<2>() = now.velocity - input.measured_velocity;
+  discretise_horizon(input.reference);
+  build_batch();
+
+  cholesky_.compute(hessian_);
+  inputs_ = -gradient_;
+  cholesky_.solveInPlace(inputs_);
+
+  Status status = Status::Ok;
+  if (augmented && settings_.limits.active()) {
+    const Eigen::Vector2d limit(settings_.limits.max_abs_right_Nm,
+                                settings_.limits.max_abs_left_Nm);
+    for (int i = 0; i < settings_.horizon; ++i) {
+      const Torques& ref = tau_ref_[static_cast<std::size_t>(i)];
+      lower_.segment<2>(2 * i) = -limit - ref;
+      upper_.segment<2>(2 * i) = limit - ref;
+    }
+    const bool inside =
+        (inputs_.array() >= lower_.array()).all() && (inputs_.array() <= upper_.array()).all();
+    if (!inside) {
+      const int sweeps = solve_box_qp();
+      output.iterations = sweeps < 0 ? settings_.qp_max_sweeps : sweeps;
+      if (sweeps < 0) status = Status::MaxIterations;
+    }
+  }
+
+  const Eigen::Vector2d first = inputs_.head<2>();
+  if (augmented) {
+    output.tau_ref = tau_ref_[0];
+    output.tau = settings_.limits.clamp(tau_ref_[0] + first);  // the clamp only removes rounding
+  } else {
+    // u = (v_r cos(e_theta) - v_c, omega_r - omega_c): the commanded velocities.
+    const Eigen::Vector2d command(now.velocity.x() * std::cos(e.z()) - first.x(),
+                                  now.velocity.y() - first.y());
+    const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
+        settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command,
+        input.measured_velocity, now.acceleration);
+    output.tau = t.tau;
+    output.tau_ref = t.tau_ref;
+  }
+  output.tau_feedback = output.tau - output.tau_ref;
+  output.cost = evaluate_cost(last_inputs());
+  output.status = status;
+  if (!output.tau.allFinite() || !std::isfinite(output.cost)) {
+    output = ControlOutput{};
+    output.status = Status::NonFinite;
+    inputs_.setZero();
+  }
+  return output.status;
+}
+
+}  // namespace anpc::control
