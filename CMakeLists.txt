@@ -21,6 +21,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(anpc_options INTERFACE)
 target_compile_options(anpc_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
+# GCC 12 reports -Wrestrict falsely on std::string concatenation at -O2 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(anpc_options INTERFACE -Wno-restrict)
+endif()
 if(ANPC_WERROR)
   target_compile_options(anpc_options INTERFACE -Werror)
 endif()

@@ -3,7 +3,6 @@
 // fast-cpp-csv-parser trips GCC's string-operation warnings inside its own code.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wstringop-truncation"
-#pragma GCC diagnostic ignored "-Wrestrict"
 #include <libfccp/csv.h>
 #pragma GCC diagnostic pop
 #include <unistd.h>
