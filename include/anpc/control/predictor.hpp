@@ -1,0 +1,39 @@
+#pragma once
+// What the predictive controller predicts through: a discrete-time model of the robot over one
+// sample, z(k+1) = F(z(k), tau(k)), whose first three state entries are the pose
+// (x, y, theta) with theta continuous (unwrapped). The neural posture identifier and the
+// nominal physics model both implement it, so that model error and optimiser behaviour can be
+// told apart.
+
+#include <Eigen/Core>
+
+#include "anpc/core/types.hpp"
+
+namespace anpc::control {
+
+class Predictor {
+ public:
+  virtual ~Predictor() = default;
+
+  /// Size of the state z (>= 3; the pose first).
+  [[nodiscard]] virtual int state_size() const = 0;
+
+  /// Starts over for a run that begins at `initial` at rest.
+  virtual void reset(const Pose& initial) = 0;
+
+  /// Called once per sample with the newest measured pose and the torques applied over the
+  /// sample that just ended: updates the present state estimate and, if the model adapts
+  /// online, its parameters. Allocation-free and exception-free.
+  virtual void observe(const Pose& measured, const Torques& last_applied) noexcept = 0;
+
+  /// The present state z(k) (size state_size()).
+  virtual void current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept = 0;
+
+  /// z_next = F(z, tau). When given, `d_next_d_state` (n x n) and `d_next_d_tau` (n x 2) receive
+  /// the Jacobians; they must already have those sizes. Allocation-free, exception-free.
+  virtual void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                    Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
+                    Eigen::MatrixXd* d_next_d_tau) const noexcept = 0;
+};
+
+}  // namespace anpc::control
