@@ -39,9 +39,7 @@ void LinearMpcSettings::validate() const {
           "velocity_loop_gain", "must be in (0, 1]");
   require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
           "must be finite and > 0");
-  require(qp_max_sweeps >= 1, "qp_max_sweeps", "must be >= 1");
-  require(std::isfinite(qp_tolerance_Nm) && qp_tolerance_Nm > 0, "qp_tolerance_Nm",
-          "must be finite and > 0");
+  require(qp_max_iterations >= 1, "qp_max_iterations", "must be >= 1");
   nominal.validate();
   limits.validate();
 }
@@ -90,6 +88,10 @@ LinearMpc::LinearMpc(Settings settings) : settings_(std::move(settings)) {
   inputs_ = Eigen::VectorXd::Zero(inputs);
   lower_ = Eigen::VectorXd::Constant(inputs, -kInf);
   upper_ = Eigen::VectorXd::Constant(inputs, kInf);
+  qp_matrix_ = Eigen::MatrixXd::Zero(inputs, inputs);
+  qp_rhs_ = Eigen::VectorXd::Zero(inputs);
+  free_.assign(static_cast<std::size_t>(inputs), 0);
+  bound_.assign(static_cast<std::size_t>(inputs), 0);
   cholesky_ = Eigen::LLT<Eigen::MatrixXd>(inputs);
   cholesky_.compute(Eigen::MatrixXd::Identity(inputs, inputs));  // sizes its storage once
   q_diagonal_.head<3>() = settings_.pose_weight;
@@ -172,21 +174,104 @@ void LinearMpc::build_batch() {
   gradient_.noalias() = q_gamma_.transpose() * z_free_;
 }
 
-// min 1/2 U' H U + g' U on lower <= U <= upper by projected Gauss-Seidel (converges for H > 0),
-// started from the clipped unconstrained minimiser in inputs_. Returns the sweeps used, or -1
-// when the sweep limit was reached.
-int LinearMpc::solve_box_qp() {
-  inputs_ = inputs_.cwiseMax(lower_).cwiseMin(upper_);
-  for (int sweep = 1; sweep <= settings_.qp_max_sweeps; ++sweep) {
-    double largest_move = 0.0;
-    for (Eigen::Index j = 0; j < inputs_.size(); ++j) {
-      const double residual = hessian_.col(j).dot(inputs_) + gradient_(j);  // H symmetric
-      const double updated =
-          std::clamp(inputs_(j) - residual / hessian_(j, j), lower_(j), upper_(j));
-      largest_move = std::max(largest_move, std::abs(updated - inputs_(j)));
-      inputs_(j) = updated;
+// Solves K y = b in place for the leading n x n block of K (symmetric positive definite) by
+// Cholesky; allocation-free. Returns false when K is not positive definite.
+static bool solve_leading_block(Eigen::MatrixXd& k, Eigen::Index n, Eigen::VectorXd& b) {
+  for (Eigen::Index j = 0; j < n; ++j) {  // K = L L', L in the lower triangle
+    double d = k(j, j);
+    for (Eigen::Index m = 0; m < j; ++m) d -= k(j, m) * k(j, m);
+    if (!(d > 0.0)) return false;
+    k(j, j) = std::sqrt(d);
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double v = k(i, j);
+      for (Eigen::Index m = 0; m < j; ++m) v -= k(i, m) * k(j, m);
+      k(i, j) = v / k(j, j);
     }
-    if (largest_move <= settings_.qp_tolerance_Nm) return sweep;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {  // L z = b
+    for (Eigen::Index m = 0; m < i; ++m) b(i) -= k(i, m) * b(m);
+    b(i) /= k(i, i);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {  // L' y = z
+    for (Eigen::Index m = i + 1; m < n; ++m) b(i) -= k(m, i) * b(m);
+    b(i) /= k(i, i);
+  }
+  return true;
+}
+
+// min 1/2 U' H U + g' U on lower <= U <= upper by a primal active-set method, started from the
+// clipped unconstrained minimiser in inputs_: minimise over the free variables with the others
+// at their bounds, stop at the first bound in the way (and fix it), or, at the subspace
+// minimiser, free the bound whose multiplier has the wrong sign. Finite for H > 0; returns the
+// iterations used, or -1 at the iteration limit (inputs_ is feasible either way).
+int LinearMpc::solve_box_qp() {
+  const Eigen::Index n = inputs_.size();
+  inputs_ = inputs_.cwiseMax(lower_).cwiseMin(upper_);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    bound_[static_cast<std::size_t>(j)] =
+        inputs_(j) <= lower_(j) ? -1 : (inputs_(j) >= upper_(j) ? 1 : 0);
+  }
+  const double tolerance = 1e-12 * (1.0 + gradient_.cwiseAbs().maxCoeff());
+  for (int iteration = 1; iteration <= settings_.qp_max_iterations; ++iteration) {
+    Eigen::Index free_count = 0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (bound_[static_cast<std::size_t>(j)] == 0)
+        free_[static_cast<std::size_t>(free_count++)] = j;
+    }
+    for (Eigen::Index a = 0; a < free_count; ++a) {
+      const Eigen::Index i = free_[static_cast<std::size_t>(a)];
+      double r = -gradient_(i);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (bound_[static_cast<std::size_t>(j)] != 0) r -= hessian_(i, j) * inputs_(j);
+      }
+      qp_rhs_(a) = r;
+      for (Eigen::Index b = 0; b < free_count; ++b) {
+        qp_matrix_(a, b) = hessian_(i, free_[static_cast<std::size_t>(b)]);
+      }
+    }
+    if (!solve_leading_block(qp_matrix_, free_count, qp_rhs_)) return -1;
+    // Move towards the subspace minimiser up to the first bound in the way.
+    double step = 1.0;
+    Eigen::Index blocking = -1;
+    int blocking_side = 0;
+    for (Eigen::Index a = 0; a < free_count; ++a) {
+      const Eigen::Index i = free_[static_cast<std::size_t>(a)];
+      const double d = qp_rhs_(a) - inputs_(i);
+      if (d < 0.0 && qp_rhs_(a) < lower_(i) && (lower_(i) - inputs_(i)) / d < step) {
+        step = (lower_(i) - inputs_(i)) / d;
+        blocking = i;
+        blocking_side = -1;
+      } else if (d > 0.0 && qp_rhs_(a) > upper_(i) && (upper_(i) - inputs_(i)) / d < step) {
+        step = (upper_(i) - inputs_(i)) / d;
+        blocking = i;
+        blocking_side = 1;
+      }
+    }
+    step = std::max(step, 0.0);
+    for (Eigen::Index a = 0; a < free_count; ++a) {
+      const Eigen::Index i = free_[static_cast<std::size_t>(a)];
+      inputs_(i) += step * (qp_rhs_(a) - inputs_(i));
+    }
+    if (blocking >= 0) {
+      inputs_(blocking) = blocking_side < 0 ? lower_(blocking) : upper_(blocking);
+      bound_[static_cast<std::size_t>(blocking)] = blocking_side;
+      continue;
+    }
+    // At the subspace minimiser: a bound whose multiplier points inwards is released.
+    double worst = tolerance;
+    Eigen::Index release = -1;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const int side = bound_[static_cast<std::size_t>(j)];
+      if (side == 0) continue;
+      const double g = hessian_.col(j).dot(inputs_) + gradient_(j);  // H symmetric
+      const double violation = side < 0 ? -g : g;
+      if (violation > worst) {
+        worst = violation;
+        release = j;
+      }
+    }
+    if (release < 0) return iteration;
+    bound_[static_cast<std::size_t>(release)] = 0;
   }
   return -1;
 }
@@ -241,9 +326,9 @@ Status LinearMpc::step(const ControlInput& input, ControlOutput& output) noexcep
     const bool inside =
         (inputs_.array() >= lower_.array()).all() && (inputs_.array() <= upper_.array()).all();
     if (!inside) {
-      const int sweeps = solve_box_qp();
-      output.iterations = sweeps < 0 ? settings_.qp_max_sweeps : sweeps;
-      if (sweeps < 0) status = Status::MaxIterations;
+      const int iterations = solve_box_qp();  // -1 at the limit
+      output.iterations = iterations < 0 ? settings_.qp_max_iterations : iterations;
+      if (iterations < 0) status = Status::MaxIterations;
     }
   }
 

@@ -20,7 +20,7 @@
 //   J = 1/2 sum_{i=1..N} z_i' Q z_i + 1/2 sum_{i=0..N-1} u_i' R u_i
 // is minimised in closed form by batch least squares (normal equations, Cholesky); with torque
 // limits and the augmented model, as a box-constrained QP on the torques (projected
-// Gauss-Seidel from the clipped unconstrained solution). The first input is applied.
+// primal active set from the clipped unconstrained solution). The first input is applied.
 
 #include <span>
 #include <string_view>
@@ -54,8 +54,7 @@ struct LinearMpcSettings {
   double sample_time_s = 0.5;       ///< Ts the controller runs at
   plant::Parameters nominal;        ///< the model the prediction and torque stage use
   plant::TorqueLimits limits;       ///< wheel torque limits the output respects
-  int qp_max_sweeps = 200;          ///< box-QP: Gauss-Seidel sweeps at most
-  double qp_tolerance_Nm = 1e-10;   ///< box-QP: stop when no torque moves more than this
+  int qp_max_iterations = 100;      ///< box-QP: active-set changes at most
 
   /// Defaults tuned for the kinematic model (docs/baselines.md).
   [[nodiscard]] static LinearMpcSettings kinematic();
@@ -77,7 +76,7 @@ class LinearMpc final : public Controller {
 
   void reset(const Pose& initial_pose) override;
   /// Allocation-free and exception-free. Non-finite input: zero torque, Status::InvalidInput.
-  /// With the box-QP: Status::MaxIterations when the sweeps ran out (the output is feasible).
+  /// With the box-QP: Status::MaxIterations at the iteration limit (the output is feasible).
   Status step(const ControlInput& input, ControlOutput& output) noexcept override;
   /// N + 1: the reference accelerations over the N predicted samples need N + 2 poses.
   [[nodiscard]] int horizon() const override { return settings_.horizon + 1; }
@@ -121,6 +120,10 @@ class LinearMpc final : public Controller {
   Eigen::VectorXd inputs_;         // 2N
   Eigen::VectorXd lower_, upper_;  // 2N
   Eigen::LLT<Eigen::MatrixXd> cholesky_;
+  Eigen::MatrixXd qp_matrix_;       // 2N x 2N: box-QP reduced system (leading block used)
+  Eigen::VectorXd qp_rhs_;          // 2N
+  std::vector<Eigen::Index> free_;  // 2N: box-QP free variables
+  std::vector<int> bound_;          // 2N: -1 at lower, +1 at upper, 0 free
 };
 
 /// Zero-order-hold discretisation of x' = A x + B u over ts: (exp(A ts), int_0^ts exp(A s) ds B),
