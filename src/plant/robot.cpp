@@ -22,27 +22,100 @@ constexpr double kGaussNode[4] = {0.5 - 0.5 * 0.8611363115940526, 0.5 - 0.5 * 0.
 constexpr double kGaussWeight[4] = {0.5 * 0.3478548451374538, 0.5 * 0.6521451548625461,
                                     0.5 * 0.6521451548625461, 0.5 * 0.3478548451374538};
 
-// Closed-form v, omega and theta at t0 + tau for constant accelerations (a_v, a_w) and the
-// disturbance, given its integrals at t0.
-struct Kinematics {
-  double v0, w0, theta0, a_v, a_w, t0;
-  Eigen::Vector2d d1_t0, d2_t0;  // disturbance integrals at t0
-  const Disturbance* d;
-
-  void at(double tau, double& v, double& w, double& theta) const {
-    if (d->empty()) {
-      v = v0 + a_v * tau;
-      w = w0 + a_w * tau;
-      theta = theta0 + w0 * tau + 0.5 * a_w * tau * tau;
-      return;
-    }
-    const Eigen::Vector2d d1 = d->integral(t0 + tau) - d1_t0;
-    const double d2_w = d->double_integral(t0 + tau).y() - d2_t0.y() - tau * d1_t0.y();
-    v = v0 + a_v * tau + d1.x();
-    w = w0 + a_w * tau + d1.y();
-    theta = theta0 + w0 * tau + 0.5 * a_w * tau * tau + d2_w;
-  }
+// The disturbance integrals the closed form needs at time t: D1 on both channels (for v and
+// omega) and D2 on the angular channel (for theta).
+struct DisturbanceIntegrals {
+  double d1_v = 0.0, d1_w = 0.0, d2_w = 0.0;
 };
+
+DisturbanceIntegrals disturbance_integrals(const Disturbance& d, double t) {
+  DisturbanceIntegrals out;
+  for (const auto& term : d.linear) out.d1_v += term.integral(t);
+  for (const auto& term : d.angular) {
+    const Eigen::Vector2d both = term.integrals(t);
+    out.d1_w += both.x();
+    out.d2_w += both.y();
+  }
+  return out;
+}
+
+// Earliest start of a step term in (t_a, t_b), or t_b: the state is not smooth there.
+double next_disturbance_kink(const Disturbance& d, double t_a, double t_b) {
+  double out = t_b;
+  for (const auto* channel : {&d.linear, &d.angular}) {
+    for (const auto& term : *channel) {
+      if (!term.smooth() && term.start_s > t_a && term.start_s < out) out = term.start_s;
+    }
+  }
+  return out;
+}
+
+// Advances `s` from t_a to t_b over which the torques, the parameters and the disturbance are
+// smooth: v, omega and theta in closed form (constant accelerations plus the disturbance
+// integrals), x and y by 4-point Gauss-Legendre of v cos(theta), v sin(theta).
+// `at_a` holds the disturbance integrals at t_a on entry and at t_b on exit.
+void advance_piece(const Parameters& p, const Disturbance& d, PlantState& s, double t_a, double t_b,
+                   const Torques& tau, DisturbanceIntegrals& at_a) {
+  const double a_v = p.linear_gain() * (tau.y() + tau.x());
+  const double a_w = p.angular_gain() * (tau.y() - tau.x());
+  const double h = t_b - t_a;
+  const bool disturbed = !d.empty();
+  // v, omega, theta at t_a + u (eqs. 8-9 integrated once and twice).
+  const auto kinematics = [&](double u, double& v, double& w, double& theta,
+                              DisturbanceIntegrals& at_u) {
+    v = s.v_mps + a_v * u;
+    w = s.omega_radps + a_w * u;
+    theta = s.theta_rad + (s.omega_radps + 0.5 * a_w * u) * u;
+    if (disturbed) {
+      at_u = disturbance_integrals(d, t_a + u);
+      v += at_u.d1_v - at_a.d1_v;
+      w += at_u.d1_w - at_a.d1_w;
+      theta += at_u.d2_w - at_a.d2_w - u * at_a.d1_w;
+    }
+  };
+  double x = s.x_m, y = s.y_m, v = 0.0, w = 0.0, theta = 0.0;
+  DisturbanceIntegrals at_u;
+  for (int node = 0; node < 4; ++node) {
+    kinematics(kGaussNode[node] * h, v, w, theta, at_u);
+    const double weight = h * kGaussWeight[node] * v;
+    x += weight * std::cos(theta);
+    y += weight * std::sin(theta);
+  }
+  kinematics(h, v, w, theta, at_u);
+  s = {x, y, theta, v, w};
+  if (disturbed) at_a = at_u;
+}
+
+// The time of the first event in (t_a, t_b), or t_b.
+double next_event(std::span<const ParameterEvent> events, double t_a, double t_b) {
+  for (const auto& e : events) {  // sorted by time
+    if (e.time_s > t_a) return std::min(e.time_s, t_b);
+  }
+  return t_b;
+}
+
+// Integrates over [t0, t0 + dt] in `panels` equal panels, each cut further at the parameter
+// events and at the starts of step disturbances inside it. `parameters_at(t)` gives the
+// parameters in force from t on. Writes the pose at the end of panel i to panel_poses[i] for the
+// first panel_poses.size() panels.
+template <typename ParametersAt>
+PlantState integrate_panels(ParametersAt&& parameters_at, std::span<const ParameterEvent> events,
+                            const Disturbance& d, PlantState s, double t0, double dt,
+                            const Torques& tau, int panels, std::span<Pose> panel_poses) {
+  DisturbanceIntegrals at_t = d.empty() ? DisturbanceIntegrals{} : disturbance_integrals(d, t0);
+  const double h = dt / panels;
+  double t = t0;
+  for (int panel = 0; panel < panels; ++panel) {
+    const double panel_end = panel + 1 == panels ? t0 + dt : t0 + (panel + 1) * h;
+    while (t < panel_end) {
+      const double piece_end = next_disturbance_kink(d, t, next_event(events, t, panel_end));
+      advance_piece(parameters_at(t), d, s, t, piece_end, tau, at_t);
+      t = piece_end;
+    }
+    if (static_cast<std::size_t>(panel) < panel_poses.size()) panel_poses[panel] = s.pose();
+  }
+  return s;
+}
 
 }  // namespace
 
@@ -59,17 +132,16 @@ Torques TorqueLimits::clamp(const Torques& tau) const {
 }
 
 void TorqueLimits::validate() const {
-  require_positive(max_abs_right_Nm == std::numeric_limits<double>::infinity() ? 1.0
-                                                                               : max_abs_right_Nm,
-                   "max_abs_right_Nm");
-  require_positive(max_abs_left_Nm == std::numeric_limits<double>::infinity() ? 1.0
-                                                                             : max_abs_left_Nm,
-                   "max_abs_left_Nm");
+  require_positive(
+      max_abs_right_Nm == std::numeric_limits<double>::infinity() ? 1.0 : max_abs_right_Nm,
+      "max_abs_right_Nm");
+  require_positive(
+      max_abs_left_Nm == std::numeric_limits<double>::infinity() ? 1.0 : max_abs_left_Nm,
+      "max_abs_left_Nm");
 }
 
 Eigen::Matrix<double, 5, 1> state_derivative(const Parameters& p, const Disturbance& d,
-                                             const PlantState& s, double t_s,
-                                             const Torques& tau) {
+                                             const PlantState& s, double t_s, const Torques& tau) {
   const Eigen::Vector2d dist = d.value(t_s);
   Eigen::Matrix<double, 5, 1> out;
   out << s.v_mps * std::cos(s.theta_rad), s.v_mps * std::sin(s.theta_rad), s.omega_radps,
@@ -81,33 +153,8 @@ Eigen::Matrix<double, 5, 1> state_derivative(const Parameters& p, const Disturba
 PlantState integrate_interval(const Parameters& p, const Disturbance& d, const PlantState& s0,
                               double t0_s, double dt_s, const Torques& tau, int panels,
                               std::span<Pose> panel_poses) {
-  Kinematics k{s0.v_mps,
-               s0.omega_radps,
-               s0.theta_rad,
-               p.linear_gain() * (tau.y() + tau.x()),
-               p.angular_gain() * (tau.y() - tau.x()),
-               t0_s,
-               d.integral(t0_s),
-               d.double_integral(t0_s),
-               &d};
-  const double h = dt_s / panels;
-  double x = s0.x_m;
-  double y = s0.y_m;
-  double v = 0, w = 0, theta = 0;
-  for (int panel = 0; panel < panels; ++panel) {
-    const double start = panel * h;
-    for (int node = 0; node < 4; ++node) {
-      k.at(start + kGaussNode[node] * h, v, w, theta);
-      x += h * kGaussWeight[node] * v * std::cos(theta);
-      y += h * kGaussWeight[node] * v * std::sin(theta);
-    }
-    if (!panel_poses.empty()) {
-      k.at(start + h, v, w, theta);
-      panel_poses[panel] = Pose(x, y, theta);
-    }
-  }
-  k.at(dt_s, v, w, theta);
-  return {x, y, theta, v, w};
+  return integrate_panels([&p](double) -> const Parameters& { return p; }, {}, d, s0, t0_s, dt_s,
+                          tau, std::max(panels, 1), panel_poses);
 }
 
 Robot::Robot(Settings settings) : settings_(std::move(settings)) {
@@ -121,10 +168,9 @@ Robot::Robot(Settings settings) : settings_(std::move(settings)) {
     if (!std::isfinite(e.time_s)) throw std::invalid_argument("event time must be finite");
     e.parameters.validate();
   }
-  std::stable_sort(settings_.events.begin(), settings_.events.end(),
-                   [](const ParameterEvent& a, const ParameterEvent& b) {
-                     return a.time_s < b.time_s;
-                   });
+  std::stable_sort(
+      settings_.events.begin(), settings_.events.end(),
+      [](const ParameterEvent& a, const ParameterEvent& b) { return a.time_s < b.time_s; });
   reset(PlantState{}, 0.0);
 }
 
@@ -144,28 +190,10 @@ const Parameters& Robot::parameters_at(double t_s) const {
 
 Torques Robot::step(const Torques& tau_command, double ts_s, std::span<Pose> substep_poses) {
   const Torques tau = settings_.limits.clamp(tau_command);
-  const int panels = settings_.panels_per_sample;
-  const double t_end = time_s_ + ts_s;
-  const bool want_poses = substep_poses.size() == static_cast<std::size_t>(panels);
-  // Integrate panel by panel so that an event inside the sample takes effect at its own time.
-  const double h = ts_s / panels;
-  for (int panel = 0; panel < panels; ++panel) {
-    const double panel_end = panel + 1 == panels ? t_end : time_s_ + h;
-    double t = time_s_;
-    while (t < panel_end) {
-      double segment_end = panel_end;
-      for (const auto& e : settings_.events) {
-        if (e.time_s > t && e.time_s < segment_end) segment_end = e.time_s;
-      }
-      current_ = parameters_at(t);
-      state_ = integrate_interval(current_, settings_.disturbance, state_, t, segment_end - t, tau,
-                                  1);
-      t = segment_end;
-    }
-    time_s_ = panel_end;
-    if (want_poses) substep_poses[panel] = state_.pose();
-  }
-  time_s_ = t_end;
+  state_ = integrate_panels([this](double t) -> const Parameters& { return parameters_at(t); },
+                            settings_.events, settings_.disturbance, state_, time_s_, ts_s, tau,
+                            settings_.panels_per_sample, substep_poses);
+  time_s_ += ts_s;
   current_ = parameters_at(time_s_);
   return tau;
 }

@@ -30,6 +30,11 @@ struct DisturbanceTerm {
   [[nodiscard]] double value(double t) const;
   [[nodiscard]] double integral(double t) const;
   [[nodiscard]] double double_integral(double t) const;
+  /// (D1(t), D2(t)) at once; a sinusoid costs one sine-cosine pair instead of two calls.
+  [[nodiscard]] Eigen::Vector2d integrals(double t) const;
+  /// Whether the term is smooth everywhere (a step is not: the plant integrates across its
+  /// start in two pieces).
+  [[nodiscard]] bool smooth() const { return kind != Kind::Step; }
 };
 
 /// d(t) = (d_v(t), d_omega(t)), added to (v_dot, omega_dot).
