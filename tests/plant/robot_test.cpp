@@ -299,6 +299,37 @@ TEST(Robot, SubstepPosesAreFilledAndConsistent) {
   }
 }
 
+TEST(Robot, ShorterSubstepSpanIsFilledAsFarAsItGoes) {
+  Robot::Settings s;
+  s.panels_per_sample = 4;
+  Robot robot(s), reference(s);
+  std::array<Pose, 4> all;
+  std::array<Pose, 2> first_two;
+  robot.step(Torques(0.001, 0.003), kTs, first_two);
+  reference.step(Torques(0.001, 0.003), kTs, all);
+  EXPECT_MATRIX_NEAR(first_two[0], all[0], 0.0);
+  EXPECT_MATRIX_NEAR(first_two[1], all[1], 0.0);
+  EXPECT_MATRIX_NEAR(robot.state().pose(), all[3], 0.0);
+}
+
+TEST(IntegrateInterval, StepDisturbanceInsideAPanelKeepsFullAccuracy) {
+  // One panel over [0, 0.5] with steps starting at 0.2 s (linear) and 0.35 s (angular).
+  const double a = 0.3, b = -0.4, t_v = 0.2, t_w = 0.35;
+  const Disturbance d{{DisturbanceTerm::step(a, t_v)}, {DisturbanceTerm::step(b, t_w)}};
+  const PlantState end =
+      integrate_interval(Parameters{}, d, PlantState{}, 0.0, kTs, Torques::Zero(), 1);
+  const double T = kTs;
+  EXPECT_NEAR(end.v_mps, a * (T - t_v), 1e-15);
+  EXPECT_NEAR(end.omega_radps, b * (T - t_w), 1e-15);
+  EXPECT_NEAR(end.theta_rad, 0.5 * b * (T - t_w) * (T - t_w), 1e-15);
+  const auto v = [&](double t) { return a * std::max(0.0, t - t_v); };
+  const auto theta = [&](double t) { return 0.5 * b * std::pow(std::max(0.0, t - t_w), 2); };
+  const auto xdot = [&](double t) { return v(t) * std::cos(theta(t)); };
+  const auto ydot = [&](double t) { return v(t) * std::sin(theta(t)); };
+  EXPECT_NEAR(end.x_m, simpson(xdot, t_v, t_w) + simpson(xdot, t_w, T), 1e-15);
+  EXPECT_NEAR(end.y_m, simpson(ydot, t_w, T), 1e-15);
+}
+
 TEST(Robot, SubstepPosesWithAnEventInsideTheSample) {
   Parameters after;
   after.mass_kg = 1.3;

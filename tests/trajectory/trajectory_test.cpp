@@ -193,11 +193,12 @@ TEST(Sampled, ReproducesALemniscateSampledEvery50ms) {
     worst_heading_given = std::max(worst_heading_given, std::abs(b.z() - exact.z()));
     EXPECT_EQ(a.head<2>(), b.head<2>());
   }
-  // Linear interpolation: |error| <= dt^2 / 8 max|p''| = 2e-5 m; the headings are unwrapped,
-  // so they follow the lemniscate's continuous heading, not the wrapped samples.
+  // Linear interpolation: |error| <= dt^2 / 8 max|p''| = 2.0e-5 m and dt^2 / 8 max|theta''|
+  // = 1.9e-4 rad (measured 1.99e-5 m, 1.98e-4 rad derived, 1.90e-4 rad given). The headings
+  // are unwrapped, so they follow the lemniscate's continuous heading, not the wrapped samples.
   EXPECT_LT(worst_position, 2.5e-5);
-  EXPECT_LT(worst_heading_given, 2e-4);
-  EXPECT_LT(worst_heading_derived, 2e-4);
+  EXPECT_LT(worst_heading_given, 2.5e-4);
+  EXPECT_LT(worst_heading_derived, 2.5e-4);
   // On the grid the positions are the samples themselves.
   EXPECT_MATRIX_NEAR(without_theta.pose(c.t[123]).head<2>(), Eigen::Vector2d(c.x[123], c.y[123]),
                      0.0);
