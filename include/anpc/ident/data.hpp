@@ -1,0 +1,73 @@
+#pragma once
+// Identification data (READING.md sec. 7): PRBS on the wheel torques, 0.5 s sample time,
+// superposed on a weak stabilising feedback that drives the robot to random waypoints inside the
+// working region, so that the data cover the trajectories' region and speeds while the PRBS
+// dominates the torques (a strong feedback correlates the torques with the state and biases the
+// learned gains: closed-loop identification bias).
+//
+// The PRBS is drawn on the sum torque (tau_L + tau_R, which accelerates) and on the difference
+// torque (tau_L - tau_R, which turns; paper's sign: positive turns counter-clockwise) because the
+// two have very different authority (46.6 m/s^2 versus 4.42 rad/s^2 per N m).
+
+#include <cstdint>
+#include <vector>
+
+#include "anpc/core/types.hpp"
+#include "anpc/plant/robot.hpp"
+#include "anpc/plant/sensor.hpp"
+
+namespace anpc::ident {
+
+struct ExcitationSettings {
+  double sum_amplitude_Nm = 0.004;       ///< PRBS on tau_L + tau_R: +/- this [N m]
+  double difference_amplitude_Nm = 0.1;  ///< PRBS on tau_L - tau_R: +/- this [N m]
+  double switch_probability = 0.5;       ///< per PRBS sample and channel
+  int min_hold_samples = 1;              ///< PRBS samples a value is held at least
+  // Working region and speeds of the waypoint feedback.
+  double x_min_m = -0.3, x_max_m = 1.8;
+  double y_min_m = -1.2, y_max_m = 1.2;
+  double speed_min_mps = 0.05, speed_max_mps = 0.3;
+  double waypoint_reached_m = 0.2;  ///< a new waypoint is drawn within this distance
+  // Weak feedback: the PRBS must dominate the torques.
+  double speed_gain_per_s = 0.8;      ///< commanded v_dot = gain (v_desired - v) [1/s]
+  double heading_gain_per_s = 0.6;    ///< omega_desired = gain * heading error [1/s]
+  double max_turn_rate_radps = 0.4;   ///< |omega_desired| limit [rad/s]
+  double turn_rate_gain_per_s = 0.6;  ///< commanded omega_dot = gain (omega_desired - omega)
+  void validate() const;              ///< throws std::invalid_argument
+};
+
+struct DataSettings {
+  int samples = 2000;          ///< torque samples; the set has samples + 1 poses
+  double sample_time_s = 0.5;  ///< Ts; the PRBS switches on the same grid
+  std::uint64_t seed = 1;      ///< PRBS, waypoints and sensor noise
+  Pose initial_pose{0.75, 0.0, 0.0};
+  plant::Robot::Settings robot;  ///< disturbance-free by default (the paper adds it only later)
+  plant::SensorSettings sensor;  ///< noise-free by default; its seed is derived from `seed`
+  ExcitationSettings excitation;
+  void validate() const;  ///< throws std::invalid_argument
+};
+
+/// One identification run. Index k: pose(k) at t(k); torque(k) is held over [t(k), t(k+1)].
+struct IdentificationData {
+  double sample_time_s = 0.5;
+  std::vector<double> time_s;       ///< samples + 1
+  std::vector<PlantState> state;    ///< true plant states, samples + 1
+  std::vector<Pose> measured;       ///< measured poses (theta continuous), samples + 1
+  std::vector<Torques> torque;      ///< applied torques (tau_R, tau_L) [N m], samples
+  std::vector<Torques> excitation;  ///< the PRBS part of `torque` (tau_R, tau_L), samples
+  plant::Robot::Settings robot;     ///< the plant that made the data (for finite differences)
+
+  [[nodiscard]] int samples() const { return static_cast<int>(torque.size()); }
+  /// The first n samples (n + 1 poses) as a set of their own.
+  [[nodiscard]] IdentificationData head(int n) const;
+};
+
+/// Simulates the excitation run. Deterministic in the settings. Throws std::invalid_argument.
+[[nodiscard]] IdentificationData generate_data(const DataSettings& settings);
+
+/// Seed of the validation set for a training seed (another PRBS, other waypoints).
+[[nodiscard]] constexpr std::uint64_t validation_seed(std::uint64_t training_seed) {
+  return training_seed ^ 0x5DEECE66DULL;
+}
+
+}  // namespace anpc::ident

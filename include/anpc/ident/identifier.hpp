@@ -1,0 +1,82 @@
+#pragma once
+// The posture identifier as the controller's predictor (control::Predictor): the trained
+// network in its form, its recurrent state, its step Jacobians and the online adaptation.
+//
+// State z (pose first, theta continuous):
+//   increment form: z = (x, y, theta, o(k-1) [3], tau_R(k-1), tau_L(k-1), ctx(k) [hidden])
+//                   o(k-1): the last increment in the model's coordinates (model.hpp), raw units
+//   paper form:     z = (x, y, theta, ctx(k) [hidden])
+// step(z, tau) runs one network step (eqs. 65, 67, 11, 12) and composes the pose; its Jacobians
+// are analytic (the network's step Jacobians chained with the scaling and the composition).
+//
+// observe(q(k+1), tau(k)) is the series-parallel update: the network steps from the present
+// state, then the pose (and the last increment) are replaced by the measurement. With adaptation
+// on, it also takes one gradient step on the one-step error of that prediction (eq. 13 for one
+// pattern, the paper's online training; the context is held, as in eqs. 14-22). Allocation-free
+// and exception-free after construction.
+
+#include <Eigen/Core>
+
+#include "anpc/control/predictor.hpp"
+#include "anpc/ident/model.hpp"
+
+namespace anpc::ident {
+
+struct AdaptationSettings {
+  bool enabled = false;         ///< the issue's `adapt`: one gradient step per observe
+  double learning_rate = 0.02;  ///< on the scaled one-step loss 1/2 |O - O*|^2
+  double gradient_clip = 1.0;   ///< norm limit of each step's gradient
+  void validate() const;        ///< throws std::invalid_argument
+};
+
+class PostureIdentifier final : public control::Predictor {
+ public:
+  /// Throws std::invalid_argument when the model or the settings are unusable.
+  explicit PostureIdentifier(IdentifierModel model, AdaptationSettings adaptation = {});
+
+  [[nodiscard]] int state_size() const override { return state_size_; }
+  void reset(const Pose& initial) override;
+  void observe(const Pose& measured, const Torques& last_applied) noexcept override;
+  void current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept override;
+  void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+            Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
+            Eigen::MatrixXd* d_next_d_tau) const noexcept override;
+
+  // ---- Layout of z -------------------------------------------------------------------------
+  /// First index of o(k-1), of tau(k-1) (increment form; -1 in the paper form) and of ctx(k).
+  [[nodiscard]] int increment_offset() const { return increment_offset_; }
+  [[nodiscard]] int previous_torque_offset() const { return previous_torque_offset_; }
+  [[nodiscard]] int context_offset() const { return context_offset_; }
+
+  [[nodiscard]] const IdentifierModel& model() const { return model_; }
+  [[nodiscard]] const AdaptationSettings& adaptation() const { return adaptation_; }
+  /// Throws std::invalid_argument on bad settings.
+  void set_adaptation(const AdaptationSettings& adaptation);
+  /// The one-step prediction q_m(k+1) made by the last observe, before the measurement replaced
+  /// it, and its squared error |q_m - q|^2 (theta wrapped).
+  [[nodiscard]] const Pose& last_prediction() const { return last_prediction_; }
+  [[nodiscard]] double last_prediction_error() const { return last_error_; }
+  /// Ok, or InvalidInput when the last observe got a non-finite measurement or torque (the
+  /// state was kept), or NonFinite when the network produced one (the measurement was taken).
+  [[nodiscard]] Status last_status() const { return status_; }
+
+ private:
+  void adapt(const Eigen::Vector3d& target_raw) noexcept;
+
+  IdentifierModel model_;
+  AdaptationSettings adaptation_;
+  int state_size_ = 0;
+  int increment_offset_ = -1, previous_torque_offset_ = -1, context_offset_ = 3;
+  Eigen::VectorXd z_;  // present state
+  Pose last_prediction_ = Pose::Zero();
+  double last_error_ = 0.0;
+  Status status_ = Status::Ok;
+
+  // Workspace (mutable: step() is const for the caller but reuses these).
+  mutable Eigen::VectorXd raw_input_, input_, hidden_, output_, next_context_;
+  mutable nn::ElmanStepJacobians jacobians_;
+  mutable Eigen::MatrixXd d_output_d_state_;  // do(k)/dz, raw [3 x n]
+  Eigen::VectorXd z_next_, gradient_, d_input_, d_context_, zero_context_, d_output_;
+};
+
+}  // namespace anpc::ident

@@ -1,0 +1,56 @@
+#pragma once
+// How well an identifier fits, predicts and linearises the plant (issue #3's metrics). Every
+// figure is per pose component {x, y, theta}, in m^2 and rad^2 for the MSEs (theta errors wrapped).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "anpc/ident/data.hpp"
+#include "anpc/ident/model.hpp"
+
+namespace anpc::ident {
+
+/// The paper reports its fit over its 125 training patterns.
+inline constexpr int kPaperWindow = 125;
+
+/// One-step predictions q_m(k+1), k = 0..T-1, of a set: from the measured state
+/// (series-parallel) and free-running on the model's own outputs from q(0) (parallel).
+struct Predictions {
+  std::vector<Pose> series_parallel;
+  std::vector<Pose> parallel;
+};
+[[nodiscard]] Predictions predict(const IdentifierModel& model, const IdentificationData& data);
+
+/// MSE of the predictions over the first `samples` samples of the set (all when fewer).
+[[nodiscard]] Eigen::Vector3d mse_series_parallel(const IdentifierModel& model,
+                                                  const IdentificationData& data,
+                                                  int samples = kPaperWindow);
+[[nodiscard]] Eigen::Vector3d mse_parallel(const IdentifierModel& model,
+                                           const IdentificationData& data,
+                                           int samples = kPaperWindow);
+/// MSE of the predictions `steps` samples ahead from every measured state along the set.
+[[nodiscard]] Eigen::Vector3d mse_steps_ahead(const IdentifierModel& model,
+                                              const IdentificationData& data, int steps = 5);
+
+/// The plant's dq(k+1)/dtau(k) [3 x 2] from the true state of sample k, by central finite
+/// differences on the simulator.
+[[nodiscard]] Eigen::Matrix<double, 3, 2> plant_torque_jacobian(const IdentificationData& data,
+                                                                int k, double step_Nm = 1e-5);
+
+/// For each output row of dq(k+1)/dtau(k): RMS over the states of the set of (identifier row -
+/// plant row), divided by the RMS of the plant row (the identifier from its series-parallel
+/// state at each sample).
+[[nodiscard]] Eigen::Vector3d jacobian_error(const IdentifierModel& model,
+                                             const IdentificationData& data);
+
+struct IdentificationMetrics {
+  Eigen::Vector3d train_mse_series_parallel, train_mse_parallel;
+  Eigen::Vector3d validation_mse_series_parallel, validation_mse_parallel;
+  Eigen::Vector3d validation_mse_5_steps_ahead;
+  Eigen::Vector3d jacobian_error;
+};
+[[nodiscard]] IdentificationMetrics evaluate(const IdentifierModel& model,
+                                             const IdentificationData& training,
+                                             const IdentificationData& validation);
+
+}  // namespace anpc::ident

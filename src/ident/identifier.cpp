@@ -1,0 +1,175 @@
+#include "anpc/ident/identifier.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace anpc::ident {
+
+void AdaptationSettings::validate() const {
+  if (!(std::isfinite(learning_rate) && learning_rate >= 0.0)) {
+    throw std::invalid_argument("adaptation: learning_rate must be finite and >= 0");
+  }
+  if (!(std::isfinite(gradient_clip) && gradient_clip > 0.0)) {
+    throw std::invalid_argument("adaptation: gradient_clip must be finite and > 0");
+  }
+}
+
+PostureIdentifier::PostureIdentifier(IdentifierModel model, AdaptationSettings adaptation)
+    : model_(std::move(model)), adaptation_(adaptation) {
+  model_.validate();
+  adaptation_.validate();
+  const auto nh = static_cast<int>(model_.network.hidden());
+  const auto ni = model_.network.inputs();
+  if (model_.form == ModelForm::Increment) {
+    increment_offset_ = 3;
+    previous_torque_offset_ = 6;
+    context_offset_ = 8;
+  } else {
+    context_offset_ = 3;
+  }
+  state_size_ = context_offset_ + nh;
+  z_ = Eigen::VectorXd::Zero(state_size_);
+  z_next_ = Eigen::VectorXd::Zero(state_size_);
+  raw_input_ = Eigen::VectorXd::Zero(ni);
+  input_ = Eigen::VectorXd::Zero(ni);
+  hidden_ = Eigen::VectorXd::Zero(nh);
+  output_ = Eigen::VectorXd::Zero(kOutputs);
+  next_context_ = Eigen::VectorXd::Zero(nh);
+  jacobians_ = model_.network.make_step_jacobians();
+  d_output_d_state_ = Eigen::MatrixXd::Zero(kOutputs, state_size_);
+  gradient_ = Eigen::VectorXd::Zero(model_.network.parameter_count());
+  d_input_ = Eigen::VectorXd::Zero(ni);
+  d_context_ = Eigen::VectorXd::Zero(nh);
+  zero_context_ = Eigen::VectorXd::Zero(nh);
+  d_output_ = Eigen::VectorXd::Zero(kOutputs);
+}
+
+void PostureIdentifier::set_adaptation(const AdaptationSettings& adaptation) {
+  adaptation.validate();
+  adaptation_ = adaptation;
+}
+
+void PostureIdentifier::reset(const Pose& initial) {
+  z_.setZero();
+  z_.head<3>() = initial;
+  last_prediction_ = initial;
+  last_error_ = 0.0;
+  status_ = Status::Ok;
+}
+
+void PostureIdentifier::current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept { z = z_; }
+
+void PostureIdentifier::step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                             Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
+                             Eigen::MatrixXd* d_next_d_tau) const noexcept {
+  const nn::ElmanNetwork& net = model_.network;
+  const Scaling& sc = model_.scaling;
+  const bool increment = model_.form == ModelForm::Increment;
+  const Eigen::Index nh = net.hidden(), co = context_offset_;
+  const Pose pose = z.head<3>();
+  const Eigen::Vector3d o_prev =
+      increment ? Eigen::Vector3d(z.segment<3>(3)) : Eigen::Vector3d::Zero();
+  const Torques tau_prev = increment ? Torques(z.segment<2>(6)) : Torques::Zero();
+
+  // Eqs. 65, 67, 11 on the scaled input, then eq. 12.
+  raw_input(model_.form, tau, pose, o_prev, tau_prev, raw_input_);
+  input_ = (raw_input_ - sc.input_offset).cwiseQuotient(sc.input_scale);
+  net.forward_step(input_, z.segment(co, nh), hidden_, output_);
+  net.update_context(z.segment(co, nh), hidden_, next_context_);
+  const Eigen::Vector3d o = output_.cwiseProduct(sc.output_scale) + sc.output_offset;
+  Eigen::Matrix3d d_next_d_pose, d_next_d_output;
+  const bool jacobians = d_next_d_state || d_next_d_tau;
+  const Pose next =
+      next_pose(model_.form, model_.coordinates, pose, o, jacobians ? &d_next_d_pose : nullptr,
+                jacobians ? &d_next_d_output : nullptr);
+
+  if (jacobians) {
+    net.step_jacobians(hidden_, jacobians_);
+    const auto& j = jacobians_;
+    // Where the fed-back slots G(2..) come from in z: o(k-1), tau(k-1) or the pose.
+    const int fed_from = increment ? 3 : 0;
+    const Eigen::Index slots = net.inputs();
+    if (d_next_d_state) {
+      Eigen::MatrixXd& jx = *d_next_d_state;
+      jx.setZero();
+      d_output_d_state_.setZero();
+      for (Eigen::Index i = kFedBackInput; i < slots; ++i) {
+        const Eigen::Index col = fed_from + (i - kFedBackInput);
+        d_output_d_state_.col(col) =
+            sc.output_scale.cwiseProduct(j.d_output_d_input.col(i)) / sc.input_scale[i];
+        jx.block(co, col, nh, 1) = j.d_next_context_d_input.col(i) / sc.input_scale[i];
+      }
+      d_output_d_state_.middleCols(co, nh).noalias() =
+          sc.output_scale.asDiagonal() * j.d_output_d_context;
+      jx.block(co, co, nh, nh) = j.d_next_context_d_context;
+      jx.topRows<3>().noalias() = d_next_d_output * d_output_d_state_;
+      jx.topLeftCorner<3, 3>() += d_next_d_pose;
+      if (increment) jx.middleRows<3>(3) = d_output_d_state_;
+    }
+    if (d_next_d_tau) {
+      Eigen::MatrixXd& ju = *d_next_d_tau;
+      ju.setZero();
+      Eigen::Matrix<double, 3, 2> d_output_d_tau;
+      for (Eigen::Index i = 0; i < 2; ++i) {
+        d_output_d_tau.col(i) =
+            sc.output_scale.cwiseProduct(j.d_output_d_input.col(i)) / sc.input_scale[i];
+        ju.block(co, i, nh, 1) = j.d_next_context_d_input.col(i) / sc.input_scale[i];
+      }
+      ju.topRows<3>().noalias() = d_next_d_output * d_output_d_tau;
+      if (increment) {
+        ju.middleRows<3>(3) = d_output_d_tau;
+        ju(6, 0) = 1.0;
+        ju(7, 1) = 1.0;
+      }
+    }
+  }
+
+  // Written last, so that z_next may be z.
+  z_next.head<3>() = next;
+  if (increment) {
+    z_next.segment<3>(3) = o;
+    z_next.segment<2>(6) = tau;
+  }
+  z_next.segment(co, nh) = next_context_;
+}
+
+void PostureIdentifier::observe(const Pose& measured, const Torques& last_applied) noexcept {
+  if (!measured.allFinite() || !last_applied.allFinite()) {
+    status_ = Status::InvalidInput;
+    return;
+  }
+  step(z_, last_applied, z_next_, nullptr, nullptr);
+  const Pose pose = z_.head<3>();
+  last_prediction_ = z_next_.head<3>();
+  const Eigen::Vector3d target = output_target(model_.form, model_.coordinates, pose, measured);
+  status_ = z_next_.allFinite() ? Status::Ok : Status::NonFinite;
+  if (status_ == Status::Ok) {
+    last_error_ = pose_error(measured, last_prediction_).squaredNorm();
+    if (adaptation_.enabled) adapt(target);
+  } else {
+    z_next_.setZero();  // start the recurrence over from the measurement
+    last_error_ = 0.0;
+  }
+  z_ = z_next_;
+  z_.head<3>() = measured;
+  if (model_.form == ModelForm::Increment) {
+    z_.segment<3>(3) = encode_increment(model_.coordinates, pose, measured);
+    z_.segment<2>(6) = last_applied;
+  }
+}
+
+// One series-parallel gradient step on 1/2 |O(k) - O*(k)|^2 (scaled), the context held.
+void PostureIdentifier::adapt(const Eigen::Vector3d& target_raw) noexcept {
+  const nn::ElmanNetwork& net = model_.network;
+  const Scaling& sc = model_.scaling;
+  d_output_ = output_ - (target_raw - sc.output_offset).cwiseQuotient(sc.output_scale);
+  gradient_.setZero();
+  net.backward_step(input_, z_.segment(context_offset_, net.hidden()), hidden_, d_output_,
+                    zero_context_, d_input_, d_context_, gradient_);
+  const double norm = gradient_.norm();
+  if (!std::isfinite(norm)) return;
+  const double clip = norm > adaptation_.gradient_clip ? adaptation_.gradient_clip / norm : 1.0;
+  model_.network.mutable_parameters() -= (adaptation_.learning_rate * clip) * gradient_;
+}
+
+}  // namespace anpc::ident

@@ -1,0 +1,176 @@
+#include "anpc/ident/model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace anpc::ident {
+
+namespace {
+
+// sinc(a) = sin(a) / a and its derivative, with their series near zero.
+double sinc(double a) {
+  if (std::abs(a) < 1e-4) return 1.0 - a * a / 6.0;
+  return std::sin(a) / a;
+}
+double sinc_derivative(double a) {
+  if (std::abs(a) < 1e-4) return -a / 3.0;
+  return (a * std::cos(a) - std::sin(a)) / (a * a);
+}
+
+// R(phi) v and dR(phi)/dphi v for v in the plane.
+Eigen::Vector2d rotate(double phi, double a, double b) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  return {c * a - s * b, s * a + c * b};
+}
+Eigen::Vector2d rotate_derivative(double phi, double a, double b) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  return {-s * a - c * b, c * a - s * b};
+}
+
+}  // namespace
+
+std::string_view to_string(ModelForm form) {
+  return form == ModelForm::Paper ? "paper" : "increment";
+}
+std::string_view to_string(IncrementCoordinates coordinates) {
+  return coordinates == IncrementCoordinates::Arc ? "arc" : "robot_frame";
+}
+std::optional<ModelForm> model_form_from_string(std::string_view s) {
+  if (s == "paper") return ModelForm::Paper;
+  if (s == "increment") return ModelForm::Increment;
+  return std::nullopt;
+}
+std::optional<IncrementCoordinates> increment_coordinates_from_string(std::string_view s) {
+  if (s == "arc") return IncrementCoordinates::Arc;
+  if (s == "robot_frame") return IncrementCoordinates::RobotFrame;
+  return std::nullopt;
+}
+
+Eigen::Index input_count(ModelForm form) { return form == ModelForm::Paper ? 5 : 7; }
+
+Scaling Scaling::identity(ModelForm form) {
+  const Eigen::Index n = input_count(form);
+  return {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), Eigen::VectorXd::Zero(kOutputs),
+          Eigen::VectorXd::Ones(kOutputs)};
+}
+
+IdentifierModel IdentifierModel::untrained(ModelForm form, IncrementCoordinates coordinates,
+                                           Eigen::Index hidden, bool direct, double sample_time_s,
+                                           std::uint64_t seed) {
+  nn::ElmanTopology topology;
+  topology.inputs = input_count(form);
+  topology.hidden = hidden;
+  topology.outputs = kOutputs;
+  topology.direct_input_output = direct;
+  IdentifierModel m;
+  m.form = form;
+  m.coordinates = coordinates;
+  m.sample_time_s = sample_time_s;
+  m.network = nn::ElmanNetwork(topology, seed);
+  m.scaling = Scaling::identity(form);
+  return m;
+}
+
+void IdentifierModel::validate() const {
+  const auto fail = [](const std::string& what) {
+    throw std::invalid_argument("identifier model: " + what);
+  };
+  if (!(std::isfinite(sample_time_s) && sample_time_s > 0.0)) fail("sample_time_s must be > 0");
+  const Eigen::Index n = input_count(form);
+  if (network.inputs() != n) {
+    fail("the " + std::string(to_string(form)) + " form needs " + std::to_string(n) +
+         " network inputs, got " + std::to_string(network.inputs()));
+  }
+  if (network.outputs() != kOutputs) fail("the network must have 3 outputs");
+  if (scaling.input_offset.size() != n || scaling.input_scale.size() != n ||
+      scaling.output_offset.size() != kOutputs || scaling.output_scale.size() != kOutputs) {
+    fail("scaling sizes do not match the network");
+  }
+  if (!scaling.input_offset.allFinite() || !scaling.output_offset.allFinite() ||
+      !scaling.input_scale.allFinite() || !scaling.output_scale.allFinite() ||
+      (scaling.input_scale.array() <= 0.0).any() || (scaling.output_scale.array() <= 0.0).any()) {
+    fail("scaling must be finite with positive scales");
+  }
+  if (!network.parameters().allFinite()) fail("weights must be finite");
+}
+
+void raw_input(ModelForm form, const Torques& tau, const Pose& pose,
+               const Eigen::Vector3d& previous_increment, const Torques& previous_tau,
+               Eigen::Ref<Eigen::VectorXd> g) {
+  g.head<2>() = tau;
+  if (form == ModelForm::Paper) {
+    g.segment<3>(kFedBackInput) = pose;
+  } else {
+    g.segment<3>(kFedBackInput) = previous_increment;
+    g.segment<2>(kPreviousTorqueInput) = previous_tau;
+  }
+}
+
+Eigen::Vector3d encode_increment(IncrementCoordinates coordinates, const Pose& pose,
+                                 const Pose& next) {
+  const double dtheta = wrap_angle(next.z() - pose.z());
+  const double dx = next.x() - pose.x(), dy = next.y() - pose.y();
+  if (coordinates == IncrementCoordinates::RobotFrame) {
+    const double c = std::cos(pose.z()), s = std::sin(pose.z());
+    return {c * dx + s * dy, -s * dx + c * dy, dtheta};
+  }
+  const double phi = pose.z() + 0.5 * dtheta;
+  const double c = std::cos(phi), s = std::sin(phi);
+  return {(c * dx + s * dy) / sinc(0.5 * dtheta), -s * dx + c * dy, dtheta};
+}
+
+Eigen::Vector3d output_target(ModelForm form, IncrementCoordinates coordinates, const Pose& pose,
+                              const Pose& next) {
+  if (form == ModelForm::Paper) return next;
+  return encode_increment(coordinates, pose, next);
+}
+
+Pose next_pose(ModelForm form, IncrementCoordinates coordinates, const Pose& pose,
+               const Eigen::Vector3d& o, Eigen::Matrix3d* d_next_d_pose,
+               Eigen::Matrix3d* d_next_d_output) noexcept {
+  if (form == ModelForm::Paper) {
+    if (d_next_d_pose) d_next_d_pose->setZero();
+    if (d_next_d_output) d_next_d_output->setIdentity();
+    return o;
+  }
+  const double theta = pose.z();
+  if (coordinates == IncrementCoordinates::RobotFrame) {
+    const Eigen::Vector2d dp = rotate(theta, o.x(), o.y());
+    if (d_next_d_pose) {
+      d_next_d_pose->setIdentity();
+      d_next_d_pose->block<2, 1>(0, 2) = rotate_derivative(theta, o.x(), o.y());
+    }
+    if (d_next_d_output) {
+      d_next_d_output->setZero();
+      d_next_d_output->block<2, 1>(0, 0) = rotate(theta, 1.0, 0.0);
+      d_next_d_output->block<2, 1>(0, 1) = rotate(theta, 0.0, 1.0);
+      (*d_next_d_output)(2, 2) = 1.0;
+    }
+    return {pose.x() + dp.x(), pose.y() + dp.y(), theta + o.z()};
+  }
+  // Arc: the chord (u, w) in the frame at mid-sample, u = arc length * sinc(dtheta / 2).
+  const double half = 0.5 * o.z();
+  const double phi = theta + half;
+  const double c = sinc(half);
+  const double u = o.x() * c;
+  const Eigen::Vector2d dp = rotate(phi, u, o.y());
+  if (d_next_d_pose || d_next_d_output) {
+    const Eigen::Vector2d d_phi = rotate_derivative(phi, u, o.y());
+    if (d_next_d_pose) {
+      d_next_d_pose->setIdentity();
+      d_next_d_pose->block<2, 1>(0, 2) = d_phi;
+    }
+    if (d_next_d_output) {
+      d_next_d_output->setZero();
+      d_next_d_output->block<2, 1>(0, 0) = rotate(phi, c, 0.0);
+      d_next_d_output->block<2, 1>(0, 1) = rotate(phi, 0.0, 1.0);
+      d_next_d_output->block<2, 1>(0, 2) =
+          0.5 * d_phi + rotate(phi, 0.5 * o.x() * sinc_derivative(half), 0.0);
+      (*d_next_d_output)(2, 2) = 1.0;
+    }
+  }
+  return {pose.x() + dp.x(), pose.y() + dp.y(), theta + o.z()};
+}
+
+}  // namespace anpc::ident
