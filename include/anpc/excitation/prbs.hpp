@@ -12,7 +12,7 @@ namespace anpc::excitation {
 struct PrbsSettings {
   double sample_time_s = 0.5;            ///< the PRBS holds each value this long (paper: 0.5 s)
   Torques offset_Nm = Torques::Zero();   ///< mean level per channel (tau_R, tau_L)
-  Torques amplitude_Nm{0.002, 0.002};    ///< each channel is offset +/- amplitude
+  Torques amplitude_Nm{0.0005, 0.0005};  ///< each channel is offset +/- amplitude
   double switch_probability = 0.5;       ///< chance that a channel flips at a PRBS sample
   int min_hold_samples = 1;              ///< a value is held at least this many PRBS samples
   std::uint64_t seed = 1;

@@ -1,0 +1,41 @@
+#pragma once
+// The nominal physics model as a predictor: the paper's plant (eqs. 4, 8, 9) with known
+// parameters and no disturbance. With it the predictive controller is a plain nonlinear MPC,
+// and its results show how much the learned identifier costs.
+
+#include "anpc/control/predictor.hpp"
+#include "anpc/plant/robot.hpp"
+
+namespace anpc::control {
+
+class NominalPredictor final : public Predictor {
+ public:
+  struct Settings {
+    plant::Parameters parameters;  ///< what the model believes the robot is
+    double sample_time_s = 0.5;
+    int panels = 2;                ///< Gauss-Legendre panels per sample for x, y
+  };
+
+  explicit NominalPredictor(Settings settings);
+
+  /// z = (x, y, theta, v, omega).
+  [[nodiscard]] int state_size() const override { return 5; }
+  void reset(const Pose& initial) override;
+  /// Estimates v and omega from the last two measured poses and the torques applied in between
+  /// (exact for the noise-free nominal plant: chord -> arc, constant acceleration).
+  void observe(const Pose& measured, const Torques& last_applied) noexcept override;
+  void current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept override;
+  void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+            Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
+            Eigen::MatrixXd* d_next_d_tau) const noexcept override;
+
+  [[nodiscard]] const Settings& settings() const { return settings_; }
+
+ private:
+  Settings settings_;
+  Eigen::Matrix<double, 5, 1> state_ = Eigen::Matrix<double, 5, 1>::Zero();
+  Pose previous_pose_ = Pose::Zero();
+  bool have_previous_ = false;
+};
+
+}  // namespace anpc::control

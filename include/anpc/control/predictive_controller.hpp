@@ -1,0 +1,137 @@
+#pragma once
+// The feedback predictive controller of section III.C (eqs. 34-76) around a feedforward:
+// tau = tau_ref + tau' (eqs. 37-38), with tau' the minimiser over N predicted samples of
+//
+//   J1 = 1/2 sum_{n=1..N} [ q (ex^2 + ey^2) + q_theta etheta^2 ](t+n)
+//      + 1/2 r sum_{n=0..N-1} |tau'(t+n)|^2 + 1/2 r_rate sum_{n=0..N-1} |tau(t+n) - tau(t+n-1)|^2
+//
+// (eq. 52; the rate term is not in the paper and is off by default), predicted through any
+// control::Predictor. Three optimisers: the paper's gradient descent with the one-step Jacobians
+// of eqs. 69-74, gradient descent with the exact horizon gradient and a backtracking step, and
+// Gauss-Newton / Levenberg-Marquardt on the exact Jacobian of the residuals. Torque limits are
+// box constraints handled inside the optimiser by projection.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <chrono>
+#include <vector>
+
+#include "anpc/control/controller.hpp"
+#include "anpc/control/feedforward.hpp"
+#include "anpc/control/predictor.hpp"
+#include "anpc/plant/robot.hpp"
+
+namespace anpc::control {
+
+enum class Optimizer { Paper, Gradient, GaussNewton };
+[[nodiscard]] std::string_view to_string(Optimizer o);
+
+/// Which element of the optimised sequence is applied: the first (receding horizon, default) or
+/// the last, the literal reading of eqs. 75-76.
+enum class ApplyRule { First, Last };
+
+struct PredictiveSettings {
+  int horizon = 5;                ///< N
+  double sample_time_s = 0.5;
+  double q = 1.0;                 ///< weight on ex^2 + ey^2 [1/m^2]
+  double q_theta = 1.0;           ///< weight on etheta^2 [1/rad^2]
+  double r = 1e-3;                ///< weight on |tau'|^2 [1/(N m)^2]
+  double r_rate = 0.0;            ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
+  Optimizer optimizer = Optimizer::GaussNewton;
+  ApplyRule apply = ApplyRule::First;
+  int max_iterations = 20;
+  double tolerance = 1e-9;        ///< stop when an iteration lowers J by less than this fraction
+  double paper_learning_rate = 1.0;  ///< eta of eqs. 55-58
+  double time_budget_us = 0.0;    ///< stop iterating after this long (0: no budget)
+  bool warm_start = true;         ///< start from the last solution shifted by one sample
+  plant::TorqueLimits limits;     ///< per-wheel |tau| limits, respected by the optimiser
+  void validate() const;          ///< throws std::invalid_argument naming the setting
+};
+
+/// What the last step found, beyond ControlOutput.
+struct PredictiveDiagnostics {
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int accepted_iterations = 0;
+  bool monotone = true;  ///< every accepted iteration lowered the cost
+  bool stopped_on_budget = false;
+};
+
+class PredictiveController final : public Controller {
+ public:
+  /// `predictor` and `feedforward` must outlive the controller. Allocates its workspace once.
+  PredictiveController(PredictiveSettings settings, Predictor& predictor,
+                       Feedforward& feedforward);
+
+  void reset(const Pose& initial_pose) override;
+  Status step(const ControlInput& input, ControlOutput& output) noexcept override;
+  /// The reference window must reach t + (N + 1) Ts (the feedforward looks one sample further).
+  [[nodiscard]] int horizon() const override { return settings_.horizon + 1; }
+  [[nodiscard]] std::string_view name() const override { return "anpc"; }
+
+  [[nodiscard]] const PredictiveSettings& settings() const { return settings_; }
+  [[nodiscard]] const PredictiveDiagnostics& diagnostics() const { return diagnostics_; }
+
+  // The steps of the optimisation, public so that tests can check each against its definition.
+
+  /// Predicts the N poses for corrections u (2N: tau'_R(t), tau'_L(t), tau'_R(t+1), ...) from the
+  /// present state, and returns J1. With `with_jacobian`, also the residual Jacobian
+  /// d residuals / d u and the one-step torque Jacobians along the prediction.
+  double predict_horizon(const Eigen::VectorXd& u, bool with_jacobian);
+  /// Exact gradient of J1 with respect to u (valid after predict_horizon(u, true)).
+  void horizon_gradient(Eigen::VectorXd& gradient) const;
+  /// The paper's gradient (eqs. 55-58 with the one-step Jacobians of eqs. 69-74): each tau'(t+n)
+  /// sees only the pose error at t+n+1, through dq(t+n+1)/dtau(t+n) (valid after
+  /// predict_horizon(u, true)).
+  void paper_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const;
+  /// Sets up the present state, tau_ref and the reference for the horizon (the first part of
+  /// step()); exposed for tests.
+  void prepare(const ControlInput& input);
+  [[nodiscard]] const Eigen::VectorXd& corrections() const { return u_; }
+  [[nodiscard]] const Eigen::MatrixXd& residual_jacobian() const { return jacobian_; }
+  [[nodiscard]] const Eigen::VectorXd& residuals() const { return residuals_; }
+  /// One-step torque Jacobian dq(t+n+1)/dtau(t+n) (3 x 2) along the last prediction.
+  [[nodiscard]] Eigen::Matrix<double, 3, 2> one_step_jacobian(int n) const;
+  [[nodiscard]] Pose predicted_pose(int n) const;  ///< n = 1 .. N
+
+ private:
+  void project(Eigen::VectorXd& u) const;
+  bool over_budget(std::chrono::steady_clock::time_point start) const;
+  int optimise_gauss_newton(std::chrono::steady_clock::time_point start);
+  int optimise_gradient(std::chrono::steady_clock::time_point start);
+  int optimise_paper(std::chrono::steady_clock::time_point start);
+
+  PredictiveSettings settings_;
+  Predictor& predictor_;
+  Feedforward& feedforward_;
+  int nz_;      // predictor state size
+  int nu_;      // 2N
+  int nr_;      // residual count
+  double sq_q_, sq_q_theta_, sq_r_, sq_r_rate_;
+
+  // Workspace, allocated once.
+  Eigen::VectorXd z0_;
+  Eigen::MatrixXd states_;            // nz x (N + 1)
+  std::vector<Eigen::MatrixXd> a_;    // nz x nz per step
+  std::vector<Eigen::MatrixXd> b_;    // nz x 2 per step
+  Eigen::MatrixXd sensitivity_;       // nz x 2N, d z_n / d u
+  Eigen::MatrixXd sensitivity_next_;  // nz x 2N
+  Eigen::VectorXd z_next_;
+  std::vector<Torques> tau_ref_;      // N
+  std::vector<Pose> reference_;       // N + 1
+  Torques last_applied_ = Torques::Zero();
+  double theta_branch_ = 0.0;         // 2 pi k subtracted from theta_r - theta
+  Eigen::VectorXd u_, u_trial_, u_best_, gradient_, delta_;
+  Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd residuals_;         // nr
+  Eigen::MatrixXd jacobian_;          // nr x 2N
+  Eigen::MatrixXd hessian_;           // 2N x 2N
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  double step_size_ = 1.0;            // remembered gradient step
+  double damping_ = 1e-6;             // Levenberg-Marquardt
+  bool have_previous_ = false;
+  Torques fallback_ = Torques::Zero();
+  PredictiveDiagnostics diagnostics_;
+};
+
+}  // namespace anpc::control

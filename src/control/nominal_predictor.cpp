@@ -1,0 +1,132 @@
+#include "anpc/control/nominal_predictor.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace anpc::control {
+
+namespace {
+constexpr double kGaussNode[4] = {0.5 - 0.5 * 0.8611363115940526, 0.5 - 0.5 * 0.3399810435848563,
+                                  0.5 + 0.5 * 0.3399810435848563, 0.5 + 0.5 * 0.8611363115940526};
+constexpr double kGaussWeight[4] = {0.5 * 0.3478548451374538, 0.5 * 0.6521451548625461,
+                                    0.5 * 0.6521451548625461, 0.5 * 0.3478548451374538};
+}  // namespace
+
+NominalPredictor::NominalPredictor(Settings settings) : settings_(settings) {
+  settings_.parameters.validate();
+  if (!(settings_.sample_time_s > 0.0) || !std::isfinite(settings_.sample_time_s)) {
+    throw std::invalid_argument("nominal predictor: sample_time_s must be finite and positive");
+  }
+  if (settings_.panels < 1 || settings_.panels > 64) {
+    throw std::invalid_argument("nominal predictor: panels must be in [1, 64]");
+  }
+}
+
+void NominalPredictor::reset(const Pose& initial) {
+  state_ << initial.x(), initial.y(), initial.z(), 0.0, 0.0;
+  previous_pose_ = initial;
+  have_previous_ = false;
+}
+
+void NominalPredictor::observe(const Pose& measured, const Torques& last_applied) noexcept {
+  if (!measured.allFinite() || !last_applied.allFinite()) return;  // keep the last estimate
+  const double ts = settings_.sample_time_s;
+  const plant::Parameters& p = settings_.parameters;
+  if (have_previous_) {
+    const double a_v = p.linear_gain() * (last_applied.x() + last_applied.y());
+    const double a_w = p.angular_gain() * (last_applied.y() - last_applied.x());
+    const double dtheta = measured.z() - previous_pose_.z();
+    const double dx = measured.x() - previous_pose_.x();
+    const double dy = measured.y() - previous_pose_.y();
+    // Chord to arc for a constant-curvature path; the sign is the direction of travel relative
+    // to the mean heading over the sample.
+    const double mean_heading = previous_pose_.z() + 0.5 * dtheta;
+    const double along = dx * std::cos(mean_heading) + dy * std::sin(mean_heading);
+    const double half = 0.5 * dtheta;
+    const double arc_per_chord = std::abs(half) > 1e-9 ? half / std::sin(half) : 1.0;
+    const double ds = along * arc_per_chord;
+    // Constant acceleration over the sample: ds = v0 ts + a ts^2 / 2, v1 = v0 + a ts.
+    state_[3] = ds / ts + 0.5 * a_v * ts;
+    state_[4] = dtheta / ts + 0.5 * a_w * ts;
+  }
+  state_[0] = measured.x();
+  state_[1] = measured.y();
+  state_[2] = measured.z();
+  previous_pose_ = measured;
+  have_previous_ = true;
+}
+
+void NominalPredictor::current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept { z = state_; }
+
+void NominalPredictor::step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                            Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
+                            Eigen::MatrixXd* d_next_d_tau) const noexcept {
+  const plant::Parameters& p = settings_.parameters;
+  const double ts = settings_.sample_time_s;
+  const double gv = p.linear_gain();
+  const double gw = p.angular_gain();
+  const double theta0 = z[2], v0 = z[3], w0 = z[4];
+  const double a_v = gv * (tau.x() + tau.y());
+  const double a_w = gw * (tau.y() - tau.x());
+  // x(ts) = x0 + int_0^ts v(s) cos(theta(s)) ds, v = v0 + a_v s, theta = theta0 + w0 s + a_w s^2/2.
+  double x = z[0], y = z[1];
+  // Partial derivatives of x, y with respect to (theta0, v0, w0, a_v, a_w).
+  Eigen::Matrix<double, 2, 5> d = Eigen::Matrix<double, 2, 5>::Zero();
+  const bool want = d_next_d_state != nullptr || d_next_d_tau != nullptr;
+  const int panels = settings_.panels;
+  const double h = ts / panels;
+  for (int panel = 0; panel < panels; ++panel) {
+    for (int node = 0; node < 4; ++node) {
+      const double s = (panel + kGaussNode[node]) * h;
+      const double w = h * kGaussWeight[node];
+      const double v = v0 + a_v * s;
+      const double th = theta0 + w0 * s + 0.5 * a_w * s * s;
+      const double c = std::cos(th), sn = std::sin(th);
+      x += w * v * c;
+      y += w * v * sn;
+      if (want) {
+        // d/d theta0, d/d v0, d/d w0, d/d a_v, d/d a_w
+        d(0, 0) += -w * v * sn;
+        d(1, 0) += w * v * c;
+        d(0, 1) += w * c;
+        d(1, 1) += w * sn;
+        d(0, 2) += -w * v * sn * s;
+        d(1, 2) += w * v * c * s;
+        d(0, 3) += w * c * s;
+        d(1, 3) += w * sn * s;
+        d(0, 4) += -w * v * sn * 0.5 * s * s;
+        d(1, 4) += w * v * c * 0.5 * s * s;
+      }
+    }
+  }
+  z_next[0] = x;
+  z_next[1] = y;
+  z_next[2] = theta0 + w0 * ts + 0.5 * a_w * ts * ts;
+  z_next[3] = v0 + a_v * ts;
+  z_next[4] = w0 + a_w * ts;
+  if (d_next_d_state != nullptr) {
+    auto& A = *d_next_d_state;
+    A.setIdentity();
+    A.block<2, 3>(0, 2) = d.leftCols<3>();
+    A(2, 4) = ts;
+    A(3, 3) = 1.0;
+    A(4, 4) = 1.0;
+  }
+  if (d_next_d_tau != nullptr) {
+    // a_v = gv (tau_R + tau_L), a_w = gw (tau_L - tau_R).
+    auto& B = *d_next_d_tau;
+    B.setZero();
+    for (int row = 0; row < 2; ++row) {
+      B(row, 0) = d(row, 3) * gv - d(row, 4) * gw;
+      B(row, 1) = d(row, 3) * gv + d(row, 4) * gw;
+    }
+    B(2, 0) = -0.5 * gw * ts * ts;
+    B(2, 1) = 0.5 * gw * ts * ts;
+    B(3, 0) = gv * ts;
+    B(3, 1) = gv * ts;
+    B(4, 0) = -gw * ts;
+    B(4, 1) = gw * ts;
+  }
+}
+
+}  // namespace anpc::control

@@ -1,0 +1,362 @@
+#include "anpc/control/predictive_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace anpc::control {
+
+std::string_view to_string(Optimizer o) {
+  switch (o) {
+    case Optimizer::Paper: return "paper";
+    case Optimizer::Gradient: return "gradient";
+    case Optimizer::GaussNewton: return "gauss-newton";
+  }
+  return "unknown";
+}
+
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("predictive controller: " + what);
+}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+void PredictiveSettings::validate() const {
+  require(horizon >= 1 && horizon <= 50, "horizon must be in [1, 50]");
+  require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s must be positive");
+  require(std::isfinite(q) && q >= 0, "q must be finite and >= 0");
+  require(std::isfinite(q_theta) && q_theta >= 0, "q_theta must be finite and >= 0");
+  require(std::isfinite(r) && r >= 0, "r must be finite and >= 0");
+  require(std::isfinite(r_rate) && r_rate >= 0, "r_rate must be finite and >= 0");
+  require(q + q_theta > 0, "q and q_theta cannot both be 0");
+  require(max_iterations >= 0 && max_iterations <= 10000, "max_iterations must be in [0, 10000]");
+  require(std::isfinite(tolerance) && tolerance >= 0, "tolerance must be finite and >= 0");
+  require(std::isfinite(paper_learning_rate) && paper_learning_rate > 0,
+          "paper_learning_rate must be positive");
+  require(std::isfinite(time_budget_us) && time_budget_us >= 0, "time_budget_us must be >= 0");
+  limits.validate();
+}
+
+PredictiveController::PredictiveController(PredictiveSettings settings, Predictor& predictor,
+                                           Feedforward& feedforward)
+    : settings_(settings), predictor_(predictor), feedforward_(feedforward) {
+  settings_.validate();
+  const int n = settings_.horizon;
+  nz_ = predictor_.state_size();
+  require(nz_ >= 3, "the predictor's state must start with the pose");
+  nu_ = 2 * n;
+  nr_ = 3 * n + 2 * nu_;  // pose errors, effort, rate
+  sq_q_ = std::sqrt(settings_.q);
+  sq_q_theta_ = std::sqrt(settings_.q_theta);
+  sq_r_ = std::sqrt(settings_.r);
+  sq_r_rate_ = std::sqrt(settings_.r_rate);
+
+  z0_.setZero(nz_);
+  states_.setZero(nz_, n + 1);
+  a_.assign(static_cast<std::size_t>(n), Eigen::MatrixXd::Zero(nz_, nz_));
+  b_.assign(static_cast<std::size_t>(n), Eigen::MatrixXd::Zero(nz_, 2));
+  sensitivity_.setZero(nz_, nu_);
+  sensitivity_next_.setZero(nz_, nu_);
+  z_next_.setZero(nz_);
+  tau_ref_.assign(static_cast<std::size_t>(n), Torques::Zero());
+  reference_.assign(static_cast<std::size_t>(n) + 1, Pose::Zero());
+  u_.setZero(nu_);
+  u_trial_.setZero(nu_);
+  u_best_.setZero(nu_);
+  gradient_.setZero(nu_);
+  delta_.setZero(nu_);
+  lower_.setConstant(nu_, -kInf);
+  upper_.setConstant(nu_, kInf);
+  residuals_.setZero(nr_);
+  jacobian_.setZero(nr_, nu_);
+  hessian_.setZero(nu_, nu_);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(nu_);
+  llt_.compute(Eigen::MatrixXd::Identity(nu_, nu_));
+}
+
+void PredictiveController::reset(const Pose& initial_pose) {
+  predictor_.reset(initial_pose);
+  feedforward_.reset(initial_pose);
+  u_.setZero();
+  last_applied_.setZero();
+  have_previous_ = false;
+  diagnostics_ = {};
+}
+
+void PredictiveController::project(Eigen::VectorXd& u) const {
+  u = u.cwiseMax(lower_).cwiseMin(upper_);
+}
+
+bool PredictiveController::over_budget(std::chrono::steady_clock::time_point start) const {
+  if (settings_.time_budget_us <= 0.0) return false;
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  return std::chrono::duration<double, std::micro>(elapsed).count() >= settings_.time_budget_us;
+}
+
+void PredictiveController::prepare(const ControlInput& input) {
+  const int n = settings_.horizon;
+  predictor_.observe(input.measured_pose, input.last_applied);
+  predictor_.current_state(z0_);
+  feedforward_.reference_torques(input, tau_ref_);
+  for (int i = 0; i <= n; ++i) reference_[static_cast<std::size_t>(i)] = input.reference[i];
+  last_applied_ = input.last_applied;
+  // The 2 pi k that wraps the present orientation error into (-pi, pi]: the predicted errors
+  // are measured from the same branch, so that the cost has no jump inside the optimiser.
+  const double present_error = reference_[0].z() - z0_[2];
+  theta_branch_ = present_error - wrap_angle(present_error);
+  // Bounds on the corrections so that tau_ref + tau' stays within the limits.
+  for (int i = 0; i < n; ++i) {
+    const Torques& ref = tau_ref_[static_cast<std::size_t>(i)];
+    lower_[2 * i] = -settings_.limits.max_abs_right_Nm - ref.x();
+    upper_[2 * i] = settings_.limits.max_abs_right_Nm - ref.x();
+    lower_[2 * i + 1] = -settings_.limits.max_abs_left_Nm - ref.y();
+    upper_[2 * i + 1] = settings_.limits.max_abs_left_Nm - ref.y();
+  }
+  // Warm start: the last solution shifted by one sample.
+  if (settings_.warm_start && have_previous_) {
+    for (int i = 0; i + 1 < n; ++i) u_.segment<2>(2 * i) = u_.segment<2>(2 * i + 2);
+  } else {
+    u_.setZero();
+  }
+  if (!u_.allFinite()) u_.setZero();
+  project(u_);
+}
+
+double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with_jacobian) {
+  const int n = settings_.horizon;
+  states_.col(0) = z0_;
+  if (with_jacobian) {
+    sensitivity_.setZero();
+    jacobian_.setZero();
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Torques tau = tau_ref_[k] + u.segment<2>(2 * i);
+    predictor_.step(states_.col(i), tau, z_next_, with_jacobian ? &a_[k] : nullptr,
+                    with_jacobian ? &b_[k] : nullptr);
+    states_.col(i + 1) = z_next_;
+    const Pose& ref = reference_[k + 1];
+    residuals_[3 * i] = sq_q_ * (ref.x() - z_next_[0]);
+    residuals_[3 * i + 1] = sq_q_ * (ref.y() - z_next_[1]);
+    // The orientation error on the branch chosen once per step (see prepare): continuous in u.
+    residuals_[3 * i + 2] = sq_q_theta_ * (ref.z() - z_next_[2] - theta_branch_);
+    if (with_jacobian) {
+      // d z_{i+1} / d u = A_i d z_i / d u + B_i E_i; only the first 2(i+1) columns are nonzero.
+      const int cols = 2 * (i + 1);
+      sensitivity_next_.leftCols(cols).noalias() = a_[k] * sensitivity_.leftCols(cols);
+      sensitivity_next_.middleCols<2>(2 * i) += b_[k];
+      sensitivity_.leftCols(cols) = sensitivity_next_.leftCols(cols);
+      jacobian_.block(3 * i, 0, 2, cols) = -sq_q_ * sensitivity_.block(0, 0, 2, cols);
+      jacobian_.block(3 * i + 2, 0, 1, cols) = -sq_q_theta_ * sensitivity_.block(2, 0, 1, cols);
+    }
+  }
+  const int effort = 3 * n;
+  const int rate = effort + nu_;
+  residuals_.segment(effort, nu_) = sq_r_ * u;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Torques tau = tau_ref_[k] + u.segment<2>(2 * i);
+    const Torques previous =
+        i == 0 ? last_applied_ : Torques(tau_ref_[k - 1] + u.segment<2>(2 * i - 2));
+    residuals_.segment<2>(rate + 2 * i) = sq_r_rate_ * (tau - previous);
+  }
+  if (with_jacobian) {
+    jacobian_.block(effort, 0, nu_, nu_).diagonal().setConstant(sq_r_);
+    for (int i = 0; i < nu_; ++i) {
+      jacobian_(rate + i, i) = sq_r_rate_;
+      if (i >= 2) jacobian_(rate + i, i - 2) = -sq_r_rate_;
+    }
+  }
+  return 0.5 * residuals_.squaredNorm();
+}
+
+void PredictiveController::horizon_gradient(Eigen::VectorXd& gradient) const {
+  gradient.noalias() = jacobian_.transpose() * residuals_;
+}
+
+void PredictiveController::paper_gradient(const Eigen::VectorXd& u,
+                                          Eigen::VectorXd& gradient) const {
+  const int n = settings_.horizon;
+  for (int i = 0; i < n; ++i) {
+    // e(t+i+1) weighted: Q e = sqrt(Q) * residual.
+    const Eigen::Vector3d weighted_error(sq_q_ * residuals_[3 * i], sq_q_ * residuals_[3 * i + 1],
+                                         sq_q_theta_ * residuals_[3 * i + 2]);
+    const Eigen::Matrix<double, 3, 2> jac = b_[static_cast<std::size_t>(i)].topRows<3>();
+    gradient.segment<2>(2 * i) =
+        -jac.transpose() * weighted_error + settings_.r * u.segment<2>(2 * i);
+  }
+}
+
+Eigen::Matrix<double, 3, 2> PredictiveController::one_step_jacobian(int n) const {
+  return b_[static_cast<std::size_t>(n)].topRows<3>();
+}
+
+Pose PredictiveController::predicted_pose(int n) const { return states_.col(n).head<3>(); }
+
+int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_point start) {
+  double cost = predict_horizon(u_, true);
+  diagnostics_.initial_cost = cost;
+  int iterations = 0;
+  for (; iterations < settings_.max_iterations; ++iterations) {
+    if (over_budget(start)) {
+      diagnostics_.stopped_on_budget = true;
+      break;
+    }
+    horizon_gradient(gradient_);
+    hessian_.noalias() = jacobian_.transpose() * jacobian_;
+    hessian_.diagonal().array() += damping_ * (1.0 + hessian_.diagonal().array());
+    llt_.compute(hessian_);
+    delta_ = -gradient_;
+    llt_.solveInPlace(delta_);
+    bool accepted = false;
+    double trial_cost = cost;
+    double alpha = 1.0;
+    for (int search = 0; search < 12 && delta_.allFinite(); ++search, alpha *= 0.5) {
+      u_trial_ = u_ + alpha * delta_;
+      project(u_trial_);
+      trial_cost = predict_horizon(u_trial_, false);
+      if (std::isfinite(trial_cost) && trial_cost < cost) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      damping_ = std::min(damping_ * 10.0, 1e6);
+      break;
+    }
+    damping_ = std::max(damping_ * 0.3, 1e-9);
+    const double decrease = (cost - trial_cost) / std::max(cost, 1e-300);
+    u_ = u_trial_;
+    cost = trial_cost;
+    ++diagnostics_.accepted_iterations;
+    if (decrease < settings_.tolerance) {
+      ++iterations;
+      break;
+    }
+    cost = predict_horizon(u_, true);
+  }
+  diagnostics_.final_cost = predict_horizon(u_, true);
+  return iterations;
+}
+
+int PredictiveController::optimise_gradient(std::chrono::steady_clock::time_point start) {
+  double cost = predict_horizon(u_, true);
+  diagnostics_.initial_cost = cost;
+  horizon_gradient(gradient_);
+  // A first step from the curvature scale |J|_F^2 / (2N), then backtracking and growth.
+  const double curvature = jacobian_.squaredNorm() / nu_;
+  step_size_ = curvature > 0 ? 1.0 / curvature : 1.0;
+  int iterations = 0;
+  for (; iterations < settings_.max_iterations; ++iterations) {
+    if (over_budget(start)) {
+      diagnostics_.stopped_on_budget = true;
+      break;
+    }
+    bool accepted = false;
+    double trial_cost = cost;
+    double alpha = step_size_;
+    for (int search = 0; search < 20; ++search, alpha *= 0.5) {
+      u_trial_ = u_ - alpha * gradient_;
+      project(u_trial_);
+      trial_cost = predict_horizon(u_trial_, false);
+      // Armijo on the projected step.
+      if (std::isfinite(trial_cost) &&
+          trial_cost <= cost - 1e-4 * gradient_.dot(u_ - u_trial_) && trial_cost < cost) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) break;
+    step_size_ = 2.0 * alpha;
+    const double decrease = (cost - trial_cost) / std::max(cost, 1e-300);
+    u_ = u_trial_;
+    cost = predict_horizon(u_, true);
+    horizon_gradient(gradient_);
+    ++diagnostics_.accepted_iterations;
+    if (decrease < settings_.tolerance) {
+      ++iterations;
+      break;
+    }
+  }
+  diagnostics_.final_cost = cost;
+  return iterations;
+}
+
+int PredictiveController::optimise_paper(std::chrono::steady_clock::time_point start) {
+  double cost = predict_horizon(u_, true);
+  diagnostics_.initial_cost = cost;
+  int iterations = 0;
+  // Eqs. 53-58 as written: a fixed step along the one-step-Jacobian gradient, no line search.
+  for (; iterations < settings_.max_iterations; ++iterations) {
+    if (over_budget(start)) {
+      diagnostics_.stopped_on_budget = true;
+      break;
+    }
+    paper_gradient(u_, gradient_);
+    u_trial_ = u_ - settings_.paper_learning_rate * gradient_;
+    project(u_trial_);
+    const double trial_cost = predict_horizon(u_trial_, true);
+    if (!std::isfinite(trial_cost) || !u_trial_.allFinite()) break;
+    if (trial_cost > cost) diagnostics_.monotone = false;
+    u_ = u_trial_;
+    cost = trial_cost;
+    ++diagnostics_.accepted_iterations;
+  }
+  diagnostics_.final_cost = cost;
+  return iterations;
+}
+
+Status PredictiveController::step(const ControlInput& input, ControlOutput& output) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  diagnostics_ = {};
+  const int n = settings_.horizon;
+  output = ControlOutput{};
+  const bool reference_ok =
+      input.reference.size() >= static_cast<std::size_t>(n) + 2 &&
+      std::all_of(input.reference.begin(), input.reference.end(),
+                  [](const Pose& p) { return p.allFinite(); });
+  if (!reference_ok || !input.measured_pose.allFinite() || !input.last_applied.allFinite() ||
+      !std::isfinite(input.t_s)) {
+    // Coast: no torque is safer than one computed from garbage.
+    output.status = Status::InvalidInput;
+    return output.status;
+  }
+
+  prepare(input);
+  int iterations = 0;
+  switch (settings_.optimizer) {
+    case Optimizer::GaussNewton: iterations = optimise_gauss_newton(start); break;
+    case Optimizer::Gradient: iterations = optimise_gradient(start); break;
+    case Optimizer::Paper: iterations = optimise_paper(start); break;
+  }
+  have_previous_ = true;
+
+  Status status = Status::Ok;
+  if (!u_.allFinite() || !std::isfinite(diagnostics_.final_cost)) {
+    u_.setZero();
+    status = Status::NonFinite;
+  } else if (diagnostics_.stopped_on_budget) {
+    status = Status::TimeBudget;
+  } else if (iterations >= settings_.max_iterations && settings_.max_iterations > 0 &&
+             settings_.optimizer != Optimizer::Paper) {
+    status = Status::MaxIterations;
+  }
+  const int applied = settings_.apply == ApplyRule::First ? 0 : n - 1;
+  output.tau_ref = tau_ref_[0].allFinite() ? tau_ref_[0] : Torques::Zero();
+  output.tau_feedback = u_.segment<2>(2 * applied);
+  output.tau = settings_.limits.clamp(output.tau_ref + output.tau_feedback);
+  if (!output.tau.allFinite()) {
+    output.tau.setZero();
+    status = Status::NonFinite;
+  }
+  output.iterations = iterations;
+  output.cost = diagnostics_.final_cost;
+  output.status = status;
+  feedforward_.adapt(input, output.tau);
+  return status;
+}
+
+}  // namespace anpc::control
