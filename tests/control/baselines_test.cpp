@@ -45,7 +45,7 @@ std::string thrown_message(const auto& make) {
 // ---------------------------------------------------------------------------------------------
 // Shared pieces: sign convention, reference motion, discretisation.
 
-TEST(TorqueStage, LeftTorqueTurnsCounterClockwise) {
+TEST(BaselinesTorqueStage, LeftTorqueTurnsCounterClockwise) {
   const plant::Parameters p;
   const Torques turn = baselines::torques_for_accelerations(p, {0.0, 1.0});
   EXPECT_GT(turn.y(), turn.x());  // tau_L > tau_R for omega_dot > 0
@@ -61,7 +61,7 @@ TEST(TorqueStage, LeftTorqueTurnsCounterClockwise) {
   EXPECT_NEAR(d(4), -0.7, 1e-12);
 }
 
-TEST(TorqueStage, ScalingKeepsTheRatioAndTheLimits) {
+TEST(BaselinesTorqueStage, ScalingKeepsTheRatioAndTheLimits) {
   plant::TorqueLimits limits{0.05, 0.02};
   const Torques tau(0.2, -0.1);
   const Torques scaled = baselines::scale_into_limits(tau, limits);
@@ -72,7 +72,7 @@ TEST(TorqueStage, ScalingKeepsTheRatioAndTheLimits) {
                      0.0);
 }
 
-TEST(ReferenceMotion, CircleGivesItsSpeedAndTurnRate) {
+TEST(BaselinesReferenceMotion, CircleGivesItsSpeedAndTurnRate) {
   trajectory::CircleSettings cs;
   cs.radius_m = 0.8;
   cs.period_s = 40.0;
@@ -89,7 +89,7 @@ TEST(ReferenceMotion, CircleGivesItsSpeedAndTurnRate) {
   }
 }
 
-TEST(ReferenceMotion, LemniscateMatchesTheAnalyticVelocity) {
+TEST(BaselinesReferenceMotion, LemniscateMatchesTheAnalyticVelocity) {
   const trajectory::Lemniscate lem;
   const double ts = 0.05;
   std::vector<Pose> window(4);
@@ -101,7 +101,7 @@ TEST(ReferenceMotion, LemniscateMatchesTheAnalyticVelocity) {
   }
 }
 
-TEST(Discretisation, MatchesAFineIntegrationOfTheContinuousModel) {
+TEST(BaselinesDiscretisation, MatchesAFineIntegrationOfTheContinuousModel) {
   LinearMpc::StateMatrix a = LinearMpc::StateMatrix::Zero();
   LinearMpc::InputMatrix b = LinearMpc::InputMatrix::Zero();
   a(0, 1) = 3.1;  // a large turn rate, as at a corner of the square, forces the halvings
@@ -121,7 +121,6 @@ TEST(Discretisation, MatchesAFineIntegrationOfTheContinuousModel) {
   const double h = ts / steps;
   Eigen::Matrix<double, 5, 7> x = Eigen::Matrix<double, 5, 7>::Zero();  // [Phi | Gamma]
   x.leftCols<5>().setIdentity();
-  Eigen::Matrix<double, 7, 7> ext = Eigen::Matrix<double, 7, 7>::Zero();
   const auto f = [&](const Eigen::Matrix<double, 5, 7>& s) {
     Eigen::Matrix<double, 5, 7> d;
     d.leftCols<5>() = a * s.leftCols<5>();
@@ -132,7 +131,6 @@ TEST(Discretisation, MatchesAFineIntegrationOfTheContinuousModel) {
     const auto k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2), k4 = f(x + h * k3);
     x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
-  (void)ext;
   EXPECT_MATRIX_NEAR(ad, x.leftCols<5>().eval(), 1e-11);
   EXPECT_MATRIX_NEAR(bd, x.rightCols<2>().eval(), 1e-10);
 }
@@ -140,7 +138,7 @@ TEST(Discretisation, MatchesAFineIntegrationOfTheContinuousModel) {
 // ---------------------------------------------------------------------------------------------
 // Settings.
 
-TEST(Settings, KanayamaRejectsBadValuesByName) {
+TEST(BaselinesSettings, KanayamaRejectsBadValuesByName) {
   KanayamaSettings s;
   s.k_theta_per_m = -1.0;
   EXPECT_NE(thrown_message([&] { Kanayama k(s); }).find("k_theta_per_m"), std::string::npos);
@@ -155,7 +153,7 @@ TEST(Settings, KanayamaRejectsBadValuesByName) {
   EXPECT_NE(thrown_message([&] { Kanayama k(s); }).find("mass_kg"), std::string::npos);
 }
 
-TEST(Settings, LinearMpcRejectsBadValuesByName) {
+TEST(BaselinesSettings, LinearMpcRejectsBadValuesByName) {
   LinearMpcSettings s;
   s.horizon = 0;
   EXPECT_NE(thrown_message([&] { LinearMpc m(s); }).find("horizon"), std::string::npos);
@@ -212,7 +210,7 @@ const TrackingCase kCases[] = {{"circle", false, false},
                                {"circle disturbed", false, true},
                                {"lemniscate disturbed", true, true}};
 
-TEST(Tracking, KanayamaTracksAtFastSampling) {
+TEST(BaselinesTracking, KanayamaTracksAtFastSampling) {
   KanayamaSettings s;
   s.sample_time_s = 0.05;
   Kanayama controller(s);
@@ -223,7 +221,7 @@ TEST(Tracking, KanayamaTracksAtFastSampling) {
   }
 }
 
-TEST(Tracking, LinearMpcTracksAtFastSampling) {
+TEST(BaselinesTracking, LinearMpcTracksAtFastSampling) {
   LinearMpc controller(mpc_at_fast_sampling(MpcModel::VelocityAugmented));
   for (const TrackingCase& c : kCases) {
     const double error = tracking_error_after_transient(controller, c);
@@ -232,7 +230,7 @@ TEST(Tracking, LinearMpcTracksAtFastSampling) {
   }
 }
 
-TEST(Tracking, KinematicLinearMpcTracksAtFastSampling) {
+TEST(BaselinesTracking, KinematicLinearMpcTracksAtFastSampling) {
   // Klancar and Skrjanc's model ignores the velocity lag; it is within 1 cm, not 5 mm.
   LinearMpc controller(mpc_at_fast_sampling(MpcModel::Kinematic));
   for (const TrackingCase& c : kCases) {
@@ -313,7 +311,7 @@ void expect_closed_form_is_the_minimiser(LinearMpc& mpc) {
   }
 }
 
-TEST(LinearMpcSolution, AugmentedClosedFormMinimisesTheCost) {
+TEST(BaselinesLinearMpcSolution, AugmentedClosedFormMinimisesTheCost) {
   for (int n : {1, 5, 10}) {
     LinearMpcSettings s;
     s.horizon = n;
@@ -323,7 +321,7 @@ TEST(LinearMpcSolution, AugmentedClosedFormMinimisesTheCost) {
   }
 }
 
-TEST(LinearMpcSolution, KinematicClosedFormMinimisesTheCost) {
+TEST(BaselinesLinearMpcSolution, KinematicClosedFormMinimisesTheCost) {
   for (int n : {1, 5, 10}) {
     LinearMpcSettings s = LinearMpcSettings::kinematic();
     s.horizon = n;
@@ -332,7 +330,7 @@ TEST(LinearMpcSolution, KinematicClosedFormMinimisesTheCost) {
   }
 }
 
-TEST(LinearMpcSolution, BoxConstrainedSolutionSatisfiesTheOptimalityConditions) {
+TEST(BaselinesLinearMpcSolution, BoxConstrainedSolutionSatisfiesTheOptimalityConditions) {
   LinearMpcSettings s;
   s.horizon = 5;
   s.limits = {0.01, 0.015};
@@ -381,7 +379,7 @@ TEST(LinearMpcSolution, BoxConstrainedSolutionSatisfiesTheOptimalityConditions) 
 // ---------------------------------------------------------------------------------------------
 // Real-time properties.
 
-TEST(RealTime, StepsAllocateNothing) {
+TEST(BaselinesRealTime, StepsAllocateNothing) {
   KanayamaSettings ks;
   Kanayama kanayama(ks);
   LinearMpcSettings ms;
@@ -413,7 +411,7 @@ TEST(RealTime, StepsAllocateNothing) {
   }
 }
 
-TEST(RealTime, NonFiniteInputGivesAFiniteSafeTorque) {
+TEST(BaselinesRealTime, NonFiniteInputGivesAFiniteSafeTorque) {
   Kanayama kanayama;
   LinearMpc mpc;
   Controller* controllers[] = {&kanayama, &mpc};
@@ -437,7 +435,7 @@ TEST(RealTime, NonFiniteInputGivesAFiniteSafeTorque) {
   }
 }
 
-TEST(RealTime, RandomStatesNeverGiveNonFiniteOrOutOfLimitTorques) {
+TEST(BaselinesRealTime, RandomStatesNeverGiveNonFiniteOrOutOfLimitTorques) {
   const plant::TorqueLimits limits{0.03, 0.02};
   KanayamaSettings ks;
   ks.limits = limits;
@@ -478,7 +476,7 @@ TEST(RealTime, RandomStatesNeverGiveNonFiniteOrOutOfLimitTorques) {
   }
 }
 
-TEST(Tracking, PaperCasesAtPaperSamplingStayFiniteAndClose) {
+TEST(BaselinesTracking, PaperCasesAtPaperSamplingStayFiniteAndClose) {
   // The figures themselves are in docs/baselines.md (examples/tune_baselines prints them).
   const trajectory::Lemniscate lem;
   const trajectory::Square square;
