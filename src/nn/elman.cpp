@@ -105,7 +105,7 @@ ElmanState ElmanNetwork::make_state() const {
 void ElmanNetwork::forward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
                                 const Eigen::Ref<const Eigen::VectorXd>& context,
                                 Eigen::Ref<Eigen::VectorXd> hidden,
-                                Eigen::Ref<Eigen::VectorXd> output) const {
+                                Eigen::Ref<Eigen::VectorXd> output) const noexcept {
   hidden.noalias() = VH() * input;
   hidden.noalias() += VC() * context;
   hidden += Vb();
@@ -118,18 +118,18 @@ void ElmanNetwork::forward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
 // Eq. 12.
 void ElmanNetwork::update_context(const Eigen::Ref<const Eigen::VectorXd>& context,
                                   const Eigen::Ref<const Eigen::VectorXd>& hidden,
-                                  Eigen::Ref<Eigen::VectorXd> next_context) const {
+                                  Eigen::Ref<Eigen::VectorXd> next_context) const noexcept {
   next_context = alpha_.cwiseProduct(context) + beta_.cwiseProduct(hidden);
 }
 
 void ElmanNetwork::step(ElmanState& state, const Eigen::Ref<const Eigen::VectorXd>& input,
-                        Eigen::Ref<Eigen::VectorXd> output) const {
+                        Eigen::Ref<Eigen::VectorXd> output) const noexcept {
   forward_step(input, state.context, state.hidden, output);
   update_context(state.context, state.hidden, state.context);
 }
 
 void ElmanNetwork::d_output_d_input(const Eigen::Ref<const Eigen::VectorXd>& hidden,
-                                    Eigen::Ref<Eigen::MatrixXd> jacobian) const {
+                                    Eigen::Ref<Eigen::MatrixXd> jacobian) const noexcept {
   if (topology_.direct_input_output) {
     jacobian = D();
   } else {
@@ -145,7 +145,7 @@ ElmanStepJacobians ElmanNetwork::make_step_jacobians() const {
 }
 
 void ElmanNetwork::step_jacobians(const Eigen::Ref<const Eigen::VectorXd>& hidden,
-                                  ElmanStepJacobians& jacobians) const {
+                                  ElmanStepJacobians& jacobians) const noexcept {
   const auto slope = bipolar_sigmoid_derivative_from_output(hidden.array()).matrix();
   d_output_d_input(hidden, jacobians.d_output_d_input);
   jacobians.d_output_d_context.setZero();
@@ -162,7 +162,7 @@ void ElmanNetwork::backward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
                                  const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_output,
                                  const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_next_context,
                                  Eigen::Ref<Eigen::VectorXd> d_loss_d_input,
-                                 Eigen::Ref<Eigen::VectorXd> d_loss_d_context) const {
+                                 Eigen::Ref<Eigen::VectorXd> d_loss_d_context) const noexcept {
   backward_step_impl(input, context, hidden, d_loss_d_output, d_loss_d_next_context, d_loss_d_input,
                      d_loss_d_context, nullptr);
 }
@@ -174,7 +174,7 @@ void ElmanNetwork::backward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
                                  const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_next_context,
                                  Eigen::Ref<Eigen::VectorXd> d_loss_d_input,
                                  Eigen::Ref<Eigen::VectorXd> d_loss_d_context,
-                                 Eigen::Ref<Eigen::VectorXd> d_loss_d_parameters) const {
+                                 Eigen::Ref<Eigen::VectorXd> d_loss_d_parameters) const noexcept {
   backward_step_impl(input, context, hidden, d_loss_d_output, d_loss_d_next_context, d_loss_d_input,
                      d_loss_d_context, d_loss_d_parameters.data());
 }
@@ -190,7 +190,7 @@ void ElmanNetwork::backward_step_impl(
     const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_output,
     const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_next_context,
     Eigen::Ref<Eigen::VectorXd> d_loss_d_input, Eigen::Ref<Eigen::VectorXd> d_loss_d_context,
-    double* d_loss_d_parameters) const {
+    double* d_loss_d_parameters) const noexcept {
   eigen_assert(d_loss_d_input.size() == inputs() && d_loss_d_context.size() == hidden());
   const auto vh = VH();
   const auto vc = VC();

@@ -120,7 +120,7 @@ class ElmanNetwork {
   // ---- Parameters ------------------------------------------------------------------------------
   [[nodiscard]] const Eigen::VectorXd& parameters() const { return parameters_; }
   /// Writable view of the flat parameters (fixed size). Allocation-free.
-  [[nodiscard]] Eigen::Map<Eigen::VectorXd> mutable_parameters() {
+  [[nodiscard]] Eigen::Map<Eigen::VectorXd> mutable_parameters() noexcept {
     return {parameters_.data(), parameters_.size()};
   }
   /// Throws std::invalid_argument unless `parameters` has parameter_count() entries.
@@ -153,30 +153,31 @@ class ElmanNetwork {
   /// [inputs] and the context ctx(k) [hidden]. The outputs must not alias the arguments.
   void forward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
                     const Eigen::Ref<const Eigen::VectorXd>& context,
-                    Eigen::Ref<Eigen::VectorXd> hidden, Eigen::Ref<Eigen::VectorXd> output) const;
+                    Eigen::Ref<Eigen::VectorXd> hidden,
+                    Eigen::Ref<Eigen::VectorXd> output) const noexcept;
 
   /// Eq. 12: ctx(k+1) = alpha .* ctx(k) + beta .* h(k). `next_context` may be `context`.
   void update_context(const Eigen::Ref<const Eigen::VectorXd>& context,
                       const Eigen::Ref<const Eigen::VectorXd>& hidden,
-                      Eigen::Ref<Eigen::VectorXd> next_context) const;
+                      Eigen::Ref<Eigen::VectorXd> next_context) const noexcept;
 
   /// forward_step then update_context on `state`: afterwards state.hidden is h(k) (the point at
   /// which to take this step's Jacobians) and state.context is ctx(k+1).
   void step(ElmanState& state, const Eigen::Ref<const Eigen::VectorXd>& input,
-            Eigen::Ref<Eigen::VectorXd> output) const;
+            Eigen::Ref<Eigen::VectorXd> output) const noexcept;
 
   // ---- Derivatives of a step (all at the step's hidden outputs h(k)) ---------------------------
   /// dO(k)/dG(k) = W diag(f'(net)) VH + D, written into `jacobian` [outputs x inputs] (eqs. 69-74
   /// are its torque columns).
   void d_output_d_input(const Eigen::Ref<const Eigen::VectorXd>& hidden,
-                        Eigen::Ref<Eigen::MatrixXd> jacobian) const;
+                        Eigen::Ref<Eigen::MatrixXd> jacobian) const noexcept;
 
   /// Matrices of the right sizes for step_jacobians (allocates; do it at set-up).
   [[nodiscard]] ElmanStepJacobians make_step_jacobians() const;
   /// The four Jacobians of a step, w.r.t. its inputs G(k) and its context ctx(k), for chaining
   /// through a predicted horizon.
   void step_jacobians(const Eigen::Ref<const Eigen::VectorXd>& hidden,
-                      ElmanStepJacobians& jacobians) const;
+                      ElmanStepJacobians& jacobians) const noexcept;
 
   /// Vector-Jacobian product of one step (eqs. 14-22, extended through the context): given the
   /// step's input G(k), context ctx(k), hidden outputs h(k) and the loss gradients dL/dO(k)
@@ -188,7 +189,7 @@ class ElmanNetwork {
                      const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_output,
                      const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_next_context,
                      Eigen::Ref<Eigen::VectorXd> d_loss_d_input,
-                     Eigen::Ref<Eigen::VectorXd> d_loss_d_context) const;
+                     Eigen::Ref<Eigen::VectorXd> d_loss_d_context) const noexcept;
   /// As above, and also ADDS this step's dL/dparameters into `d_loss_d_parameters`
   /// [parameter_count()], laid out as parameters().
   void backward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
@@ -198,7 +199,7 @@ class ElmanNetwork {
                      const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_next_context,
                      Eigen::Ref<Eigen::VectorXd> d_loss_d_input,
                      Eigen::Ref<Eigen::VectorXd> d_loss_d_context,
-                     Eigen::Ref<Eigen::VectorXd> d_loss_d_parameters) const;
+                     Eigen::Ref<Eigen::VectorXd> d_loss_d_parameters) const noexcept;
 
  private:
   [[nodiscard]] const double* data() const { return parameters_.data(); }
@@ -209,7 +210,7 @@ class ElmanNetwork {
                           const Eigen::Ref<const Eigen::VectorXd>& d_loss_d_next_context,
                           Eigen::Ref<Eigen::VectorXd> d_loss_d_input,
                           Eigen::Ref<Eigen::VectorXd> d_loss_d_context,
-                          double* d_loss_d_parameters) const;
+                          double* d_loss_d_parameters) const noexcept;
 
   ElmanTopology topology_;
   ElmanLayout layout_;
