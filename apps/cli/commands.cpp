@@ -7,7 +7,9 @@
 #include <map>
 
 #include "cli/common.hpp"
+#include "cli/identify.hpp"
 #include "cli/simulate.hpp"
+#include "cli/track.hpp"
 #include "io/error.hpp"
 
 namespace anpc::cli {
@@ -19,6 +21,8 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   std::map<std::string, std::function<void(const std::vector<std::string>&)>> commands;
   commands["simulate"] = add_simulate(app);
+  commands["track"] = add_track(app);
+  commands["identify"] = add_identify(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,199 @@
+#include "cli/identify.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "anpc/ident/data.hpp"
+#include "anpc/ident/metrics.hpp"
+#include "anpc/ident/training.hpp"
+#include "cli/progress.hpp"
+#include "cli/run_record.hpp"
+#include "io/csv.hpp"
+#include "io/error.hpp"
+#include "io/model_json.hpp"
+#include "io/scenario_yaml.hpp"
+
+namespace anpc::cli {
+
+namespace {
+
+struct IdentifyOptions {
+  std::string scenario;
+  std::string form = "increment";
+  std::string optimizer = "lm";
+  int samples = 1000;
+  int validation_samples = 1000;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> disturbance;
+  std::string out = "out/identify";
+};
+
+nlohmann::json components(const Eigen::Vector3d& v) {
+  return {{"x", v.x()}, {"y", v.y()}, {"theta", v.z()}};
+}
+
+void append_number(std::string& s, double v) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  s.append(buffer, r.ptr);
+}
+
+// One row per sample k: the pose at t(k+1), the torques held over the sample that ended there.
+void append_rows(std::string& csv, const char* set, const ident::IdentificationData& d,
+                 const ident::Predictions& p) {
+  for (int k = 0; k < d.samples(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    csv += set;
+    for (double v :
+         {d.time_s[i + 1], d.excitation[i].x(), d.excitation[i].y(), d.torque[i].x(),
+          d.torque[i].y(), d.measured[i + 1].x(), d.measured[i + 1].y(), d.measured[i + 1].z(),
+          p.series_parallel[i].x(), p.series_parallel[i].y(), p.series_parallel[i].z(),
+          p.parallel[i].x(), p.parallel[i].y(), p.parallel[i].z()}) {
+      csv += ',';
+      append_number(csv, v);
+    }
+    csv += '\n';
+  }
+}
+
+ident::TrainingSettings training_settings(const IdentifyOptions& o, std::uint64_t seed) {
+  const auto form = ident::model_form_from_string(o.form);
+  if (!form)
+    throw io::input_error("--form", "", "expected paper or increment, got '" + o.form + "'");
+  ident::TrainingSettings s;
+  if (o.optimizer == "gd") {
+    s = ident::TrainingSettings::paper();
+  } else if (o.optimizer == "adam") {
+    s = ident::TrainingSettings::adam();
+  } else if (o.optimizer != "lm") {
+    throw io::input_error("--optimizer", "", "expected lm, adam or gd, got '" + o.optimizer + "'");
+  }
+  s.form = *form;
+  // The paper's form is the paper's network (no direct connection); the increment form uses D.
+  s.direct_input_output = *form == ident::ModelForm::Increment;
+  s.least_squares_initialisation = o.optimizer != "gd";
+  s.seed = seed;
+  return s;
+}
+
+}  // namespace
+
+std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app) {
+  auto options = std::make_shared<IdentifyOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "identify",
+      "Learn the posture identifier from PRBS excitation data; writes OUT/model.json, "
+      "OUT/identification.csv, OUT/metrics.json and OUT/run.json");
+  IdentifyOptions& o = *options;
+  cmd->add_option("--scenario", o.scenario,
+                  "scenario YAML file or built-in (lemniscate, square): the robot, Ts, seed, "
+                  "sensor; its disturbance is not used unless --disturbance says so");
+  cmd->add_option("--form", o.form, "model form: increment (default) or paper")
+      ->check(CLI::IsMember({"paper", "increment"}));
+  cmd->add_option("--optimizer", o.optimizer,
+                  "lm (Levenberg-Marquardt, default), adam, or gd (the paper's gradient descent "
+                  "at 0.1 and its schedule)")
+      ->check(CLI::IsMember({"lm", "adam", "gd"}));
+  cmd->add_option("--samples", o.samples, "training samples (the paper: 125)")
+      ->check(CLI::Range(10, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--validation-samples", o.validation_samples, "validation samples")
+      ->check(CLI::Range(10, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed,
+                  "seed of the training data and the weights (overrides the "
+                  "scenario); the validation set uses another seed");
+  cmd->add_option("--disturbance", o.disturbance, "none (default) or paper")
+      ->check(CLI::IsMember({"none", "paper"}));
+  cmd->add_option("--out", o.out, "output folder")->capture_default_str();
+
+  return [options](const std::vector<std::string>& args) {
+    const IdentifyOptions& opt = *options;
+    sim::Scenario s =
+        opt.scenario.empty() ? sim::paper_lemniscate() : io::scenario_by_name_or_file(opt.scenario);
+    if (opt.seed) s.seed = *opt.seed;
+    // The paper adds the disturbance only in the control experiments.
+    s.robot.disturbance = opt.disturbance && *opt.disturbance == "paper"
+                              ? plant::Disturbance::paper()
+                              : plant::Disturbance::none();
+    const ident::TrainingSettings settings = training_settings(opt, s.seed);
+
+    ident::DataSettings data;
+    data.samples = opt.samples;
+    data.sample_time_s = s.sample_time_s;
+    data.seed = s.seed;
+    data.robot = s.robot;
+    data.sensor = s.sensor;
+    const ident::IdentificationData training = ident::generate_data(data);
+    data.samples = opt.validation_samples;
+    data.seed = ident::validation_seed(s.seed);
+    const ident::IdentificationData validation = ident::generate_data(data);
+
+    ProgressBar bar(std::cerr, stderr_is_tty());
+    const ident::TrainingResult result =
+        ident::train(training, validation, settings, [&bar](const ident::TrainingProgress& p) {
+          std::ostringstream detail;
+          detail.precision(3);
+          detail << "loss " << std::scientific << p.training_loss << "  validation "
+                 << p.validation_loss;
+          bar.update(
+              p.phase == ident::TrainingPhase::SeriesParallel ? "series-parallel" : "parallel",
+              p.epoch, p.epochs, detail.str());
+        });
+    bar.finish();
+    const ident::IdentificationMetrics m = ident::evaluate(result.model, training, validation);
+
+    std::string csv =
+        "set,t,tau_r_excitation,tau_l_excitation,tau_r,tau_l,x,y,theta,x_series_parallel,"
+        "y_series_parallel,theta_series_parallel,x_parallel,y_parallel,theta_parallel\n";
+    append_rows(csv, "training", training, ident::predict(result.model, training));
+    append_rows(csv, "validation", validation, ident::predict(result.model, validation));
+
+    const nlohmann::json metrics = {
+        {"form", opt.form},
+        {"coordinates", std::string(ident::to_string(result.model.coordinates))},
+        {"optimizer", std::string(ident::to_string(settings.optimizer))},
+        {"window_samples", ident::kPaperWindow},
+        {"train_mse_series_parallel", components(m.train_mse_series_parallel)},
+        {"train_mse_parallel", components(m.train_mse_parallel)},
+        {"validation_mse_series_parallel", components(m.validation_mse_series_parallel)},
+        {"validation_mse_parallel", components(m.validation_mse_parallel)},
+        {"validation_mse_5_steps_ahead", components(m.validation_mse_5_steps_ahead)},
+        {"jacobian_error", components(m.jacobian_error)},
+        {"epochs",
+         {{"series_parallel", result.series_parallel_epochs},
+          {"parallel", result.parallel_epochs}}},
+        {"training_seconds", result.seconds},
+        {"training_samples", training.samples()},
+        {"validation_samples", validation.samples()},
+        {"seed", s.seed},
+        {"validation_seed", ident::validation_seed(s.seed)},
+    };
+    nlohmann::json record = run_record("identify", args, s);
+    record["identification"] = {{"form", opt.form},
+                                {"optimizer", opt.optimizer},
+                                {"samples", opt.samples},
+                                {"validation_samples", opt.validation_samples},
+                                {"disturbance", opt.disturbance.value_or("none")}};
+
+    const std::filesystem::path out(opt.out);
+    io::make_output_dir(out);
+    io::save_model(out / "model.json", result.model);
+    io::write_file_atomically(out / "identification.csv", csv);
+    write_json(out / "metrics.json", metrics);
+    write_json(out / "run.json", record);
+    std::cout << "wrote " << (out / "model.json").string() << ", identification.csv, "
+              << "metrics.json and run.json (" << opt.form << " form, " << training.samples()
+              << " samples, " << result.seconds << " s)\n"
+              << "parallel MSE over " << ident::kPaperWindow << " samples: training ("
+              << m.train_mse_parallel.transpose() << "), validation ("
+              << m.validation_mse_parallel.transpose() << "); jacobian error ("
+              << m.jacobian_error.transpose() << ")\n";
+  };
+}
+
+}  // namespace anpc::cli

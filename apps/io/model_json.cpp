@@ -1,0 +1,233 @@
+#include "io/model_json.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "io/csv.hpp"
+#include "io/error.hpp"
+
+namespace anpc::io {
+
+namespace {
+
+using nlohmann::json;
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+class Reader {
+ public:
+  Reader(const json& j, std::string file, std::string path = "")
+      : j_(j), file_(std::move(file)), path_(std::move(path)) {}
+
+  [[nodiscard]] InputError error(const std::string& key, const std::string& what) const {
+    return input_error(file_, key_path(key), what);
+  }
+  [[nodiscard]] const json& field(const std::string& key) const {
+    if (!j_.is_object()) throw input_error(file_, path_, "expected an object");
+    const auto it = j_.find(key);
+    if (it == j_.end()) throw error(key, "missing");
+    return *it;
+  }
+  [[nodiscard]] Reader child(const std::string& key) const {
+    const json& c = field(key);
+    if (!c.is_object()) throw error(key, "expected an object");
+    return {c, file_, key_path(key)};
+  }
+  [[nodiscard]] double number(const std::string& key) const {
+    const json& v = field(key);
+    if (!v.is_number()) throw error(key, "expected a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw error(key, "expected a finite number");
+    return d;
+  }
+  [[nodiscard]] std::int64_t integer(const std::string& key, std::int64_t min) const {
+    const json& v = field(key);
+    if (!v.is_number_integer()) throw error(key, "expected an integer");
+    const auto i = v.get<std::int64_t>();
+    if (i < min) throw error(key, "expected an integer >= " + std::to_string(min));
+    return i;
+  }
+  [[nodiscard]] std::uint64_t unsigned_integer(const std::string& key) const {
+    const json& v = field(key);
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0)) {
+      throw error(key, "expected a non-negative integer");
+    }
+    return v.get<std::uint64_t>();
+  }
+  [[nodiscard]] bool boolean(const std::string& key) const {
+    const json& v = field(key);
+    if (!v.is_boolean()) throw error(key, "expected true or false");
+    return v.get<bool>();
+  }
+  [[nodiscard]] std::string string(const std::string& key) const {
+    const json& v = field(key);
+    if (!v.is_string()) throw error(key, "expected a string");
+    return v.get<std::string>();
+  }
+  /// An array of exactly n finite numbers.
+  [[nodiscard]] Eigen::VectorXd numbers(const std::string& key, Eigen::Index n) const {
+    const json& v = field(key);
+    if (!v.is_array()) throw error(key, "expected an array of " + std::to_string(n) + " numbers");
+    if (static_cast<Eigen::Index>(v.size()) != n) {
+      throw error(key,
+                  "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
+    }
+    Eigen::VectorXd out(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const json& e = v[static_cast<std::size_t>(i)];
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        throw error(key, "element " + std::to_string(i) + ": expected a finite number");
+      }
+      out[i] = e.get<double>();
+    }
+    return out;
+  }
+
+ private:
+  [[nodiscard]] std::string key_path(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  const json& j_;
+  std::string file_;
+  std::string path_;
+};
+
+}  // namespace
+
+json model_to_json(const ident::IdentifierModel& m) {
+  const nn::ElmanNetwork& net = m.network;
+  const ident::TrainingRecord& t = m.training;
+  return {
+      {"format", "anpc-identifier"},
+      {"format_version", kModelFormatVersion},
+      {"form", std::string(ident::to_string(m.form))},
+      {"coordinates", std::string(ident::to_string(m.coordinates))},
+      {"sample_time_s", m.sample_time_s},
+      {"sizes",
+       {{"inputs", net.inputs()},
+        {"hidden", net.hidden()},
+        {"outputs", net.outputs()},
+        {"direct_input_output", net.topology().direct_input_output},
+        {"parameters", net.parameter_count()}}},
+      {"alpha", to_vector(net.alpha())},
+      {"beta", to_vector(net.beta())},
+      {"weights_layout", "VH, VC, Vb, W, Wb, D; each column-major"},
+      {"weights", to_vector(net.parameters())},
+      {"scaling",
+       {{"input_offset", to_vector(m.scaling.input_offset)},
+        {"input_scale", to_vector(m.scaling.input_scale)},
+        {"output_offset", to_vector(m.scaling.output_offset)},
+        {"output_scale", to_vector(m.scaling.output_scale)}}},
+      {"training",
+       {{"optimizer", t.optimizer},
+        {"seed", t.seed},
+        {"training_samples", t.training_samples},
+        {"validation_samples", t.validation_samples},
+        {"series_parallel_epochs", t.series_parallel_epochs},
+        {"parallel_epochs", t.parallel_epochs},
+        {"series_parallel_loss", t.series_parallel_loss},
+        {"parallel_loss", t.parallel_loss},
+        {"validation_loss", t.validation_loss},
+        {"training_seconds", t.training_seconds}}},
+  };
+}
+
+ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
+  if (!j.is_object()) throw input_error(file, "", "expected a JSON object (an identifier model)");
+  const Reader r(j, file);
+  if (r.string("format") != "anpc-identifier") {
+    throw r.error("format", "expected 'anpc-identifier'");
+  }
+  const std::int64_t version = r.integer("format_version", 0);
+  if (version != kModelFormatVersion) {
+    throw r.error("format_version", "expected " + std::to_string(kModelFormatVersion) + ", got " +
+                                        std::to_string(version));
+  }
+  const std::string form_name = r.string("form");
+  const auto form = ident::model_form_from_string(form_name);
+  if (!form) throw r.error("form", "expected 'paper' or 'increment', got '" + form_name + "'");
+  const std::string coordinates_name = r.string("coordinates");
+  const auto coordinates = ident::increment_coordinates_from_string(coordinates_name);
+  if (!coordinates) {
+    throw r.error("coordinates", "expected 'arc' or 'robot_frame', got '" + coordinates_name + "'");
+  }
+  const double ts = r.number("sample_time_s");
+  if (!(ts > 0.0)) throw r.error("sample_time_s", "expected a number > 0");
+
+  const Reader sizes = r.child("sizes");
+  nn::ElmanTopology topology;
+  topology.inputs = sizes.integer("inputs", 1);
+  topology.hidden = sizes.integer("hidden", 1);
+  topology.outputs = sizes.integer("outputs", 1);
+  topology.direct_input_output = sizes.boolean("direct_input_output");
+  if (topology.inputs != ident::input_count(*form)) {
+    throw sizes.error("inputs", "expected " + std::to_string(ident::input_count(*form)) +
+                                    " for the " + form_name + " form");
+  }
+  if (topology.outputs != ident::kOutputs) throw sizes.error("outputs", "expected 3");
+  const nn::ElmanLayout layout(topology);
+  if (sizes.integer("parameters", 1) != layout.size) {
+    throw sizes.error("parameters", "expected " + std::to_string(layout.size) + " for " +
+                                        std::to_string(topology.inputs) + "-" +
+                                        std::to_string(topology.hidden) + "-" +
+                                        std::to_string(topology.outputs) + " networks");
+  }
+  const Eigen::VectorXd alpha = r.numbers("alpha", topology.hidden);
+  const Eigen::VectorXd beta = r.numbers("beta", topology.hidden);
+  for (const char* key : {"alpha", "beta"}) {
+    const Eigen::VectorXd& g = std::string(key) == "alpha" ? alpha : beta;
+    if ((g.array() <= 0.0).any() || (g.array() >= 1.0).any()) {
+      throw r.error(key, "expected every entry in (0, 1) (eq. 12)");
+    }
+  }
+  const Eigen::VectorXd weights = r.numbers("weights", layout.size);
+
+  const Reader scaling = r.child("scaling");
+  ident::IdentifierModel m;
+  m.form = *form;
+  m.coordinates = *coordinates;
+  m.sample_time_s = ts;
+  m.network = nn::ElmanNetwork(topology, alpha, beta);
+  m.network.set_parameters(weights);
+  m.scaling.input_offset = scaling.numbers("input_offset", topology.inputs);
+  m.scaling.input_scale = scaling.numbers("input_scale", topology.inputs);
+  m.scaling.output_offset = scaling.numbers("output_offset", ident::kOutputs);
+  m.scaling.output_scale = scaling.numbers("output_scale", ident::kOutputs);
+  for (const char* key : {"input_scale", "output_scale"}) {
+    const Eigen::VectorXd& s =
+        std::string(key) == "input_scale" ? m.scaling.input_scale : m.scaling.output_scale;
+    if ((s.array() <= 0.0).any()) throw scaling.error(key, "expected every entry > 0");
+  }
+
+  const Reader t = r.child("training");
+  m.training.optimizer = t.string("optimizer");
+  m.training.seed = t.unsigned_integer("seed");
+  m.training.training_samples = static_cast<int>(t.integer("training_samples", 0));
+  m.training.validation_samples = static_cast<int>(t.integer("validation_samples", 0));
+  m.training.series_parallel_epochs = static_cast<int>(t.integer("series_parallel_epochs", 0));
+  m.training.parallel_epochs = static_cast<int>(t.integer("parallel_epochs", 0));
+  m.training.series_parallel_loss = t.number("series_parallel_loss");
+  m.training.parallel_loss = t.number("parallel_loss");
+  m.training.validation_loss = t.number("validation_loss");
+  m.training.training_seconds = t.number("training_seconds");
+  return m;
+}
+
+void save_model(const std::filesystem::path& path, const ident::IdentifierModel& model) {
+  write_file_atomically(path, model_to_json(model).dump(2) + "\n");
+}
+
+ident::IdentifierModel load_model(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw input_error(path, "", "cannot be read");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw input_error(path, "", std::string("expected JSON: ") + e.what());
+  }
+  return model_from_json(j, path);
+}
+
+}  // namespace anpc::io
