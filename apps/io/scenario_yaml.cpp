@@ -142,7 +142,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   const YamlReader r = YamlReader::load_file(path);
   r.allow_only({"name", "sample_time_s", "duration_s", "transient_s", "seed", "trajectory",
                 "initial_pose", "plant", "disturbance", "torque_limits", "sensor", "events",
-                "excitation"});
+                "excitation", "controller", "identifier"});
+  // `controller` and `identifier` are read by the commands that use them.
   sim::Scenario s = base;
   s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
   s.sample_time_s = r.number_or("sample_time_s", s.sample_time_s, 1e-4, 100.0);

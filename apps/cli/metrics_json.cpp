@@ -1,0 +1,46 @@
+#include "cli/metrics_json.hpp"
+
+namespace anpc::cli {
+
+nlohmann::json pose_json(const Pose& p) { return {{"x", p.x()}, {"y", p.y()}, {"theta", p.z()}}; }
+
+nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s) {
+  nlohmann::json statuses;
+  for (auto s : {Status::Ok, Status::MaxIterations, Status::TimeBudget, Status::NonFinite,
+                 Status::InvalidInput}) {
+    statuses[std::string(to_string(s))] = m.status_counts[static_cast<std::size_t>(s)];
+  }
+  return {{"samples", m.samples},
+          {"transient_s", transient_s},
+          {"mse", pose_json(m.mse)},
+          {"max_abs_error_after_transient", pose_json(m.max_abs_error_after_transient)},
+          {"rms_after_transient", pose_json(m.rms_after_transient)},
+          {"max_abs_torque", {{"right", m.max_abs_torque.x()}, {"left", m.max_abs_torque.y()}}},
+          {"control_effort", m.control_effort},
+          {"torque_total_variation", m.torque_total_variation},
+          {"max_position_error_at_samples_after_transient",
+           m.max_position_error_at_samples_after_transient_m},
+          {"max_position_error_between_samples", m.max_position_error_between_samples_m},
+          {"velocity_reversals", m.velocity_reversals},
+          {"compute_time_us",
+           {{"median", m.compute_us_median}, {"p99", m.compute_us_p99}, {"max", m.compute_us_max}}},
+          {"status_counts", statuses}};
+}
+
+io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples) {
+  io::CsvText csv({"t", "x_r", "y_r", "theta_r", "x", "y", "theta", "v", "omega", "tau_r",
+                   "tau_l", "tau_ref_r", "tau_ref_l", "tau_fb_r", "tau_fb_l", "e_x", "e_y",
+                   "e_theta", "x_measured", "y_measured", "theta_measured",
+                   "max_position_error_between", "iterations", "status", "compute_us"});
+  for (const auto& r : samples) {
+    csv.row({r.t_s, r.reference.x(), r.reference.y(), r.reference.z(), r.state.x_m, r.state.y_m,
+             r.state.theta_rad, r.state.v_mps, r.state.omega_radps, r.tau.x(), r.tau.y(),
+             r.tau_ref.x(), r.tau_ref.y(), r.tau_feedback.x(), r.tau_feedback.y(), r.error.x(),
+             r.error.y(), r.error.z(), r.measured.x(), r.measured.y(), r.measured.z(),
+             r.max_position_error_between_m, static_cast<double>(r.iterations),
+             static_cast<double>(static_cast<int>(r.status)), r.compute_us});
+  }
+  return csv;
+}
+
+}  // namespace anpc::cli

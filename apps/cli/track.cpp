@@ -1,0 +1,116 @@
+#include "cli/track.hpp"
+
+#include <iostream>
+#include <memory>
+
+#include "cli/common.hpp"
+#include "cli/controller_spec.hpp"
+#include "cli/metrics_json.hpp"
+#include "cli/run_record.hpp"
+#include "cli/track_options.hpp"
+#include "io/csv.hpp"
+#include "io/error.hpp"
+
+namespace anpc::cli {
+
+namespace {
+struct TrackOptions {
+  ScenarioOptions scenario;
+  ControllerOptions controller;
+  std::optional<double> transient_s;
+};
+
+nlohmann::json spec_json(const ControllerSpec& spec) {
+  nlohmann::json j{{"kind", to_string(spec.kind)}};
+  if (spec.kind == ControllerKind::Anpc) {
+    const auto& a = spec.anpc;
+    j.update({{"predictor", to_string(spec.predictor)},
+              {"feedforward", to_string(spec.feedforward)},
+              {"horizon", a.horizon},
+              {"optimizer", control::to_string(a.optimizer)},
+              {"apply", a.apply == control::ApplyRule::First ? "first" : "last"},
+              {"q", a.q},
+              {"q_theta", a.q_theta},
+              {"r", a.r},
+              {"r_rate", a.r_rate},
+              {"max_iterations", a.max_iterations},
+              {"time_budget_us", a.time_budget_us}});
+  } else if (spec.kind == ControllerKind::Kanayama) {
+    const auto& k = spec.kanayama;
+    j.update({{"k_x_per_s", k.k_x_per_s},
+              {"k_y_per_m2", k.k_y_per_m2},
+              {"k_theta_per_m", k.k_theta_per_m},
+              {"velocity_loop_gain", k.velocity_loop_gain}});
+  } else {
+    const auto& m = spec.linear_mpc;
+    j.update({{"model", m.model == control::MpcModel::Kinematic ? "kinematic"
+                                                                : "velocity-augmented"},
+              {"horizon", m.horizon},
+              {"pose_weight", {m.pose_weight.x(), m.pose_weight.y(), m.pose_weight.z()}},
+              {"velocity_weight", {m.velocity_weight.x(), m.velocity_weight.y()}},
+              {"input_weight", {m.input_weight.x(), m.input_weight.y()}}});
+  }
+  return j;
+}
+}  // namespace
+
+TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_in) {
+  ControllerSpec spec = spec_in;
+  spec.apply_scenario(scenario);
+  if (spec.kind == ControllerKind::Anpc &&
+      (spec.predictor == PredictorKind::Neural || spec.feedforward == FeedforwardKind::Neural)) {
+    throw io::InputError("track: the neural predictor and feedforward are not available yet; "
+                         "use --predictor nominal --feedforward model-inverse");
+  }
+  const auto reference = load_trajectory(scenario);
+  ControllerBundle bundle = build_controller(spec, nullptr, nullptr);
+  const sim::ClosedLoopSettings settings = sim::closed_loop_settings(scenario, *reference);
+  TrackResult result;
+  result.run = sim::run_closed_loop(settings, *reference, *bundle.controller);
+  result.spec = spec;
+  result.controller_json = spec_json(spec);
+  return result;
+}
+
+std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
+  auto options = std::make_shared<TrackOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "track", "Track a reference in closed loop; writes OUT/trajectory.csv, OUT/metrics.json "
+               "and OUT/run.json");
+  options->scenario.add_to(*cmd, "out/track", true);
+  options->controller.add_to(*cmd, true);
+  cmd->add_option("--transient", options->transient_s,
+                  "metrics after the transient start here [s] (overrides the scenario)")
+      ->check(CLI::NonNegativeNumber);
+
+  return [options](const std::vector<std::string>& args) {
+    const TrackOptions& o = *options;
+    sim::Scenario s = o.scenario.resolve(sim::paper_lemniscate());
+    if (o.transient_s) s.transient_s = *o.transient_s;
+    ControllerSpec spec = controller_spec_from(o.scenario.scenario);
+    o.controller.apply_to(spec);
+    const TrackResult result = run_track(s, spec);
+
+    const std::filesystem::path out(o.scenario.out);
+    io::make_output_dir(out);
+    io::write_file_atomically(out / "trajectory.csv", trajectory_csv(result.run.samples).str());
+    nlohmann::json metrics = metrics_to_json(result.run.metrics, s.transient_s);
+    metrics["controller"] = result.controller_json;
+    metrics["scenario"] = s.name;
+    metrics["seed"] = s.seed;
+    write_json(out / "metrics.json", metrics);
+    nlohmann::json record = run_record("track", args, s);
+    record["controller"] = result.controller_json;
+    write_json(out / "run.json", record);
+
+    const auto& m = result.run.metrics;
+    std::cout << "tracked " << s.name << " with " << to_string(spec.kind) << " ("
+              << m.samples << " samples): MSE x " << m.mse.x() << ", y " << m.mse.y()
+              << ", theta " << m.mse.z() << "; RMS after " << s.transient_s << " s: x "
+              << m.rms_after_transient.x() << ", y " << m.rms_after_transient.y() << ", theta "
+              << m.rms_after_transient.z() << "\nwrote " << out.string() << "/{trajectory.csv,"
+              << "metrics.json,run.json}\n";
+  };
+}
+
+}  // namespace anpc::cli

@@ -1,0 +1,62 @@
+#include "cli/track_options.hpp"
+
+namespace anpc::cli {
+
+void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
+  if (with_controller_kind) {
+    app.add_option("--controller", controller, "anpc (default), kanayama or linear-mpc")
+        ->check(CLI::IsMember({"anpc", "kanayama", "linear-mpc"}));
+  }
+  app.add_option("--horizon,-N", horizon, "prediction horizon N of the anpc controller")
+      ->check(CLI::Range(1, 50));
+  app.add_option("--optimizer", optimizer, "paper, gradient or gauss-newton")
+      ->check(CLI::IsMember({"paper", "gradient", "gauss-newton"}));
+  app.add_option("--predictor", predictor, "neural (the identifier) or nominal (true physics)")
+      ->check(CLI::IsMember({"neural", "nominal"}));
+  app.add_option("--feedforward", feedforward, "neural, model-inverse or none")
+      ->check(CLI::IsMember({"neural", "model-inverse", "none"}));
+  app.add_option("--model", model, "identifier model file (model.json from anpc identify)");
+  app.add_option("--q", q, "weight Q on the position errors [1/m^2]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--q-theta", q_theta, "weight on the orientation error [1/rad^2]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--r", r, "weight R on the feedback torques [1/(N m)^2]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--r-rate", r_rate, "weight on the torque rate [1/(N m)^2] (not in the paper)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--apply", apply, "first (receding horizon) or last (literal eq. 75)")
+      ->check(CLI::IsMember({"first", "last"}));
+  app.add_option("--max-iterations", max_iterations, "optimiser iterations per step at most")
+      ->check(CLI::Range(0, 10000));
+  app.add_option("--time-budget-us", time_budget_us, "stop optimising after this long per step")
+      ->check(CLI::NonNegativeNumber);
+}
+
+void ControllerOptions::apply_to(ControllerSpec& spec) const {
+  if (controller) {
+    spec.kind = *controller == "kanayama"     ? ControllerKind::Kanayama
+                : *controller == "linear-mpc" ? ControllerKind::LinearMpc
+                                              : ControllerKind::Anpc;
+  }
+  if (predictor) spec.predictor = *predictor == "neural" ? PredictorKind::Neural : PredictorKind::Nominal;
+  if (feedforward) {
+    spec.feedforward = *feedforward == "neural"          ? FeedforwardKind::Neural
+                       : *feedforward == "model-inverse" ? FeedforwardKind::ModelInverse
+                                                         : FeedforwardKind::None;
+  }
+  if (optimizer) {
+    spec.anpc.optimizer = *optimizer == "paper"      ? control::Optimizer::Paper
+                          : *optimizer == "gradient" ? control::Optimizer::Gradient
+                                                     : control::Optimizer::GaussNewton;
+  }
+  if (apply) spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;
+  if (horizon) spec.anpc.horizon = *horizon;
+  if (max_iterations) spec.anpc.max_iterations = *max_iterations;
+  if (q) spec.anpc.q = *q;
+  if (q_theta) spec.anpc.q_theta = *q_theta;
+  if (r) spec.anpc.r = *r;
+  if (r_rate) spec.anpc.r_rate = *r_rate;
+  if (time_budget_us) spec.anpc.time_budget_us = *time_budget_us;
+}
+
+}  // namespace anpc::cli

@@ -1,0 +1,23 @@
+#pragma once
+// The controller flags shared by `track`, `compare` and `sweep`.
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "cli/controller_spec.hpp"
+
+namespace anpc::cli {
+
+struct ControllerOptions {
+  std::optional<std::string> controller, predictor, feedforward, optimizer, apply;
+  std::optional<int> horizon, max_iterations;
+  std::optional<double> q, q_theta, r, r_rate, time_budget_us;
+  std::string model;  ///< identifier model file for the neural predictor
+
+  void add_to(CLI::App& app, bool with_controller_kind);
+  /// The scenario's controller section with these flags on top.
+  void apply_to(ControllerSpec& spec) const;
+};
+
+}  // namespace anpc::cli
