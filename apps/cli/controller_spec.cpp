@@ -58,7 +58,8 @@ constexpr double kBig = 1e12;
 void ControllerSpec::read(const io::YamlReader& r) {
   r.allow_only({"kind", "predictor", "feedforward", "horizon", "optimizer", "q", "q_theta", "r",
                 "r_rate", "max_iterations", "tolerance", "paper_learning_rate", "apply",
-                "time_budget_us", "warm_start", "kanayama", "linear_mpc"});
+                "time_budget_us", "warm_start", "adapt", "kanayama", "linear_mpc"});
+  adapt = r.boolean("adapt").value_or(adapt);
   kind = choose(r, "kind", kind,
                 {std::pair{"anpc", ControllerKind::Anpc},
                  std::pair{"kanayama", ControllerKind::Kanayama},

@@ -29,6 +29,7 @@ struct ControllerSpec {
   ControllerKind kind = ControllerKind::Anpc;
   PredictorKind predictor = PredictorKind::Nominal;
   FeedforwardKind feedforward = FeedforwardKind::ModelInverse;
+  bool adapt = true;  ///< online adaptation of the neural identifier
   control::PredictiveSettings anpc;
   control::KanayamaSettings kanayama;
   control::LinearMpcSettings linear_mpc;

@@ -3,6 +3,9 @@
 #include <iostream>
 #include <memory>
 
+#include "anpc/ident/data.hpp"
+#include "anpc/ident/identifier.hpp"
+#include "anpc/ident/training.hpp"
 #include "cli/common.hpp"
 #include "cli/controller_spec.hpp"
 #include "cli/metrics_json.hpp"
@@ -10,6 +13,7 @@
 #include "cli/track_options.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/model_json.hpp"
 
 namespace anpc::cli {
 
@@ -26,6 +30,7 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
     const auto& a = spec.anpc;
     j.update({{"predictor", to_string(spec.predictor)},
               {"feedforward", to_string(spec.feedforward)},
+              {"adapt", spec.adapt},
               {"horizon", a.horizon},
               {"optimizer", control::to_string(a.optimizer)},
               {"apply", a.apply == control::ApplyRule::First ? "first" : "last"},
@@ -54,16 +59,40 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
 }
 }  // namespace
 
-TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_in) {
+ident::IdentifierModel default_identifier(const sim::Scenario& scenario) {
+  ident::DataSettings data;
+  data.samples = 1000;
+  data.sample_time_s = scenario.sample_time_s;
+  data.seed = scenario.seed;
+  data.robot = scenario.robot;
+  data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
+  data.robot.events.clear();
+  data.sensor = scenario.sensor;
+  const ident::IdentificationData training = ident::generate_data(data);
+  data.seed = ident::validation_seed(scenario.seed);
+  const ident::IdentificationData validation = ident::generate_data(data);
+  ident::TrainingSettings settings;
+  settings.seed = scenario.seed;
+  return ident::train(training, validation, settings).model;
+}
+
+TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_in,
+                      const std::optional<ident::IdentifierModel>& model) {
   ControllerSpec spec = spec_in;
   spec.apply_scenario(scenario);
-  if (spec.kind == ControllerKind::Anpc &&
-      (spec.predictor == PredictorKind::Neural || spec.feedforward == FeedforwardKind::Neural)) {
-    throw io::InputError("track: the neural predictor and feedforward are not available yet; "
-                         "use --predictor nominal --feedforward model-inverse");
+  if (spec.kind == ControllerKind::Anpc && spec.feedforward == FeedforwardKind::Neural) {
+    throw io::InputError("track: the neural feedforward is not available yet; use "
+                         "--feedforward model-inverse or none");
   }
   const auto reference = load_trajectory(scenario);
-  ControllerBundle bundle = build_controller(spec, nullptr, nullptr);
+  std::unique_ptr<control::Predictor> neural;
+  if (spec.kind == ControllerKind::Anpc && spec.predictor == PredictorKind::Neural) {
+    ident::AdaptationSettings adaptation;
+    adaptation.enabled = spec.adapt;
+    neural = std::make_unique<ident::PostureIdentifier>(
+        model ? *model : default_identifier(scenario), adaptation);
+  }
+  ControllerBundle bundle = build_controller(spec, std::move(neural), nullptr);
   const sim::ClosedLoopSettings settings = sim::closed_loop_settings(scenario, *reference);
   TrackResult result;
   result.run = sim::run_closed_loop(settings, *reference, *bundle.controller);
@@ -89,7 +118,9 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     if (o.transient_s) s.transient_s = *o.transient_s;
     ControllerSpec spec = controller_spec_from(o.scenario.scenario);
     o.controller.apply_to(spec);
-    const TrackResult result = run_track(s, spec);
+    std::optional<ident::IdentifierModel> model;
+    if (!o.controller.model.empty()) model = io::load_model(o.controller.model);
+    const TrackResult result = run_track(s, spec, model);
 
     const std::filesystem::path out(o.scenario.out);
     io::make_output_dir(out);

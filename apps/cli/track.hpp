@@ -6,6 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
+#include "anpc/ident/model.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "cli/controller_spec.hpp"
@@ -23,5 +26,12 @@ struct TrackResult {
 
 /// One closed-loop run of a scenario with a controller: what `track`, `compare`, `sweep` and
 /// `reproduce` all do, so that their numbers agree.
-[[nodiscard]] TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec);
+/// The neural predictor uses `model`, or trains one with the defaults on the scenario's robot
+/// (without its disturbance and events) when it is empty.
+[[nodiscard]] TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
+                                    const std::optional<ident::IdentifierModel>& model = {});
+
+/// The identifier `track` trains when it is given no model: 1000 samples, the default form and
+/// optimiser, seeded by the scenario's seed.
+[[nodiscard]] ident::IdentifierModel default_identifier(const sim::Scenario& scenario);
 }  // namespace anpc::cli

@@ -15,6 +15,7 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
       ->check(CLI::IsMember({"neural", "nominal"}));
   app.add_option("--feedforward", feedforward, "neural, model-inverse or none")
       ->check(CLI::IsMember({"neural", "model-inverse", "none"}));
+  app.add_option("--adapt", adapt, "online adaptation of the neural identifier (true/false)");
   app.add_option("--model", model, "identifier model file (model.json from anpc identify)");
   app.add_option("--q", q, "weight Q on the position errors [1/m^2]")
       ->check(CLI::NonNegativeNumber);
@@ -50,6 +51,7 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
                                                      : control::Optimizer::GaussNewton;
   }
   if (apply) spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;
+  if (adapt) spec.adapt = *adapt;
   if (horizon) spec.anpc.horizon = *horizon;
   if (max_iterations) spec.anpc.max_iterations = *max_iterations;
   if (q) spec.anpc.q = *q;

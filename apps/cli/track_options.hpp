@@ -13,6 +13,7 @@ struct ControllerOptions {
   std::optional<std::string> controller, predictor, feedforward, optimizer, apply;
   std::optional<int> horizon, max_iterations;
   std::optional<double> q, q_theta, r, r_rate, time_budget_us;
+  std::optional<bool> adapt;
   std::string model;  ///< identifier model file for the neural predictor
 
   void add_to(CLI::App& app, bool with_controller_kind);

@@ -113,8 +113,11 @@ Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transie
         m.max_position_error_between_samples_m =
             std::max(m.max_position_error_between_samples_m, r.max_position_error_between_m);
       }
+      // A reversal is a change of the direction of travel: v crossing from above +eps to below
+      // -eps or back (eps = 1 mm/s, so that stopping at a corner is not counted).
+      constexpr double kReversalThreshold_mps = 1e-3;
       const double v = r.state.v_mps;
-      const double sign = v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
+      const double sign = v > kReversalThreshold_mps ? 1.0 : (v < -kReversalThreshold_mps ? -1.0 : 0.0);
       if (sign != 0.0) {
         if (last_v_sign != 0.0 && sign != last_v_sign) ++m.velocity_reversals;
         last_v_sign = sign;

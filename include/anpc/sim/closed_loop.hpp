@@ -49,7 +49,7 @@ struct Metrics {
   double torque_total_variation = 0.0;         ///< sum of |tau(k+1) - tau(k)| over both wheels
   double max_position_error_at_samples_after_transient_m = 0.0;
   double max_position_error_between_samples_m = 0.0;  ///< after the transient
-  int velocity_reversals = 0;                  ///< sign changes of v after the transient
+  int velocity_reversals = 0;  ///< direction changes of v (beyond +/-1 mm/s) after the transient
   std::array<int, 5> status_counts{};          ///< indexed by Status
   double compute_us_median = 0.0, compute_us_p99 = 0.0, compute_us_max = 0.0;
   int samples = 0;
