@@ -12,6 +12,13 @@ void AdaptationSettings::validate() const {
   if (!(std::isfinite(gradient_clip) && gradient_clip > 0.0)) {
     throw std::invalid_argument("adaptation: gradient_clip must be finite and > 0");
   }
+  if (!(forgetting > 0.0 && forgetting <= 1.0)) {
+    throw std::invalid_argument("adaptation: forgetting must be in (0, 1]");
+  }
+  if (!(std::isfinite(initial_covariance) && initial_covariance > 0.0) ||
+      !(std::isfinite(max_covariance_trace) && max_covariance_trace > 0.0)) {
+    throw std::invalid_argument("adaptation: covariances must be finite and > 0");
+  }
 }
 
 PostureIdentifier::PostureIdentifier(IdentifierModel model, AdaptationSettings adaptation)
@@ -42,11 +49,18 @@ PostureIdentifier::PostureIdentifier(IdentifierModel model, AdaptationSettings a
   d_context_ = Eigen::VectorXd::Zero(nh);
   zero_context_ = Eigen::VectorXd::Zero(nh);
   d_output_ = Eigen::VectorXd::Zero(kOutputs);
+  const Eigen::Index features = nh + 1 + (model_.network.topology().direct_input_output ? ni : 0);
+  covariance_ = adaptation_.initial_covariance * Eigen::MatrixXd::Identity(features, features);
+  regressor_ = Eigen::VectorXd::Zero(features);
+  gain_ = regressor_;
+  covariance_regressor_ = regressor_;
 }
 
 void PostureIdentifier::set_adaptation(const AdaptationSettings& adaptation) {
   adaptation.validate();
   adaptation_ = adaptation;
+  covariance_.setIdentity();
+  covariance_ *= adaptation_.initial_covariance;
 }
 
 void PostureIdentifier::reset(const Pose& initial) {
@@ -145,7 +159,13 @@ void PostureIdentifier::observe(const Pose& measured, const Torques& last_applie
   status_ = z_next_.allFinite() ? Status::Ok : Status::NonFinite;
   if (status_ == Status::Ok) {
     last_error_ = pose_error(measured, last_prediction_).squaredNorm();
-    if (adaptation_.enabled) adapt(target);
+    if (adaptation_.enabled) {
+      if (adaptation_.method == AdaptationSettings::Method::Gradient) {
+        adapt(target);
+      } else {
+        adapt_recursive_least_squares(target);
+      }
+    }
   } else {
     z_next_.setZero();  // start the recurrence over from the measurement
     last_error_ = 0.0;
@@ -170,6 +190,30 @@ void PostureIdentifier::adapt(const Eigen::Vector3d& target_raw) noexcept {
   if (!std::isfinite(norm)) return;
   const double clip = norm > adaptation_.gradient_clip ? adaptation_.gradient_clip / norm : 1.0;
   model_.network.mutable_parameters() -= (adaptation_.learning_rate * clip) * gradient_;
+}
+
+// Recursive least squares with forgetting on the output layer: O = [W Wb D] (h, 1, G) is linear
+// in those weights, with one regressor for the three outputs, so one covariance serves them all.
+void PostureIdentifier::adapt_recursive_least_squares(const Eigen::Vector3d& target_raw) noexcept {
+  nn::ElmanNetwork& net = model_.network;
+  const Scaling& sc = model_.scaling;
+  const Eigen::Index nh = net.hidden();
+  const bool direct = net.topology().direct_input_output;
+  regressor_.head(nh) = hidden_;
+  regressor_[nh] = 1.0;
+  if (direct) regressor_.tail(net.inputs()) = input_;
+  d_output_ = (target_raw - sc.output_offset).cwiseQuotient(sc.output_scale) - output_;  // error
+  const double lambda =
+      covariance_.trace() > adaptation_.max_covariance_trace ? 1.0 : adaptation_.forgetting;
+  covariance_regressor_.noalias() = covariance_ * regressor_;
+  const double denominator = lambda + regressor_.dot(covariance_regressor_);
+  if (!(denominator > 0.0) || !d_output_.allFinite()) return;
+  gain_ = covariance_regressor_ / denominator;
+  net.W().noalias() += d_output_ * gain_.head(nh).transpose();
+  net.Wb() += d_output_ * gain_[nh];
+  if (direct) net.D().noalias() += d_output_ * gain_.tail(net.inputs()).transpose();
+  covariance_.noalias() -= gain_ * covariance_regressor_.transpose();
+  covariance_ /= lambda;
 }
 
 }  // namespace anpc::ident

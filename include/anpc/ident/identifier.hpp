@@ -22,11 +22,23 @@
 
 namespace anpc::ident {
 
+/// Online adaptation, one update per observe from the newest measured pose (series-parallel).
+///   Gradient: one gradient step on 1/2 |O - O*|^2 (scaled) w.r.t. every weight, the paper's
+///             online training. Slow here: the loss is badly conditioned (the torque-sum input that
+///             carries the mass is small next to the others), see docs/identification.md.
+///   RecursiveLeastSquares (default): recursive least squares with forgetting on the output layer
+///             (W, Wb, D), which enters the outputs linearly: the same one-step error, minimised
+///             with its own curvature instead of a fixed step. The first layer is held.
 struct AdaptationSettings {
-  bool enabled = false;         ///< the issue's `adapt`: one gradient step per observe
-  double learning_rate = 0.02;  ///< on the scaled one-step loss 1/2 |O - O*|^2
-  double gradient_clip = 1.0;   ///< norm limit of each step's gradient
-  void validate() const;        ///< throws std::invalid_argument
+  enum class Method { Gradient, RecursiveLeastSquares };
+  bool enabled = false;  ///< the issue's `adapt`
+  Method method = Method::RecursiveLeastSquares;
+  double learning_rate = 0.02;        ///< Gradient: step on the scaled one-step loss
+  double gradient_clip = 1.0;         ///< Gradient: norm limit of each step's gradient
+  double forgetting = 0.98;           ///< RLS: weight of the past per sample, in (0, 1]
+  double initial_covariance = 0.1;    ///< RLS: P(0) = this * I (trust in the offline weights)
+  double max_covariance_trace = 1e3;  ///< RLS: no forgetting above this (no wind-up)
+  void validate() const;              ///< throws std::invalid_argument
 };
 
 class PostureIdentifier final : public control::Predictor {
@@ -62,6 +74,7 @@ class PostureIdentifier final : public control::Predictor {
 
  private:
   void adapt(const Eigen::Vector3d& target_raw) noexcept;
+  void adapt_recursive_least_squares(const Eigen::Vector3d& target_raw) noexcept;
 
   IdentifierModel model_;
   AdaptationSettings adaptation_;
@@ -77,6 +90,8 @@ class PostureIdentifier final : public control::Predictor {
   mutable nn::ElmanStepJacobians jacobians_;
   mutable Eigen::MatrixXd d_output_d_state_;  // do(k)/dz, raw [3 x n]
   Eigen::VectorXd z_next_, gradient_, d_input_, d_context_, zero_context_, d_output_;
+  Eigen::MatrixXd covariance_;  // RLS P over the regressor (h, 1, G) [f x f]
+  Eigen::VectorXd regressor_, gain_, covariance_regressor_;
 };
 
 }  // namespace anpc::ident

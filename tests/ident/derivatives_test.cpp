@@ -1,0 +1,144 @@
+// Every analytic derivative of the identifier against central finite differences (the shared
+// helper): the pose composition, the predictor's step Jacobians, the BPTT gradients of the
+// series-parallel and parallel losses, and the forward sensitivities of Levenberg-Marquardt.
+#include <gtest/gtest.h>
+
+#include <tuple>
+
+#include "anpc/ident/identifier.hpp"
+#include "anpc/ident/rollout.hpp"
+#include "anpc/ident/sensitivity.hpp"
+#include "anpc_test/finite_difference.hpp"
+#include "test_models.hpp"
+
+namespace {
+using namespace anpc;
+using namespace anpc::ident;
+using anpc_test::check_jacobian;
+
+using Case = std::tuple<ModelForm, IncrementCoordinates>;
+class Derivatives : public ::testing::TestWithParam<Case> {
+ protected:
+  [[nodiscard]] ModelForm form() const { return std::get<0>(GetParam()); }
+  [[nodiscard]] IncrementCoordinates coordinates() const { return std::get<1>(GetParam()); }
+};
+
+TEST_P(Derivatives, PoseCompositionJacobians) {
+  const Eigen::Vector3d o(0.07, -0.004, 0.3);
+  for (double theta : {0.0, 1.1, -2.7}) {
+    Eigen::Matrix<double, 6, 1> x;
+    x << 0.4, -0.2, theta, o;
+    Eigen::Matrix3d d_pose, d_output;
+    (void)next_pose(form(), coordinates(), x.head<3>(), x.tail<3>(), &d_pose, &d_output);
+    Eigen::MatrixXd analytic(3, 6);
+    analytic << d_pose, d_output;
+    EXPECT_TRUE(check_jacobian(
+        [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+          return next_pose(form(), coordinates(), v.head<3>(), v.tail<3>());
+        },
+        x, analytic, 1e-7, 1e-9));
+  }
+}
+
+TEST_P(Derivatives, IncrementEncodingInvertsTheComposition) {
+  const Pose q(0.3, 0.9, 2.0);
+  const Eigen::Vector3d o(0.11, 0.003, -0.25);
+  const Pose next = next_pose(ModelForm::Increment, coordinates(), q, o);
+  EXPECT_LT((encode_increment(coordinates(), q, next) - o).norm(), 1e-14);
+}
+
+TEST_P(Derivatives, PredictorStepJacobians) {
+  const PostureIdentifier id(anpc_test::random_model(form(), coordinates(), 7));
+  const int n = id.state_size();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd x(n + 2);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = u(rng);
+    x.tail<2>() *= 0.2;  // torques [N m]
+    Eigen::VectorXd z_next(n);
+    Eigen::MatrixXd d_state(n, n), d_tau(n, 2);
+    id.step(x.head(n), x.tail<2>(), z_next, &d_state, &d_tau);
+    Eigen::MatrixXd analytic(n, n + 2);
+    analytic << d_state, d_tau;
+    EXPECT_TRUE(check_jacobian(
+        [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+          Eigen::VectorXd out(n);
+          id.step(v.head(n), v.tail<2>(), out, nullptr, nullptr);
+          return out;
+        },
+        x, analytic, 1e-6, 1e-8));
+    // The step without Jacobians gives the same state, and z_next may alias z.
+    Eigen::VectorXd z = x.head(n);
+    id.step(z, x.tail<2>(), z, nullptr, nullptr);
+    EXPECT_EQ(z, z_next);
+  }
+}
+
+TEST_P(Derivatives, BpttGradientsOfBothConfigurations) {
+  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 5, 3);
+  const PreparedSet set = prepare(anpc_test::small_data(24), form(), coordinates());
+  RolloutSettings rs;
+  rs.pose_weights = {1.0, 2.0, 0.5};
+  rs.parallel_output_weight = 0.3;
+  Rollout rollout(model, 24, rs);
+  Eigen::VectorXd context = Eigen::VectorXd::Constant(3, 0.2);
+  for (const auto c : {Configuration::SeriesParallel, Configuration::Parallel}) {
+    Eigen::VectorXd gradient;
+    rollout.run(model, set, 4, 16, c, context, &gradient);
+    EXPECT_TRUE(check_jacobian(
+        [&](const Eigen::VectorXd& w) -> Eigen::VectorXd {
+          IdentifierModel m = model;
+          m.network.set_parameters(w);
+          return Eigen::VectorXd::Constant(1, rollout.run(m, set, 4, 16, c, context));
+        },
+        model.network.parameters(), gradient.transpose(), 1e-5, 1e-9))
+        << (c == Configuration::Parallel ? "parallel" : "series-parallel");
+  }
+}
+
+TEST_P(Derivatives, SensitivityJacobianOfTheResiduals) {
+  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 9, 3);
+  const PreparedSet set = prepare(anpc_test::small_data(20), form(), coordinates());
+  for (const auto c : {Configuration::SeriesParallel, Configuration::Parallel}) {
+    Eigen::VectorXd r;
+    Eigen::MatrixXd jacobian;
+    residuals(model, set, c, 8, {1.0, 1.0, 4.0}, r, &jacobian);
+    EXPECT_TRUE(check_jacobian(
+        [&](const Eigen::VectorXd& w) -> Eigen::VectorXd {
+          IdentifierModel m = model;
+          m.network.set_parameters(w);
+          Eigen::VectorXd out;
+          residuals(m, set, c, 8, {1.0, 1.0, 4.0}, out, nullptr);
+          return out;
+        },
+        model.network.parameters(), jacobian, 1e-5, 1e-9))
+        << (c == Configuration::Parallel ? "parallel" : "series-parallel");
+  }
+}
+
+TEST(Residuals, SeriesParallelCostIsTheRolloutLoss) {
+  const IdentifierModel model =
+      anpc_test::random_model(ModelForm::Increment, IncrementCoordinates::Arc, 2, 3);
+  const PreparedSet set =
+      prepare(anpc_test::small_data(30), ModelForm::Increment, IncrementCoordinates::Arc);
+  Rollout rollout(model, 30);
+  Eigen::VectorXd r;
+  residuals(model, set, Configuration::SeriesParallel, 30, Eigen::Vector3d::Ones(), r, nullptr);
+  EXPECT_NEAR(
+      0.5 * r.squaredNorm(),
+      rollout.run(model, set, 0, 30, Configuration::SeriesParallel, Eigen::VectorXd::Zero(3)),
+      1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Forms, Derivatives,
+                         ::testing::Values(Case{ModelForm::Paper, IncrementCoordinates::Arc},
+                                           Case{ModelForm::Increment, IncrementCoordinates::Arc},
+                                           Case{ModelForm::Increment,
+                                                IncrementCoordinates::RobotFrame}),
+                         [](const auto& param_info) {
+                           return std::string(to_string(std::get<0>(param_info.param))) + "_" +
+                                  std::string(to_string(std::get<1>(param_info.param)));
+                         });
+
+}  // namespace
