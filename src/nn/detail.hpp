@@ -36,12 +36,18 @@ inline void fill_glorot_uniform(Eigen::Ref<Eigen::MatrixXd> m, Eigen::Index fan_
     for (Eigen::Index i = 0; i < m.rows(); ++i) m(i, j) = rng.symmetric(bound);
 }
 
-/// out += A diag(s) B, without a temporary: one AXPY per (column of B, column of A).
+/// out += A diag(s) B, without a temporary. Plain loops: Eigen's coefficient-based product would
+/// evaluate A diag(s) into a heap temporary, and its blocked kernels cost more than the
+/// arithmetic at the networks' small sizes.
 template <typename A, typename S, typename B>
 void add_scaled_product(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<S>& s,
                         const Eigen::MatrixBase<B>& b, Eigen::Ref<Eigen::MatrixXd> out) {
-  for (Eigen::Index i = 0; i < b.cols(); ++i)
-    for (Eigen::Index j = 0; j < a.cols(); ++j) out.col(i).noalias() += (s[j] * b(j, i)) * a.col(j);
+  for (Eigen::Index i = 0; i < b.cols(); ++i) {
+    for (Eigen::Index j = 0; j < a.cols(); ++j) {
+      const double c = s.coeff(j) * b.coeff(j, i);
+      for (Eigen::Index k = 0; k < a.rows(); ++k) out.coeffRef(k, i) += c * a.coeff(k, j);
+    }
+  }
 }
 
 }  // namespace anpc::nn::detail

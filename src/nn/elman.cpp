@@ -106,13 +106,14 @@ void ElmanNetwork::forward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
                                 const Eigen::Ref<const Eigen::VectorXd>& context,
                                 Eigen::Ref<Eigen::VectorXd> hidden,
                                 Eigen::Ref<Eigen::VectorXd> output) const noexcept {
-  hidden.noalias() = VH() * input;
-  hidden.noalias() += VC() * context;
-  hidden += Vb();
+  // Coefficient-based products: for these small sizes they beat the blocked kernels.
+  hidden.noalias() = VH().lazyProduct(input) + VC().lazyProduct(context) + Vb();
   hidden = bipolar_sigmoid(hidden.array()).matrix();
-  output.noalias() = W() * hidden;
-  output += Wb();
-  if (topology_.direct_input_output) output.noalias() += D() * input;
+  if (topology_.direct_input_output) {
+    output.noalias() = W().lazyProduct(hidden) + D().lazyProduct(input) + Wb();
+  } else {
+    output.noalias() = W().lazyProduct(hidden) + Wb();
+  }
 }
 
 // Eq. 12.

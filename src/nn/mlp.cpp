@@ -53,12 +53,14 @@ void Mlp::set_parameters(const Eigen::Ref<const Eigen::VectorXd>& parameters) {
 void Mlp::forward(const Eigen::Ref<const Eigen::VectorXd>& input,
                   Eigen::Ref<Eigen::VectorXd> hidden,
                   Eigen::Ref<Eigen::VectorXd> output) const noexcept {
-  hidden.noalias() = V() * input;
-  hidden += Vb();
+  // Coefficient-based products: for these small sizes they beat the blocked kernels.
+  hidden.noalias() = V().lazyProduct(input) + Vb();
   hidden = bipolar_sigmoid(hidden.array()).matrix();
-  output.noalias() = W() * hidden;
-  output += Wb();
-  if (topology_.direct_input_output) output.noalias() += D() * input;
+  if (topology_.direct_input_output) {
+    output.noalias() = W().lazyProduct(hidden) + D().lazyProduct(input) + Wb();
+  } else {
+    output.noalias() = W().lazyProduct(hidden) + Wb();
+  }
 }
 
 void Mlp::d_output_d_input(const Eigen::Ref<const Eigen::VectorXd>& hidden,
