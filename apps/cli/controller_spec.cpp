@@ -29,11 +29,14 @@ std::string_view to_string(FeedforwardKind k) {
 
 ControllerSpec default_controller_spec() {
   ControllerSpec spec;
+  // From the sweep of docs/control.md: smooth (no reversals, no ripple between samples) on both
+  // of the paper's cases at N = 1 and N = 5, and below the paper's MSE in all twelve figures.
   spec.anpc.horizon = 5;
-  spec.anpc.q = 1.0;
+  spec.anpc.tail_steps = 2;
+  spec.anpc.q = 100.0;
   spec.anpc.q_theta = 1.0;
-  spec.anpc.r = 1.0;
-  spec.anpc.r_rate = 0.0;
+  spec.anpc.r = 0.1;
+  spec.anpc.r_rate = 1.0;
   spec.anpc.optimizer = control::Optimizer::GaussNewton;
   spec.anpc.max_iterations = 20;
   return spec;
@@ -56,7 +59,7 @@ constexpr double kBig = 1e12;
 }  // namespace
 
 void ControllerSpec::read(const io::YamlReader& r) {
-  r.allow_only({"kind", "predictor", "feedforward", "horizon", "optimizer", "q", "q_theta", "r",
+  r.allow_only({"kind", "predictor", "feedforward", "horizon", "tail_steps", "optimizer", "q", "q_theta", "r",
                 "r_rate", "max_iterations", "tolerance", "paper_learning_rate", "apply",
                 "time_budget_us", "warm_start", "adapt", "kanayama", "linear_mpc"});
   adapt = r.boolean("adapt").value_or(adapt);
@@ -72,6 +75,7 @@ void ControllerSpec::read(const io::YamlReader& r) {
                         std::pair{"model-inverse", FeedforwardKind::ModelInverse},
                         std::pair{"none", FeedforwardKind::None}});
   anpc.horizon = static_cast<int>(r.integer("horizon", 1, 50).value_or(anpc.horizon));
+  anpc.tail_steps = static_cast<int>(r.integer("tail_steps", 0, 50).value_or(anpc.tail_steps));
   anpc.optimizer = choose(r, "optimizer", anpc.optimizer,
                           {std::pair{"paper", control::Optimizer::Paper},
                            std::pair{"gradient", control::Optimizer::Gradient},

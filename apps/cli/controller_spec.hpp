@@ -27,7 +27,7 @@ enum class FeedforwardKind { Neural, ModelInverse, None };
 
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::Anpc;
-  PredictorKind predictor = PredictorKind::Nominal;
+  PredictorKind predictor = PredictorKind::Neural;
   FeedforwardKind feedforward = FeedforwardKind::ModelInverse;
   bool adapt = true;  ///< online adaptation of the neural identifier
   control::PredictiveSettings anpc;

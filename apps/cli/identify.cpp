@@ -106,7 +106,8 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
       ->capture_default_str();
   cmd->add_option("--seed", o.seed,
                   "seed of the training data and the weights (overrides the "
-                  "scenario); the validation set uses another seed");
+                  "scenario); the validation set uses another seed")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--disturbance", o.disturbance, "none (default) or paper")
       ->check(CLI::IsMember({"none", "paper"}));
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();

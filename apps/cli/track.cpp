@@ -32,6 +32,7 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
               {"feedforward", to_string(spec.feedforward)},
               {"adapt", spec.adapt},
               {"horizon", a.horizon},
+              {"tail_steps", a.tail_steps},
               {"optimizer", control::to_string(a.optimizer)},
               {"apply", a.apply == control::ApplyRule::First ? "first" : "last"},
               {"q", a.q},

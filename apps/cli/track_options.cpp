@@ -9,6 +9,8 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
   }
   app.add_option("--horizon,-N", horizon, "prediction horizon N of the anpc controller")
       ->check(CLI::Range(1, 50));
+  app.add_option("--tail", tail_steps, "samples judged past the horizon with tau' = 0")
+      ->check(CLI::Range(0, 50));
   app.add_option("--optimizer", optimizer, "paper, gradient or gauss-newton")
       ->check(CLI::IsMember({"paper", "gradient", "gauss-newton"}));
   app.add_option("--predictor", predictor, "neural (the identifier) or nominal (true physics)")
@@ -53,6 +55,7 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
   if (apply) spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;
   if (adapt) spec.adapt = *adapt;
   if (horizon) spec.anpc.horizon = *horizon;
+  if (tail_steps) spec.anpc.tail_steps = *tail_steps;
   if (max_iterations) spec.anpc.max_iterations = *max_iterations;
   if (q) spec.anpc.q = *q;
   if (q_theta) spec.anpc.q_theta = *q_theta;

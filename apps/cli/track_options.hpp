@@ -11,7 +11,7 @@ namespace anpc::cli {
 
 struct ControllerOptions {
   std::optional<std::string> controller, predictor, feedforward, optimizer, apply;
-  std::optional<int> horizon, max_iterations;
+  std::optional<int> horizon, tail_steps, max_iterations;
   std::optional<double> q, q_theta, r, r_rate, time_budget_us;
   std::optional<bool> adapt;
   std::string model;  ///< identifier model file for the neural predictor

@@ -26,6 +26,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void PredictiveSettings::validate() const {
   require(horizon >= 1 && horizon <= 50, "horizon must be in [1, 50]");
+  require(tail_steps >= 0 && tail_steps <= 50, "tail_steps must be in [0, 50]");
   require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s must be positive");
   require(std::isfinite(q) && q >= 0, "q must be finite and >= 0");
   require(std::isfinite(q_theta) && q_theta >= 0, "q_theta must be finite and >= 0");
@@ -45,24 +46,25 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
     : settings_(settings), predictor_(predictor), feedforward_(feedforward) {
   settings_.validate();
   const int n = settings_.horizon;
+  const int p = prediction_steps();
   nz_ = predictor_.state_size();
   require(nz_ >= 3, "the predictor's state must start with the pose");
   nu_ = 2 * n;
-  nr_ = 3 * n + 2 * nu_;  // pose errors, effort, rate
+  nr_ = 3 * p + 2 * nu_;  // pose errors, effort, rate
   sq_q_ = std::sqrt(settings_.q);
   sq_q_theta_ = std::sqrt(settings_.q_theta);
   sq_r_ = std::sqrt(settings_.r);
   sq_r_rate_ = std::sqrt(settings_.r_rate);
 
   z0_.setZero(nz_);
-  states_.setZero(nz_, n + 1);
-  a_.assign(static_cast<std::size_t>(n), Eigen::MatrixXd::Zero(nz_, nz_));
-  b_.assign(static_cast<std::size_t>(n), Eigen::MatrixXd::Zero(nz_, 2));
+  states_.setZero(nz_, p + 1);
+  a_.assign(static_cast<std::size_t>(p), Eigen::MatrixXd::Zero(nz_, nz_));
+  b_.assign(static_cast<std::size_t>(p), Eigen::MatrixXd::Zero(nz_, 2));
   sensitivity_.setZero(nz_, nu_);
   sensitivity_next_.setZero(nz_, nu_);
   z_next_.setZero(nz_);
-  tau_ref_.assign(static_cast<std::size_t>(n), Torques::Zero());
-  reference_.assign(static_cast<std::size_t>(n) + 1, Pose::Zero());
+  tau_ref_.assign(static_cast<std::size_t>(p), Torques::Zero());
+  reference_.assign(static_cast<std::size_t>(p) + 1, Pose::Zero());
   u_.setZero(nu_);
   u_trial_.setZero(nu_);
   u_best_.setZero(nu_);
@@ -101,7 +103,9 @@ void PredictiveController::prepare(const ControlInput& input) {
   predictor_.observe(input.measured_pose, input.last_applied);
   predictor_.current_state(z0_);
   feedforward_.reference_torques(input, tau_ref_);
-  for (int i = 0; i <= n; ++i) reference_[static_cast<std::size_t>(i)] = input.reference[i];
+  for (int i = 0; i <= prediction_steps(); ++i) {
+    reference_[static_cast<std::size_t>(i)] = input.reference[i];
+  }
   last_applied_ = input.last_applied;
   // The 2 pi k that wraps the present orientation error into (-pi, pi]: the predicted errors
   // are measured from the same branch, so that the cost has no jump inside the optimiser.
@@ -127,14 +131,17 @@ void PredictiveController::prepare(const ControlInput& input) {
 
 double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with_jacobian) {
   const int n = settings_.horizon;
+  const int steps = prediction_steps();
   states_.col(0) = z0_;
   if (with_jacobian) {
     sensitivity_.setZero();
     jacobian_.setZero();
   }
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < steps; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Torques tau = tau_ref_[k] + u.segment<2>(2 * i);
+    // Past the horizon (the tail) the corrections are zero: the tail only judges the state the
+    // horizon leaves the robot in.
+    const Torques tau = i < n ? Torques(tau_ref_[k] + u.segment<2>(2 * i)) : tau_ref_[k];
     predictor_.step(states_.col(i), tau, z_next_, with_jacobian ? &a_[k] : nullptr,
                     with_jacobian ? &b_[k] : nullptr);
     states_.col(i + 1) = z_next_;
@@ -145,15 +152,15 @@ double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with
     residuals_[3 * i + 2] = sq_q_theta_ * (ref.z() - z_next_[2] - theta_branch_);
     if (with_jacobian) {
       // d z_{i+1} / d u = A_i d z_i / d u + B_i E_i; only the first 2(i+1) columns are nonzero.
-      const int cols = 2 * (i + 1);
+      const int cols = std::min(2 * (i + 1), nu_);
       sensitivity_next_.leftCols(cols).noalias() = a_[k] * sensitivity_.leftCols(cols);
-      sensitivity_next_.middleCols<2>(2 * i) += b_[k];
+      if (i < n) sensitivity_next_.middleCols<2>(2 * i) += b_[k];
       sensitivity_.leftCols(cols) = sensitivity_next_.leftCols(cols);
       jacobian_.block(3 * i, 0, 2, cols) = -sq_q_ * sensitivity_.block(0, 0, 2, cols);
       jacobian_.block(3 * i + 2, 0, 1, cols) = -sq_q_theta_ * sensitivity_.block(2, 0, 1, cols);
     }
   }
-  const int effort = 3 * n;
+  const int effort = 3 * steps;
   const int rate = effort + nu_;
   residuals_.segment(effort, nu_) = sq_r_ * u;
   for (int i = 0; i < n; ++i) {
@@ -315,7 +322,7 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   const int n = settings_.horizon;
   output = ControlOutput{};
   const bool reference_ok =
-      input.reference.size() >= static_cast<std::size_t>(n) + 2 &&
+      input.reference.size() >= static_cast<std::size_t>(prediction_steps()) + 2 &&
       std::all_of(input.reference.begin(), input.reference.end(),
                   [](const Pose& p) { return p.allFinite(); });
   if (!reference_ok || !input.measured_pose.allFinite() || !input.last_applied.allFinite() ||

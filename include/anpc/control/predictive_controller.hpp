@@ -32,6 +32,10 @@ enum class ApplyRule { First, Last };
 
 struct PredictiveSettings {
   int horizon = 5;                ///< N
+  /// Samples predicted past the horizon with zero correction (tau = tau_ref), whose pose errors
+  /// also count: they judge the velocity the horizon leaves the robot with. Not in the paper
+  /// (0 is the paper's cost); docs/control.md measures it.
+  int tail_steps = 0;
   double sample_time_s = 0.5;
   double q = 1.0;                 ///< weight on ex^2 + ey^2 [1/m^2]
   double q_theta = 1.0;           ///< weight on etheta^2 [1/rad^2]
@@ -65,8 +69,11 @@ class PredictiveController final : public Controller {
 
   void reset(const Pose& initial_pose) override;
   Status step(const ControlInput& input, ControlOutput& output) noexcept override;
-  /// The reference window must reach t + (N + 1) Ts (the feedforward looks one sample further).
-  [[nodiscard]] int horizon() const override { return settings_.horizon + 1; }
+  /// The reference window must reach t + (N + tail + 1) Ts (the feedforward looks one sample
+  /// further than the prediction).
+  [[nodiscard]] int horizon() const override { return prediction_steps() + 1; }
+  /// Samples predicted: N + tail_steps.
+  [[nodiscard]] int prediction_steps() const { return settings_.horizon + settings_.tail_steps; }
   [[nodiscard]] std::string_view name() const override { return "anpc"; }
 
   [[nodiscard]] const PredictiveSettings& settings() const { return settings_; }
