@@ -224,7 +224,7 @@ ident::IdentifierModel load_model(const std::string& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw input_error(path, "", std::string("expected JSON: ") + e.what());
   }
   return model_from_json(j, path);
