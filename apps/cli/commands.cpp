@@ -7,6 +7,7 @@
 #include <map>
 
 #include "cli/common.hpp"
+#include "cli/compare.hpp"
 #include "cli/identify.hpp"
 #include "cli/simulate.hpp"
 #include "cli/track.hpp"
@@ -22,6 +23,7 @@ int run(int argc, char** argv) {
   std::map<std::string, std::function<void(const std::vector<std::string>&)>> commands;
   commands["simulate"] = add_simulate(app);
   commands["track"] = add_track(app);
+  commands["compare"] = add_compare(app);
   commands["identify"] = add_identify(app);
 
   try {
