@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The demo: the paper's lemniscate case, results and plots in out/demo.
+# The demo: the paper's lemniscate case at N = 5 with the disturbance, through the neural
+# identifier (trained first, about 2 s); results and figures in out/demo.
 set -euo pipefail
 build=${1:-build}
 out=out/demo
-mkdir -p "$out"
-"$build/anpc" simulate --scenario configs/lemniscate.yaml --prbs --seed 1 --out "$out"
-echo "wrote $out"
+"$build/anpc" track --scenario configs/lemniscate.yaml --horizon 5 --out "$out"
+echo "figures: $out/figures/*.png (and .svg)"

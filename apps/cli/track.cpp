@@ -1,6 +1,8 @@
 #include "cli/track.hpp"
 
+#include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <memory>
 
 #include "anpc/ident/data.hpp"
@@ -9,11 +11,13 @@
 #include "cli/common.hpp"
 #include "cli/controller_spec.hpp"
 #include "cli/metrics_json.hpp"
+#include "cli/paper_figures.hpp"
 #include "cli/run_record.hpp"
 #include "cli/track_options.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/model_json.hpp"
+#include "plot/track_figures.hpp"
 
 namespace anpc::cli {
 
@@ -22,7 +26,14 @@ struct TrackOptions {
   ScenarioOptions scenario;
   ControllerOptions controller;
   std::optional<double> transient_s;
+  bool plots = true;
 };
+
+std::string fixed_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 nlohmann::json spec_json(const ControllerSpec& spec) {
   nlohmann::json j{{"kind", to_string(spec.kind)}};
@@ -112,6 +123,8 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
   cmd->add_option("--transient", options->transient_s,
                   "metrics after the transient start here [s] (overrides the scenario)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--plots,!--no-plots", options->plots,
+                "draw the figures into OUT/figures (gnuplot; default on)");
 
   return [options](const std::vector<std::string>& args) {
     const TrackOptions& o = *options;
@@ -134,14 +147,37 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     nlohmann::json record = run_record("track", args, s);
     record["controller"] = result.controller_json;
     write_json(out / "run.json", record);
+    if (o.plots) {
+      plot::render_all(plot::track_figures(result.run.samples,
+                                           s.name + ", " + std::string(to_string(spec.kind))),
+                       out / "figures");
+    }
 
     const auto& m = result.run.metrics;
-    std::cout << "tracked " << s.name << " with " << to_string(spec.kind) << " ("
-              << m.samples << " samples): MSE x " << m.mse.x() << ", y " << m.mse.y()
-              << ", theta " << m.mse.z() << "; RMS after " << s.transient_s << " s: x "
-              << m.rms_after_transient.x() << ", y " << m.rms_after_transient.y() << ", theta "
-              << m.rms_after_transient.z() << "\nwrote " << out.string() << "/{trajectory.csv,"
-              << "metrics.json,run.json}\n";
+    std::cout << "tracked " << s.name << " with " << to_string(spec.kind);
+    if (spec.kind == ControllerKind::Anpc) {
+      std::cout << " (N = " << spec.anpc.horizon << ", " << to_string(spec.predictor)
+                << " predictor, " << control::to_string(spec.anpc.optimizer) << ")";
+    }
+    std::cout << ", " << m.samples << " samples\n";
+    const auto paper = spec.kind == ControllerKind::Anpc ? paper_mse(s.name, spec.anpc.horizon)
+                                                         : std::nullopt;
+    auto row = [](const char* label, const Pose& p) {
+      std::printf("  %-34s %10.5f %10.5f %10.5f\n", label, p.x(), p.y(), p.z());
+    };
+    std::printf("  %-34s %10s %10s %10s\n", "", "x", "y", "theta");
+    row("MSE, all samples (m^2, rad^2)", m.mse);
+    if (paper) {
+      row("paper's MSE", *paper);
+      row("ratio (ours / paper)", m.mse.cwiseQuotient(*paper));
+    }
+    const std::string after = "RMS after " + fixed_text(s.transient_s) + " s (m, rad)";
+    row(after.c_str(), m.rms_after_transient);
+    row("max |error| after transient", m.max_abs_error_after_transient);
+    std::printf("  control effort %.4g N^2 m^2, velocity reversals %d, step median %.1f us\n",
+                m.control_effort, m.velocity_reversals, m.compute_us_median);
+    std::cout << "wrote " << out.string() << "/{trajectory.csv,metrics.json,run.json"
+              << (o.plots ? ",figures/" : "") << "}\n";
   };
 }
 
