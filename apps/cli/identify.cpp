@@ -25,6 +25,7 @@ struct IdentifyOptions {
   std::string scenario;
   std::string form = "increment";
   std::string optimizer = "lm";
+  std::string coordinates = "arc";
   int samples = 1000;
   int validation_samples = 1000;
   std::optional<std::uint64_t> seed;
@@ -73,6 +74,7 @@ ident::TrainingSettings training_settings(const IdentifyOptions& o, std::uint64_
     throw io::input_error("--optimizer", "", "expected lm, adam or gd, got '" + o.optimizer + "'");
   }
   s.form = *form;
+  s.coordinates = *ident::increment_coordinates_from_string(o.coordinates);
   // The paper's form is the paper's network (no direct connection); the increment form uses D.
   s.direct_input_output = *form == ident::ModelForm::Increment;
   s.least_squares_initialisation = o.optimizer != "gd";
@@ -94,6 +96,9 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
                   "sensor; its disturbance is not used unless --disturbance says so");
   cmd->add_option("--form", o.form, "model form: increment (default) or paper")
       ->check(CLI::IsMember({"paper", "increment"}));
+  cmd->add_option("--coordinates", o.coordinates,
+                  "increment form: arc (default) or robot_frame (docs/identification.md)")
+      ->check(CLI::IsMember({"arc", "robot_frame"}));
   cmd->add_option("--optimizer", o.optimizer,
                   "lm (Levenberg-Marquardt, default), adam, or gd (the paper's gradient descent "
                   "at 0.1 and its schedule)")
