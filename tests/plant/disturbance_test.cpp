@@ -64,6 +64,9 @@ TEST(DisturbanceTerm, IntegralsMatchQuadrature) {
       EXPECT_NEAR(c.term.integral(t), quad_integral(c.term, t, c.kink), 1e-12 * scale);
       EXPECT_NEAR(c.term.double_integral(t), quad_double_integral(c.term, t, c.kink),
                   1e-12 * scale);
+      // The paired evaluation the plant uses gives the same two numbers.
+      EXPECT_NEAR(c.term.integrals(t).x(), c.term.integral(t), 1e-16 * scale);
+      EXPECT_NEAR(c.term.integrals(t).y(), c.term.double_integral(t), 1e-16 * scale);
     }
   }
 }
