@@ -1,0 +1,493 @@
+// The predictive controller's steps against their definitions: the Gauss-Newton residual
+// Jacobian and the exact horizon gradient against finite differences, the paper's gradient
+// (eqs. 55-58) and its one-step Jacobians (eqs. 69-74, computed here by hand from the network's
+// weights), the warm start and the apply rule; then the closed loop on the lemniscate with the
+// nominal model.
+#include "anpc/control/predictive_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "../ident/test_models.hpp"
+#include "anpc/plant/robot.hpp"
+#include "anpc/sim/closed_loop.hpp"
+#include "anpc/sim/scenario.hpp"
+#include "anpc/trajectory/trajectory.hpp"
+#include "anpc_test/eigen_assert.hpp"
+#include "anpc_test/finite_difference.hpp"
+#include "predictive_support.hpp"
+
+namespace {
+using anpc::PlantState;
+using anpc::Pose;
+using anpc::Status;
+using anpc::Torques;
+using anpc::wrap_angle;
+using namespace anpc::control;
+namespace ident = anpc::ident;
+namespace plant = anpc::plant;
+namespace sim = anpc::sim;
+namespace trajectory = anpc::trajectory;
+
+constexpr double kPi = std::numbers::pi;
+
+PredictiveSettings settings_with(int horizon, int tail, double r_rate = 1.0) {
+  PredictiveSettings s;
+  s.horizon = horizon;
+  s.tail_steps = tail;
+  s.q = 100.0;
+  s.q_theta = 1.0;
+  s.r = 0.1;
+  s.r_rate = r_rate;
+  return s;
+}
+
+// The controller mid-run: the robot was at `start` on the lemniscate (off the reference), moved
+// one sample under `first` torques, and the controller is prepared at the pose it reached, so that
+// the predictor's state holds non-zero velocities (and, for the network, a non-zero context).
+struct MidRun {
+  trajectory::Lemniscate reference;
+  std::vector<Pose> window;
+  ControlInput input;
+  Pose start;
+
+  MidRun(PredictiveController& c, double t_s, const Pose& offset, const Torques& first,
+         double heading_turns = 0.0, bool step_last = false)
+      : reference(trajectory::Lemniscate::Settings{}),
+        window(static_cast<std::size_t>(c.horizon()) + 1) {
+    const double ts = c.settings().sample_time_s;
+    start = reference.pose(t_s) + offset;
+    start.z() += 2.0 * kPi * heading_turns;
+    plant::Robot robot{plant::Robot::Settings{}};
+    robot.reset({start.x(), start.y(), start.z(), 0.2, 0.3});
+    c.reset(start);
+    reference.sample(t_s - ts, ts, window);
+    input.t_s = t_s - ts;
+    input.measured_pose = start;
+    input.reference = window;
+    c.prepare(input);
+    const Torques applied = robot.step(first, ts);
+    reference.sample(t_s, ts, window);
+    input.t_s = t_s;
+    input.measured_pose = robot.state().pose();
+    input.last_applied = applied;
+    if (step_last) {
+      ControlOutput out;
+      c.step(input, out);
+    } else {
+      c.prepare(input);
+    }
+  }
+};
+
+Eigen::VectorXd random_corrections(int horizon, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd c(2 * horizon);
+  for (int i = 0; i < horizon; ++i) {
+    const double sum = 0.01 * u(rng), difference = 0.1 * u(rng);
+    c[2 * i] = 0.5 * (sum - difference);
+    c[2 * i + 1] = 0.5 * (sum + difference);
+  }
+  return c;
+}
+
+// Checks residual_jacobian() and horizon_gradient() at u against central differences of
+// residuals() and of the cost.
+void check_horizon_derivatives(PredictiveController& c, const Eigen::VectorXd& u) {
+  c.predict_horizon(u, true);
+  const Eigen::MatrixXd jacobian = c.residual_jacobian();
+  Eigen::VectorXd gradient(u.size());
+  c.horizon_gradient(gradient);
+  EXPECT_TRUE(anpc_test::check_jacobian(
+      [&](const Eigen::VectorXd& v) {
+        c.predict_horizon(v, false);
+        return Eigen::VectorXd(c.residuals());
+      },
+      u, jacobian, 1e-6, 1e-9));
+  const Eigen::VectorXd numeric = anpc_test::central_difference_gradient(
+      [&](const Eigen::VectorXd& v) { return c.predict_horizon(v, false); }, u);
+  EXPECT_TRUE(anpc_test::derivative_matches(gradient, numeric, 1e-6, 1e-9));
+  EXPECT_GT(gradient.norm(), 1e-3);  // not a check of zeros
+}
+
+TEST(PredictiveController, ResidualJacobianAndHorizonGradientMatchFiniteDifferences) {
+  std::mt19937 rng(21);
+  plant::Parameters heavy;
+  heavy.mass_kg = 0.9;
+  for (const int horizon : {1, 3, 5})
+    for (const int tail : {0, 2})
+      for (const bool model_inverse : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << "N " << horizon << " tail " << tail
+                                          << (model_inverse ? " model-inverse" : " zero"));
+        NominalPredictor predictor = anpc_test::nominal_predictor();
+        ZeroFeedforward zero;
+        ModelInverseFeedforward inverse(heavy, 0.5);
+        Feedforward& ff = model_inverse ? static_cast<Feedforward&>(inverse) : zero;
+        PredictiveController c(settings_with(horizon, tail), predictor, ff);
+        MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
+        for (int trial = 0; trial < 3; ++trial) {
+          check_horizon_derivatives(c, random_corrections(horizon, rng));
+        }
+      }
+}
+
+TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
+  std::mt19937 rng(22);
+  for (const auto form : {ident::ModelForm::Increment, ident::ModelForm::Paper}) {
+    SCOPED_TRACE(to_string(form));
+    ident::PostureIdentifier predictor(
+        anpc_test::random_model(form, ident::IncrementCoordinates::Arc, 5, 6));
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveController c(settings_with(4, 2, 0.5), predictor, ff);
+    MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
+    for (int trial = 0; trial < 3; ++trial) {
+      check_horizon_derivatives(c, random_corrections(4, rng));
+    }
+  }
+}
+
+TEST(PredictiveController, OrientationErrorIsMeasuredOnThePresentBranch) {
+  // The robot's heading is 2 pi ahead of the reference's: the cost and its derivatives must be
+  // those of the wrapped error, continuous in u.
+  std::mt19937 rng(23);
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveController shifted(settings_with(3, 1), predictor, ff);
+  MidRun run(shifted, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 1.0);
+  const Eigen::VectorXd u = random_corrections(3, rng);
+  const double cost_shifted = shifted.predict_horizon(u, true);
+  const Eigen::VectorXd residuals_shifted = shifted.residuals();
+  check_horizon_derivatives(shifted, u);
+
+  NominalPredictor predictor2 = anpc_test::nominal_predictor();
+  PredictiveController plain(settings_with(3, 1), predictor2, ff);
+  MidRun run2(plain, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 0.0);
+  EXPECT_NEAR(plain.predict_horizon(u, false), cost_shifted, 1e-9 * cost_shifted);
+  EXPECT_MATRIX_NEAR(plain.residuals(), residuals_shifted, 1e-9);
+}
+
+// Predicts the horizon independently through the predictor and checks predicted_pose,
+// one_step_jacobian and paper_gradient against eqs. 55-58 with B_n = dq(t+n+1)/dtau(t+n).
+void check_paper_gradient(PredictiveController& c, Predictor& predictor, Feedforward& ff,
+                          const MidRun& run, const Eigen::VectorXd& u) {
+  const PredictiveSettings& s = c.settings();
+  const int n_steps = c.prediction_steps();
+  c.predict_horizon(u, true);
+  Eigen::VectorXd gradient(u.size());
+  c.paper_gradient(u, gradient);
+
+  std::vector<Torques> tau_ref(static_cast<std::size_t>(n_steps));
+  ff.reference_torques(run.input, tau_ref);
+  const int nz = predictor.state_size();
+  Eigen::VectorXd z(nz), z_next(nz);
+  Eigen::MatrixXd b(nz, 2);
+  predictor.current_state(z);
+  const double present = run.window[0].z() - z[2];
+  const double branch = present - wrap_angle(present);
+  for (int n = 0; n < s.horizon; ++n) {
+    const Torques tau = tau_ref[static_cast<std::size_t>(n)] + u.segment<2>(2 * n);
+    predictor.step(z, tau, z_next, nullptr, &b);
+    z = z_next;
+    const Eigen::Matrix<double, 3, 2> b_pose = b.topRows<3>();
+    EXPECT_MATRIX_NEAR(c.one_step_jacobian(n), b_pose, 1e-14);
+    EXPECT_MATRIX_NEAR(c.predicted_pose(n + 1), Pose(z.head<3>()), 1e-14);
+    Eigen::Vector3d e = run.window[static_cast<std::size_t>(n) + 1] - Pose(z.head<3>());
+    e.z() -= branch;
+    const Eigen::Vector3d weights(s.q, s.q, s.q_theta);
+    const Eigen::Vector2d expected =
+        -b_pose.transpose() * weights.asDiagonal() * e + s.r * u.segment<2>(2 * n);
+    EXPECT_MATRIX_NEAR(Eigen::Vector2d(gradient.segment<2>(2 * n)), expected,
+                       1e-12 * (1.0 + expected.norm()))
+        << "n " << n;
+  }
+}
+
+TEST(PredictiveController, PaperGradientIsEquations55To58WithOneStepJacobians) {
+  std::mt19937 rng(24);
+  for (const int horizon : {1, 3, 5}) {
+    SCOPED_TRACE(::testing::Message() << "N " << horizon);
+    NominalPredictor predictor = anpc_test::nominal_predictor();
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveController c(settings_with(horizon, 2), predictor, ff);
+    MidRun run(c, 31.0, {0.04, 0.03, -0.25}, {0.005, 0.03}, 1.0);
+    check_paper_gradient(c, predictor, ff, run, random_corrections(horizon, rng));
+  }
+}
+
+TEST(PredictiveController, PaperGradientIsExactForOneStepWithoutTailOrRate) {
+  // With N = 1, no tail and no rate term, eqs. 55-58 are the whole gradient.
+  std::mt19937 rng(25);
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveController c(settings_with(1, 0, 0.0), predictor, ff);
+  MidRun run(c, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
+  const Eigen::VectorXd u = random_corrections(1, rng);
+  c.predict_horizon(u, true);
+  Eigen::VectorXd paper(2), exact(2);
+  c.paper_gradient(u, paper);
+  c.horizon_gradient(exact);
+  EXPECT_MATRIX_NEAR(paper, exact, 1e-12 * exact.norm());
+  // ... and a longer horizon makes them differ (the velocity a torque leaves persists).
+  NominalPredictor predictor5 = anpc_test::nominal_predictor();
+  PredictiveController c5(settings_with(5, 0, 0.0), predictor5, ff);
+  MidRun run5(c5, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
+  const Eigen::VectorXd u5 = random_corrections(5, rng);
+  c5.predict_horizon(u5, true);
+  Eigen::VectorXd paper5(10), exact5(10);
+  c5.paper_gradient(u5, paper5);
+  c5.horizon_gradient(exact5);
+  EXPECT_GT((paper5 - exact5).norm(), 0.1 * exact5.norm());
+}
+
+// A paper-form identifier (G = [tau_R, tau_L, x, y, theta] -> q_m(k+1), eq. 66) with random
+// weights, no direct connection, and a non-trivial scaling.
+ident::IdentifierModel paper_form_model(unsigned seed) {
+  auto m = ident::IdentifierModel::untrained(ident::ModelForm::Paper,
+                                             ident::IncrementCoordinates::Arc, 6, false, 0.5, seed);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 0.5);
+  std::uniform_real_distribution<double> positive(0.5, 2.0);
+  for (Eigen::Index i = 0; i < m.network.parameter_count(); ++i) {
+    m.network.mutable_parameters()[i] = normal(rng);
+  }
+  const double input_scale[5] = {0.05, 0.05, 1.0, 1.0, 2.0};
+  for (Eigen::Index i = 0; i < 5; ++i) {
+    m.scaling.input_scale[i] = input_scale[i] * positive(rng);
+    m.scaling.input_offset[i] = 0.1 * input_scale[i] * normal(rng);
+  }
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    m.scaling.output_scale[i] = positive(rng);
+    m.scaling.output_offset[i] = 0.1 * normal(rng);
+  }
+  return m;
+}
+
+TEST(PredictiveController, PaperFormOneStepJacobiansAreEquations69To74) {
+  std::mt19937 rng(26);
+  const ident::IdentifierModel model = paper_form_model(27);
+  ident::PostureIdentifier predictor(model);
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  const int horizon = 4;
+  PredictiveController c(settings_with(horizon, 0), predictor, ff);
+  MidRun run(c, 14.0, {0.03, -0.05, 0.15}, {0.01, 0.03});
+  const Eigen::VectorXd u = random_corrections(horizon, rng);
+  c.predict_horizon(u, true);
+  check_paper_gradient(c, predictor, ff, run, u);
+
+  // By hand from the weights: net = VH G~ + VC ctx + Vb (65), h = 2 / (1 + e^-net) - 1 (67),
+  // f' = (1 - h^2) / 2 (68), O~ = W h + Wb (11), ctx' = alpha ctx + beta h (12), with
+  // G~ = (G - offset_in) / scale_in and q_m = scale_out O~ + offset_out. Then (eqs. 69-74)
+  //   d q_m,k / d tau_i = scale_out,k sum_j W_kj f'(net_j) VH_ji / scale_in,i.
+  const auto& net = model.network;
+  const auto& sc = model.scaling;
+  Eigen::VectorXd z(predictor.state_size());
+  predictor.current_state(z);
+  Pose pose = z.head<3>();
+  Eigen::VectorXd context = z.tail(6);
+  std::vector<Torques> tau_ref(static_cast<std::size_t>(horizon));
+  ff.reference_torques(run.input, tau_ref);
+  for (int n = 0; n < horizon; ++n) {
+    const Torques tau = tau_ref[static_cast<std::size_t>(n)] + u.segment<2>(2 * n);
+    Eigen::VectorXd g(5);
+    g << tau.x(), tau.y(), pose.x(), pose.y(), pose.z();
+    const Eigen::VectorXd g_scaled = (g - sc.input_offset).cwiseQuotient(sc.input_scale);
+    Eigen::VectorXd h(6), f_prime(6);
+    for (int j = 0; j < 6; ++j) {
+      double a = net.Vb()[j];
+      for (int i = 0; i < 5; ++i) a += net.VH()(j, i) * g_scaled[i];
+      for (int k = 0; k < 6; ++k) a += net.VC()(j, k) * context[k];
+      h[j] = 2.0 / (1.0 + std::exp(-a)) - 1.0;
+      f_prime[j] = 0.5 * (1.0 - h[j] * h[j]);
+    }
+    Eigen::Matrix<double, 3, 2> by_hand;
+    Pose next;
+    for (int k = 0; k < 3; ++k) {
+      double o = net.Wb()[k];
+      for (int j = 0; j < 6; ++j) o += net.W()(k, j) * h[j];
+      next[k] = sc.output_scale[k] * o + sc.output_offset[k];
+      for (int i = 0; i < 2; ++i) {
+        double sum = 0.0;
+        for (int j = 0; j < 6; ++j) sum += net.W()(k, j) * f_prime[j] * net.VH()(j, i);
+        by_hand(k, i) = sc.output_scale[k] * sum / sc.input_scale[i];
+      }
+    }
+    EXPECT_MATRIX_NEAR(c.one_step_jacobian(n), by_hand, 1e-12 * by_hand.norm()) << "n " << n;
+    EXPECT_MATRIX_NEAR(c.predicted_pose(n + 1), next, 1e-12) << "n " << n;
+    EXPECT_GT(by_hand.norm(), 1e-3);
+    context = net.alpha().cwiseProduct(context) + net.beta().cwiseProduct(h);
+    pose = next;
+  }
+}
+
+TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  const int horizon = 4;
+  PredictiveController c(settings_with(horizon, 1), predictor, ff);
+  trajectory::Lemniscate reference;
+  std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
+  const Pose start = trajectory::Lemniscate::paper_initial_pose();
+  c.reset(start);
+  reference.sample(0.0, 0.5, window);
+  ControlInput input;
+  input.measured_pose = start;
+  input.reference = window;
+  ControlOutput out;
+  ASSERT_NE(c.step(input, out), Status::InvalidInput);
+  const Eigen::VectorXd solution = c.corrections();
+  EXPECT_GT(solution.norm(), 1e-4);
+  EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(solution.head<2>()), 0.0);
+  EXPECT_MATRIX_NEAR(out.tau, Torques(out.tau_ref + out.tau_feedback), 1e-15);
+  reference.sample(0.5, 0.5, window);
+  input.t_s = 0.5;
+  input.measured_pose = start + Pose(0.001, 0.002, 0.0);
+  input.last_applied = out.tau;
+  c.prepare(input);
+  Eigen::VectorXd shifted = solution;
+  for (int i = 0; i + 1 < horizon; ++i) shifted.segment<2>(2 * i) = solution.segment<2>(2 * i + 2);
+  EXPECT_MATRIX_NEAR(c.corrections(), shifted, 0.0);
+}
+
+TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveSettings s = settings_with(3, 0);
+  s.apply = ApplyRule::Last;
+  PredictiveController c(s, predictor, ff);
+  trajectory::Lemniscate reference;
+  std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
+  reference.sample(0.0, 0.5, window);
+  c.reset(trajectory::Lemniscate::paper_initial_pose());
+  ControlInput input;
+  input.measured_pose = trajectory::Lemniscate::paper_initial_pose();
+  input.reference = window;
+  ControlOutput out;
+  c.step(input, out);
+  EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(c.corrections().tail<2>()), 0.0);
+  EXPECT_GT((c.corrections().tail<2>() - c.corrections().head<2>()).norm(), 1e-6);
+}
+
+TEST(PredictiveController, GaussNewtonConvergesToAStationaryPointWithoutLimits) {
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveSettings s = settings_with(5, 2);
+  s.max_iterations = 50;
+  s.tolerance = 0.0;
+  PredictiveController c(s, predictor, ff);
+  MidRun run(c, 21.0, {0.05, -0.05, 0.3}, {0.01, 0.03}, 0.0, true);
+  const Eigen::VectorXd u = c.corrections();
+  const double initial = c.diagnostics().initial_cost;
+  Eigen::VectorXd gradient(u.size()), at_zero(u.size());
+  c.predict_horizon(u, true);
+  c.horizon_gradient(gradient);
+  c.predict_horizon(Eigen::VectorXd::Zero(u.size()), true);
+  c.horizon_gradient(at_zero);
+  EXPECT_LT(c.diagnostics().final_cost, 0.5 * initial);
+  EXPECT_LT(gradient.norm(), 1e-6 * at_zero.norm())
+      << "gradient " << gradient.transpose() << " at zero " << at_zero.transpose();
+}
+
+TEST(PredictiveController, RejectsBadSettings) {
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ZeroFeedforward ff;
+  const auto rejects = [&](auto edit, const char* what) {
+    PredictiveSettings s;
+    edit(s);
+    try {
+      PredictiveController c(s, predictor, ff);
+      ADD_FAILURE() << "accepted " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  rejects([](PredictiveSettings& s) { s.horizon = 0; }, "horizon");
+  rejects([](PredictiveSettings& s) { s.tail_steps = -1; }, "tail_steps");
+  rejects([](PredictiveSettings& s) { s.q = -1.0; }, "q must");
+  rejects([](PredictiveSettings& s) { s.r = std::nan(""); }, "r must");
+  rejects([](PredictiveSettings& s) { s.r_rate = -1.0; }, "r_rate");
+  rejects(
+      [](PredictiveSettings& s) {
+        s.q = 0.0;
+        s.q_theta = 0.0;
+      },
+      "both");
+  rejects([](PredictiveSettings& s) { s.sample_time_s = 0.0; }, "sample_time_s");
+  rejects([](PredictiveSettings& s) { s.paper_learning_rate = 0.0; }, "paper_learning_rate");
+}
+
+// ---- Closed loop ----------------------------------------------------------------------------
+
+struct NominalRun {
+  sim::RunResult run;
+  double max_error_after_transient_m = 0.0;
+};
+
+NominalRun nominal_lemniscate(Optimizer optimizer, double ts_s) {
+  sim::Scenario s = sim::paper_lemniscate();
+  s.robot.disturbance = plant::Disturbance::none();
+  s.sample_time_s = ts_s;
+  PredictiveSettings settings = anpc_test::track_settings(s);
+  settings.optimizer = optimizer;
+  NominalPredictor predictor = anpc_test::nominal_predictor(ts_s);
+  ModelInverseFeedforward ff(s.robot.parameters, ts_s);
+  PredictiveController c(settings, predictor, ff);
+  const auto reference = sim::make_trajectory(s.trajectory);
+  NominalRun r;
+  r.run = sim::run_closed_loop(sim::closed_loop_settings(s, *reference), *reference, c);
+  for (const auto& rec : r.run.samples) {
+    if (rec.t_s >= 10.0) {
+      r.max_error_after_transient_m =
+          std::max(r.max_error_after_transient_m, rec.error.head<2>().norm());
+    }
+  }
+  return r;
+}
+
+TEST(ClosedLoop, NominalModelTracksTheLemniscateWithinOneCentimetre) {
+  const NominalRun r = nominal_lemniscate(Optimizer::GaussNewton, 0.5);
+  ASSERT_EQ(r.run.samples.size(), 101U);
+  EXPECT_LT(r.max_error_after_transient_m, 0.01);
+  // Between the samples too (no ripple bought for low errors at the samples).
+  EXPECT_LT(r.run.metrics.max_position_error_between_samples_m, 0.01);
+  EXPECT_EQ(r.run.metrics.velocity_reversals, 0);
+  EXPECT_EQ(r.run.metrics.status_counts[static_cast<std::size_t>(Status::NonFinite)], 0);
+  EXPECT_EQ(r.run.metrics.status_counts[static_cast<std::size_t>(Status::InvalidInput)], 0);
+  RecordProperty("max_error_after_transient_m", std::to_string(r.max_error_after_transient_m));
+  RecordProperty("max_error_between_samples_m",
+                 std::to_string(r.run.metrics.max_position_error_between_samples_m));
+  std::cout << "nominal lemniscate: max position error after 10 s " << r.max_error_after_transient_m
+            << " m, between samples " << r.run.metrics.max_position_error_between_samples_m
+            << " m\n";
+}
+
+TEST(ClosedLoop, EveryOptimiserGivesFiniteTorquesAtEverySampleTime) {
+  for (const double ts : {0.1, 0.5, 1.0})
+    for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton}) {
+      SCOPED_TRACE(::testing::Message() << to_string(o) << " Ts " << ts);
+      const NominalRun r = nominal_lemniscate(o, ts);
+      for (const auto& rec : r.run.samples) {
+        ASSERT_TRUE(rec.tau.allFinite()) << "t " << rec.t_s;
+        ASSERT_TRUE(rec.state.pose().allFinite()) << "t " << rec.t_s;
+        EXPECT_NE(rec.status, Status::InvalidInput);
+        // The paper's variant diverges (docs/control.md) and may fall back on NonFinite.
+        if (o != Optimizer::Paper) {
+          EXPECT_NE(rec.status, Status::NonFinite);
+        }
+      }
+      std::cout << to_string(o) << " Ts " << ts << ": max position error after 10 s "
+                << r.max_error_after_transient_m << " m\n";
+      // Gauss-Newton tracks within a centimetre at every sampling time; exact gradient descent
+      // is stable but slow to converge in 20 iterations (docs/control.md), so only finite.
+      if (o == Optimizer::GaussNewton) {
+        EXPECT_LT(r.max_error_after_transient_m, 0.01);
+      }
+    }
+}
+
+}  // namespace

@@ -1,0 +1,48 @@
+#pragma once
+// Shared set-up of the predictive controller's tests: the default settings of `anpc track`, a
+// neural identifier trained as `anpc track` trains it, and a controller with what it owns.
+
+#include <memory>
+#include <utility>
+
+#include "anpc/control/feedforward.hpp"
+#include "anpc/control/nominal_predictor.hpp"
+#include "anpc/control/predictive_controller.hpp"
+#include "anpc/ident/data.hpp"
+#include "anpc/ident/identifier.hpp"
+#include "anpc/ident/training.hpp"
+#include "anpc/sim/scenario.hpp"
+#include "cli/controller_spec.hpp"
+
+namespace anpc_test {
+
+/// The controller settings of `anpc track` for a scenario (default_controller_spec with the
+/// scenario's sampling time and limits).
+inline anpc::control::PredictiveSettings track_settings(const anpc::sim::Scenario& s) {
+  anpc::cli::ControllerSpec spec = anpc::cli::default_controller_spec();
+  spec.apply_scenario(s);
+  return spec.anpc;
+}
+
+/// A neural identifier trained on the nominal, disturbance-free plant with the defaults, as
+/// `anpc track` does without --model (apps/cli/track.cpp); `samples` torque samples.
+inline anpc::ident::IdentifierModel trained_identifier(int samples = 1000, std::uint64_t seed = 1) {
+  anpc::ident::DataSettings data;
+  data.samples = samples;
+  data.seed = seed;
+  const anpc::ident::IdentificationData training = anpc::ident::generate_data(data);
+  data.seed = anpc::ident::validation_seed(seed);
+  const anpc::ident::IdentificationData validation = anpc::ident::generate_data(data);
+  anpc::ident::TrainingSettings settings;
+  settings.seed = seed;
+  return anpc::ident::train(training, validation, settings).model;
+}
+
+/// A nominal predictor with the paper's parameters.
+inline anpc::control::NominalPredictor nominal_predictor(double ts_s = 0.5) {
+  anpc::control::NominalPredictor::Settings s;
+  s.sample_time_s = ts_s;
+  return anpc::control::NominalPredictor(s);
+}
+
+}  // namespace anpc_test
