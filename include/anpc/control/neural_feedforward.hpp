@@ -1,0 +1,223 @@
+#pragma once
+// The feedforward neural controller of section III.B (eqs. 23-33): an MLP (8-11-2 by default)
+// giving the steady-state torques tau_ref = (tau_ref_R, tau_ref_L) [N m], trained offline through
+// the posture identifier (fig. 6) and adapted online. docs/feedforward.md measures the choices.
+//
+// Inputs x(k) [8], two forms (the paper does not list its inputs):
+//   increment (default): [o_des(k) [3], o(k-1) [3], s_des(k+1), dtheta_des(k+1)]
+//       o_des(k) = p(k) -> q_r(k+1), o(k-1) = p(k-1) -> p(k): pose increments in the robot frame
+//       (ident::encode_increment, arc coordinates: arc length, lateral offset, heading change),
+//       and the arc length and heading change of the reference over the sample after, which
+//       sets the velocity the robot must leave sample k with (the model inverse's look-ahead).
+//       An inverse model of the identifier's increment form; it does not depend on where the
+//       robot is or which way it faces, and it is not recursive in its own torques.
+//   paper:  [x_r(k+1), y_r(k+1), theta_r(k+1), x(k), y(k), theta(k), tau_R(k-1), tau_L(k-1)]
+//       READING.md's default (the headings wrapped); tau(k-1) is the feedforward's previous
+//       output (or, at sample k with PresentState::Measured, the torques applied).
+// p(k) is the presumed present pose: for the samples after k the reference (steady state: the
+// robot on the reference); at sample k itself either the same (PresentState::Reference,
+// default) or the measurement (PresentState::Measured).
+//
+// Offline training (train_feedforward) runs each training reference through the identifier with
+// the robot presumed on it (series-parallel: the pose and the last increment are the
+// reference's, the torques and the context are the rollout's own) and minimises eq. 23 on the
+// robot-frame error of eq. 27 between q_r(k+1) and the identifier's prediction q_m(k+1) for the
+// MLP's torques. The gradient goes back through the identifier's step Jacobians (eqs. 28-29,
+// d q_m(k+1) / d tau) into the MLP (eqs. 24-33), and through the carried state (the previous
+// torques and the context) to the earlier samples: back-propagation through time.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "anpc/control/feedforward.hpp"
+#include "anpc/control/predictor.hpp"
+#include "anpc/nn/mlp.hpp"
+
+namespace anpc::ident {
+class PostureIdentifier;
+}
+
+namespace anpc::control {
+
+enum class FeedforwardInputs { Increment, Paper };
+[[nodiscard]] std::string_view to_string(FeedforwardInputs inputs);
+
+/// What the MLP is told about sample k itself (the later samples always presume the reference).
+enum class PresentState { Reference, Measured };
+[[nodiscard]] std::string_view to_string(PresentState present);
+
+inline constexpr Eigen::Index kFeedforwardInputs = 8;
+/// Where tau(k-1) sits in the MLP's input (paper form).
+inline constexpr Eigen::Index kFeedforwardPreviousTorque = 6;
+
+/// The raw (unscaled) MLP input x(k) [8] for the presumed poses p(k-1), p(k), the desired
+/// poses q_r(k+1), q_r(k+2) and the last torques (each form uses what it needs).
+void feedforward_input(FeedforwardInputs form, const Pose& previous, const Pose& present,
+                       const Pose& desired_next, const Pose& desired_after,
+                       const Torques& previous_tau, Eigen::Ref<Eigen::VectorXd> x) noexcept;
+
+/// Affine scaling, part of the trained model: scaled = (raw - offset) / scale for the inputs,
+/// tau = offset + scale * output for the outputs.
+struct FeedforwardScaling {
+  Eigen::VectorXd input_offset = Eigen::VectorXd::Zero(kFeedforwardInputs);
+  Eigen::VectorXd input_scale = Eigen::VectorXd::Ones(kFeedforwardInputs);
+  Torques output_offset = Torques::Zero();
+  Torques output_scale = Torques::Ones();  ///< [N m]
+};
+
+/// A trained feedforward controller: the network, its input form and scaling.
+struct FeedforwardModel {
+  FeedforwardInputs inputs = FeedforwardInputs::Increment;
+  double sample_time_s = 0.5;
+  nn::Mlp network{nn::MlpTopology{}};
+  FeedforwardScaling scaling;
+  /// Throws std::invalid_argument when the sizes, the scaling or the sample time are unusable.
+  void validate() const;
+};
+
+/// Online adaptation and the present state, chosen at run time.
+///   adapt: after each sample, one normalised gradient step (NLMS) of the MLP's weights on the
+///   one-step tracking error e(k) = q_r(k) - q(k) (eq. 27, measured), carried back to the
+///   torque of sample k-1 through the identifier's J = d q(k) / d tau(k-1) at the state of k-1
+///   (eqs. 24-33 for one pattern). With G = J d tau / d weights, the step is
+///   gain * G^T W e / (|W^1/2 G|^2 + eps): `gain` is the fraction of the error the step would
+///   remove if the model were linear, whatever the units. Needs a predictor.
+struct NeuralFeedforwardSettings {
+  PresentState present = PresentState::Reference;
+  bool adapt = true;
+  double adaptation_gain = 0.1;  ///< NLMS gain, in [0, 1]
+  double max_step = 0.05;        ///< norm limit of one weight change (scaled weights)
+  double theta_weight = 1.0;     ///< weight of e_theta^2 against ex^2 + ey^2 [m^2/rad^2]
+  void validate() const;         ///< throws std::invalid_argument naming the setting
+};
+
+class NeuralFeedforward final : public Feedforward {
+ public:
+  /// `predictor` (the posture identifier, or any predictor with torque Jacobians) is needed for
+  /// online adaptation only and must outlive this object; nullptr turns adaptation off. Throws
+  /// std::invalid_argument on a bad model or settings. Allocates its workspace once.
+  NeuralFeedforward(FeedforwardModel model, const Predictor* predictor,
+                    NeuralFeedforwardSettings settings = {});
+
+  void reset(const Pose& initial) override;
+  /// tau_ref for samples k .. k + out.size() - 1; needs out.size() + 2 reference poses (the
+  /// later entries hold the last value otherwise). Non-finite inputs give zero torques.
+  void reference_torques(const ControlInput& input, std::span<Torques> out) noexcept override;
+  /// Ends sample k: adapts the weights (when on) and records the present reference, measurement
+  /// and tau_ref(k) as the previous sample's for the next call. Call it once per sample after
+  /// reference_torques (PredictiveController does), also with adaptation off.
+  void adapt(const ControlInput& input, const Torques& applied) noexcept override;
+  [[nodiscard]] std::string_view name() const override { return "neural"; }
+
+  [[nodiscard]] const FeedforwardModel& model() const { return model_; }
+  [[nodiscard]] const NeuralFeedforwardSettings& settings() const { return settings_; }
+  /// Ok, or InvalidInput / NonFinite when the last reference_torques fell back to zero somewhere.
+  [[nodiscard]] Status last_status() const { return status_; }
+  /// Online adaptation steps taken since reset.
+  [[nodiscard]] long adaptation_steps() const { return adaptation_steps_; }
+
+ private:
+  /// One forward pass from raw input x_raw_: returns the torques (zero if non-finite).
+  bool evaluate(Torques& tau) noexcept;
+
+  FeedforwardModel model_;
+  const Predictor* predictor_;
+  NeuralFeedforwardSettings settings_;
+  Status status_ = Status::Ok;
+  long adaptation_steps_ = 0;
+
+  // What the previous sample left (set by adapt).
+  bool have_previous_ = false;
+  Pose previous_reference_ = Pose::Zero();
+  Pose previous_measured_ = Pose::Zero();
+  Torques previous_tau_ref_ = Torques::Zero();
+  // The pass that produced tau_ref(k) in the last reference_torques, and the one of k-1 with
+  // the identifier's torque Jacobian there (for adaptation).
+  bool have_pending_ = false, have_adaptable_ = false;
+  Torques pending_tau_ref_ = Torques::Zero();
+  Eigen::VectorXd pending_input_, pending_hidden_;      // [8], [hidden]
+  Eigen::VectorXd adaptable_input_, adaptable_hidden_;  // [8], [hidden]
+  Eigen::Matrix<double, 3, 2> adaptable_jacobian_ = Eigen::Matrix<double, 3, 2>::Zero();
+
+  // Workspace.
+  Eigen::VectorXd x_raw_, x_, hidden_, output_, d_input_, gradient_;
+  Eigen::MatrixXd d_tau_d_weights_;  // 2 x parameters
+  Eigen::VectorXd z_, z_next_;
+  Eigen::MatrixXd d_next_d_tau_;  // nz x 2
+};
+
+// ---- Offline training (not real-time) ------------------------------------------------------
+
+/// The random reference motions of the training set: lemniscates, circles and lines of random
+/// size, centre, direction and speed inside the working region, sampled at Ts, each with one
+/// sample before its start (the presumed previous pose).
+struct FeedforwardTrainingSettings {
+  FeedforwardInputs inputs = FeedforwardInputs::Increment;
+  Eigen::Index hidden = 11;
+  bool direct_input_output = false;  ///< the MLP's linear connection D
+  int references = 40;               ///< training motions (as many again for validation)
+  int samples_per_reference = 60;    ///< samples of each (plus the one before its start)
+  double min_speed_mps = 0.02, max_speed_mps = 0.3;  ///< peak speed of each motion
+  double max_turn_rate_radps = 0.8;
+  double theta_weight = 1.0;      ///< weight of e_theta^2 in eq. 23 [m^2/rad^2]
+  double torque_rate_weight = 0;  ///< optional 1/2 w |tau(k) - tau(k-1)|^2 [m^2/(N m)^2]
+  double torque_scale_Nm = 0.05;  ///< output scale and scale of the tau(k-1) inputs
+  int epochs = 400;               ///< full-batch Adam steps
+  double learning_rate = 1e-2, final_learning_rate = 1e-3;  ///< geometric decay
+  double gradient_clip = 10.0;
+  int validation_every = 10;  ///< the best-validation weights are kept
+  std::uint64_t seed = 1;     ///< references and initial weights
+  void validate() const;      ///< throws std::invalid_argument naming the setting
+};
+
+/// A set of reference motions: references[m][i] = q_r(t_0 + (i - 1) Ts), i = 0 .. samples + 2;
+/// the loss counts samples 1 .. samples.
+struct FeedforwardTrainingData {
+  std::vector<std::vector<Pose>> references;
+};
+
+/// The training (or, with another seed, validation) motions of `settings`.
+[[nodiscard]] FeedforwardTrainingData generate_feedforward_references(
+    const FeedforwardTrainingSettings& settings, double sample_time_s, std::uint64_t seed);
+
+/// The input and output scaling for `data`.
+[[nodiscard]] FeedforwardScaling feedforward_scaling(const FeedforwardTrainingData& data,
+                                                     FeedforwardInputs inputs,
+                                                     double torque_scale_Nm);
+
+/// The training loss (eq. 23 with eq. 27, mean over all samples, plus the optional torque-rate
+/// term) of `model` on `data` through `identifier`; with `d_loss_d_parameters`
+/// [parameter_count], its exact gradient by back-propagation through the identifier and time.
+[[nodiscard]] double feedforward_loss(const ident::PostureIdentifier& identifier,
+                                      const FeedforwardModel& model,
+                                      const FeedforwardTrainingData& data,
+                                      const FeedforwardTrainingSettings& settings,
+                                      Eigen::VectorXd* d_loss_d_parameters = nullptr);
+
+struct FeedforwardTrainingProgress {
+  int epoch = 0, epochs = 0;
+  double training_loss = 0.0;
+  double validation_loss = 0.0;  ///< latest check
+};
+using FeedforwardProgressCallback = std::function<void(const FeedforwardTrainingProgress&)>;
+
+struct FeedforwardTrainingResult {
+  FeedforwardModel model;
+  double initial_loss = 0.0, final_loss = 0.0;                  ///< training set
+  double initial_validation_loss = 0.0, validation_loss = 0.0;  ///< of the kept weights
+  int epochs = 0;
+  double seconds = 0.0;
+};
+
+/// Trains the feedforward controller through a trained identifier (fig. 6). Seeded and
+/// deterministic; `progress` is called at every validation check. Throws std::invalid_argument
+/// on bad settings.
+[[nodiscard]] FeedforwardTrainingResult train_feedforward(
+    const ident::PostureIdentifier& identifier, const FeedforwardTrainingSettings& settings = {},
+    const FeedforwardProgressCallback& progress = {});
+
+}  // namespace anpc::control
