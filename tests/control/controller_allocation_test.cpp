@@ -1,0 +1,184 @@
+// The control step allocates nothing: after set-up and a few warm-up steps, 10 000 steps of the
+// closed loop (plant, reference window, controller with online adaptation) make no call to
+// operator new and none to malloc (Eigen's dynamic matrices allocate through malloc, which the
+// operator-new counter does not see).
+#include <gtest/gtest.h>
+
+#include <span>
+#include <vector>
+
+#include "../nn/malloc_counter.hpp"
+#include "anpc/plant/robot.hpp"
+#include "anpc/trajectory/trajectory.hpp"
+#include "anpc_test/allocation_counter.hpp"
+#include "predictive_support.hpp"
+
+namespace {
+using anpc::Pose;
+using anpc::Status;
+using anpc::Torques;
+using namespace anpc::control;
+namespace ident = anpc::ident;
+namespace plant = anpc::plant;
+namespace trajectory = anpc::trajectory;
+
+struct Counts {
+  long news = 0, mallocs = 0;
+  int steps = 0;
+  int bad_status = 0;  // NonFinite or InvalidInput
+};
+
+// Runs `warm_up` steps, then counts the allocations of `counted` steps of the closed loop on the
+// lemniscate (the paper's disturbance on; laps repeat) with the given controller.
+Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5) {
+  const double ts = c.settings().sample_time_s;
+  plant::Robot::Settings rs;
+  rs.disturbance = plant::Disturbance::paper();
+  plant::Robot robot(rs);
+  const trajectory::Lemniscate reference;
+  const Pose start = trajectory::Lemniscate::paper_initial_pose();
+  robot.reset({start.x(), start.y(), start.z(), 0.0, 0.0});
+  c.reset(start);
+  std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
+  ControlInput input;
+  input.reference = window;
+  ControlOutput output;
+  Counts counts;
+  const auto one_step = [&](int k) {
+    const double t = k * ts;
+    reference.sample(t, ts, window);
+    input.t_s = t;
+    input.measured_pose = robot.state().pose();
+    const Status status = c.step(input, output);
+    if (status == Status::NonFinite || status == Status::InvalidInput) ++counts.bad_status;
+    input.last_applied = robot.step(output.tau, ts);
+  };
+  for (int k = 0; k < warm_up; ++k) one_step(k);
+  {
+    anpc_test::AllocationCounter news;
+    anpc_test::MallocCounter mallocs;
+    for (int k = warm_up; k < warm_up + counted; ++k) one_step(k);
+    counts.news = news.count();
+    counts.mallocs = mallocs.count();
+  }
+  counts.steps = counted;
+  return counts;
+}
+
+PredictiveSettings settings_for(Optimizer o) {
+  PredictiveSettings s = anpc_test::track_settings(anpc::sim::paper_lemniscate());
+  s.optimizer = o;
+  return s;
+}
+
+class ControllerAllocation : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // A small but real training (the allocation count does not depend on the model's quality).
+    model_ = new ident::IdentifierModel(anpc_test::trained_identifier(400, 3));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    model_ = nullptr;
+  }
+  static ident::IdentifierModel* model_;
+};
+ident::IdentifierModel* ControllerAllocation::model_ = nullptr;
+
+TEST_F(ControllerAllocation, NeuralPredictorWithAdaptationAndGaussNewtonAllocatesNothing) {
+  for (const auto method : {ident::AdaptationSettings::Method::RecursiveLeastSquares,
+                            ident::AdaptationSettings::Method::Gradient}) {
+    ident::AdaptationSettings adaptation;
+    adaptation.enabled = true;
+    adaptation.method = method;
+    ident::PostureIdentifier predictor(*model_, adaptation);
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveController c(settings_for(Optimizer::GaussNewton), predictor, ff);
+    ASSERT_EQ(c.settings().horizon, 5);
+    const int steps =
+        method == ident::AdaptationSettings::Method::RecursiveLeastSquares ? 10000 : 2000;
+    const Counts counts = count_closed_loop(c, steps);
+    EXPECT_EQ(counts.news, 0);
+    EXPECT_EQ(counts.mallocs, 0);
+    EXPECT_EQ(counts.bad_status, 0);
+    EXPECT_EQ(predictor.last_status(), Status::Ok);
+  }
+}
+
+TEST_F(ControllerAllocation, NeuralPredictorWithEveryOptimiserAllocatesNothing) {
+  for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton}) {
+    SCOPED_TRACE(to_string(o));
+    ident::AdaptationSettings adaptation;
+    adaptation.enabled = true;
+    ident::PostureIdentifier predictor(*model_, adaptation);
+    ZeroFeedforward ff;
+    PredictiveSettings s = settings_for(o);
+    s.limits.max_abs_right_Nm = 0.2;  // the projection path too
+    s.limits.max_abs_left_Nm = 0.2;
+    PredictiveController c(s, predictor, ff);
+    const Counts counts = count_closed_loop(c, 2000);
+    EXPECT_EQ(counts.news, 0);
+    EXPECT_EQ(counts.mallocs, 0);
+  }
+}
+
+TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
+  for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton}) {
+    for (const bool limited : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << to_string(o) << (limited ? " limited" : ""));
+      NominalPredictor predictor = anpc_test::nominal_predictor();
+      ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+      PredictiveSettings s = settings_for(o);
+      if (limited) s.limits.max_abs_left_Nm = 0.05;
+      PredictiveController c(s, predictor, ff);
+      const Counts counts = count_closed_loop(c, limited ? 2000 : 10000);
+      EXPECT_EQ(counts.news, 0);
+      EXPECT_EQ(counts.mallocs, 0);
+      if (o != Optimizer::Paper) {
+        EXPECT_EQ(counts.bad_status, 0);
+      }
+    }
+  }
+}
+
+TEST(ControllerAllocationNominal, TheCountersSeeAllocations) {
+  long news = 0, mallocs = 0;
+  {
+    anpc_test::AllocationCounter n;
+    anpc_test::MallocCounter m;
+    std::vector<double> v(17, 1.0);
+    Eigen::VectorXd e = Eigen::VectorXd::Constant(33, 2.0);
+    EXPECT_EQ(v.size() + static_cast<std::size_t>(e.size()), 50U);
+    news = n.count();
+    mallocs = m.count();
+  }
+  EXPECT_GE(news, 1);
+  EXPECT_GE(mallocs, 1);  // Eigen allocates through malloc
+}
+
+TEST(ControllerAllocationNominal, UnusableInputsAllocateNothing) {
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ZeroFeedforward ff;
+  PredictiveController c(settings_for(Optimizer::GaussNewton), predictor, ff);
+  std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1, Pose::Zero());
+  c.reset(Pose::Zero());
+  ControlInput input;
+  input.reference = window;
+  ControlOutput output;
+  long news = 0, mallocs = 0;
+  {
+    anpc_test::AllocationCounter n;
+    anpc_test::MallocCounter m;
+    input.measured_pose = Pose(std::nan(""), 0.0, 0.0);
+    EXPECT_EQ(c.step(input, output), Status::InvalidInput);
+    input.measured_pose = Pose::Zero();
+    input.reference = std::span<const Pose>(window).first(2);
+    EXPECT_EQ(c.step(input, output), Status::InvalidInput);
+    news = n.count();
+    mallocs = m.count();
+  }
+  EXPECT_EQ(news, 0);
+  EXPECT_EQ(mallocs, 0);
+}
+
+}  // namespace
