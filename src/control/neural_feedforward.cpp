@@ -29,11 +29,15 @@ void feedforward_input(FeedforwardInputs form, const Pose& previous, const Pose&
                        const Torques& previous_tau, Eigen::Ref<Eigen::VectorXd> x) noexcept {
   constexpr auto arc = ident::IncrementCoordinates::Arc;
   if (form == FeedforwardInputs::Increment) {
-    x.segment<3>(0) = ident::encode_increment(arc, present, desired_next);
-    x.segment<3>(3) = ident::encode_increment(arc, previous, present);
+    // Differences of consecutive increments, not the increments: the torques are about
+    // proportional to them (accelerations), and a network would otherwise have to form small
+    // differences of large inputs.
+    const Eigen::Vector3d desired = ident::encode_increment(arc, present, desired_next);
     const Eigen::Vector3d after = ident::encode_increment(arc, desired_next, desired_after);
-    x[6] = after.x();
-    x[7] = after.z();
+    x.segment<3>(0) = desired;
+    x.segment<3>(3) = desired - ident::encode_increment(arc, previous, present);
+    x[6] = after.x() - desired.x();
+    x[7] = after.z() - desired.z();
     return;
   }
   // The paper's absolute poses; the headings wrapped so that laps do not leave the range.
@@ -370,10 +374,12 @@ FeedforwardScaling feedforward_scaling(const FeedforwardTrainingData& data,
   if (inputs == FeedforwardInputs::Increment) {
     // Zero offsets (the inverse is odd in the increments); one scale for both position
     // components of an increment, so that a lateral offset is seen at its true size.
-    const double position = std::max(std::hypot(rms[0], rms[1]), 1e-6);
-    const double heading = std::max(rms[2], 1e-6);
+    auto floor = [](double v) { return std::max(v, 1e-6); };
+    const double position = floor(std::hypot(rms[0], rms[1]));
+    const double change = floor(std::hypot(rms[3], rms[4]));
     sc.input_offset.setZero();
-    sc.input_scale << position, position, heading, position, position, heading, position, heading;
+    sc.input_scale << position, position, floor(rms[2]), change, change, floor(rms[5]),
+        floor(rms[6]), floor(rms[7]);
   } else {
     const Eigen::VectorXd std_dev = (sum2 / count - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
     sc.input_offset = mean;

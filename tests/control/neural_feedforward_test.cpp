@@ -94,4 +94,188 @@ INSTANTIATE_TEST_SUITE_P(
                       GradientCase{FeedforwardInputs::Paper, ident::ModelForm::Increment, false},
                       GradientCase{FeedforwardInputs::Paper, ident::ModelForm::Paper, true}));
 
+// ---- Training ------------------------------------------------------------------------------
+
+// A neural identifier trained as `anpc track` trains it, and the default feedforward training
+// through it, shared by the tests that need trained models.
+class Trained : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    identifier_model_ = new ident::IdentifierModel(anpc_test::trained_identifier());
+    const ident::PostureIdentifier identifier(*identifier_model_);
+    result_ = new control::FeedforwardTrainingResult(control::train_feedforward(identifier));
+    std::cout << "default feedforward training: " << result_->seconds << " s, loss "
+              << result_->initial_loss << " -> " << result_->final_loss << ", validation "
+              << result_->initial_validation_loss << " -> " << result_->validation_loss << "\n";
+  }
+  static void TearDownTestSuite() {
+    delete identifier_model_;
+    delete result_;
+  }
+  static ident::IdentifierModel* identifier_model_;
+  static control::FeedforwardTrainingResult* result_;
+};
+ident::IdentifierModel* Trained::identifier_model_ = nullptr;
+control::FeedforwardTrainingResult* Trained::result_ = nullptr;
+
+TEST_F(Trained, TrainingLowersTheLoss) {
+  EXPECT_EQ(result_->epochs, FeedforwardTrainingSettings{}.epochs);
+  // Measured: 3.4e-4 -> 3.8e-6 (training), 2.3e-4 -> 3.6e-6 (validation).
+  EXPECT_LT(result_->final_loss, 0.05 * result_->initial_loss);
+  EXPECT_LT(result_->validation_loss, 0.05 * result_->initial_validation_loss);
+  EXPECT_NO_THROW(result_->model.validate());
+}
+
+TEST_F(Trained, TrainingIsDeterministic) {
+  const ident::PostureIdentifier identifier(*identifier_model_);
+  FeedforwardTrainingSettings s;
+  s.references = 6;
+  s.samples_per_reference = 20;
+  s.epochs = 40;
+  int calls = 0;
+  const auto a =
+      control::train_feedforward(identifier, s, [&](const control::FeedforwardTrainingProgress& p) {
+        ++calls;
+        EXPECT_TRUE(std::isfinite(p.training_loss));
+        EXPECT_EQ(p.epochs, s.epochs);
+      });
+  EXPECT_EQ(calls, s.epochs / s.validation_every);
+  EXPECT_LT(a.final_loss, a.initial_loss);
+  const auto b = control::train_feedforward(identifier, s);
+  EXPECT_EQ(a.model.network.parameters(), b.model.network.parameters());  // same seed
+  s.seed = 2;
+  const auto c = control::train_feedforward(identifier, s);
+  EXPECT_NE(a.model.network.parameters(), c.model.network.parameters());
+}
+
+TEST(FeedforwardTraining, RejectsBadSettings) {
+  const ident::PostureIdentifier identifier(
+      anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc, 4));
+  FeedforwardTrainingSettings s;
+  s.references = 0;
+  EXPECT_THROW((void)control::train_feedforward(identifier, s), std::invalid_argument);
+  s = {};
+  s.max_speed_mps = 0.01;  // below min_speed_mps
+  EXPECT_THROW((void)control::train_feedforward(identifier, s), std::invalid_argument);
+  NeuralFeedforwardSettings n;
+  n.adaptation_gain = 2.0;
+  EXPECT_THROW(n.validate(), std::invalid_argument);
+}
+
+TEST(FeedforwardReferences, StayWithinTheSpeedAndTurnRateLimits) {
+  FeedforwardTrainingSettings s;
+  const auto data = control::generate_feedforward_references(s, 0.5, 9);
+  ASSERT_EQ(data.references.size(), static_cast<std::size_t>(s.references));
+  double fastest = 0.0, slowest = 1e9, sharpest = 0.0;
+  for (const auto& r : data.references) {
+    ASSERT_EQ(r.size(), static_cast<std::size_t>(s.samples_per_reference) + 3);
+    double peak = 0.0;
+    for (std::size_t k = 1; k < r.size(); ++k) {
+      peak = std::max(peak, (r[k] - r[k - 1]).head<2>().norm() / 0.5);
+      sharpest = std::max(sharpest, std::abs(r[k].z() - r[k - 1].z()) / 0.5);
+    }
+    fastest = std::max(fastest, peak);
+    slowest = std::min(slowest, peak);
+  }
+  EXPECT_LE(fastest, s.max_speed_mps * 1.01);
+  EXPECT_GT(fastest, 0.5 * s.max_speed_mps);  // the range is covered
+  EXPECT_LT(slowest, 0.1);
+  EXPECT_LE(sharpest, s.max_turn_rate_radps * 1.01);
+}
+
+// ---- The real-time path ----------------------------------------------------------------------
+
+class RealTime : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    FeedforwardTrainingSettings s = small_settings(FeedforwardInputs::Increment);
+    const auto data = control::generate_feedforward_references(s, 0.5, 17);
+    model_ = random_feedforward(data, s, false);
+    trajectory::Lemniscate lemniscate;
+    window_.resize(10);
+    lemniscate.sample(3.0, 0.5, window_);
+  }
+  control::ControlInput input() const {
+    control::ControlInput in;
+    in.t_s = 3.0;
+    in.measured_pose = window_[0] + Pose(0.01, -0.02, 0.05);
+    in.reference = window_;
+    in.last_applied = Torques(0.01, -0.02);
+    return in;
+  }
+  FeedforwardModel model_;
+  std::vector<Pose> window_;
+  ident::PostureIdentifier identifier_{
+      anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc, 3)};
+};
+
+TEST_F(RealTime, AllocatesNothing) {
+  for (const auto present : {control::PresentState::Reference, control::PresentState::Measured}) {
+    NeuralFeedforwardSettings s;
+    s.present = present;
+    s.adapt = true;
+    NeuralFeedforward ff(model_, &identifier_, s);
+    ff.reset(window_[0]);
+    identifier_.reset(window_[0]);
+    const control::ControlInput in = input();
+    std::vector<Torques> out(8);
+    long allocations = 0;
+    for (int k = 0; k < 5; ++k) {
+      anpc_test::AllocationCounter counter;
+      ff.reference_torques(in, out);
+      ff.adapt(in, out[0]);
+      allocations += counter.count();
+    }
+    EXPECT_EQ(allocations, 0) << to_string(present);
+    EXPECT_GT(ff.adaptation_steps(), 0);
+    for (const auto& t : out) EXPECT_TRUE(t.allFinite());
+  }
+}
+
+TEST_F(RealTime, FillsEverySampleAndHoldsPastTheWindow) {
+  NeuralFeedforward ff(model_, nullptr);
+  ff.reset(window_[0]);
+  std::vector<Torques> out(12, Torques::Constant(7.0));  // 12 > window size - 2
+  ff.reference_torques(input(), out);
+  for (std::size_t n = 0; n < out.size(); ++n) {
+    EXPECT_TRUE(out[n].allFinite()) << n;
+    EXPECT_LT(out[n].cwiseAbs().maxCoeff(), 1.0) << n;
+  }
+  for (std::size_t n = window_.size() - 2; n < out.size(); ++n) EXPECT_EQ(out[n], out[n - 1]);
+  // Reference mode: the same window and history give the same torques, whatever is measured.
+  control::ControlInput other = input();
+  other.measured_pose += Pose(0.3, 0.3, 1.0);
+  other.last_applied = Torques(0.5, 0.5);
+  std::vector<Torques> again(12);
+  ff.reference_torques(other, again);
+  EXPECT_EQ(out, again);
+}
+
+TEST_F(RealTime, NonFiniteInputsGiveFiniteTorques) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto present : {control::PresentState::Reference, control::PresentState::Measured}) {
+    NeuralFeedforwardSettings s;
+    s.present = present;
+    NeuralFeedforward ff(model_, &identifier_, s);
+    ff.reset(window_[0]);
+    for (int c = 0; c < 4; ++c) {
+      control::ControlInput in = input();
+      std::vector<Pose> window = window_;
+      if (c == 0) in.measured_pose.x() = nan;
+      if (c == 1) in.last_applied.y() = nan;
+      if (c == 2) window[3].z() = nan;
+      if (c == 3) window[0].x() = std::numeric_limits<double>::infinity();
+      in.reference = window;
+      std::vector<Torques> out(8);
+      ff.reference_torques(in, out);
+      for (const auto& t : out) EXPECT_TRUE(t.allFinite()) << "case " << c;
+      ff.adapt(in, out[0]);
+      EXPECT_TRUE(ff.model().network.parameters().allFinite()) << "case " << c;
+      // And the next sample, with good inputs again, is finite too.
+      ff.reference_torques(input(), out);
+      for (const auto& t : out) EXPECT_TRUE(t.allFinite()) << "case " << c;
+    }
+  }
+}
+
 }  // namespace

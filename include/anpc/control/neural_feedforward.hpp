@@ -4,13 +4,16 @@
 // the posture identifier (fig. 6) and adapted online. docs/feedforward.md measures the choices.
 //
 // Inputs x(k) [8], two forms (the paper does not list its inputs):
-//   increment (default): [o_des(k) [3], o(k-1) [3], s_des(k+1), dtheta_des(k+1)]
+//   increment (default): [o_des(k) [3], o_des(k) - o(k-1) [3], s_des(k+1) - s_des(k),
+//                         dtheta_des(k+1) - dtheta_des(k)]
 //       o_des(k) = p(k) -> q_r(k+1), o(k-1) = p(k-1) -> p(k): pose increments in the robot frame
-//       (ident::encode_increment, arc coordinates: arc length, lateral offset, heading change),
-//       and the arc length and heading change of the reference over the sample after, which
-//       sets the velocity the robot must leave sample k with (the model inverse's look-ahead).
-//       An inverse model of the identifier's increment form; it does not depend on where the
-//       robot is or which way it faces, and it is not recursive in its own torques.
+//       (ident::encode_increment, arc coordinates: arc length s, lateral offset, heading change
+//       dtheta), and how the reference's arc length and heading change differ over the sample
+//       after (the velocity the robot must leave sample k with: the model inverse's
+//       look-ahead). Differences rather than the increments themselves, because the torques
+//       are about proportional to them. An inverse model of the identifier's increment form; it
+//       does not depend on where the robot is or which way it faces, and it is not recursive
+//       in its own torques.
 //   paper:  [x_r(k+1), y_r(k+1), theta_r(k+1), x(k), y(k), theta(k), tau_R(k-1), tau_L(k-1)]
 //       READING.md's default (the headings wrapped); tau(k-1) is the feedforward's previous
 //       output (or, at sample k with PresentState::Measured, the torques applied).
