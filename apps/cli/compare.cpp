@@ -10,6 +10,7 @@
 #include "cli/track.hpp"
 #include "io/csv.hpp"
 #include "io/scenario_yaml.hpp"
+#include "plot/track_figures.hpp"
 
 namespace anpc::cli {
 
@@ -19,7 +20,42 @@ struct CompareOptions {
   std::vector<std::string> scenarios{"lemniscate", "square"};
   std::optional<std::uint64_t> seed;
   std::string out = "out/compare";
+  bool plots = true;
 };
+
+// Overlaid paths (with the reference) and position errors of every controller on one scenario.
+std::vector<plot::Figure> overlay_figures(const std::string& scenario,
+                                          const std::vector<std::string>& labels,
+                                          const std::vector<sim::RunResult>& runs) {
+  plot::Figure path{scenario + "_path", scenario + ": paths of every controller", "x [m]",
+                    "y [m]", {}, true};
+  plot::Figure error{scenario + "_position_error", scenario + ": position error |p_r - p|",
+                     "t [s]", "error [m]", {}};
+  plot::Figure heading{scenario + "_orientation_error", scenario + ": orientation error",
+                       "t [s]", "e_θ [rad]", {}};
+  plot::Series reference{"reference", {}, {}, "lines", "2"};
+  for (const auto& r : runs.front().samples) {
+    reference.x.push_back(r.reference.x());
+    reference.y.push_back(r.reference.y());
+  }
+  path.series.push_back(reference);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    plot::Series p{labels[i], {}, {}, "lines", ""}, e{labels[i], {}, {}, "lines", ""},
+        h{labels[i], {}, {}, "lines", ""};
+    for (const auto& r : runs[i].samples) {
+      p.x.push_back(r.state.x_m);
+      p.y.push_back(r.state.y_m);
+      e.x.push_back(r.t_s);
+      e.y.push_back(r.error.head<2>().norm());
+      h.x.push_back(r.t_s);
+      h.y.push_back(r.error.z());
+    }
+    path.series.push_back(p);
+    error.series.push_back(e);
+    heading.series.push_back(h);
+  }
+  return {path, error, heading};
+}
 
 struct Entry {
   std::string label;
@@ -64,6 +100,8 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
                   "scenario files or built-in names (default: lemniscate square)");
   cmd->add_option("--seed", options->seed, "seed of every random draw (overrides the scenarios)");
   cmd->add_option("--out", options->out, "output folder")->capture_default_str();
+  cmd->add_flag("--plots,!--no-plots", options->plots,
+                "draw overlaid paths and errors into OUT/figures (gnuplot; default on)");
 
   return [options](const std::vector<std::string>& args) {
     const CompareOptions& o = *options;
@@ -78,6 +116,7 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     nlohmann::json runs = nlohmann::json::array();
     std::vector<sim::Scenario> resolved;
+    std::vector<plot::Figure> figures;
     for (const auto& name : o.scenarios) {
       sim::Scenario s = io::scenario_by_name_or_file(name);
       if (o.seed) s.seed = *o.seed;
@@ -87,6 +126,8 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
       const sim::Scenario& s = resolved[i];
       // One identifier per scenario, shared by the neural runs.
       const ident::IdentifierModel model = default_identifier(s);
+      std::vector<std::string> labels;
+      std::vector<sim::RunResult> scenario_runs;
       for (const Entry& e : controllers(o.scenarios[i])) {
         std::cerr << "compare: " << s.name << " / " << e.label << "\n";
         const TrackResult r = run_track(s, e.spec, model);
@@ -112,7 +153,10 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
         run["controller"] = r.controller_json;
         run["label"] = e.label;
         runs.push_back(run);
+        labels.push_back(e.label);
+        scenario_runs.push_back(r.run);
       }
+      for (auto& f : overlay_figures(s.name, labels, scenario_runs)) figures.push_back(f);
     }
     // The CSV names scenarios and controllers in text; CsvText holds numbers, so patch them in.
     std::string text = csv.str();
@@ -135,6 +179,7 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
     nlohmann::json record = run_record("compare", args, resolved.front());
     record["runs"] = runs;
     write_json(out / "compare.json", record);
+    if (o.plots) plot::render_all(figures, out / "figures");
     std::cout << md << "\nwrote " << out.string() << "/{compare.csv,compare.md,compare.json}\n";
   };
 }
