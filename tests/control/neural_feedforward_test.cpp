@@ -148,6 +148,109 @@ TEST_F(Trained, TrainingIsDeterministic) {
   EXPECT_NE(a.model.network.parameters(), c.model.network.parameters());
 }
 
+// Open loop on `reference` from its pose and velocity at t = 0, no disturbance, tau = tau_ref(k)
+// only: the RMS position error over `samples` and the torques applied.
+struct OpenLoop {
+  double rms_position_m = 0.0;
+  std::vector<Torques> torques;
+};
+OpenLoop open_loop(const trajectory::Trajectory& reference, control::Feedforward& ff, int samples) {
+  constexpr double ts = 0.5, h = 1e-4;
+  plant::Robot robot(plant::Robot::Settings{});
+  const Pose q0 = reference.pose(0.0), ahead = reference.pose(h), behind = reference.pose(-h);
+  PlantState s0;
+  s0.x_m = q0.x();
+  s0.y_m = q0.y();
+  s0.theta_rad = q0.z();
+  s0.v_mps = (ahead - behind).head<2>().norm() / (2 * h);
+  s0.omega_radps = (ahead.z() - behind.z()) / (2 * h);
+  robot.reset(s0);
+  ff.reset(q0);
+  std::vector<Pose> window(10);
+  std::vector<Torques> out(6);
+  OpenLoop r;
+  Torques last = Torques::Zero();
+  for (int k = 0; k < samples; ++k) {
+    reference.sample(k * ts, ts, window);
+    control::ControlInput in;
+    in.t_s = k * ts;
+    in.measured_pose = robot.state().pose();
+    in.reference = window;
+    in.last_applied = last;
+    ff.reference_torques(in, out);
+    ff.adapt(in, out[0]);
+    r.torques.push_back(out[0]);
+    last = robot.step(out[0], ts);
+    r.rms_position_m +=
+        pose_error(reference.pose((k + 1) * ts), robot.state().pose()).head<2>().squaredNorm();
+  }
+  r.rms_position_m = std::sqrt(r.rms_position_m / samples);
+  return r;
+}
+
+double rms(const std::vector<Torques>& a, const std::vector<Torques>* minus = nullptr) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sum += (minus ? Torques(a[i] - (*minus)[i]) : a[i]).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(a.size()));
+}
+
+// Not the paper's lemniscate: another size, centre and period (peak speed 0.2 m/s).
+trajectory::Lemniscate test_lemniscate() {
+  trajectory::LemniscateSettings s;
+  s.center_x_m = 0.6;
+  s.center_y_m = 0.1;
+  s.amplitude_x_m = 0.6;
+  s.amplitude_y_m = 0.8;
+  s.period_s = 55.0;
+  return trajectory::Lemniscate(s);
+}
+
+TEST_F(Trained, FeedforwardAloneKeepsTheRobotNearAnAcceleratingReference) {
+  // On a reference of constant speed and curvature the steady-state torques are zero (the
+  // plant has no friction), so zero torques are exact there; the feedforward shows itself on a
+  // reference whose speed and turn rate change. 20 s open loop, the robot on the reference.
+  const trajectory::Lemniscate reference = test_lemniscate();
+  constexpr int kSamples = 40;
+  control::ZeroFeedforward zero;
+  control::ModelInverseFeedforward inverse(plant::Parameters{}, 0.5);
+  NeuralFeedforwardSettings settings;
+  settings.adapt = false;
+  NeuralFeedforward neural(result_->model, nullptr, settings);
+  const OpenLoop z = open_loop(reference, zero, kSamples);
+  const OpenLoop m = open_loop(reference, inverse, kSamples);
+  const OpenLoop n = open_loop(reference, neural, kSamples);
+  const double difference = rms(n.torques, &m.torques), size = rms(m.torques);
+  std::cout << "open loop, 20 s: RMS position error zero " << z.rms_position_m
+            << " m, model inverse " << m.rms_position_m << " m, neural " << n.rms_position_m
+            << " m; RMS tau_ref model inverse " << size << " N m, neural " << rms(n.torques)
+            << " N m, their difference " << difference << " N m\n";
+  // Measured: zero 2.29 m, model inverse 0.061 m, neural 0.27 m.
+  EXPECT_LT(n.rms_position_m, 0.25 * z.rms_position_m);
+  // The neural tau_ref inverts the identifier, not the plant: it differs from the model
+  // inverse's by 36 % RMS on this reference (measured) and is 24 % smaller.
+  EXPECT_LT(difference, 0.5 * size);
+  EXPECT_NEAR(rms(n.torques), size, 0.35 * size);
+}
+
+TEST_F(Trained, SteadyCircleNeedsAboutZeroTorque) {
+  trajectory::CircleSettings s;
+  s.radius_m = 0.7;
+  s.period_s = 30.0;  // 0.15 m/s, 0.21 rad/s
+  const trajectory::Circle circle(s);
+  NeuralFeedforwardSettings settings;
+  settings.adapt = false;
+  NeuralFeedforward neural(result_->model, nullptr, settings);
+  control::ModelInverseFeedforward inverse(plant::Parameters{}, 0.5);
+  const OpenLoop n = open_loop(circle, neural, 40);
+  const OpenLoop m = open_loop(circle, inverse, 40);
+  std::cout << "steady circle: RMS tau_ref neural " << rms(n.torques) << " N m, model inverse "
+            << rms(m.torques) << " N m\n";
+  // A turn at this rate needs 0.1 N m of torque difference to start; holding it needs none.
+  EXPECT_LT(rms(n.torques), 2e-3);
+}
+
 TEST(FeedforwardTraining, RejectsBadSettings) {
   const ident::PostureIdentifier identifier(
       anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc, 4));

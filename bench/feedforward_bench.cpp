@@ -1,0 +1,74 @@
+// Benchmarks of the feedforward neural controller: its default offline training through the
+// identifier, and one real-time sample (tau_ref over the horizon of the default controller,
+// then the online adaptation step).
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "anpc/control/neural_feedforward.hpp"
+#include "anpc/ident/data.hpp"
+#include "anpc/ident/identifier.hpp"
+#include "anpc/ident/training.hpp"
+#include "anpc/trajectory/trajectory.hpp"
+
+namespace {
+
+using namespace anpc;
+
+// The identifier `anpc track` trains without --model (1000 samples, the defaults), once.
+const ident::IdentifierModel& trained_identifier() {
+  static const ident::IdentifierModel model = [] {
+    ident::DataSettings data;
+    data.samples = 1000;
+    const ident::IdentificationData training = ident::generate_data(data);
+    data.seed = ident::validation_seed(data.seed);
+    const ident::IdentificationData validation = ident::generate_data(data);
+    return ident::train(training, validation, ident::TrainingSettings{}).model;
+  }();
+  return model;
+}
+
+const control::FeedforwardModel& trained_feedforward() {
+  static const control::FeedforwardModel model =
+      control::train_feedforward(ident::PostureIdentifier(trained_identifier())).model;
+  return model;
+}
+
+// The default training: 40 references x 60 samples, 400 epochs of back-propagation through the
+// identifier and time.
+void BM_FeedforwardTraining(benchmark::State& state) {
+  const ident::PostureIdentifier identifier(trained_identifier());
+  for (auto _ : state) {
+    auto result = control::train_feedforward(identifier);
+    benchmark::DoNotOptimize(result.final_loss);
+  }
+}
+BENCHMARK(BM_FeedforwardTraining)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// One sample: tau_ref for `range(0)` samples (8 = N + tail + 1 of the default controller) and
+// the adaptation step (on when range(1) is 1).
+void BM_FeedforwardStep(benchmark::State& state) {
+  ident::PostureIdentifier identifier(trained_identifier());
+  control::NeuralFeedforwardSettings settings;
+  settings.adapt = state.range(1) != 0;
+  control::NeuralFeedforward ff(trained_feedforward(), &identifier, settings);
+  const trajectory::Lemniscate lemniscate;
+  std::vector<Pose> window(static_cast<std::size_t>(state.range(0)) + 2);
+  lemniscate.sample(10.0, 0.5, window);
+  identifier.reset(window[0]);
+  ff.reset(window[0]);
+  control::ControlInput input;
+  input.t_s = 10.0;
+  input.measured_pose = window[0];
+  input.reference = window;
+  std::vector<Torques> out(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    ff.reference_torques(input, out);
+    ff.adapt(input, out[0]);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_FeedforwardStep)->Args({8, 0})->Args({8, 1})->Args({1, 0});
+
+}  // namespace
