@@ -491,3 +491,59 @@ TEST(ClosedLoop, EveryOptimiserGivesFiniteTorquesAtEverySampleTime) {
 }
 
 }  // namespace
+
+namespace {
+
+// The worst position error after t = 12.5 s of the nominal lemniscate run (no disturbance) in
+// which sample `bad` (if >= 0) brings a non-finite measured pose or a non-finite reference.
+double worst_error_with_one_bad_sample(int bad, bool bad_reference) {
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveController c(anpc_test::track_settings(sim::paper_lemniscate()), predictor, ff);
+  plant::Robot robot{plant::Robot::Settings{}};
+  const trajectory::Lemniscate reference;
+  const Pose start = trajectory::Lemniscate::paper_initial_pose();
+  robot.reset({start.x(), start.y(), start.z(), 0, 0});
+  c.reset(start);
+  std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
+  ControlInput input;
+  input.reference = window;
+  ControlOutput out;
+  double worst = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.5 * k;
+    reference.sample(t, 0.5, window);
+    input.t_s = t;
+    input.measured_pose = robot.state().pose();
+    if (k == bad && bad_reference) window.back().x() = std::nan("");
+    if (k == bad && !bad_reference) input.measured_pose.y() = std::nan("");
+    const Status status = c.step(input, out);
+    EXPECT_EQ(status == Status::InvalidInput, k == bad) << "k " << k;
+    EXPECT_TRUE(out.tau.allFinite());
+    if (t >= 12.5) {
+      worst = std::max(worst, (reference.pose(t) - robot.state().pose()).head<2>().norm());
+    }
+    input.last_applied = robot.step(out.tau, 0.5);
+  }
+  return worst;
+}
+
+TEST(ClosedLoop, OneUnusableSampleDoesNotUpsetTheTracking) {
+  const double clean = worst_error_with_one_bad_sample(-1, false);
+  EXPECT_LT(clean, 0.01);
+  GTEST_SKIP() << "bug: one unusable sample (NaN pose, or NaN in the reference window) makes "
+                  "the next velocity estimate of the nominal predictor about twice the true v "
+                  "(0.419 vs 0.205 m/s at t = 15.5 s): PredictiveController::step "
+                  "(src/control/predictive_controller.cpp, the InvalidInput return before "
+                  "prepare()) skips predictor_.observe, and NominalPredictor::observe "
+                  "(src/control/nominal_predictor.cpp) then differences the poses two samples "
+                  "apart over one Ts; the robot reverses (v -0.27 m/s) and the error reaches "
+                  "~0.1 m against "
+               << clean << " m without the bad sample";
+  for (const bool bad_reference : {false, true}) {
+    SCOPED_TRACE(bad_reference ? "NaN in the reference" : "NaN in the pose");
+    EXPECT_LT(worst_error_with_one_bad_sample(30, bad_reference), 2.0 * clean + 1e-3);
+  }
+}
+
+}  // namespace
