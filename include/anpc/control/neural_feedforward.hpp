@@ -88,10 +88,11 @@ struct FeedforwardModel {
 ///   torque of sample k-1 through the identifier's J = d q(k) / d tau(k-1) at the state of k-1
 ///   (eqs. 24-33 for one pattern). With G = J d tau / d weights, the step is
 ///   gain * G^T W e / (|W^1/2 G|^2 + eps): `gain` is the fraction of the error the step would
-///   remove if the model were linear, whatever the units. Needs a predictor.
+///   remove if the model were linear, whatever the units. Needs a predictor. Off by default:
+///   behind the predictive controller it measured no better (docs/feedforward.md).
 struct NeuralFeedforwardSettings {
   PresentState present = PresentState::Reference;
-  bool adapt = true;
+  bool adapt = false;
   double adaptation_gain = 0.1;  ///< NLMS gain, in [0, 1]
   double max_step = 0.05;        ///< norm limit of one weight change (scaled weights)
   double theta_weight = 1.0;     ///< weight of e_theta^2 against ex^2 + ey^2 [m^2/rad^2]
