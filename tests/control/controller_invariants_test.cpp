@@ -170,7 +170,7 @@ PredictiveSettings random_settings(Random& r, double ts, std::ostringstream& wha
 }
 
 // The invariants of one step on a usable input.
-void check_step(const PredictiveController& c, const ControlOutput& out, Status status) {
+void check_step(PredictiveController& c, const ControlOutput& out, Status status) {
   const PredictiveSettings& s = c.settings();
   ASSERT_EQ(status, out.status);
   ASSERT_NE(status, Status::InvalidInput);
@@ -183,6 +183,12 @@ void check_step(const PredictiveController& c, const ControlOutput& out, Status 
     ASSERT_LE((unclipped - out.tau).cwiseAbs().maxCoeff(), kLimitSlack)
         << "clipped after the optimiser: " << unclipped.transpose() << " -> "
         << out.tau.transpose();
+  }
+  if (status != Status::NonFinite) {
+    // The reported cost is the cost of the corrections the step returns.
+    const double final_cost = c.diagnostics().final_cost;
+    ASSERT_EQ(out.cost, final_cost);
+    ASSERT_EQ(c.predict_horizon(c.corrections(), false), final_cost);
   }
   if (s.optimizer != Optimizer::Paper && status != Status::NonFinite) {
     const PredictiveDiagnostics& d = c.diagnostics();
