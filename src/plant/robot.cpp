@@ -168,9 +168,16 @@ Robot::Robot(Settings settings) : settings_(std::move(settings)) {
     if (!std::isfinite(e.time_s)) throw std::invalid_argument("event time must be finite");
     e.parameters.validate();
   }
-  std::stable_sort(
-      settings_.events.begin(), settings_.events.end(),
-      [](const ParameterEvent& a, const ParameterEvent& b) { return a.time_s < b.time_s; });
+  // Stable insertion sort (events at one time keep their order, the last one wins). Not
+  // std::stable_sort: its buffer comes from the nothrow operator new, which the tests'
+  // allocation counter does not replace, so a sanitizer build reports a new/free mismatch.
+  const auto earlier = [](const ParameterEvent& a, const ParameterEvent& b) {
+    return a.time_s < b.time_s;
+  };
+  auto& events = settings_.events;
+  for (auto it = events.begin(); it != events.end(); ++it) {
+    std::rotate(std::upper_bound(events.begin(), it, *it, earlier), it, it + 1);
+  }
   reset(PlantState{}, 0.0);
 }
 

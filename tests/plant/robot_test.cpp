@@ -269,6 +269,19 @@ TEST(Robot, EventsAreSortedAndTheLastOneAtATimeWins) {
   const double tau = 0.001;
   robot.step(Torques(tau, tau), 1.0);
   EXPECT_NEAR(robot.state().v_mps, 2 * tau * 0.5 / kRadius * (1 / 1.3 + 1 / 2.6), 1e-15);
+
+  // Several events out of order, two at one time: the one given later wins.
+  Parameters light;
+  light.mass_kg = 0.5;
+  s.events = {ParameterEvent{3.0, light}, ParameterEvent{1.0, heavy}, ParameterEvent{2.0, heavy},
+              ParameterEvent{1.0, heavier}, ParameterEvent{0.5, light}};
+  Robot many(s);
+  const std::vector<std::pair<double, Parameters>> expected = {
+      {0.25, Parameters{}}, {0.75, light}, {1.5, heavier}, {2.5, heavy}, {3.5, light}};
+  for (const auto& [t, p] : expected) {
+    many.reset(PlantState{}, t);
+    EXPECT_EQ(many.parameters(), p) << "t = " << t;
+  }
 }
 
 TEST(Robot, SubstepPosesAreFilledAndConsistent) {
