@@ -92,7 +92,6 @@ LinearMpc::LinearMpc(Settings settings) : settings_(std::move(settings)) {
   qp_rhs_ = Eigen::VectorXd::Zero(inputs);
   free_.assign(static_cast<std::size_t>(inputs), 0);
   bound_.assign(static_cast<std::size_t>(inputs), 0);
-  cholesky_ = Eigen::LLT<Eigen::MatrixXd>(inputs);
   cholesky_.compute(Eigen::MatrixXd::Identity(inputs, inputs));  // sizes its storage once
   q_diagonal_.head<3>() = settings_.pose_weight;
   if (settings_.model == MpcModel::VelocityAugmented) {
