@@ -75,7 +75,6 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   residuals_.setZero(nr_);
   jacobian_.setZero(nr_, nu_);
   hessian_.setZero(nu_, nu_);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(nu_);
   llt_.compute(Eigen::MatrixXd::Identity(nu_, nu_));
 }
 
