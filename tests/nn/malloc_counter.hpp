@@ -21,7 +21,10 @@
 #endif
 
 #if defined(ANPC_TEST_ASAN)
-#include <sanitizer/allocator_interface.h>
+// Declared here: GCC installs the sanitizer runtime but not its interface headers.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 #endif
 
 namespace anpc_test {
