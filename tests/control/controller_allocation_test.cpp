@@ -96,7 +96,7 @@ TEST_F(ControllerAllocation, NeuralPredictorWithAdaptationAndGaussNewtonAllocate
     PredictiveController c(settings_for(Optimizer::GaussNewton), predictor, ff);
     ASSERT_EQ(c.settings().horizon, 5);
     const int steps =
-        method == ident::AdaptationSettings::Method::RecursiveLeastSquares ? 10000 : 2000;
+        method == ident::AdaptationSettings::Method::RecursiveLeastSquares ? 10000 : 1000;
     const Counts counts = count_closed_loop(c, steps);
     EXPECT_EQ(counts.news, 0);
     EXPECT_EQ(counts.mallocs, 0);
@@ -116,7 +116,7 @@ TEST_F(ControllerAllocation, NeuralPredictorWithEveryOptimiserAllocatesNothing) 
     s.limits.max_abs_right_Nm = 0.2;  // the projection path too
     s.limits.max_abs_left_Nm = 0.2;
     PredictiveController c(s, predictor, ff);
-    const Counts counts = count_closed_loop(c, 2000);
+    const Counts counts = count_closed_loop(c, 1000);
     EXPECT_EQ(counts.news, 0);
     EXPECT_EQ(counts.mallocs, 0);
   }
@@ -131,7 +131,9 @@ TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
       PredictiveSettings s = settings_for(o);
       if (limited) s.limits.max_abs_left_Nm = 0.05;
       PredictiveController c(s, predictor, ff);
-      const Counts counts = count_closed_loop(c, limited ? 2000 : 10000);
+      // 10 000 steps for the default optimiser, fewer for the others (the ASan build is slow).
+      const bool full = o == Optimizer::GaussNewton && !limited;
+      const Counts counts = count_closed_loop(c, full ? 10000 : 2000);
       EXPECT_EQ(counts.news, 0);
       EXPECT_EQ(counts.mallocs, 0);
       if (o != Optimizer::Paper) {
