@@ -7,7 +7,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev googletest libbenchmark-dev
-  gnuplot-nox
+  libfccp-dev gnuplot-nox
 )
 if [ "${ANPC_WITH_BROWSER:-0}" = "1" ]; then
   packages+=(chromium nodejs npm)

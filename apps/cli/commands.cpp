@@ -16,8 +16,9 @@
 namespace anpc::cli {
 
 int run(int argc, char** argv) {
-  CLI::App app{"anpc: adaptive neural predictive control of a differential-drive robot "
-               "(Al-Araji, Abbod and Al-Raweshidy, IJSSST 12(3), 2011)"};
+  CLI::App app{
+      "anpc: adaptive neural predictive control of a differential-drive robot "
+      "(Al-Araji, Abbod and Al-Raweshidy, IJSSST 12(3), 2011)"};
   app.set_version_flag("--version", std::string("anpc ") + ANPC_VERSION);
   app.require_subcommand(1);
   std::map<std::string, std::function<void(const std::vector<std::string>&)>> commands;

@@ -51,9 +51,9 @@ sim::Scenario ScenarioOptions::resolve(const sim::Scenario& fallback) const {
       s.duration_s.reset();
       s.name = std::filesystem::path(*trajectory).stem().string();
     } else {
-      throw io::input_error("--trajectory", "",
-                            "expected lemniscate, square, circle, line or a CSV file, got '" +
-                                *trajectory + "'");
+      throw io::input_error(
+          "--trajectory", "",
+          "expected lemniscate, square, circle, line or a CSV file, got '" + *trajectory + "'");
     }
   }
   if (seed) s.seed = *seed;

@@ -27,12 +27,15 @@ struct CompareOptions {
 std::vector<plot::Figure> overlay_figures(const std::string& scenario,
                                           const std::vector<std::string>& labels,
                                           const std::vector<sim::RunResult>& runs) {
-  plot::Figure path{scenario + "_path", scenario + ": paths of every controller", "x [m]",
-                    "y [m]", {}, true};
-  plot::Figure error{scenario + "_position_error", scenario + ": position error |p_r - p|",
-                     "t [s]", "error [m]", {}};
-  plot::Figure heading{scenario + "_orientation_error", scenario + ": orientation error",
-                       "t [s]", "e_θ [rad]", {}};
+  plot::Figure path{
+      scenario + "_path", scenario + ": paths of every controller", "x [m]", "y [m]", {}, true};
+  plot::Figure error{scenario + "_position_error",
+                     scenario + ": position error |p_r - p|",
+                     "t [s]",
+                     "error [m]",
+                     {}};
+  plot::Figure heading{
+      scenario + "_orientation_error", scenario + ": orientation error", "t [s]", "e_θ [rad]", {}};
   plot::Series reference{"reference", {}, {}, "lines", "2"};
   for (const auto& r : runs.front().samples) {
     reference.x.push_back(r.reference.x());
@@ -92,10 +95,11 @@ std::string fixed(double v, int digits) {
 
 std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) {
   auto options = std::make_shared<CompareOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "compare", "Run every controller (anpc with the neural and the nominal predictor, "
-                 "kanayama, linear-mpc) on each scenario; writes OUT/compare.csv and "
-                 "OUT/compare.md");
+  CLI::App* cmd =
+      app.add_subcommand("compare",
+                         "Run every controller (anpc with the neural and the nominal predictor, "
+                         "kanayama, linear-mpc) on each scenario; writes OUT/compare.csv and "
+                         "OUT/compare.md");
   cmd->add_option("--scenario", options->scenarios,
                   "scenario files or built-in names (default: lemniscate square)");
   cmd->add_option("--seed", options->seed, "seed of every random draw (overrides the scenarios)");

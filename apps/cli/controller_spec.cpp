@@ -9,9 +9,12 @@ namespace anpc::cli {
 
 std::string_view to_string(ControllerKind k) {
   switch (k) {
-    case ControllerKind::Anpc: return "anpc";
-    case ControllerKind::Kanayama: return "kanayama";
-    case ControllerKind::LinearMpc: return "linear-mpc";
+    case ControllerKind::Anpc:
+      return "anpc";
+    case ControllerKind::Kanayama:
+      return "kanayama";
+    case ControllerKind::LinearMpc:
+      return "linear-mpc";
   }
   return "unknown";
 }
@@ -20,9 +23,12 @@ std::string_view to_string(PredictorKind k) {
 }
 std::string_view to_string(FeedforwardKind k) {
   switch (k) {
-    case FeedforwardKind::Neural: return "neural";
-    case FeedforwardKind::ModelInverse: return "model-inverse";
-    case FeedforwardKind::None: return "none";
+    case FeedforwardKind::Neural:
+      return "neural";
+    case FeedforwardKind::ModelInverse:
+      return "model-inverse";
+    case FeedforwardKind::None:
+      return "none";
   }
   return "unknown";
 }
@@ -59,17 +65,17 @@ constexpr double kBig = 1e12;
 }  // namespace
 
 void ControllerSpec::read(const io::YamlReader& r) {
-  r.allow_only({"kind", "predictor", "feedforward", "horizon", "tail_steps", "optimizer", "q", "q_theta", "r",
-                "r_rate", "max_iterations", "tolerance", "paper_learning_rate", "apply",
-                "time_budget_us", "warm_start", "adapt", "kanayama", "linear_mpc"});
+  r.allow_only({"kind", "predictor", "feedforward", "horizon", "tail_steps", "optimizer", "q",
+                "q_theta", "r", "r_rate", "max_iterations", "tolerance", "paper_learning_rate",
+                "apply", "time_budget_us", "warm_start", "adapt", "kanayama", "linear_mpc"});
   adapt = r.boolean("adapt").value_or(adapt);
-  kind = choose(r, "kind", kind,
-                {std::pair{"anpc", ControllerKind::Anpc},
-                 std::pair{"kanayama", ControllerKind::Kanayama},
-                 std::pair{"linear-mpc", ControllerKind::LinearMpc}});
-  predictor = choose(r, "predictor", predictor,
-                     {std::pair{"neural", PredictorKind::Neural},
-                      std::pair{"nominal", PredictorKind::Nominal}});
+  kind = choose(
+      r, "kind", kind,
+      {std::pair{"anpc", ControllerKind::Anpc}, std::pair{"kanayama", ControllerKind::Kanayama},
+       std::pair{"linear-mpc", ControllerKind::LinearMpc}});
+  predictor = choose(
+      r, "predictor", predictor,
+      {std::pair{"neural", PredictorKind::Neural}, std::pair{"nominal", PredictorKind::Nominal}});
   feedforward = choose(r, "feedforward", feedforward,
                        {std::pair{"neural", FeedforwardKind::Neural},
                         std::pair{"model-inverse", FeedforwardKind::ModelInverse},
@@ -89,9 +95,9 @@ void ControllerSpec::read(const io::YamlReader& r) {
   anpc.tolerance = r.number_or("tolerance", anpc.tolerance, 0.0, 1.0);
   anpc.paper_learning_rate =
       r.number_or("paper_learning_rate", anpc.paper_learning_rate, 1e-12, kBig);
-  anpc.apply = choose(r, "apply", anpc.apply,
-                      {std::pair{"first", control::ApplyRule::First},
-                       std::pair{"last", control::ApplyRule::Last}});
+  anpc.apply = choose(
+      r, "apply", anpc.apply,
+      {std::pair{"first", control::ApplyRule::First}, std::pair{"last", control::ApplyRule::Last}});
   anpc.time_budget_us = r.number_or("time_budget_us", anpc.time_budget_us, 0.0, 1e9);
   anpc.warm_start = r.boolean("warm_start").value_or(anpc.warm_start);
   if (r.has("kanayama")) {
@@ -107,15 +113,16 @@ void ControllerSpec::read(const io::YamlReader& r) {
     const io::YamlReader m = r.child("linear_mpc");
     m.allow_only({"model", "horizon", "pose_weight", "velocity_weight", "input_weight",
                   "velocity_loop_gain"});
-    const auto model = choose(m, "model", linear_mpc.model,
-                              {std::pair{"kinematic", control::MpcModel::Kinematic},
-                               std::pair{"velocity-augmented",
-                                         control::MpcModel::VelocityAugmented}});
+    const auto model =
+        choose(m, "model", linear_mpc.model,
+               {std::pair{"kinematic", control::MpcModel::Kinematic},
+                std::pair{"velocity-augmented", control::MpcModel::VelocityAugmented}});
     if (model != linear_mpc.model && model == control::MpcModel::Kinematic) {
       linear_mpc = control::LinearMpcSettings::kinematic();
     }
     linear_mpc.model = model;
-    linear_mpc.horizon = static_cast<int>(m.integer("horizon", 1, 100).value_or(linear_mpc.horizon));
+    linear_mpc.horizon =
+        static_cast<int>(m.integer("horizon", 1, 100).value_or(linear_mpc.horizon));
     if (auto w = m.numbers("pose_weight", 3)) linear_mpc.pose_weight = {(*w)[0], (*w)[1], (*w)[2]};
     if (auto w = m.numbers("velocity_weight", 2)) linear_mpc.velocity_weight = {(*w)[0], (*w)[1]};
     if (auto w = m.numbers("input_weight", 2)) {
@@ -161,7 +168,8 @@ ControllerBundle build_controller(const ControllerSpec& spec,
     case ControllerKind::LinearMpc:
       b.controller = std::make_unique<control::LinearMpc>(spec.linear_mpc);
       return b;
-    case ControllerKind::Anpc: break;
+    case ControllerKind::Anpc:
+      break;
   }
   // The nominal model is the *default* plant parameters: what a user believes the robot is.
   const plant::Parameters& nominal = spec.nominal;
@@ -181,10 +189,12 @@ ControllerBundle build_controller(const ControllerSpec& spec,
       b.feedforward =
           std::make_unique<control::ModelInverseFeedforward>(nominal, spec.anpc.sample_time_s);
       break;
-    case FeedforwardKind::None: b.feedforward = std::make_unique<control::ZeroFeedforward>(); break;
+    case FeedforwardKind::None:
+      b.feedforward = std::make_unique<control::ZeroFeedforward>();
+      break;
   }
-  b.controller = std::make_unique<control::PredictiveController>(spec.anpc, *b.predictor,
-                                                                 *b.feedforward);
+  b.controller =
+      std::make_unique<control::PredictiveController>(spec.anpc, *b.predictor, *b.feedforward);
   return b;
 }
 

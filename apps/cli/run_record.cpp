@@ -7,12 +7,8 @@ namespace anpc::cli {
 
 nlohmann::json run_record(const std::string& command, const std::vector<std::string>& arguments,
                           const sim::Scenario& scenario) {
-  return {{"tool", "anpc"},
-          {"version", ANPC_VERSION},
-          {"command", command},
-          {"arguments", arguments},
-          {"seed", scenario.seed},
-          {"scenario", io::to_json(scenario)}};
+  return {{"tool", "anpc"},         {"version", ANPC_VERSION}, {"command", command},
+          {"arguments", arguments}, {"seed", scenario.seed},   {"scenario", io::to_json(scenario)}};
 }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {

@@ -24,12 +24,13 @@ struct SimulateOptions {
 
 std::function<void(const std::vector<std::string>&)> add_simulate(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "simulate", "Run the robot open loop under a PRBS or a torque file; writes "
-                  "OUT/simulation.csv and OUT/run.json");
+  CLI::App* cmd =
+      app.add_subcommand("simulate",
+                         "Run the robot open loop under a PRBS or a torque file; writes "
+                         "OUT/simulation.csv and OUT/run.json");
   options->scenario.add_to(*cmd, "out/simulate", false);
-  auto* prbs = cmd->add_flag("--prbs", options->prbs,
-                             "excite with the scenario's PRBS (seeded by --seed)");
+  auto* prbs =
+      cmd->add_flag("--prbs", options->prbs, "excite with the scenario's PRBS (seeded by --seed)");
   auto* torques = cmd->add_option("--torques", options->torques,
                                   "CSV file with t,tau_r,tau_l (held until the next row)");
   prbs->excludes(torques);
@@ -75,8 +76,8 @@ std::function<void(const std::vector<std::string>&)> add_simulate(CLI::App& app)
     record["excitation"] = schedule ? nlohmann::json{{"kind", "torque_file"}, {"file", o.torques}}
                                     : nlohmann::json{{"kind", "prbs"}, {"seed", s.seed}};
     write_json(out / "run.json", record);
-    std::cout << "wrote " << (out / "simulation.csv").string() << " (" << steps + 1
-              << " samples, " << duration << " s) and " << (out / "run.json").string() << "\n";
+    std::cout << "wrote " << (out / "simulation.csv").string() << " (" << steps + 1 << " samples, "
+              << duration << " s) and " << (out / "run.json").string() << "\n";
   };
 }
 

@@ -2,8 +2,8 @@
 
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 #include <memory>
+#include <sstream>
 
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/identifier.hpp"
@@ -60,12 +60,12 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
               {"velocity_loop_gain", k.velocity_loop_gain}});
   } else {
     const auto& m = spec.linear_mpc;
-    j.update({{"model", m.model == control::MpcModel::Kinematic ? "kinematic"
-                                                                : "velocity-augmented"},
-              {"horizon", m.horizon},
-              {"pose_weight", {m.pose_weight.x(), m.pose_weight.y(), m.pose_weight.z()}},
-              {"velocity_weight", {m.velocity_weight.x(), m.velocity_weight.y()}},
-              {"input_weight", {m.input_weight.x(), m.input_weight.y()}}});
+    j.update(
+        {{"model", m.model == control::MpcModel::Kinematic ? "kinematic" : "velocity-augmented"},
+         {"horizon", m.horizon},
+         {"pose_weight", {m.pose_weight.x(), m.pose_weight.y(), m.pose_weight.z()}},
+         {"velocity_weight", {m.velocity_weight.x(), m.velocity_weight.y()}},
+         {"input_weight", {m.input_weight.x(), m.input_weight.y()}}});
   }
   return j;
 }
@@ -93,8 +93,9 @@ TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_
   ControllerSpec spec = spec_in;
   spec.apply_scenario(scenario);
   if (spec.kind == ControllerKind::Anpc && spec.feedforward == FeedforwardKind::Neural) {
-    throw io::InputError("track: the neural feedforward is not available yet; use "
-                         "--feedforward model-inverse or none");
+    throw io::InputError(
+        "track: the neural feedforward is not available yet; use "
+        "--feedforward model-inverse or none");
   }
   const auto reference = load_trajectory(scenario);
   std::unique_ptr<control::Predictor> neural;
@@ -116,8 +117,9 @@ TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_
 std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
   auto options = std::make_shared<TrackOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "track", "Track a reference in closed loop; writes OUT/trajectory.csv, OUT/metrics.json "
-               "and OUT/run.json");
+      "track",
+      "Track a reference in closed loop; writes OUT/trajectory.csv, OUT/metrics.json "
+      "and OUT/run.json");
   options->scenario.add_to(*cmd, "out/track", true);
   options->controller.add_to(*cmd, true);
   cmd->add_option("--transient", options->transient_s,
@@ -160,8 +162,8 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
                 << " predictor, " << control::to_string(spec.anpc.optimizer) << ")";
     }
     std::cout << ", " << m.samples << " samples\n";
-    const auto paper = spec.kind == ControllerKind::Anpc ? paper_mse(s.name, spec.anpc.horizon)
-                                                         : std::nullopt;
+    const auto paper =
+        spec.kind == ControllerKind::Anpc ? paper_mse(s.name, spec.anpc.horizon) : std::nullopt;
     auto row = [](const char* label, const Pose& p) {
       std::printf("  %-34s %10.5f %10.5f %10.5f\n", label, p.x(), p.y(), p.z());
     };

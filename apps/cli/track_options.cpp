@@ -41,7 +41,8 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
                 : *controller == "linear-mpc" ? ControllerKind::LinearMpc
                                               : ControllerKind::Anpc;
   }
-  if (predictor) spec.predictor = *predictor == "neural" ? PredictorKind::Neural : PredictorKind::Nominal;
+  if (predictor)
+    spec.predictor = *predictor == "neural" ? PredictorKind::Neural : PredictorKind::Nominal;
   if (feedforward) {
     spec.feedforward = *feedforward == "neural"          ? FeedforwardKind::Neural
                        : *feedforward == "model-inverse" ? FeedforwardKind::ModelInverse
@@ -52,7 +53,8 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
                           : *optimizer == "gradient" ? control::Optimizer::Gradient
                                                      : control::Optimizer::GaussNewton;
   }
-  if (apply) spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;
+  if (apply)
+    spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;
   if (adapt) spec.adapt = *adapt;
   if (horizon) spec.anpc.horizon = *horizon;
   if (tail_steps) spec.anpc.tail_steps = *tail_steps;

@@ -34,8 +34,9 @@ std::vector<std::vector<double>> read_columns(const std::string& path, unsigned 
     for (unsigned c = 0; c < N; ++c) {
       present[c] = reader.has_column(column_names[c]);
       if (c < required && !present[c]) {
-        throw input_error(path, "", std::string("missing column '") + column_names[c] +
-                                        "' in the header (expected t,... as documented)");
+        throw input_error(path, "",
+                          std::string("missing column '") + column_names[c] +
+                              "' in the header (expected t,... as documented)");
       }
     }
     // Read every field as text and convert it ourselves, so that NaN and infinities are caught
@@ -68,9 +69,9 @@ void require_increasing(const std::string& path, const std::vector<double>& t) {
   if (t.empty()) throw input_error(path, "", "expected at least one data row");
   for (std::size_t i = 1; i < t.size(); ++i) {
     if (!(t[i] > t[i - 1])) {
-      throw input_error(path, "", "line " + std::to_string(i + 2) +
-                                      ": expected strictly increasing t, got " +
-                                      std::to_string(t[i]) + " after " + std::to_string(t[i - 1]));
+      throw input_error(path, "",
+                        "line " + std::to_string(i + 2) + ": expected strictly increasing t, got " +
+                            std::to_string(t[i]) + " after " + std::to_string(t[i - 1]));
     }
   }
 }

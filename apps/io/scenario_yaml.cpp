@@ -47,8 +47,10 @@ plant::Disturbance read_disturbance(const YamlReader& root) {
     const std::string name = r.scalar();
     if (name == "none") return plant::Disturbance::none();
     if (name == "paper") return plant::Disturbance::paper();
-    throw root.error("disturbance", "expected 'none', 'paper' or a mapping with linear/angular "
-                                    "term lists, got '" + name + "'");
+    throw root.error("disturbance",
+                     "expected 'none', 'paper' or a mapping with linear/angular "
+                     "term lists, got '" +
+                         name + "'");
   }
   r.allow_only({"linear", "angular"});
   plant::Disturbance d;
@@ -67,8 +69,9 @@ void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
   if (r.is_scalar()) {
     const auto kind = sim::trajectory_kind_from_string(r.scalar());
     if (!kind || *kind == sim::TrajectorySpec::Kind::File) {
-      throw root.error("trajectory", "expected one of: lemniscate, square, circle, line, or a "
-                                     "mapping with kind: file and file: PATH");
+      throw root.error("trajectory",
+                       "expected one of: lemniscate, square, circle, line, or a "
+                       "mapping with kind: file and file: PATH");
     }
     spec.kind = *kind;
     return;
@@ -83,8 +86,8 @@ void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
   spec.kind = *kind;
   switch (*kind) {
     case sim::TrajectorySpec::Kind::Lemniscate: {
-      r.allow_only({"kind", "center_x_m", "center_y_m", "amplitude_x_m", "amplitude_y_m",
-                    "period_s"});
+      r.allow_only(
+          {"kind", "center_x_m", "center_y_m", "amplitude_x_m", "amplitude_y_m", "period_s"});
       auto& s = spec.lemniscate;
       s.center_x_m = r.number_or("center_x_m", s.center_x_m, -kBig, kBig);
       s.center_y_m = r.number_or("center_y_m", s.center_y_m, -kBig, kBig);
@@ -128,9 +131,8 @@ void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
       if (!file || file->empty()) throw r.error("file", "expected the path of a CSV file");
       // Relative paths are relative to the scenario file.
       const std::filesystem::path p(*file);
-      spec.file = p.is_absolute()
-                      ? p.string()
-                      : (std::filesystem::path(root.file()).parent_path() / p).string();
+      spec.file = p.is_absolute() ? p.string()
+                                  : (std::filesystem::path(root.file()).parent_path() / p).string();
       break;
     }
   }
@@ -161,8 +163,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   if (auto q = r.numbers("initial_pose", 3)) s.initial_pose = Pose((*q)[0], (*q)[1], (*q)[2]);
   if (r.has("plant")) {
     const YamlReader p = r.child("plant");
-    p.allow_only({"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m",
-                  "panels_per_sample"});
+    p.allow_only(
+        {"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m", "panels_per_sample"});
     read_parameters(p, s.robot.parameters);
     if (auto n = p.integer("panels_per_sample", 1, 10000)) {
       s.robot.panels_per_sample = static_cast<int>(*n);
@@ -201,8 +203,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   }
   if (r.has("excitation")) {
     const YamlReader x = r.child("excitation");
-    x.allow_only({"sample_time_s", "amplitude_Nm", "offset_Nm", "switch_probability",
-                  "min_hold_samples"});
+    x.allow_only(
+        {"sample_time_s", "amplitude_Nm", "offset_Nm", "switch_probability", "min_hold_samples"});
     auto& e = s.excitation;
     e.sample_time_s = x.number_or("sample_time_s", e.sample_time_s, 1e-4, 1e4);
     if (auto a = x.numbers("amplitude_Nm", 2)) e.amplitude_Nm = Torques((*a)[0], (*a)[1]);
@@ -211,8 +213,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
       throw x.error("amplitude_Nm", "expected two amplitudes >= 0");
     }
     e.switch_probability = x.number_or("switch_probability", e.switch_probability, 1e-6, 1.0);
-    e.min_hold_samples = static_cast<int>(
-        x.integer("min_hold_samples", 1, 1000000).value_or(e.min_hold_samples));
+    e.min_hold_samples =
+        static_cast<int>(x.integer("min_hold_samples", 1, 1000000).value_or(e.min_hold_samples));
   }
   return s;
 }
@@ -263,36 +265,48 @@ nlohmann::json to_json(const sim::Scenario& s) {
   switch (s.trajectory.kind) {
     case sim::TrajectorySpec::Kind::Lemniscate: {
       const auto& l = s.trajectory.lemniscate;
-      t.update({{"center_x_m", l.center_x_m}, {"center_y_m", l.center_y_m},
-                {"amplitude_x_m", l.amplitude_x_m}, {"amplitude_y_m", l.amplitude_y_m},
+      t.update({{"center_x_m", l.center_x_m},
+                {"center_y_m", l.center_y_m},
+                {"amplitude_x_m", l.amplitude_x_m},
+                {"amplitude_y_m", l.amplitude_y_m},
                 {"period_s", l.period_s}});
       break;
     }
     case sim::TrajectorySpec::Kind::Square: {
       const auto& q = s.trajectory.square;
-      t.update({{"origin_x_m", q.origin_x_m}, {"origin_y_m", q.origin_y_m},
-                {"side_m", q.side_m}, {"speed_mps", q.speed_mps}});
+      t.update({{"origin_x_m", q.origin_x_m},
+                {"origin_y_m", q.origin_y_m},
+                {"side_m", q.side_m},
+                {"speed_mps", q.speed_mps}});
       break;
     }
     case sim::TrajectorySpec::Kind::Circle: {
       const auto& c = s.trajectory.circle;
-      t.update({{"center_x_m", c.center_x_m}, {"center_y_m", c.center_y_m},
-                {"radius_m", c.radius_m}, {"period_s", c.period_s}, {"phase_rad", c.phase_rad}});
+      t.update({{"center_x_m", c.center_x_m},
+                {"center_y_m", c.center_y_m},
+                {"radius_m", c.radius_m},
+                {"period_s", c.period_s},
+                {"phase_rad", c.phase_rad}});
       break;
     }
     case sim::TrajectorySpec::Kind::Line: {
       const auto& l = s.trajectory.line;
-      t.update({{"start_x_m", l.start_x_m}, {"start_y_m", l.start_y_m},
-                {"heading_rad", l.heading_rad}, {"speed_mps", l.speed_mps},
+      t.update({{"start_x_m", l.start_x_m},
+                {"start_y_m", l.start_y_m},
+                {"heading_rad", l.heading_rad},
+                {"speed_mps", l.speed_mps},
                 {"length_m", l.length_m}});
       break;
     }
-    case sim::TrajectorySpec::Kind::File: t["file"] = s.trajectory.file; break;
+    case sim::TrajectorySpec::Kind::File:
+      t["file"] = s.trajectory.file;
+      break;
   }
   j["trajectory"] = t;
-  j["initial_pose"] = s.initial_pose ? nlohmann::json({s.initial_pose->x(), s.initial_pose->y(),
-                                                       s.initial_pose->z()})
-                                     : nlohmann::json(nullptr);
+  j["initial_pose"] =
+      s.initial_pose
+          ? nlohmann::json({s.initial_pose->x(), s.initial_pose->y(), s.initial_pose->z()})
+          : nlohmann::json(nullptr);
   j["plant"] = to_json(s.robot.parameters);
   j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
   j["disturbance"] = {{"linear", to_json(s.robot.disturbance.linear)},

@@ -51,13 +51,13 @@ void YamlReader::allow_only(std::initializer_list<const char*> allowed) const {
   if (!node_.IsMap()) throw error("", "expected a mapping");
   for (const auto& item : node_) {
     const std::string key = item.first.as<std::string>();
-    const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                   [&](const char* a) { return key == a; });
+    const bool known =
+        std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
     if (!known) {
       std::string list;
       for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw input_error(file_, key_path(key), "unknown key; expected one of: " + list +
-                                                   line_of(item.first));
+      throw input_error(file_, key_path(key),
+                        "unknown key; expected one of: " + list + line_of(item.first));
     }
   }
 }
@@ -115,7 +115,8 @@ std::optional<std::int64_t> YamlReader::integer(const std::string& key, std::int
   } catch (const YAML::Exception&) {
     throw error(key, "expected " + expect + ", got '" + v.as<std::string>() + "'");
   }
-  if (value < min || value > max) throw error(key, "expected " + expect + ", got " + v.as<std::string>());
+  if (value < min || value > max)
+    throw error(key, "expected " + expect + ", got " + v.as<std::string>());
   return value;
 }
 

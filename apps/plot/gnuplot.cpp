@@ -46,8 +46,8 @@ std::string script(const Figure& f, const std::string& terminal, const std::stri
     s += "EOD\n";
   }
   s += terminal + "\nset output " + quoted(output) + "\n";
-  s += "set title " + quoted(f.title) + "\nset xlabel " + quoted(f.x_label) +
-       "\nset ylabel " + quoted(f.y_label) + "\n";
+  s += "set title " + quoted(f.title) + "\nset xlabel " + quoted(f.x_label) + "\nset ylabel " +
+       quoted(f.y_label) + "\n";
   s += "set grid\nset key outside right top box\nset border lw 1.2\n";
   if (f.equal_axes) s += "set size ratio -1\n";
   s += "plot ";
@@ -76,17 +76,18 @@ void run_gnuplot(const std::string& text, const std::string& what) {
 }  // namespace
 
 bool gnuplot_available() {
-  return std::system("gnuplot -e 'set terminal pngcairo; set terminal svg' >/dev/null 2>&1") ==
-         0;
+  return std::system("gnuplot -e 'set terminal pngcairo; set terminal svg' >/dev/null 2>&1") == 0;
 }
 
 void render(const Figure& figure, const std::filesystem::path& dir) {
   const std::string tag = ".tmp" + std::to_string(::getpid());
   for (const auto& [extension, terminal] :
        {std::pair<std::string, std::string>{
-            "svg", "set terminal svg size 900,600 dynamic enhanced font 'Sans,12' background rgb 'white'"},
-        std::pair<std::string, std::string>{
-            "png", "set terminal pngcairo size 1200,800 enhanced font 'Sans,13' background rgb 'white'"}}) {
+            "svg",
+            "set terminal svg size 900,600 dynamic enhanced font 'Sans,12' background rgb 'white'"},
+        std::pair<std::string, std::string>{"png",
+                                            "set terminal pngcairo size 1200,800 enhanced font "
+                                            "'Sans,13' background rgb 'white'"}}) {
     const auto final_path = dir / (figure.name + "." + extension);
     const auto tmp = dir / ("." + figure.name + tag + "." + extension);
     run_gnuplot(script(figure, terminal, tmp.string()), final_path.string());

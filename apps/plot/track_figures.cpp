@@ -24,18 +24,32 @@ std::vector<Figure> track_figures(const std::vector<sim::SampleRecord>& samples,
     eth.push_back(r.error.z());
   }
   std::vector<Figure> figures;
-  figures.push_back({"path", label + ": desired and actual path", "x [m]", "y [m]",
-                     {{"desired", xr, yr, "lines", "2"}, {"actual", x, y, "lines", ""}}, true});
-  figures.push_back({"orientation", label + ": orientation", "t [s]", "θ [rad]",
+  figures.push_back({"path",
+                     label + ": desired and actual path",
+                     "x [m]",
+                     "y [m]",
+                     {{"desired", xr, yr, "lines", "2"}, {"actual", x, y, "lines", ""}},
+                     true});
+  figures.push_back({"orientation",
+                     label + ": orientation",
+                     "t [s]",
+                     "θ [rad]",
                      {{"desired θ_r", t, thr, "lines", "2"}, {"actual θ", t, th, "lines", ""}}});
-  figures.push_back({"wheel_torques", label + ": wheel torques (held over each sample)", "t [s]",
+  figures.push_back({"wheel_torques",
+                     label + ": wheel torques (held over each sample)",
+                     "t [s]",
                      "torque [N m]",
                      {{"τ_R right", t, tr, "steps", ""}, {"τ_L left", t, tl, "steps", "2"}}});
-  figures.push_back({"linear_angular_torques", label + ": linear and angular torques", "t [s]",
+  figures.push_back({"linear_angular_torques",
+                     label + ": linear and angular torques",
+                     "t [s]",
                      "torque [N m]",
                      {{"τ_R + τ_L (linear)", t, lin, "steps", ""},
                       {"τ_L − τ_R (angular)", t, ang, "steps", "2"}}});
-  figures.push_back({"errors", label + ": pose errors q_r − q", "t [s]", "error [m], [rad]",
+  figures.push_back({"errors",
+                     label + ": pose errors q_r − q",
+                     "t [s]",
+                     "error [m], [rad]",
                      {{"e_x [m]", t, ex, "lines", ""},
                       {"e_y [m]", t, ey, "lines", "2"},
                       {"e_θ [rad]", t, eth, "lines", "4"}}});

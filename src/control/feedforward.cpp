@@ -8,15 +8,14 @@ namespace anpc::control {
 Eigen::Vector2d reference_velocity(const Pose& from, const Pose& to, double ts_s) {
   const double dtheta = to.z() - from.z();
   const double mean_heading = from.z() + 0.5 * dtheta;
-  const double along = (to.x() - from.x()) * std::cos(mean_heading) +
-                       (to.y() - from.y()) * std::sin(mean_heading);
+  const double along =
+      (to.x() - from.x()) * std::cos(mean_heading) + (to.y() - from.y()) * std::sin(mean_heading);
   const double half = 0.5 * dtheta;
   const double arc_per_chord = std::abs(half) > 1e-9 ? half / std::sin(half) : 1.0;
   return {along * arc_per_chord / ts_s, dtheta / ts_s};
 }
 
-ModelInverseFeedforward::ModelInverseFeedforward(plant::Parameters parameters,
-                                                 double sample_time_s)
+ModelInverseFeedforward::ModelInverseFeedforward(plant::Parameters parameters, double sample_time_s)
     : parameters_(parameters), ts_(sample_time_s) {
   parameters_.validate();
   if (!(sample_time_s > 0.0)) throw std::invalid_argument("sample_time_s must be positive");

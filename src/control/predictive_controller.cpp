@@ -10,9 +10,12 @@ namespace anpc::control {
 
 std::string_view to_string(Optimizer o) {
   switch (o) {
-    case Optimizer::Paper: return "paper";
-    case Optimizer::Gradient: return "gradient";
-    case Optimizer::GaussNewton: return "gauss-newton";
+    case Optimizer::Paper:
+      return "paper";
+    case Optimizer::Gradient:
+      return "gradient";
+    case Optimizer::GaussNewton:
+      return "gauss-newton";
   }
   return "unknown";
 }
@@ -269,8 +272,8 @@ int PredictiveController::optimise_gradient(std::chrono::steady_clock::time_poin
       project(u_trial_);
       trial_cost = predict_horizon(u_trial_, false);
       // Armijo on the projected step.
-      if (std::isfinite(trial_cost) &&
-          trial_cost <= cost - 1e-4 * gradient_.dot(u_ - u_trial_) && trial_cost < cost) {
+      if (std::isfinite(trial_cost) && trial_cost <= cost - 1e-4 * gradient_.dot(u_ - u_trial_) &&
+          trial_cost < cost) {
         accepted = true;
         break;
       }
@@ -334,9 +337,15 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   prepare(input);
   int iterations = 0;
   switch (settings_.optimizer) {
-    case Optimizer::GaussNewton: iterations = optimise_gauss_newton(start); break;
-    case Optimizer::Gradient: iterations = optimise_gradient(start); break;
-    case Optimizer::Paper: iterations = optimise_paper(start); break;
+    case Optimizer::GaussNewton:
+      iterations = optimise_gauss_newton(start);
+      break;
+    case Optimizer::Gradient:
+      iterations = optimise_gradient(start);
+      break;
+    case Optimizer::Paper:
+      iterations = optimise_paper(start);
+      break;
   }
   have_previous_ = true;
 

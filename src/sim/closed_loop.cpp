@@ -31,8 +31,8 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
   const auto steps = static_cast<int>(std::llround(settings.duration_s / ts));
   const int panels = settings.robot.panels_per_sample;
 
-  robot.reset({settings.initial_pose.x(), settings.initial_pose.y(), settings.initial_pose.z(), 0,
-               0});
+  robot.reset(
+      {settings.initial_pose.x(), settings.initial_pose.y(), settings.initial_pose.z(), 0, 0});
   sensor.reset(settings.initial_pose);
   controller.reset(settings.initial_pose);
 
@@ -106,7 +106,8 @@ Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transie
     if (r.t_s + 1e-9 >= transient_s) {
       ++after;
       m.rms_after_transient += e2;
-      m.max_abs_error_after_transient = m.max_abs_error_after_transient.cwiseMax(r.error.cwiseAbs());
+      m.max_abs_error_after_transient =
+          m.max_abs_error_after_transient.cwiseMax(r.error.cwiseAbs());
       m.max_position_error_at_samples_after_transient_m =
           std::max(m.max_position_error_at_samples_after_transient_m, r.error.head<2>().norm());
       if (k + 1 < samples.size()) {
@@ -117,7 +118,8 @@ Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transie
       // -eps or back (eps = 1 mm/s, so that stopping at a corner is not counted).
       constexpr double kReversalThreshold_mps = 1e-3;
       const double v = r.state.v_mps;
-      const double sign = v > kReversalThreshold_mps ? 1.0 : (v < -kReversalThreshold_mps ? -1.0 : 0.0);
+      const double sign =
+          v > kReversalThreshold_mps ? 1.0 : (v < -kReversalThreshold_mps ? -1.0 : 0.0);
       if (sign != 0.0) {
         if (last_v_sign != 0.0 && sign != last_v_sign) ++m.velocity_reversals;
         last_v_sign = sign;

@@ -6,19 +6,24 @@ namespace anpc::sim {
 
 std::string_view to_string(TrajectorySpec::Kind kind) {
   switch (kind) {
-    case TrajectorySpec::Kind::Lemniscate: return "lemniscate";
-    case TrajectorySpec::Kind::Square: return "square";
-    case TrajectorySpec::Kind::Circle: return "circle";
-    case TrajectorySpec::Kind::Line: return "line";
-    case TrajectorySpec::Kind::File: return "file";
+    case TrajectorySpec::Kind::Lemniscate:
+      return "lemniscate";
+    case TrajectorySpec::Kind::Square:
+      return "square";
+    case TrajectorySpec::Kind::Circle:
+      return "circle";
+    case TrajectorySpec::Kind::Line:
+      return "line";
+    case TrajectorySpec::Kind::File:
+      return "file";
   }
   return "unknown";
 }
 
 std::optional<TrajectorySpec::Kind> trajectory_kind_from_string(std::string_view s) {
-  for (auto k : {TrajectorySpec::Kind::Lemniscate, TrajectorySpec::Kind::Square,
-                 TrajectorySpec::Kind::Circle, TrajectorySpec::Kind::Line,
-                 TrajectorySpec::Kind::File}) {
+  for (auto k :
+       {TrajectorySpec::Kind::Lemniscate, TrajectorySpec::Kind::Square,
+        TrajectorySpec::Kind::Circle, TrajectorySpec::Kind::Line, TrajectorySpec::Kind::File}) {
     if (s == to_string(k)) return k;
   }
   return std::nullopt;
@@ -48,10 +53,14 @@ std::unique_ptr<trajectory::Trajectory> make_trajectory(const TrajectorySpec& sp
   switch (spec.kind) {
     case TrajectorySpec::Kind::Lemniscate:
       return std::make_unique<trajectory::Lemniscate>(spec.lemniscate);
-    case TrajectorySpec::Kind::Square: return std::make_unique<trajectory::Square>(spec.square);
-    case TrajectorySpec::Kind::Circle: return std::make_unique<trajectory::Circle>(spec.circle);
-    case TrajectorySpec::Kind::Line: return std::make_unique<trajectory::Line>(spec.line);
-    case TrajectorySpec::Kind::File: break;
+    case TrajectorySpec::Kind::Square:
+      return std::make_unique<trajectory::Square>(spec.square);
+    case TrajectorySpec::Kind::Circle:
+      return std::make_unique<trajectory::Circle>(spec.circle);
+    case TrajectorySpec::Kind::Line:
+      return std::make_unique<trajectory::Line>(spec.line);
+    case TrajectorySpec::Kind::File:
+      break;
   }
   throw std::invalid_argument("a file trajectory is loaded by the caller");
 }

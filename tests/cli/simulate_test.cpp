@@ -74,8 +74,8 @@ TEST(Simulate, PrbsRunAgreesWithAnIndependentReplayOfItsTorques) {
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Table t = read_csv(dir / "run" / "simulation.csv");
-  ASSERT_EQ(t.header, (std::vector<std::string>{"t", "x", "y", "theta", "v", "omega", "tau_r",
-                                                "tau_l"}));
+  ASSERT_EQ(t.header,
+            (std::vector<std::string>{"t", "x", "y", "theta", "v", "omega", "tau_r", "tau_l"}));
   ASSERT_EQ(t.rows.size(), 101u);
   State s;
   s << 0.75, -0.25, M_PI / 2, 0, 0;
@@ -106,10 +106,10 @@ TEST(Simulate, SameSeedSameFileOtherSeedOtherFile) {
                   .exit_code,
               0);
   }
-  ASSERT_EQ(run_cli("simulate --prbs --seed 4 --duration 10 --out '" + (dir / "c").string() + "'",
-                    dir)
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("simulate --prbs --seed 4 --duration 10 --out '" + (dir / "c").string() + "'", dir)
+          .exit_code,
+      0);
   const auto a = anpc_test::read_text(dir / "a" / "simulation.csv");
   EXPECT_EQ(a, anpc_test::read_text(dir / "b" / "simulation.csv"));
   EXPECT_NE(a, anpc_test::read_text(dir / "c" / "simulation.csv"));
@@ -148,10 +148,10 @@ TEST(Simulate, HelpAndVersion) {
 
 struct BadInput {
   std::string name;
-  std::string file_name;     // written into the scratch folder when not empty
+  std::string file_name;  // written into the scratch folder when not empty
   std::string file_content;
-  std::string args;          // {F} stands for the written file
-  std::string expect_in_err; // a piece of the one-line message
+  std::string args;           // {F} stands for the written file
+  std::string expect_in_err;  // a piece of the one-line message
 };
 
 void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name << ": anpc " << c.args; }
@@ -189,8 +189,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "plant.mass"},
         BadInput{"wrong_type", "s.yaml", "plant:\n  mass_kg: heavy\n",
                  "simulate --prbs --scenario {F}", "plant.mass_kg"},
-        BadInput{"out_of_range", "s.yaml", "sample_time_s: -1\n",
-                 "simulate --prbs --scenario {F}", "sample_time_s"},
+        BadInput{"out_of_range", "s.yaml", "sample_time_s: -1\n", "simulate --prbs --scenario {F}",
+                 "sample_time_s"},
         BadInput{"nan_value", "s.yaml", "plant:\n  inertia_kgm2: .nan\n",
                  "simulate --prbs --scenario {F}", "inertia_kgm2"},
         BadInput{"unknown_trajectory", "s.yaml", "trajectory: spiral\n",
@@ -218,10 +218,10 @@ TEST(Simulate, AFailedRunLeavesAnEarlierOutputIntact) {
   ASSERT_EQ(run_cli("simulate --prbs --duration 5 --out '" + out + "'", dir).exit_code, 0);
   const auto before = anpc_test::read_text(dir / "out" / "simulation.csv");
   dir.write("tau.csv", "t,tau_r,tau_l\n0,0,0\n1,inf,0\n");
-  EXPECT_EQ(run_cli("simulate --torques '" + (dir / "tau.csv").string() + "' --out '" + out + "'",
-                    dir)
-                .exit_code,
-            2);
+  EXPECT_EQ(
+      run_cli("simulate --torques '" + (dir / "tau.csv").string() + "' --out '" + out + "'", dir)
+          .exit_code,
+      2);
   EXPECT_EQ(anpc_test::read_text(dir / "out" / "simulation.csv"), before);
 }
 

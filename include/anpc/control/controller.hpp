@@ -12,8 +12,8 @@ namespace anpc::control {
 
 /// What a controller receives at sample k (time t_k).
 struct ControlInput {
-  double t_s = 0.0;            ///< time of this sample
-  Pose measured_pose{0, 0, 0}; ///< the pose measurement (possibly noisy and delayed)
+  double t_s = 0.0;             ///< time of this sample
+  Pose measured_pose{0, 0, 0};  ///< the pose measurement (possibly noisy and delayed)
   /// Wheel-encoder velocities (v [m/s], omega [rad/s]) for controllers that use them. The neural
   /// controller, like the paper's, uses only the pose.
   Eigen::Vector2d measured_velocity{0, 0};

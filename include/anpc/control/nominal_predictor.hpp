@@ -13,7 +13,7 @@ class NominalPredictor final : public Predictor {
   struct Settings {
     plant::Parameters parameters;  ///< what the model believes the robot is
     double sample_time_s = 0.5;
-    int panels = 2;                ///< Gauss-Legendre panels per sample for x, y
+    int panels = 2;  ///< Gauss-Legendre panels per sample for x, y
   };
 
   explicit NominalPredictor(Settings settings);

@@ -31,25 +31,25 @@ enum class Optimizer { Paper, Gradient, GaussNewton };
 enum class ApplyRule { First, Last };
 
 struct PredictiveSettings {
-  int horizon = 5;                ///< N
+  int horizon = 5;  ///< N
   /// Samples predicted past the horizon with zero correction (tau = tau_ref), whose pose errors
   /// also count: they judge the velocity the horizon leaves the robot with. Not in the paper
   /// (0 is the paper's cost); docs/control.md measures it.
   int tail_steps = 0;
   double sample_time_s = 0.5;
-  double q = 1.0;                 ///< weight on ex^2 + ey^2 [1/m^2]
-  double q_theta = 1.0;           ///< weight on etheta^2 [1/rad^2]
-  double r = 1e-3;                ///< weight on |tau'|^2 [1/(N m)^2]
-  double r_rate = 0.0;            ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
+  double q = 1.0;        ///< weight on ex^2 + ey^2 [1/m^2]
+  double q_theta = 1.0;  ///< weight on etheta^2 [1/rad^2]
+  double r = 1e-3;       ///< weight on |tau'|^2 [1/(N m)^2]
+  double r_rate = 0.0;   ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
   Optimizer optimizer = Optimizer::GaussNewton;
   ApplyRule apply = ApplyRule::First;
   int max_iterations = 20;
-  double tolerance = 1e-9;        ///< stop when an iteration lowers J by less than this fraction
+  double tolerance = 1e-9;           ///< stop when an iteration lowers J by less than this fraction
   double paper_learning_rate = 1.0;  ///< eta of eqs. 55-58
-  double time_budget_us = 0.0;    ///< stop iterating after this long (0: no budget)
-  bool warm_start = true;         ///< start from the last solution shifted by one sample
-  plant::TorqueLimits limits;     ///< per-wheel |tau| limits, respected by the optimiser
-  void validate() const;          ///< throws std::invalid_argument naming the setting
+  double time_budget_us = 0.0;       ///< stop iterating after this long (0: no budget)
+  bool warm_start = true;            ///< start from the last solution shifted by one sample
+  plant::TorqueLimits limits;        ///< per-wheel |tau| limits, respected by the optimiser
+  void validate() const;             ///< throws std::invalid_argument naming the setting
 };
 
 /// What the last step found, beyond ControlOutput.
@@ -64,8 +64,7 @@ struct PredictiveDiagnostics {
 class PredictiveController final : public Controller {
  public:
   /// `predictor` and `feedforward` must outlive the controller. Allocates its workspace once.
-  PredictiveController(PredictiveSettings settings, Predictor& predictor,
-                       Feedforward& feedforward);
+  PredictiveController(PredictiveSettings settings, Predictor& predictor, Feedforward& feedforward);
 
   void reset(const Pose& initial_pose) override;
   Status step(const ControlInput& input, ControlOutput& output) noexcept override;
@@ -111,9 +110,9 @@ class PredictiveController final : public Controller {
   PredictiveSettings settings_;
   Predictor& predictor_;
   Feedforward& feedforward_;
-  int nz_;      // predictor state size
-  int nu_;      // 2N
-  int nr_;      // residual count
+  int nz_;  // predictor state size
+  int nu_;  // 2N
+  int nr_;  // residual count
   double sq_q_, sq_q_theta_, sq_r_, sq_r_rate_;
 
   // Workspace, allocated once.
@@ -124,18 +123,18 @@ class PredictiveController final : public Controller {
   Eigen::MatrixXd sensitivity_;       // nz x 2N, d z_n / d u
   Eigen::MatrixXd sensitivity_next_;  // nz x 2N
   Eigen::VectorXd z_next_;
-  std::vector<Torques> tau_ref_;      // N
-  std::vector<Pose> reference_;       // N + 1
+  std::vector<Torques> tau_ref_;  // N
+  std::vector<Pose> reference_;   // N + 1
   Torques last_applied_ = Torques::Zero();
-  double theta_branch_ = 0.0;         // 2 pi k subtracted from theta_r - theta
+  double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
   Eigen::VectorXd u_, u_trial_, u_best_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;
-  Eigen::VectorXd residuals_;         // nr
-  Eigen::MatrixXd jacobian_;          // nr x 2N
-  Eigen::MatrixXd hessian_;           // 2N x 2N
+  Eigen::VectorXd residuals_;  // nr
+  Eigen::MatrixXd jacobian_;   // nr x 2N
+  Eigen::MatrixXd hessian_;    // 2N x 2N
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  double step_size_ = 1.0;            // remembered gradient step
-  double damping_ = 1e-6;             // Levenberg-Marquardt
+  double step_size_ = 1.0;  // remembered gradient step
+  double damping_ = 1e-6;   // Levenberg-Marquardt
   bool have_previous_ = false;
   Torques fallback_ = Torques::Zero();
   PredictiveDiagnostics diagnostics_;

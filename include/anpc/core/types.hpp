@@ -10,7 +10,8 @@ namespace anpc {
 
 /// Pose of the axle centre in the world frame: (x [m], y [m], theta [rad]).
 using Pose = Eigen::Vector3d;
-/// Wheel torques, always in the paper's order (tau_R, tau_L) [N m] (eq. 66: G = [tau_R, tau_L, ...]).
+/// Wheel torques, always in the paper's order (tau_R, tau_L) [N m] (eq. 66: G = [tau_R, tau_L,
+/// ...]).
 using Torques = Eigen::Vector2d;
 
 /// Full plant state s = (x, y, theta, v, omega) of READING.md section 1.
@@ -18,28 +19,33 @@ struct PlantState {
   double x_m = 0.0;
   double y_m = 0.0;
   double theta_rad = 0.0;
-  double v_mps = 0.0;       ///< linear velocity [m/s]
-  double omega_radps = 0.0; ///< angular velocity [rad/s]
+  double v_mps = 0.0;        ///< linear velocity [m/s]
+  double omega_radps = 0.0;  ///< angular velocity [rad/s]
 
   [[nodiscard]] Pose pose() const { return {x_m, y_m, theta_rad}; }
 };
 
 /// Status of a real-time step. Never an exception, never a magic number.
 enum class Status {
-  Ok,            ///< converged or finished the configured work
-  MaxIterations, ///< stopped on the iteration limit; the output is the best iterate
-  TimeBudget,    ///< stopped on the time budget; the output is the best iterate
-  NonFinite,     ///< a non-finite number appeared; the output is a safe fallback
-  InvalidInput,  ///< the input was unusable (e.g. non-finite measurement); safe fallback
+  Ok,             ///< converged or finished the configured work
+  MaxIterations,  ///< stopped on the iteration limit; the output is the best iterate
+  TimeBudget,     ///< stopped on the time budget; the output is the best iterate
+  NonFinite,      ///< a non-finite number appeared; the output is a safe fallback
+  InvalidInput,   ///< the input was unusable (e.g. non-finite measurement); safe fallback
 };
 
 [[nodiscard]] constexpr std::string_view to_string(Status s) {
   switch (s) {
-    case Status::Ok: return "ok";
-    case Status::MaxIterations: return "max_iterations";
-    case Status::TimeBudget: return "time_budget";
-    case Status::NonFinite: return "non_finite";
-    case Status::InvalidInput: return "invalid_input";
+    case Status::Ok:
+      return "ok";
+    case Status::MaxIterations:
+      return "max_iterations";
+    case Status::TimeBudget:
+      return "time_budget";
+    case Status::NonFinite:
+      return "non_finite";
+    case Status::InvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }

@@ -26,31 +26,31 @@ struct ClosedLoopSettings {
 struct SampleRecord {
   double t_s = 0.0;
   Pose reference{0, 0, 0};
-  PlantState state;           ///< true state at t (before measurement noise)
-  Pose measured{0, 0, 0};     ///< what the controller saw
-  Torques tau{0, 0};          ///< applied (after saturation)
+  PlantState state;        ///< true state at t (before measurement noise)
+  Pose measured{0, 0, 0};  ///< what the controller saw
+  Torques tau{0, 0};       ///< applied (after saturation)
   Torques tau_ref{0, 0};
   Torques tau_feedback{0, 0};
-  Pose error{0, 0, 0};        ///< q_r - q in the world frame, theta wrapped
+  Pose error{0, 0, 0};  ///< q_r - q in the world frame, theta wrapped
   int iterations = 0;
   Status status = Status::Ok;
-  double compute_us = 0.0;    ///< wall time of the controller's step
+  double compute_us = 0.0;  ///< wall time of the controller's step
   /// Largest position error against the reference on the plant's internal steps within
   /// [t, t + Ts] (0 on the last sample).
   double max_position_error_between_m = 0.0;
 };
 
 struct Metrics {
-  Pose mse{0, 0, 0};                           ///< over all samples (the paper's figure)
+  Pose mse{0, 0, 0};  ///< over all samples (the paper's figure)
   Pose max_abs_error_after_transient{0, 0, 0};
   Pose rms_after_transient{0, 0, 0};
   Torques max_abs_torque{0, 0};
-  double control_effort = 0.0;                 ///< sum over samples of tau_R^2 + tau_L^2 [N^2 m^2]
-  double torque_total_variation = 0.0;         ///< sum of |tau(k+1) - tau(k)| over both wheels
+  double control_effort = 0.0;          ///< sum over samples of tau_R^2 + tau_L^2 [N^2 m^2]
+  double torque_total_variation = 0.0;  ///< sum of |tau(k+1) - tau(k)| over both wheels
   double max_position_error_at_samples_after_transient_m = 0.0;
   double max_position_error_between_samples_m = 0.0;  ///< after the transient
   int velocity_reversals = 0;  ///< direction changes of v (beyond +/-1 mm/s) after the transient
-  std::array<int, 5> status_counts{};          ///< indexed by Status
+  std::array<int, 5> status_counts{};  ///< indexed by Status
   double compute_us_median = 0.0, compute_us_p99 = 0.0, compute_us_max = 0.0;
   int samples = 0;
 };

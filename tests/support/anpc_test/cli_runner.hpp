@@ -55,8 +55,8 @@ class TempDir {
 inline CliResult run_cli(const std::string& args, const TempDir& scratch) {
   const auto out = scratch / ".stdout";
   const auto err = scratch / ".stderr";
-  const std::string command = std::string("cd '") + ANPC_SOURCE_DIR + "' && '" + ANPC_CLI +
-                              "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string command = std::string("cd '") + ANPC_SOURCE_DIR + "' && '" + ANPC_CLI + "' " +
+                              args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(command.c_str());
   CliResult r;
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);

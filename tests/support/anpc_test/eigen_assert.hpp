@@ -13,17 +13,21 @@ template <typename A, typename B>
                                          const Eigen::MatrixBase<A>& a,
                                          const Eigen::MatrixBase<B>& b, double tolerance) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return ::testing::AssertionFailure() << a_expr << " is " << a.rows() << "x" << a.cols()
-                                         << " but " << b_expr << " is " << b.rows() << "x"
-                                         << b.cols();
+    return ::testing::AssertionFailure()
+           << a_expr << " is " << a.rows() << "x" << a.cols() << " but " << b_expr << " is "
+           << b.rows() << "x" << b.cols();
   }
-  const double worst = (a.template cast<double>() - b.template cast<double>()).cwiseAbs().maxCoeff();
+  const double worst =
+      (a.template cast<double>() - b.template cast<double>()).cwiseAbs().maxCoeff();
   if (worst <= tolerance && a.allFinite() && b.allFinite()) return ::testing::AssertionSuccess();
   Eigen::IOFormat fmt(Eigen::FullPrecision, 0, ", ", "\n", "  [", "]");
   std::ostringstream out;
   out << "max |" << a_expr << " - " << b_expr << "| = " << worst << " > " << tolerance << "\n"
-      << a_expr << " =\n" << a.format(fmt) << "\n" << b_expr << " =\n" << b.format(fmt)
-      << "\ndifference =\n" << (a - b).format(fmt);
+      << a_expr << " =\n"
+      << a.format(fmt) << "\n"
+      << b_expr << " =\n"
+      << b.format(fmt) << "\ndifference =\n"
+      << (a - b).format(fmt);
   return ::testing::AssertionFailure() << out.str();
 }
 

@@ -40,8 +40,7 @@ inline Eigen::VectorXd central_difference_gradient(
 /// Succeeds when |analytic - numeric| <= abs_tol + rel_tol * max|numeric| element-wise.
 inline ::testing::AssertionResult derivative_matches(const Eigen::MatrixXd& analytic,
                                                      const Eigen::MatrixXd& numeric,
-                                                     double rel_tol = 1e-6,
-                                                     double abs_tol = 1e-9) {
+                                                     double rel_tol = 1e-6, double abs_tol = 1e-9) {
   if (analytic.rows() != numeric.rows() || analytic.cols() != numeric.cols()) {
     return ::testing::AssertionFailure() << "shape " << analytic.rows() << "x" << analytic.cols()
                                          << " vs " << numeric.rows() << "x" << numeric.cols();
@@ -54,7 +53,8 @@ inline ::testing::AssertionResult derivative_matches(const Eigen::MatrixXd& anal
   std::ostringstream out;
   Eigen::IOFormat fmt(8, 0, ", ", "\n", "  [", "]");
   out << "max error " << worst << " > " << abs_tol << " + " << rel_tol << " * " << scale
-      << "\nanalytic =\n" << analytic.format(fmt) << "\nfinite differences =\n"
+      << "\nanalytic =\n"
+      << analytic.format(fmt) << "\nfinite differences =\n"
       << numeric.format(fmt);
   return ::testing::AssertionFailure() << out.str();
 }
