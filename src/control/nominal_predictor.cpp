@@ -29,25 +29,48 @@ void NominalPredictor::reset(const Pose& initial) {
 }
 
 void NominalPredictor::observe(const Pose& measured, const Torques& last_applied) noexcept {
-  if (!measured.allFinite() || !last_applied.allFinite()) return;  // keep the last estimate
+  if (!last_applied.allFinite()) return;  // keep the last estimate
+  if (!measured.allFinite()) {
+    // A sample without a usable measurement: coast on the model, so that the next measurement
+    // is differenced against the pose predicted for the sample before it.
+    if (!have_previous_) return;
+    Eigen::Matrix<double, 5, 1> next;
+    step(state_, last_applied, next, nullptr, nullptr);
+    if (!next.allFinite()) return;
+    state_ = next;
+    previous_pose_ = state_.head<3>();
+    return;
+  }
   const double ts = settings_.sample_time_s;
   const plant::Parameters& p = settings_.parameters;
   if (have_previous_) {
     const double a_v = p.linear_gain() * (last_applied.x() + last_applied.y());
     const double a_w = p.angular_gain() * (last_applied.y() - last_applied.x());
     const double dtheta = measured.z() - previous_pose_.z();
-    const double dx = measured.x() - previous_pose_.x();
-    const double dy = measured.y() - previous_pose_.y();
-    // Chord to arc for a constant-curvature path; the sign is the direction of travel relative
-    // to the mean heading over the sample.
-    const double mean_heading = previous_pose_.z() + 0.5 * dtheta;
-    const double along = dx * std::cos(mean_heading) + dy * std::sin(mean_heading);
-    const double half = 0.5 * dtheta;
-    const double arc_per_chord = std::abs(half) > 1e-9 ? half / std::sin(half) : 1.0;
-    const double ds = along * arc_per_chord;
-    // Constant acceleration over the sample: ds = v0 ts + a ts^2 / 2, v1 = v0 + a ts.
-    state_[3] = ds / ts + 0.5 * a_v * ts;
-    state_[4] = dtheta / ts + 0.5 * a_w * ts;
+    // theta(s) = theta0 + w0 s + a_w s^2 / 2 is known from the heading change; the chord is then
+    // linear in v0: chord = v0 c + a_v m1 with c = int (cos, sin) theta(s) ds and
+    // m1 = int s (cos, sin) theta(s) ds over the sample (the plant's quadrature).
+    const double w0 = dtheta / ts - 0.5 * a_w * ts;
+    Eigen::Vector2d c = Eigen::Vector2d::Zero(), m1 = Eigen::Vector2d::Zero();
+    const int panels = settings_.panels;
+    const double h = ts / panels;
+    for (int panel = 0; panel < panels; ++panel) {
+      for (int node = 0; node < 4; ++node) {
+        const double s = (panel + kGaussNode[node]) * h;
+        const double w = h * kGaussWeight[node];
+        const double th = previous_pose_.z() + w0 * s + 0.5 * a_w * s * s;
+        const Eigen::Vector2d direction(std::cos(th), std::sin(th));
+        c += w * direction;
+        m1 += w * s * direction;
+      }
+    }
+    const Eigen::Vector2d chord = measured.head<2>() - previous_pose_.head<2>();
+    const double c2 = c.squaredNorm();
+    if (c2 > 1e-12 * ts * ts) {
+      const double v0 = c.dot(chord - a_v * m1) / c2;
+      state_[3] = v0 + a_v * ts;
+    }
+    state_[4] = w0 + a_w * ts;
   }
   state_[0] = measured.x();
   state_[1] = measured.y();

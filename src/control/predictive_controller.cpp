@@ -87,6 +87,7 @@ void PredictiveController::reset(const Pose& initial_pose) {
   u_.setZero();
   last_applied_.setZero();
   have_previous_ = false;
+  missed_samples_ = 0;
   diagnostics_ = {};
 }
 
@@ -318,6 +319,26 @@ int PredictiveController::optimise_paper(std::chrono::steady_clock::time_point s
   return iterations;
 }
 
+void PredictiveController::hold_last_plan(ControlOutput& output) noexcept {
+  const int n = settings_.horizon;
+  const int steps = prediction_steps();
+  ++missed_samples_;
+  if (!have_previous_ || missed_samples_ >= steps || settings_.apply != ApplyRule::First) return;
+  // Shift the plan by one sample: element 0 is now the sample that starts.
+  for (int i = 0; i + 1 < steps; ++i) {
+    tau_ref_[static_cast<std::size_t>(i)] = tau_ref_[static_cast<std::size_t>(i) + 1];
+  }
+  for (int i = 0; i + 1 < n; ++i) u_.segment<2>(2 * i) = u_.segment<2>(2 * i + 2);
+  u_.segment<2>(2 * (n - 1)).setZero();
+  const Torques tau_ref = tau_ref_[0];
+  const Torques tau_feedback = u_.segment<2>(0);
+  const Torques tau = settings_.limits.clamp(tau_ref + tau_feedback);
+  if (!tau.allFinite()) return;
+  output.tau_ref = tau_ref;
+  output.tau_feedback = tau_feedback;
+  output.tau = tau;
+}
+
 Status PredictiveController::step(const ControlInput& input, ControlOutput& output) noexcept {
   const auto start = std::chrono::steady_clock::now();
   diagnostics_ = {};
@@ -329,10 +350,15 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
                   [](const Pose& p) { return p.allFinite(); });
   if (!reference_ok || !input.measured_pose.allFinite() || !input.last_applied.allFinite() ||
       !std::isfinite(input.t_s)) {
-    // Coast: no torque is safer than one computed from garbage.
+    // No optimisation on garbage. The predictor still learns that a sample has passed (it
+    // coasts on its model when the measurement is unusable), and the last plan's next sample
+    // is applied open loop, for as many samples as the plan reaches; then zero torque.
+    predictor_.observe(input.measured_pose, input.last_applied);
+    hold_last_plan(output);
     output.status = Status::InvalidInput;
     return output.status;
   }
+  missed_samples_ = 0;
 
   prepare(input);
   int iterations = 0;

@@ -150,6 +150,11 @@ void PostureIdentifier::step(const Eigen::Ref<const Eigen::VectorXd>& z, const T
 void PostureIdentifier::observe(const Pose& measured, const Torques& last_applied) noexcept {
   if (!measured.allFinite() || !last_applied.allFinite()) {
     status_ = Status::InvalidInput;
+    if (!last_applied.allFinite()) return;
+    // A lost measurement: one parallel-mode step (no adaptation), so that the next measurement
+    // is compared with the prediction for its own sample.
+    step(z_, last_applied, z_next_, nullptr, nullptr);
+    if (z_next_.allFinite()) z_ = z_next_;
     return;
   }
   step(z_, last_applied, z_next_, nullptr, nullptr);

@@ -193,29 +193,12 @@ TEST(NominalPredictor, ObserveRecoversOmegaExactlyUnderAnyTorques) {
 }
 
 TEST(NominalPredictor, ObserveRecoversVExactlyUnderAnyTorques) {
-  // nominal_predictor.hpp claims observe() is exact for the noise-free nominal plant. It is for
-  // omega, and for v on straight runs and constant-curvature arcs, but the chord -> arc step
-  // assumes a constant curvature, which an angular acceleration breaks: measured worst
-  // |v_est - v| = 1.2e-3 m/s on this run.
-  GTEST_SKIP() << "bug: src/control/nominal_predictor.cpp NominalPredictor::observe estimates the "
-                  "arc length by chord -> arc (constant curvature), wrong by up to 1.2e-3 m/s "
-                  "when omega changes within the sample; exact: with theta(s) known from "
-                  "omega0 and a_w, v0 = c . (chord - a_v m1) / |c|^2 with c = int (cos, sin) "
-                  "theta(s) ds and m1 = int s (cos, sin) theta(s) ds";
+  // With omega known from the heading change, the chord is linear in v: exact to the
+  // quadrature's accuracy even when the angular acceleration bends the path within a sample.
   const std::vector<Torques> torques = random_torque_sequence(13, 101);
   const Eigen::Vector2d worst =
       worst_velocity_error([&](int k) { return torques[static_cast<std::size_t>(k)]; }, 100);
   EXPECT_LT(worst.x(), 1e-9) << "worst |v_est - v| " << worst.x() << " m/s";
-}
-
-TEST(NominalPredictor, ObserveEstimatesVWithinTheConstantCurvatureApproximation) {
-  // The present accuracy of the v estimate under random torques (turning torque differences up
-  // to 0.3 N m, i.e. angular accelerations up to 1.3 rad/s^2): a guard against gross errors
-  // while the exact estimate above is open.
-  const std::vector<Torques> torques = random_torque_sequence(13, 101);
-  const Eigen::Vector2d worst =
-      worst_velocity_error([&](int k) { return torques[static_cast<std::size_t>(k)]; }, 100);
-  EXPECT_LT(worst.x(), 2e-3) << "worst |v_est - v| " << worst.x() << " m/s";
 }
 
 TEST(NominalPredictor, RejectsBadSettings) {
@@ -230,19 +213,46 @@ TEST(NominalPredictor, RejectsBadSettings) {
   EXPECT_THROW(NominalPredictor{s}, std::invalid_argument);
 }
 
-TEST(NominalPredictor, NonFiniteMeasurementKeepsTheEstimate) {
+TEST(NominalPredictor, ALostMeasurementCoastsOnTheModel) {
   NominalPredictor p = make_predictor();
   p.reset({0.0, 0.0, 0.0});
   p.observe({0.0, 0.0, 0.0}, {0.0, 0.0});
   p.observe({0.01, 0.0, 0.0}, {0.001, 0.001});
-  Eigen::VectorXd before(5), after(5);
+  Eigen::VectorXd before(5), after(5), predicted(5);
   p.current_state(before);
-  p.observe({std::nan(""), 0.0, 0.0}, {0.0, 0.0});
+  const Torques tau(0.002, -0.001);
+  p.step(before, tau, predicted, nullptr, nullptr);
+  p.observe({std::nan(""), 0.0, 0.0}, tau);
   p.current_state(after);
-  EXPECT_MATRIX_NEAR(after, before, 0.0);
-  p.observe({0.0, std::numeric_limits<double>::infinity(), 0.0}, {0.0, 0.0});
-  p.current_state(after);
-  EXPECT_MATRIX_NEAR(after, before, 0.0);
+  EXPECT_MATRIX_NEAR(after, predicted, 0.0);
+  // Non-finite torques carry no information: the estimate stays.
+  p.observe({0.0, std::numeric_limits<double>::infinity(), 0.0}, {std::nan(""), 0.0});
+  p.current_state(before);
+  EXPECT_MATRIX_NEAR(before, after, 0.0);
+}
+
+TEST(NominalPredictor, TheEstimateAfterALostMeasurementIsExact) {
+  Robot robot{Robot::Settings{}};
+  NominalPredictor p = make_predictor(0.5);
+  const PlantState start{0.3, -0.2, 0.4, 0.0, 0.0};
+  robot.reset(start);
+  p.reset(start.pose());
+  const std::vector<Torques> torques = random_torque_sequence(7, 41);
+  Torques last = Torques::Zero();
+  Eigen::VectorXd z(5);
+  double worst = 0.0;
+  for (int k = 0; k <= 40; ++k) {
+    Pose measured = robot.state().pose();
+    if (k == 20) measured.x() = std::nan("");
+    p.observe(measured, last);
+    p.current_state(z);
+    if (k != 20) {
+      worst = std::max({worst, std::abs(z[3] - robot.state().v_mps),
+                        std::abs(z[4] - robot.state().omega_radps)});
+    }
+    last = robot.step(torques[static_cast<std::size_t>(k)], 0.5);
+  }
+  EXPECT_LT(worst, 1e-9);
 }
 
 }  // namespace

@@ -531,15 +531,6 @@ double worst_error_with_one_bad_sample(int bad, bool bad_reference) {
 TEST(ClosedLoop, OneUnusableSampleDoesNotUpsetTheTracking) {
   const double clean = worst_error_with_one_bad_sample(-1, false);
   EXPECT_LT(clean, 0.01);
-  GTEST_SKIP() << "bug: one unusable sample (NaN pose, or NaN in the reference window) makes "
-                  "the next velocity estimate of the nominal predictor about twice the true v "
-                  "(0.419 vs 0.205 m/s at t = 15.5 s): PredictiveController::step "
-                  "(src/control/predictive_controller.cpp, the InvalidInput return before "
-                  "prepare()) skips predictor_.observe, and NominalPredictor::observe "
-                  "(src/control/nominal_predictor.cpp) then differences the poses two samples "
-                  "apart over one Ts; the robot reverses (v -0.27 m/s) and the error reaches "
-                  "~0.1 m against "
-               << clean << " m without the bad sample";
   for (const bool bad_reference : {false, true}) {
     SCOPED_TRACE(bad_reference ? "NaN in the reference" : "NaN in the pose");
     EXPECT_LT(worst_error_with_one_bad_sample(30, bad_reference), 2.0 * clean + 1e-3);

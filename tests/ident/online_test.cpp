@@ -46,13 +46,22 @@ TEST(Online, ObserveAndStepAllocateNothing) {
     }
 }
 
-TEST(Online, NonFiniteMeasurementKeepsTheState) {
+TEST(Online, ALostMeasurementIsOneParallelStep) {
   PostureIdentifier id(anpc_test::random_model(ModelForm::Increment, IncrementCoordinates::Arc, 4));
   id.reset({0.0, 0.0, 0.0});
-  Eigen::VectorXd before(id.state_size()), after(id.state_size());
+  id.observe({0.01, 0.002, 0.01}, {0.01, 0.02});
+  const int n = id.state_size();
+  Eigen::VectorXd before(n), after(n), predicted(n);
   id.current_state(before);
-  id.observe({std::nan(""), 0.0, 0.0}, {0.0, 0.0});
+  const Torques tau(0.02, 0.01);
+  id.step(before, tau, predicted, nullptr, nullptr);
+  id.observe({std::nan(""), 0.0, 0.0}, tau);
   id.current_state(after);
+  EXPECT_EQ(id.last_status(), Status::InvalidInput);
+  EXPECT_EQ(after, predicted);
+  // Non-finite torques: nothing to step with, the state stays.
+  id.observe({0.0, 0.0, 0.0}, {std::nan(""), 0.0});
+  id.current_state(before);
   EXPECT_EQ(id.last_status(), Status::InvalidInput);
   EXPECT_EQ(before, after);
 }

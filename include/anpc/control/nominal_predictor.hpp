@@ -21,8 +21,10 @@ class NominalPredictor final : public Predictor {
   /// z = (x, y, theta, v, omega).
   [[nodiscard]] int state_size() const override { return 5; }
   void reset(const Pose& initial) override;
-  /// Estimates v and omega from the last two measured poses and the torques applied in between
-  /// (exact for the noise-free nominal plant: chord -> arc, constant acceleration).
+  /// Estimates v and omega from the last two measured poses and the torques applied in between:
+  /// the heading change gives omega, and with it the heading over the sample; the chord is then
+  /// linear in v (exact for the noise-free nominal plant, to the quadrature's accuracy). A
+  /// non-finite measurement advances the estimate by the model instead.
   void observe(const Pose& measured, const Torques& last_applied) noexcept override;
   void current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept override;
   void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,

@@ -67,6 +67,9 @@ class PredictiveController final : public Controller {
   PredictiveController(PredictiveSettings settings, Predictor& predictor, Feedforward& feedforward);
 
   void reset(const Pose& initial_pose) override;
+  /// One sample: observe, feedforward, optimise, adapt. On an unusable input (InvalidInput) the
+  /// predictor coasts on its model and the last plan's next sample is applied, for at most
+  /// N + tail - 1 samples in a row; after that, and with ApplyRule::Last, zero torque.
   Status step(const ControlInput& input, ControlOutput& output) noexcept override;
   /// The reference window must reach t + (N + tail + 1) Ts (the feedforward looks one sample
   /// further than the prediction).
@@ -106,6 +109,8 @@ class PredictiveController final : public Controller {
   int optimise_gauss_newton(std::chrono::steady_clock::time_point start);
   int optimise_gradient(std::chrono::steady_clock::time_point start);
   int optimise_paper(std::chrono::steady_clock::time_point start);
+  /// On an unusable input: the last plan's next sample, or zero once the plan is used up.
+  void hold_last_plan(ControlOutput& output) noexcept;
 
   PredictiveSettings settings_;
   Predictor& predictor_;
@@ -136,6 +141,7 @@ class PredictiveController final : public Controller {
   double step_size_ = 1.0;  // remembered gradient step
   double damping_ = 1e-6;   // Levenberg-Marquardt
   bool have_previous_ = false;
+  int missed_samples_ = 0;  // consecutive unusable inputs
   Torques fallback_ = Torques::Zero();
   PredictiveDiagnostics diagnostics_;
 };

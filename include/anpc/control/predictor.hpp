@@ -23,7 +23,9 @@ class Predictor {
 
   /// Called once per sample with the newest measured pose and the torques applied over the
   /// sample that just ended: updates the present state estimate and, if the model adapts
-  /// online, its parameters. Allocation-free and exception-free.
+  /// online, its parameters. A non-finite measurement (a lost sample) advances the estimate by
+  /// the model with `last_applied` instead, so that the next measurement is compared with the
+  /// right sample. Allocation-free and exception-free.
   virtual void observe(const Pose& measured, const Torques& last_applied) noexcept = 0;
 
   /// The present state z(k) (size state_size()).
