@@ -9,7 +9,10 @@
 #include "cli/common.hpp"
 #include "cli/compare.hpp"
 #include "cli/identify.hpp"
+#include "cli/plot.hpp"
+#include "cli/reproduce.hpp"
 #include "cli/simulate.hpp"
+#include "cli/sweep.hpp"
 #include "cli/track.hpp"
 #include "io/error.hpp"
 
@@ -26,6 +29,9 @@ int run(int argc, char** argv) {
   commands["track"] = add_track(app);
   commands["compare"] = add_compare(app);
   commands["identify"] = add_identify(app);
+  commands["sweep"] = add_sweep(app);
+  commands["reproduce"] = add_reproduce(app);
+  commands["plot"] = add_plot(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,103 @@
+#include "cli/batch.hpp"
+
+#include <mutex>
+
+#include "anpc/ident/identifier.hpp"
+#include "cli/parallel.hpp"
+#include "io/scenario_yaml.hpp"
+
+namespace anpc::cli {
+
+IdentificationSets identification_sets(const sim::Scenario& scenario) {
+  ident::DataSettings data;
+  data.samples = 1000;
+  data.sample_time_s = scenario.sample_time_s;
+  data.seed = scenario.seed;
+  data.robot = scenario.robot;
+  data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
+  data.robot.events.clear();
+  data.sensor = scenario.sensor;
+  IdentificationSets sets;
+  sets.training = ident::generate_data(data);
+  data.seed = ident::validation_seed(scenario.seed);
+  sets.validation = ident::generate_data(data);
+  return sets;
+}
+
+ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
+                                        const IdentificationSets& sets,
+                                        const ident::ProgressCallback& progress) {
+  ident::TrainingSettings settings;
+  settings.seed = scenario.seed;
+  return ident::train(sets.training, sets.validation, settings, progress).model;
+}
+
+std::string identifier_key(const sim::Scenario& scenario) {
+  const nlohmann::json j = io::to_json(scenario);
+  nlohmann::json key;
+  for (const char* k : {"plant", "sensor", "sample_time_s", "seed", "torque_limits"}) {
+    if (j.contains(k)) key[k] = j[k];
+  }
+  return key.dump();
+}
+
+control::FeedforwardModel train_feedforward_model(
+    const sim::Scenario& scenario, const ident::IdentifierModel& identifier,
+    const control::FeedforwardProgressCallback& progress) {
+  control::FeedforwardTrainingSettings settings;
+  settings.seed = scenario.seed;
+  return control::train_feedforward(ident::PostureIdentifier(identifier), settings, progress).model;
+}
+
+std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache& cache,
+                                   const BatchProgress& progress) {
+  std::mutex mutex;  // guards `progress` and the counters
+  // Per robot and seed, one job that needs the most (the feedforward needs the identifier).
+  std::map<std::string, const Job*> to_train;
+  auto needs = [](const ControllerSpec& spec, const TrainedModels& have) {
+    return (needs_trained_identifier(spec) && !have.identifier) ||
+           (needs_trained_feedforward(spec) && !have.feedforward);
+  };
+  for (const Job& job : jobs) {
+    const std::string key = identifier_key(job.scenario);
+    const auto cached = cache.find(key);
+    if (!needs(job.spec, cached == cache.end() ? TrainedModels{} : cached->second)) continue;
+    auto& chosen = to_train[key];
+    if (!chosen ||
+        (needs_trained_feedforward(job.spec) && !needs_trained_feedforward(chosen->spec)))
+      chosen = &job;
+  }
+  if (!to_train.empty()) {
+    std::vector<std::pair<std::string, const Job*>> work(to_train.begin(), to_train.end());
+    std::vector<TrainedModels> trained(work.size());
+    int done = 0;
+    const int total = static_cast<int>(work.size());
+    if (progress) progress("training networks", 0, total);
+    parallel_for(work.size(), worker_count(), [&](std::size_t i) {
+      const auto cached = cache.find(work[i].first);
+      ControllerSpec spec = work[i].second->spec;
+      spec.apply_scenario(work[i].second->scenario);
+      trained[i] = train_models(work[i].second->scenario, spec,
+                                cached == cache.end() ? TrainedModels{} : cached->second);
+      const std::lock_guard lock(mutex);
+      if (progress) progress("training networks", ++done, total);
+    });
+    for (std::size_t i = 0; i < work.size(); ++i) cache[work[i].first] = std::move(trained[i]);
+  }
+
+  std::vector<TrackResult> results(jobs.size());
+  int done = 0;
+  const int total = static_cast<int>(jobs.size());
+  if (progress) progress("closed-loop runs", 0, total);
+  parallel_for(jobs.size(), worker_count(), [&](std::size_t i) {
+    const Job& job = jobs[i];
+    const auto cached = cache.find(identifier_key(job.scenario));
+    results[i] =
+        run_track(job.scenario, job.spec, cached == cache.end() ? TrainedModels{} : cached->second);
+    const std::lock_guard lock(mutex);
+    if (progress) progress("closed-loop runs", ++done, total);
+  });
+  return results;
+}
+
+}  // namespace anpc::cli

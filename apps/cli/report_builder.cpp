@@ -1,0 +1,134 @@
+#include "cli/report_builder.hpp"
+
+#include "cli/paper_figures.hpp"
+#include "cli/parallel.hpp"
+#include "io/csv.hpp"
+#include "plot/track_figures.hpp"
+
+namespace anpc::cli {
+
+namespace {
+std::string compact(const nlohmann::json& j) { return j.is_null() ? "–" : j.dump(); }
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> report_setup(const nlohmann::json& record) {
+  std::vector<std::pair<std::string, std::string>> setup;
+  setup.emplace_back("tool", "anpc " + record.value("version", std::string("?")));
+  std::string command = "anpc " + record.value("command", std::string());
+  if (record.contains("arguments")) {
+    command.clear();
+    command = "anpc";
+    for (const auto& a : record["arguments"]) command += " " + a.get<std::string>();
+  }
+  setup.emplace_back("command", command);
+  setup.emplace_back("seed", compact(record.value("seed", nlohmann::json())));
+  if (record.contains("scenario")) {
+    const nlohmann::json& s = record["scenario"];
+    setup.emplace_back("scenario", s.value("name", std::string("?")));
+    if (s.contains("plant")) {
+      const auto& p = s["plant"];
+      setup.emplace_back(
+          "plant",
+          "differential-drive robot, m = " + compact(p.value("mass_kg", nlohmann::json())) +
+              " kg, I = " + compact(p.value("inertia_kgm2", nlohmann::json())) +
+              " kg m², axle L = " + compact(p.value("axle_length_m", nlohmann::json())) +
+              " m, wheel radius r = " + compact(p.value("wheel_radius_m", nlohmann::json())) +
+              " m");
+    }
+    setup.emplace_back("sampling",
+                       "Ts = " + compact(s.value("sample_time_s", nlohmann::json())) + " s, run " +
+                           compact(s.value("duration_s", nlohmann::json())) + " s, transient " +
+                           compact(s.value("transient_s", nlohmann::json())) + " s");
+    setup.emplace_back("trajectory", compact(s.value("trajectory", nlohmann::json())));
+    setup.emplace_back("disturbance", compact(s.value("disturbance", nlohmann::json())));
+    setup.emplace_back("sensor", compact(s.value("sensor", nlohmann::json())));
+  }
+  if (record.contains("controller")) {
+    const auto& c = record["controller"];
+    const std::string feedforward = c.value("feedforward", std::string());
+    if (c.value("predictor", std::string()) == "neural" || feedforward == "neural") {
+      setup.emplace_back("networks",
+                         "posture identifier (recurrent network, increment form, "
+                         "docs/identification.md) trained on 1000 PRBS samples of the robot "
+                         "without the disturbance; feedforward: " +
+                             (feedforward == "neural"
+                                  ? std::string("MLP of eqs. 23-33 (8-11-2) trained through the "
+                                                "identifier (docs/feedforward.md)")
+                                  : feedforward));
+    }
+    setup.emplace_back("controller", c.dump());
+  }
+  return setup;
+}
+
+report::ResultRow result_row(const std::string& scenario, int horizon, std::uint64_t seed,
+                             double transient_s, const sim::Metrics& metrics,
+                             const nlohmann::json& settings) {
+  report::ResultRow row;
+  row.scenario = scenario;
+  row.horizon = horizon;
+  row.seed = seed;
+  row.transient_s = transient_s;
+  row.metrics = metrics;
+  row.settings = settings;
+  if (settings.value("kind", std::string("anpc")) == "anpc")
+    row.paper_mse = paper_mse(scenario, horizon);
+  return row;
+}
+
+report::Animation animation_of(const std::string& id, const std::string& title,
+                               const std::vector<sim::SampleRecord>& samples,
+                               const nlohmann::json& scenario_json) {
+  report::Animation a;
+  a.id = id;
+  a.title = title;
+  a.samples = samples;
+  if (scenario_json.contains("plant")) {
+    a.axle_length_m = scenario_json["plant"].value("axle_length_m", a.axle_length_m);
+    a.wheel_radius_m = scenario_json["plant"].value("wheel_radius_m", a.wheel_radius_m);
+  }
+  return a;
+}
+
+std::vector<std::string> render_parallel(const std::vector<plot::Figure>& figures,
+                                         const std::filesystem::path& dir) {
+  io::make_output_dir(dir);
+  parallel_for(figures.size(), worker_count(),
+               [&](std::size_t i) { plot::render(figures[i], dir); });
+  std::vector<std::string> names;
+  for (const auto& f : figures) names.push_back(f.name);
+  return names;
+}
+
+std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
+                                             const std::vector<sim::SampleRecord>& samples,
+                                             const nlohmann::json& record, bool with_report) {
+  const nlohmann::json scenario = record.value("scenario", nlohmann::json::object());
+  const nlohmann::json controller = record.value("controller", nlohmann::json::object());
+  const std::string name = scenario.value("name", std::string("run"));
+  const std::string kind = controller.value("kind", std::string("anpc"));
+  const auto figures = plot::track_figures(samples, name + ", " + kind);
+  const auto names = render_parallel(figures, dir / "figures");
+  if (!with_report) return names;
+
+  const int horizon = controller.value("horizon", 0);
+  const double transient_s = scenario.value("transient_s", 10.0);
+  report::Document doc;
+  doc.title =
+      "anpc track: " + name + ", " + kind + (horizon ? ", N = " + std::to_string(horizon) : "");
+  doc.setup = report_setup(record);
+  doc.results.push_back(result_row(name, horizon, record.value("seed", std::uint64_t{0}),
+                                   transient_s, sim::compute_metrics(samples, transient_s),
+                                   controller));
+  doc.notes =
+      "The paper's MSE counts every sample, so the initial offset dominates it; the RMS after "
+      "the transient and the control effort say how the tracking itself went.";
+  for (const auto& f : figures)
+    doc.figures.push_back({f.name, f.title, dir / "figures" / (f.name + ".svg")});
+  const std::string id = name + (horizon ? "-n" + std::to_string(horizon) : "");
+  doc.animations.push_back(animation_of(id, doc.title, samples, scenario));
+  io::write_file_atomically(dir / "report.html", report::render_html(doc));
+  return names;
+}
+
+}  // namespace anpc::cli

@@ -1,0 +1,43 @@
+#pragma once
+// What the reports of `track` runs (through `anpc plot`) and of `reproduce` are built from: the
+// setup read from a run record, the rows of the results table, the animations.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "anpc/sim/closed_loop.hpp"
+#include "plot/gnuplot.hpp"
+#include "report/html_report.hpp"
+
+namespace anpc::cli {
+
+/// The setup lines of a report from a run record (run.json): version, command, seed, plant,
+/// sampling, disturbance, networks, controller.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> report_setup(
+    const nlohmann::json& record);
+
+/// A results row: the paper's MSE looked up for the scenario's name and N.
+[[nodiscard]] report::ResultRow result_row(const std::string& scenario, int horizon,
+                                           std::uint64_t seed, double transient_s,
+                                           const sim::Metrics& metrics,
+                                           const nlohmann::json& settings);
+
+/// An animation of a run on the plant of `scenario_json` (the scenario as run.json records it).
+[[nodiscard]] report::Animation animation_of(const std::string& id, const std::string& title,
+                                             const std::vector<sim::SampleRecord>& samples,
+                                             const nlohmann::json& scenario_json);
+
+/// Renders figures into `dir` on the machine's cores; returns their names.
+std::vector<std::string> render_parallel(const std::vector<plot::Figure>& figures,
+                                         const std::filesystem::path& dir);
+
+/// A track run's figures into DIR/figures and, when `with_report`, DIR/report.html; what
+/// `anpc plot` does for a track folder. Returns the figure names.
+std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
+                                             const std::vector<sim::SampleRecord>& samples,
+                                             const nlohmann::json& record, bool with_report);
+
+}  // namespace anpc::cli

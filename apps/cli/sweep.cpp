@@ -1,0 +1,291 @@
+#include "cli/sweep.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "cli/common.hpp"
+#include "cli/parallel.hpp"
+#include "cli/progress.hpp"
+#include "cli/run_record.hpp"
+#include "cli/track_options.hpp"
+#include "io/csv.hpp"
+#include "io/error.hpp"
+#include "io/table.hpp"
+#include "plot/track_figures.hpp"
+
+namespace anpc::cli {
+
+namespace {
+
+constexpr std::array kStatuses{Status::Ok, Status::MaxIterations, Status::TimeBudget,
+                               Status::NonFinite, Status::InvalidInput};
+
+const std::vector<std::string>& numeric_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c{"q",
+                               "r",
+                               "N",
+                               "seed",
+                               "mse_x",
+                               "mse_y",
+                               "mse_theta",
+                               "rms_after_x",
+                               "rms_after_y",
+                               "rms_after_theta",
+                               "max_after_x",
+                               "max_after_y",
+                               "max_after_theta",
+                               "max_between_samples_m",
+                               "velocity_reversals",
+                               "control_effort",
+                               "torque_total_variation",
+                               "samples"};
+    for (Status s : kStatuses) c.push_back("status_" + std::string(to_string(s)));
+    c.emplace_back("step_us_median");
+    return c;
+  }();
+  return columns;
+}
+
+struct SweepOptions {
+  ScenarioOptions scenario;
+  ControllerOptions controller;  // the flags other than Q, R and N
+  std::vector<double> q{0.01, 1, 100};
+  std::vector<double> r{0.001, 0.1, 10};
+  std::vector<int> horizon;
+  std::vector<std::uint64_t> seeds;
+  bool plots = true;
+};
+
+// The mean position MSE (e_x + e_y) over the seeds, per (N, series value, x value).
+using Curve = std::map<double, std::pair<double, int>>;
+
+plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
+  std::map<std::pair<int, double>, Curve> curves;  // (N, the other weight) -> x -> (sum, count)
+  for (const auto& row : rows) {
+    const double x = against_q ? row.q : row.r;
+    const double other = against_q ? row.r : row.q;
+    auto& point = curves[{row.horizon, other}][x];
+    point.first += row.metrics.mse.x() + row.metrics.mse.y();
+    ++point.second;
+  }
+  const bool several_horizons =
+      curves.size() > 1 && curves.begin()->first.first != std::prev(curves.end())->first.first;
+  plot::Figure f{against_q ? "sweep_mse_vs_q" : "sweep_mse_vs_r",
+                 against_q ? "MSE of the position against Q (fig. 10)"
+                           : "MSE of the position against R (fig. 10)",
+                 against_q ? "log10 Q [Q in 1/m^2]" : "log10 R [R in 1/(N m)^2]",
+                 "MSE e_x + e_y [m^2]",
+                 {}};
+  for (const auto& [key, curve] : curves) {
+    std::ostringstream title;
+    title << (against_q ? "R = " : "Q = ") << key.second;
+    if (several_horizons) title << ", N = " << key.first;
+    plot::Series s{title.str(), {}, {}, "linespoints", ""};
+    for (const auto& [x, point] : curve) {
+      if (x <= 0) continue;  // no place on a log axis
+      s.x.push_back(std::log10(x));
+      s.y.push_back(point.first / point.second);
+    }
+    f.series.push_back(std::move(s));
+  }
+  return f;
+}
+
+}  // namespace
+
+std::vector<Job> sweep_jobs(const sim::Scenario& scenario, const ControllerSpec& spec,
+                            const SweepGrid& grid) {
+  std::vector<Job> jobs;
+  for (std::uint64_t seed : grid.seeds) {
+    for (int n : grid.horizon) {
+      for (double q : grid.q) {
+        for (double r : grid.r) {
+          Job job{scenario, spec};
+          job.scenario.seed = seed;
+          job.spec.kind = ControllerKind::Anpc;
+          job.spec.anpc.horizon = n;
+          job.spec.anpc.q = q;
+          job.spec.anpc.r = r;
+          jobs.push_back(std::move(job));
+        }
+      }
+    }
+  }
+  return jobs;
+}
+
+std::vector<SweepRow> run_sweep(const sim::Scenario& scenario, const ControllerSpec& spec,
+                                const SweepGrid& grid, IdentifierCache& cache,
+                                const BatchProgress& progress) {
+  const std::vector<Job> jobs = sweep_jobs(scenario, spec, grid);
+  const std::vector<TrackResult> results = run_batch(jobs, cache, progress);
+  std::vector<SweepRow> rows;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const auto& a = jobs[i].spec.anpc;
+    rows.push_back({jobs[i].scenario.name, a.q, a.r, a.horizon, jobs[i].scenario.seed,
+                    results[i].run.metrics});
+  }
+  return rows;
+}
+
+std::string sweep_csv(const std::vector<SweepRow>& rows) {
+  io::CsvText numbers(numeric_columns());
+  for (const auto& row : rows) {
+    const sim::Metrics& m = row.metrics;
+    std::vector<double> v{row.q,
+                          row.r,
+                          static_cast<double>(row.horizon),
+                          static_cast<double>(row.seed),
+                          m.mse.x(),
+                          m.mse.y(),
+                          m.mse.z(),
+                          m.rms_after_transient.x(),
+                          m.rms_after_transient.y(),
+                          m.rms_after_transient.z(),
+                          m.max_abs_error_after_transient.x(),
+                          m.max_abs_error_after_transient.y(),
+                          m.max_abs_error_after_transient.z(),
+                          m.max_position_error_between_samples_m,
+                          static_cast<double>(m.velocity_reversals),
+                          m.control_effort,
+                          m.torque_total_variation,
+                          static_cast<double>(m.samples)};
+    for (Status s : kStatuses) {
+      v.push_back(static_cast<double>(m.status_counts[static_cast<std::size_t>(s)]));
+    }
+    v.push_back(m.compute_us_median);
+    numbers.row(v);
+  }
+  // CsvText holds numbers: the scenario's name goes in front of each line.
+  std::istringstream lines(numbers.str());
+  std::string line, out;
+  std::getline(lines, line);
+  out += "scenario," + line + "\n";
+  for (const auto& row : rows) {
+    std::getline(lines, line);
+    out += row.scenario + "," + line + "\n";
+  }
+  return out;
+}
+
+std::vector<SweepRow> read_sweep_csv(const std::filesystem::path& path) {
+  const io::Table t = io::Table::read(path);
+  std::map<std::string, std::vector<double>> c;
+  for (const auto& name : numeric_columns()) c[name] = t.numbers(name);
+  const auto names = t.text("scenario");
+  std::vector<SweepRow> rows(t.rows());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    SweepRow& row = rows[i];
+    row.scenario = names[i];
+    row.q = c["q"][i];
+    row.r = c["r"][i];
+    row.horizon = static_cast<int>(c["N"][i]);
+    row.seed = static_cast<std::uint64_t>(c["seed"][i]);
+    sim::Metrics& m = row.metrics;
+    m.mse = Pose(c["mse_x"][i], c["mse_y"][i], c["mse_theta"][i]);
+    m.rms_after_transient = Pose(c["rms_after_x"][i], c["rms_after_y"][i], c["rms_after_theta"][i]);
+    m.max_abs_error_after_transient =
+        Pose(c["max_after_x"][i], c["max_after_y"][i], c["max_after_theta"][i]);
+    m.max_position_error_between_samples_m = c["max_between_samples_m"][i];
+    m.velocity_reversals = static_cast<int>(c["velocity_reversals"][i]);
+    m.control_effort = c["control_effort"][i];
+    m.torque_total_variation = c["torque_total_variation"][i];
+    m.samples = static_cast<int>(c["samples"][i]);
+    for (Status s : kStatuses) {
+      m.status_counts[static_cast<std::size_t>(s)] =
+          static_cast<int>(c["status_" + std::string(to_string(s))][i]);
+    }
+    m.compute_us_median = c["step_us_median"][i];
+  }
+  return rows;
+}
+
+std::vector<plot::Figure> sweep_figures(const std::vector<SweepRow>& rows) {
+  return {mse_figure(rows, true), mse_figure(rows, false)};
+}
+
+std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
+  auto options = std::make_shared<SweepOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Run the predictive controller over a grid of Q, R, N and seeds (fig. 10); writes "
+      "OUT/sweep.csv (one row per run), OUT/run.json and OUT/figures");
+  SweepOptions& o = *options;
+  o.scenario.add_to(*cmd, "out/sweep", true);
+  cmd->add_option("--q", o.q, "weights Q on the position errors [1/m^2], comma-separated")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--r", o.r, "weights R on the feedback torques [1/(N m)^2], comma-separated")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--horizon,-N", o.horizon,
+                  "prediction horizons N, comma-separated (default: the scenario's)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 50));
+  cmd->add_option("--seeds", o.seeds, "seeds, comma-separated (default: the scenario's)")
+      ->delimiter(',');
+  ControllerOptions& c = o.controller;
+  cmd->add_option("--predictor", c.predictor, "neural (the identifier) or nominal (true physics)")
+      ->check(CLI::IsMember({"neural", "nominal"}));
+  cmd->add_option("--optimizer", c.optimizer, "paper, gradient or gauss-newton")
+      ->check(CLI::IsMember({"paper", "gradient", "gauss-newton"}));
+  cmd->add_option("--feedforward", c.feedforward, "neural, model-inverse or none")
+      ->check(CLI::IsMember({"neural", "model-inverse", "none"}));
+  cmd->add_option("--q-theta", c.q_theta, "weight on the orientation error [1/rad^2]")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-iterations", c.max_iterations, "optimiser iterations per step at most")
+      ->check(CLI::Range(0, 10000));
+  cmd->add_flag("--plots,!--no-plots", o.plots,
+                "draw the figures into OUT/figures (gnuplot; default on)");
+
+  return [options](const std::vector<std::string>& args) {
+    const SweepOptions& opt = *options;
+    const sim::Scenario s = opt.scenario.resolve(sim::paper_lemniscate());
+    ControllerSpec spec = controller_spec_from(opt.scenario.scenario);
+    opt.controller.apply_to(spec);
+    SweepGrid grid{opt.q, opt.r, opt.horizon, opt.seeds};
+    if (grid.horizon.empty()) grid.horizon = {spec.anpc.horizon};
+    if (grid.seeds.empty()) grid.seeds = {s.seed};
+    if (grid.q.empty() || grid.r.empty()) throw io::InputError("sweep: --q and --r need values");
+
+    IdentifierCache cache;
+    ProgressBar bar(std::cerr, stderr_is_tty());
+    const std::vector<SweepRow> rows =
+        run_sweep(s, spec, grid, cache, [&bar](const std::string& stage, int done, int total) {
+          bar.update("sweep: " + stage, done, total, "");
+        });
+    bar.finish();
+
+    const std::filesystem::path out(opt.scenario.out);
+    io::make_output_dir(out);
+    io::write_file_atomically(out / "sweep.csv", sweep_csv(rows));
+    nlohmann::json record = run_record("sweep", args, s);
+    record["grid"] = {
+        {"q", grid.q}, {"r", grid.r}, {"horizon", grid.horizon}, {"seeds", grid.seeds}};
+    record["runs"] = rows.size();
+    record["threads"] = worker_count();
+    write_json(out / "run.json", record);
+    if (opt.plots) plot::render_all(sweep_figures(rows), out / "figures");
+
+    std::printf("%-10s %-10s %3s %6s %12s %12s %12s %10s\n", "Q", "R", "N", "seed", "MSE x",
+                "MSE y", "MSE theta", "effort");
+    for (const auto& row : rows) {
+      const auto& m = row.metrics;
+      std::printf("%-10g %-10g %3d %6llu %12.5g %12.5g %12.5g %10.4g\n", row.q, row.r, row.horizon,
+                  static_cast<unsigned long long>(row.seed), m.mse.x(), m.mse.y(), m.mse.z(),
+                  m.control_effort);
+    }
+    std::cout << "wrote " << out.string() << "/{sweep.csv,run.json"
+              << (opt.plots ? ",figures/" : "") << "} (" << rows.size() << " runs on "
+              << worker_count() << " threads)\n";
+  };
+}
+
+}  // namespace anpc::cli

@@ -1,0 +1,422 @@
+#include "report/html_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "io/error.hpp"
+
+namespace anpc::report {
+
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string number(double v, const char* format = "%.3g") {
+  if (!std::isfinite(v)) return "–";
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+std::string triple(const Pose& p, const char* format = "%.3g") {
+  return number(p.x(), format) + ", " + number(p.y(), format) + ", " + number(p.z(), format);
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::input_error(path.string(), "", "cannot read the figure");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Replaces every {{key}} of `text` by its value.
+std::string fill(std::string text, const std::map<std::string, std::string>& values) {
+  for (const auto& [key, value] : values) {
+    const std::string mark = "{{" + key + "}}";
+    for (std::size_t at = text.find(mark); at != std::string::npos;
+         at = text.find(mark, at + value.size())) {
+      text.replace(at, mark.size(), value);
+    }
+  }
+  return text;
+}
+
+constexpr const char* kPage = R"(<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>{{title}}</title>
+<style>
+body { font-family: system-ui, sans-serif; margin: 0 auto; max-width: 1100px; padding: 1em 2em;
+       color: #222; line-height: 1.4; }
+h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
+table { border-collapse: collapse; font-size: 0.9em; margin: 1em 0; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
+th { background: #f2f2f2; } td.text, th.text { text-align: left; }
+dl.setup { display: grid; grid-template-columns: max-content auto; gap: 0.2em 1.2em; }
+dl.setup dt { font-weight: 600; } dl.setup dd { margin: 0; }
+figure { margin: 1.5em 0; } figure img { width: 100%; max-width: 900px; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #555; }
+.animation { border: 1px solid #ccc; padding: 0.5em 1em; margin: 1.5em 0; }
+.animation svg { width: 100%; max-height: 560px; background: #fcfcfc; border: 1px solid #eee; }
+.controls { display: flex; gap: 1em; align-items: center; }
+.controls input[type=range] { flex: 1; }
+.ref { fill: none; stroke: #999; stroke-dasharray: 0.03 0.02; }
+.trail { fill: none; stroke: #1f77b4; }
+.body { fill: #ffcc66; stroke: #333; } .wheel { fill: #333; } .mark { stroke: #ddd; }
+.nose { fill: #c0392b; } .target { fill: #2ca02c; }
+.notes { font-size: 0.9em; color: #444; }
+</style>
+</head>
+<body>
+<h1>{{title}}</h1>
+<h2>Setup</h2>
+<dl class="setup">
+{{setup}}</dl>
+<h2>Mean-square errors beside the paper's</h2>
+{{table}}
+<p class="notes">{{notes}}</p>
+{{animations}}
+<h2>Figures</h2>
+{{figures}}
+<script type="application/json" id="report-data">{{data}}</script>
+<script>
+{{script}}
+</script>
+</body>
+</html>
+)";
+
+// The animations: each run's poses and wheel distances from the JSON blob; the slider sets the
+// time, play advances it at five times real time.
+constexpr const char* kScript = R"JS(
+"use strict";
+(function () {
+  const data = JSON.parse(document.getElementById("report-data").textContent);
+  const speed = 5;
+  function setup(a) {
+    const robot = document.getElementById("robot-" + a.id);
+    const trail = document.getElementById("trail-" + a.id);
+    const target = document.getElementById("target-" + a.id);
+    const slider = document.getElementById("slider-" + a.id);
+    const play = document.getElementById("play-" + a.id);
+    const label = document.getElementById("time-" + a.id);
+    const marks = [0, 1].map(w => Array.from(robot.querySelectorAll(".mark-" + w)));
+    const n = a.t.length;
+    const spacing = (2 * a.wheel_radius) / marks[0].length;
+    function at(values, i, f) { return i + 1 < n ? values[i] + f * (values[i + 1] - values[i]) : values[i]; }
+    function angleAt(values, i, f) {
+      if (i + 1 >= n) return values[i];
+      let d = values[i + 1] - values[i];
+      d = Math.atan2(Math.sin(d), Math.cos(d));
+      return values[i] + f * d;
+    }
+    function draw(t) {
+      const ts = a.t[1] - a.t[0];
+      const u = Math.max(0, Math.min(n - 1, (t - a.t[0]) / ts));
+      const i = Math.min(n - 1, Math.floor(u));
+      const f = u - i;
+      const x = at(a.x, i, f), y = at(a.y, i, f), th = angleAt(a.theta, i, f);
+      robot.setAttribute("transform", "translate(" + x.toFixed(4) + " " + y.toFixed(4) +
+                         ") rotate(" + (th * 180 / Math.PI).toFixed(2) + ")");
+      target.setAttribute("cx", at(a.x_r, i, f).toFixed(4));
+      target.setAttribute("cy", at(a.y_r, i, f).toFixed(4));
+      [a.wheel_r, a.wheel_l].forEach((d, w) => {
+        const travelled = at(d, i, f);
+        marks[w].forEach((m, k) => {
+          const offset = ((travelled % spacing) + spacing) % spacing;
+          const p = -a.wheel_radius + offset + k * spacing;
+          m.setAttribute("x1", p.toFixed(4));
+          m.setAttribute("x2", p.toFixed(4));
+        });
+      });
+      const points = [];
+      for (let k = 0; k <= i; ++k) points.push(a.x[k].toFixed(4) + "," + a.y[k].toFixed(4));
+      points.push(x.toFixed(4) + "," + y.toFixed(4));
+      trail.setAttribute("points", points.join(" "));
+      label.textContent = "t = " + t.toFixed(1) + " s";
+    }
+    let playing = false, last = null;
+    function frame(now) {
+      if (!playing) return;
+      if (last !== null) {
+        let t = Number(slider.value) + speed * (now - last) / 1000;
+        if (t >= a.t[n - 1]) { t = a.t[n - 1]; playing = false; play.textContent = "play"; }
+        slider.value = t;
+        draw(t);
+      }
+      last = now;
+      if (playing) requestAnimationFrame(frame);
+    }
+    play.addEventListener("click", () => {
+      playing = !playing;
+      play.textContent = playing ? "pause" : "play";
+      if (playing) {
+        if (Number(slider.value) >= a.t[n - 1]) slider.value = a.t[0];
+        last = null;
+        requestAnimationFrame(frame);
+      }
+    });
+    slider.addEventListener("input", () => draw(Number(slider.value)));
+    draw(Number(slider.value));
+  }
+  data.animations.forEach(setup);
+})();
+)JS";
+
+std::string setup_html(const Document& d) {
+  std::string s;
+  for (const auto& [label, value] : d.setup) {
+    s += "<dt>" + escape(label) + "</dt><dd>" + escape(value) + "</dd>\n";
+  }
+  return s;
+}
+
+std::string table_html(const std::vector<ResultRow>& rows) {
+  std::string s =
+      "<table id=\"results\">\n<tr><th class=\"text\">case</th><th>N</th><th>seed</th>"
+      "<th>MSE x, y [m²], θ [rad²]</th><th>paper's MSE</th><th>ratio (ours / paper)</th>"
+      "<th>RMS after the transient x, y [m], θ [rad]</th><th>max |error| after the transient"
+      "</th><th>control effort Σ τ² [N² m²]</th><th>velocity reversals</th></tr>\n";
+  for (const auto& r : rows) {
+    const sim::Metrics& m = r.metrics;
+    s += "<tr><td class=\"text\">" + escape(r.scenario) + "</td><td>" + std::to_string(r.horizon) +
+         "</td><td>" + std::to_string(r.seed) + "</td><td>" + triple(m.mse) + "</td><td>" +
+         (r.paper_mse ? triple(*r.paper_mse) : "–") + "</td><td>" +
+         (r.paper_mse ? triple(m.mse.cwiseQuotient(*r.paper_mse), "%.2f") : "–") + "</td><td>" +
+         triple(m.rms_after_transient) + " (t ≥ " + number(r.transient_s) + " s)</td><td>" +
+         triple(m.max_abs_error_after_transient) + "</td><td>" + number(m.control_effort) +
+         "</td><td>" + std::to_string(m.velocity_reversals) + "</td></tr>\n";
+  }
+  return s + "</table>\n";
+}
+
+std::string figures_html(const std::vector<Figure>& figures) {
+  std::string s;
+  for (const auto& f : figures) {
+    s += "<figure id=\"fig-" + escape(f.name) + "\"><img alt=\"" + escape(f.caption) +
+         "\" src=\"data:image/svg+xml;base64," + base64(read_file(f.svg)) + "\"><figcaption>" +
+         escape(f.caption) + "</figcaption></figure>\n";
+  }
+  return s;
+}
+
+std::string points(const std::vector<sim::SampleRecord>& samples, bool reference) {
+  std::string s;
+  for (const auto& r : samples) {
+    const double x = reference ? r.reference.x() : r.state.x_m;
+    const double y = reference ? r.reference.y() : r.state.y_m;
+    s += number(x, "%.4f") + "," + number(y, "%.4f") + " ";
+  }
+  return s;
+}
+
+// The robot in its own frame (x forward, y to the left, metres): body, two wheels with three
+// marks each (moved by the script with the distance each wheel rolled), a nose for the heading.
+std::string robot_svg(const Animation& a) {
+  const double half_axle = a.axle_length_m / 2, r = a.wheel_radius_m;
+  const double wheel_width = 0.3 * r, body_half_length = 1.3 * r;
+  std::string s = "<g id=\"robot-" + escape(a.id) + "\" transform=\"translate(0 0) rotate(0)\">";
+  s += "<rect class=\"body\" x=\"" + number(-body_half_length) + "\" y=\"" +
+       number(-(half_axle - wheel_width / 2)) + "\" width=\"" + number(2 * body_half_length) +
+       "\" height=\"" + number(2 * half_axle - wheel_width) + "\" stroke-width=\"0.003\"/>";
+  for (int w = 0; w < 2; ++w) {
+    // Wheel 0 is the right one (y < 0 in the robot's frame), as the data's wheel_r.
+    const double y = w == 0 ? -half_axle : half_axle;
+    s += "<rect class=\"wheel\" x=\"" + number(-r) + "\" y=\"" + number(y - wheel_width / 2) +
+         "\" width=\"" + number(2 * r) + "\" height=\"" + number(wheel_width) + "\"/>";
+    for (int k = 0; k < 3; ++k) {
+      s += "<line class=\"mark mark-" + std::to_string(w) + "\" x1=\"0\" x2=\"0\" y1=\"" +
+           number(y - wheel_width / 2) + "\" y2=\"" + number(y + wheel_width / 2) +
+           "\" stroke-width=\"0.004\"/>";
+    }
+  }
+  s += "<polygon class=\"nose\" points=\"" + number(body_half_length) + ",0 " +
+       number(body_half_length - 0.4 * r) + "," + number(0.3 * r) + " " +
+       number(body_half_length - 0.4 * r) + "," + number(-0.3 * r) + "\"/>";
+  return s + "</g>";
+}
+
+std::string animation_html(const Animation& a) {
+  double x_min = 1e9, x_max = -1e9, y_min = 1e9, y_max = -1e9;
+  for (const auto& r : a.samples) {
+    for (const auto& [x, y] :
+         {std::pair{r.state.x_m, r.state.y_m}, std::pair{r.reference.x(), r.reference.y()}}) {
+      x_min = std::min(x_min, x);
+      x_max = std::max(x_max, x);
+      y_min = std::min(y_min, y);
+      y_max = std::max(y_max, y);
+    }
+  }
+  const double margin = 0.1 + 0.05 * std::max(x_max - x_min, y_max - y_min);
+  const std::string id = escape(a.id);
+  const double t_end = a.samples.empty() ? 0.0 : a.samples.back().t_s;
+  // y up: the drawing is flipped, so the viewBox spans -y_max .. -y_min.
+  std::string s = "<div class=\"animation\"><h3>" + escape(a.title) + "</h3>\n";
+  s += "<svg id=\"anim-" + id + "\" viewBox=\"" + number(x_min - margin, "%.4f") + " " +
+       number(-y_max - margin, "%.4f") + " " + number(x_max - x_min + 2 * margin, "%.4f") + " " +
+       number(y_max - y_min + 2 * margin, "%.4f") +
+       "\" preserveAspectRatio=\"xMidYMid meet\"><g transform=\"scale(1,-1)\">";
+  s +=
+      "<polyline class=\"ref\" stroke-width=\"0.006\" points=\"" + points(a.samples, true) + "\"/>";
+  s += "<polyline id=\"trail-" + id + "\" class=\"trail\" stroke-width=\"0.006\" points=\"\"/>";
+  s += "<circle id=\"target-" + id + "\" class=\"target\" r=\"0.012\" cx=\"0\" cy=\"0\"/>";
+  s += robot_svg(a) + "</g></svg>\n";
+  s += "<div class=\"controls\"><button id=\"play-" + id + "\" type=\"button\">play</button>";
+  s += "<input id=\"slider-" + id + "\" type=\"range\" min=\"" +
+       number(a.samples.empty() ? 0.0 : a.samples.front().t_s, "%.3f") + "\" max=\"" +
+       number(t_end, "%.3f") + "\" step=\"0.05\" value=\"0\" aria-label=\"time\">";
+  s += "<span id=\"time-" + id + "\">t = 0.0 s</span></div>\n";
+  s += "<p class=\"notes\">dashed: the reference; blue: the path so far; green dot: the reference "
+       "point now; the wheel marks move with the distance each wheel rolled. Play runs at 5× "
+       "real time.</p></div>\n";
+  return s;
+}
+
+nlohmann::json animation_json(const Animation& a) {
+  std::vector<double> t, x, y, theta, xr, yr, wheel_r, wheel_l;
+  double distance_r = 0.0, distance_l = 0.0;
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    const auto& r = a.samples[k];
+    if (k > 0) {
+      // Trapezoid of each wheel's speed v -/+ omega L / 2 over the sample.
+      const auto& p = a.samples[k - 1];
+      const double dt = r.t_s - p.t_s, half = a.axle_length_m / 2;
+      distance_r +=
+          0.5 * dt *
+          (p.state.v_mps + p.state.omega_radps * half + r.state.v_mps + r.state.omega_radps * half);
+      distance_l +=
+          0.5 * dt *
+          (p.state.v_mps - p.state.omega_radps * half + r.state.v_mps - r.state.omega_radps * half);
+    }
+    t.push_back(r.t_s);
+    x.push_back(r.state.x_m);
+    y.push_back(r.state.y_m);
+    theta.push_back(r.state.theta_rad);
+    xr.push_back(r.reference.x());
+    yr.push_back(r.reference.y());
+    wheel_r.push_back(distance_r);
+    wheel_l.push_back(distance_l);
+  }
+  return {{"id", a.id},
+          {"t", t},
+          {"x", x},
+          {"y", y},
+          {"theta", theta},
+          {"x_r", xr},
+          {"y_r", yr},
+          {"wheel_r", wheel_r},
+          {"wheel_l", wheel_l},
+          {"wheel_radius", a.wheel_radius_m},
+          {"axle_length", a.axle_length_m}};
+}
+
+}  // namespace
+
+std::string base64(const std::string& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const auto n = (static_cast<unsigned>(static_cast<unsigned char>(bytes[i])) << 16) |
+                   (static_cast<unsigned>(static_cast<unsigned char>(bytes[i + 1])) << 8) |
+                   static_cast<unsigned>(static_cast<unsigned char>(bytes[i + 2]));
+    for (int shift : {18, 12, 6, 0}) out += kAlphabet[(n >> shift) & 63U];
+  }
+  if (const std::size_t rest = bytes.size() - i; rest > 0) {
+    unsigned n = static_cast<unsigned>(static_cast<unsigned char>(bytes[i])) << 16;
+    if (rest == 2) n |= static_cast<unsigned>(static_cast<unsigned char>(bytes[i + 1])) << 8;
+    out += kAlphabet[(n >> 18) & 63U];
+    out += kAlphabet[(n >> 12) & 63U];
+    out += rest == 2 ? kAlphabet[(n >> 6) & 63U] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+nlohmann::json result_json(const ResultRow& row) {
+  const sim::Metrics& m = row.metrics;
+  auto pose = [](const Pose& p) {
+    return nlohmann::json{{"x", p.x()}, {"y", p.y()}, {"theta", p.z()}};
+  };
+  nlohmann::json j{{"scenario", row.scenario},
+                   {"horizon", row.horizon},
+                   {"seed", row.seed},
+                   {"mse", pose(m.mse)},
+                   {"transient_s", row.transient_s},
+                   {"rms_after_transient", pose(m.rms_after_transient)},
+                   {"max_abs_error_after_transient", pose(m.max_abs_error_after_transient)},
+                   {"control_effort", m.control_effort},
+                   {"torque_total_variation", m.torque_total_variation},
+                   {"velocity_reversals", m.velocity_reversals},
+                   {"samples", m.samples},
+                   {"settings", row.settings}};
+  if (row.paper_mse) {
+    j["paper_mse"] = pose(*row.paper_mse);
+    j["ratio"] = pose(m.mse.cwiseQuotient(*row.paper_mse));
+  } else {
+    j["paper_mse"] = nullptr;
+    j["ratio"] = nullptr;
+  }
+  return j;
+}
+
+std::string render_html(const Document& d) {
+  nlohmann::json data{{"title", d.title},
+                      {"animations", nlohmann::json::array()},
+                      {"figures", nlohmann::json::array()},
+                      {"results", nlohmann::json::array()}};
+  std::string animations;
+  if (!d.animations.empty()) animations = "<h2>Animations</h2>\n";
+  for (const auto& a : d.animations) {
+    animations += animation_html(a);
+    data["animations"].push_back(animation_json(a));
+  }
+  for (const auto& f : d.figures) data["figures"].push_back(f.name);
+  for (const auto& r : d.results) data["results"].push_back(result_json(r));
+  // A JSON blob inside <script> must not contain "</".
+  std::string blob = data.dump();
+  for (std::size_t at = blob.find("</"); at != std::string::npos; at = blob.find("</", at + 3)) {
+    blob.replace(at, 2, "<\\/");
+  }
+  return fill(kPage, {{"title", escape(d.title)},
+                      {"setup", setup_html(d)},
+                      {"table", table_html(d.results)},
+                      {"notes", escape(d.notes)},
+                      {"animations", animations},
+                      {"figures", figures_html(d.figures)},
+                      {"data", blob},
+                      {"script", kScript}});
+}
+
+}  // namespace anpc::report

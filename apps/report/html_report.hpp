@@ -1,0 +1,66 @@
+#pragma once
+// report.html: one self-contained page (inline CSS and script, figures as data: URIs, the runs as
+// a JSON blob) that opens from disk without a network. It shows the setup, the table of our MSE
+// beside the paper's, every figure, and an animation of each tracking run: the robot as an
+// oriented body with two wheels moving along its path over the reference, with play/pause and a
+// time slider. Stable element ids per run: anim-ID (the svg), robot-ID (the robot's group, whose
+// transform attribute moves), slider-ID, play-ID, time-ID; figures: fig-NAME.
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "anpc/core/types.hpp"
+#include "anpc/sim/closed_loop.hpp"
+
+namespace anpc::report {
+
+struct Figure {
+  std::string name;  ///< file stem; the element id is fig-NAME
+  std::string caption;
+  std::filesystem::path svg;  ///< the figure file to inline
+};
+
+struct Animation {
+  std::string id;  ///< e.g. lemniscate-n5
+  std::string title;
+  std::vector<sim::SampleRecord> samples;
+  double axle_length_m = 0.105;   ///< distance between the wheels
+  double wheel_radius_m = 0.033;  ///< for the wheels' size and their marks
+};
+
+/// One row of the results table (and of results.json).
+struct ResultRow {
+  std::string scenario;
+  int horizon = 0;
+  std::uint64_t seed = 0;
+  double transient_s = 0.0;
+  sim::Metrics metrics;
+  std::optional<Pose> paper_mse;  ///< the paper's figure, when it reports this case
+  nlohmann::json settings;        ///< the controller's settings
+};
+
+struct Document {
+  std::string title;
+  std::vector<std::pair<std::string, std::string>> setup;  ///< label, value (plain text)
+  std::vector<ResultRow> results;
+  std::vector<Figure> figures;
+  std::vector<Animation> animations;
+  std::string notes;  ///< plain text under the table (may be empty)
+};
+
+/// The page. Throws io::InputError when a figure file cannot be read.
+[[nodiscard]] std::string render_html(const Document& document);
+
+/// A row as results.json records it: MSE, paper's MSE and ratio, RMS after the transient,
+/// control effort, reversals, seed and settings.
+[[nodiscard]] nlohmann::json result_json(const ResultRow& row);
+
+/// Standard base64 of `bytes` (for data: URIs).
+[[nodiscard]] std::string base64(const std::string& bytes);
+
+}  // namespace anpc::report

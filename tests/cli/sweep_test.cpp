@@ -1,0 +1,90 @@
+// `anpc sweep` and `anpc plot`: the grid's rows are the runs `anpc track` makes with the same
+// settings and seed; run.json records the grid; plot redraws the figures; bad input writes
+// nothing.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "anpc_test/cli_runner.hpp"
+#include "io/table.hpp"
+
+namespace {
+using anpc_test::run_cli;
+using anpc_test::TempDir;
+using nlohmann::json;
+
+json read_json(const std::filesystem::path& p) { return json::parse(anpc_test::read_text(p)); }
+
+TEST(Sweep, RowsAreTheNumbersOfTrackForTheSameSettingsAndSeed) {
+  TempDir dir;
+  const auto sweep = dir / "sweep";
+  auto r = run_cli("sweep --scenario square --q 10,100 --r 0.1 --horizon 1,5 --seeds 1,2 --out '" +
+                       sweep.string() + "'",
+                   dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json record = read_json(sweep / "run.json");
+  EXPECT_EQ(record["command"], "sweep");
+  EXPECT_EQ(record["grid"]["q"], json({10.0, 100.0}));
+  EXPECT_EQ(record["grid"]["seeds"], json({1, 2}));
+  EXPECT_EQ(record["grid"]["horizon"], json({1, 5}));
+
+  const auto table = anpc::io::Table::read(sweep / "sweep.csv");
+  ASSERT_EQ(table.rows(), 8u);
+  const auto q = table.numbers("q"), n = table.numbers("N"), seed = table.numbers("seed");
+  std::size_t row = table.rows();
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    if (q[i] == 100 && n[i] == 5 && seed[i] == 2) row = i;
+  }
+  ASSERT_LT(row, table.rows());
+
+  const auto track = dir / "track";
+  r = run_cli("track --scenario square --q 100 --r 0.1 --horizon 5 --seed 2 --no-plots --out '" +
+                  track.string() + "'",
+              dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json m = read_json(track / "metrics.json");
+  EXPECT_EQ(table.numbers("mse_x")[row], m["mse"]["x"].get<double>());
+  EXPECT_EQ(table.numbers("mse_y")[row], m["mse"]["y"].get<double>());
+  EXPECT_EQ(table.numbers("mse_theta")[row], m["mse"]["theta"].get<double>());
+  EXPECT_EQ(table.numbers("rms_after_y")[row], m["rms_after_transient"]["y"].get<double>());
+  EXPECT_EQ(table.numbers("control_effort")[row], m["control_effort"].get<double>());
+  EXPECT_EQ(table.numbers("velocity_reversals")[row], m["velocity_reversals"].get<double>());
+  EXPECT_EQ(table.numbers("status_ok")[row], m["status_counts"]["ok"].get<double>());
+  // Different seeds are different runs.
+  EXPECT_NE(table.numbers("mse_x")[0], table.numbers("mse_x")[4]);
+
+  // plot redraws the sweep's figures (fig. 10) and the track run's, with its report.
+  for (const auto& f : {"sweep_mse_vs_q.svg", "sweep_mse_vs_r.png"}) {
+    ASSERT_TRUE(std::filesystem::exists(sweep / "figures" / f)) << f;
+    std::filesystem::remove(sweep / "figures" / f);
+  }
+  r = run_cli("plot '" + sweep.string() + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(sweep / "figures/sweep_mse_vs_q.svg"));
+  EXPECT_TRUE(std::filesystem::exists(sweep / "figures/sweep_mse_vs_r.png"));
+  r = run_cli("plot '" + track.string() + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(track / "figures/path.svg"));
+  const std::string html = anpc_test::read_text(track / "report.html");
+  EXPECT_NE(html.find("id=\"slider-square-n5\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"robot-square-n5\""), std::string::npos);
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+}
+
+TEST(Sweep, BadInputExitsWithCode2AndWritesNothing) {
+  TempDir dir;
+  const auto out = dir / "never";
+  for (const std::string args : {"--q 1,x", "--r -1", "--horizon 0", "--seeds a", "--q ''"}) {
+    const auto r = run_cli("sweep " + args + " --out '" + out.string() + "'", dir);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
+  for (const std::string& args : {"'" + (dir / "missing").string() + "'", std::string("''")}) {
+    const auto r = run_cli("plot " + args, dir);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(r.signaled);
+  }
+}
+
+}  // namespace
