@@ -8,7 +8,19 @@
 namespace anpc::cli {
 
 namespace {
-std::string compact(const nlohmann::json& j) { return j.is_null() ? "–" : j.dump(); }
+// One line of JSON with a space after each separator, so that a browser can wrap it.
+std::string compact(const nlohmann::json& j) {
+  if (j.is_null()) return "–";
+  std::string text = j.dump();
+  // (separator, where the space goes in it)
+  for (const auto& [separator, offset] : {std::pair{",\"", 1}, {"\":", 2}, {",{", 1}, {",[", 1}}) {
+    for (std::size_t at = text.find(separator); at != std::string::npos;
+         at = text.find(separator, at + 2)) {
+      text.insert(at + static_cast<std::size_t>(offset), " ");
+    }
+  }
+  return text;
+}
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> report_setup(const nlohmann::json& record) {
@@ -56,7 +68,7 @@ std::vector<std::pair<std::string, std::string>> report_setup(const nlohmann::js
                                                 "identifier (docs/feedforward.md)")
                                   : feedforward));
     }
-    setup.emplace_back("controller", c.dump());
+    setup.emplace_back("controller", compact(c));
   }
   return setup;
 }

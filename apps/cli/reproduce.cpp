@@ -303,8 +303,13 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
                            "lemniscate (50 s) and square (80 s), N = 1 and N = 5, with the "
                            "paper's disturbance; the rest of the controller settings as "
                            "above");
-    doc.setup.emplace_back("identifier fit (validation, parallel mode, 125 samples)",
-                           "MSE x, y, θ = " + pose3(id_metrics.validation_mse_parallel).dump());
+    doc.setup.emplace_back("identifier fit (validation, parallel mode, 125 samples)", [&] {
+      const Eigen::Vector3d& m = id_metrics.validation_mse_parallel;
+      char text[96];
+      std::snprintf(text, sizeof text, "MSE x %.2g m², y %.2g m², θ %.2g rad²", m.x(), m.y(),
+                    m.z());
+      return std::string(text);
+    }());
     nlohmann::json cases = nlohmann::json::array();
     for (std::size_t i = 0; i < kCases.size(); ++i) {
       const sim::Scenario& s = jobs[i].scenario;

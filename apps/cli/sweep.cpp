@@ -61,7 +61,7 @@ struct SweepOptions {
   bool plots = true;
 };
 
-// The mean position MSE (e_x + e_y) over the seeds, per (N, series value, x value).
+// The mean position MSE (e_x + e_y) over the seeds, per (N, the other weight) and weight.
 using Curve = std::map<double, std::pair<double, int>>;
 
 plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
@@ -79,7 +79,7 @@ plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
                  against_q ? "MSE of the position against Q (fig. 10)"
                            : "MSE of the position against R (fig. 10)",
                  against_q ? "log10 Q [Q in 1/m^2]" : "log10 R [R in 1/(N m)^2]",
-                 "MSE e_x + e_y [m^2]",
+                 "log10 MSE e_x + e_y [MSE in m^2]",
                  {}};
   for (const auto& [key, curve] : curves) {
     std::ostringstream title;
@@ -88,8 +88,11 @@ plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
     plot::Series s{title.str(), {}, {}, "linespoints", ""};
     for (const auto& [x, point] : curve) {
       if (x <= 0) continue;  // no place on a log axis
+      const double mean = point.first / point.second;
+      if (!(mean > 0) || !std::isfinite(mean)) continue;
+      // Log scales: the grid spans decades, and a diverged run's MSE dwarfs the others.
       s.x.push_back(std::log10(x));
-      s.y.push_back(point.first / point.second);
+      s.y.push_back(std::log10(mean));
     }
     f.series.push_back(std::move(s));
   }

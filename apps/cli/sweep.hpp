@@ -48,8 +48,8 @@ struct SweepRow {
 /// Reads sweep.csv back (throws io::InputError naming the file and column).
 [[nodiscard]] std::vector<SweepRow> read_sweep_csv(const std::filesystem::path& path);
 
-/// Fig. 10: the position MSE (e_x + e_y) against Q, one line per R (and N), and against R, one
-/// line per Q; averaged over the seeds.
+/// Fig. 10: log10 of the position MSE (e_x + e_y) against log10 Q, one line per R (and N), and
+/// against log10 R, one line per Q; averaged over the seeds.
 [[nodiscard]] std::vector<plot::Figure> sweep_figures(const std::vector<SweepRow>& rows);
 
 }  // namespace anpc::cli

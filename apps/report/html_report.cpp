@@ -81,8 +81,8 @@ h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
 table { border-collapse: collapse; font-size: 0.9em; margin: 1em 0; }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
 th { background: #f2f2f2; } td.text, th.text { text-align: left; }
-dl.setup { display: grid; grid-template-columns: max-content auto; gap: 0.2em 1.2em; }
-dl.setup dt { font-weight: 600; } dl.setup dd { margin: 0; }
+dl.setup { display: grid; grid-template-columns: max-content minmax(0, 1fr); gap: 0.2em 1.2em; }
+dl.setup dt { font-weight: 600; } dl.setup dd { margin: 0; overflow-wrap: anywhere; }
 figure { margin: 1.5em 0; } figure img { width: 100%; max-width: 900px; border: 1px solid #ddd; }
 figcaption { font-size: 0.9em; color: #555; }
 .animation { border: 1px solid #ccc; padding: 0.5em 1em; margin: 1.5em 0; }

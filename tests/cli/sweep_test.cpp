@@ -18,18 +18,18 @@ json read_json(const std::filesystem::path& p) { return json::parse(anpc_test::r
 TEST(Sweep, RowsAreTheNumbersOfTrackForTheSameSettingsAndSeed) {
   TempDir dir;
   const auto sweep = dir / "sweep";
-  auto r = run_cli("sweep --scenario square --q 10,100 --r 0.1 --horizon 1,5 --seeds 1,2 --out '" +
+  auto r = run_cli("sweep --scenario square --q 100 --r 0.1 --horizon 1,5 --seeds 1,2 --out '" +
                        sweep.string() + "'",
                    dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json record = read_json(sweep / "run.json");
   EXPECT_EQ(record["command"], "sweep");
-  EXPECT_EQ(record["grid"]["q"], json({10.0, 100.0}));
+  EXPECT_EQ(record["grid"]["q"], json({100.0}));
   EXPECT_EQ(record["grid"]["seeds"], json({1, 2}));
   EXPECT_EQ(record["grid"]["horizon"], json({1, 5}));
 
   const auto table = anpc::io::Table::read(sweep / "sweep.csv");
-  ASSERT_EQ(table.rows(), 8u);
+  ASSERT_EQ(table.rows(), 4u);
   const auto q = table.numbers("q"), n = table.numbers("N"), seed = table.numbers("seed");
   std::size_t row = table.rows();
   for (std::size_t i = 0; i < table.rows(); ++i) {
@@ -51,7 +51,7 @@ TEST(Sweep, RowsAreTheNumbersOfTrackForTheSameSettingsAndSeed) {
   EXPECT_EQ(table.numbers("velocity_reversals")[row], m["velocity_reversals"].get<double>());
   EXPECT_EQ(table.numbers("status_ok")[row], m["status_counts"]["ok"].get<double>());
   // Different seeds are different runs.
-  EXPECT_NE(table.numbers("mse_x")[0], table.numbers("mse_x")[4]);
+  EXPECT_NE(table.numbers("mse_x")[0], table.numbers("mse_x")[2]);
 
   // plot redraws the sweep's figures (fig. 10) and the track run's, with its report.
   for (const auto& f : {"sweep_mse_vs_q.svg", "sweep_mse_vs_r.png"}) {

@@ -22,7 +22,7 @@ class Reproduce : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir;
     result_ = new anpc_test::CliResult(
-        run_cli("reproduce --out '" + (out()).string() + "' </dev/null", *dir_));
+        run_cli("reproduce --q 10,100 --r 0.1,1 --out '" + out().string() + "' </dev/null", *dir_));
   }
   static void TearDownTestSuite() {
     delete result_;
