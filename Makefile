@@ -5,7 +5,7 @@ WERROR ?= OFF
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-asan demo bench bench-smoke clean format
+.PHONY: all deps configure build test test-asan demo reproduce bench bench-smoke clean format
 
 all: build
 
@@ -24,10 +24,14 @@ test: build
 # AddressSanitizer and UBSan build of everything, tests run under it.
 test-asan:
 	@$(MAKE) --no-print-directory test BUILD=build-asan BUILD_TYPE=RelWithDebInfo \
-	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_BUILD_BENCH=OFF"
+	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF"
 
 demo: build
 	@bash scripts/demo.sh $(BUILD)
+
+# The paper's section IV in one command: figures, out/reproduce/report.html and results.json.
+reproduce: build
+	@$(BUILD)/anpc reproduce --out out/reproduce
 
 bench: build
 	@$(BUILD)/anpc_bench
