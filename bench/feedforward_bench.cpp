@@ -10,23 +10,13 @@
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/training.hpp"
 #include "anpc/trajectory/trajectory.hpp"
+#include "bench_models.hpp"
 
 namespace {
 
 using namespace anpc;
 
-// The identifier `anpc track` trains without --model (1000 samples, the defaults), once.
-const ident::IdentifierModel& trained_identifier() {
-  static const ident::IdentifierModel model = [] {
-    ident::DataSettings data;
-    data.samples = 1000;
-    const ident::IdentificationData training = ident::generate_data(data);
-    data.seed = ident::validation_seed(data.seed);
-    const ident::IdentificationData validation = ident::generate_data(data);
-    return ident::train(training, validation, ident::TrainingSettings{}).model;
-  }();
-  return model;
-}
+using bench::trained_identifier;
 
 const control::FeedforwardModel& trained_feedforward() {
   static const control::FeedforwardModel model =
