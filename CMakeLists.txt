@@ -29,8 +29,10 @@ if(ANPC_WERROR)
   target_compile_options(anpc_options INTERFACE -Werror)
 endif()
 if(ANPC_SANITIZE)
+  # -O1 -g1: the sanitizers with -O2 -g took 2.4 times as long to compile (72 s against 30 s for
+  # tests/control/predictive_controller_test.cpp), and CI builds everything twice.
   target_compile_options(anpc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                         -fno-sanitize-recover=undefined)
+                         -fno-sanitize-recover=undefined -O1 -g1)
   target_link_options(anpc_options INTERFACE -fsanitize=address,undefined)
 endif()
 

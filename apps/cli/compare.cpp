@@ -128,13 +128,18 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
     }
     for (std::size_t i = 0; i < resolved.size(); ++i) {
       const sim::Scenario& s = resolved[i];
-      // One identifier per scenario, shared by the neural runs.
-      const ident::IdentifierModel model = default_identifier(s);
+      // One identifier and one feedforward per scenario, shared by the anpc runs.
+      TrainedModels models;
+      for (const Entry& e : controllers(o.scenarios[i])) {
+        ControllerSpec spec = e.spec;
+        spec.apply_scenario(s);
+        models = train_models(s, spec, std::move(models));
+      }
       std::vector<std::string> labels;
       std::vector<sim::RunResult> scenario_runs;
       for (const Entry& e : controllers(o.scenarios[i])) {
         std::cerr << "compare: " << s.name << " / " << e.label << "\n";
-        const TrackResult r = run_track(s, e.spec, model);
+        const TrackResult r = run_track(s, e.spec, models);
         const sim::Metrics& m = r.run.metrics;
         csv.row({static_cast<double>(i), 0.0, m.mse.x(), m.mse.y(), m.mse.z(),
                  m.rms_after_transient.x(), m.rms_after_transient.y(), m.rms_after_transient.z(),

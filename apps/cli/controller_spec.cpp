@@ -65,10 +65,31 @@ constexpr double kBig = 1e12;
 }  // namespace
 
 void ControllerSpec::read(const io::YamlReader& r) {
-  r.allow_only({"kind", "predictor", "feedforward", "horizon", "tail_steps", "optimizer", "q",
-                "q_theta", "r", "r_rate", "max_iterations", "tolerance", "paper_learning_rate",
-                "apply", "time_budget_us", "warm_start", "adapt", "kanayama", "linear_mpc"});
+  r.allow_only({"kind",
+                "predictor",
+                "feedforward",
+                "horizon",
+                "tail_steps",
+                "optimizer",
+                "q",
+                "q_theta",
+                "r",
+                "r_rate",
+                "max_iterations",
+                "tolerance",
+                "paper_learning_rate",
+                "apply",
+                "time_budget_us",
+                "warm_start",
+                "adapt",
+                "adapt_feedforward",
+                "kanayama",
+                "linear_mpc"});
   adapt = r.boolean("adapt").value_or(adapt);
+  adapt_feedforward = r.boolean("adapt_feedforward").value_or(adapt_feedforward);
+  adaptation.forgetting = r.number_or("adapt_forgetting", adaptation.forgetting, 1e-3, 1.0);
+  adaptation.initial_covariance =
+      r.number_or("adapt_initial_covariance", adaptation.initial_covariance, 1e-12, 1e6);
   kind = choose(
       r, "kind", kind,
       {std::pair{"anpc", ControllerKind::Anpc}, std::pair{"kanayama", ControllerKind::Kanayama},

@@ -12,6 +12,7 @@
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/predictive_controller.hpp"
 #include "anpc/control/predictor.hpp"
+#include "anpc/ident/identifier.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -28,8 +29,10 @@ enum class FeedforwardKind { Neural, ModelInverse, None };
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::Anpc;
   PredictorKind predictor = PredictorKind::Neural;
-  FeedforwardKind feedforward = FeedforwardKind::ModelInverse;
-  bool adapt = true;  ///< online adaptation of the neural identifier
+  FeedforwardKind feedforward = FeedforwardKind::Neural;
+  bool adapt = false;                    ///< online adaptation of the identifier (docs/control.md)
+  ident::AdaptationSettings adaptation;  ///< how it adapts (`enabled` is set from `adapt`)
+  bool adapt_feedforward = false;        ///< online adaptation of the neural feedforward
   control::PredictiveSettings anpc;
   control::KanayamaSettings kanayama;
   control::LinearMpcSettings linear_mpc;

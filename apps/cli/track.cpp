@@ -1,5 +1,6 @@
 #include "cli/track.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "cli/track_options.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/feedforward_json.hpp"
 #include "io/model_json.hpp"
 #include "plot/track_figures.hpp"
 
@@ -42,6 +44,9 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
     j.update({{"predictor", to_string(spec.predictor)},
               {"feedforward", to_string(spec.feedforward)},
               {"adapt", spec.adapt},
+              {"adapt_feedforward", spec.adapt_feedforward},
+              {"adapt_forgetting", spec.adaptation.forgetting},
+              {"adapt_initial_covariance", spec.adaptation.initial_covariance},
               {"horizon", a.horizon},
               {"tail_steps", a.tail_steps},
               {"optimizer", control::to_string(a.optimizer)},
@@ -88,29 +93,73 @@ ident::IdentifierModel default_identifier(const sim::Scenario& scenario) {
   return ident::train(training, validation, settings).model;
 }
 
+control::FeedforwardModel default_feedforward(const sim::Scenario& scenario,
+                                              const ident::IdentifierModel& identifier) {
+  control::FeedforwardTrainingSettings settings;
+  settings.seed = scenario.seed;
+  return control::train_feedforward(ident::PostureIdentifier(identifier), settings).model;
+}
+
+bool needs_trained_identifier(const ControllerSpec& spec) {
+  return spec.kind == ControllerKind::Anpc &&
+         (spec.predictor == PredictorKind::Neural || spec.feedforward == FeedforwardKind::Neural);
+}
+
+bool needs_trained_feedforward(const ControllerSpec& spec) {
+  return spec.kind == ControllerKind::Anpc && spec.feedforward == FeedforwardKind::Neural;
+}
+
+TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& spec,
+                           TrainedModels given) {
+  if (needs_trained_feedforward(spec) && given.feedforward &&
+      std::abs(given.feedforward->sample_time_s - scenario.sample_time_s) > 1e-12) {
+    throw io::InputError("track: the feedforward model was trained at Ts = " +
+                         std::to_string(given.feedforward->sample_time_s) +
+                         " s, the scenario samples at " + std::to_string(scenario.sample_time_s) +
+                         " s");
+  }
+  const bool identifier_needed =
+      (needs_trained_identifier(spec) && spec.predictor == PredictorKind::Neural) ||
+      (needs_trained_feedforward(spec) && !given.feedforward);
+  if (identifier_needed && !given.identifier) given.identifier = default_identifier(scenario);
+  if (needs_trained_feedforward(spec) && !given.feedforward) {
+    given.feedforward = default_feedforward(scenario, *given.identifier);
+  }
+  return given;
+}
+
+TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
+                      const std::optional<ident::IdentifierModel>& identifier) {
+  return run_track(scenario, spec, TrainedModels{identifier, std::nullopt});
+}
+
 TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_in,
-                      const std::optional<ident::IdentifierModel>& model) {
+                      const TrainedModels& given) {
   ControllerSpec spec = spec_in;
   spec.apply_scenario(scenario);
-  if (spec.kind == ControllerKind::Anpc && spec.feedforward == FeedforwardKind::Neural) {
-    throw io::InputError(
-        "track: the neural feedforward is not available yet; use "
-        "--feedforward model-inverse or none");
-  }
+  const TrainedModels models = train_models(scenario, spec, given);
   const auto reference = load_trajectory(scenario);
   std::unique_ptr<control::Predictor> neural;
   if (spec.kind == ControllerKind::Anpc && spec.predictor == PredictorKind::Neural) {
-    ident::AdaptationSettings adaptation;
+    ident::AdaptationSettings adaptation = spec.adaptation;
     adaptation.enabled = spec.adapt;
-    neural = std::make_unique<ident::PostureIdentifier>(
-        model ? *model : default_identifier(scenario), adaptation);
+    neural = std::make_unique<ident::PostureIdentifier>(*models.identifier, adaptation);
   }
-  ControllerBundle bundle = build_controller(spec, std::move(neural), nullptr);
+  std::unique_ptr<control::Feedforward> neural_ff;
+  if (needs_trained_feedforward(spec)) {
+    control::NeuralFeedforwardSettings ff;
+    ff.adapt = spec.adapt_feedforward;
+    // The feedforward adapts through the predictor's torque Jacobian; build_controller keeps
+    // the predictor alive beside it.
+    neural_ff = std::make_unique<control::NeuralFeedforward>(*models.feedforward, neural.get(), ff);
+  }
+  ControllerBundle bundle = build_controller(spec, std::move(neural), std::move(neural_ff));
   const sim::ClosedLoopSettings settings = sim::closed_loop_settings(scenario, *reference);
   TrackResult result;
   result.run = sim::run_closed_loop(settings, *reference, *bundle.controller);
   result.spec = spec;
   result.controller_json = spec_json(spec);
+  result.models = models;
   return result;
 }
 
@@ -134,9 +183,12 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     if (o.transient_s) s.transient_s = *o.transient_s;
     ControllerSpec spec = controller_spec_from(o.scenario.scenario);
     o.controller.apply_to(spec);
-    std::optional<ident::IdentifierModel> model;
-    if (!o.controller.model.empty()) model = io::load_model(o.controller.model);
-    const TrackResult result = run_track(s, spec, model);
+    TrainedModels given;
+    if (!o.controller.model.empty()) given.identifier = io::load_model(o.controller.model);
+    if (!o.controller.feedforward_model.empty()) {
+      given.feedforward = io::load_feedforward(o.controller.feedforward_model);
+    }
+    const TrackResult result = run_track(s, spec, given);
 
     const std::filesystem::path out(o.scenario.out);
     io::make_output_dir(out);
@@ -148,6 +200,16 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     write_json(out / "metrics.json", metrics);
     nlohmann::json record = run_record("track", args, s);
     record["controller"] = result.controller_json;
+    // The networks it ran with, reusable with --model and --feedforward-model.
+    auto source = [](const std::string& file) { return file.empty() ? "trained" : file; };
+    if (result.models.identifier && needs_trained_identifier(result.spec)) {
+      io::save_model(out / "identifier.json", *result.models.identifier);
+      record["identifier"] = source(o.controller.model);
+    }
+    if (result.models.feedforward && needs_trained_feedforward(result.spec)) {
+      io::save_feedforward(out / "feedforward.json", *result.models.feedforward);
+      record["feedforward"] = source(o.controller.feedforward_model);
+    }
     write_json(out / "run.json", record);
     if (o.plots) {
       plot::render_all(plot::track_figures(result.run.samples,
@@ -179,6 +241,12 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     std::printf("  control effort %.4g N^2 m^2, velocity reversals %d, step median %.1f us\n",
                 m.control_effort, m.velocity_reversals, m.compute_us_median);
     std::cout << "wrote " << out.string() << "/{trajectory.csv,metrics.json,run.json"
+              << (result.models.identifier && needs_trained_identifier(result.spec)
+                      ? ",identifier.json"
+                      : "")
+              << (result.models.feedforward && needs_trained_feedforward(result.spec)
+                      ? ",feedforward.json"
+                      : "")
               << (o.plots ? ",figures/" : "") << "}\n";
   };
 }

@@ -17,8 +17,22 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
       ->check(CLI::IsMember({"neural", "nominal"}));
   app.add_option("--feedforward", feedforward, "neural, model-inverse or none")
       ->check(CLI::IsMember({"neural", "model-inverse", "none"}));
-  app.add_option("--adapt", adapt, "online adaptation of the neural identifier (true/false)");
-  app.add_option("--model", model, "identifier model file (model.json from anpc identify)");
+  app.add_option("--adapt", adapt, "online adaptation of the neural identifier (true/false; default false)");
+  app.add_option("--adapt-feedforward", adapt_feedforward,
+                 "online adaptation of the neural feedforward (true/false; default false)");
+  app.add_option("--adapt-forgetting", forgetting,
+                 "forgetting factor of the identifier's recursive least squares, in (0, 1]")
+      ->check(CLI::Range(1e-3, 1.0));
+  app.add_option("--adapt-p0", initial_covariance,
+                 "initial covariance of the recursive least squares (trust in the offline "
+                 "weights: smaller is more trust)")
+      ->check(CLI::Range(1e-12, 1e6));
+  app.add_option("--model", model,
+                 "identifier model file (model.json of anpc identify, identifier.json of track)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--feedforward-model", feedforward_model,
+                 "feedforward model file (feedforward.json of anpc track)")
+      ->check(CLI::ExistingFile);
   app.add_option("--q", q, "weight Q on the position errors [1/m^2]")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--q-theta", q_theta, "weight on the orientation error [1/rad^2]")
@@ -56,6 +70,9 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
   if (apply)
     spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;
   if (adapt) spec.adapt = *adapt;
+  if (adapt_feedforward) spec.adapt_feedforward = *adapt_feedforward;
+  if (forgetting) spec.adaptation.forgetting = *forgetting;
+  if (initial_covariance) spec.adaptation.initial_covariance = *initial_covariance;
   if (horizon) spec.anpc.horizon = *horizon;
   if (tail_steps) spec.anpc.tail_steps = *tail_steps;
   if (max_iterations) spec.anpc.max_iterations = *max_iterations;

@@ -12,9 +12,10 @@ namespace anpc::cli {
 struct ControllerOptions {
   std::optional<std::string> controller, predictor, feedforward, optimizer, apply;
   std::optional<int> horizon, tail_steps, max_iterations;
-  std::optional<double> q, q_theta, r, r_rate, time_budget_us;
-  std::optional<bool> adapt;
-  std::string model;  ///< identifier model file for the neural predictor
+  std::optional<double> q, q_theta, r, r_rate, time_budget_us, forgetting, initial_covariance;
+  std::optional<bool> adapt, adapt_feedforward;
+  std::string model;              ///< identifier model file (model.json of anpc identify)
+  std::string feedforward_model;  ///< feedforward model file (feedforward.json of anpc track)
 
   void add_to(CLI::App& app, bool with_controller_kind);
   /// The scenario's controller section with these flags on top.

@@ -6,93 +6,15 @@
 
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/json_reader.hpp"
 
 namespace anpc::io {
 
-namespace {
-
 using nlohmann::json;
+using Reader = JsonReader;
 
+namespace {
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-class Reader {
- public:
-  Reader(const json& j, std::string file, std::string path = "")
-      : j_(j), file_(std::move(file)), path_(std::move(path)) {}
-
-  [[nodiscard]] InputError error(const std::string& key, const std::string& what) const {
-    return input_error(file_, key_path(key), what);
-  }
-  [[nodiscard]] const json& field(const std::string& key) const {
-    if (!j_.is_object()) throw input_error(file_, path_, "expected an object");
-    const auto it = j_.find(key);
-    if (it == j_.end()) throw error(key, "missing");
-    return *it;
-  }
-  [[nodiscard]] Reader child(const std::string& key) const {
-    const json& c = field(key);
-    if (!c.is_object()) throw error(key, "expected an object");
-    return {c, file_, key_path(key)};
-  }
-  [[nodiscard]] double number(const std::string& key) const {
-    const json& v = field(key);
-    if (!v.is_number()) throw error(key, "expected a number");
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) throw error(key, "expected a finite number");
-    return d;
-  }
-  [[nodiscard]] std::int64_t integer(const std::string& key, std::int64_t min) const {
-    const json& v = field(key);
-    if (!v.is_number_integer()) throw error(key, "expected an integer");
-    const auto i = v.get<std::int64_t>();
-    if (i < min) throw error(key, "expected an integer >= " + std::to_string(min));
-    return i;
-  }
-  [[nodiscard]] std::uint64_t unsigned_integer(const std::string& key) const {
-    const json& v = field(key);
-    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0)) {
-      throw error(key, "expected a non-negative integer");
-    }
-    return v.get<std::uint64_t>();
-  }
-  [[nodiscard]] bool boolean(const std::string& key) const {
-    const json& v = field(key);
-    if (!v.is_boolean()) throw error(key, "expected true or false");
-    return v.get<bool>();
-  }
-  [[nodiscard]] std::string string(const std::string& key) const {
-    const json& v = field(key);
-    if (!v.is_string()) throw error(key, "expected a string");
-    return v.get<std::string>();
-  }
-  /// An array of exactly n finite numbers.
-  [[nodiscard]] Eigen::VectorXd numbers(const std::string& key, Eigen::Index n) const {
-    const json& v = field(key);
-    if (!v.is_array()) throw error(key, "expected an array of " + std::to_string(n) + " numbers");
-    if (static_cast<Eigen::Index>(v.size()) != n) {
-      throw error(key,
-                  "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
-    }
-    Eigen::VectorXd out(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const json& e = v[static_cast<std::size_t>(i)];
-      if (!e.is_number() || !std::isfinite(e.get<double>())) {
-        throw error(key, "element " + std::to_string(i) + ": expected a finite number");
-      }
-      out[i] = e.get<double>();
-    }
-    return out;
-  }
-
- private:
-  [[nodiscard]] std::string key_path(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-  const json& j_;
-  std::string file_;
-  std::string path_;
-};
-
 }  // namespace
 
 json model_to_json(const ident::IdentifierModel& m) {
@@ -219,15 +141,7 @@ void save_model(const std::filesystem::path& path, const ident::IdentifierModel&
 }
 
 ident::IdentifierModel load_model(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error(path, "", "cannot be read");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw input_error(path, "", std::string("expected JSON: ") + e.what());
-  }
-  return model_from_json(j, path);
+  return model_from_json(read_json_file(path), path);
 }
 
 }  // namespace anpc::io

@@ -1,0 +1,97 @@
+#pragma once
+// Checked reading of a JSON object for the model files: every accessor names the file and the
+// key path in the InputError it throws when a field is missing, of the wrong type or out of
+// range.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "io/error.hpp"
+
+namespace anpc::io {
+
+class JsonReader {
+ public:
+  JsonReader(const nlohmann::json& j, std::string file, std::string path = "")
+      : j_(j), file_(std::move(file)), path_(std::move(path)) {}
+
+  [[nodiscard]] InputError error(const std::string& key, const std::string& what) const {
+    return input_error(file_, key_path(key), what);
+  }
+  [[nodiscard]] const nlohmann::json& field(const std::string& key) const {
+    if (!j_.is_object()) throw input_error(file_, path_, "expected an object");
+    const auto it = j_.find(key);
+    if (it == j_.end()) throw error(key, "missing");
+    return *it;
+  }
+  [[nodiscard]] JsonReader child(const std::string& key) const {
+    const nlohmann::json& c = field(key);
+    if (!c.is_object()) throw error(key, "expected an object");
+    return {c, file_, key_path(key)};
+  }
+  [[nodiscard]] double number(const std::string& key) const {
+    const nlohmann::json& v = field(key);
+    if (!v.is_number()) throw error(key, "expected a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw error(key, "expected a finite number");
+    return d;
+  }
+  [[nodiscard]] std::int64_t integer(const std::string& key, std::int64_t min) const {
+    const nlohmann::json& v = field(key);
+    if (!v.is_number_integer()) throw error(key, "expected an integer");
+    const auto i = v.get<std::int64_t>();
+    if (i < min) throw error(key, "expected an integer >= " + std::to_string(min));
+    return i;
+  }
+  [[nodiscard]] std::uint64_t unsigned_integer(const std::string& key) const {
+    const nlohmann::json& v = field(key);
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0)) {
+      throw error(key, "expected a non-negative integer");
+    }
+    return v.get<std::uint64_t>();
+  }
+  [[nodiscard]] bool boolean(const std::string& key) const {
+    const nlohmann::json& v = field(key);
+    if (!v.is_boolean()) throw error(key, "expected true or false");
+    return v.get<bool>();
+  }
+  [[nodiscard]] std::string string(const std::string& key) const {
+    const nlohmann::json& v = field(key);
+    if (!v.is_string()) throw error(key, "expected a string");
+    return v.get<std::string>();
+  }
+  /// An array of exactly n finite numbers.
+  [[nodiscard]] Eigen::VectorXd numbers(const std::string& key, Eigen::Index n) const {
+    const nlohmann::json& v = field(key);
+    if (!v.is_array()) throw error(key, "expected an array of " + std::to_string(n) + " numbers");
+    if (static_cast<Eigen::Index>(v.size()) != n) {
+      throw error(key,
+                  "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
+    }
+    Eigen::VectorXd out(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const nlohmann::json& e = v[static_cast<std::size_t>(i)];
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        throw error(key, "element " + std::to_string(i) + ": expected a finite number");
+      }
+      out[i] = e.get<double>();
+    }
+    return out;
+  }
+
+ private:
+  [[nodiscard]] std::string key_path(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  const nlohmann::json& j_;
+  std::string file_;
+  std::string path_;
+};
+
+/// Parses a JSON file; throws InputError naming the file when it cannot be read or parsed.
+[[nodiscard]] nlohmann::json read_json_file(const std::string& path);
+
+}  // namespace anpc::io

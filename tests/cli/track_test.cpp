@@ -1,0 +1,187 @@
+// `anpc track` end to end: the columns of trajectory.csv and what they mean, the keys of
+// metrics.json, the trained networks it writes and that reusing them gives the same run, and bad
+// input (one line on stderr, exit 2, nothing written).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "anpc/core/types.hpp"
+#include "anpc_test/cli_runner.hpp"
+#include "io/feedforward_json.hpp"
+
+namespace {
+using anpc_test::run_cli;
+using anpc_test::TempDir;
+using nlohmann::json;
+
+json read_json(const std::filesystem::path& p) { return json::parse(anpc_test::read_text(p)); }
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, double>> rows;
+};
+
+Table read_csv(const std::filesystem::path& p) {
+  std::istringstream in(anpc_test::read_text(p));
+  Table t;
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream h(line);
+  while (std::getline(h, cell, ',')) t.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::map<std::string, double> row;
+    for (const auto& name : t.header) {
+      std::getline(r, cell, ',');
+      row[name] = std::stod(cell);
+    }
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+// One run of the default controller (neural predictor and feedforward, trained first) on a short
+// lemniscate, shared by the tests below.
+class Track : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const auto r =
+        run_cli("track --trajectory lemniscate --duration 15 --seed 3 --no-plots --out '" +
+                    out().string() + "'",
+                *dir_);
+    exit_code_ = r.exit_code;
+    err_ = r.err;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::filesystem::path out() { return *dir_ / "run"; }
+  void SetUp() override { ASSERT_EQ(exit_code_, 0) << err_; }
+
+  static TempDir* dir_;
+  static int exit_code_;
+  static std::string err_;
+};
+TempDir* Track::dir_ = nullptr;
+int Track::exit_code_ = -1;
+std::string Track::err_;
+
+TEST_F(Track, TrajectoryCsvHasTheIssuesColumnsAndTheirMeaning) {
+  const Table t = read_csv(out() / "trajectory.csv");
+  for (const char* c : {"t", "x_r", "y_r", "theta_r", "x", "y", "theta", "v", "omega", "tau_r",
+                        "tau_l", "tau_ref_r", "tau_ref_l", "e_x", "e_y", "e_theta"}) {
+    EXPECT_NE(std::find(t.header.begin(), t.header.end(), c), t.header.end()) << c;
+  }
+  ASSERT_EQ(t.rows.size(), 31u);  // 0, 0.5, ..., 15 s
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const auto& row = t.rows[k];
+    EXPECT_DOUBLE_EQ(row.at("t"), 0.5 * static_cast<double>(k));
+    // e = q_r - q in the world frame, the heading wrapped.
+    EXPECT_NEAR(row.at("e_x"), row.at("x_r") - row.at("x"), 1e-12);
+    EXPECT_NEAR(row.at("e_y"), row.at("y_r") - row.at("y"), 1e-12);
+    EXPECT_NEAR(row.at("e_theta"), anpc::wrap_angle(row.at("theta_r") - row.at("theta")), 1e-12);
+    EXPECT_LE(std::abs(row.at("e_theta")), M_PI);
+    for (const auto& [name, value] : row) EXPECT_TRUE(std::isfinite(value)) << name;
+  }
+  // The paper's start: q(0) = (0.75, -0.25, pi/2), at rest.
+  EXPECT_DOUBLE_EQ(t.rows[0].at("x"), 0.75);
+  EXPECT_DOUBLE_EQ(t.rows[0].at("y"), -0.25);
+  EXPECT_DOUBLE_EQ(t.rows[0].at("v"), 0.0);
+}
+
+TEST_F(Track, MetricsJsonHasEveryFigureAndMatchesTheCsv) {
+  const json m = read_json(out() / "metrics.json");
+  for (const char* key : {"mse", "max_abs_error_after_transient", "rms_after_transient"}) {
+    ASSERT_TRUE(m.contains(key)) << key;
+    for (const char* c : {"x", "y", "theta"}) EXPECT_TRUE(m[key][c].is_number()) << key << c;
+  }
+  for (const char* key : {"max_abs_torque", "control_effort", "torque_total_variation",
+                          "max_position_error_between_samples", "velocity_reversals"}) {
+    EXPECT_TRUE(m.contains(key)) << key;
+  }
+  ASSERT_TRUE(m.contains("compute_time_us"));
+  for (const char* key : {"median", "p99", "max"}) {
+    EXPECT_GE(m["compute_time_us"][key].get<double>(), 0.0) << key;
+  }
+  ASSERT_TRUE(m.contains("status_counts"));
+  EXPECT_EQ(m["seed"], 3);
+  // The MSE over all samples, recomputed from the CSV.
+  const Table t = read_csv(out() / "trajectory.csv");
+  double sx = 0, sy = 0, st = 0;
+  for (const auto& row : t.rows) {
+    sx += row.at("e_x") * row.at("e_x");
+    sy += row.at("e_y") * row.at("e_y");
+    st += row.at("e_theta") * row.at("e_theta");
+  }
+  const double n = static_cast<double>(t.rows.size());
+  EXPECT_NEAR(m["mse"]["x"].get<double>(), sx / n, 1e-9 * (1 + sx / n));
+  EXPECT_NEAR(m["mse"]["y"].get<double>(), sy / n, 1e-9 * (1 + sy / n));
+  EXPECT_NEAR(m["mse"]["theta"].get<double>(), st / n, 1e-9 * (1 + st / n));
+  // The defaults: neural predictor and neural feedforward.
+  EXPECT_EQ(m["controller"]["predictor"], "neural");
+  EXPECT_EQ(m["controller"]["feedforward"], "neural");
+}
+
+TEST_F(Track, TheTrainedNetworksAreWrittenAndReuseGivesTheSameRun) {
+  ASSERT_TRUE(std::filesystem::exists(out() / "identifier.json"));
+  ASSERT_TRUE(std::filesystem::exists(out() / "feedforward.json"));
+  const json record = read_json(out() / "run.json");
+  EXPECT_EQ(record["identifier"], "trained");
+  EXPECT_EQ(record["feedforward"], "trained");
+  // The feedforward file reads back bit-exactly.
+  const auto ff = anpc::io::load_feedforward((out() / "feedforward.json").string());
+  EXPECT_EQ(anpc::io::feedforward_to_json(ff), read_json(out() / "feedforward.json"));
+
+  const auto again = *dir_ / "again";
+  const auto r =
+      run_cli("track --trajectory lemniscate --duration 15 --seed 3 --no-plots --model '" +
+                  (out() / "identifier.json").string() + "' --feedforward-model '" +
+                  (out() / "feedforward.json").string() + "' --out '" + again.string() + "'",
+              *dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Every column but the measured compute time is the same.
+  const Table first = read_csv(out() / "trajectory.csv");
+  const Table second = read_csv(again / "trajectory.csv");
+  ASSERT_EQ(first.rows.size(), second.rows.size());
+  for (std::size_t k = 0; k < first.rows.size(); ++k) {
+    for (const auto& [name, value] : first.rows[k]) {
+      if (name != "compute_us") EXPECT_EQ(second.rows[k].at(name), value) << name << " row " << k;
+    }
+  }
+  EXPECT_EQ(read_json(again / "metrics.json")["mse"], read_json(out() / "metrics.json")["mse"]);
+}
+
+TEST_F(Track, ABadFeedforwardFileIsOneLineNamingTheKeyAndWritesNothing) {
+  json broken = read_json(out() / "feedforward.json");
+  broken["sizes"]["hidden"] = "eleven";
+  dir_->write("broken.json", broken.dump());
+  const auto target = *dir_ / "never";
+  const auto r = run_cli("track --trajectory lemniscate --duration 5 --no-plots --model '" +
+                             (out() / "identifier.json").string() + "' --feedforward-model '" +
+                             (*dir_ / "broken.json").string() + "' --out '" + target.string() + "'",
+                         *dir_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(r.signaled);
+  EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sizes.hidden"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(target));
+}
+
+TEST(TrackInput, AMissingModelFileIsRejected) {
+  TempDir dir;
+  const auto r = run_cli(
+      "track --model '" + (dir / "nope.json").string() + "' --out '" + (dir / "x").string() + "'",
+      dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nope.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x"));
+}
+
+}  // namespace
