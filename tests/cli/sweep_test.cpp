@@ -1,6 +1,6 @@
 // `anpc sweep` and `anpc plot`: the grid's rows are the runs `anpc track` makes with the same
-// settings and seed; run.json records the grid; plot redraws the figures; bad input writes
-// nothing.
+// settings and seed; run.json records the grid; plot redraws the figures of sweep, track and
+// identify folders; bad input writes nothing.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -70,6 +70,30 @@ TEST(Sweep, RowsAreTheNumbersOfTrackForTheSameSettingsAndSeed) {
   EXPECT_NE(html.find("id=\"robot-square-n5\""), std::string::npos);
   EXPECT_EQ(html.find("http://"), std::string::npos);
   EXPECT_EQ(html.find("https://"), std::string::npos);
+}
+
+TEST(Plot, RedrawsTheFiguresOfAnIdentifyRun) {
+  TempDir dir;
+  const auto out = dir / "id";
+  auto r =
+      run_cli("identify --samples 200 --validation-samples 200 --out '" + out.string() + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli("plot '" + out.string() + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f :
+       {"fig07_prbs_excitation", "fig08_identifier_series_parallel", "fig09_identifier_parallel"}) {
+    for (const char* ext : {".svg", ".png"}) {
+      const auto file = out / "figures" / (std::string(f) + ext);
+      ASSERT_TRUE(std::filesystem::exists(file)) << file;
+      EXPECT_GT(std::filesystem::file_size(file), 1000u) << file;
+    }
+  }
+  // A run folder of another command is refused with exit code 2.
+  std::filesystem::create_directories(dir / "other");
+  dir.write("other/run.json", "{\"command\": \"simulate\"}");
+  r = run_cli("plot '" + (dir / "other").string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("simulate"), std::string::npos) << r.err;
 }
 
 TEST(Sweep, BadInputExitsWithCode2AndWritesNothing) {

@@ -17,32 +17,13 @@ using nlohmann::json;
 
 json read_json(const std::filesystem::path& p) { return json::parse(anpc_test::read_text(p)); }
 
-class Reproduce : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir;
-    result_ = new anpc_test::CliResult(
-        run_cli("reproduce --q 10,100 --r 0.1,1 --out '" + out().string() + "' </dev/null", *dir_));
-  }
-  static void TearDownTestSuite() {
-    delete result_;
-    delete dir_;
-  }
-  static std::filesystem::path out() { return *dir_ / "reproduce"; }
-  static TempDir* dir_;
-  static anpc_test::CliResult* result_;
-};
-TempDir* Reproduce::dir_ = nullptr;
-anpc_test::CliResult* Reproduce::result_ = nullptr;
-
-TEST_F(Reproduce, WritesEveryFigureOfThePaperAndTheResults) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
-  const json results = read_json(out() / "results.json");
+void check_figures_and_results(const std::filesystem::path& out) {
+  const json results = read_json(out / "results.json");
   std::set<std::string> names;
   for (const auto& f : results["figures"]) {
     names.insert(f["name"].get<std::string>().substr(0, 6));
     for (const char* kind : {"svg", "png"}) {
-      const auto file = out() / f[kind].get<std::string>();
+      const auto file = out / f[kind].get<std::string>();
       ASSERT_TRUE(std::filesystem::exists(file)) << file;
       EXPECT_GT(std::filesystem::file_size(file), 1000u) << file;
     }
@@ -63,32 +44,46 @@ TEST_F(Reproduce, WritesEveryFigureOfThePaperAndTheResults) {
     EXPECT_TRUE(c["rms_after_transient"]["y"].is_number());
   }
   EXPECT_GT(results["sweep"]["runs"].size(), 1u);
-  EXPECT_TRUE(std::filesystem::exists(out() / "report.html"));
+  EXPECT_TRUE(std::filesystem::exists(out / "report.html"));
 }
 
-TEST_F(Reproduce, CasesAreTheRunsTheirRecordsDescribe) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
-  const json results = read_json(out() / "results.json");
+void check_cases_against_runs(const std::filesystem::path& out, const TempDir& dir) {
+  const json results = read_json(out / "results.json");
+  // The lemniscate at N = 5 is what `anpc track` gives for the same settings and seed.
+  const auto track = dir / "track";
+  const auto r = run_cli(
+      "track --scenario lemniscate --horizon 5 --seed 1 --no-plots --out '" + track.string() + "'",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json tracked = read_json(track / "metrics.json");
+  bool compared = false;
+  for (const auto& c : results["cases"]) {
+    if (c["scenario"] != "lemniscate" || c["horizon"] != 5) continue;
+    EXPECT_EQ(c["mse"], tracked["mse"]);
+    EXPECT_EQ(c["rms_after_transient"], tracked["rms_after_transient"]);
+    EXPECT_EQ(c["control_effort"], tracked["control_effort"]);
+    compared = true;
+  }
+  EXPECT_TRUE(compared);
   for (const auto& c : results["cases"]) {
     const std::string id =
         c["scenario"].get<std::string>() + "-n" + std::to_string(c["horizon"].get<int>());
-    const json metrics = read_json(out() / "runs" / id / "metrics.json");
+    const json metrics = read_json(out / "runs" / id / "metrics.json");
     EXPECT_EQ(metrics["mse"], c["mse"]) << id;
     EXPECT_EQ(metrics["control_effort"], c["control_effort"]) << id;
-    EXPECT_EQ(read_json(out() / "runs" / id / "run.json")["command"], "track");
+    EXPECT_EQ(read_json(out / "runs" / id / "run.json")["command"], "track");
   }
 }
 
-TEST_F(Reproduce, ReportOpensInHeadlessChromiumAndItsRobotsMove) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+void check_report_in_chromium(const std::filesystem::path& out, const TempDir& dir) {
   const std::filesystem::path scripts = std::filesystem::path(ANPC_SOURCE_DIR) / "tests/report";
   ASSERT_TRUE(std::filesystem::exists(scripts / "node_modules/playwright-core"))
       << "playwright-core is missing: run scripts/install-deps.sh (npm ci in tests/report)";
   const auto artifacts = std::filesystem::path(ANPC_CLI).parent_path() / "test-artifacts";
   const auto screenshot = artifacts / "report.png";
-  const auto log = *dir_ / "browser.log";
+  const auto log = dir / "browser.log";
   const std::string command = "cd '" + scripts.string() + "' && node check_report.mjs '" +
-                              (out() / "report.html").string() + "' '" + screenshot.string() +
+                              (out / "report.html").string() + "' '" + screenshot.string() +
                               "' >'" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   const std::string output = anpc_test::read_text(log);
@@ -96,6 +91,30 @@ TEST_F(Reproduce, ReportOpensInHeadlessChromiumAndItsRobotsMove) {
   EXPECT_EQ(output.find("FAIL"), std::string::npos) << output;
   EXPECT_NE(output.find("the slider moves the robot"), std::string::npos) << output;
   EXPECT_TRUE(std::filesystem::exists(screenshot)) << output;
+}
+
+// ctest runs each TEST in its own process: one TEST, so that one reproduce run serves every check.
+TEST(Reproduce, WritesEveryFigureAndTheResultsAndTheReportWorksInChromium) {
+  TempDir dir;
+  const auto out = dir / "reproduce";
+  const auto result =
+      run_cli("reproduce --q 10,100 --r 0.1,1 --out '" + out.string() + "' </dev/null", dir);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  // Without a terminal: plain lines, one at the start and one at the end of each stage.
+  EXPECT_NE(result.err.find("[5/5] report: done"), std::string::npos) << result.err;
+  EXPECT_EQ(result.err.find('\r'), std::string::npos);
+  {
+    SCOPED_TRACE("figures and results.json");
+    check_figures_and_results(out);
+  }
+  {
+    SCOPED_TRACE("cases against anpc track and their run folders");
+    check_cases_against_runs(out, dir);
+  }
+  {
+    SCOPED_TRACE("report.html in Chromium");
+    check_report_in_chromium(out, dir);
+  }
 }
 
 }  // namespace
