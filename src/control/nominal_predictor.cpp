@@ -84,6 +84,28 @@ void NominalPredictor::current_state(Eigen::Ref<Eigen::VectorXd> z) const noexce
 void NominalPredictor::step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
                             Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
                             Eigen::MatrixXd* d_next_d_tau) const noexcept {
+  StateJacobian a;
+  TorqueJacobian b;
+  step_fixed(z, tau, z_next, d_next_d_state ? &a : nullptr, d_next_d_tau ? &b : nullptr);
+  if (d_next_d_state) *d_next_d_state = a;
+  if (d_next_d_tau) *d_next_d_tau = b;
+}
+
+void NominalPredictor::step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                        const Torques& tau, Eigen::Ref<Eigen::VectorXd> z_next,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
+                                        Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
+                                        Eigen::MatrixXd* d_next_d_tau) const noexcept {
+  StateJacobian a;
+  TorqueJacobian b;
+  step_fixed(z, tau, z_next, &a, d_next_d_tau ? &b : nullptr);
+  d_next_d_u.noalias() = a.lazyProduct(d_state_d_u);
+  if (d_next_d_tau) *d_next_d_tau = b;
+}
+
+void NominalPredictor::step_fixed(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                                  Eigen::Ref<Eigen::VectorXd> z_next, StateJacobian* d_next_d_state,
+                                  TorqueJacobian* d_next_d_tau) const noexcept {
   const plant::Parameters& p = settings_.parameters;
   const double ts = settings_.sample_time_s;
   const double gv = p.linear_gain();

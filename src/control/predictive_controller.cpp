@@ -61,7 +61,6 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
 
   z0_.setZero(nz_);
   states_.setZero(nz_, p + 1);
-  a_.assign(static_cast<std::size_t>(p), Eigen::MatrixXd::Zero(nz_, nz_));
   b_.assign(static_cast<std::size_t>(p), Eigen::MatrixXd::Zero(nz_, 2));
   sensitivity_.setZero(nz_, nu_);
   sensitivity_next_.setZero(nz_, nu_);
@@ -77,6 +76,16 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   upper_.setConstant(nu_, kInf);
   residuals_.setZero(nr_);
   jacobian_.setZero(nr_, nu_);
+  // The effort and rate rows of the residual Jacobian do not depend on u: written once here
+  // (predict() writes only the pose rows), and so is their part of J^T J.
+  const int effort = 3 * p;
+  const int rate = effort + nu_;
+  jacobian_.block(effort, 0, nu_, nu_).diagonal().setConstant(sq_r_);
+  for (int i = 0; i < nu_; ++i) {
+    jacobian_(rate + i, i) = sq_r_rate_;
+    if (i >= 2) jacobian_(rate + i, i - 2) = -sq_r_rate_;
+  }
+  hessian_constant_ = jacobian_.bottomRows(2 * nu_).transpose() * jacobian_.bottomRows(2 * nu_);
   hessian_.setZero(nu_, nu_);
   llt_.compute(Eigen::MatrixXd::Identity(nu_, nu_));
 }
@@ -133,35 +142,42 @@ void PredictiveController::prepare(const ControlInput& input) {
 }
 
 double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with_jacobian) {
+  return predict(u, with_jacobian ? Derivatives::Full : Derivatives::None);
+}
+
+double PredictiveController::predict(const Eigen::VectorXd& u, Derivatives derivatives) {
   const int n = settings_.horizon;
   const int steps = prediction_steps();
+  const bool full = derivatives == Derivatives::Full;
   states_.col(0) = z0_;
-  if (with_jacobian) {
-    sensitivity_.setZero();
-    jacobian_.setZero();
-  }
   for (int i = 0; i < steps; ++i) {
     const auto k = static_cast<std::size_t>(i);
     // Past the horizon (the tail) the corrections are zero: the tail only judges the state the
     // horizon leaves the robot in.
     const Torques tau = i < n ? Torques(tau_ref_[k] + u.segment<2>(2 * i)) : tau_ref_[k];
-    predictor_.step(states_.col(i), tau, z_next_, with_jacobian ? &a_[k] : nullptr,
-                    with_jacobian ? &b_[k] : nullptr);
+    if (derivatives == Derivatives::None) {
+      predictor_.step(states_.col(i), tau, z_next_, nullptr, nullptr);
+    } else {
+      // d z_{i+1} / d u = A_i d z_i / d u + B_i E_i, by the predictor's tangent step; z_i
+      // depends on the first 2i corrections only.
+      const int cols = full ? std::min(2 * i, nu_) : 0;
+      predictor_.step_sensitivity(states_.col(i), tau, z_next_, sensitivity_.leftCols(cols),
+                                  sensitivity_next_.leftCols(cols), i < n ? &b_[k] : nullptr);
+      if (full) {
+        if (i < n) sensitivity_next_.middleCols<2>(2 * i) = b_[k];
+        sensitivity_.swap(sensitivity_next_);
+        const int next_cols = std::min(2 * (i + 1), nu_);
+        jacobian_.block(3 * i, 0, 2, next_cols) = -sq_q_ * sensitivity_.block(0, 0, 2, next_cols);
+        jacobian_.block(3 * i + 2, 0, 1, next_cols) =
+            -sq_q_theta_ * sensitivity_.block(2, 0, 1, next_cols);
+      }
+    }
     states_.col(i + 1) = z_next_;
     const Pose& ref = reference_[k + 1];
     residuals_[3 * i] = sq_q_ * (ref.x() - z_next_[0]);
     residuals_[3 * i + 1] = sq_q_ * (ref.y() - z_next_[1]);
     // The orientation error on the branch chosen once per step (see prepare): continuous in u.
     residuals_[3 * i + 2] = sq_q_theta_ * (ref.z() - z_next_[2] - theta_branch_);
-    if (with_jacobian) {
-      // d z_{i+1} / d u = A_i d z_i / d u + B_i E_i; only the first 2(i+1) columns are nonzero.
-      const int cols = std::min(2 * (i + 1), nu_);
-      sensitivity_next_.leftCols(cols).noalias() = a_[k] * sensitivity_.leftCols(cols);
-      if (i < n) sensitivity_next_.middleCols<2>(2 * i) += b_[k];
-      sensitivity_.leftCols(cols) = sensitivity_next_.leftCols(cols);
-      jacobian_.block(3 * i, 0, 2, cols) = -sq_q_ * sensitivity_.block(0, 0, 2, cols);
-      jacobian_.block(3 * i + 2, 0, 1, cols) = -sq_q_theta_ * sensitivity_.block(2, 0, 1, cols);
-    }
   }
   const int effort = 3 * steps;
   const int rate = effort + nu_;
@@ -172,13 +188,6 @@ double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with
     const Torques previous =
         i == 0 ? last_applied_ : Torques(tau_ref_[k - 1] + u.segment<2>(2 * i - 2));
     residuals_.segment<2>(rate + 2 * i) = sq_r_rate_ * (tau - previous);
-  }
-  if (with_jacobian) {
-    jacobian_.block(effort, 0, nu_, nu_).diagonal().setConstant(sq_r_);
-    for (int i = 0; i < nu_; ++i) {
-      jacobian_(rate + i, i) = sq_r_rate_;
-      if (i >= 2) jacobian_(rate + i, i - 2) = -sq_r_rate_;
-    }
   }
   return 0.5 * residuals_.squaredNorm();
 }
@@ -207,16 +216,35 @@ Eigen::Matrix<double, 3, 2> PredictiveController::one_step_jacobian(int n) const
 Pose PredictiveController::predicted_pose(int n) const { return states_.col(n).head<3>(); }
 
 int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_point start) {
-  double cost = predict_horizon(u_, true);
+  double cost = predict(u_, Derivatives::Full);
   diagnostics_.initial_cost = cost;
+  const int pose_rows = 3 * prediction_steps();
+  bool derivatives_at_u = true;  // the residual Jacobian is at u_
+  bool prediction_at_u = true;   // states_ and residuals_ are u_'s
   int iterations = 0;
   for (; iterations < settings_.max_iterations; ++iterations) {
     if (over_budget(start)) {
       diagnostics_.stopped_on_budget = true;
       break;
     }
+    if (!derivatives_at_u) {
+      cost = predict(u_, Derivatives::Full);
+      prediction_at_u = derivatives_at_u = true;
+    }
     horizon_gradient(gradient_);
-    hessian_.noalias() = jacobian_.transpose() * jacobian_;
+    // J^T J: the pose rows change with u, the effort and rate rows do not. Column a of the pose
+    // rows is zero above row 3 (a / 2) (u_a acts from sample a / 2 + 1 on): the lower triangle
+    // over the nonzero rows only, mirrored.
+    for (int a = 0; a < nu_; ++a) {
+      const int first = 3 * (a / 2);
+      const auto column = jacobian_.col(a).segment(first, pose_rows - first);
+      for (int b = 0; b <= a; ++b) {
+        const double h = column.dot(jacobian_.col(b).segment(first, pose_rows - first)) +
+                         hessian_constant_(a, b);
+        hessian_(a, b) = h;
+        hessian_(b, a) = h;
+      }
+    }
     hessian_.diagonal().array() += damping_ * (1.0 + hessian_.diagonal().array());
     llt_.compute(hessian_);
     delta_ = -gradient_;
@@ -224,10 +252,14 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     bool accepted = false;
     double trial_cost = cost;
     double alpha = 1.0;
-    for (int search = 0; search < 12 && delta_.allFinite(); ++search, alpha *= 0.5) {
+    int search = 0;
+    for (; search < 12 && delta_.allFinite(); ++search, alpha *= 0.5) {
       u_trial_ = u_ + alpha * delta_;
       project(u_trial_);
-      trial_cost = predict_horizon(u_trial_, false);
+      // The full step is nearly always taken: predict it with the derivatives the next
+      // iteration needs, instead of predicting it again once accepted.
+      trial_cost = predict(u_trial_, search == 0 ? Derivatives::Full : Derivatives::None);
+      prediction_at_u = derivatives_at_u = false;
       if (std::isfinite(trial_cost) && trial_cost < cost) {
         accepted = true;
         break;
@@ -241,19 +273,22 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     const double decrease = (cost - trial_cost) / std::max(cost, 1e-300);
     u_ = u_trial_;
     cost = trial_cost;
+    prediction_at_u = true;
+    derivatives_at_u = search == 0;
     ++diagnostics_.accepted_iterations;
     if (decrease < settings_.tolerance) {
       ++iterations;
       break;
     }
-    cost = predict_horizon(u_, true);
   }
-  diagnostics_.final_cost = predict_horizon(u_, true);
+  // The prediction left in the workspace is that of the returned corrections.
+  if (!prediction_at_u) cost = predict(u_, Derivatives::None);
+  diagnostics_.final_cost = cost;
   return iterations;
 }
 
 int PredictiveController::optimise_gradient(std::chrono::steady_clock::time_point start) {
-  double cost = predict_horizon(u_, true);
+  double cost = predict(u_, Derivatives::Full);
   diagnostics_.initial_cost = cost;
   horizon_gradient(gradient_);
   // A first step from the curvature scale |J|_F^2 / (2N), then backtracking and growth.
@@ -271,7 +306,7 @@ int PredictiveController::optimise_gradient(std::chrono::steady_clock::time_poin
     for (int search = 0; search < 20; ++search, alpha *= 0.5) {
       u_trial_ = u_ - alpha * gradient_;
       project(u_trial_);
-      trial_cost = predict_horizon(u_trial_, false);
+      trial_cost = predict(u_trial_, Derivatives::None);
       // Armijo on the projected step.
       if (std::isfinite(trial_cost) && trial_cost <= cost - 1e-4 * gradient_.dot(u_ - u_trial_) &&
           trial_cost < cost) {
@@ -283,7 +318,7 @@ int PredictiveController::optimise_gradient(std::chrono::steady_clock::time_poin
     step_size_ = 2.0 * alpha;
     const double decrease = (cost - trial_cost) / std::max(cost, 1e-300);
     u_ = u_trial_;
-    cost = predict_horizon(u_, true);
+    cost = predict(u_, Derivatives::Full);
     horizon_gradient(gradient_);
     ++diagnostics_.accepted_iterations;
     if (decrease < settings_.tolerance) {
@@ -296,7 +331,7 @@ int PredictiveController::optimise_gradient(std::chrono::steady_clock::time_poin
 }
 
 int PredictiveController::optimise_paper(std::chrono::steady_clock::time_point start) {
-  double cost = predict_horizon(u_, true);
+  double cost = predict(u_, Derivatives::OneStep);
   diagnostics_.initial_cost = cost;
   int iterations = 0;
   // Eqs. 53-58 as written: a fixed step along the one-step-Jacobian gradient, no line search.
@@ -308,7 +343,8 @@ int PredictiveController::optimise_paper(std::chrono::steady_clock::time_point s
     paper_gradient(u_, gradient_);
     u_trial_ = u_ - settings_.paper_learning_rate * gradient_;
     project(u_trial_);
-    const double trial_cost = predict_horizon(u_trial_, true);
+    // Eqs. 55-58 need only the one-step Jacobians B_n.
+    const double trial_cost = predict(u_trial_, Derivatives::OneStep);
     if (!std::isfinite(trial_cost) || !u_trial_.allFinite()) break;
     if (trial_cost > cost) diagnostics_.monotone = false;
     u_ = u_trial_;

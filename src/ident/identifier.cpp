@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "anpc/nn/activation.hpp"
+
 namespace anpc::ident {
 
 void AdaptationSettings::validate() const {
@@ -54,6 +56,30 @@ PostureIdentifier::PostureIdentifier(IdentifierModel model, AdaptationSettings a
   regressor_ = Eigen::VectorXd::Zero(features);
   gain_ = regressor_;
   covariance_regressor_ = regressor_;
+  slope_ = Eigen::VectorXd::Zero(nh);
+  hidden_work_ = Eigen::VectorXd::Zero(nh);
+  vh_fed_ = Eigen::MatrixXd::Zero(nh, ni - 2);
+  vh_tau_ = Eigen::MatrixXd::Zero(nh, 2);
+  w_out_ = Eigen::MatrixXd::Zero(kOutputs, nh);
+  d_fed_ = Eigen::MatrixXd::Zero(kOutputs, ni - 2);
+  d_tau_ = Eigen::MatrixXd::Zero(kOutputs, 2);
+  refresh_scaled_weights();
+}
+
+void PostureIdentifier::refresh_scaled_weights() noexcept {
+  const nn::ElmanNetwork& net = model_.network;
+  const Scaling& sc = model_.scaling;
+  const Eigen::Index fed = net.inputs() - 2;
+  const auto inverse_input_scale = sc.input_scale.cwiseInverse();
+  vh_tau_.noalias() = net.VH().leftCols<2>() * inverse_input_scale.head<2>().asDiagonal();
+  vh_fed_.noalias() = net.VH().rightCols(fed) * inverse_input_scale.tail(fed).asDiagonal();
+  w_out_.noalias() = sc.output_scale.asDiagonal() * net.W();
+  if (net.topology().direct_input_output) {
+    d_tau_.noalias() = sc.output_scale.asDiagonal() * net.D().leftCols<2>() *
+                       inverse_input_scale.head<2>().asDiagonal();
+    d_fed_.noalias() = sc.output_scale.asDiagonal() * net.D().rightCols(fed) *
+                       inverse_input_scale.tail(fed).asDiagonal();
+  }
 }
 
 void PostureIdentifier::set_adaptation(const AdaptationSettings& adaptation) {
@@ -73,9 +99,9 @@ void PostureIdentifier::reset(const Pose& initial) {
 
 void PostureIdentifier::current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept { z = z_; }
 
-void PostureIdentifier::step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
-                             Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
-                             Eigen::MatrixXd* d_next_d_tau) const noexcept {
+Pose PostureIdentifier::forward(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                                Eigen::Matrix3d* d_next_d_pose,
+                                Eigen::Matrix3d* d_next_d_output) const noexcept {
   const nn::ElmanNetwork& net = model_.network;
   const Scaling& sc = model_.scaling;
   const bool increment = model_.form == ModelForm::Increment;
@@ -90,12 +116,32 @@ void PostureIdentifier::step(const Eigen::Ref<const Eigen::VectorXd>& z, const T
   input_ = (raw_input_ - sc.input_offset).cwiseQuotient(sc.input_scale);
   net.forward_step(input_, z.segment(co, nh), hidden_, output_);
   net.update_context(z.segment(co, nh), hidden_, next_context_);
-  const Eigen::Vector3d o = output_.cwiseProduct(sc.output_scale) + sc.output_offset;
+  increment_ = output_.cwiseProduct(sc.output_scale) + sc.output_offset;
+  return next_pose(model_.form, model_.coordinates, pose, increment_, d_next_d_pose,
+                   d_next_d_output);
+}
+
+void PostureIdentifier::write_next(const Pose& next, const Torques& tau,
+                                   Eigen::Ref<Eigen::VectorXd> z_next) const noexcept {
+  z_next.head<3>() = next;
+  if (model_.form == ModelForm::Increment) {
+    z_next.segment<3>(3) = increment_;
+    z_next.segment<2>(6) = tau;
+  }
+  z_next.segment(context_offset_, model_.network.hidden()) = next_context_;
+}
+
+void PostureIdentifier::step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                             Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
+                             Eigen::MatrixXd* d_next_d_tau) const noexcept {
+  const nn::ElmanNetwork& net = model_.network;
+  const Scaling& sc = model_.scaling;
+  const bool increment = model_.form == ModelForm::Increment;
+  const Eigen::Index nh = net.hidden(), co = context_offset_;
   Eigen::Matrix3d d_next_d_pose, d_next_d_output;
   const bool jacobians = d_next_d_state || d_next_d_tau;
   const Pose next =
-      next_pose(model_.form, model_.coordinates, pose, o, jacobians ? &d_next_d_pose : nullptr,
-                jacobians ? &d_next_d_output : nullptr);
+      forward(z, tau, jacobians ? &d_next_d_pose : nullptr, jacobians ? &d_next_d_output : nullptr);
 
   if (jacobians) {
     net.step_jacobians(hidden_, jacobians_);
@@ -137,14 +183,102 @@ void PostureIdentifier::step(const Eigen::Ref<const Eigen::VectorXd>& z, const T
       }
     }
   }
+  write_next(next, tau, z_next);  // last, so that z_next may be z
+}
 
-  // Written last, so that z_next may be z.
-  z_next.head<3>() = next;
-  if (increment) {
-    z_next.segment<3>(3) = o;
-    z_next.segment<2>(6) = tau;
+namespace {
+
+// What the tangent step reads: the layers in raw units and the step's slopes and composition.
+struct TangentLayers {
+  const Eigen::MatrixXd& vh_fed;                // hidden x fed
+  Eigen::Map<const Eigen::MatrixXd> vc;         // hidden x hidden
+  const Eigen::MatrixXd& w_out;                 // 3 x hidden
+  const Eigen::MatrixXd& d_fed;                 // 3 x fed
+  const Eigen::VectorXd &slope, &alpha, &beta;  // hidden
+  const Eigen::Matrix3d &d_next_d_pose, &d_next_d_output;
+};
+
+// One direction at a time, every vector of the network's size (fixed when NH and NF are), so
+// that the products unroll. `hidden` is workspace [hidden].
+template <int NH, int NF>
+void tangent_columns(const TangentLayers& l, Eigen::Index fed_from, Eigen::Index co, bool increment,
+                     const Eigen::Ref<const Eigen::MatrixXd>& d_state,
+                     Eigen::Ref<Eigen::MatrixXd> d_next, Eigen::VectorXd& hidden) {
+  using Hidden = Eigen::Matrix<double, NH, 1>;
+  using Fed = Eigen::Matrix<double, NF, 1>;
+  const Eigen::Index nh = l.slope.size(), nf = l.vh_fed.cols();
+  const Eigen::Map<const Eigen::Matrix<double, NH, NF>> vh(l.vh_fed.data(), nh, nf);
+  const Eigen::Map<const Eigen::Matrix<double, NH, NH>> vc(l.vc.data(), nh, nh);
+  const Eigen::Map<const Eigen::Matrix<double, 3, NH>> w(l.w_out.data(), 3, nh);
+  const Eigen::Map<const Eigen::Matrix<double, 3, NF>> d(l.d_fed.data(), 3, nf);
+  const Eigen::Map<const Hidden> slope(l.slope.data(), nh), alpha(l.alpha.data(), nh),
+      beta(l.beta.data(), nh);
+  Eigen::Map<Hidden> dh(hidden.data(), nh);
+  for (Eigen::Index c = 0; c < d_state.cols(); ++c) {
+    const double* in = d_state.col(c).data();
+    double* out = d_next.col(c).data();
+    const Eigen::Map<const Fed> d_fed(in + fed_from, nf);
+    const Eigen::Map<const Hidden> d_context(in + co, nh);
+    const Eigen::Map<const Eigen::Vector3d> d_pose(in);
+    dh.noalias() = vh * d_fed;
+    dh.noalias() += vc * d_context;
+    dh.array() *= slope.array();
+    Eigen::Vector3d d_output = d * d_fed;
+    d_output.noalias() += w * dh;
+    Eigen::Map<Eigen::Vector3d>(out).noalias() =
+        l.d_next_d_output * d_output + l.d_next_d_pose * d_pose;
+    if (increment) {
+      Eigen::Map<Eigen::Vector3d>(out + 3) = d_output;
+      out[6] = out[7] = 0.0;
+    }
+    Eigen::Map<Hidden>(out + co, nh) = alpha.cwiseProduct(d_context) + beta.cwiseProduct(dh);
   }
-  z_next.segment(co, nh) = next_context_;
+}
+
+}  // namespace
+
+// The chain of one step applied to m directions dz at once (all in raw units):
+//   d net = VH_fed dG_fed + VC d ctx,  dh = f'(net) .* d net,  do = W dh + D_fed dG_fed,
+//   d ctx' = alpha .* d ctx + beta .* dh,  d pose' = dpose'/dpose d pose + dpose'/do do,
+// with dG_fed the rows of dz the fed-back inputs come from; the torque directions likewise with
+// VH and D on the torque slots. About (hidden (inputs + hidden + 6) + 27) m multiply-adds.
+void PostureIdentifier::step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                         const Torques& tau, Eigen::Ref<Eigen::VectorXd> z_next,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
+                                         Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
+                                         Eigen::MatrixXd* d_next_d_tau) const noexcept {
+  const nn::ElmanNetwork& net = model_.network;
+  const bool increment = model_.form == ModelForm::Increment;
+  const Eigen::Index nh = net.hidden(), co = context_offset_, fed = net.inputs() - 2;
+  const Eigen::Index fed_from = increment ? 3 : 0;
+  Eigen::Matrix3d d_next_d_pose, d_next_d_output;
+  const Pose next = forward(z, tau, &d_next_d_pose, &d_next_d_output);
+  slope_ = nn::bipolar_sigmoid_derivative_from_output(hidden_.array()).matrix();
+  const auto slope = slope_.array();
+  const TangentLayers layers{vh_fed_,     net.VC(),   w_out_,        d_fed_,         slope_,
+                             net.alpha(), net.beta(), d_next_d_pose, d_next_d_output};
+  // Fixed sizes for the default topology (7-6-3 increment form) and the paper's (5-6-3).
+  if (nh == 6 && fed == 5) {
+    tangent_columns<6, 5>(layers, fed_from, co, increment, d_state_d_u, d_next_d_u, hidden_work_);
+  } else if (nh == 6 && fed == 3) {
+    tangent_columns<6, 3>(layers, fed_from, co, increment, d_state_d_u, d_next_d_u, hidden_work_);
+  } else {
+    tangent_columns<Eigen::Dynamic, Eigen::Dynamic>(layers, fed_from, co, increment, d_state_d_u,
+                                                    d_next_d_u, hidden_work_);
+  }
+  if (d_next_d_tau) {
+    Eigen::MatrixXd& ju = *d_next_d_tau;
+    auto d_next_context = ju.middleRows(co, nh);
+    d_next_context = slope.matrix().asDiagonal() * vh_tau_;  // dh
+    const Eigen::Matrix<double, 3, 2> d_output = w_out_.lazyProduct(d_next_context) + d_tau_;
+    ju.topRows<3>().noalias() = d_next_d_output * d_output;
+    if (increment) {
+      ju.middleRows<3>(3) = d_output;
+      ju.middleRows<2>(6).setIdentity();
+    }
+    d_next_context.array().colwise() *= net.beta().array();
+  }
+  write_next(next, tau, z_next);
 }
 
 void PostureIdentifier::observe(const Pose& measured, const Torques& last_applied) noexcept {
@@ -195,6 +329,7 @@ void PostureIdentifier::adapt(const Eigen::Vector3d& target_raw) noexcept {
   if (!std::isfinite(norm)) return;
   const double clip = norm > adaptation_.gradient_clip ? adaptation_.gradient_clip / norm : 1.0;
   model_.network.mutable_parameters() -= (adaptation_.learning_rate * clip) * gradient_;
+  refresh_scaled_weights();
 }
 
 // Recursive least squares with forgetting on the output layer: O = [W Wb D] (h, 1, G) is linear
@@ -219,6 +354,7 @@ void PostureIdentifier::adapt_recursive_least_squares(const Eigen::Vector3d& tar
   if (direct) net.D().noalias() += d_output_ * gain_.tail(net.inputs()).transpose();
   covariance_.noalias() -= gain_ * covariance_regressor_.transpose();
   covariance_ /= lambda;
+  refresh_scaled_weights();
 }
 
 }  // namespace anpc::ident

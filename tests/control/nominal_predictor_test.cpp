@@ -96,6 +96,25 @@ TEST(NominalPredictor, OnlyOneJacobianMayBeAsked) {
   EXPECT_MATRIX_NEAR(b_only, b, 0.0);
 }
 
+TEST(NominalPredictor, TangentStepIsTheStepJacobianTimesTheDirections) {
+  std::mt19937 rng(13);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const NominalPredictor p = make_predictor();
+  for (const int m : {0, 1, 7}) {
+    const Eigen::VectorXd z = random_state(rng);
+    const Torques tau = random_torques(rng);
+    Eigen::MatrixXd directions(5, m), a(5, 5), b(5, 2), b_tangent(5, 2), tangent(5, m);
+    for (Eigen::Index i = 0; i < directions.size(); ++i) directions.data()[i] = normal(rng);
+    Eigen::VectorXd z_next(5), z_next_tangent(5);
+    p.step(z, tau, z_next, &a, &b);
+    p.step_sensitivity(z, tau, z_next_tangent, directions, tangent, &b_tangent);
+    EXPECT_MATRIX_NEAR(z_next_tangent, z_next, 0.0);
+    EXPECT_MATRIX_NEAR(b_tangent, b, 0.0);
+    const Eigen::MatrixXd expected = a * directions;
+    if (m > 0) EXPECT_MATRIX_NEAR(tangent, expected, 1e-14 * (1.0 + expected.norm()));
+  }
+}
+
 TEST(NominalPredictor, StepAgreesWithThePlantsIntegrator) {
   std::mt19937 rng(12);
   Parameters heavy;

@@ -8,6 +8,7 @@
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/rollout.hpp"
 #include "anpc/ident/sensitivity.hpp"
+#include "anpc_test/eigen_assert.hpp"
 #include "anpc_test/finite_difference.hpp"
 #include "test_models.hpp"
 
@@ -72,6 +73,43 @@ TEST_P(Derivatives, PredictorStepJacobians) {
     Eigen::VectorXd z = x.head(n);
     id.step(z, x.tail<2>(), z, nullptr, nullptr);
     EXPECT_EQ(z, z_next);
+  }
+}
+
+// The tangent step (what the controller's horizon uses) against the step Jacobians above, also
+// after online adaptation has changed the weights.
+TEST_P(Derivatives, PredictorTangentStepIsTheStepJacobianTimesTheDirections) {
+  for (const bool adapted : {false, true}) {
+    SCOPED_TRACE(adapted ? "after adaptation" : "trained weights");
+    AdaptationSettings adaptation;
+    adaptation.enabled = adapted;
+    PostureIdentifier id(anpc_test::random_model(form(), coordinates(), 9), adaptation);
+    id.reset({0.1, -0.2, 0.4});
+    if (adapted) {
+      id.observe({0.12, -0.19, 0.45}, {0.02, 0.01});
+      id.observe({0.15, -0.17, 0.47}, {0.03, -0.01});
+    }
+    const int n = id.state_size();
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (const int m : {0, 2, 9}) {
+      Eigen::VectorXd z(n);
+      id.current_state(z);
+      for (Eigen::Index i = 3; i < n; ++i) z[i] += u(rng);
+      const Torques tau(0.2 * u(rng), 0.2 * u(rng));
+      Eigen::MatrixXd directions(n, m), tangent(n, m), d_state(n, n), d_tau(n, 2),
+          d_tau_tangent(n, 2);
+      for (Eigen::Index i = 0; i < directions.size(); ++i) directions.data()[i] = u(rng);
+      Eigen::VectorXd z_next(n), z_next_tangent(n);
+      id.step(z, tau, z_next, &d_state, &d_tau);
+      id.step_sensitivity(z, tau, z_next_tangent, directions, tangent, &d_tau_tangent);
+      EXPECT_EQ(z_next_tangent, z_next);
+      EXPECT_MATRIX_NEAR(d_tau_tangent, d_tau, 1e-13 * (1.0 + d_tau.norm()));
+      const Eigen::MatrixXd expected = d_state * directions;
+      if (m > 0) {
+        EXPECT_MATRIX_NEAR(tangent, expected, 1e-13 * (1.0 + expected.norm())) << "m " << m;
+      }
+    }
   }
 }
 

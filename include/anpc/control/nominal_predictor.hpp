@@ -30,10 +30,22 @@ class NominalPredictor final : public Predictor {
   void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
             Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
             Eigen::MatrixXd* d_next_d_tau) const noexcept override;
+  void step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                        Eigen::Ref<Eigen::VectorXd> z_next,
+                        const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
+                        Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
+                        Eigen::MatrixXd* d_next_d_tau) const noexcept override;
 
   [[nodiscard]] const Settings& settings() const { return settings_; }
 
  private:
+  using StateJacobian = Eigen::Matrix<double, 5, 5>;
+  using TorqueJacobian = Eigen::Matrix<double, 5, 2>;
+  /// step() with fixed-size Jacobians.
+  void step_fixed(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                  Eigen::Ref<Eigen::VectorXd> z_next, StateJacobian* d_next_d_state,
+                  TorqueJacobian* d_next_d_tau) const noexcept;
+
   Settings settings_;
   Eigen::Matrix<double, 5, 1> state_ = Eigen::Matrix<double, 5, 1>::Zero();
   Pose previous_pose_ = Pose::Zero();

@@ -104,6 +104,10 @@ class PredictiveController final : public Controller {
   [[nodiscard]] Pose predicted_pose(int n) const;  ///< n = 1 .. N
 
  private:
+  /// What a prediction computes besides the residuals: nothing, the one-step torque Jacobians
+  /// B_n (the paper's gradient), or also the residual Jacobian.
+  enum class Derivatives { None, OneStep, Full };
+  double predict(const Eigen::VectorXd& u, Derivatives derivatives);
   void project(Eigen::VectorXd& u) const;
   bool over_budget(std::chrono::steady_clock::time_point start) const;
   int optimise_gauss_newton(std::chrono::steady_clock::time_point start);
@@ -123,8 +127,7 @@ class PredictiveController final : public Controller {
   // Workspace, allocated once.
   Eigen::VectorXd z0_;
   Eigen::MatrixXd states_;            // nz x (N + 1)
-  std::vector<Eigen::MatrixXd> a_;    // nz x nz per step
-  std::vector<Eigen::MatrixXd> b_;    // nz x 2 per step
+  std::vector<Eigen::MatrixXd> b_;    // nz x 2 per step of the horizon, dz_{n+1}/dtau_n
   Eigen::MatrixXd sensitivity_;       // nz x 2N, d z_n / d u
   Eigen::MatrixXd sensitivity_next_;  // nz x 2N
   Eigen::VectorXd z_next_;
@@ -134,9 +137,10 @@ class PredictiveController final : public Controller {
   double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
   Eigen::VectorXd u_, u_trial_, u_best_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;
-  Eigen::VectorXd residuals_;  // nr
-  Eigen::MatrixXd jacobian_;   // nr x 2N
-  Eigen::MatrixXd hessian_;    // 2N x 2N
+  Eigen::VectorXd residuals_;         // nr
+  Eigen::MatrixXd jacobian_;          // nr x 2N
+  Eigen::MatrixXd hessian_;           // 2N x 2N
+  Eigen::MatrixXd hessian_constant_;  // 2N x 2N, J^T J of the effort and rate rows
   Eigen::LLT<Eigen::MatrixXd> llt_;
   double step_size_ = 1.0;  // remembered gradient step
   double damping_ = 1e-6;   // Levenberg-Marquardt

@@ -36,6 +36,17 @@ class Predictor {
   virtual void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
                     Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
                     Eigen::MatrixXd* d_next_d_tau) const noexcept = 0;
+
+  /// z_next = F(z, tau) with forward sensitivities, for the optimiser's horizon: given the
+  /// derivatives `d_state_d_u` (n x m, any m >= 0) of z with respect to m parameters u,
+  /// writes d_next_d_u = dF/dz d_state_d_u (n x m) without forming dF/dz, and, when given,
+  /// `d_next_d_tau` = dF/dtau (n x 2, already that size). z_next is step()'s to the last bit.
+  /// `d_next_d_u` must not alias `d_state_d_u`. Allocation-free, exception-free.
+  virtual void step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                                Eigen::Ref<Eigen::VectorXd> z_next,
+                                const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
+                                Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
+                                Eigen::MatrixXd* d_next_d_tau) const noexcept = 0;
 };
 
 }  // namespace anpc::control

@@ -53,6 +53,13 @@ class PostureIdentifier final : public control::Predictor {
   void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
             Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
             Eigen::MatrixXd* d_next_d_tau) const noexcept override;
+  /// The network's tangent step: the directions go through the first layer, the slopes, the
+  /// output layer and the pose composition (no n x n Jacobian is formed).
+  void step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                        Eigen::Ref<Eigen::VectorXd> z_next,
+                        const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
+                        Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
+                        Eigen::MatrixXd* d_next_d_tau) const noexcept override;
 
   // ---- Layout of z -------------------------------------------------------------------------
   /// First index of o(k-1), of tau(k-1) (increment form; -1 in the paper form) and of ctx(k).
@@ -73,6 +80,15 @@ class PostureIdentifier final : public control::Predictor {
   [[nodiscard]] Status last_status() const { return status_; }
 
  private:
+  /// The network step from z under tau (eqs. 65, 67, 11, 12): fills input_, hidden_,
+  /// output_, increment_, next_context_ and returns the next pose.
+  Pose forward(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+               Eigen::Matrix3d* d_next_d_pose, Eigen::Matrix3d* d_next_d_output) const noexcept;
+  /// Writes the state after forward() (z_next may be the z it read).
+  void write_next(const Pose& next, const Torques& tau,
+                  Eigen::Ref<Eigen::VectorXd> z_next) const noexcept;
+  /// The weights in raw units for step_sensitivity, after any change of the weights.
+  void refresh_scaled_weights() noexcept;
   void adapt(const Eigen::Vector3d& target_raw) noexcept;
   void adapt_recursive_least_squares(const Eigen::Vector3d& target_raw) noexcept;
 
@@ -88,7 +104,14 @@ class PostureIdentifier final : public control::Predictor {
   // Workspace (mutable: step() is const for the caller but reuses these).
   mutable Eigen::VectorXd raw_input_, input_, hidden_, output_, next_context_;
   mutable nn::ElmanStepJacobians jacobians_;
-  mutable Eigen::MatrixXd d_output_d_state_;  // do(k)/dz, raw [3 x n]
+  mutable Eigen::MatrixXd d_output_d_state_;                     // do(k)/dz, raw [3 x n]
+  mutable Eigen::Vector3d increment_ = Eigen::Vector3d::Zero();  // o(k), raw
+  mutable Eigen::VectorXd slope_;                                // f'(net) [hidden]
+  mutable Eigen::VectorXd hidden_work_;                          // [hidden]
+  // The layers seen from raw z and tau (the input scaling folded in, the output scaling too):
+  // first layer on the fed-back slots [hidden x (inputs - 2)] and on the torques [hidden x 2],
+  // output layer [3 x hidden], direct connection on the fed-back slots and on the torques.
+  Eigen::MatrixXd vh_fed_, vh_tau_, w_out_, d_fed_, d_tau_;
   Eigen::VectorXd z_next_, gradient_, d_input_, d_context_, zero_context_, d_output_;
   Eigen::MatrixXd covariance_;  // RLS P over the regressor (h, 1, G) [f x f]
   Eigen::VectorXd regressor_, gain_, covariance_regressor_;
