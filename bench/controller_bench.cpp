@@ -117,7 +117,7 @@ BENCHMARK(BM_HorizonGradient)->Arg(1)->Arg(5)->Arg(10);
 // The whole control step, replaying the inputs of the first closed-loop lap (recorded with the
 // same controller, so the step sees what it sees in the loop) without the plant, so that the CPU
 // time is the step's alone. At each lap the identifier is put back as trained (a copy, about 1%
-// of a lap), so every lap is the recorded one. Counter: optimiser iterations per step.
+// of a lap), so every lap is the recorded one. Counter optimiser_iterations: per step.
 void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKind predictor) {
   const int horizon = static_cast<int>(state.range(0));
   struct Sample {
@@ -150,7 +150,8 @@ void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKi
     iterations += output.iterations;
     benchmark::DoNotOptimize(output.tau.data());
   }
-  state.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  state.counters["optimiser_iterations"] =
+      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton, Optimizer::GaussNewton, PredictorKind::Neural)
     ->Arg(1)

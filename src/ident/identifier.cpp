@@ -241,7 +241,8 @@ void tangent_columns(const TangentLayers& l, Eigen::Index fed_from, Eigen::Index
 //   d net = VH_fed dG_fed + VC d ctx,  dh = f'(net) .* d net,  do = W dh + D_fed dG_fed,
 //   d ctx' = alpha .* d ctx + beta .* dh,  d pose' = dpose'/dpose d pose + dpose'/do do,
 // with dG_fed the rows of dz the fed-back inputs come from; the torque directions likewise with
-// VH and D on the torque slots. About (hidden (inputs + hidden + 6) + 27) m multiply-adds.
+// VH and D on the torque slots. hidden (fed + hidden + 6) + 3 fed + 18 multiply-adds per
+// direction: 135 for the default 7-6-3 network (fed = 5).
 void PostureIdentifier::step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>& z,
                                          const Torques& tau, Eigen::Ref<Eigen::VectorXd> z_next,
                                          const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
