@@ -111,7 +111,9 @@ TEST(NominalPredictor, TangentStepIsTheStepJacobianTimesTheDirections) {
     EXPECT_MATRIX_NEAR(z_next_tangent, z_next, 0.0);
     EXPECT_MATRIX_NEAR(b_tangent, b, 0.0);
     const Eigen::MatrixXd expected = a * directions;
-    if (m > 0) EXPECT_MATRIX_NEAR(tangent, expected, 1e-14 * (1.0 + expected.norm()));
+    if (m > 0) {
+      EXPECT_MATRIX_NEAR(tangent, expected, 1e-14 * (1.0 + expected.norm()));
+    }
   }
 }
 
