@@ -1,5 +1,4 @@
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 # Shared test helpers (finite differences, Eigen-aware assertions, allocation counting).
 add_library(anpc_test_support INTERFACE)
@@ -19,6 +18,11 @@ foreach(src ${ANPC_TEST_SOURCES})
   endif()
   target_compile_definitions(test_${name} PRIVATE ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   ANPC_CLI="$<TARGET_FILE:anpc_cli>")
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
-                       "ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # One ctest entry per executable, not per test case: the suites that train a network in
+  # SetUpTestSuite (the feedforward, the identifier, track) then train it once, not once per
+  # case. Per case, that training was most of the suite's time (about 11 s a case in Release,
+  # several times more under the sanitizers).
+  add_test(NAME test_${name} COMMAND test_${name})
+  set_tests_properties(test_${name} PROPERTIES ENVIRONMENT "ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                                               TIMEOUT 1800)
 endforeach()
