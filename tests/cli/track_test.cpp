@@ -151,7 +151,9 @@ TEST_F(Track, TheTrainedNetworksAreWrittenAndReuseGivesTheSameRun) {
   ASSERT_EQ(first.rows.size(), second.rows.size());
   for (std::size_t k = 0; k < first.rows.size(); ++k) {
     for (const auto& [name, value] : first.rows[k]) {
-      if (name != "compute_us") EXPECT_EQ(second.rows[k].at(name), value) << name << " row " << k;
+      if (name != "compute_us") {
+        EXPECT_EQ(second.rows[k].at(name), value) << name << " row " << k;
+      }
     }
   }
   EXPECT_EQ(read_json(again / "metrics.json")["mse"], read_json(out() / "metrics.json")["mse"]);
