@@ -9,6 +9,7 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/training.hpp"
+#include "cli/batch.hpp"
 #include "cli/common.hpp"
 #include "cli/controller_spec.hpp"
 #include "cli/metrics_json.hpp"
@@ -77,27 +78,12 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
 }  // namespace
 
 ident::IdentifierModel default_identifier(const sim::Scenario& scenario) {
-  ident::DataSettings data;
-  data.samples = 1000;
-  data.sample_time_s = scenario.sample_time_s;
-  data.seed = scenario.seed;
-  data.robot = scenario.robot;
-  data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
-  data.robot.events.clear();
-  data.sensor = scenario.sensor;
-  const ident::IdentificationData training = ident::generate_data(data);
-  data.seed = ident::validation_seed(scenario.seed);
-  const ident::IdentificationData validation = ident::generate_data(data);
-  ident::TrainingSettings settings;
-  settings.seed = scenario.seed;
-  return ident::train(training, validation, settings).model;
+  return train_identifier(scenario, identification_sets(scenario), {});
 }
 
 control::FeedforwardModel default_feedforward(const sim::Scenario& scenario,
                                               const ident::IdentifierModel& identifier) {
-  control::FeedforwardTrainingSettings settings;
-  settings.seed = scenario.seed;
-  return control::train_feedforward(ident::PostureIdentifier(identifier), settings).model;
+  return train_feedforward_model(scenario, identifier, {});
 }
 
 bool needs_trained_identifier(const ControllerSpec& spec) {
