@@ -17,7 +17,8 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
       ->check(CLI::IsMember({"neural", "nominal"}));
   app.add_option("--feedforward", feedforward, "neural, model-inverse or none")
       ->check(CLI::IsMember({"neural", "model-inverse", "none"}));
-  app.add_option("--adapt", adapt, "online adaptation of the neural identifier (true/false; default false)");
+  app.add_option("--adapt", adapt,
+                 "online adaptation of the neural identifier (true/false; default false)");
   app.add_option("--adapt-feedforward", adapt_feedforward,
                  "online adaptation of the neural feedforward (true/false; default false)");
   app.add_option("--adapt-forgetting", forgetting,
