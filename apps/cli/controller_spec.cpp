@@ -85,7 +85,7 @@ void ControllerSpec::read(const io::YamlReader& r) {
                 "adapt_feedforward",
                 "kanayama",
                 "linear_mpc"});
-  adapt = r.boolean("adapt").value_or(adapt);
+  adaptation.enabled = r.boolean("adapt").value_or(adaptation.enabled);
   adapt_feedforward = r.boolean("adapt_feedforward").value_or(adapt_feedforward);
   adaptation.forgetting = r.number_or("adapt_forgetting", adaptation.forgetting, 1e-3, 1.0);
   adaptation.initial_covariance =

@@ -30,9 +30,10 @@ struct ControllerSpec {
   ControllerKind kind = ControllerKind::Anpc;
   PredictorKind predictor = PredictorKind::Neural;
   FeedforwardKind feedforward = FeedforwardKind::Neural;
-  bool adapt = false;                    ///< online adaptation of the identifier (docs/control.md)
-  ident::AdaptationSettings adaptation;  ///< how it adapts (`enabled` is set from `adapt`)
-  bool adapt_feedforward = false;        ///< online adaptation of the neural feedforward
+  /// Online adaptation of the neural identifier: `enabled` (off by default, docs/control.md)
+  /// and how it adapts.
+  ident::AdaptationSettings adaptation;
+  bool adapt_feedforward = false;  ///< online adaptation of the neural feedforward
   control::PredictiveSettings anpc;
   control::KanayamaSettings kanayama;
   control::LinearMpcSettings linear_mpc;

@@ -44,7 +44,7 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
     const auto& a = spec.anpc;
     j.update({{"predictor", to_string(spec.predictor)},
               {"feedforward", to_string(spec.feedforward)},
-              {"adapt", spec.adapt},
+              {"adapt", spec.adaptation.enabled},
               {"adapt_feedforward", spec.adapt_feedforward},
               {"adapt_forgetting", spec.adaptation.forgetting},
               {"adapt_initial_covariance", spec.adaptation.initial_covariance},
@@ -104,8 +104,10 @@ TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& 
                          " s, the scenario samples at " + std::to_string(scenario.sample_time_s) +
                          " s");
   }
+  // The neural predictor runs through the identifier; a feedforward still to train is trained
+  // through it.
   const bool identifier_needed =
-      (needs_trained_identifier(spec) && spec.predictor == PredictorKind::Neural) ||
+      (spec.kind == ControllerKind::Anpc && spec.predictor == PredictorKind::Neural) ||
       (needs_trained_feedforward(spec) && !given.feedforward);
   if (identifier_needed && !given.identifier) given.identifier = default_identifier(scenario);
   if (needs_trained_feedforward(spec) && !given.feedforward) {
@@ -127,9 +129,7 @@ TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_
   const auto reference = load_trajectory(scenario);
   std::unique_ptr<control::Predictor> neural;
   if (spec.kind == ControllerKind::Anpc && spec.predictor == PredictorKind::Neural) {
-    ident::AdaptationSettings adaptation = spec.adaptation;
-    adaptation.enabled = spec.adapt;
-    neural = std::make_unique<ident::PostureIdentifier>(*models.identifier, adaptation);
+    neural = std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
   }
   std::unique_ptr<control::Feedforward> neural_ff;
   if (needs_trained_feedforward(spec)) {

@@ -70,7 +70,7 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
   }
   if (apply)
     spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;
-  if (adapt) spec.adapt = *adapt;
+  if (adapt) spec.adaptation.enabled = *adapt;
   if (adapt_feedforward) spec.adapt_feedforward = *adapt_feedforward;
   if (forgetting) spec.adaptation.forgetting = *forgetting;
   if (initial_covariance) spec.adaptation.initial_covariance = *initial_covariance;

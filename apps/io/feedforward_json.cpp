@@ -8,11 +8,7 @@
 
 namespace anpc::io {
 
-namespace {
 using nlohmann::json;
-
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-}  // namespace
 
 json feedforward_to_json(const control::FeedforwardModel& m) {
   const nn::Mlp& net = m.network;
@@ -82,15 +78,9 @@ control::FeedforwardModel feedforward_from_json(const json& j, const std::string
 
   const JsonReader scaling = r.child("scaling");
   m.scaling.input_offset = scaling.numbers("input_offset", topology.inputs);
-  m.scaling.input_scale = scaling.numbers("input_scale", topology.inputs);
+  m.scaling.input_scale = scaling.positive_numbers("input_scale", topology.inputs);
   m.scaling.output_offset = scaling.numbers("output_offset", 2);
-  m.scaling.output_scale = scaling.numbers("output_scale", 2);
-  for (const char* key : {"input_scale", "output_scale"}) {
-    const bool in = std::string(key) == "input_scale";
-    const bool positive = in ? (m.scaling.input_scale.array() > 0.0).all()
-                             : (m.scaling.output_scale.array() > 0.0).all();
-    if (!positive) throw scaling.error(key, "expected every entry > 0");
-  }
+  m.scaling.output_scale = scaling.positive_numbers("output_scale", 2);
   try {
     m.validate();
   } catch (const std::invalid_argument& e) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "io/error.hpp"
 
@@ -63,6 +64,12 @@ class JsonReader {
     if (!v.is_string()) throw error(key, "expected a string");
     return v.get<std::string>();
   }
+  /// An array of exactly n finite numbers, each > 0 (scales).
+  [[nodiscard]] Eigen::VectorXd positive_numbers(const std::string& key, Eigen::Index n) const {
+    Eigen::VectorXd v = numbers(key, n);
+    if ((v.array() <= 0.0).any()) throw error(key, "expected every entry > 0");
+    return v;
+  }
   /// An array of exactly n finite numbers.
   [[nodiscard]] Eigen::VectorXd numbers(const std::string& key, Eigen::Index n) const {
     const nlohmann::json& v = field(key);
@@ -90,6 +97,11 @@ class JsonReader {
   std::string file_;
   std::string path_;
 };
+
+/// A vector as a JSON array of its entries.
+[[nodiscard]] inline std::vector<double> to_vector(const Eigen::VectorXd& v) {
+  return {v.data(), v.data() + v.size()};
+}
 
 /// Parses a JSON file; throws InputError naming the file when it cannot be read or parsed.
 [[nodiscard]] nlohmann::json read_json_file(const std::string& path);

@@ -13,10 +13,6 @@ namespace anpc::io {
 using nlohmann::json;
 using Reader = JsonReader;
 
-namespace {
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-}  // namespace
-
 json model_to_json(const ident::IdentifierModel& m) {
   const nn::ElmanNetwork& net = m.network;
   const ident::TrainingRecord& t = m.training;
@@ -113,14 +109,9 @@ ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
   m.network = nn::ElmanNetwork(topology, alpha, beta);
   m.network.set_parameters(weights);
   m.scaling.input_offset = scaling.numbers("input_offset", topology.inputs);
-  m.scaling.input_scale = scaling.numbers("input_scale", topology.inputs);
+  m.scaling.input_scale = scaling.positive_numbers("input_scale", topology.inputs);
   m.scaling.output_offset = scaling.numbers("output_offset", ident::kOutputs);
-  m.scaling.output_scale = scaling.numbers("output_scale", ident::kOutputs);
-  for (const char* key : {"input_scale", "output_scale"}) {
-    const Eigen::VectorXd& s =
-        std::string(key) == "input_scale" ? m.scaling.input_scale : m.scaling.output_scale;
-    if ((s.array() <= 0.0).any()) throw scaling.error(key, "expected every entry > 0");
-  }
+  m.scaling.output_scale = scaling.positive_numbers("output_scale", ident::kOutputs);
 
   const Reader t = r.child("training");
   m.training.optimizer = t.string("optimizer");

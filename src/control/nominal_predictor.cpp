@@ -10,6 +10,22 @@ constexpr double kGaussNode[4] = {0.5 - 0.5 * 0.8611363115940526, 0.5 - 0.5 * 0.
                                   0.5 + 0.5 * 0.3399810435848563, 0.5 + 0.5 * 0.8611363115940526};
 constexpr double kGaussWeight[4] = {0.5 * 0.3478548451374538, 0.5 * 0.6521451548625461,
                                     0.5 * 0.6521451548625461, 0.5 * 0.3478548451374538};
+
+/// Calls f(s, w) for the nodes s and weights w of the composite 4-point Gauss-Legendre rule over
+/// [0, ts] with `panels` panels (the plant's quadrature).
+template <typename F>
+void for_each_node(int panels, double ts, F&& f) {
+  const double h = ts / panels;
+  for (int panel = 0; panel < panels; ++panel) {
+    for (int node = 0; node < 4; ++node) f((panel + kGaussNode[node]) * h, h * kGaussWeight[node]);
+  }
+}
+
+/// (a_v, a_w): the accelerations the torques give, a_v = gv (tau_R + tau_L),
+/// a_w = gw (tau_L - tau_R).
+Eigen::Vector2d accelerations(const plant::Parameters& p, const Torques& tau) {
+  return {p.linear_gain() * (tau.x() + tau.y()), p.angular_gain() * (tau.y() - tau.x())};
+}
 }  // namespace
 
 NominalPredictor::NominalPredictor(Settings settings) : settings_(settings) {
@@ -44,26 +60,20 @@ void NominalPredictor::observe(const Pose& measured, const Torques& last_applied
   const double ts = settings_.sample_time_s;
   const plant::Parameters& p = settings_.parameters;
   if (have_previous_) {
-    const double a_v = p.linear_gain() * (last_applied.x() + last_applied.y());
-    const double a_w = p.angular_gain() * (last_applied.y() - last_applied.x());
+    const Eigen::Vector2d a = accelerations(p, last_applied);
+    const double a_v = a.x(), a_w = a.y();
     const double dtheta = measured.z() - previous_pose_.z();
     // theta(s) = theta0 + w0 s + a_w s^2 / 2 is known from the heading change; the chord is then
     // linear in v0: chord = v0 c + a_v m1 with c = int (cos, sin) theta(s) ds and
     // m1 = int s (cos, sin) theta(s) ds over the sample (the plant's quadrature).
     const double w0 = dtheta / ts - 0.5 * a_w * ts;
     Eigen::Vector2d c = Eigen::Vector2d::Zero(), m1 = Eigen::Vector2d::Zero();
-    const int panels = settings_.panels;
-    const double h = ts / panels;
-    for (int panel = 0; panel < panels; ++panel) {
-      for (int node = 0; node < 4; ++node) {
-        const double s = (panel + kGaussNode[node]) * h;
-        const double w = h * kGaussWeight[node];
-        const double th = previous_pose_.z() + w0 * s + 0.5 * a_w * s * s;
-        const Eigen::Vector2d direction(std::cos(th), std::sin(th));
-        c += w * direction;
-        m1 += w * s * direction;
-      }
-    }
+    for_each_node(settings_.panels, ts, [&](double s, double w) {
+      const double th = previous_pose_.z() + w0 * s + 0.5 * a_w * s * s;
+      const Eigen::Vector2d direction(std::cos(th), std::sin(th));
+      c += w * direction;
+      m1 += w * s * direction;
+    });
     const Eigen::Vector2d chord = measured.head<2>() - previous_pose_.head<2>();
     const double c2 = c.squaredNorm();
     if (c2 > 1e-12 * ts * ts) {
@@ -111,39 +121,33 @@ void NominalPredictor::step_fixed(const Eigen::Ref<const Eigen::VectorXd>& z, co
   const double gv = p.linear_gain();
   const double gw = p.angular_gain();
   const double theta0 = z[2], v0 = z[3], w0 = z[4];
-  const double a_v = gv * (tau.x() + tau.y());
-  const double a_w = gw * (tau.y() - tau.x());
+  const Eigen::Vector2d a = accelerations(p, tau);
+  const double a_v = a.x(), a_w = a.y();
   // x(ts) = x0 + int_0^ts v(s) cos(theta(s)) ds, v = v0 + a_v s, theta = theta0 + w0 s + a_w s^2/2.
   double x = z[0], y = z[1];
   // Partial derivatives of x, y with respect to (theta0, v0, w0, a_v, a_w).
   Eigen::Matrix<double, 2, 5> d = Eigen::Matrix<double, 2, 5>::Zero();
   const bool want = d_next_d_state != nullptr || d_next_d_tau != nullptr;
-  const int panels = settings_.panels;
-  const double h = ts / panels;
-  for (int panel = 0; panel < panels; ++panel) {
-    for (int node = 0; node < 4; ++node) {
-      const double s = (panel + kGaussNode[node]) * h;
-      const double w = h * kGaussWeight[node];
-      const double v = v0 + a_v * s;
-      const double th = theta0 + w0 * s + 0.5 * a_w * s * s;
-      const double c = std::cos(th), sn = std::sin(th);
-      x += w * v * c;
-      y += w * v * sn;
-      if (want) {
-        // d/d theta0, d/d v0, d/d w0, d/d a_v, d/d a_w
-        d(0, 0) += -w * v * sn;
-        d(1, 0) += w * v * c;
-        d(0, 1) += w * c;
-        d(1, 1) += w * sn;
-        d(0, 2) += -w * v * sn * s;
-        d(1, 2) += w * v * c * s;
-        d(0, 3) += w * c * s;
-        d(1, 3) += w * sn * s;
-        d(0, 4) += -w * v * sn * 0.5 * s * s;
-        d(1, 4) += w * v * c * 0.5 * s * s;
-      }
+  for_each_node(settings_.panels, ts, [&](double s, double w) {
+    const double v = v0 + a_v * s;
+    const double th = theta0 + w0 * s + 0.5 * a_w * s * s;
+    const double c = std::cos(th), sn = std::sin(th);
+    x += w * v * c;
+    y += w * v * sn;
+    if (want) {
+      // d/d theta0, d/d v0, d/d w0, d/d a_v, d/d a_w
+      d(0, 0) += -w * v * sn;
+      d(1, 0) += w * v * c;
+      d(0, 1) += w * c;
+      d(1, 1) += w * sn;
+      d(0, 2) += -w * v * sn * s;
+      d(1, 2) += w * v * c * s;
+      d(0, 3) += w * c * s;
+      d(1, 3) += w * sn * s;
+      d(0, 4) += -w * v * sn * 0.5 * s * s;
+      d(1, 4) += w * v * c * 0.5 * s * s;
     }
-  }
+  });
   z_next[0] = x;
   z_next[1] = y;
   z_next[2] = theta0 + w0 * ts + 0.5 * a_w * ts * ts;

@@ -146,7 +146,6 @@ class PredictiveController final : public Controller {
   double damping_ = 1e-6;   // Levenberg-Marquardt
   bool have_previous_ = false;
   int missed_samples_ = 0;  // consecutive unusable inputs
-  Torques fallback_ = Torques::Zero();
   PredictiveDiagnostics diagnostics_;
 };
 
