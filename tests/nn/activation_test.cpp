@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "anpc_test/eigen_assert.hpp"
@@ -42,8 +43,27 @@ TEST(BipolarSigmoid, ArrayFormsMatchScalar) {
   const Eigen::ArrayXd h = bipolar_sigmoid(net);
   const Eigen::ArrayXd slope = bipolar_sigmoid_derivative_from_output(h);
   for (Eigen::Index i = 0; i < net.size(); ++i) {
-    EXPECT_DOUBLE_EQ(h[i], bipolar_sigmoid(net[i]));
+    EXPECT_NEAR(h[i], bipolar_sigmoid(net[i]), 5e-16);
     EXPECT_DOUBLE_EQ(slope[i], bipolar_sigmoid_derivative_from_output(h[i]));
   }
+}
+
+// The coefficient-wise form (SIMD e^(-net), what the networks use) against libm's tanh on a dense
+// grid that covers the linear range, the knee and saturation, and at the extremes.
+TEST(BipolarSigmoid, ArrayFormIsAccurateEverywhere) {
+  const Eigen::ArrayXd net = Eigen::ArrayXd::LinSpaced(200001, -60.0, 60.0);
+  const Eigen::ArrayXd h = bipolar_sigmoid(net);
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < net.size(); ++i) {
+    worst = std::max(worst, std::abs(h[i] - std::tanh(0.5 * net[i])));
+  }
+  EXPECT_LE(worst, 5e-16);
+  EXPECT_GT(worst, 0.0);  // it is not libm's tanh: the test measures something
+  Eigen::Array<double, 6, 1> extreme;
+  extreme << -1e308, -800.0, -709.0, 709.0, 800.0, 1e308;
+  const Eigen::Array<double, 6, 1> saturated = bipolar_sigmoid(extreme);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(saturated[i], extreme[i] < 0 ? -1.0 : 1.0) << extreme[i];
+  const Eigen::Array<double, 3, 1> tiny = bipolar_sigmoid(Eigen::Array3d(-1e-300, 0.0, 1e-300));
+  EXPECT_LE(tiny.abs().maxCoeff(), 5e-16);
 }
 }  // namespace

@@ -3,7 +3,11 @@
 //
 //   h = f(net) = 2 / (1 + e^(-net)) - 1 = tanh(net / 2)        f'(net) = 0.5 (1 - h^2)
 //
-// tanh(net / 2) is the same function, computed without overflow for large |net|.
+// The scalar form is tanh(net / 2), the same function. The coefficient-wise form, which the
+// networks use, is eq. 67 as written: Eigen evaluates e^(-net) a packet of units at a time (SIMD),
+// where std::tanh is a scalar libm call per unit (15% of a control step, docs/performance.md).
+// Its absolute error against std::tanh(net / 2) is below 5e-16 everywhere (tests/nn), and it
+// does not overflow: e^(-net) = inf for net < -709 gives 2 / inf - 1 = -1.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -21,7 +25,7 @@ namespace anpc::nn {
 /// Coefficient-wise eq. 67 (an Eigen expression, evaluated on assignment; no temporary).
 template <typename Derived>
 [[nodiscard]] auto bipolar_sigmoid(const Eigen::ArrayBase<Derived>& net) {
-  return (0.5 * net).tanh();
+  return 2.0 / (1.0 + (-net).exp()) - 1.0;
 }
 
 /// Coefficient-wise eq. 68 from the outputs h (an Eigen expression).
