@@ -25,7 +25,8 @@ inline const ident::IdentifierModel& trained_identifier() {
 }
 
 /// default_controller_spec() with the paper lemniscate's sampling time and limits.
-inline control::PredictiveSettings track_settings(int horizon, control::Optimizer optimizer) {
+inline control::PredictiveSettings track_settings(int horizon, control::Optimizer optimizer,
+                                                  bool reuse_hessian = false) {
   const sim::Scenario scenario = sim::paper_lemniscate();
   control::PredictiveSettings s;
   s.horizon = horizon;
@@ -36,6 +37,7 @@ inline control::PredictiveSettings track_settings(int horizon, control::Optimize
   s.r_rate = 1.0;
   s.optimizer = optimizer;
   s.max_iterations = 20;
+  s.reuse_hessian = reuse_hessian;
   s.sample_time_s = scenario.sample_time_s;
   s.limits = scenario.robot.limits;
   return s;

@@ -37,12 +37,13 @@ std::unique_ptr<control::Predictor> make_predictor(PredictorKind kind, double ts
 // The closed loop of the paper's lemniscate, one sample at a time; laps of 50 s repeat.
 class Loop {
  public:
-  Loop(int horizon, Optimizer optimizer, PredictorKind predictor)
+  Loop(int horizon, Optimizer optimizer, PredictorKind predictor, bool reuse_hessian = false)
       : scenario_(sim::paper_lemniscate()),
         predictor_(make_predictor(predictor, scenario_.sample_time_s)),
         pristine_(make_predictor(predictor, scenario_.sample_time_s)),
         feedforward_(plant::Parameters{}, scenario_.sample_time_s),
-        controller_(bench::track_settings(horizon, optimizer), *predictor_, feedforward_),
+        controller_(bench::track_settings(horizon, optimizer, reuse_hessian), *predictor_,
+                    feedforward_),
         robot_(scenario_.robot),
         window_(static_cast<std::size_t>(controller_.horizon()) + 1) {
     input_.reference = window_;
@@ -96,29 +97,58 @@ class Loop {
   int k_ = 0;
 };
 
-// One prediction with the residual Jacobian, and the gradient, at a state of the closed loop
-// (after 20 samples of the lemniscate).
-void BM_HorizonGradient(benchmark::State& state) {
+// Times body(controller, u) at a state of the closed loop (after 20 samples of the lemniscate),
+// with u the corrections the controller starts from there.
+template <typename Body>
+void at_closed_loop_state(benchmark::State& state, Body body) {
   Loop loop(static_cast<int>(state.range(0)), Optimizer::GaussNewton, PredictorKind::Neural);
   for (int k = 0; k < 20; ++k) loop.sample();
   control::PredictiveController& c = loop.controller();
   c.prepare(loop.input());
   const Eigen::VectorXd u = c.corrections();
-  Eigen::VectorXd gradient(u.size());
   for (auto _ : state) {
-    benchmark::DoNotOptimize(c.predict_horizon(u, true));
-    c.horizon_gradient(gradient);
-    benchmark::DoNotOptimize(gradient.data());
+    body(c, u);
     benchmark::ClobberMemory();
   }
 }
+
+// One prediction with the residual Jacobian, and the gradient J^T r.
+void BM_HorizonGradient(benchmark::State& state) {
+  Eigen::VectorXd gradient(2 * state.range(0));
+  at_closed_loop_state(state, [&](control::PredictiveController& c, const Eigen::VectorXd& u) {
+    benchmark::DoNotOptimize(c.predict_horizon(u, true));
+    c.horizon_gradient(gradient);
+    benchmark::DoNotOptimize(gradient.data());
+  });
+}
 BENCHMARK(BM_HorizonGradient)->Arg(1)->Arg(5)->Arg(10);
+
+// The same gradient by the backward pass (adjoint) after a prediction without derivatives: what
+// an iteration with a reused J^T J pays.
+void BM_AdjointGradient(benchmark::State& state) {
+  Eigen::VectorXd gradient(2 * state.range(0));
+  at_closed_loop_state(state, [&](control::PredictiveController& c, const Eigen::VectorXd& u) {
+    benchmark::DoNotOptimize(c.predict_horizon(u, false));
+    benchmark::DoNotOptimize(c.adjoint_gradient(u, gradient));
+    benchmark::DoNotOptimize(gradient.data());
+  });
+}
+BENCHMARK(BM_AdjointGradient)->Arg(1)->Arg(5)->Arg(10);
+
+// One prediction over the horizon without derivatives (a line-search trial).
+void BM_HorizonPrediction(benchmark::State& state) {
+  at_closed_loop_state(state, [](control::PredictiveController& c, const Eigen::VectorXd& u) {
+    benchmark::DoNotOptimize(c.predict_horizon(u, false));
+  });
+}
+BENCHMARK(BM_HorizonPrediction)->Arg(1)->Arg(5)->Arg(10);
 
 // The whole control step, replaying the inputs of the first closed-loop lap (recorded with the
 // same controller, so the step sees what it sees in the loop) without the plant, so that the CPU
 // time is the step's alone. At each lap the identifier is put back as trained (a copy, about 1%
 // of a lap), so every lap is the recorded one. Counter optimiser_iterations: per step.
-void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKind predictor) {
+void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKind predictor,
+                       bool reuse_hessian = false) {
   const int horizon = static_cast<int>(state.range(0));
   struct Sample {
     control::ControlInput input;
@@ -126,7 +156,7 @@ void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKi
   };
   std::vector<Sample> lap(101);
   {
-    Loop loop(horizon, optimizer, predictor);
+    Loop loop(horizon, optimizer, predictor, reuse_hessian);
     for (Sample& s : lap) {
       const Torques applied = loop.input().last_applied;
       loop.sample();
@@ -136,7 +166,7 @@ void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKi
       s.window.assign(loop.input().reference.begin(), loop.input().reference.end());
     }
   }
-  Loop loop(horizon, optimizer, predictor);
+  Loop loop(horizon, optimizer, predictor, reuse_hessian);
   control::PredictiveController& c = loop.controller();
   control::ControlOutput output;
   double iterations = 0.0;
@@ -154,6 +184,12 @@ void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKi
       benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton, Optimizer::GaussNewton, PredictorKind::Neural)
+    ->Arg(1)
+    ->Arg(5)
+    ->Arg(10);
+// Gauss-Newton with the first iteration's J^T J and adjoint gradients (reuse_hessian = true).
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_reuse, Optimizer::GaussNewton,
+                  PredictorKind::Neural, true)
     ->Arg(1)
     ->Arg(5)
     ->Arg(10);

@@ -113,6 +113,19 @@ void NominalPredictor::step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>&
   if (d_next_d_tau) *d_next_d_tau = b;
 }
 
+bool NominalPredictor::step_adjoint(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                                    const Eigen::Ref<const Eigen::VectorXd>& w_next,
+                                    Eigen::Ref<Eigen::VectorXd> w_state,
+                                    Torques& w_tau) const noexcept {
+  StateJacobian a;
+  TorqueJacobian b;
+  Eigen::Matrix<double, 5, 1> z_next;
+  step_fixed(z, tau, z_next, &a, &b);
+  w_state.noalias() = a.transpose() * w_next;
+  w_tau.noalias() = b.transpose() * w_next;
+  return true;
+}
+
 void NominalPredictor::step_fixed(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
                                   Eigen::Ref<Eigen::VectorXd> z_next, StateJacobian* d_next_d_state,
                                   TorqueJacobian* d_next_d_tau) const noexcept {

@@ -65,6 +65,8 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   sensitivity_.setZero(nz_, nu_);
   sensitivity_next_.setZero(nz_, nu_);
   z_next_.setZero(nz_);
+  adjoint_.setZero(nz_);
+  adjoint_next_.setZero(nz_);
   tau_ref_.assign(static_cast<std::size_t>(p), Torques::Zero());
   reference_.assign(static_cast<std::size_t>(p) + 1, Pose::Zero());
   u_.setZero(nu_);
@@ -196,6 +198,31 @@ void PredictiveController::horizon_gradient(Eigen::VectorXd& gradient) const {
   gradient.noalias() = jacobian_.transpose() * residuals_;
 }
 
+// Backward over the prediction: lambda_n = dJ/dz_n = (pose residual term of n) +
+// (dF/dz at z_n)^T lambda_{n+1}, and dJ/dtau_n = (dF/dtau at z_n)^T lambda_{n+1}; the effort and
+// rate rows are constant, their part is J_c^T r_c.
+bool PredictiveController::adjoint_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) {
+  const int n = settings_.horizon;
+  const int steps = prediction_steps();
+  gradient.noalias() = jacobian_.bottomRows(2 * nu_).transpose() * residuals_.tail(2 * nu_);
+  adjoint_.setZero();
+  for (int i = steps - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    // z_{i+1}'s own residuals: r = sqrt(q) (reference - pose).
+    adjoint_[0] -= sq_q_ * residuals_[3 * i];
+    adjoint_[1] -= sq_q_ * residuals_[3 * i + 1];
+    adjoint_[2] -= sq_q_theta_ * residuals_[3 * i + 2];
+    const Torques tau = i < n ? Torques(tau_ref_[k] + u.segment<2>(2 * i)) : tau_ref_[k];
+    Torques d_tau;
+    if (!predictor_.step_adjoint(states_.col(i), tau, adjoint_, adjoint_next_, d_tau)) {
+      return false;
+    }
+    if (i < n) gradient.segment<2>(2 * i) += d_tau;
+    adjoint_.swap(adjoint_next_);
+  }
+  return true;
+}
+
 void PredictiveController::paper_gradient(const Eigen::VectorXd& u,
                                           Eigen::VectorXd& gradient) const {
   const int n = settings_.horizon;
@@ -215,50 +242,69 @@ Eigen::Matrix<double, 3, 2> PredictiveController::one_step_jacobian(int n) const
 
 Pose PredictiveController::predicted_pose(int n) const { return states_.col(n).head<3>(); }
 
+void PredictiveController::factor_hessian() {
+  // J^T J: the pose rows change with u, the effort and rate rows do not. Column a of the pose
+  // rows is zero above row 3 (a / 2) (u_a acts from sample a / 2 + 1 on): the lower triangle
+  // over the nonzero rows only, mirrored.
+  const int pose_rows = 3 * prediction_steps();
+  for (int a = 0; a < nu_; ++a) {
+    const int first = 3 * (a / 2);
+    const auto column = jacobian_.col(a).segment(first, pose_rows - first);
+    for (int b = 0; b <= a; ++b) {
+      const double h =
+          column.dot(jacobian_.col(b).segment(first, pose_rows - first)) + hessian_constant_(a, b);
+      hessian_(a, b) = h;
+      hessian_(b, a) = h;
+    }
+  }
+  hessian_.diagonal().array() += damping_ * (1.0 + hessian_.diagonal().array());
+  llt_.compute(hessian_);
+}
+
+// Levenberg-Marquardt on the residuals. With reuse_hessian the first iteration's J^T J (and its
+// factor) serves the later ones, whose gradient comes from the adjoint at the prediction each
+// trial already made: an iteration costs a prediction and a backward pass instead of a
+// prediction with 2N forward directions. When such a step fails, J is formed anew at u.
 int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_point start) {
   double cost = predict(u_, Derivatives::Full);
   diagnostics_.initial_cost = cost;
-  const int pose_rows = 3 * prediction_steps();
-  bool derivatives_at_u = true;  // the residual Jacobian is at u_
+  bool derivatives_at_u = true;  // jacobian_ (and so J^T J) is at u_
   bool prediction_at_u = true;   // states_ and residuals_ are u_'s
+  bool hessian_current = false;  // llt_ holds J^T J at u_
+  bool have_hessian = false;     // llt_ holds J^T J at an earlier point of this step
+  double last_decrease = kInf;   // what the last accepted iteration lowered J by
+  horizon_gradient(gradient_);
   int iterations = 0;
   for (; iterations < settings_.max_iterations; ++iterations) {
     if (over_budget(start)) {
       diagnostics_.stopped_on_budget = true;
       break;
     }
-    if (!derivatives_at_u) {
-      cost = predict(u_, Derivatives::Full);
-      prediction_at_u = derivatives_at_u = true;
-    }
-    horizon_gradient(gradient_);
-    // J^T J: the pose rows change with u, the effort and rate rows do not. Column a of the pose
-    // rows is zero above row 3 (a / 2) (u_a acts from sample a / 2 + 1 on): the lower triangle
-    // over the nonzero rows only, mirrored.
-    for (int a = 0; a < nu_; ++a) {
-      const int first = 3 * (a / 2);
-      const auto column = jacobian_.col(a).segment(first, pose_rows - first);
-      for (int b = 0; b <= a; ++b) {
-        const double h = column.dot(jacobian_.col(b).segment(first, pose_rows - first)) +
-                         hessian_constant_(a, b);
-        hessian_(a, b) = h;
-        hessian_(b, a) = h;
+    if (!have_hessian || !settings_.reuse_hessian) {
+      if (!derivatives_at_u) {
+        cost = predict(u_, Derivatives::Full);
+        horizon_gradient(gradient_);
+        prediction_at_u = derivatives_at_u = true;
       }
+      factor_hessian();
+      hessian_current = have_hessian = true;
     }
-    hessian_.diagonal().array() += damping_ * (1.0 + hessian_.diagonal().array());
-    llt_.compute(hessian_);
     delta_ = -gradient_;
     llt_.solveInPlace(delta_);
     bool accepted = false;
     double trial_cost = cost;
     double alpha = 1.0;
     int search = 0;
-    for (; search < 12 && delta_.allFinite(); ++search, alpha *= 0.5) {
+    // With a J^T J from an earlier point, a failed full step means it no longer fits: no line
+    // search on it, a new one instead.
+    const int searches = hessian_current ? 12 : 1;
+    for (; search < searches && delta_.allFinite(); ++search, alpha *= 0.5) {
       u_trial_ = u_ + alpha * delta_;
       project(u_trial_);
-      // The full step is nearly always taken: predict it with the derivatives the next
-      // iteration needs, instead of predicting it again once accepted.
-      trial_cost = predict(u_trial_, search == 0 ? Derivatives::Full : Derivatives::None);
+      // Without reuse the full step is nearly always taken: predict it with the derivatives the
+      // next iteration needs, instead of predicting it again once accepted.
+      const bool full = search == 0 && !settings_.reuse_hessian;
+      trial_cost = predict(u_trial_, full ? Derivatives::Full : Derivatives::None);
       prediction_at_u = derivatives_at_u = false;
       if (std::isfinite(trial_cost) && trial_cost < cost) {
         accepted = true;
@@ -266,19 +312,37 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
       }
     }
     if (!accepted) {
+      if (!hessian_current) {
+        have_hessian = false;  // form J^T J at u_ and try again
+        continue;
+      }
       damping_ = std::min(damping_ * 10.0, 1e6);
       break;
     }
     damping_ = std::max(damping_ * 0.3, 1e-9);
     const double decrease = (cost - trial_cost) / std::max(cost, 1e-300);
+    // A J^T J from an earlier point is kept while it converges fast: while each iteration
+    // lowers J by at most a tenth of what the one before did. Slower, and the next forms it anew.
+    if (!hessian_current && cost - trial_cost > 0.1 * last_decrease) have_hessian = false;
+    last_decrease = cost - trial_cost;
     u_ = u_trial_;
     cost = trial_cost;
     prediction_at_u = true;
-    derivatives_at_u = search == 0;
+    derivatives_at_u = !settings_.reuse_hessian && search == 0;
+    hessian_current = false;
     ++diagnostics_.accepted_iterations;
     if (decrease < settings_.tolerance) {
       ++iterations;
       break;
+    }
+    if (derivatives_at_u) {
+      horizon_gradient(gradient_);
+    } else if (settings_.reuse_hessian && !adjoint_gradient(u_, gradient_)) {
+      // No adjoint: the gradient (and J^T J) from the residual Jacobian at u_.
+      cost = predict(u_, Derivatives::Full);
+      horizon_gradient(gradient_);
+      derivatives_at_u = true;
+      have_hessian = false;
     }
   }
   // The prediction left in the workspace is that of the returned corrections.

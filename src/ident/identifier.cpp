@@ -282,6 +282,40 @@ void PostureIdentifier::step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>
   write_next(next, tau, z_next);
 }
 
+// The transpose of the chain above, for weights w on z_next:
+//   w_o = (dpose'/do)^T w_pose' [+ w_o' (increment)],  w_h = W^T w_o + beta .* w_ctx',
+//   w_net = f'(net) .* w_h,  w_pose = (dpose'/dpose)^T w_pose',
+//   w_fed = D_fed^T w_o + VH_fed^T w_net,  w_ctx = alpha .* w_ctx' + VC^T w_net,
+//   w_tau = D_tau^T w_o + VH_tau^T w_net [+ w_tau' (increment: tau(k) is stored in z_next)].
+bool PostureIdentifier::step_adjoint(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                                     const Eigen::Ref<const Eigen::VectorXd>& w_next,
+                                     Eigen::Ref<Eigen::VectorXd> w_state,
+                                     Torques& w_tau) const noexcept {
+  const nn::ElmanNetwork& net = model_.network;
+  const bool increment = model_.form == ModelForm::Increment;
+  const Eigen::Index nh = net.hidden(), co = context_offset_, fed = net.inputs() - 2;
+  const Eigen::Index fed_from = increment ? 3 : 0;
+  Eigen::Matrix3d d_next_d_pose, d_next_d_output;
+  (void)forward(z, tau, &d_next_d_pose, &d_next_d_output);
+  const auto w_context_next = w_next.segment(co, nh);
+  Eigen::Vector3d w_output = d_next_d_output.transpose() * w_next.head<3>();
+  if (increment) w_output += w_next.segment<3>(3);
+  Eigen::VectorXd& w_hidden = hidden_work_;  // w_h, then w_net
+  w_hidden.noalias() = w_out_.transpose().lazyProduct(w_output);
+  w_hidden.array() += net.beta().array() * w_context_next.array();
+  w_hidden.array() *= nn::bipolar_sigmoid_derivative_from_output(hidden_.array());
+  w_state.setZero();
+  w_state.head<3>().noalias() = d_next_d_pose.transpose() * w_next.head<3>();
+  w_state.segment(fed_from, fed).noalias() +=
+      d_fed_.transpose().lazyProduct(w_output) + vh_fed_.transpose().lazyProduct(w_hidden);
+  w_state.segment(co, nh).noalias() =
+      net.alpha().cwiseProduct(w_context_next) + net.VC().transpose().lazyProduct(w_hidden);
+  w_tau.noalias() =
+      d_tau_.transpose().lazyProduct(w_output) + vh_tau_.transpose().lazyProduct(w_hidden);
+  if (increment) w_tau += w_next.segment<2>(6);
+  return true;
+}
+
 void PostureIdentifier::observe(const Pose& measured, const Torques& last_applied) noexcept {
   if (!measured.allFinite() || !last_applied.allFinite()) {
     status_ = Status::InvalidInput;

@@ -18,15 +18,20 @@ double sinc_derivative(double a) {
   return (a * std::cos(a) - std::sin(a)) / (a * a);
 }
 
-// R(phi) v and dR(phi)/dphi v for v in the plane.
-Eigen::Vector2d rotate(double phi, double a, double b) {
-  const double c = std::cos(phi), s = std::sin(phi);
-  return {c * a - s * b, s * a + c * b};
-}
-Eigen::Vector2d rotate_derivative(double phi, double a, double b) {
-  const double c = std::cos(phi), s = std::sin(phi);
-  return {-s * a - c * b, c * a - s * b};
-}
+// The rotation R(phi) of the plane through its cosine and sine, computed once per composition
+// (a step and its Jacobians use R(phi) up to five times).
+struct Rotation {
+  explicit Rotation(double phi) : c(std::cos(phi)), s(std::sin(phi)) {}
+  /// R(phi) (a, b).
+  [[nodiscard]] Eigen::Vector2d apply(double a, double b) const {
+    return {c * a - s * b, s * a + c * b};
+  }
+  /// dR(phi)/dphi (a, b).
+  [[nodiscard]] Eigen::Vector2d derivative(double a, double b) const {
+    return {-s * a - c * b, c * a - s * b};
+  }
+  double c, s;
+};
 
 }  // namespace
 
@@ -136,37 +141,38 @@ Pose next_pose(ModelForm form, IncrementCoordinates coordinates, const Pose& pos
   }
   const double theta = pose.z();
   if (coordinates == IncrementCoordinates::RobotFrame) {
-    const Eigen::Vector2d dp = rotate(theta, o.x(), o.y());
+    const Rotation r(theta);
+    const Eigen::Vector2d dp = r.apply(o.x(), o.y());
     if (d_next_d_pose) {
       d_next_d_pose->setIdentity();
-      d_next_d_pose->block<2, 1>(0, 2) = rotate_derivative(theta, o.x(), o.y());
+      d_next_d_pose->block<2, 1>(0, 2) = r.derivative(o.x(), o.y());
     }
     if (d_next_d_output) {
       d_next_d_output->setZero();
-      d_next_d_output->block<2, 1>(0, 0) = rotate(theta, 1.0, 0.0);
-      d_next_d_output->block<2, 1>(0, 1) = rotate(theta, 0.0, 1.0);
+      d_next_d_output->block<2, 1>(0, 0) << r.c, r.s;
+      d_next_d_output->block<2, 1>(0, 1) << -r.s, r.c;
       (*d_next_d_output)(2, 2) = 1.0;
     }
     return {pose.x() + dp.x(), pose.y() + dp.y(), theta + o.z()};
   }
   // Arc: the chord (u, w) in the frame at mid-sample, u = arc length * sinc(dtheta / 2).
   const double half = 0.5 * o.z();
-  const double phi = theta + half;
+  const Rotation r(theta + half);
   const double c = sinc(half);
   const double u = o.x() * c;
-  const Eigen::Vector2d dp = rotate(phi, u, o.y());
+  const Eigen::Vector2d dp = r.apply(u, o.y());
   if (d_next_d_pose || d_next_d_output) {
-    const Eigen::Vector2d d_phi = rotate_derivative(phi, u, o.y());
+    const Eigen::Vector2d d_phi = r.derivative(u, o.y());
     if (d_next_d_pose) {
       d_next_d_pose->setIdentity();
       d_next_d_pose->block<2, 1>(0, 2) = d_phi;
     }
     if (d_next_d_output) {
       d_next_d_output->setZero();
-      d_next_d_output->block<2, 1>(0, 0) = rotate(phi, c, 0.0);
-      d_next_d_output->block<2, 1>(0, 1) = rotate(phi, 0.0, 1.0);
+      d_next_d_output->block<2, 1>(0, 0) = r.apply(c, 0.0);
+      d_next_d_output->block<2, 1>(0, 1) << -r.s, r.c;
       d_next_d_output->block<2, 1>(0, 2) =
-          0.5 * d_phi + rotate(phi, 0.5 * o.x() * sinc_derivative(half), 0.0);
+          0.5 * d_phi + r.apply(0.5 * o.x() * sinc_derivative(half), 0.0);
       (*d_next_d_output)(2, 2) = 1.0;
     }
   }

@@ -122,6 +122,20 @@ TEST_F(ControllerAllocation, NeuralPredictorWithEveryOptimiserAllocatesNothing) 
   }
 }
 
+TEST_F(ControllerAllocation, GaussNewtonWithAReusedHessianAllocatesNothing) {
+  ident::AdaptationSettings adaptation;
+  adaptation.enabled = true;
+  ident::PostureIdentifier predictor(*model_, adaptation);
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveSettings s = settings_for(Optimizer::GaussNewton);
+  s.reuse_hessian = true;  // the adjoint's backward pass
+  PredictiveController c(s, predictor, ff);
+  const Counts counts = count_closed_loop(c, 2000);
+  EXPECT_EQ(counts.news, 0);
+  EXPECT_EQ(counts.mallocs, 0);
+  EXPECT_EQ(counts.bad_status, 0);
+}
+
 TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
   for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton}) {
     for (const bool limited : {false, true}) {

@@ -114,6 +114,13 @@ TEST(NominalPredictor, TangentStepIsTheStepJacobianTimesTheDirections) {
     if (m > 0) {
       EXPECT_MATRIX_NEAR(tangent, expected, 1e-14 * (1.0 + expected.norm()));
     }
+    // The adjoint step: the transposed Jacobians applied to a weight vector.
+    Eigen::VectorXd weights(5), w_state(5);
+    for (Eigen::Index i = 0; i < 5; ++i) weights[i] = normal(rng);
+    Torques w_tau;
+    ASSERT_TRUE(p.step_adjoint(z, tau, weights, w_state, w_tau));
+    EXPECT_MATRIX_NEAR(w_state, Eigen::VectorXd(a.transpose() * weights), 1e-14 * weights.norm());
+    EXPECT_MATRIX_NEAR(w_tau, Torques(b.transpose() * weights), 1e-14 * weights.norm());
   }
 }
 

@@ -114,6 +114,11 @@ void check_horizon_derivatives(PredictiveController& c, const Eigen::VectorXd& u
       [&](const Eigen::VectorXd& v) { return c.predict_horizon(v, false); }, u);
   EXPECT_TRUE(anpc_test::derivative_matches(gradient, numeric, 1e-6, 1e-9));
   EXPECT_GT(gradient.norm(), 1e-3);  // not a check of zeros
+  // The same gradient by the backward pass, after a prediction without derivatives.
+  c.predict_horizon(u, false);
+  Eigen::VectorXd adjoint(u.size());
+  ASSERT_TRUE(c.adjoint_gradient(u, adjoint));
+  EXPECT_MATRIX_NEAR(adjoint, gradient, 1e-12 * gradient.norm());
 }
 
 TEST(PredictiveController, ResidualJacobianAndHorizonGradientMatchFiniteDifferences) {
@@ -374,23 +379,35 @@ TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
 }
 
 TEST(PredictiveController, GaussNewtonConvergesToAStationaryPointWithoutLimits) {
-  NominalPredictor predictor = anpc_test::nominal_predictor();
-  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveSettings s = settings_with(5, 2);
-  s.max_iterations = 50;
-  s.tolerance = 0.0;
-  PredictiveController c(s, predictor, ff);
-  MidRun run(c, 21.0, {0.05, -0.05, 0.3}, {0.01, 0.03}, 0.0, true);
-  const Eigen::VectorXd u = c.corrections();
-  const double initial = c.diagnostics().initial_cost;
-  Eigen::VectorXd gradient(u.size()), at_zero(u.size());
-  c.predict_horizon(u, true);
-  c.horizon_gradient(gradient);
-  c.predict_horizon(Eigen::VectorXd::Zero(u.size()), true);
-  c.horizon_gradient(at_zero);
-  EXPECT_LT(c.diagnostics().final_cost, 0.5 * initial);
-  EXPECT_LT(gradient.norm(), 1e-6 * at_zero.norm())
-      << "gradient " << gradient.transpose() << " at zero " << at_zero.transpose();
+  Eigen::VectorXd exact;
+  // With a new J^T J at every iteration, and with one reused while it converges fast (its
+  // gradients by the adjoint): the same stationary point.
+  for (const bool reuse : {false, true}) {
+    SCOPED_TRACE(reuse ? "reused J^T J" : "new J^T J each iteration");
+    NominalPredictor predictor = anpc_test::nominal_predictor();
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveSettings s = settings_with(5, 2);
+    s.max_iterations = 50;
+    s.tolerance = 0.0;
+    s.reuse_hessian = reuse;
+    PredictiveController c(s, predictor, ff);
+    MidRun run(c, 21.0, {0.05, -0.05, 0.3}, {0.01, 0.03}, 0.0, true);
+    const Eigen::VectorXd u = c.corrections();
+    const double initial = c.diagnostics().initial_cost;
+    Eigen::VectorXd gradient(u.size()), at_zero(u.size());
+    c.predict_horizon(u, true);
+    c.horizon_gradient(gradient);
+    c.predict_horizon(Eigen::VectorXd::Zero(u.size()), true);
+    c.horizon_gradient(at_zero);
+    EXPECT_LT(c.diagnostics().final_cost, 0.5 * initial);
+    EXPECT_LT(gradient.norm(), 1e-6 * at_zero.norm())
+        << "gradient " << gradient.transpose() << " at zero " << at_zero.transpose();
+    if (reuse) {
+      EXPECT_MATRIX_NEAR(u, exact, 1e-6 * exact.norm());
+    } else {
+      exact = u;
+    }
+  }
 }
 
 TEST(PredictiveController, RejectsBadSettings) {

@@ -109,6 +109,15 @@ TEST_P(Derivatives, PredictorTangentStepIsTheStepJacobianTimesTheDirections) {
       if (m > 0) {
         EXPECT_MATRIX_NEAR(tangent, expected, 1e-13 * (1.0 + expected.norm())) << "m " << m;
       }
+      // The adjoint step is the transpose of the same Jacobians.
+      Eigen::VectorXd weights(n), w_state(n);
+      for (Eigen::Index i = 0; i < n; ++i) weights[i] = u(rng);
+      Torques w_tau;
+      ASSERT_TRUE(id.step_adjoint(z, tau, weights, w_state, w_tau));
+      const Eigen::VectorXd expected_state = d_state.transpose() * weights;
+      const Torques expected_tau = d_tau.transpose() * weights;
+      EXPECT_MATRIX_NEAR(w_state, expected_state, 1e-13 * (1.0 + expected_state.norm()));
+      EXPECT_MATRIX_NEAR(w_tau, expected_tau, 1e-13 * (1.0 + expected_tau.norm()));
     }
   }
 }

@@ -35,6 +35,10 @@ class NominalPredictor final : public Predictor {
                         const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
                         Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
                         Eigen::MatrixXd* d_next_d_tau) const noexcept override;
+  /// Through the step's 5 x 5 and 5 x 2 Jacobians (the state is small).
+  bool step_adjoint(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                    const Eigen::Ref<const Eigen::VectorXd>& w_next,
+                    Eigen::Ref<Eigen::VectorXd> w_state, Torques& w_tau) const noexcept override;
 
   [[nodiscard]] const Settings& settings() const { return settings_; }
 

@@ -48,8 +48,14 @@ struct PredictiveSettings {
   double paper_learning_rate = 1.0;  ///< eta of eqs. 55-58
   double time_budget_us = 0.0;       ///< stop iterating after this long (0: no budget)
   bool warm_start = true;            ///< start from the last solution shifted by one sample
-  plant::TorqueLimits limits;        ///< per-wheel |tau| limits, respected by the optimiser
-  void validate() const;             ///< throws std::invalid_argument naming the setting
+  /// Gauss-Newton: keep the first iteration's J^T J for the step's later iterations and take
+  /// their exact gradient by the predictor's adjoint (a backward pass) instead of a new residual
+  /// Jacobian (forward sensitivities in 2N directions); the minimum is the same. A new J^T J is
+  /// formed when its step fails. Needs Predictor::step_adjoint; without it, or when false, every
+  /// iteration forms J (docs/performance.md compares the two).
+  bool reuse_hessian = false;
+  plant::TorqueLimits limits;  ///< per-wheel |tau| limits, respected by the optimiser
+  void validate() const;       ///< throws std::invalid_argument naming the setting
 };
 
 /// What the last step found, beyond ControlOutput.
@@ -89,6 +95,9 @@ class PredictiveController final : public Controller {
   double predict_horizon(const Eigen::VectorXd& u, bool with_jacobian);
   /// Exact gradient of J1 with respect to u (valid after predict_horizon(u, true)).
   void horizon_gradient(Eigen::VectorXd& gradient) const;
+  /// The same gradient by the predictor's adjoint, one backward pass over the prediction (valid
+  /// after predict_horizon(u, any)). Returns false if the predictor has no adjoint.
+  bool adjoint_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient);
   /// The paper's gradient (eqs. 55-58 with the one-step Jacobians of eqs. 69-74): each tau'(t+n)
   /// sees only the pose error at t+n+1, through dq(t+n+1)/dtau(t+n) (valid after
   /// predict_horizon(u, true)).
@@ -111,6 +120,8 @@ class PredictiveController final : public Controller {
   void project(Eigen::VectorXd& u) const;
   bool over_budget(std::chrono::steady_clock::time_point start) const;
   int optimise_gauss_newton(std::chrono::steady_clock::time_point start);
+  /// J^T J + damping from the residual Jacobian of the last full prediction, factored.
+  void factor_hessian();
   int optimise_gradient(std::chrono::steady_clock::time_point start);
   int optimise_paper(std::chrono::steady_clock::time_point start);
   /// On an unusable input: the last plan's next sample, or zero once the plan is used up.
@@ -131,8 +142,9 @@ class PredictiveController final : public Controller {
   Eigen::MatrixXd sensitivity_;       // nz x 2N, d z_n / d u
   Eigen::MatrixXd sensitivity_next_;  // nz x 2N
   Eigen::VectorXd z_next_;
-  std::vector<Torques> tau_ref_;  // N
-  std::vector<Pose> reference_;   // N + 1
+  Eigen::VectorXd adjoint_, adjoint_next_;  // nz, dJ/dz_n in the backward pass
+  std::vector<Torques> tau_ref_;            // N
+  std::vector<Pose> reference_;             // N + 1
   Torques last_applied_ = Torques::Zero();
   double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
   Eigen::VectorXd u_, u_trial_, u_best_, gradient_, delta_;

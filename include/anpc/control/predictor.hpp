@@ -47,6 +47,19 @@ class Predictor {
                                 const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
                                 Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
                                 Eigen::MatrixXd* d_next_d_tau) const noexcept = 0;
+
+  /// The adjoint of one step (a vector-Jacobian product), for the optimiser's exact gradient by
+  /// a backward pass over the horizon: given weights w_next (n) on z_next = F(z, tau), writes
+  /// w_state = (dF/dz)^T w_next (n) and w_tau = (dF/dtau)^T w_next, without forming dF/dz.
+  /// Returns false if the predictor has no adjoint (this default); the controller then uses
+  /// the forward sensitivities instead. `w_state` must not alias `w_next`. Allocation-free,
+  /// exception-free.
+  virtual bool step_adjoint(const Eigen::Ref<const Eigen::VectorXd>& /*z*/, const Torques& /*tau*/,
+                            const Eigen::Ref<const Eigen::VectorXd>& /*w_next*/,
+                            Eigen::Ref<Eigen::VectorXd> /*w_state*/,
+                            Torques& /*w_tau*/) const noexcept {
+    return false;
+  }
 };
 
 }  // namespace anpc::control

@@ -60,6 +60,11 @@ class PostureIdentifier final : public control::Predictor {
                         const Eigen::Ref<const Eigen::MatrixXd>& d_state_d_u,
                         Eigen::Ref<Eigen::MatrixXd> d_next_d_u,
                         Eigen::MatrixXd* d_next_d_tau) const noexcept override;
+  /// The transpose of step_sensitivity's chain, layer by layer (about 3 x 135 multiply-adds for
+  /// the default network, one direction's worth of work, and one forward step).
+  bool step_adjoint(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
+                    const Eigen::Ref<const Eigen::VectorXd>& w_next,
+                    Eigen::Ref<Eigen::VectorXd> w_state, Torques& w_tau) const noexcept override;
 
   // ---- Layout of z -------------------------------------------------------------------------
   /// First index of o(k-1), of tau(k-1) (increment form; -1 in the paper form) and of ctx(k).
