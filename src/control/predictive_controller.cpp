@@ -291,6 +291,11 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     }
     delta_ = -gradient_;
     llt_.solveInPlace(delta_);
+    // The last iteration needs no derivatives at its trial: the one the bound allows, or one
+    // whose full step the Gauss-Newton model, J ~ J(u) + g^T d + 1/2 d^T H d, says lowers J by
+    // less than the tolerance (1/2 g^T H^-1 g, with the damped H).
+    const bool last = iterations + 1 == settings_.max_iterations ||
+                      -0.5 * gradient_.dot(delta_) < settings_.tolerance * cost;
     bool accepted = false;
     double trial_cost = cost;
     double alpha = 1.0;
@@ -303,7 +308,7 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
       project(u_trial_);
       // Without reuse the full step is nearly always taken: predict it with the derivatives the
       // next iteration needs, instead of predicting it again once accepted.
-      const bool full = search == 0 && !settings_.reuse_hessian;
+      const bool full = search == 0 && !settings_.reuse_hessian && !last;
       trial_cost = predict(u_trial_, full ? Derivatives::Full : Derivatives::None);
       prediction_at_u = derivatives_at_u = false;
       if (std::isfinite(trial_cost) && trial_cost < cost) {
@@ -328,10 +333,10 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     u_ = u_trial_;
     cost = trial_cost;
     prediction_at_u = true;
-    derivatives_at_u = !settings_.reuse_hessian && search == 0;
+    derivatives_at_u = !settings_.reuse_hessian && search == 0 && !last;
     hessian_current = false;
     ++diagnostics_.accepted_iterations;
-    if (decrease < settings_.tolerance) {
+    if (last || decrease < settings_.tolerance) {
       ++iterations;
       break;
     }
