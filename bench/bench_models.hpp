@@ -4,6 +4,7 @@
 // process, and the controller settings of `anpc track` (apps/cli/controller_spec.cpp
 // default_controller_spec, restated here because the benchmarks link the library only).
 
+#include "anpc/control/neural_feedforward.hpp"
 #include "anpc/control/predictive_controller.hpp"
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/identifier.hpp"
@@ -21,6 +22,13 @@ inline const ident::IdentifierModel& trained_identifier() {
     const ident::IdentificationData validation = ident::generate_data(data);
     return ident::train(training, validation, ident::TrainingSettings{}).model;
   }();
+  return model;
+}
+
+/// The feedforward MLP `anpc track` trains through that identifier (the default training).
+inline const control::FeedforwardModel& trained_feedforward() {
+  static const control::FeedforwardModel model =
+      control::train_feedforward(ident::PostureIdentifier(trained_identifier())).model;
   return model;
 }
 

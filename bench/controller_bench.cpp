@@ -1,6 +1,6 @@
 // Benchmarks of the predictive controller with the settings of `anpc track` (N + 2 tail samples,
-// Gauss-Newton, 20 iterations at most, the adapting neural identifier, the model-inverse
-// feedforward):
+// Gauss-Newton, 20 iterations at most, the neural feedforward) and, in the step benchmarks, the
+// identifier adapting online (see Setup):
 //   BM_HorizonGradient/N        one prediction over the horizon with its Jacobian, and the exact
 //                               gradient (what one iteration of the optimisers pays at least);
 //   BM_ControllerStep/<opt>/N   the whole step (observe and adapt, feedforward, optimisation), in
@@ -24,30 +24,54 @@ using control::Optimizer;
 
 enum class PredictorKind { Neural, Nominal };
 
-std::unique_ptr<control::Predictor> make_predictor(PredictorKind kind, double ts_s) {
-  if (kind == PredictorKind::Nominal) {
+// What a benchmark's controller is made of. The default is the whole step of issue 6: the
+// neural feedforward (the paper's MLP, `anpc track`'s default) and the identifier adapting online.
+struct Setup {
+  Optimizer optimizer = Optimizer::GaussNewton;
+  PredictorKind predictor = PredictorKind::Neural;
+  bool adapt = true;               ///< the identifier's online RLS
+  bool neural_feedforward = true;  ///< else the model inverse (cost about nil)
+  bool reuse_hessian = false;
+  double paper_learning_rate = 1.0;
+};
+
+std::unique_ptr<control::Predictor> make_predictor(const Setup& setup, double ts_s) {
+  if (setup.predictor == PredictorKind::Nominal) {
     return std::make_unique<control::NominalPredictor>(
         control::NominalPredictor::Settings{plant::Parameters{}, ts_s, 2});
   }
   ident::AdaptationSettings adaptation;
-  adaptation.enabled = true;
+  adaptation.enabled = setup.adapt;
   return std::make_unique<ident::PostureIdentifier>(bench::trained_identifier(), adaptation);
+}
+
+std::unique_ptr<control::Feedforward> make_feedforward(const Setup& setup, double ts_s) {
+  if (setup.neural_feedforward) {
+    return std::make_unique<control::NeuralFeedforward>(bench::trained_feedforward(), nullptr);
+  }
+  return std::make_unique<control::ModelInverseFeedforward>(plant::Parameters{}, ts_s);
 }
 
 // The closed loop of the paper's lemniscate, one sample at a time; laps of 50 s repeat.
 class Loop {
  public:
-  Loop(int horizon, Optimizer optimizer, PredictorKind predictor, bool reuse_hessian = false)
+  Loop(int horizon, const Setup& setup)
       : scenario_(sim::paper_lemniscate()),
-        predictor_(make_predictor(predictor, scenario_.sample_time_s)),
-        pristine_(make_predictor(predictor, scenario_.sample_time_s)),
-        feedforward_(plant::Parameters{}, scenario_.sample_time_s),
-        controller_(bench::track_settings(horizon, optimizer, reuse_hessian), *predictor_,
-                    feedforward_),
+        predictor_(make_predictor(setup, scenario_.sample_time_s)),
+        pristine_(make_predictor(setup, scenario_.sample_time_s)),
+        feedforward_(make_feedforward(setup, scenario_.sample_time_s)),
+        controller_(settings(horizon, setup), *predictor_, *feedforward_),
         robot_(scenario_.robot),
         window_(static_cast<std::size_t>(controller_.horizon()) + 1) {
     input_.reference = window_;
     restart();
+  }
+
+  static control::PredictiveSettings settings(int horizon, const Setup& setup) {
+    control::PredictiveSettings s =
+        bench::track_settings(horizon, setup.optimizer, setup.reuse_hessian);
+    s.paper_learning_rate = setup.paper_learning_rate;
+    return s;
   }
 
   /// One sample of the loop.
@@ -87,7 +111,7 @@ class Loop {
 
   sim::Scenario scenario_;
   std::unique_ptr<control::Predictor> predictor_, pristine_;
-  control::ModelInverseFeedforward feedforward_;
+  std::unique_ptr<control::Feedforward> feedforward_;
   control::PredictiveController controller_;
   plant::Robot robot_;
   trajectory::Lemniscate reference_;
@@ -101,7 +125,7 @@ class Loop {
 // with u the corrections the controller starts from there.
 template <typename Body>
 void at_closed_loop_state(benchmark::State& state, Body body) {
-  Loop loop(static_cast<int>(state.range(0)), Optimizer::GaussNewton, PredictorKind::Neural);
+  Loop loop(static_cast<int>(state.range(0)), Setup{});
   for (int k = 0; k < 20; ++k) loop.sample();
   control::PredictiveController& c = loop.controller();
   c.prepare(loop.input());
@@ -144,11 +168,11 @@ void BM_HorizonPrediction(benchmark::State& state) {
 BENCHMARK(BM_HorizonPrediction)->Arg(1)->Arg(5)->Arg(10);
 
 // The whole control step, replaying the inputs of the first closed-loop lap (recorded with the
-// same controller, so the step sees what it sees in the loop) without the plant, so that the CPU
-// time is the step's alone. At each lap the identifier is put back as trained (a copy, about 1%
-// of a lap), so every lap is the recorded one. Counter optimiser_iterations: per step.
-void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKind predictor,
-                       bool reuse_hessian = false) {
+// same controller but Gauss-Newton, so the step sees what it sees in the loop) without the plant,
+// so that the CPU time is the step's alone. At each lap the identifier is put back as trained (a
+// copy, about 1% of a lap), so every lap is the recorded one. Counter optimiser_iterations: per
+// step.
+void BM_ControllerStep(benchmark::State& state, const Setup& setup) {
   const int horizon = static_cast<int>(state.range(0));
   struct Sample {
     control::ControlInput input;
@@ -156,7 +180,11 @@ void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKi
   };
   std::vector<Sample> lap(101);
   {
-    Loop loop(horizon, optimizer, predictor, reuse_hessian);
+    // Recorded with Gauss-Newton (the other optimisers lose the robot in closed loop with these
+    // weights), so that every optimiser is timed on the same, sane inputs.
+    Setup recording = setup;
+    recording.optimizer = Optimizer::GaussNewton;
+    Loop loop(horizon, recording);
     for (Sample& s : lap) {
       const Torques applied = loop.input().last_applied;
       loop.sample();
@@ -166,7 +194,7 @@ void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKi
       s.window.assign(loop.input().reference.begin(), loop.input().reference.end());
     }
   }
-  Loop loop(horizon, optimizer, predictor, reuse_hessian);
+  Loop loop(horizon, setup);
   control::PredictiveController& c = loop.controller();
   control::ControlOutput output;
   double iterations = 0.0;
@@ -183,40 +211,45 @@ void BM_ControllerStep(benchmark::State& state, Optimizer optimizer, PredictorKi
   state.counters["optimiser_iterations"] =
       benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton, Optimizer::GaussNewton, PredictorKind::Neural)
-    ->Arg(1)
-    ->Arg(5)
-    ->Arg(10);
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton, Setup{})->Arg(1)->Arg(5)->Arg(10);
 // Gauss-Newton with the first iteration's J^T J and adjoint gradients (reuse_hessian = true).
-BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_reuse, Optimizer::GaussNewton,
-                  PredictorKind::Neural, true)
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_reuse, Setup{.reuse_hessian = true})
     ->Arg(1)
     ->Arg(5)
     ->Arg(10);
-BENCHMARK_CAPTURE(BM_ControllerStep, gradient, Optimizer::Gradient, PredictorKind::Neural)
+BENCHMARK_CAPTURE(BM_ControllerStep, gradient, Setup{.optimizer = Optimizer::Gradient})
     ->Arg(1)
     ->Arg(5)
     ->Arg(10);
-BENCHMARK_CAPTURE(BM_ControllerStep, paper, Optimizer::Paper, PredictorKind::Neural)
+// The paper's optimiser at a rate at which its 20 fixed steps stay finite on this lap.
+BENCHMARK_CAPTURE(BM_ControllerStep, paper,
+                  Setup{.optimizer = Optimizer::Paper, .paper_learning_rate = 1e-4})
     ->Arg(1)
     ->Arg(5)
     ->Arg(10);
-BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal, Optimizer::GaussNewton,
-                  PredictorKind::Nominal)
+// What the parts cost: without the identifier's adaptation (`anpc track`'s default), with the
+// model-inverse feedforward instead of the MLP, and with the physics as the predictor.
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_adapt, Setup{.adapt = false})->Arg(5);
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_model_inverse, Setup{.neural_feedforward = false})
+    ->Arg(5);
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal,
+                  Setup{.predictor = PredictorKind::Nominal})
     ->Arg(5);
 
-// The paper's 50 s lemniscate (101 samples) with the default controller, plant, disturbance and
-// sensor included; a fresh (unadapted) identifier each run, made outside the timing.
+// The paper's 50 s lemniscate (101 samples) with `anpc track`'s default controller (neural
+// feedforward, no online adaptation), plant, disturbance and sensor included; a fresh
+// identifier and feedforward each run, made outside the timing.
 void BM_ClosedLoopLemniscate(benchmark::State& state, PredictorKind predictor) {
   const sim::Scenario scenario = sim::paper_lemniscate();
   const auto reference = sim::make_trajectory(scenario.trajectory);
   const sim::ClosedLoopSettings settings = sim::closed_loop_settings(scenario, *reference);
-  control::ModelInverseFeedforward feedforward(plant::Parameters{}, scenario.sample_time_s);
+  const Setup setup{.predictor = predictor, .adapt = false};
   for (auto _ : state) {
     state.PauseTiming();
-    auto model = make_predictor(predictor, scenario.sample_time_s);
+    auto model = make_predictor(setup, scenario.sample_time_s);
+    auto feedforward = make_feedforward(setup, scenario.sample_time_s);
     control::PredictiveController controller(bench::track_settings(5, Optimizer::GaussNewton),
-                                             *model, feedforward);
+                                             *model, *feedforward);
     state.ResumeTiming();
     const sim::RunResult run = sim::run_closed_loop(settings, *reference, controller);
     benchmark::DoNotOptimize(run.metrics.mse.data());

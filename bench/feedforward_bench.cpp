@@ -16,13 +16,8 @@ namespace {
 
 using namespace anpc;
 
+using bench::trained_feedforward;
 using bench::trained_identifier;
-
-const control::FeedforwardModel& trained_feedforward() {
-  static const control::FeedforwardModel model =
-      control::train_feedforward(ident::PostureIdentifier(trained_identifier())).model;
-  return model;
-}
 
 // The default training: 40 references x 60 samples, 400 epochs of back-propagation through the
 // identifier and time.
