@@ -29,15 +29,9 @@ void feedforward_input(FeedforwardInputs form, const Pose& previous, const Pose&
                        const Torques& previous_tau, Eigen::Ref<Eigen::VectorXd> x) noexcept {
   constexpr auto arc = ident::IncrementCoordinates::Arc;
   if (form == FeedforwardInputs::Increment) {
-    // Differences of consecutive increments, not the increments: the torques are about
-    // proportional to them (accelerations), and a network would otherwise have to form small
-    // differences of large inputs.
-    const Eigen::Vector3d desired = ident::encode_increment(arc, present, desired_next);
-    const Eigen::Vector3d after = ident::encode_increment(arc, desired_next, desired_after);
-    x.segment<3>(0) = desired;
-    x.segment<3>(3) = desired - ident::encode_increment(arc, previous, present);
-    x[6] = after.x() - desired.x();
-    x[7] = after.z() - desired.z();
+    increment_feedforward_input(ident::encode_increment(arc, previous, present),
+                                ident::encode_increment(arc, present, desired_next),
+                                ident::encode_increment(arc, desired_next, desired_after), x);
     return;
   }
   // The paper's absolute poses; the headings wrapped so that laps do not leave the range.
@@ -46,6 +40,18 @@ void feedforward_input(FeedforwardInputs form, const Pose& previous, const Pose&
   x[2] = wrap_angle(x[2]);
   x[5] = wrap_angle(x[5]);
   x.segment<2>(kFeedforwardPreviousTorque) = previous_tau;
+}
+
+void increment_feedforward_input(const Eigen::Vector3d& before, const Eigen::Vector3d& desired,
+                                 const Eigen::Vector3d& after,
+                                 Eigen::Ref<Eigen::VectorXd> x) noexcept {
+  // Differences of consecutive increments, not the increments: the torques are about
+  // proportional to them (accelerations), and a network would otherwise have to form small
+  // differences of large inputs.
+  x.segment<3>(0) = desired;
+  x.segment<3>(3) = desired - before;
+  x[6] = after.x() - desired.x();
+  x[7] = after.z() - desired.z();
 }
 
 void FeedforwardModel::validate() const {
@@ -169,7 +175,22 @@ void NeuralFeedforward::reference_torques(const ControlInput& input,
       continue;
     }
     // Later samples: the robot presumed on the reference, driven by the previous tau_ref.
-    feedforward_input(form, ref[n - 1], ref[n], ref[n + 1], ref[n + 2], out[n - 1], x_raw_);
+    if (form == FeedforwardInputs::Increment) {
+      // The increments of the window, each encoded once: sample n's before and desired are
+      // sample n - 1's desired and after.
+      constexpr auto arc = ident::IncrementCoordinates::Arc;
+      if (n == 1) {
+        before_ = ident::encode_increment(arc, ref[0], ref[1]);
+        desired_ = ident::encode_increment(arc, ref[1], ref[2]);
+      } else {
+        before_ = desired_;
+        desired_ = after_;
+      }
+      after_ = ident::encode_increment(arc, ref[n + 1], ref[n + 2]);
+      increment_feedforward_input(before_, desired_, after_, x_raw_);
+    } else {
+      feedforward_input(form, ref[n - 1], ref[n], ref[n + 1], ref[n + 2], out[n - 1], x_raw_);
+    }
     evaluate(out[n]);
   }
 }

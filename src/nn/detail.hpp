@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "anpc/nn/activation.hpp"
+
 namespace anpc::nn::detail {
 
 /// SplitMix64: a tiny seeded generator whose draws are the same on every platform and standard
@@ -48,6 +50,32 @@ void add_scaled_product(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<S
       for (Eigen::Index k = 0; k < a.rows(); ++k) out.coeffRef(k, i) += c * a.coeff(k, j);
     }
   }
+}
+
+/// The forward pass of both networks with every size known at compile time, so that the products
+/// unroll into SIMD code (the dynamic forms spend most of their time on loop set-up at the
+/// networks' sizes): h = f(V g + VC c + Vb) (eqs. 65, 67; no VC term when `vc` is null),
+/// o = W h + Wb + D g (eq. 11; no D term when `d` is null). Column-major blocks, as the layouts
+/// store them.
+template <int NI, int NH, int NO>
+void forward_fixed(const double* v, const double* vc, const double* vb, const double* w,
+                   const double* wb, const double* d, const double* input, const double* context,
+                   double* hidden, double* output) noexcept {
+  using Hidden = Eigen::Matrix<double, NH, 1>;
+  using Output = Eigen::Matrix<double, NO, 1>;
+  const Eigen::Map<const Eigen::Matrix<double, NI, 1>> g(input);
+  Eigen::Map<Hidden> h(hidden);
+  Eigen::Map<Output> o(output);
+  h.noalias() = Eigen::Map<const Eigen::Matrix<double, NH, NI>>(v) * g;
+  if (vc != nullptr) {
+    h.noalias() +=
+        Eigen::Map<const Eigen::Matrix<double, NH, NH>>(vc) * Eigen::Map<const Hidden>(context);
+  }
+  h += Eigen::Map<const Hidden>(vb);
+  h = bipolar_sigmoid(h.array()).matrix();
+  o.noalias() = Eigen::Map<const Eigen::Matrix<double, NO, NH>>(w) * h;
+  o += Eigen::Map<const Output>(wb);
+  if (d != nullptr) o.noalias() += Eigen::Map<const Eigen::Matrix<double, NO, NI>>(d) * g;
 }
 
 }  // namespace anpc::nn::detail

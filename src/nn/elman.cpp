@@ -101,44 +101,21 @@ ElmanState ElmanNetwork::make_state() const {
   return {Eigen::VectorXd::Zero(hidden()), Eigen::VectorXd::Zero(hidden())};
 }
 
-namespace {
-
-// Eqs. 65, 67, 11 with every size known at compile time (the default 7-6-3 and the paper's
-// 5-6-3 networks), so that the products unroll into SIMD code: the dynamic form below spends
-// most of its time on loop set-up at these sizes.
-template <int NI, int NH, int NO>
-void forward_step_fixed(const ElmanLayout& layout, const double* flat, bool direct,
-                        const double* input, const double* context, double* hidden_out,
-                        double* output_out) noexcept {
-  using Input = Eigen::Matrix<double, NI, 1>;
-  using Hidden = Eigen::Matrix<double, NH, 1>;
-  using Output = Eigen::Matrix<double, NO, 1>;
-  const Eigen::Map<const Input> g(input);
-  const Eigen::Map<const Hidden> c(context);
-  Eigen::Map<Hidden> h(hidden_out);
-  Eigen::Map<Output> o(output_out);
-  h.noalias() = Eigen::Map<const Eigen::Matrix<double, NH, NI>>(flat + layout.vh) * g;
-  h.noalias() += Eigen::Map<const Eigen::Matrix<double, NH, NH>>(flat + layout.vc) * c;
-  h += Eigen::Map<const Hidden>(flat + layout.vb);
-  h = bipolar_sigmoid(h.array()).matrix();
-  o.noalias() = Eigen::Map<const Eigen::Matrix<double, NO, NH>>(flat + layout.w) * h;
-  o += Eigen::Map<const Output>(flat + layout.wb);
-  if (direct) o.noalias() += Eigen::Map<const Eigen::Matrix<double, NO, NI>>(flat + layout.d) * g;
-}
-
-}  // namespace
-
 // Eqs. 65, 67, 11.
 void ElmanNetwork::forward_step(const Eigen::Ref<const Eigen::VectorXd>& input,
                                 const Eigen::Ref<const Eigen::VectorXd>& context,
                                 Eigen::Ref<Eigen::VectorXd> hidden,
                                 Eigen::Ref<Eigen::VectorXd> output) const noexcept {
   const bool direct = topology_.direct_input_output;
+  // Fixed sizes for the default 7-6-3 network and the paper's 5-6-3.
   if (layout_.hidden == 6 && layout_.outputs == 3 && (layout_.inputs == 7 || layout_.inputs == 5)) {
-    (layout_.inputs == 7 ? forward_step_fixed<7, 6, 3>
-                         : forward_step_fixed<5, 6, 3>)(layout_, data(), direct, input.data(),
-                                                        context.data(), hidden.data(),
-                                                        output.data());
+    const double* p = data();
+    (layout_.inputs == 7
+         ? detail::forward_fixed<7, 6, 3>
+         : detail::forward_fixed<5, 6, 3>)(p + layout_.vh, p + layout_.vc, p + layout_.vb,
+                                           p + layout_.w, p + layout_.wb,
+                                           direct ? p + layout_.d : nullptr, input.data(),
+                                           context.data(), hidden.data(), output.data());
     return;
   }
   // Coefficient-based products: for these small sizes they beat the blocked kernels.

@@ -53,6 +53,15 @@ void Mlp::set_parameters(const Eigen::Ref<const Eigen::VectorXd>& parameters) {
 void Mlp::forward(const Eigen::Ref<const Eigen::VectorXd>& input,
                   Eigen::Ref<Eigen::VectorXd> hidden,
                   Eigen::Ref<Eigen::VectorXd> output) const noexcept {
+  // Fixed sizes for the paper's 8-11-2 controller.
+  if (layout_.inputs == 8 && layout_.hidden == 11 && layout_.outputs == 2) {
+    const double* p = data();
+    detail::forward_fixed<8, 11, 2>(p + layout_.v, nullptr, p + layout_.vb, p + layout_.w,
+                                    p + layout_.wb,
+                                    topology_.direct_input_output ? p + layout_.d : nullptr,
+                                    input.data(), nullptr, hidden.data(), output.data());
+    return;
+  }
   // Coefficient-based products: for these small sizes they beat the blocked kernels.
   hidden.noalias() = V().lazyProduct(input) + Vb();
   hidden = bipolar_sigmoid(hidden.array()).matrix();

@@ -354,6 +354,25 @@ TEST_F(RealTime, FillsEverySampleAndHoldsPastTheWindow) {
   EXPECT_EQ(out, again);
 }
 
+// The window's later samples reuse the increments the sample before encoded: each must be the
+// network's answer to feedforward_input of its own four poses, to the last bit.
+TEST_F(RealTime, LaterSamplesAreTheirOwnInputsForwardPass) {
+  NeuralFeedforward ff(model_, nullptr);
+  ff.reset(window_[0]);
+  std::vector<Torques> out(8);
+  ff.reference_torques(input(), out);
+  const auto& sc = model_.scaling;
+  Eigen::VectorXd x(control::kFeedforwardInputs), hidden(model_.network.hidden()), o(2);
+  for (std::size_t n = 1; n < out.size(); ++n) {
+    control::feedforward_input(model_.inputs, window_[n - 1], window_[n], window_[n + 1],
+                               window_[n + 2], out[n - 1], x);
+    x = (x - sc.input_offset).cwiseQuotient(sc.input_scale);
+    model_.network.forward(x, hidden, o);
+    const Torques expected = sc.output_offset + sc.output_scale.cwiseProduct(o.head<2>());
+    EXPECT_EQ(out[n], expected) << n;
+  }
+}
+
 TEST_F(RealTime, NonFiniteInputsGiveFiniteTorques) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const auto present : {control::PresentState::Reference, control::PresentState::Measured}) {

@@ -53,6 +53,29 @@ TEST(ElmanNetwork, ForwardStepMatchesHandComputation) {
   EXPECT_NEAR(output[0], -0.4554237186554401, 1e-15);
 }
 
+// The sizes with a fixed-size forward step (the default 7-6-3, the paper's 5-6-3) and one
+// without (4-5-3), with and without D, against eqs. 65, 67, 11 written out.
+TEST(ElmanNetwork, ForwardStepIsTheEquationsAtEverySize) {
+  for (const Eigen::Index inputs : {7, 5, 4})
+    for (const bool direct : {false, true}) {
+      SCOPED_TRACE(::testing::Message()
+                   << inputs << "-" << (inputs == 4 ? 5 : 6) << "-3" << (direct ? " with D" : ""));
+      const Eigen::Index hidden_units = inputs == 4 ? 5 : 6;
+      ElmanNetwork net({inputs, hidden_units, 3, direct}, 11);
+      net.set_parameters(random_vector(net.parameter_count(), 12, 0.8));
+      const VectorXd input = random_vector(inputs, 13, 1.0);
+      const VectorXd context = random_vector(hidden_units, 14, 1.0);
+      VectorXd hidden(hidden_units), output(3);
+      net.forward_step(input, context, hidden, output);
+      const VectorXd net_input = net.VH() * input + net.VC() * context + net.Vb();
+      const VectorXd h = (0.5 * net_input.array()).tanh().matrix();
+      VectorXd o = net.W() * h + net.Wb();
+      if (direct) o += net.D() * input;
+      EXPECT_MATRIX_NEAR(hidden, h, 1e-15);
+      EXPECT_MATRIX_NEAR(output, o, 1e-14);
+    }
+}
+
 TEST(ElmanNetwork, ContextUpdateIsEquation12) {
   const ElmanNetwork net = tiny_network();
   ElmanState state = net.make_state();

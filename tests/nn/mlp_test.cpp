@@ -43,6 +43,25 @@ TEST(Mlp, ForwardMatchesHandComputation) {
   EXPECT_NEAR(output[0], -0.5881620342917959 + 0.7 * 1.0 - 0.4 * 0.5, 1e-15);
 }
 
+// The paper's 8-11-2 (a fixed-size forward pass) and 8-10-2 (the dynamic one), with and without
+// D, against eqs. 65, 67, 11 written out.
+TEST(Mlp, ForwardIsTheEquationsAtEverySize) {
+  for (const Eigen::Index hidden_units : {11, 10})
+    for (const bool direct : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << "8-" << hidden_units << "-2" << (direct ? " D" : ""));
+      Mlp mlp({8, hidden_units, 2, direct}, 3);
+      mlp.set_parameters(anpc_test::random_vector(mlp.parameter_count(), 4, 0.8));
+      const VectorXd input = anpc_test::random_vector(8, 5, 1.0);
+      VectorXd hidden(hidden_units), output(2);
+      mlp.forward(input, hidden, output);
+      const VectorXd h = (0.5 * (mlp.V() * input + mlp.Vb()).array()).tanh().matrix();
+      VectorXd o = mlp.W() * h + mlp.Wb();
+      if (direct) o += mlp.D() * input;
+      EXPECT_MATRIX_NEAR(hidden, h, 1e-15);
+      EXPECT_MATRIX_NEAR(output, o, 1e-14);
+    }
+}
+
 TEST(Mlp, DefaultIsThePapers8x11x2AndSeeded) {
   const Mlp a, b, c({}, 2);
   EXPECT_EQ(a.inputs(), 8);

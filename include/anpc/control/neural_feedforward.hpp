@@ -62,6 +62,12 @@ inline constexpr Eigen::Index kFeedforwardPreviousTorque = 6;
 void feedforward_input(FeedforwardInputs form, const Pose& previous, const Pose& present,
                        const Pose& desired_next, const Pose& desired_after,
                        const Torques& previous_tau, Eigen::Ref<Eigen::VectorXd> x) noexcept;
+/// The increment form's x(k) from the three increments it is made of: p(k-1) -> p(k) (before),
+/// p(k) -> q_r(k+1) (desired) and q_r(k+1) -> q_r(k+2) (after), each ident::encode_increment's
+/// in arc coordinates. Along a reference window consecutive samples share two of them.
+void increment_feedforward_input(const Eigen::Vector3d& before, const Eigen::Vector3d& desired,
+                                 const Eigen::Vector3d& after,
+                                 Eigen::Ref<Eigen::VectorXd> x) noexcept;
 
 /// Affine scaling, part of the trained model: scaled = (raw - offset) / scale for the inputs,
 /// tau = offset + scale * output for the outputs.
@@ -149,6 +155,9 @@ class NeuralFeedforward final : public Feedforward {
 
   // Workspace.
   Eigen::VectorXd x_raw_, x_, hidden_, output_, d_input_, gradient_;
+  // The reference window's increments of the sample being evaluated (increment form).
+  Eigen::Vector3d before_ = Eigen::Vector3d::Zero(), desired_ = Eigen::Vector3d::Zero(),
+                  after_ = Eigen::Vector3d::Zero();
   Eigen::MatrixXd d_tau_d_weights_;  // 2 x parameters
   Eigen::VectorXd z_, z_next_;
   Eigen::MatrixXd d_next_d_tau_;  // nz x 2
