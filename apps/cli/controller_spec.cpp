@@ -81,6 +81,7 @@ void ControllerSpec::read(const io::YamlReader& r) {
                 "apply",
                 "time_budget_us",
                 "warm_start",
+                "reuse_hessian",
                 "adapt",
                 "adapt_feedforward",
                 "kanayama",
@@ -121,6 +122,7 @@ void ControllerSpec::read(const io::YamlReader& r) {
       {std::pair{"first", control::ApplyRule::First}, std::pair{"last", control::ApplyRule::Last}});
   anpc.time_budget_us = r.number_or("time_budget_us", anpc.time_budget_us, 0.0, 1e9);
   anpc.warm_start = r.boolean("warm_start").value_or(anpc.warm_start);
+  anpc.reuse_hessian = r.boolean("reuse_hessian").value_or(anpc.reuse_hessian);
   if (r.has("kanayama")) {
     const io::YamlReader k = r.child("kanayama");
     k.allow_only({"k_x_per_s", "k_y_per_m2", "k_theta_per_m", "velocity_loop_gain"});
