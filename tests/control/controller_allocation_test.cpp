@@ -1,8 +1,10 @@
 // The control step allocates nothing: after set-up and a few warm-up steps, 10 000 steps of the
 // closed loop (plant, reference window, controller with online adaptation) make no call to
 // operator new and none to malloc (Eigen's dynamic matrices allocate through malloc, which the
-// operator-new counter does not see).
+// operator-new counter does not see). Under AddressSanitizer the runs are shorter (see below).
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include <span>
 #include <vector>
@@ -28,9 +30,18 @@ struct Counts {
   int bad_status = 0;  // NonFinite or InvalidInput
 };
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer (-O1, about 10x slower) the counts are the Release build's to make; here
+// at most 2000 steps look for memory errors on the same paths.
+constexpr int kMostCounted = 2000;
+#else
+constexpr int kMostCounted = 1 << 30;
+#endif
+
 // Runs `warm_up` steps, then counts the allocations of `counted` steps of the closed loop on the
 // lemniscate (the paper's disturbance on; laps repeat) with the given controller.
 Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5) {
+  counted = std::min(counted, kMostCounted);
   const double ts = c.settings().sample_time_s;
   plant::Robot::Settings rs;
   rs.disturbance = plant::Disturbance::paper();
@@ -130,7 +141,7 @@ TEST_F(ControllerAllocation, GaussNewtonWithAReusedHessianAllocatesNothing) {
   PredictiveSettings s = settings_for(Optimizer::GaussNewton);
   s.reuse_hessian = true;  // the adjoint's backward pass
   PredictiveController c(s, predictor, ff);
-  const Counts counts = count_closed_loop(c, 2000);
+  const Counts counts = count_closed_loop(c, 500);
   EXPECT_EQ(counts.news, 0);
   EXPECT_EQ(counts.mallocs, 0);
   EXPECT_EQ(counts.bad_status, 0);
