@@ -180,8 +180,9 @@ void BM_ControllerStep(benchmark::State& state, const Setup& setup) {
   };
   std::vector<Sample> lap(101);
   {
-    // Recorded with Gauss-Newton (the other optimisers lose the robot in closed loop with these
-    // weights), so that every optimiser is timed on the same, sane inputs.
+    // Recorded with Gauss-Newton (in closed loop with these weights gradient descent tracks to
+    // tens of centimetres and the paper's optimiser loses the robot, docs/control.md), so that
+    // every optimiser is timed on the same, sane inputs.
     Setup recording = setup;
     recording.optimizer = Optimizer::GaussNewton;
     Loop loop(horizon, recording);
