@@ -33,8 +33,7 @@ inline const control::FeedforwardModel& trained_feedforward() {
 }
 
 /// default_controller_spec() with the paper lemniscate's sampling time and limits.
-inline control::PredictiveSettings track_settings(int horizon, control::Optimizer optimizer,
-                                                  bool reuse_hessian = false) {
+inline control::PredictiveSettings track_settings(int horizon, control::Optimizer optimizer) {
   const sim::Scenario scenario = sim::paper_lemniscate();
   control::PredictiveSettings s;
   s.horizon = horizon;
@@ -45,7 +44,6 @@ inline control::PredictiveSettings track_settings(int horizon, control::Optimize
   s.r_rate = 1.0;
   s.optimizer = optimizer;
   s.max_iterations = 20;
-  s.reuse_hessian = reuse_hessian;
   s.sample_time_s = scenario.sample_time_s;
   s.limits = scenario.robot.limits;
   return s;

@@ -68,8 +68,8 @@ class Loop {
   }
 
   static control::PredictiveSettings settings(int horizon, const Setup& setup) {
-    control::PredictiveSettings s =
-        bench::track_settings(horizon, setup.optimizer, setup.reuse_hessian);
+    control::PredictiveSettings s = bench::track_settings(horizon, setup.optimizer);
+    s.reuse_hessian = setup.reuse_hessian;
     s.paper_learning_rate = setup.paper_learning_rate;
     return s;
   }

@@ -147,6 +147,8 @@ void NeuralFeedforward::reference_torques(const ControlInput& input,
   const auto& ref = input.reference;
   const bool measured = settings_.present == PresentState::Measured;
   const auto form = model_.inputs;
+  // The increments of the window around the sample being evaluated (increment form).
+  Eigen::Vector3d before = Eigen::Vector3d::Zero(), desired = before, after = before;
   for (std::size_t n = 0; n < out.size(); ++n) {
     if (n + 2 >= ref.size()) {  // the window is too short: hold
       out[n] = n > 0 ? out[n - 1] : Torques::Zero();
@@ -180,14 +182,14 @@ void NeuralFeedforward::reference_torques(const ControlInput& input,
       // sample n - 1's desired and after.
       constexpr auto arc = ident::IncrementCoordinates::Arc;
       if (n == 1) {
-        before_ = ident::encode_increment(arc, ref[0], ref[1]);
-        desired_ = ident::encode_increment(arc, ref[1], ref[2]);
+        before = ident::encode_increment(arc, ref[0], ref[1]);
+        desired = ident::encode_increment(arc, ref[1], ref[2]);
       } else {
-        before_ = desired_;
-        desired_ = after_;
+        before = desired;
+        desired = after;
       }
-      after_ = ident::encode_increment(arc, ref[n + 1], ref[n + 2]);
-      increment_feedforward_input(before_, desired_, after_, x_raw_);
+      after = ident::encode_increment(arc, ref[n + 1], ref[n + 2]);
+      increment_feedforward_input(before, desired, after, x_raw_);
     } else {
       feedforward_input(form, ref[n - 1], ref[n], ref[n + 1], ref[n + 2], out[n - 1], x_raw_);
     }

@@ -90,6 +90,10 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   hessian_constant_ = jacobian_.bottomRows(2 * nu_).transpose() * jacobian_.bottomRows(2 * nu_);
   hessian_.setZero(nu_, nu_);
   llt_.compute(Eigen::MatrixXd::Identity(nu_, nu_));
+  // Whether the predictor has an adjoint (reuse_hessian needs one): asked once, at z = 0.
+  Torques unused;
+  reuse_hessian_ = settings_.reuse_hessian &&
+                   predictor_.step_adjoint(z0_, Torques::Zero(), adjoint_, adjoint_next_, unused);
 }
 
 void PredictiveController::reset(const Pose& initial_pose) {
@@ -280,7 +284,7 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
       diagnostics_.stopped_on_budget = true;
       break;
     }
-    if (!have_hessian || !settings_.reuse_hessian) {
+    if (!have_hessian || !reuse_hessian_) {
       if (!derivatives_at_u) {
         cost = predict(u_, Derivatives::Full);
         horizon_gradient(gradient_);
@@ -308,7 +312,7 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
       project(u_trial_);
       // Without reuse the full step is nearly always taken: predict it with the derivatives the
       // next iteration needs, instead of predicting it again once accepted.
-      const bool full = search == 0 && !settings_.reuse_hessian && !last;
+      const bool full = search == 0 && !reuse_hessian_ && !last;
       trial_cost = predict(u_trial_, full ? Derivatives::Full : Derivatives::None);
       prediction_at_u = derivatives_at_u = false;
       if (std::isfinite(trial_cost) && trial_cost < cost) {
@@ -333,7 +337,7 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     u_ = u_trial_;
     cost = trial_cost;
     prediction_at_u = true;
-    derivatives_at_u = !settings_.reuse_hessian && search == 0 && !last;
+    derivatives_at_u = !reuse_hessian_ && search == 0 && !last;
     hessian_current = false;
     ++diagnostics_.accepted_iterations;
     if (last || decrease < settings_.tolerance) {
@@ -342,12 +346,8 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     }
     if (derivatives_at_u) {
       horizon_gradient(gradient_);
-    } else if (settings_.reuse_hessian && !adjoint_gradient(u_, gradient_)) {
-      // No adjoint: the gradient (and J^T J) from the residual Jacobian at u_.
-      cost = predict(u_, Derivatives::Full);
-      horizon_gradient(gradient_);
-      derivatives_at_u = true;
-      have_hessian = false;
+    } else if (reuse_hessian_) {
+      (void)adjoint_gradient(u_, gradient_);  // the predictor has one (see the constructor)
     }
   }
   // The prediction left in the workspace is that of the returned corrections.

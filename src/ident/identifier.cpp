@@ -143,45 +143,30 @@ void PostureIdentifier::step(const Eigen::Ref<const Eigen::VectorXd>& z, const T
   const Pose next =
       forward(z, tau, jacobians ? &d_next_d_pose : nullptr, jacobians ? &d_next_d_output : nullptr);
 
-  if (jacobians) {
+  if (d_next_d_state) {
     net.step_jacobians(hidden_, jacobians_);
     const auto& j = jacobians_;
     // Where the fed-back slots G(2..) come from in z: o(k-1), tau(k-1) or the pose.
     const int fed_from = increment ? 3 : 0;
-    const Eigen::Index slots = net.inputs();
-    if (d_next_d_state) {
-      Eigen::MatrixXd& jx = *d_next_d_state;
-      jx.setZero();
-      d_output_d_state_.setZero();
-      for (Eigen::Index i = kFedBackInput; i < slots; ++i) {
-        const Eigen::Index col = fed_from + (i - kFedBackInput);
-        d_output_d_state_.col(col) =
-            sc.output_scale.cwiseProduct(j.d_output_d_input.col(i)) / sc.input_scale[i];
-        jx.block(co, col, nh, 1) = j.d_next_context_d_input.col(i) / sc.input_scale[i];
-      }
-      d_output_d_state_.middleCols(co, nh).noalias() =
-          sc.output_scale.asDiagonal() * j.d_output_d_context;
-      jx.block(co, co, nh, nh) = j.d_next_context_d_context;
-      jx.topRows<3>().noalias() = d_next_d_output * d_output_d_state_;
-      jx.topLeftCorner<3, 3>() += d_next_d_pose;
-      if (increment) jx.middleRows<3>(3) = d_output_d_state_;
+    Eigen::MatrixXd& jx = *d_next_d_state;
+    jx.setZero();
+    d_output_d_state_.setZero();
+    for (Eigen::Index i = kFedBackInput; i < net.inputs(); ++i) {
+      const Eigen::Index col = fed_from + (i - kFedBackInput);
+      d_output_d_state_.col(col) =
+          sc.output_scale.cwiseProduct(j.d_output_d_input.col(i)) / sc.input_scale[i];
+      jx.block(co, col, nh, 1) = j.d_next_context_d_input.col(i) / sc.input_scale[i];
     }
-    if (d_next_d_tau) {
-      Eigen::MatrixXd& ju = *d_next_d_tau;
-      ju.setZero();
-      Eigen::Matrix<double, 3, 2> d_output_d_tau;
-      for (Eigen::Index i = 0; i < 2; ++i) {
-        d_output_d_tau.col(i) =
-            sc.output_scale.cwiseProduct(j.d_output_d_input.col(i)) / sc.input_scale[i];
-        ju.block(co, i, nh, 1) = j.d_next_context_d_input.col(i) / sc.input_scale[i];
-      }
-      ju.topRows<3>().noalias() = d_next_d_output * d_output_d_tau;
-      if (increment) {
-        ju.middleRows<3>(3) = d_output_d_tau;
-        ju(6, 0) = 1.0;
-        ju(7, 1) = 1.0;
-      }
-    }
+    d_output_d_state_.middleCols(co, nh).noalias() =
+        sc.output_scale.asDiagonal() * j.d_output_d_context;
+    jx.block(co, co, nh, nh) = j.d_next_context_d_context;
+    jx.topRows<3>().noalias() = d_next_d_output * d_output_d_state_;
+    jx.topLeftCorner<3, 3>() += d_next_d_pose;
+    if (increment) jx.middleRows<3>(3) = d_output_d_state_;
+  }
+  if (d_next_d_tau) {
+    slope_ = nn::bipolar_sigmoid_derivative_from_output(hidden_.array()).matrix();
+    torque_jacobian(d_next_d_output, *d_next_d_tau);
   }
   write_next(next, tau, z_next);  // last, so that z_next may be z
 }
@@ -237,6 +222,23 @@ void tangent_columns(const TangentLayers& l, Eigen::Index fed_from, Eigen::Index
 
 }  // namespace
 
+// dF/dtau through the layers in raw units, at the point forward() left (slope_ current):
+//   dh = f'(net) .* VH_tau,  do = W dh + D_tau,  d ctx' = beta .* dh,  d pose' = dpose'/do do,
+// and in the increment form o(k) and tau(k) stored in z_next.
+void PostureIdentifier::torque_jacobian(const Eigen::Matrix3d& d_next_d_output,
+                                        Eigen::MatrixXd& ju) const noexcept {
+  const Eigen::Index nh = model_.network.hidden();
+  auto d_next_context = ju.middleRows(context_offset_, nh);
+  d_next_context = slope_.asDiagonal() * vh_tau_;  // dh
+  const Eigen::Matrix<double, 3, 2> d_output = w_out_.lazyProduct(d_next_context) + d_tau_;
+  ju.topRows<3>().noalias() = d_next_d_output * d_output;
+  if (model_.form == ModelForm::Increment) {
+    ju.middleRows<3>(3) = d_output;
+    ju.middleRows<2>(6).setIdentity();
+  }
+  d_next_context.array().colwise() *= model_.network.beta().array();
+}
+
 // The chain of one step applied to m directions dz at once (all in raw units):
 //   d net = VH_fed dG_fed + VC d ctx,  dh = f'(net) .* d net,  do = W dh + D_fed dG_fed,
 //   d ctx' = alpha .* d ctx + beta .* dh,  d pose' = dpose'/dpose d pose + dpose'/do do,
@@ -255,7 +257,6 @@ void PostureIdentifier::step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>
   Eigen::Matrix3d d_next_d_pose, d_next_d_output;
   const Pose next = forward(z, tau, &d_next_d_pose, &d_next_d_output);
   slope_ = nn::bipolar_sigmoid_derivative_from_output(hidden_.array()).matrix();
-  const auto slope = slope_.array();
   const TangentLayers layers{vh_fed_,     net.VC(),   w_out_,        d_fed_,         slope_,
                              net.alpha(), net.beta(), d_next_d_pose, d_next_d_output};
   // Fixed sizes for the default topology (7-6-3 increment form) and the paper's (5-6-3).
@@ -267,18 +268,7 @@ void PostureIdentifier::step_sensitivity(const Eigen::Ref<const Eigen::VectorXd>
     tangent_columns<Eigen::Dynamic, Eigen::Dynamic>(layers, fed_from, co, increment, d_state_d_u,
                                                     d_next_d_u, hidden_work_);
   }
-  if (d_next_d_tau) {
-    Eigen::MatrixXd& ju = *d_next_d_tau;
-    auto d_next_context = ju.middleRows(co, nh);
-    d_next_context = slope.matrix().asDiagonal() * vh_tau_;  // dh
-    const Eigen::Matrix<double, 3, 2> d_output = w_out_.lazyProduct(d_next_context) + d_tau_;
-    ju.topRows<3>().noalias() = d_next_d_output * d_output;
-    if (increment) {
-      ju.middleRows<3>(3) = d_output;
-      ju.middleRows<2>(6).setIdentity();
-    }
-    d_next_context.array().colwise() *= net.beta().array();
-  }
+  if (d_next_d_tau) torque_jacobian(d_next_d_output, *d_next_d_tau);
   write_next(next, tau, z_next);
 }
 

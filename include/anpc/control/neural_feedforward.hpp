@@ -155,9 +155,6 @@ class NeuralFeedforward final : public Feedforward {
 
   // Workspace.
   Eigen::VectorXd x_raw_, x_, hidden_, output_, d_input_, gradient_;
-  // The reference window's increments of the sample being evaluated (increment form).
-  Eigen::Vector3d before_ = Eigen::Vector3d::Zero(), desired_ = Eigen::Vector3d::Zero(),
-                  after_ = Eigen::Vector3d::Zero();
   Eigen::MatrixXd d_tau_d_weights_;  // 2 x parameters
   Eigen::VectorXd z_, z_next_;
   Eigen::MatrixXd d_next_d_tau_;  // nz x 2

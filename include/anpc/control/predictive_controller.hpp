@@ -154,8 +154,9 @@ class PredictiveController final : public Controller {
   Eigen::MatrixXd hessian_;           // 2N x 2N
   Eigen::MatrixXd hessian_constant_;  // 2N x 2N, J^T J of the effort and rate rows
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  double step_size_ = 1.0;  // remembered gradient step
-  double damping_ = 1e-6;   // Levenberg-Marquardt
+  double step_size_ = 1.0;      // remembered gradient step
+  double damping_ = 1e-6;       // Levenberg-Marquardt
+  bool reuse_hessian_ = false;  // settings_.reuse_hessian and the predictor has an adjoint
   bool have_previous_ = false;
   int missed_samples_ = 0;  // consecutive unusable inputs
   PredictiveDiagnostics diagnostics_;

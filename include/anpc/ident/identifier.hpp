@@ -92,6 +92,8 @@ class PostureIdentifier final : public control::Predictor {
   /// Writes the state after forward() (z_next may be the z it read).
   void write_next(const Pose& next, const Torques& tau,
                   Eigen::Ref<Eigen::VectorXd> z_next) const noexcept;
+  /// dF/dtau (n x 2) after forward(), with slope_ set from its hidden units.
+  void torque_jacobian(const Eigen::Matrix3d& d_next_d_output, Eigen::MatrixXd& ju) const noexcept;
   /// The weights in raw units for step_sensitivity, after any change of the weights.
   void refresh_scaled_weights() noexcept;
   void adapt(const Eigen::Vector3d& target_raw) noexcept;
