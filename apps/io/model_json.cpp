@@ -7,6 +7,7 @@
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/json_reader.hpp"
+#include "io/network_json.hpp"
 
 namespace anpc::io {
 
@@ -22,21 +23,12 @@ json model_to_json(const ident::IdentifierModel& m) {
       {"form", std::string(ident::to_string(m.form))},
       {"coordinates", std::string(ident::to_string(m.coordinates))},
       {"sample_time_s", m.sample_time_s},
-      {"sizes",
-       {{"inputs", net.inputs()},
-        {"hidden", net.hidden()},
-        {"outputs", net.outputs()},
-        {"direct_input_output", net.topology().direct_input_output},
-        {"parameters", net.parameter_count()}}},
+      {"sizes", sizes_json(net)},
       {"alpha", to_vector(net.alpha())},
       {"beta", to_vector(net.beta())},
       {"weights_layout", "VH, VC, Vb, W, Wb, D; each column-major"},
       {"weights", to_vector(net.parameters())},
-      {"scaling",
-       {{"input_offset", to_vector(m.scaling.input_offset)},
-        {"input_scale", to_vector(m.scaling.input_scale)},
-        {"output_offset", to_vector(m.scaling.output_offset)},
-        {"output_scale", to_vector(m.scaling.output_scale)}}},
+      {"scaling", scaling_json(m.scaling)},
       {"training",
        {{"optimizer", t.optimizer},
         {"seed", t.seed},
@@ -54,14 +46,7 @@ json model_to_json(const ident::IdentifierModel& m) {
 ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw input_error(file, "", "expected a JSON object (an identifier model)");
   const Reader r(j, file);
-  if (r.string("format") != "anpc-identifier") {
-    throw r.error("format", "expected 'anpc-identifier'");
-  }
-  const std::int64_t version = r.integer("format_version", 0);
-  if (version != kModelFormatVersion) {
-    throw r.error("format_version", "expected " + std::to_string(kModelFormatVersion) + ", got " +
-                                        std::to_string(version));
-  }
+  check_format(r, "anpc-identifier", kModelFormatVersion);
   const std::string form_name = r.string("form");
   const auto form = ident::model_form_from_string(form_name);
   if (!form) throw r.error("form", "expected 'paper' or 'increment', got '" + form_name + "'");
@@ -74,23 +59,14 @@ ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
   if (!(ts > 0.0)) throw r.error("sample_time_s", "expected a number > 0");
 
   const Reader sizes = r.child("sizes");
-  nn::ElmanTopology topology;
-  topology.inputs = sizes.integer("inputs", 1);
-  topology.hidden = sizes.integer("hidden", 1);
-  topology.outputs = sizes.integer("outputs", 1);
-  topology.direct_input_output = sizes.boolean("direct_input_output");
+  const auto topology = read_topology<nn::ElmanTopology>(sizes);
   if (topology.inputs != ident::input_count(*form)) {
     throw sizes.error("inputs", "expected " + std::to_string(ident::input_count(*form)) +
                                     " for the " + form_name + " form");
   }
   if (topology.outputs != ident::kOutputs) throw sizes.error("outputs", "expected 3");
   const nn::ElmanLayout layout(topology);
-  if (sizes.integer("parameters", 1) != layout.size) {
-    throw sizes.error("parameters", "expected " + std::to_string(layout.size) + " for " +
-                                        std::to_string(topology.inputs) + "-" +
-                                        std::to_string(topology.hidden) + "-" +
-                                        std::to_string(topology.outputs) + " networks");
-  }
+  check_parameter_count(sizes, topology, layout.size);
   const Eigen::VectorXd alpha = r.numbers("alpha", topology.hidden);
   const Eigen::VectorXd beta = r.numbers("beta", topology.hidden);
   for (const char* key : {"alpha", "beta"}) {
@@ -108,10 +84,7 @@ ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
   m.sample_time_s = ts;
   m.network = nn::ElmanNetwork(topology, alpha, beta);
   m.network.set_parameters(weights);
-  m.scaling.input_offset = scaling.numbers("input_offset", topology.inputs);
-  m.scaling.input_scale = scaling.positive_numbers("input_scale", topology.inputs);
-  m.scaling.output_offset = scaling.numbers("output_offset", ident::kOutputs);
-  m.scaling.output_scale = scaling.positive_numbers("output_scale", ident::kOutputs);
+  read_scaling(scaling, topology.inputs, ident::kOutputs, m.scaling);
 
   const Reader t = r.child("training");
   m.training.optimizer = t.string("optimizer");

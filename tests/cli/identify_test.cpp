@@ -9,11 +9,10 @@
 #include "io/model_json.hpp"
 
 namespace {
+using anpc_test::read_json;
 using anpc_test::run_cli;
 using anpc_test::TempDir;
 using nlohmann::json;
-
-json read_json(const std::filesystem::path& p) { return json::parse(anpc_test::read_text(p)); }
 
 TEST(Identify, DefaultFormMeetsTheTargetsAndWritesEveryFile) {
   TempDir dir;

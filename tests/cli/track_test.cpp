@@ -14,11 +14,10 @@
 #include "io/feedforward_json.hpp"
 
 namespace {
+using anpc_test::read_json;
 using anpc_test::run_cli;
 using anpc_test::TempDir;
 using nlohmann::json;
-
-json read_json(const std::filesystem::path& p) { return json::parse(anpc_test::read_text(p)); }
 
 struct Table {
   std::vector<std::string> header;

@@ -11,11 +11,10 @@
 #include "anpc_test/cli_runner.hpp"
 
 namespace {
+using anpc_test::read_json;
 using anpc_test::run_cli;
 using anpc_test::TempDir;
 using nlohmann::json;
-
-json read_json(const std::filesystem::path& p) { return json::parse(anpc_test::read_text(p)); }
 
 void check_figures_and_results(const std::filesystem::path& out) {
   const json results = read_json(out / "results.json");
