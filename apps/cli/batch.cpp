@@ -49,6 +49,15 @@ control::FeedforwardModel train_feedforward_model(
   return control::train_feedforward(ident::PostureIdentifier(identifier), settings, progress).model;
 }
 
+namespace {
+// The models trained for `key` so far (none yet: empty), without copying them.
+const TrainedModels& cached_models(const IdentifierCache& cache, const std::string& key) {
+  static const TrainedModels none;
+  const auto it = cache.find(key);
+  return it == cache.end() ? none : it->second;
+}
+}  // namespace
+
 std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache& cache,
                                    const BatchProgress& progress) {
   std::mutex mutex;  // guards `progress` and the counters
@@ -60,8 +69,7 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
   };
   for (const Job& job : jobs) {
     const std::string key = identifier_key(job.scenario);
-    const auto cached = cache.find(key);
-    if (!needs(job.spec, cached == cache.end() ? TrainedModels{} : cached->second)) continue;
+    if (!needs(job.spec, cached_models(cache, key))) continue;
     auto& chosen = to_train[key];
     if (!chosen ||
         (needs_trained_feedforward(job.spec) && !needs_trained_feedforward(chosen->spec)))
@@ -74,11 +82,10 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
     const int total = static_cast<int>(work.size());
     if (progress) progress("training networks", 0, total);
     parallel_for(work.size(), worker_count(), [&](std::size_t i) {
-      const auto cached = cache.find(work[i].first);
       ControllerSpec spec = work[i].second->spec;
       spec.apply_scenario(work[i].second->scenario);
-      trained[i] = train_models(work[i].second->scenario, spec,
-                                cached == cache.end() ? TrainedModels{} : cached->second);
+      trained[i] =
+          train_models(work[i].second->scenario, spec, cached_models(cache, work[i].first));
       const std::lock_guard lock(mutex);
       if (progress) progress("training networks", ++done, total);
     });
@@ -91,9 +98,8 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
   if (progress) progress("closed-loop runs", 0, total);
   parallel_for(jobs.size(), worker_count(), [&](std::size_t i) {
     const Job& job = jobs[i];
-    const auto cached = cache.find(identifier_key(job.scenario));
     results[i] =
-        run_track(job.scenario, job.spec, cached == cache.end() ? TrainedModels{} : cached->second);
+        run_track(job.scenario, job.spec, cached_models(cache, identifier_key(job.scenario)));
     const std::lock_guard lock(mutex);
     if (progress) progress("closed-loop runs", ++done, total);
   });
