@@ -79,7 +79,7 @@ class Loop {
     if (k_ > kSamplesPerLap) restart();
     const double ts = scenario_.sample_time_s;
     const double t = k_ * ts;
-    reference_.sample(t, ts, window_);
+    reference_.sample_window(k_, ts, window_);
     input_.t_s = t;
     input_.measured_pose = robot_.state().pose();
     controller_.step(input_, output_);

@@ -120,6 +120,8 @@ void NeuralFeedforward::reset(const Pose& initial) {
   previous_tau_ref_.setZero();
   status_ = Status::Ok;
   adaptation_steps_ = 0;
+  cached_samples_ = 0;
+  reused_windows_ = 0;
 }
 
 bool NeuralFeedforward::evaluate(Torques& tau) noexcept {
@@ -149,8 +151,20 @@ void NeuralFeedforward::reference_torques(const ControlInput& input,
   const auto form = model_.inputs;
   // The increments of the window around the sample being evaluated (increment form).
   Eigen::Vector3d before = Eigen::Vector3d::Zero(), desired = before, after = before;
-  for (std::size_t n = 0; n < out.size(); ++n) {
-    if (n + 2 >= ref.size()) {  // the window is too short: hold
+  const std::size_t samples = out.size();
+  // Samples 1 .. samples - 2 of a window shifted by one sample are the last call's 2 .. samples
+  // - 1: the same inputs through the same weights. The last sample's before and desired
+  // increments are the last call's last desired and after.
+  const bool reuse = window_is_shifted(ref, samples);
+  if (reuse) {
+    ++reused_windows_;
+    for (std::size_t n = 1; n + 1 < samples; ++n) out[n] = cached_torques_[n + 1];
+    before = cached_desired_;
+    desired = cached_after_;
+  }
+  for (std::size_t n = 0; n < samples; ++n) {
+    if (reuse && n == 1) n = samples - 1;  // the samples between are set above
+    if (n + 2 >= ref.size()) {             // the window is too short: hold
       out[n] = n > 0 ? out[n - 1] : Torques::Zero();
       continue;
     }
@@ -181,7 +195,9 @@ void NeuralFeedforward::reference_torques(const ControlInput& input,
       // The increments of the window, each encoded once: sample n's before and desired are
       // sample n - 1's desired and after.
       constexpr auto arc = ident::IncrementCoordinates::Arc;
-      if (n == 1) {
+      if (reuse) {
+        // before and desired are the last call's (set above)
+      } else if (n == 1) {
         before = ident::encode_increment(arc, ref[0], ref[1]);
         desired = ident::encode_increment(arc, ref[1], ref[2]);
       } else {
@@ -195,6 +211,30 @@ void NeuralFeedforward::reference_torques(const ControlInput& input,
     }
     evaluate(out[n]);
   }
+  // Kept for the next call when every sample had a full window and came out finite.
+  cached_samples_ = 0;
+  if (form == FeedforwardInputs::Increment && status_ == Status::Ok && samples >= 2 &&
+      samples <= kCachedSamples && samples + 2 <= ref.size()) {
+    std::copy_n(ref.begin(), samples + 2, cached_reference_.begin());
+    std::copy_n(out.begin(), samples, cached_torques_.begin());
+    cached_desired_ = desired;
+    cached_after_ = after;
+    cached_adaptation_steps_ = adaptation_steps_;
+    cached_samples_ = samples;
+  }
+}
+
+bool NeuralFeedforward::window_is_shifted(std::span<const Pose> reference,
+                                          std::size_t samples) const noexcept {
+  if (cached_samples_ == 0 || samples != cached_samples_ || samples < 3 ||
+      samples + 2 > reference.size() || cached_adaptation_steps_ != adaptation_steps_) {
+    return false;
+  }
+  // Exact equality: NaNs never match.
+  for (std::size_t j = 0; j <= samples; ++j) {
+    if ((reference[j].array() != cached_reference_[j + 1].array()).any()) return false;
+  }
+  return true;
 }
 
 void NeuralFeedforward::adapt(const ControlInput& input, const Torques& applied) noexcept {

@@ -52,7 +52,7 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     rec.measured = sensor.measure(s.pose());
     rec.error = pose_error(rec.reference, s.pose());
 
-    reference.sample(t, ts, window);
+    reference.sample_window(k, ts, window);
     control::ControlInput input;
     input.t_s = t;
     input.measured_pose = rec.measured;

@@ -28,6 +28,12 @@ void Trajectory::sample(double t0_s, double ts_s, std::span<Pose> out) const {
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = pose(t0_s + static_cast<double>(i) * ts_s);
 }
 
+void Trajectory::sample_window(long first, double ts_s, std::span<Pose> out) const {
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = pose(static_cast<double>(first + static_cast<long>(i)) * ts_s);
+  }
+}
+
 void PeriodicCurve::build_heading_table() {
   heading_table_.resize(kHeadingTableSize + 1);
   const double dt = period_s_ / kHeadingTableSize;
@@ -46,8 +52,8 @@ Pose PeriodicCurve::pose(double t_s) const {
   const double u = (t_s - laps * period_s_) / period_s_ * kHeadingTableSize;
   const int i = std::clamp(static_cast<int>(u), 0, kHeadingTableSize - 1);
   const double frac = u - i;
-  const double guess = heading_table_[i] + frac * (heading_table_[i + 1] - heading_table_[i]) +
-                       laps * winding_rad_;
+  const double guess =
+      heading_table_[i] + frac * (heading_table_[i + 1] - heading_table_[i]) + laps * winding_rad_;
   const Eigen::Vector2d p = position(t_s);
   const Eigen::Vector2d v = velocity(t_s);
   return {p.x(), p.y(), nearest_branch(std::atan2(v.y(), v.x()), guess)};
@@ -160,7 +166,8 @@ Sampled::Sampled(std::vector<double> t_s, std::vector<double> x_m, std::vector<d
       theta_[i] = heading;
       previous = heading;
     }
-    if (first_found < n) std::fill(theta_.begin(), theta_.begin() + first_found, theta_[first_found]);
+    if (first_found < n)
+      std::fill(theta_.begin(), theta_.begin() + first_found, theta_[first_found]);
   } else {
     for (std::size_t i = 1; i < n; ++i) theta_[i] = nearest_branch(theta_[i], theta_[i - 1]);
   }

@@ -57,7 +57,7 @@ Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5) 
   Counts counts;
   const auto one_step = [&](int k) {
     const double t = k * ts;
-    reference.sample(t, ts, window);
+    reference.sample_window(k, ts, window);
     input.t_s = t;
     input.measured_pose = robot.state().pose();
     const Status status = c.step(input, output);

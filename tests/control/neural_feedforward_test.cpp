@@ -373,6 +373,54 @@ TEST_F(RealTime, LaterSamplesAreTheirOwnInputsForwardPass) {
   }
 }
 
+// Along consecutive windows the later samples come from the last call (the window shifted by
+// one sample, the weights unchanged): each must still be its own inputs' forward pass through
+// the weights of the moment, to the last bit; with adaptation (weights change every sample) and
+// after a jump of the window nothing is reused.
+TEST_F(RealTime, ConsecutiveWindowsReuseOnlyWhatIsTheSame) {
+  trajectory::Lemniscate lemniscate;
+  for (const bool adapt : {false, true}) {
+    NeuralFeedforwardSettings s;
+    s.adapt = adapt;
+    NeuralFeedforward ff(model_, &identifier_, s);
+    ff.reset(lemniscate.pose(0.0));
+    identifier_.reset(lemniscate.pose(0.0));
+    std::vector<Pose> window(10);
+    std::vector<Torques> out(8);
+    Eigen::VectorXd x(control::kFeedforwardInputs), hidden(model_.network.hidden()), o(2);
+    long jumps = 0;
+    for (long k = 0; k < 30; ++k) {
+      const long first = k < 15 ? k : k + 3;  // one jump of three samples
+      if (k == 15) ++jumps;
+      lemniscate.sample_window(first, 0.5, window);
+      control::ControlInput in;
+      in.t_s = static_cast<double>(first) * 0.5;
+      in.measured_pose = window[0] + Pose(0.01, -0.01, 0.02);
+      in.reference = window;
+      const nn::Mlp network = ff.model().network;  // the weights this call uses
+      ff.reference_torques(in, out);
+      const auto& sc = model_.scaling;
+      for (std::size_t n = 1; n < out.size(); ++n) {
+        control::feedforward_input(model_.inputs, window[n - 1], window[n], window[n + 1],
+                                   window[n + 2], out[n - 1], x);
+        x = (x - sc.input_offset).cwiseQuotient(sc.input_scale);
+        network.forward(x, hidden, o);
+        const Torques expected = sc.output_offset + sc.output_scale.cwiseProduct(o.head<2>());
+        ASSERT_EQ(out[n], expected) << "adapt " << adapt << ", k " << k << ", n " << n;
+      }
+      ff.adapt(in, out[0]);
+      identifier_.observe(in.measured_pose, out[0]);
+    }
+    if (adapt) {
+      // A window is reused only after a sample that did not change the weights.
+      EXPECT_GT(ff.adaptation_steps(), 20);
+      EXPECT_LE(ff.reused_windows(), 30 - ff.adaptation_steps());
+    } else {
+      EXPECT_EQ(ff.reused_windows(), 30 - 1 - jumps);  // all but the first and the jump
+    }
+  }
+}
+
 TEST_F(RealTime, NonFiniteInputsGiveFiniteTorques) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const auto present : {control::PresentState::Reference, control::PresentState::Measured}) {

@@ -266,4 +266,20 @@ TEST(Trajectory, SampleFillsTheWindow) {
   }
 }
 
+// The windows of consecutive samples on the grid j ts share their poses to the last bit (at a
+// sample time that is not a binary fraction, where t0 + i ts would not).
+TEST(Trajectory, ConsecutiveWindowsShareTheirPoses) {
+  const Lemniscate lemniscate;
+  constexpr double ts = 0.05;
+  std::vector<Pose> window(7), next(7);
+  for (long k = 0; k < 200; ++k) {
+    lemniscate.sample_window(k, ts, window);
+    lemniscate.sample_window(k + 1, ts, next);
+    for (std::size_t i = 0; i + 1 < window.size(); ++i) {
+      ASSERT_EQ(next[i], window[i + 1]) << "k " << k << ", i " << i;
+    }
+    EXPECT_EQ(window[0], lemniscate.pose(static_cast<double>(k) * ts));
+  }
+}
+
 }  // namespace

@@ -36,7 +36,9 @@
 #include <string_view>
 #include <vector>
 
+#include <array>
 #include "anpc/control/feedforward.hpp"
+
 #include "anpc/control/predictor.hpp"
 #include "anpc/nn/mlp.hpp"
 
@@ -116,6 +118,10 @@ class NeuralFeedforward final : public Feedforward {
   void reset(const Pose& initial) override;
   /// tau_ref for samples k .. k + out.size() - 1; needs out.size() + 2 reference poses (the
   /// later entries hold the last value otherwise). Non-finite inputs give zero torques.
+  /// Increment form: when the window is the last call's shifted by one sample (bit for bit) and
+  /// the weights have not changed since, samples k + 1 .. k + out.size() - 2 are the last call's
+  /// torques for them (their inputs are the same), and only samples k and k + out.size() - 1
+  /// make a forward pass; the result is the same to the last bit (tests/control).
   void reference_torques(const ControlInput& input, std::span<Torques> out) noexcept override;
   /// Ends sample k: adapts the weights (when on) and records the present reference, measurement
   /// and tau_ref(k) as the previous sample's for the next call. Call it once per sample after
@@ -129,6 +135,8 @@ class NeuralFeedforward final : public Feedforward {
   [[nodiscard]] Status last_status() const { return status_; }
   /// Online adaptation steps taken since reset.
   [[nodiscard]] long adaptation_steps() const { return adaptation_steps_; }
+  /// Calls since reset whose later samples came from the last call's (see reference_torques).
+  [[nodiscard]] long reused_windows() const { return reused_windows_; }
 
  private:
   /// One forward pass from raw input x_raw_: returns the torques (zero if non-finite).
@@ -152,6 +160,18 @@ class NeuralFeedforward final : public Feedforward {
   Eigen::VectorXd pending_input_, pending_hidden_;      // [8], [hidden]
   Eigen::VectorXd adaptable_input_, adaptable_hidden_;  // [8], [hidden]
   Eigen::Matrix<double, 3, 2> adaptable_jacobian_ = Eigen::Matrix<double, 3, 2>::Zero();
+
+  // The last call's window and torques (increment form; see reference_torques), up to the
+  // longest window a predictive controller asks for (horizon and tail at most 50 each).
+  static constexpr std::size_t kCachedSamples = 101;
+  std::size_t cached_samples_ = 0;  // 0: nothing cached
+  long cached_adaptation_steps_ = 0;
+  long reused_windows_ = 0;
+  std::array<Pose, kCachedSamples + 2> cached_reference_{};
+  std::array<Torques, kCachedSamples> cached_torques_{};
+  Eigen::Vector3d cached_desired_ = Eigen::Vector3d::Zero(), cached_after_ = cached_desired_;
+  [[nodiscard]] bool window_is_shifted(std::span<const Pose> reference,
+                                       std::size_t samples) const noexcept;
 
   // Workspace.
   Eigen::VectorXd x_raw_, x_, hidden_, output_, d_input_, gradient_;

@@ -22,6 +22,10 @@ class Trajectory {
 
   /// out[i] = pose(t0 + i * ts) for i = 0 .. out.size() - 1.
   void sample(double t0_s, double ts_s, std::span<Pose> out) const;
+  /// out[i] = pose((first + i) * ts): the window of sample `first` on the grid t_j = j ts, so
+  /// that the windows of consecutive samples share their poses to the last bit (a controller
+  /// can reuse what it computed for them; t0 + i ts of `sample` rounds differently).
+  void sample_window(long first, double ts_s, std::span<Pose> out) const;
 };
 
 /// A smooth periodic curve given by its position and velocity; the heading atan2(y_dot, x_dot)
@@ -41,7 +45,7 @@ class PeriodicCurve : public Trajectory {
  private:
   double period_s_;
   std::vector<double> heading_table_;  // unwrapped heading over one period
-  double winding_rad_ = 0.0;            // heading gained per period
+  double winding_rad_ = 0.0;           // heading gained per period
 };
 
 /// Lemniscate of eqs. 77-78: x = cx + ax sin(2 pi t / P), y = cy + ay sin(4 pi t / P).
