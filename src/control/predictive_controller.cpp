@@ -1,5 +1,7 @@
 #include "anpc/control/predictive_controller.hpp"
 
+#include "small_cholesky.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -89,7 +91,6 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   }
   hessian_constant_ = jacobian_.bottomRows(2 * nu_).transpose() * jacobian_.bottomRows(2 * nu_);
   hessian_.setZero(nu_, nu_);
-  llt_.compute(Eigen::MatrixXd::Identity(nu_, nu_));
   // Whether the predictor has an adjoint (reuse_hessian needs one): asked once, at z = 0.
   Torques unused;
   reuse_hessian_ = settings_.reuse_hessian &&
@@ -249,20 +250,20 @@ Pose PredictiveController::predicted_pose(int n) const { return states_.col(n).h
 void PredictiveController::factor_hessian() {
   // J^T J: the pose rows change with u, the effort and rate rows do not. Column a of the pose
   // rows is zero above row 3 (a / 2) (u_a acts from sample a / 2 + 1 on): the lower triangle
-  // over the nonzero rows only, mirrored.
+  // over the nonzero rows only. Then the damping, and the Cholesky factor in its place.
   const int pose_rows = 3 * prediction_steps();
   for (int a = 0; a < nu_; ++a) {
     const int first = 3 * (a / 2);
     const auto column = jacobian_.col(a).segment(first, pose_rows - first);
-    for (int b = 0; b <= a; ++b) {
-      const double h =
-          column.dot(jacobian_.col(b).segment(first, pose_rows - first)) + hessian_constant_(a, b);
-      hessian_(a, b) = h;
-      hessian_(b, a) = h;
+    for (int b = a; b < nu_; ++b) {
+      const int from = 3 * (b / 2);
+      hessian_(b, a) =
+          column.tail(pose_rows - from).dot(jacobian_.col(b).segment(from, pose_rows - from)) +
+          hessian_constant_(b, a);
     }
+    hessian_(a, a) += damping_ * (1.0 + hessian_(a, a));
   }
-  hessian_.diagonal().array() += damping_ * (1.0 + hessian_.diagonal().array());
-  llt_.compute(hessian_);
+  hessian_factored_ = detail::cholesky_in_place(hessian_);
 }
 
 // Levenberg-Marquardt on the residuals. With reuse_hessian the first iteration's J^T J (and its
@@ -274,8 +275,8 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
   diagnostics_.initial_cost = cost;
   bool derivatives_at_u = true;  // jacobian_ (and so J^T J) is at u_
   bool prediction_at_u = true;   // states_ and residuals_ are u_'s
-  bool hessian_current = false;  // llt_ holds J^T J at u_
-  bool have_hessian = false;     // llt_ holds J^T J at an earlier point of this step
+  bool hessian_current = false;  // hessian_ holds the factor of J^T J at u_
+  bool have_hessian = false;     // ... at an earlier point of this step
   double last_decrease = kInf;   // what the last accepted iteration lowered J by
   horizon_gradient(gradient_);
   int iterations = 0;
@@ -294,7 +295,11 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
       hessian_current = have_hessian = true;
     }
     delta_ = -gradient_;
-    llt_.solveInPlace(delta_);
+    if (hessian_factored_) {
+      detail::cholesky_solve_in_place(hessian_, delta_);
+    } else {
+      delta_.setConstant(std::numeric_limits<double>::quiet_NaN());  // no step: damp more
+    }
     // The last iteration needs no derivatives at its trial: the one the bound allows, or one
     // whose full step the Gauss-Newton model, J ~ J(u) + g^T d + 1/2 d^T H d, says lowers J by
     // less than the tolerance (1/2 g^T H^-1 g, with the damped H).

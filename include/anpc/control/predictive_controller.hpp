@@ -11,7 +11,6 @@
 // Gauss-Newton / Levenberg-Marquardt on the exact Jacobian of the residuals. Torque limits are
 // box constraints handled inside the optimiser by projection.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <chrono>
 #include <vector>
@@ -149,14 +148,14 @@ class PredictiveController final : public Controller {
   double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
   Eigen::VectorXd u_, u_trial_, u_best_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;
-  Eigen::VectorXd residuals_;         // nr
-  Eigen::MatrixXd jacobian_;          // nr x 2N
-  Eigen::MatrixXd hessian_;           // 2N x 2N
+  Eigen::VectorXd residuals_;  // nr
+  Eigen::MatrixXd jacobian_;   // nr x 2N
+  Eigen::MatrixXd hessian_;    // 2N x 2N: damped J^T J, then its Cholesky factor (lower)
+  bool hessian_factored_ = false;
   Eigen::MatrixXd hessian_constant_;  // 2N x 2N, J^T J of the effort and rate rows
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  double step_size_ = 1.0;      // remembered gradient step
-  double damping_ = 1e-6;       // Levenberg-Marquardt
-  bool reuse_hessian_ = false;  // settings_.reuse_hessian and the predictor has an adjoint
+  double step_size_ = 1.0;            // remembered gradient step
+  double damping_ = 1e-6;             // Levenberg-Marquardt
+  bool reuse_hessian_ = false;        // settings_.reuse_hessian and the predictor has an adjoint
   bool have_previous_ = false;
   int missed_samples_ = 0;  // consecutive unusable inputs
   PredictiveDiagnostics diagnostics_;
