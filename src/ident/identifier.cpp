@@ -205,10 +205,23 @@ void tangent_columns(const TangentLayers& l, Eigen::Index fed_from, Eigen::Index
     const Eigen::Map<const Fed> d_fed(in + fed_from, nf);
     const Eigen::Map<const Hidden> d_context(in + co, nh);
     const Eigen::Map<const Eigen::Vector3d> d_pose(in);
-    dh.noalias() = vh * d_fed;
+    Eigen::Vector3d d_output;
+    // In the increment form the last two fed-back inputs are tau(k-1), whose rows are zero in
+    // every direction but the two of the step before's own torques: those terms are skipped.
+    if constexpr (NF == 5) {
+      if (increment && in[fed_from + 3] == 0.0 && in[fed_from + 4] == 0.0) {
+        dh.noalias() = vh.template leftCols<3>() * d_fed.template head<3>();
+        d_output.noalias() = d.template leftCols<3>() * d_fed.template head<3>();
+      } else {
+        dh.noalias() = vh * d_fed;
+        d_output.noalias() = d * d_fed;
+      }
+    } else {
+      dh.noalias() = vh * d_fed;
+      d_output.noalias() = d * d_fed;
+    }
     dh.noalias() += vc * d_context;
     dh.array() *= slope.array();
-    Eigen::Vector3d d_output = d * d_fed;
     d_output.noalias() += w * dh;
     Eigen::Map<Eigen::Vector3d>(out).noalias() =
         l.d_next_d_output * d_output + l.d_next_d_pose * d_pose;
