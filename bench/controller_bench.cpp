@@ -33,6 +33,7 @@ struct Setup {
   bool neural_feedforward = true;  ///< else the model inverse (cost about nil)
   bool reuse_hessian = false;
   double paper_learning_rate = 1.0;
+  int max_iterations = 20;  ///< 1: one Gauss-Newton iteration per step (real-time iteration)
 };
 
 std::unique_ptr<control::Predictor> make_predictor(const Setup& setup, double ts_s) {
@@ -71,6 +72,7 @@ class Loop {
     control::PredictiveSettings s = bench::track_settings(horizon, setup.optimizer);
     s.reuse_hessian = setup.reuse_hessian;
     s.paper_learning_rate = setup.paper_learning_rate;
+    s.max_iterations = setup.max_iterations;
     return s;
   }
 
@@ -230,6 +232,12 @@ BENCHMARK_CAPTURE(BM_ControllerStep, paper,
     ->Arg(10);
 // What the parts cost: without the identifier's adaptation (`anpc track`'s default), with the
 // model-inverse feedforward instead of the MLP, and with the physics as the predictor.
+// One iteration per step, continued by the warm start at the next (real-time iteration), on
+// the lap it records itself: what one iteration costs, at the price in closed loop that
+// docs/performance.md measures.
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_one_iteration, Setup{.max_iterations = 1})
+    ->Arg(5)
+    ->Arg(10);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_adapt, Setup{.adapt = false})->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_model_inverse, Setup{.neural_feedforward = false})
     ->Arg(5);

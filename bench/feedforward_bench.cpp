@@ -56,4 +56,36 @@ void BM_FeedforwardStep(benchmark::State& state) {
 }
 BENCHMARK(BM_FeedforwardStep)->Args({8, 0})->Args({8, 1})->Args({1, 0});
 
+// The same along a lap of the lemniscate, one window per sample as the closed loop makes them:
+// each window is the last one shifted, so that only samples k and k + range(0) - 1 make a
+// forward pass (without adaptation; with it the weights change every sample and nothing is
+// reused, as in BM_FeedforwardStep/8/1).
+void BM_FeedforwardLap(benchmark::State& state) {
+  control::NeuralFeedforward ff(trained_feedforward(), nullptr);
+  const trajectory::Lemniscate lemniscate;
+  const auto samples = static_cast<std::size_t>(state.range(0));
+  std::vector<std::vector<Pose>> windows(101, std::vector<Pose>(samples + 2));
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    lemniscate.sample_window(static_cast<long>(k), 0.5, windows[k]);
+  }
+  ff.reset(windows[0][0]);
+  control::ControlInput input;
+  std::vector<Torques> out(samples);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == windows.size()) k = 0;
+    input.t_s = 0.5 * static_cast<double>(k);
+    input.reference = windows[k];
+    input.measured_pose = windows[k][0];
+    ff.reference_torques(input, out);
+    ff.adapt(input, out[0]);
+    ++k;
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["reused"] = benchmark::Counter(static_cast<double>(ff.reused_windows()),
+                                                benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_FeedforwardLap)->Arg(8)->Arg(13);
+
 }  // namespace
