@@ -1,12 +1,12 @@
 #include "anpc/control/predictive_controller.hpp"
 
-#include "small_cholesky.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "small_cholesky.hpp"
 
 namespace anpc::control {
 

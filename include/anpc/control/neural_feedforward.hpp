@@ -30,15 +30,14 @@
 // torques and the context) to the earlier samples: back-propagation through time.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <string_view>
 #include <vector>
 
-#include <array>
 #include "anpc/control/feedforward.hpp"
-
 #include "anpc/control/predictor.hpp"
 #include "anpc/nn/mlp.hpp"
 
