@@ -146,82 +146,91 @@ void NeuralFeedforward::reference_torques(const ControlInput& input,
                                           std::span<Torques> out) noexcept {
   status_ = Status::Ok;
   have_pending_ = false;
+  if (out.empty()) return;
   const auto& ref = input.reference;
-  const bool measured = settings_.present == PresentState::Measured;
-  const auto form = model_.inputs;
-  // The increments of the window around the sample being evaluated (increment form).
-  Eigen::Vector3d before = Eigen::Vector3d::Zero(), desired = before, after = before;
   const std::size_t samples = out.size();
-  // Samples 1 .. samples - 2 of a window shifted by one sample are the last call's 2 .. samples
-  // - 1: the same inputs through the same weights. The last sample's before and desired
-  // increments are the last call's last desired and after.
-  const bool reuse = window_is_shifted(ref, samples);
-  if (reuse) {
+  present_sample(input, out[0]);
+  if (window_is_shifted(ref, samples)) {
+    // Samples 1 .. samples - 2 are the last call's 2 .. samples - 1: the same inputs through
+    // the same weights. Only the new last sample is evaluated.
     ++reused_windows_;
     for (std::size_t n = 1; n + 1 < samples; ++n) out[n] = cached_torques_[n + 1];
-    before = cached_desired_;
-    desired = cached_after_;
+    later_samples(ref, samples - 1, out);
+  } else {
+    later_samples(ref, 1, out);
   }
-  for (std::size_t n = 0; n < samples; ++n) {
-    if (reuse && n == 1) n = samples - 1;  // the samples between are set above
-    if (n + 2 >= ref.size()) {             // the window is too short: hold
-      out[n] = n > 0 ? out[n - 1] : Torques::Zero();
+  remember_window(ref, out);
+}
+
+// Sample k: the measurement, or the reference (presumed in steady motion after a reset).
+void NeuralFeedforward::present_sample(const ControlInput& input, Torques& tau) noexcept {
+  const auto& ref = input.reference;
+  if (ref.size() < 3) {  // the window is too short
+    tau.setZero();
+    pending_tau_ref_ = tau;
+    return;
+  }
+  const bool measured = settings_.present == PresentState::Measured;
+  const Pose present = measured ? input.measured_pose : ref[0];
+  Pose previous;
+  if (have_previous_) {
+    previous = measured ? previous_measured_ : previous_reference_;
+  } else if (measured) {
+    previous = present;  // at rest after a reset
+  } else {
+    // One sample back along the reference's present increment: steady motion.
+    previous = ref[0] - (ref[1] - ref[0]);
+  }
+  const Torques tau_prev = measured ? input.last_applied : previous_tau_ref_;
+  feedforward_input(model_.inputs, previous, present, ref[1], ref[2], tau_prev, x_raw_);
+  if (evaluate(tau)) {
+    pending_input_ = x_;
+    pending_hidden_ = hidden_;
+    have_pending_ = true;
+  }
+  pending_tau_ref_ = tau;
+}
+
+// Samples from .. out.size() - 1 (from >= 1): the robot presumed on the reference, driven by
+// the previous tau_ref. In the increment form each increment of the window is encoded once:
+// sample n's before and desired increments are sample n - 1's desired and after, kept in
+// last_desired_ and last_after_ (from the last call, when it is continued at from > 1).
+void NeuralFeedforward::later_samples(std::span<const Pose> ref, std::size_t from,
+                                      std::span<Torques> out) noexcept {
+  constexpr auto arc = ident::IncrementCoordinates::Arc;
+  for (std::size_t n = from; n < out.size(); ++n) {
+    if (n + 2 >= ref.size()) {  // the window is too short: hold
+      out[n] = out[n - 1];
       continue;
     }
-    if (n == 0) {
-      // Sample k: the measurement, or the reference (presumed in steady motion after a reset).
-      const Pose present = measured ? input.measured_pose : ref[0];
-      Pose previous;
-      if (have_previous_) {
-        previous = measured ? previous_measured_ : previous_reference_;
-      } else if (measured) {
-        previous = present;  // at rest after a reset
-      } else {
-        // One sample back along the reference's present increment: steady motion.
-        previous = ref[0] - (ref[1] - ref[0]);
-      }
-      const Torques tau_prev = measured ? input.last_applied : previous_tau_ref_;
-      feedforward_input(form, previous, present, ref[1], ref[2], tau_prev, x_raw_);
-      if (evaluate(out[0])) {
-        pending_input_ = x_;
-        pending_hidden_ = hidden_;
-        have_pending_ = true;
-      }
-      pending_tau_ref_ = out[0];
-      continue;
-    }
-    // Later samples: the robot presumed on the reference, driven by the previous tau_ref.
-    if (form == FeedforwardInputs::Increment) {
-      // The increments of the window, each encoded once: sample n's before and desired are
-      // sample n - 1's desired and after.
-      constexpr auto arc = ident::IncrementCoordinates::Arc;
-      if (reuse) {
-        // before and desired are the last call's (set above)
-      } else if (n == 1) {
-        before = ident::encode_increment(arc, ref[0], ref[1]);
-        desired = ident::encode_increment(arc, ref[1], ref[2]);
-      } else {
-        before = desired;
-        desired = after;
-      }
-      after = ident::encode_increment(arc, ref[n + 1], ref[n + 2]);
-      increment_feedforward_input(before, desired, after, x_raw_);
+    if (model_.inputs == FeedforwardInputs::Increment) {
+      const Eigen::Vector3d before =
+          n == 1 ? ident::encode_increment(arc, ref[0], ref[1]) : last_desired_;
+      last_desired_ = n == 1 ? ident::encode_increment(arc, ref[1], ref[2]) : last_after_;
+      last_after_ = ident::encode_increment(arc, ref[n + 1], ref[n + 2]);
+      increment_feedforward_input(before, last_desired_, last_after_, x_raw_);
     } else {
-      feedforward_input(form, ref[n - 1], ref[n], ref[n + 1], ref[n + 2], out[n - 1], x_raw_);
+      feedforward_input(model_.inputs, ref[n - 1], ref[n], ref[n + 1], ref[n + 2], out[n - 1],
+                        x_raw_);
     }
     evaluate(out[n]);
   }
-  // Kept for the next call when every sample had a full window and came out finite.
+}
+
+// Kept for the next call when every sample had a full window and came out finite (increment
+// form; in the paper's form each sample depends on sample k through tau_ref).
+void NeuralFeedforward::remember_window(std::span<const Pose> ref,
+                                        std::span<const Torques> out) noexcept {
+  const std::size_t samples = out.size();
   cached_samples_ = 0;
-  if (form == FeedforwardInputs::Increment && status_ == Status::Ok && samples >= 2 &&
-      samples <= kCachedSamples && samples + 2 <= ref.size()) {
-    std::copy_n(ref.begin(), samples + 2, cached_reference_.begin());
-    std::copy_n(out.begin(), samples, cached_torques_.begin());
-    cached_desired_ = desired;
-    cached_after_ = after;
-    cached_adaptation_steps_ = adaptation_steps_;
-    cached_samples_ = samples;
+  if (model_.inputs != FeedforwardInputs::Increment || status_ != Status::Ok || samples < 2 ||
+      samples > kCachedSamples || samples + 2 > ref.size()) {
+    return;
   }
+  std::copy_n(ref.begin(), samples + 2, cached_reference_.begin());
+  std::copy_n(out.begin(), samples, cached_torques_.begin());
+  cached_adaptation_steps_ = adaptation_steps_;
+  cached_samples_ = samples;
 }
 
 bool NeuralFeedforward::window_is_shifted(std::span<const Pose> reference,
@@ -230,7 +239,7 @@ bool NeuralFeedforward::window_is_shifted(std::span<const Pose> reference,
       samples + 2 > reference.size() || cached_adaptation_steps_ != adaptation_steps_) {
     return false;
   }
-  // Exact equality: NaNs never match.
+  // Exactly equal values (so NaNs never match).
   for (std::size_t j = 0; j <= samples; ++j) {
     if ((reference[j].array() != cached_reference_[j + 1].array()).any()) return false;
   }

@@ -7,9 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "../ident/test_models.hpp"
@@ -374,49 +377,67 @@ TEST_F(RealTime, LaterSamplesAreTheirOwnInputsForwardPass) {
 }
 
 // Along consecutive windows the later samples come from the last call (the window shifted by
-// one sample, the weights unchanged): each must still be its own inputs' forward pass through
-// the weights of the moment, to the last bit; with adaptation (weights change every sample) and
-// after a jump of the window nothing is reused.
+// one sample, the weights unchanged). Each call must equal what a twin computes sample by
+// sample: the twin asks for one sample more every other call, so that it never reuses (a
+// sample's torque does not depend on how many follow it). Both present-state modes, with and
+// without adaptation (which changes the weights every sample), three sizes, a jump of the
+// window and a window one pose short (the last sample held); the reusing calls allocate nothing.
 TEST_F(RealTime, ConsecutiveWindowsReuseOnlyWhatIsTheSame) {
-  trajectory::Lemniscate lemniscate;
-  for (const bool adapt : {false, true}) {
-    NeuralFeedforwardSettings s;
-    s.adapt = adapt;
-    NeuralFeedforward ff(model_, &identifier_, s);
-    ff.reset(lemniscate.pose(0.0));
-    identifier_.reset(lemniscate.pose(0.0));
-    std::vector<Pose> window(10);
-    std::vector<Torques> out(8);
-    Eigen::VectorXd x(control::kFeedforwardInputs), hidden(model_.network.hidden()), o(2);
-    long jumps = 0;
-    for (long k = 0; k < 30; ++k) {
-      const long first = k < 15 ? k : k + 3;  // one jump of three samples
-      if (k == 15) ++jumps;
-      lemniscate.sample_window(first, 0.5, window);
-      control::ControlInput in;
-      in.t_s = static_cast<double>(first) * 0.5;
-      in.measured_pose = window[0] + Pose(0.01, -0.01, 0.02);
-      in.reference = window;
-      const nn::Mlp network = ff.model().network;  // the weights this call uses
-      ff.reference_torques(in, out);
-      const auto& sc = model_.scaling;
-      for (std::size_t n = 1; n < out.size(); ++n) {
-        control::feedforward_input(model_.inputs, window[n - 1], window[n], window[n + 1],
-                                   window[n + 2], out[n - 1], x);
-        x = (x - sc.input_offset).cwiseQuotient(sc.input_scale);
-        network.forward(x, hidden, o);
-        const Torques expected = sc.output_offset + sc.output_scale.cwiseProduct(o.head<2>());
-        ASSERT_EQ(out[n], expected) << "adapt " << adapt << ", k " << k << ", n " << n;
+  const trajectory::Lemniscate lemniscate;
+  constexpr long kCalls = 40;
+  for (const auto present : {control::PresentState::Reference, control::PresentState::Measured}) {
+    for (const bool adapt : {false, true}) {
+      for (const std::size_t samples : {3u, 7u, 12u}) {
+        NeuralFeedforwardSettings s;
+        s.present = present;
+        s.adapt = adapt;
+        NeuralFeedforward ff(model_, &identifier_, s), twin(model_, &identifier_, s);
+        ff.reset(lemniscate.pose(0.0));
+        twin.reset(lemniscate.pose(0.0));
+        identifier_.reset(lemniscate.pose(0.0));
+        std::vector<Pose> window(samples + 2), twin_window(samples + 3);
+        std::vector<Torques> out(samples), twin_out(samples + 1);
+        long allocations = 0;
+        for (long k = 0; k < kCalls; ++k) {
+          const long first = k < 15 ? k : k + 3;  // one jump of three samples
+          lemniscate.sample_window(first, 0.5, twin_window);
+          std::copy_n(twin_window.begin(), window.size(), window.begin());
+          control::ControlInput in;
+          in.t_s = static_cast<double>(first) * 0.5;
+          in.measured_pose = window[0] + Pose(0.01, -0.01, 0.02);
+          in.last_applied = Torques(0.01 * static_cast<double>(k % 3), -0.02);
+          in.reference = std::span<const Pose>(window).first(k == 25 ? samples + 1 : samples + 2);
+          {
+            anpc_test::AllocationCounter counter;
+            ff.reference_torques(in, out);
+            allocations += counter.count();
+          }
+          control::ControlInput twin_in = in;
+          twin_in.reference = twin_window;
+          twin.reference_torques(
+              twin_in, std::span<Torques>(twin_out).first(k % 2 == 0 ? samples : samples + 1));
+          const std::string where = std::string(to_string(present)) + ", adapt " +
+                                    std::to_string(adapt) + ", " + std::to_string(samples) +
+                                    " samples, k " + std::to_string(k);
+          const std::size_t held = k == 25 ? samples - 1 : samples;  // held from here on
+          for (std::size_t n = 0; n < samples; ++n) {
+            ASSERT_EQ(out[n], twin_out[n < held ? n : held - 1]) << where << ", n " << n;
+          }
+          ff.adapt(in, out[0]);
+          twin.adapt(in, out[0]);
+          identifier_.observe(in.measured_pose, out[0]);
+        }
+        EXPECT_EQ(allocations, 0);
+        EXPECT_EQ(twin.reused_windows(), 0);
+        if (adapt) {
+          // A window is reused only after a sample that did not change the weights.
+          EXPECT_GT(ff.adaptation_steps(), kCalls / 2);
+          EXPECT_LE(ff.reused_windows(), kCalls - ff.adaptation_steps());
+        } else {
+          // All but the first, the jump, the short window and the one after it.
+          EXPECT_EQ(ff.reused_windows(), kCalls - 4);
+        }
       }
-      ff.adapt(in, out[0]);
-      identifier_.observe(in.measured_pose, out[0]);
-    }
-    if (adapt) {
-      // A window is reused only after a sample that did not change the weights.
-      EXPECT_GT(ff.adaptation_steps(), 20);
-      EXPECT_LE(ff.reused_windows(), 30 - ff.adaptation_steps());
-    } else {
-      EXPECT_EQ(ff.reused_windows(), 30 - 1 - jumps);  // all but the first and the jump
     }
   }
 }

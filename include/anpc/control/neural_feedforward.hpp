@@ -160,17 +160,23 @@ class NeuralFeedforward final : public Feedforward {
   Eigen::VectorXd adaptable_input_, adaptable_hidden_;  // [8], [hidden]
   Eigen::Matrix<double, 3, 2> adaptable_jacobian_ = Eigen::Matrix<double, 3, 2>::Zero();
 
+  // The steps of reference_torques.
+  void present_sample(const ControlInput& input, Torques& tau) noexcept;
+  void later_samples(std::span<const Pose> ref, std::size_t from, std::span<Torques> out) noexcept;
+  void remember_window(std::span<const Pose> ref, std::span<const Torques> out) noexcept;
+  [[nodiscard]] bool window_is_shifted(std::span<const Pose> reference,
+                                       std::size_t samples) const noexcept;
+
   // The last call's window and torques (increment form; see reference_torques), up to the
-  // longest window a predictive controller asks for (horizon and tail at most 50 each).
-  static constexpr std::size_t kCachedSamples = 101;
-  std::size_t cached_samples_ = 0;  // 0: nothing cached
+  // longest a predictive controller asks for: N + tail samples, each at most 50.
+  static constexpr std::size_t kCachedSamples = 100;
+  std::size_t cached_samples_ = 0;  // 0: nothing kept
   long cached_adaptation_steps_ = 0;
   long reused_windows_ = 0;
   std::array<Pose, kCachedSamples + 2> cached_reference_{};
   std::array<Torques, kCachedSamples> cached_torques_{};
-  Eigen::Vector3d cached_desired_ = Eigen::Vector3d::Zero(), cached_after_ = cached_desired_;
-  [[nodiscard]] bool window_is_shifted(std::span<const Pose> reference,
-                                       std::size_t samples) const noexcept;
+  // The before and desired increments of the next sample (see later_samples).
+  Eigen::Vector3d last_desired_ = Eigen::Vector3d::Zero(), last_after_ = last_desired_;
 
   // Workspace.
   Eigen::VectorXd x_raw_, x_, hidden_, output_, d_input_, gradient_;
