@@ -298,7 +298,10 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     if (hessian_factored_) {
       detail::cholesky_solve_in_place(hessian_, delta_);
     } else {
-      delta_.setConstant(std::numeric_limits<double>::quiet_NaN());  // no step: damp more
+      // The damped J^T J is positive definite whenever it is finite (the damping is > 0): the
+      // factor fails only on non-finite derivatives. No step then; the step ends below with
+      // the corrections it had and more damping for the next.
+      delta_.setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     // The last iteration needs no derivatives at its trial: the one the bound allows, or one
     // whose full step the Gauss-Newton model, J ~ J(u) + g^T d + 1/2 d^T H d, says lowers J by

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cstdint>
 #include <limits>
+#include <string>
 
 #include "../nn/random_values.hpp"
 
@@ -31,16 +33,20 @@ TEST(SmallCholesky, FactorAndSolveMatchEigenAndTheDefinition) {
       ASSERT_TRUE(cholesky_in_place(f)) << n;
       const Eigen::MatrixXd l = f.triangularView<Eigen::Lower>();
       const Eigen::LLT<Eigen::MatrixXd> llt(a);
-      const double scale = a.norm();
-      EXPECT_LE((l * l.transpose() - a).norm(), 1e-13 * scale) << n << " " << damping;
-      EXPECT_LE((l - Eigen::MatrixXd(llt.matrixL())).norm(), 1e-12 * l.norm() / damping)
-          << n << " " << damping;
+      // Both factors are backward stable: each differs from the exact one by about
+      // eps cond(A) |L|, and each solution from the exact one by about eps cond(A) |x|.
+      const Eigen::VectorXd eigenvalues = a.selfadjointView<Eigen::Lower>().eigenvalues();
+      const double bound = 1e2 * std::numeric_limits<double>::epsilon() *
+                           (eigenvalues.maxCoeff() / eigenvalues.minCoeff());
+      const std::string where =
+          std::to_string(n) + " x " + std::to_string(n) + ", damping " + std::to_string(damping);
+      EXPECT_LE((l * l.transpose() - a).norm(), 1e-13 * a.norm()) << where;
+      EXPECT_LE((l - Eigen::MatrixXd(llt.matrixL())).norm(), bound * l.norm()) << where;
       const Eigen::VectorXd b = anpc_test::random_vector(n, ++seed);
       Eigen::VectorXd x = b;
       cholesky_solve_in_place(f, x);
-      // Backward stable: the residual is rounding times |A| |x|.
-      EXPECT_LE((a * x - b).norm(), 1e-12 * scale * x.norm()) << n << " " << damping;
-      EXPECT_LE((x - llt.solve(b)).norm(), 1e-9 * x.norm() / damping) << n << " " << damping;
+      EXPECT_LE((a * x - b).norm(), 1e-12 * a.norm() * x.norm()) << where;
+      EXPECT_LE((x - llt.solve(b)).norm(), bound * x.norm()) << where;
     }
   }
 }
