@@ -230,14 +230,14 @@ BENCHMARK_CAPTURE(BM_ControllerStep, paper,
     ->Arg(1)
     ->Arg(5)
     ->Arg(10);
-// What the parts cost: without the identifier's adaptation (`anpc track`'s default), with the
-// model-inverse feedforward instead of the MLP, and with the physics as the predictor.
 // One iteration per step, continued by the warm start at the next (real-time iteration), on
 // the lap it records itself: what one iteration costs, at the price in closed loop that
 // docs/performance.md measures.
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_one_iteration, Setup{.max_iterations = 1})
     ->Arg(5)
     ->Arg(10);
+// What the parts cost: without the identifier's adaptation (`anpc track`'s default), with the
+// model-inverse feedforward instead of the MLP, and with the physics as the predictor.
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_adapt, Setup{.adapt = false})->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_model_inverse, Setup{.neural_feedforward = false})
     ->Arg(5);

@@ -30,8 +30,8 @@ void BM_FeedforwardTraining(benchmark::State& state) {
 }
 BENCHMARK(BM_FeedforwardTraining)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// One sample: tau_ref for `range(0)` samples (8 = N + tail + 1 of the default controller) and
-// the adaptation step (on when range(1) is 1).
+// One sample: tau_ref for `range(0)` samples of one window (the controller asks for N + tail,
+// 7 at N = 5) and the adaptation step (on when range(1) is 1).
 void BM_FeedforwardStep(benchmark::State& state) {
   ident::PostureIdentifier identifier(trained_identifier());
   control::NeuralFeedforwardSettings settings;
@@ -86,6 +86,6 @@ void BM_FeedforwardLap(benchmark::State& state) {
   state.counters["reused"] = benchmark::Counter(static_cast<double>(ff.reused_windows()),
                                                 benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_FeedforwardLap)->Arg(8)->Arg(13);
+BENCHMARK(BM_FeedforwardLap)->Arg(7)->Arg(12);  // N + tail at N = 5 and 10
 
 }  // namespace
