@@ -217,17 +217,19 @@ void NeuralFeedforward::later_samples(std::span<const Pose> ref, std::size_t fro
   }
 }
 
-// Kept for the next call when every sample had a full window and came out finite (increment
-// form; in the paper's form each sample depends on sample k through tau_ref).
+// Kept for the next call when it can serve it: every sample had a full window and came out
+// finite, and there is a sample between the present and the last (increment form; in the
+// paper's form each sample depends on sample k through tau_ref). Only the poses a shifted
+// window would share are kept: ref[1 ..].
 void NeuralFeedforward::remember_window(std::span<const Pose> ref,
                                         std::span<const Torques> out) noexcept {
   const std::size_t samples = out.size();
   cached_samples_ = 0;
-  if (model_.inputs != FeedforwardInputs::Increment || status_ != Status::Ok || samples < 2 ||
+  if (model_.inputs != FeedforwardInputs::Increment || status_ != Status::Ok || samples < 3 ||
       samples > kCachedSamples || samples + 2 > ref.size()) {
     return;
   }
-  std::copy_n(ref.begin(), samples + 2, cached_reference_.begin());
+  std::copy_n(ref.begin() + 1, samples + 1, cached_reference_.begin());
   std::copy_n(out.begin(), samples, cached_torques_.begin());
   cached_adaptation_steps_ = adaptation_steps_;
   cached_samples_ = samples;
@@ -235,13 +237,13 @@ void NeuralFeedforward::remember_window(std::span<const Pose> ref,
 
 bool NeuralFeedforward::window_is_shifted(std::span<const Pose> reference,
                                           std::size_t samples) const noexcept {
-  if (cached_samples_ == 0 || samples != cached_samples_ || samples < 3 ||
-      samples + 2 > reference.size() || cached_adaptation_steps_ != adaptation_steps_) {
+  if (samples != cached_samples_ || samples + 2 > reference.size() ||
+      cached_adaptation_steps_ != adaptation_steps_) {
     return false;
   }
   // Exactly equal values (so NaNs never match).
   for (std::size_t j = 0; j <= samples; ++j) {
-    if ((reference[j].array() != cached_reference_[j + 1].array()).any()) return false;
+    if ((reference[j].array() != cached_reference_[j].array()).any()) return false;
   }
   return true;
 }

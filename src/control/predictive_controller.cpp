@@ -73,7 +73,6 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   reference_.assign(static_cast<std::size_t>(p) + 1, Pose::Zero());
   u_.setZero(nu_);
   u_trial_.setZero(nu_);
-  u_best_.setZero(nu_);
   gradient_.setZero(nu_);
   delta_.setZero(nu_);
   lower_.setConstant(nu_, -kInf);

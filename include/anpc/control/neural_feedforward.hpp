@@ -170,10 +170,10 @@ class NeuralFeedforward final : public Feedforward {
   // The last call's window and torques (increment form; see reference_torques), up to the
   // longest a predictive controller asks for: N + tail samples, each at most 50.
   static constexpr std::size_t kCachedSamples = 100;
-  std::size_t cached_samples_ = 0;  // 0: nothing kept
+  std::size_t cached_samples_ = 0;  // 0: nothing kept (else >= 3)
   long cached_adaptation_steps_ = 0;
   long reused_windows_ = 0;
-  std::array<Pose, kCachedSamples + 2> cached_reference_{};
+  std::array<Pose, kCachedSamples + 1> cached_reference_{};  // the last window's poses 1 ..
   std::array<Torques, kCachedSamples> cached_torques_{};
   // The before and desired increments of the next sample (see later_samples).
   Eigen::Vector3d last_desired_ = Eigen::Vector3d::Zero(), last_after_ = last_desired_;

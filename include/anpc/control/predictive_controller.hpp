@@ -146,7 +146,7 @@ class PredictiveController final : public Controller {
   std::vector<Pose> reference_;             // N + 1
   Torques last_applied_ = Torques::Zero();
   double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
-  Eigen::VectorXd u_, u_trial_, u_best_, gradient_, delta_;
+  Eigen::VectorXd u_, u_trial_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;
   Eigen::VectorXd residuals_;  // nr
   Eigen::MatrixXd jacobian_;   // nr x 2N
