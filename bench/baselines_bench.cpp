@@ -19,9 +19,9 @@ void run_steps(benchmark::State& state, control::Controller& controller) {
   control::ControlInput input;
   input.t_s = 6.0;
   input.measured_pose = lemniscate.pose(6.0) + Pose(0.02, -0.03, 0.1);
-  input.measured_velocity = {0.15, 0.2};
   input.reference = window;
   control::ControlOutput output;
+  controller.reset(input.measured_pose);
   for (auto _ : state) {
     benchmark::DoNotOptimize(controller.step(input, output));
     benchmark::DoNotOptimize(output.tau.data());

@@ -14,6 +14,7 @@
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/plant/robot.hpp"
+#include "anpc/plant/sensor.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "bench_models.hpp"
 
@@ -34,7 +35,19 @@ struct Setup {
   bool reuse_hessian = false;
   double paper_learning_rate = 1.0;
   int max_iterations = 20;  ///< 1: one Gauss-Newton iteration per step (real-time iteration)
+  /// The EKF behind a sensor with pose noise 0.01 m / 0.02 rad (docs/robustness.md); else the
+  /// ideal sensor and no estimator.
+  bool ekf = false;
 };
+
+plant::SensorSettings sensor_for(const Setup& setup) {
+  plant::SensorSettings s;
+  if (setup.ekf) {
+    s.noise_std_position_m = 0.01;
+    s.noise_std_heading_rad = 0.02;
+  }
+  return s;
+}
 
 std::unique_ptr<control::Predictor> make_predictor(const Setup& setup, double ts_s) {
   if (setup.predictor == PredictorKind::Nominal) {
@@ -63,6 +76,7 @@ class Loop {
         feedforward_(make_feedforward(setup, scenario_.sample_time_s)),
         controller_(settings(horizon, setup), *predictor_, *feedforward_),
         robot_(scenario_.robot),
+        sensor_(sensor_for(setup)),
         window_(static_cast<std::size_t>(controller_.horizon()) + 1) {
     input_.reference = window_;
     restart();
@@ -73,6 +87,8 @@ class Loop {
     s.reuse_hessian = setup.reuse_hessian;
     s.paper_learning_rate = setup.paper_learning_rate;
     s.max_iterations = setup.max_iterations;
+    s.estimator =
+        estimation::EstimatorSettings::from_sensor(sensor_for(setup), s.sample_time_s, {});
     return s;
   }
 
@@ -83,7 +99,7 @@ class Loop {
     const double t = k_ * ts;
     reference_.sample_window(k_, ts, window_);
     input_.t_s = t;
-    input_.measured_pose = robot_.state().pose();
+    input_.measured_pose = sensor_.measure(robot_.state().pose());
     controller_.step(input_, output_);
     input_.last_applied = robot_.step(output_.tau, ts);
     ++k_;
@@ -107,6 +123,7 @@ class Loop {
     const Pose start = trajectory::Lemniscate::paper_initial_pose();
     robot_.reset({start.x(), start.y(), start.z(), 0.0, 0.0});
     controller_.reset(start);
+    sensor_.reset(start);
     input_.last_applied.setZero();
     k_ = 0;
   }
@@ -116,6 +133,7 @@ class Loop {
   std::unique_ptr<control::Feedforward> feedforward_;
   control::PredictiveController controller_;
   plant::Robot robot_;
+  plant::PoseSensor sensor_;
   trajectory::Lemniscate reference_;
   std::vector<Pose> window_;
   control::ControlInput input_;
@@ -243,6 +261,12 @@ BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_model_inverse, Setup{.neural_f
     ->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal,
                   Setup{.predictor = PredictorKind::Nominal})
+    ->Arg(5);
+// The step with its state estimator, the EKF on the predictor's state behind a noisy pose:
+// compare with gauss_newton_no_adapt/5 and gauss_newton_nominal/5 (docs/robustness.md).
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_ekf, Setup{.adapt = false, .ekf = true})->Arg(5);
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal_ekf,
+                  Setup{.predictor = PredictorKind::Nominal, .ekf = true})
     ->Arg(5);
 
 // The paper's 50 s lemniscate (101 samples) with `anpc track`'s default controller (neural

@@ -8,7 +8,8 @@
 
 namespace anpc::cli {
 
-IdentificationSets identification_sets(const sim::Scenario& scenario) {
+namespace {
+ident::IdentificationData identification_set(const sim::Scenario& scenario, bool validation) {
   ident::DataSettings data;
   data.samples = 1000;
   data.sample_time_s = scenario.sample_time_s;
@@ -17,11 +18,19 @@ IdentificationSets identification_sets(const sim::Scenario& scenario) {
   data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
   data.robot.events.clear();
   data.sensor = scenario.sensor;
-  IdentificationSets sets;
-  sets.training = ident::generate_data(data);
-  data.seed = ident::validation_seed(scenario.seed);
-  sets.validation = ident::generate_data(data);
-  return sets;
+  if (validation) data.seed = ident::validation_seed(scenario.seed);
+  // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
+  return ident::condition_for_learning(ident::generate_data(data), data.sensor,
+                                       sim::estimator_settings(scenario));
+}
+}  // namespace
+
+IdentificationSets identification_sets(const sim::Scenario& scenario) {
+  return {identification_set(scenario, false), identification_set(scenario, true)};
+}
+
+ident::IdentificationData validation_set(const sim::Scenario& scenario) {
+  return identification_set(scenario, true);
 }
 
 ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
@@ -35,7 +44,7 @@ ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
 std::string identifier_key(const sim::Scenario& scenario) {
   const nlohmann::json j = io::to_json(scenario);
   nlohmann::json key;
-  for (const char* k : {"plant", "sensor", "sample_time_s", "seed", "torque_limits"}) {
+  for (const char* k : {"plant", "sensor", "estimator", "sample_time_s", "seed", "torque_limits"}) {
     if (j.contains(k)) key[k] = j[k];
   }
   return key.dump();

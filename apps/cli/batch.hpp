@@ -32,6 +32,8 @@ struct IdentificationSets {
   ident::IdentificationData training, validation;
 };
 [[nodiscard]] IdentificationSets identification_sets(const sim::Scenario& scenario);
+/// The validation set of identification_sets alone.
+[[nodiscard]] ident::IdentificationData validation_set(const sim::Scenario& scenario);
 
 /// default_identifier(scenario), trained on `sets`, reporting every epoch to `progress`.
 [[nodiscard]] ident::IdentifierModel train_identifier(const sim::Scenario& scenario,

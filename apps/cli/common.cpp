@@ -23,6 +23,10 @@ void ScenarioOptions::add_to(CLI::App& app, const std::string& default_out, bool
     app.add_option("--trajectory", trajectory,
                    "lemniscate, square, circle, line or a CSV file with t,x,y[,theta]");
   }
+  app.add_option("--estimator", estimator,
+                 "state estimator of every controller: auto (the EKF when the sensor is not "
+                 "ideal), none or ekf (overrides the scenario)")
+      ->check(CLI::IsMember({"auto", "none", "ekf"}));
   app.add_option("--out", out, "output folder")->capture_default_str();
 }
 
@@ -57,6 +61,10 @@ sim::Scenario ScenarioOptions::resolve(const sim::Scenario& fallback) const {
     }
   }
   if (seed) s.seed = *seed;
+  if (estimator) {
+    s.estimator_kind =
+        *estimator == "auto" ? std::nullopt : estimation::estimator_kind_from_string(*estimator);
+  }
   if (duration_s) s.duration_s = *duration_s;
   if (sample_time_s) s.sample_time_s = *sample_time_s;
   if (disturbance) {

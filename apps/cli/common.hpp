@@ -18,6 +18,7 @@ struct ScenarioOptions {
   std::optional<double> sample_time_s;
   std::optional<std::string> disturbance;  ///< none | paper
   std::optional<std::string> trajectory;   ///< name or CSV file
+  std::optional<std::string> estimator;    ///< auto | none | ekf
   std::string out;
 
   /// Adds --scenario, --seed, --duration, --ts, --disturbance, --out (and --trajectory when

@@ -167,6 +167,10 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
   linear_mpc.limits = s.robot.limits;
   linear_mpc.nominal = s.robot.parameters;
   nominal = s.robot.parameters;
+  const estimation::EstimatorSettings estimator = sim::estimator_settings(s);
+  anpc.estimator = estimator;
+  kanayama.estimator = estimator;
+  linear_mpc.estimator = estimator;
 }
 
 ControllerSpec controller_spec_from(const std::string& scenario_name_or_file) {

@@ -12,6 +12,7 @@
 #include "anpc/ident/training.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_record.hpp"
+#include "cli/track.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/model_json.hpp"
@@ -134,10 +135,14 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
     data.seed = s.seed;
     data.robot = s.robot;
     data.sensor = s.sensor;
-    const ident::IdentificationData training = ident::generate_data(data);
+    // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
+    const estimation::EstimatorSettings estimator = sim::estimator_settings(s);
+    const ident::IdentificationData training =
+        ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
     data.samples = opt.validation_samples;
     data.seed = ident::validation_seed(s.seed);
-    const ident::IdentificationData validation = ident::generate_data(data);
+    const ident::IdentificationData validation =
+        ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
 
     ProgressBar bar(std::cerr, stderr_is_tty());
     const ident::TrainingResult result =
@@ -159,7 +164,9 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
     append_rows(csv, "training", training, ident::predict(result.model, training));
     append_rows(csv, "validation", validation, ident::predict(result.model, validation));
 
+    const ident::PredictionCheck check = ident::check_predictions(result.model, validation);
     const nlohmann::json metrics = {
+        {"check", to_json(check)},
         {"form", opt.form},
         {"coordinates", std::string(ident::to_string(result.model.coordinates))},
         {"optimizer", std::string(ident::to_string(settings.optimizer))},
@@ -199,6 +206,11 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
               << m.train_mse_parallel.transpose() << "), validation ("
               << m.validation_mse_parallel.transpose() << "); jacobian error ("
               << m.jacobian_error.transpose() << ")\n";
+    std::printf(
+        "%d samples ahead on validation data: position error %.2f mm RMS, %.2g of the "
+        "distance covered\n",
+        check.steps, 1e3 * check.rms_position_error_m, check.relative_error());
+    if (!check.usable()) warn_poor_identifier(check);
   };
 }
 

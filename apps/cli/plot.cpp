@@ -85,6 +85,7 @@ std::vector<sim::SampleRecord> read_trajectory_csv(const std::filesystem::path& 
     r.state.v_mps = c["v"][i];
     r.state.omega_radps = c["omega"][i];
     r.measured = Pose(c["x_measured"][i], c["y_measured"][i], c["theta_measured"][i]);
+    r.estimated = Pose(c["x_estimated"][i], c["y_estimated"][i], c["theta_estimated"][i]);
     r.tau = Torques(c["tau_r"][i], c["tau_l"][i]);
     r.tau_ref = Torques(c["tau_ref_r"][i], c["tau_ref_l"][i]);
     r.tau_feedback = Torques(c["tau_fb_r"][i], c["tau_fb_l"][i]);

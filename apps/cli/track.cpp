@@ -39,7 +39,8 @@ std::string fixed_text(double v) {
 }
 
 nlohmann::json spec_json(const ControllerSpec& spec) {
-  nlohmann::json j{{"kind", to_string(spec.kind)}};
+  nlohmann::json j{{"kind", to_string(spec.kind)},
+                   {"estimator", estimation::to_string(spec.anpc.estimator.kind)}};
   if (spec.kind == ControllerKind::Anpc) {
     const auto& a = spec.anpc;
     j.update({{"predictor", to_string(spec.predictor)},
@@ -80,6 +81,24 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
   return j;
 }
 }  // namespace
+
+nlohmann::json to_json(const ident::PredictionCheck& c) {
+  return {{"steps", c.steps},
+          {"rms_position_error_m", c.rms_position_error_m},
+          {"rms_displacement_m", c.rms_displacement_m},
+          {"relative_error", c.relative_error()},
+          {"usable", c.usable()}};
+}
+
+void warn_poor_identifier(const ident::PredictionCheck& c) {
+  std::fprintf(stderr,
+               "warning: the identifier predicts %d samples ahead with a position error of %.3g "
+               "mm RMS on validation data, %.2g of the distance the robot covers (above %.2g): "
+               "too poor to control with; train it on more or cleaner data, or use "
+               "--predictor nominal\n",
+               c.steps, 1e3 * c.rms_position_error_m, c.relative_error(),
+               ident::PredictionCheck::kUsable);
+}
 
 ident::IdentifierModel default_identifier(const sim::Scenario& scenario) {
   return train_identifier(scenario, identification_sets(scenario), {});
@@ -146,6 +165,10 @@ TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_
   ControllerBundle bundle = build_controller(spec, std::move(neural), std::move(neural_ff));
   const sim::ClosedLoopSettings settings = sim::closed_loop_settings(scenario, *reference);
   TrackResult result;
+  if (needs_trained_identifier(spec) && models.identifier) {
+    result.identifier_check =
+        ident::check_predictions(*models.identifier, validation_set(scenario), spec.anpc.horizon);
+  }
   result.run = sim::run_closed_loop(settings, *reference, *bundle.controller);
   result.spec = spec;
   result.controller_json = spec_json(spec);
@@ -187,6 +210,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     metrics["controller"] = result.controller_json;
     metrics["scenario"] = s.name;
     metrics["seed"] = s.seed;
+    if (result.identifier_check) metrics["identifier_check"] = to_json(*result.identifier_check);
     write_json(out / "metrics.json", metrics);
     nlohmann::json record = run_record("track", args, s);
     record["controller"] = result.controller_json;
@@ -214,6 +238,14 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
                 << " predictor, " << control::to_string(spec.anpc.optimizer) << ")";
     }
     std::cout << ", " << m.samples << " samples\n";
+    if (result.identifier_check) {
+      const ident::PredictionCheck& c = *result.identifier_check;
+      std::printf(
+          "  identifier, %d samples ahead on validation data: position error %.2f mm RMS, "
+          "%.2g of the distance covered\n",
+          c.steps, 1e3 * c.rms_position_error_m, c.relative_error());
+      if (!c.usable()) warn_poor_identifier(c);
+    }
     const auto paper =
         spec.kind == ControllerKind::Anpc ? paper_mse(s.name, spec.anpc.horizon) : std::nullopt;
     auto row = [](const char* label, const Pose& p) {

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "anpc/control/neural_feedforward.hpp"
+#include "anpc/ident/metrics.hpp"
 #include "anpc/ident/model.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
@@ -30,7 +31,14 @@ struct TrackResult {
   ControllerSpec spec;             ///< with the scenario applied
   nlohmann::json controller_json;  ///< the settings, for records
   TrainedModels models;            ///< the networks it ran with
+  /// How well the identifier it ran through predicts over the horizon, on the scenario's
+  /// validation data (when it ran through one).
+  std::optional<ident::PredictionCheck> identifier_check;
 };
+
+/// The check's figures for metrics.json, and its warning on stderr.
+[[nodiscard]] nlohmann::json to_json(const ident::PredictionCheck& c);
+void warn_poor_identifier(const ident::PredictionCheck& c);
 
 /// Whether `spec` runs through a trained identifier (the neural predictor, or the neural
 /// feedforward, which is trained through it).

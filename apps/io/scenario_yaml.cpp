@@ -144,7 +144,7 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   const YamlReader r = YamlReader::load_file(path);
   r.allow_only({"name", "sample_time_s", "duration_s", "transient_s", "seed", "trajectory",
                 "initial_pose", "plant", "disturbance", "torque_limits", "sensor", "events",
-                "excitation", "controller", "identifier"});
+                "excitation", "estimator", "controller", "identifier"});
   // `controller` and `identifier` are read by the commands that use them.
   sim::Scenario s = base;
   s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
@@ -179,10 +179,51 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   }
   if (r.has("sensor")) {
     const YamlReader n = r.child("sensor");
-    n.allow_only({"noise_std_position_m", "noise_std_heading_rad", "delay_samples"});
+    n.allow_only({"noise_std_position_m", "noise_std_heading_rad", "delay_samples",
+                  "dropout_probability", "encoders"});
     s.sensor.noise_std_position_m = n.number_or("noise_std_position_m", 0.0, 0.0, 100.0);
     s.sensor.noise_std_heading_rad = n.number_or("noise_std_heading_rad", 0.0, 0.0, 100.0);
     s.sensor.delay_samples = static_cast<int>(n.integer("delay_samples", 0, 1000).value_or(0));
+    s.sensor.dropout_probability = n.number_or("dropout_probability", 0.0, 0.0, 0.99);
+    s.sensor.encoders = {};
+    if (n.has("encoders")) {
+      const YamlReader e = n.child("encoders");
+      e.allow_only({"noise_std_radps", "counts_per_revolution"});
+      s.sensor.encoders.enabled = true;
+      s.sensor.encoders.noise_std_radps = e.number_or("noise_std_radps", 0.0, 0.0, 1e3);
+      s.sensor.encoders.counts_per_revolution =
+          static_cast<int>(e.integer("counts_per_revolution", 0, 100000000).value_or(0));
+    }
+  }
+  if (r.has("estimator")) {
+    const YamlReader e = r.child("estimator");
+    e.allow_only({"kind", "use_encoders", "process_linear_acceleration_std_mps2",
+                  "process_angular_acceleration_std_radps2", "process_position_std_m",
+                  "process_heading_std_rad", "initial_position_std_m", "initial_heading_std_rad"});
+    if (const auto kind = e.string("kind")) {
+      if (*kind == "auto") {
+        s.estimator_kind.reset();
+      } else if (const auto k = estimation::estimator_kind_from_string(*kind)) {
+        s.estimator_kind = *k;
+      } else {
+        throw e.error("kind", "expected one of: auto, none, ekf, got '" + *kind + "'");
+      }
+    }
+    auto& f = s.estimator;
+    f.use_encoders = e.boolean("use_encoders").value_or(f.use_encoders);
+    f.process_linear_acceleration_std_mps2 = e.number_or(
+        "process_linear_acceleration_std_mps2", f.process_linear_acceleration_std_mps2, 0.0, 1e3);
+    f.process_angular_acceleration_std_radps2 =
+        e.number_or("process_angular_acceleration_std_radps2",
+                    f.process_angular_acceleration_std_radps2, 0.0, 1e3);
+    f.process_position_std_m =
+        e.number_or("process_position_std_m", f.process_position_std_m, 0.0, 100.0);
+    f.process_heading_std_rad =
+        e.number_or("process_heading_std_rad", f.process_heading_std_rad, 0.0, 100.0);
+    f.initial_position_std_m =
+        e.number_or("initial_position_std_m", f.initial_position_std_m, 0.0, 100.0);
+    f.initial_heading_std_rad =
+        e.number_or("initial_heading_std_rad", f.initial_heading_std_rad, 0.0, 100.0);
   }
   if (r.has("events")) {
     const YamlReader list = r.child("events");
@@ -315,7 +356,22 @@ nlohmann::json to_json(const sim::Scenario& s) {
                         {"left_Nm", limit(s.robot.limits.max_abs_left_Nm)}};
   j["sensor"] = {{"noise_std_position_m", s.sensor.noise_std_position_m},
                  {"noise_std_heading_rad", s.sensor.noise_std_heading_rad},
-                 {"delay_samples", s.sensor.delay_samples}};
+                 {"delay_samples", s.sensor.delay_samples},
+                 {"dropout_probability", s.sensor.dropout_probability}};
+  if (s.sensor.encoders.enabled) {
+    j["sensor"]["encoders"] = {{"noise_std_radps", s.sensor.encoders.noise_std_radps},
+                               {"counts_per_revolution", s.sensor.encoders.counts_per_revolution}};
+  }
+  const estimation::EstimatorSettings& f = s.estimator;
+  j["estimator"] = {
+      {"kind", s.estimator_kind ? std::string(estimation::to_string(*s.estimator_kind)) : "auto"},
+      {"use_encoders", f.use_encoders},
+      {"process_linear_acceleration_std_mps2", f.process_linear_acceleration_std_mps2},
+      {"process_angular_acceleration_std_radps2", f.process_angular_acceleration_std_radps2},
+      {"process_position_std_m", f.process_position_std_m},
+      {"process_heading_std_rad", f.process_heading_std_rad},
+      {"initial_position_std_m", f.initial_position_std_m},
+      {"initial_heading_std_rad", f.initial_heading_std_rad}};
   j["events"] = nlohmann::json::array();
   for (const auto& e : s.robot.events) {
     nlohmann::json ej = to_json(e.parameters);

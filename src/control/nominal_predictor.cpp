@@ -89,6 +89,19 @@ void NominalPredictor::observe(const Pose& measured, const Torques& last_applied
   have_previous_ = true;
 }
 
+bool NominalPredictor::mean_velocity(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                     const Torques& last_tau, Eigen::Vector2d& velocity,
+                                     Eigen::MatrixXd* d_velocity_d_state) const noexcept {
+  velocity = z.segment<2>(3) -
+             0.5 * settings_.sample_time_s * accelerations(settings_.parameters, last_tau);
+  if (d_velocity_d_state) {
+    d_velocity_d_state->setZero();
+    (*d_velocity_d_state)(0, 3) = 1.0;
+    (*d_velocity_d_state)(1, 4) = 1.0;
+  }
+  return true;
+}
+
 void NominalPredictor::current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept { z = state_; }
 
 void NominalPredictor::step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,

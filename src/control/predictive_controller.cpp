@@ -48,7 +48,15 @@ void PredictiveSettings::validate() const {
 
 PredictiveController::PredictiveController(PredictiveSettings settings, Predictor& predictor,
                                            Feedforward& feedforward)
-    : settings_(settings), predictor_(predictor), feedforward_(feedforward) {
+    : settings_(settings),
+      predictor_(predictor),
+      feedforward_(feedforward),
+      estimator_(
+          [&] {
+            settings_.estimator.sample_time_s = settings_.sample_time_s;
+            return settings_.estimator;
+          }(),
+          predictor) {
   settings_.validate();
   const int n = settings_.horizon;
   const int p = prediction_steps();
@@ -97,7 +105,7 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
 }
 
 void PredictiveController::reset(const Pose& initial_pose) {
-  predictor_.reset(initial_pose);
+  estimator_.reset(initial_pose);
   feedforward_.reset(initial_pose);
   u_.setZero();
   last_applied_.setZero();
@@ -117,9 +125,15 @@ bool PredictiveController::over_budget(std::chrono::steady_clock::time_point sta
 }
 
 void PredictiveController::prepare(const ControlInput& input) {
+  (void)estimator_.update(input.measurement(), input.last_applied);
+  ControlInput estimated = input;
+  estimated.measured_pose = estimator_.pose();
+  set_up_horizon(settings_.estimator.kind == estimation::EstimatorKind::None ? input : estimated);
+}
+
+void PredictiveController::set_up_horizon(const ControlInput& input) {
   const int n = settings_.horizon;
-  predictor_.observe(input.measured_pose, input.last_applied);
-  predictor_.current_state(z0_);
+  z0_ = estimator_.state();
   feedforward_.reference_torques(input, tau_ref_);
   for (int i = 0; i <= prediction_steps(); ++i) {
     reference_[static_cast<std::size_t>(i)] = input.reference[i];
@@ -460,19 +474,28 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
       input.reference.size() >= static_cast<std::size_t>(prediction_steps()) + 2 &&
       std::all_of(input.reference.begin(), input.reference.end(),
                   [](const Pose& p) { return p.allFinite(); });
-  if (!reference_ok || !input.measured_pose.allFinite() || !input.last_applied.allFinite() ||
+  // The estimate of the present state. Without a filter, a lost pose leaves none: the predictor
+  // coasts on its model so that the next measurement meets the right sample.
+  const Status estimate = estimator_.update(input.measurement(), input.last_applied);
+  const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
+  const bool estimate_ok = filtered
+                               ? estimate != Status::NonFinite && estimator_.state().allFinite()
+                               : input.measured_pose.allFinite();
+  if (!reference_ok || !estimate_ok || !input.last_applied.allFinite() ||
       !std::isfinite(input.t_s)) {
-    // No optimisation on garbage. The predictor still learns that a sample has passed (it
-    // coasts on its model when the measurement is unusable), and the last plan's next sample
-    // is applied open loop, for as many samples as the plan reaches; then zero torque.
-    predictor_.observe(input.measured_pose, input.last_applied);
+    // No optimisation on garbage: the last plan's next sample is applied open loop, for as many
+    // samples as the plan reaches; then zero torque.
     hold_last_plan(output);
+    output.estimated_pose = estimator_.pose();
     output.status = Status::InvalidInput;
     return output.status;
   }
   missed_samples_ = 0;
 
-  prepare(input);
+  // The feedforward and its adaptation see the estimated pose.
+  ControlInput estimated = input;
+  estimated.measured_pose = estimator_.pose();
+  set_up_horizon(filtered ? estimated : input);
   int iterations = 0;
   switch (settings_.optimizer) {
     case Optimizer::GaussNewton:
@@ -506,9 +529,10 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
     status = Status::NonFinite;
   }
   output.iterations = iterations;
+  output.estimated_pose = estimator_.pose();
   output.cost = diagnostics_.final_cost;
   output.status = status;
-  feedforward_.adapt(input, output.tau);
+  feedforward_.adapt(filtered ? estimated : input, output.tau);
   return status;
 }
 

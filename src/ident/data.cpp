@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "anpc/control/nominal_predictor.hpp"
+#include "anpc/estimation/smoother.hpp"
 #include "anpc/excitation/prbs.hpp"
 
 namespace anpc::ident {
@@ -95,6 +97,9 @@ IdentificationData IdentificationData::head(int n) const {
   d.time_s.assign(time_s.begin(), time_s.begin() + static_cast<long>(m + 1));
   d.state.assign(state.begin(), state.begin() + static_cast<long>(m + 1));
   d.measured.assign(measured.begin(), measured.begin() + static_cast<long>(m + 1));
+  if (!wheel_speeds.empty()) {
+    d.wheel_speeds.assign(wheel_speeds.begin(), wheel_speeds.begin() + static_cast<long>(m + 1));
+  }
   d.torque.assign(torque.begin(), torque.begin() + static_cast<long>(m));
   d.excitation.assign(excitation.begin(), excitation.begin() + static_cast<long>(m));
   d.robot = robot;
@@ -119,7 +124,7 @@ IdentificationData generate_data(const DataSettings& settings) {
   plant::SensorSettings sensor_settings = settings.sensor;
   sensor_settings.seed = settings.seed * 0x9E3779B97F4A7C15ULL + 17;
   plant::PoseSensor sensor(sensor_settings);
-  sensor.reset(q0);
+  sensor.reset(robot.state());
 
   std::mt19937_64 rng(settings.seed ^ 0xC0FFEEULL);
   Waypoint waypoint = draw_waypoint(rng, e);
@@ -137,7 +142,9 @@ IdentificationData generate_data(const DataSettings& settings) {
     const PlantState s = robot.state();
     d.time_s.push_back(robot.time_s());
     d.state.push_back(s);
-    d.measured.push_back(sensor.measure(s.pose()));
+    const plant::Measurement m = sensor.measure(s, k == 0 ? 0.0 : settings.sample_time_s);
+    d.measured.push_back(m.pose);
+    if (m.has_wheel_speeds) d.wheel_speeds.push_back(m.wheel_speeds_radps);
     if (k == n) break;
     while (std::hypot(waypoint.x - s.x_m, waypoint.y - s.y_m) < e.waypoint_reached_m) {
       waypoint = draw_waypoint(rng, e);
@@ -148,6 +155,37 @@ IdentificationData generate_data(const DataSettings& settings) {
     d.torque.push_back(
         robot.step(wheel_torques(excitation_sd + feedback_sd), settings.sample_time_s));
   }
+  return d;
+}
+
+IdentificationData condition_for_learning(const IdentificationData& data,
+                                          const plant::SensorSettings& sensor,
+                                          const estimation::EstimatorSettings& estimator) {
+  if (sensor.ideal_pose()) return data;
+  const auto delay = static_cast<std::size_t>(sensor.delay_samples);
+  const std::size_t n = static_cast<std::size_t>(data.samples());
+  require(n > delay + 1, "the set is shorter than the sensor's delay");
+  // Pose k + delay is the pose of sample k.
+  IdentificationData d = data.head(static_cast<int>(n - delay));
+  for (std::size_t k = 0; k + delay <= n; ++k) d.measured[k] = data.measured[k + delay];
+  const bool noisy = sensor.noise_std_position_m > 0.0 || sensor.noise_std_heading_rad > 0.0 ||
+                     sensor.dropout_probability > 0.0;
+  if (!noisy) return d;
+  control::NominalPredictor model(
+      control::NominalPredictor::Settings{estimator.nominal, data.sample_time_s, 2});
+  estimation::EstimatorSettings settings = estimator;
+  settings.sample_time_s = data.sample_time_s;
+  // The first pose is the start, where the robot waits at rest while the sensor repeats it for
+  // the delay; a lost one is replaced by one of those repeats, else by the next that arrived.
+  const auto arrived = [](const Pose& p) { return p.allFinite(); };
+  if (!arrived(d.measured[0])) {
+    const auto repeats = data.measured.begin() + static_cast<long>(delay);
+    const auto repeat = std::find_if(data.measured.begin(), repeats, arrived);
+    const auto later = std::find_if(d.measured.begin(), d.measured.end(), arrived);
+    require(repeat != repeats || later != d.measured.end(), "every pose of the set was lost");
+    d.measured[0] = repeat != repeats ? *repeat : *later;
+  }
+  d.measured = estimation::smooth_poses(model, settings, {d.measured, d.torque, d.wheel_speeds});
   return d;
 }
 

@@ -319,6 +319,22 @@ bool PostureIdentifier::step_adjoint(const Eigen::Ref<const Eigen::VectorXd>& z,
   return true;
 }
 
+bool PostureIdentifier::mean_velocity(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                      const Torques& /*last_tau*/, Eigen::Vector2d& velocity,
+                                      Eigen::MatrixXd* d_velocity_d_state) const noexcept {
+  if (model_.form != ModelForm::Increment || model_.coordinates != IncrementCoordinates::Arc) {
+    return false;
+  }
+  const double ts = model_.sample_time_s;
+  velocity = {z[increment_offset_] / ts, z[increment_offset_ + 2] / ts};
+  if (d_velocity_d_state) {
+    d_velocity_d_state->setZero();
+    (*d_velocity_d_state)(0, increment_offset_) = 1.0 / ts;
+    (*d_velocity_d_state)(1, increment_offset_ + 2) = 1.0 / ts;
+  }
+  return true;
+}
+
 void PostureIdentifier::observe(const Pose& measured, const Torques& last_applied) noexcept {
   if (!measured.allFinite() || !last_applied.allFinite()) {
     status_ = Status::InvalidInput;

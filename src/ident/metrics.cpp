@@ -75,6 +75,23 @@ Eigen::Vector3d mse_steps_ahead(const IdentifierModel& model, const Identificati
   return sum / std::max(1, count);
 }
 
+PredictionCheck check_predictions(const IdentifierModel& model,
+                                  const IdentificationData& validation, int steps) {
+  PredictionCheck c;
+  c.steps = steps;
+  const Eigen::Vector3d mse = mse_steps_ahead(model, validation, steps);
+  c.rms_position_error_m = std::sqrt(mse.x() + mse.y());
+  double sum = 0.0;
+  int count = 0;
+  for (int k = 0; k + steps <= validation.samples(); ++k) {
+    sum +=
+        (validation.measured[at(k + steps)] - validation.measured[at(k)]).head<2>().squaredNorm();
+    ++count;
+  }
+  c.rms_displacement_m = std::sqrt(sum / std::max(1, count));
+  return c;
+}
+
 Eigen::Matrix<double, 3, 2> plant_torque_jacobian(const IdentificationData& data, int k,
                                                   double step_Nm) {
   plant::Robot robot(data.robot);

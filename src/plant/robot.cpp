@@ -73,16 +73,26 @@ void advance_piece(const Parameters& p, const Disturbance& d, PlantState& s, dou
       theta += at_u.d2_w - at_a.d2_w - u * at_a.d1_w;
     }
   };
-  double x = s.x_m, y = s.y_m, v = 0.0, w = 0.0, theta = 0.0;
+  double x = s.x_m, y = s.y_m, v = 0.0, w = 0.0, theta = 0.0, distance = 0.0;
   DisturbanceIntegrals at_u;
   for (int node = 0; node < 4; ++node) {
     kinematics(kGaussNode[node] * h, v, w, theta, at_u);
     const double weight = h * kGaussWeight[node] * v;
+    distance += weight;
     x += weight * std::cos(theta);
     y += weight * std::sin(theta);
   }
+  const double theta_start = s.theta_rad;
   kinematics(h, v, w, theta, at_u);
-  s = {x, y, theta, v, w};
+  // The wheels turn by (distance -/+ heading change L / 2) / r over the piece.
+  const double turn = 0.5 * p.axle_length_m * (theta - theta_start);
+  s.wheel_angle_right_rad += (distance - turn) / p.wheel_radius_m;
+  s.wheel_angle_left_rad += (distance + turn) / p.wheel_radius_m;
+  s.x_m = x;
+  s.y_m = y;
+  s.theta_rad = theta;
+  s.v_mps = v;
+  s.omega_radps = w;
   if (disturbed) at_a = at_u;
 }
 

@@ -33,7 +33,7 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
 
   robot.reset(
       {settings.initial_pose.x(), settings.initial_pose.y(), settings.initial_pose.z(), 0, 0});
-  sensor.reset(settings.initial_pose);
+  sensor.reset(robot.state());
   controller.reset(settings.initial_pose);
 
   std::vector<Pose> window(static_cast<std::size_t>(controller.horizon()) + 1);
@@ -49,14 +49,19 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     rec.t_s = t;
     rec.reference = reference.pose(t);
     rec.state = s;
-    rec.measured = sensor.measure(s.pose());
+    // The controller sees only what the sensor gives.
+    const plant::Measurement measurement = sensor.measure(s, k == 0 ? 0.0 : ts);
+    rec.measured = measurement.pose;
+    rec.has_wheel_speeds = measurement.has_wheel_speeds;
+    rec.wheel_speeds_radps = measurement.wheel_speeds_radps;
     rec.error = pose_error(rec.reference, s.pose());
 
     reference.sample_window(k, ts, window);
     control::ControlInput input;
     input.t_s = t;
-    input.measured_pose = rec.measured;
-    input.measured_velocity = {s.v_mps, s.omega_radps};
+    input.measured_pose = measurement.pose;
+    input.has_wheel_speeds = measurement.has_wheel_speeds;
+    input.wheel_speeds_radps = measurement.wheel_speeds_radps;
     input.reference = window;
     input.last_applied = last_applied;
     control::ControlOutput output;
@@ -65,6 +70,7 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     const auto stop = std::chrono::steady_clock::now();
     rec.compute_us = std::chrono::duration<double, std::micro>(stop - start).count();
     rec.iterations = output.iterations;
+    rec.estimated = output.estimated_pose;
     rec.tau_ref = output.tau_ref;
     rec.tau_feedback = output.tau_feedback;
 

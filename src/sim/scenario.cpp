@@ -80,6 +80,21 @@ double duration(const Scenario& s, const trajectory::Trajectory& reference) {
   return s.duration_s ? *s.duration_s : reference.lap_s();
 }
 
+estimation::EstimatorSettings estimator_settings(const Scenario& s) {
+  const estimation::EstimatorSettings from_sensor =
+      estimation::EstimatorSettings::from_sensor(s.sensor, s.sample_time_s, s.robot.parameters);
+  estimation::EstimatorSettings e = s.estimator;
+  e.kind = s.estimator_kind.value_or(from_sensor.kind);
+  e.sample_time_s = from_sensor.sample_time_s;
+  e.delay_samples = from_sensor.delay_samples;
+  e.pose_std_position_m = from_sensor.pose_std_position_m;
+  e.pose_std_heading_rad = from_sensor.pose_std_heading_rad;
+  e.wheel_speed_std_radps = from_sensor.wheel_speed_std_radps;
+  e.counts_per_revolution = from_sensor.counts_per_revolution;
+  e.nominal = from_sensor.nominal;
+  return e;
+}
+
 ClosedLoopSettings closed_loop_settings(const Scenario& s,
                                         const trajectory::Trajectory& reference) {
   ClosedLoopSettings c;

@@ -246,6 +246,7 @@ TEST(BaselinesTracking, KinematicLinearMpcTracksAtFastSampling) {
 struct Problem {
   std::vector<Pose> window;
   ControlInput input;
+  Eigen::Vector2d velocity{0, 0};  ///< the estimated (v, omega) the law is given
 };
 
 Problem lemniscate_problem(int window_size, double ts, double t, const Pose& offset,
@@ -256,7 +257,7 @@ Problem lemniscate_problem(int window_size, double ts, double t, const Pose& off
   lem.sample(t, ts, p.window);
   p.input.t_s = t;
   p.input.measured_pose = lem.pose(t) + offset;
-  p.input.measured_velocity = velocity;
+  p.velocity = velocity;
   return p;
 }
 
@@ -265,7 +266,7 @@ void expect_closed_form_is_the_minimiser(LinearMpc& mpc) {
   Problem p = lemniscate_problem(mpc.horizon() + 1, ts, 6.0, Pose(0.03, -0.05, 0.2), {0.1, 0.2});
   p.input.reference = p.window;
   ControlOutput out;
-  ASSERT_EQ(mpc.step(p.input, out), Status::Ok);
+  ASSERT_EQ(mpc.control(p.input.measured_pose, p.velocity, p.input, out), Status::Ok);
   const auto solution = mpc.last_inputs();
   const Eigen::VectorXd u_star = Eigen::Map<const Eigen::VectorXd>(
       solution.data(), static_cast<Eigen::Index>(solution.size()));
@@ -339,7 +340,7 @@ TEST(BaselinesLinearMpcSolution, BoxConstrainedSolutionSatisfiesTheOptimalityCon
                                  {0.0, 0.0});
   p.input.reference = p.window;
   ControlOutput out;
-  ASSERT_EQ(mpc.step(p.input, out), Status::Ok);
+  ASSERT_EQ(mpc.control(p.input.measured_pose, p.velocity, p.input, out), Status::Ok);
   EXPECT_GT(out.iterations, 0) << "the limits should be active in this case";
   const auto sol = mpc.last_inputs();
   const auto lo = mpc.last_lower();
@@ -421,7 +422,7 @@ TEST(BaselinesRealTime, NonFiniteInputGivesAFiniteSafeTorque) {
     for (int which = 0; which < 4; ++which) {
       Problem p = lemniscate_problem(c->horizon() + 1, 0.5, 4.0, Pose(0.0, 0.0, 0.0), {0.1, 0.0});
       if (which == 0) p.input.measured_pose.y() = nan;
-      if (which == 1) p.input.measured_velocity.x() = inf;
+      if (which == 1) p.input.measured_pose.z() = inf;
       if (which == 2) p.window.back().z() = nan;
       p.input.reference = p.window;
       if (which == 3) p.input.reference = std::span(p.window).first(1);  // too short a window
@@ -464,10 +465,13 @@ TEST(BaselinesRealTime, RandomStatesNeverGiveNonFiniteOrOutOfLimitTorques) {
       ControlInput input;
       input.t_s = t;
       input.measured_pose = window[0] + Pose(0.5 * u(rng), 0.5 * u(rng), kPi * u(rng));
-      input.measured_velocity = {0.3 * u(rng), 1.0 * u(rng)};
+      const Eigen::Vector2d velocity(0.3 * u(rng), 1.0 * u(rng));
       input.reference = window;
       ControlOutput out;
-      const Status status = c->step(input, out);
+      const Status status =
+          c == &kanayama ? kanayama.control(input.measured_pose, velocity, input, out)
+          : c == &mpc    ? mpc.control(input.measured_pose, velocity, input, out)
+                         : kinematic.control(input.measured_pose, velocity, input, out);
       ASSERT_TRUE(status == Status::Ok || status == Status::MaxIterations) << c->name();
       ASSERT_TRUE(out.tau.allFinite()) << c->name();
       ASSERT_LE(std::abs(out.tau.x()), limits.max_abs_right_Nm) << c->name();

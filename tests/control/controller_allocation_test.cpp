@@ -5,17 +5,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 
 #include <span>
 #include <vector>
 
 #include "../nn/malloc_counter.hpp"
+#include "anpc/control/nominal_predictor.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/trajectory/trajectory.hpp"
 #include "anpc_test/allocation_counter.hpp"
 #include "predictive_support.hpp"
 
 namespace {
+using anpc::PlantState;
 using anpc::Pose;
 using anpc::Status;
 using anpc::Torques;
@@ -40,7 +43,8 @@ constexpr int kMostCounted = 1 << 30;
 
 // Runs `warm_up` steps, then counts the allocations of `counted` steps of the closed loop on the
 // lemniscate (the paper's disturbance on; laps repeat) with the given controller.
-Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5) {
+// With `delay`, the controller is given the pose of that many samples before.
+Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5, int delay = 0) {
   counted = std::min(counted, kMostCounted);
   const double ts = c.settings().sample_time_s;
   plant::Robot::Settings rs;
@@ -55,11 +59,21 @@ Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5) 
   input.reference = window;
   ControlOutput output;
   Counts counts;
+  std::array<Pose, 8> poses;  // the last poses, a ring
+  poses.fill(start);
+  Eigen::Vector2d wheel_angles = Eigen::Vector2d::Zero();
   const auto one_step = [&](int k) {
     const double t = k * ts;
     reference.sample_window(k, ts, window);
     input.t_s = t;
-    input.measured_pose = robot.state().pose();
+    const PlantState& state = robot.state();
+    poses[static_cast<std::size_t>(k) % poses.size()] = state.pose();
+    input.measured_pose = poses[static_cast<std::size_t>(std::max(k - delay, 0)) % poses.size()];
+    // Encoders: the mean wheel speeds over the sample that ended.
+    const Eigen::Vector2d angles(state.wheel_angle_right_rad, state.wheel_angle_left_rad);
+    input.has_wheel_speeds = k > 0;
+    input.wheel_speeds_radps = (angles - wheel_angles) / ts;
+    wheel_angles = angles;
     const Status status = c.step(input, output);
     if (status == Status::NonFinite || status == Status::InvalidInput) ++counts.bad_status;
     input.last_applied = robot.step(output.tau, ts);
@@ -113,6 +127,32 @@ TEST_F(ControllerAllocation, NeuralPredictorWithAdaptationAndGaussNewtonAllocate
     EXPECT_EQ(counts.mallocs, 0);
     EXPECT_EQ(counts.bad_status, 0);
     EXPECT_EQ(predictor.last_status(), Status::Ok);
+  }
+}
+
+TEST_F(ControllerAllocation, TheStateEstimatorAllocatesNothing) {
+  // The EKF on the identifier's state and on the physics, compensating a delay of 2 samples
+  // (its forward prediction runs every step) and fusing the encoders, with the identifier
+  // adapting.
+  ident::AdaptationSettings adaptation;
+  adaptation.enabled = true;
+  ident::PostureIdentifier neural(*model_, adaptation);
+  NominalPredictor nominal({plant::Parameters{}, 0.5, 2});
+  Predictor* predictors[] = {&neural, &nominal};
+  for (Predictor* predictor : predictors) {
+    SCOPED_TRACE(predictor == &neural ? "neural" : "nominal");
+    PredictiveSettings s = settings_for(Optimizer::GaussNewton);
+    s.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
+    s.estimator.delay_samples = 2;
+    s.estimator.pose_std_position_m = 0.01;
+    s.estimator.pose_std_heading_rad = 0.02;
+    s.estimator.wheel_speed_std_radps = 0.05;
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveController c(s, *predictor, ff);
+    const Counts counts = count_closed_loop(c, 2000, 5, s.estimator.delay_samples);
+    EXPECT_EQ(counts.news, 0);
+    EXPECT_EQ(counts.mallocs, 0);
+    EXPECT_EQ(counts.bad_status, 0);
   }
 }
 

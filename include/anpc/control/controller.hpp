@@ -7,19 +7,25 @@
 #include <string_view>
 
 #include "anpc/core/types.hpp"
+#include "anpc/plant/sensor.hpp"
 
 namespace anpc::control {
 
-/// What a controller receives at sample k (time t_k).
+/// What a controller receives at sample k (time t_k): what the robot measures, never its state.
+/// Each controller turns it into its own state estimate (estimation::StateEstimator).
 struct ControlInput {
   double t_s = 0.0;             ///< time of this sample
-  Pose measured_pose{0, 0, 0};  ///< the pose measurement (possibly noisy and delayed)
-  /// Wheel-encoder velocities (v [m/s], omega [rad/s]) for controllers that use them. The neural
-  /// controller, like the paper's, uses only the pose.
-  Eigen::Vector2d measured_velocity{0, 0};
+  Pose measured_pose{0, 0, 0};  ///< the pose measurement (noisy, late; non-finite when lost)
+  bool has_wheel_speeds = false;
+  /// Encoders: (right, left) mean wheel angular speed over the sample that ended [rad/s].
+  Eigen::Vector2d wheel_speeds_radps{0, 0};
   /// reference[i] = q_r(t_k + i Ts), i = 0 .. size-1; size >= horizon() + 1.
   std::span<const Pose> reference;
   Torques last_applied{0, 0};  ///< the torques the plant applied over the previous sample
+
+  [[nodiscard]] plant::Measurement measurement() const {
+    return {measured_pose, has_wheel_speeds, wheel_speeds_radps};
+  }
 };
 
 /// What a controller returns; the caller owns it.
@@ -27,8 +33,10 @@ struct ControlOutput {
   Torques tau{0, 0};           ///< torques to apply over [t_k, t_k + Ts] [N m] (tau_R, tau_L)
   Torques tau_ref{0, 0};       ///< steady-state / feedforward part [N m]
   Torques tau_feedback{0, 0};  ///< feedback correction tau' [N m]
-  int iterations = 0;          ///< optimiser iterations spent this step (0 if none)
-  double cost = 0.0;           ///< the controller's objective after the step, if it has one
+  /// The controller's estimate of the present pose (its state estimator's), for the record.
+  Pose estimated_pose{0, 0, 0};
+  int iterations = 0;  ///< optimiser iterations spent this step (0 if none)
+  double cost = 0.0;   ///< the controller's objective after the step, if it has one
   Status status = Status::Ok;
 };
 

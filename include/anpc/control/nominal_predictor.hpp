@@ -40,6 +40,12 @@ class NominalPredictor final : public Predictor {
                     const Eigen::Ref<const Eigen::VectorXd>& w_next,
                     Eigen::Ref<Eigen::VectorXd> w_state, Torques& w_tau) const noexcept override;
 
+  /// (v, omega) at the end of the sample less half the sample's acceleration under `last_tau`:
+  /// the mean over the sample, exact for the undisturbed model.
+  bool mean_velocity(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& last_tau,
+                     Eigen::Vector2d& velocity,
+                     Eigen::MatrixXd* d_velocity_d_state) const noexcept override;
+
   [[nodiscard]] const Settings& settings() const { return settings_; }
 
  private:

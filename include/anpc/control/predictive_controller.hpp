@@ -18,6 +18,7 @@
 #include "anpc/control/controller.hpp"
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/predictor.hpp"
+#include "anpc/estimation/state_estimator.hpp"
 #include "anpc/plant/robot.hpp"
 
 namespace anpc::control {
@@ -54,7 +55,10 @@ struct PredictiveSettings {
   /// iteration forms J (docs/performance.md compares the two).
   bool reuse_hessian = false;
   plant::TorqueLimits limits;  ///< per-wheel |tau| limits, respected by the optimiser
-  void validate() const;       ///< throws std::invalid_argument naming the setting
+  /// The present state from the measurements (None: the predictor's series-parallel observe;
+  /// Ekf: a Kalman filter on the predictor); its `sample_time_s` is this controller's.
+  estimation::EstimatorSettings estimator;
+  void validate() const;  ///< throws std::invalid_argument naming the setting
 };
 
 /// What the last step found, beyond ControlOutput.
@@ -85,6 +89,7 @@ class PredictiveController final : public Controller {
 
   [[nodiscard]] const PredictiveSettings& settings() const { return settings_; }
   [[nodiscard]] const PredictiveDiagnostics& diagnostics() const { return diagnostics_; }
+  [[nodiscard]] const estimation::StateEstimator& estimator() const { return estimator_; }
 
   // The steps of the optimisation, public so that tests can check each against its definition.
 
@@ -101,8 +106,8 @@ class PredictiveController final : public Controller {
   /// sees only the pose error at t+n+1, through dq(t+n+1)/dtau(t+n) (valid after
   /// predict_horizon(u, true)).
   void paper_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const;
-  /// Sets up the present state, tau_ref and the reference for the horizon (the first part of
-  /// step()); exposed for tests.
+  /// Estimates the present state from the input's measurement and sets up tau_ref and the
+  /// reference for the horizon (the first part of step()); exposed for tests.
   void prepare(const ControlInput& input);
   [[nodiscard]] const Eigen::VectorXd& corrections() const { return u_; }
   [[nodiscard]] const Eigen::MatrixXd& residual_jacobian() const { return jacobian_; }
@@ -116,6 +121,8 @@ class PredictiveController final : public Controller {
   /// B_n (the paper's gradient), or also the residual Jacobian.
   enum class Derivatives { None, OneStep, Full };
   double predict(const Eigen::VectorXd& u, Derivatives derivatives);
+  /// prepare() after the estimate: z0, tau_ref, the reference, the bounds and the warm start.
+  void set_up_horizon(const ControlInput& input);
   void project(Eigen::VectorXd& u) const;
   bool over_budget(std::chrono::steady_clock::time_point start) const;
   int optimise_gauss_newton(std::chrono::steady_clock::time_point start);
@@ -129,6 +136,7 @@ class PredictiveController final : public Controller {
   PredictiveSettings settings_;
   Predictor& predictor_;
   Feedforward& feedforward_;
+  estimation::StateEstimator estimator_;
   int nz_;  // predictor state size
   int nu_;  // 2N
   int nr_;  // residual count

@@ -60,6 +60,17 @@ class Predictor {
                             Torques& /*w_tau*/) const noexcept {
     return false;
   }
+
+  /// What wheel encoders measure, as a function of the state: the mean velocity (v [m/s],
+  /// omega [rad/s]) over the sample that ended in z, under the torques `last_tau` held over it.
+  /// When given, `d_velocity_d_state` (2 x n, already that size) receives its Jacobian. Returns
+  /// false if this predictor's state does not carry it (this default); an estimator then fuses
+  /// the pose alone. Allocation-free, exception-free.
+  virtual bool mean_velocity(const Eigen::Ref<const Eigen::VectorXd>& /*z*/,
+                             const Torques& /*last_tau*/, Eigen::Vector2d& /*velocity*/,
+                             Eigen::MatrixXd* /*d_velocity_d_state*/) const noexcept {
+    return false;
+  }
 };
 
 }  // namespace anpc::control

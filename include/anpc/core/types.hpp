@@ -21,6 +21,10 @@ struct PlantState {
   double theta_rad = 0.0;
   double v_mps = 0.0;        ///< linear velocity [m/s]
   double omega_radps = 0.0;  ///< angular velocity [rad/s]
+  /// Wheel rotation since the run began [rad], what an encoder counts (not part of the dynamics:
+  /// phi_R_dot = (v - omega L / 2) / r, phi_L_dot = (v + omega L / 2) / r).
+  double wheel_angle_right_rad = 0.0;
+  double wheel_angle_left_rad = 0.0;
 
   [[nodiscard]] Pose pose() const { return {x_m, y_m, theta_rad}; }
 };

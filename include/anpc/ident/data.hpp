@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "anpc/core/types.hpp"
+#include "anpc/estimation/state_estimator.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
 
@@ -50,9 +51,12 @@ struct DataSettings {
 /// One identification run. Index k: pose(k) at t(k); torque(k) is held over [t(k), t(k+1)].
 struct IdentificationData {
   double sample_time_s = 0.5;
-  std::vector<double> time_s;       ///< samples + 1
-  std::vector<PlantState> state;    ///< true plant states, samples + 1
-  std::vector<Pose> measured;       ///< measured poses (theta continuous), samples + 1
+  std::vector<double> time_s;     ///< samples + 1
+  std::vector<PlantState> state;  ///< true plant states, samples + 1
+  std::vector<Pose> measured;     ///< measured poses (theta continuous), samples + 1
+  /// The encoders' (right, left) mean wheel speeds over the sample before each pose [rad/s],
+  /// samples + 1 when the sensor has encoders, else empty.
+  std::vector<Eigen::Vector2d> wheel_speeds;
   std::vector<Torques> torque;      ///< applied torques (tau_R, tau_L) [N m], samples
   std::vector<Torques> excitation;  ///< the PRBS part of `torque` (tau_R, tau_L), samples
   plant::Robot::Settings robot;     ///< the plant that made the data (for finite differences)
@@ -64,6 +68,16 @@ struct IdentificationData {
 
 /// Simulates the excitation run. Deterministic in the settings. Throws std::invalid_argument.
 [[nodiscard]] IdentificationData generate_data(const DataSettings& settings);
+
+/// The data as the identifier learns from them through a real sensor (docs/robustness.md):
+/// the poses moved back by the sensor's known delay, so that pose k is the pose of sample k
+/// (the last `delay` torques, whose poses have not arrived, are dropped), then, when the pose is
+/// noisy or lossy, replaced by their fixed-interval smoothing on the catalogue robot
+/// (estimation::smooth_poses with the pose and the encoders). `state` keeps the true states of
+/// the samples that remain. An ideal sensor's data come back as they are.
+[[nodiscard]] IdentificationData condition_for_learning(
+    const IdentificationData& data, const plant::SensorSettings& sensor,
+    const estimation::EstimatorSettings& estimator);
 
 /// Seed of the validation set for a training seed (another PRBS, other waypoints).
 [[nodiscard]] constexpr std::uint64_t validation_seed(std::uint64_t training_seed) {

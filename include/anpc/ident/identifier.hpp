@@ -66,6 +66,13 @@ class PostureIdentifier final : public control::Predictor {
                     const Eigen::Ref<const Eigen::VectorXd>& w_next,
                     Eigen::Ref<Eigen::VectorXd> w_state, Torques& w_tau) const noexcept override;
 
+  /// Increment form in arc coordinates: o(k-1) / Ts, the arc length and heading change of the
+  /// last sample over its duration (the mean v and omega on an arc of constant curvature). Other
+  /// forms return false.
+  bool mean_velocity(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& last_tau,
+                     Eigen::Vector2d& velocity,
+                     Eigen::MatrixXd* d_velocity_d_state) const noexcept override;
+
   // ---- Layout of z -------------------------------------------------------------------------
   /// First index of o(k-1), of tau(k-1) (increment form; -1 in the paper form) and of ctx(k).
   [[nodiscard]] int increment_offset() const { return increment_offset_; }

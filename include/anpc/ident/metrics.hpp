@@ -32,6 +32,27 @@ struct Predictions {
 [[nodiscard]] Eigen::Vector3d mse_steps_ahead(const IdentifierModel& model,
                                               const IdentificationData& data, int steps = 5);
 
+/// Whether a model is good enough to control with: its position error `steps` samples ahead
+/// (the controller's horizon) from every state of a validation set, against the distance the
+/// robot covers in those samples.
+struct PredictionCheck {
+  int steps = 5;
+  double rms_position_error_m = 0.0;  ///< sqrt(MSE x + MSE y) of mse_steps_ahead
+  double rms_displacement_m = 0.0;    ///< RMS of |p(k + steps) - p(k)| over the set
+  /// rms_position_error_m / rms_displacement_m.
+  [[nodiscard]] double relative_error() const {
+    return rms_displacement_m > 0.0 ? rms_position_error_m / rms_displacement_m : 0.0;
+  }
+  /// Above this relative error the predictions are too poor to control with: a tenth of the
+  /// distance covered over the horizon (a model trained on the ideal sensor is at about 1e-3,
+  /// one that loses the robot at about 1; docs/robustness.md).
+  static constexpr double kUsable = 0.1;
+  [[nodiscard]] bool usable() const { return relative_error() <= kUsable; }
+};
+[[nodiscard]] PredictionCheck check_predictions(const IdentifierModel& model,
+                                                const IdentificationData& validation,
+                                                int steps = 5);
+
 /// The plant's dq(k+1)/dtau(k) [3 x 2] from the true state of sample k, by central finite
 /// differences on the simulator.
 [[nodiscard]] Eigen::Matrix<double, 3, 2> plant_torque_jacobian(const IdentificationData& data,

@@ -26,9 +26,12 @@ struct ClosedLoopSettings {
 struct SampleRecord {
   double t_s = 0.0;
   Pose reference{0, 0, 0};
-  PlantState state;        ///< true state at t (before measurement noise)
-  Pose measured{0, 0, 0};  ///< what the controller saw
-  Torques tau{0, 0};       ///< applied (after saturation)
+  PlantState state;         ///< true state at t (before measurement noise)
+  Pose measured{0, 0, 0};   ///< what the controller saw
+  Pose estimated{0, 0, 0};  ///< the controller's estimate of the pose at t
+  bool has_wheel_speeds = false;
+  Eigen::Vector2d wheel_speeds_radps{0, 0};  ///< what the encoders gave (right, left)
+  Torques tau{0, 0};                         ///< applied (after saturation)
   Torques tau_ref{0, 0};
   Torques tau_feedback{0, 0};
   Pose error{0, 0, 0};  ///< q_r - q in the world frame, theta wrapped

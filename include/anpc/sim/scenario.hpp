@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "anpc/estimation/state_estimator.hpp"
 #include "anpc/excitation/prbs.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
@@ -40,7 +41,16 @@ struct Scenario {
   plant::Robot::Settings robot;      ///< parameters, disturbance, limits, events, accuracy
   plant::SensorSettings sensor;      ///< its seed is derived from `seed`
   excitation::PrbsSettings excitation;
+  /// Every controller's state estimator: its kind (unset: the EKF when the sensor's pose is not
+  /// ideal, else none) and the filter's process noise and initial uncertainty; the measurement
+  /// noise, quantisation and delay are always the sensor's (estimator_settings()).
+  std::optional<estimation::EstimatorKind> estimator_kind;
+  estimation::EstimatorSettings estimator;
 };
+
+/// The estimator a scenario's controllers use, resolved: the kind, the sensor's noise and delay,
+/// the sample time and the catalogue robot (the plant's parameters at t = 0).
+[[nodiscard]] estimation::EstimatorSettings estimator_settings(const Scenario& s);
 
 /// The paper's two cases (READING.md sec. 2 and 6): lemniscate for 50 s from (0.75, -0.25, pi/2)
 /// and square for 80 s from (0, -0.1, 0), both with the paper's disturbance and Ts = 0.5 s.

@@ -25,9 +25,14 @@ void KanayamaSettings::validate() const {
   limits.validate();
 }
 
-Kanayama::Kanayama(Settings settings) : settings_(settings) { settings_.validate(); }
+Kanayama::Kanayama(Settings settings) : settings_(settings) {
+  settings_.estimator.nominal = settings_.nominal;
+  settings_.estimator.sample_time_s = settings_.sample_time_s;
+  settings_.validate();
+  state_ = std::make_unique<baselines::EstimatedState>(settings_.estimator);
+}
 
-void Kanayama::reset(const Pose&) {}  // the law has no state
+void Kanayama::reset(const Pose& initial_pose) { state_->reset(initial_pose); }
 
 Eigen::Vector2d Kanayama::velocity_command(const Pose& e, const Eigen::Vector2d& ref) const {
   const auto& s = settings_;
@@ -36,19 +41,25 @@ Eigen::Vector2d Kanayama::velocity_command(const Pose& e, const Eigen::Vector2d&
 }
 
 Status Kanayama::step(const ControlInput& input, ControlOutput& output) noexcept {
+  return state_->estimate_then(input, output, [&](const Pose& pose, const Eigen::Vector2d& v) {
+    return control(pose, v, input, output);
+  });
+}
+
+Status Kanayama::control(const Pose& pose, const Eigen::Vector2d& velocity,
+                         const ControlInput& input, ControlOutput& output) const noexcept {
   output = ControlOutput{};
-  if (!baselines::input_is_finite(input.measured_pose, input.measured_velocity, input.reference,
-                                  3)) {
+  if (!baselines::input_is_finite(pose, velocity, input.reference, 3)) {
     output.status = Status::InvalidInput;
     return output.status;
   }
   const double ts = settings_.sample_time_s;
-  const Pose e = pose_error_robot_frame(input.reference[0], input.measured_pose);
+  const Pose e = pose_error_robot_frame(input.reference[0], pose);
   const baselines::ReferenceMotion ref = baselines::reference_motion(input.reference, 0, ts);
   const Eigen::Vector2d command = velocity_command(e, ref.velocity);
   const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
-      settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command,
-      input.measured_velocity, ref.acceleration);
+      settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command, velocity,
+      ref.acceleration);
   output.tau = t.tau;
   output.tau_ref = t.tau_ref;
   output.tau_feedback = t.tau - t.tau_ref;

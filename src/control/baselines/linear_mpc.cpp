@@ -73,7 +73,10 @@ void discretise_zoh(const LinearMpc::StateMatrix& a_continuous,
 }
 
 LinearMpc::LinearMpc(Settings settings) : settings_(std::move(settings)) {
+  settings_.estimator.nominal = settings_.nominal;
+  settings_.estimator.sample_time_s = settings_.sample_time_s;
   settings_.validate();
+  state_ = std::make_unique<baselines::EstimatedState>(settings_.estimator);
   const auto n = static_cast<std::size_t>(settings_.horizon);
   const Eigen::Index states = kStates * settings_.horizon;
   const Eigen::Index inputs = kInputs * settings_.horizon;
@@ -99,7 +102,8 @@ LinearMpc::LinearMpc(Settings settings) : settings_(std::move(settings)) {
   }
 }
 
-void LinearMpc::reset(const Pose&) {
+void LinearMpc::reset(const Pose& initial_pose) {
+  state_->reset(initial_pose);
   inputs_.setZero();
   lower_.setConstant(-kInf);
   upper_.setConstant(kInf);
@@ -291,21 +295,27 @@ double LinearMpc::evaluate_cost(std::span<const double> inputs) const {
 }
 
 Status LinearMpc::step(const ControlInput& input, ControlOutput& output) noexcept {
+  return state_->estimate_then(input, output, [&](const Pose& pose, const Eigen::Vector2d& v) {
+    return control(pose, v, input, output);
+  });
+}
+
+Status LinearMpc::control(const Pose& pose, const Eigen::Vector2d& velocity,
+                          const ControlInput& input, ControlOutput& output) noexcept {
   output = ControlOutput{};
   const auto window = static_cast<std::size_t>(settings_.horizon) + 2;
-  if (!baselines::input_is_finite(input.measured_pose, input.measured_velocity, input.reference,
-                                  window)) {
+  if (!baselines::input_is_finite(pose, velocity, input.reference, window)) {
     output.status = Status::InvalidInput;
     return output.status;
   }
   const double ts = settings_.sample_time_s;
   const bool augmented = settings_.model == MpcModel::VelocityAugmented;
-  const Pose e = pose_error_robot_frame(input.reference[0], input.measured_pose);
+  const Pose e = pose_error_robot_frame(input.reference[0], pose);
   const baselines::ReferenceMotion now = baselines::reference_motion(input.reference, 0, ts);
 
   z0_.setZero();
   z0_.head<3>() = e;
-  if (augmented) z0_.tail<2>() = now.velocity - input.measured_velocity;
+  if (augmented) z0_.tail<2>() = now.velocity - velocity;
   discretise_horizon(input.reference);
   build_batch();
 
@@ -340,8 +350,8 @@ Status LinearMpc::step(const ControlInput& input, ControlOutput& output) noexcep
     const Eigen::Vector2d command(now.velocity.x() * std::cos(e.z()) - first.x(),
                                   now.velocity.y() - first.y());
     const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
-        settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command,
-        input.measured_velocity, now.acceleration);
+        settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command, velocity,
+        now.acceleration);
     output.tau = t.tau;
     output.tau_ref = t.tau_ref;
   }

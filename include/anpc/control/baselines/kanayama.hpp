@@ -8,8 +8,10 @@
 //   omega_c = omega_r + v_r (k_y e_y + k_theta sin(e_theta))
 // then the torque stage of torque_stage.hpp turns (v_c, omega_c) into wheel torques.
 
+#include <memory>
 #include <string_view>
 
+#include "anpc/control/baselines/estimated_state.hpp"
 #include "anpc/control/baselines/torque_stage.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/plant/robot.hpp"
@@ -24,6 +26,9 @@ struct KanayamaSettings {
   double sample_time_s = 0.5;     ///< Ts the controller runs at
   plant::Parameters nominal;      ///< the model the torque stage inverts
   plant::TorqueLimits limits;     ///< wheel torque limits the output respects
+  /// How the pose and velocity are estimated from the measurements; its `nominal` and
+  /// `sample_time_s` are this controller's.
+  estimation::EstimatorSettings estimator;
   /// Throws std::invalid_argument naming the offending setting.
   void validate() const;
 };
@@ -35,13 +40,18 @@ class Kanayama final : public Controller {
   explicit Kanayama(Settings settings = {});
 
   void reset(const Pose& initial_pose) override;
-  /// Allocation-free and exception-free. On a non-finite input the output is zero torque with
-  /// Status::InvalidInput.
+  /// Estimates the pose and velocity from the measurement, then applies control(). Allocation-
+  /// free and exception-free. Without a usable estimate or reference the output is zero torque
+  /// with Status::InvalidInput.
   Status step(const ControlInput& input, ControlOutput& output) noexcept override;
+  /// The law on a given pose and velocity (v [m/s], omega [rad/s]) and the input's reference.
+  Status control(const Pose& pose, const Eigen::Vector2d& velocity, const ControlInput& input,
+                 ControlOutput& output) const noexcept;
   /// Two future samples: the reference velocity at now and the acceleration over the sample.
   [[nodiscard]] int horizon() const override { return 2; }
   [[nodiscard]] std::string_view name() const override { return "kanayama"; }
   [[nodiscard]] const Settings& settings() const { return settings_; }
+  [[nodiscard]] const baselines::EstimatedState& estimated_state() const { return *state_; }
 
   /// The velocity law alone: (v_c, omega_c) from the robot-frame error and (v_r, omega_r).
   [[nodiscard]] Eigen::Vector2d velocity_command(const Pose& error_robot_frame,
@@ -49,6 +59,7 @@ class Kanayama final : public Controller {
 
  private:
   Settings settings_;
+  std::unique_ptr<baselines::EstimatedState> state_;
 };
 
 }  // namespace anpc::control

@@ -22,6 +22,7 @@
 // limits and the augmented model, as a box-constrained QP on the torques (projected
 // primal active set from the clipped unconstrained solution). The first input is applied.
 
+#include <memory>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "anpc/control/baselines/estimated_state.hpp"
 #include "anpc/control/baselines/torque_stage.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/plant/robot.hpp"
@@ -55,6 +57,9 @@ struct LinearMpcSettings {
   plant::Parameters nominal;        ///< the model the prediction and torque stage use
   plant::TorqueLimits limits;       ///< wheel torque limits the output respects
   int qp_max_iterations = 100;      ///< box-QP: active-set changes at most
+  /// How the pose and velocity are estimated from the measurements; its `nominal` and
+  /// `sample_time_s` are this controller's.
+  estimation::EstimatorSettings estimator;
 
   /// Defaults tuned for the kinematic model (docs/baselines.md).
   [[nodiscard]] static LinearMpcSettings kinematic();
@@ -77,7 +82,12 @@ class LinearMpc final : public Controller {
   void reset(const Pose& initial_pose) override;
   /// Allocation-free and exception-free. Non-finite input: zero torque, Status::InvalidInput.
   /// With the box-QP: Status::MaxIterations at the iteration limit (the output is feasible).
+  /// Estimates the pose and velocity from the measurement, then applies control().
   Status step(const ControlInput& input, ControlOutput& output) noexcept override;
+  /// The MPC on a given pose and velocity (v [m/s], omega [rad/s]) and the input's reference.
+  Status control(const Pose& pose, const Eigen::Vector2d& velocity, const ControlInput& input,
+                 ControlOutput& output) noexcept;
+  [[nodiscard]] const baselines::EstimatedState& estimated_state() const { return *state_; }
   /// N + 1: the reference accelerations over the N predicted samples need N + 2 poses.
   [[nodiscard]] int horizon() const override { return settings_.horizon + 1; }
   [[nodiscard]] std::string_view name() const override { return "linear_mpc"; }
@@ -106,6 +116,7 @@ class LinearMpc final : public Controller {
   int solve_box_qp();
 
   Settings settings_;
+  std::unique_ptr<baselines::EstimatedState> state_;
   // Workspace, sized at construction.
   std::vector<StateMatrix> a_;    // N discrete transitions
   std::vector<InputMatrix> b_;    // N discrete input matrices
