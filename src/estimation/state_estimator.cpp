@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace anpc::estimation {
 
@@ -124,6 +125,9 @@ StateEstimator::StateEstimator(EstimatorSettings settings, control::Predictor& p
       s.process_angular_acceleration_std_radps2 * s.process_angular_acceleration_std_radps2);
   torque_noise_ = to_torque * accel_var.asDiagonal() * to_torque.transpose();
 
+  std::tie(torque_first_, torque_count_) = predictor_.torque_entries();
+  require(torque_first_ >= 0 && torque_count_ >= 0 && torque_first_ + torque_count_ <= n_,
+          "the predictor's torque entries lie outside its state");
   // Whether the predictor's state carries what the encoders measure (asked once, at z = 0).
   Eigen::Vector2d unused;
   fuse_encoders_ =
@@ -153,6 +157,11 @@ std::size_t StateEstimator::slot(long sample) const {
 void StateEstimator::predict(Eigen::VectorXd& z, Eigen::MatrixXd& p, const Torques& tau) noexcept {
   predictor_.step(z, tau, next_, &a_, &b_);
   z = next_;
+  // The torques the state records are the ones applied, exactly: the unknown torques of the
+  // process noise act on the robot, not on that record (with them there, the pose measurement
+  // "corrected" the record, and the identifier's response to it made a late pose oscillate:
+  // docs/robustness.md).
+  b_.middleRows(torque_first_, torque_count_).setZero();
   work_.noalias() = a_ * p;
   p.noalias() = work_ * a_.transpose();
   gain2_.noalias() = b_ * torque_noise_;

@@ -4,14 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
 
 #include "anpc/core/types.hpp"
+#include "anpc/ident/model.hpp"
 #include "anpc_test/cli_runner.hpp"
 #include "io/feedforward_json.hpp"
+#include "io/model_json.hpp"
 
 namespace {
 using anpc_test::read_json;
@@ -183,6 +186,94 @@ TEST(TrackInput, AMissingModelFileIsRejected) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("nope.json"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x"));
+}
+
+}  // namespace
+
+namespace {
+
+// The identifier's check is printed and recorded; a usable model passes it silently.
+TEST_F(Track, TheIdentifiersValidationCheckIsRecorded) {
+  const json m = read_json(out() / "metrics.json");
+  ASSERT_TRUE(m.contains("identifier_check"));
+  const json& c = m["identifier_check"];
+  EXPECT_EQ(c["steps"], 5);
+  EXPECT_GT(c["rms_displacement_m"].get<double>(), 0.0);
+  EXPECT_LT(c["relative_error"].get<double>(), 0.1);
+  EXPECT_TRUE(c["usable"].get<bool>());
+  EXPECT_EQ(err_.find("warning"), std::string::npos) << err_;
+  EXPECT_EQ(m["controller"]["estimator"], "none");  // the ideal sensor: no filter
+}
+
+// A model too poor to control with (an untrained network) is a warning naming the figure.
+TEST(TrackInput, AnUntrainedIdentifierIsAWarningThatNamesTheFigure) {
+  TempDir dir;
+  const auto model = anpc::ident::IdentifierModel::untrained(
+      anpc::ident::ModelForm::Increment, anpc::ident::IncrementCoordinates::Arc, 6, true, 0.5, 9);
+  anpc::io::save_model(dir / "untrained.json", model);
+  const auto r =
+      run_cli("track --duration 5 --no-plots --feedforward model-inverse --model '" +
+                  (dir / "untrained.json").string() + "' --out '" + (dir / "out").string() + "'",
+              dir);
+  EXPECT_NE(r.err.find("warning: the identifier predicts 5 samples ahead with a position error"),
+            std::string::npos)
+      << r.err;
+  const json m = read_json(dir / "out" / "metrics.json");
+  EXPECT_FALSE(m["identifier_check"]["usable"].get<bool>());
+  EXPECT_GT(m["identifier_check"]["relative_error"].get<double>(), 0.1);
+}
+
+// A real sensor from a scenario file: the EKF is chosen, the keys are read, and the run stays
+// on the path; a bad key of the new sections is one line naming it.
+TEST(TrackInput, ARealSensorScenarioRunsBehindTheEkf) {
+  TempDir dir;
+  {
+    std::ofstream f(dir / "noisy.yaml");
+    f << "name: noisy\nduration_s: 20\nsensor:\n  noise_std_position_m: 0.01\n"
+         "  noise_std_heading_rad: 0.02\n  delay_samples: 1\n  dropout_probability: 0.05\n"
+         "  encoders:\n    noise_std_radps: 0.05\n    counts_per_revolution: 512\n"
+         "estimator:\n  process_linear_acceleration_std_mps2: 0.002\n";
+  }
+  const auto r =
+      run_cli("track --scenario '" + (dir / "noisy.yaml").string() +
+                  "' --predictor nominal --feedforward model-inverse --no-plots --out '" +
+                  (dir / "out").string() + "'",
+              dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json m = read_json(dir / "out" / "metrics.json");
+  EXPECT_EQ(m["controller"]["estimator"], "ekf");
+  EXPECT_LT(m["max_position_error_at_samples_after_transient"].get<double>(), 0.05);
+  const json record = read_json(dir / "out" / "run.json");
+  EXPECT_EQ(record["scenario"]["sensor"]["encoders"]["counts_per_revolution"], 512);
+  EXPECT_EQ(record["scenario"]["estimator"]["process_linear_acceleration_std_mps2"], 0.002);
+  // --estimator none overrides the scenario.
+  const auto off = run_cli("track --scenario '" + (dir / "noisy.yaml").string() +
+                               "' --estimator none --predictor nominal --feedforward "
+                               "model-inverse --no-plots --out '" +
+                               (dir / "off").string() + "'",
+                           dir);
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(read_json(dir / "off" / "metrics.json")["controller"]["estimator"], "none");
+
+  {
+    std::ofstream f(dir / "bad.yaml");
+    f << "sensor:\n  encoders:\n    counts: 512\n";
+  }
+  const auto bad = run_cli("track --scenario '" + (dir / "bad.yaml").string() + "' --out '" +
+                               (dir / "bad").string() + "'",
+                           dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("counts"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  {
+    std::ofstream f(dir / "kind.yaml");
+    f << "estimator:\n  kind: ukf\n";
+  }
+  const auto kind = run_cli("track --scenario '" + (dir / "kind.yaml").string() + "' --out '" +
+                                (dir / "kind").string() + "'",
+                            dir);
+  EXPECT_EQ(kind.exit_code, 2);
+  EXPECT_NE(kind.err.find("expected one of: auto, none, ekf"), std::string::npos) << kind.err;
 }
 
 }  // namespace

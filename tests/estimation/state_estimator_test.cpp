@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../ident/test_models.hpp"
 #include "../nn/malloc_counter.hpp"
 #include "../plant/torque_sequence.hpp"
 #include "anpc/control/nominal_predictor.hpp"
@@ -832,6 +833,45 @@ TEST(EstimatorSettings, KindNamesRoundTrip) {
               kind);
   }
   EXPECT_FALSE(anpc::estimation::estimator_kind_from_string("kalman").has_value());
+}
+
+}  // namespace
+
+namespace {
+
+// The identifier's state records the torques applied over the last sample (tau(k-1)); they are
+// known inputs, so the filter's process noise must not reach them and no pose may "correct"
+// them: with a delay, a corrected record made the identifier's forward prediction oscillate
+// (docs/robustness.md). After every update, the record is the torque applied, exactly.
+TEST(StateEstimator, TheRecordedTorquesAreTheAppliedOnes) {
+  plant::SensorSettings sensor;
+  sensor.noise_std_position_m = 0.01;
+  sensor.noise_std_heading_rad = 0.02;
+  sensor.delay_samples = 1;
+  ident::PostureIdentifier neural(
+      anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc, 4));
+  const auto [first, count] = neural.torque_entries();
+  ASSERT_EQ(count, 2);
+  StateEstimator estimator(EstimatorSettings::from_sensor(sensor, kTs, plant::Parameters{}),
+                           neural);
+  estimator.reset(kStart);
+  plant::Robot robot(plant::Robot::Settings{});
+  robot.reset({kStart.x(), kStart.y(), kStart.z(), 0.0, 0.0});
+  plant::PoseSensor pose_sensor(sensor);
+  pose_sensor.reset(robot.state());
+  const std::vector<Torques> torques = prbs_torques(40, 4);
+  Torques last = Torques::Zero();
+  for (int k = 0; k < 40; ++k) {
+    (void)estimator.update(pose_sensor.measure(robot.state(), kTs), last);
+    if (k > 0) {
+      EXPECT_EQ(estimator.state().segment(first, count), last) << "sample " << k;
+      // Nor is the record uncertain in the filter.
+      EXPECT_EQ(estimator.covariance().middleRows(first, count).cwiseAbs().maxCoeff(), 0.0);
+    }
+    last = robot.step(torques[static_cast<std::size_t>(k)], kTs);
+  }
+  // The nominal model records no torques.
+  EXPECT_EQ(nominal_predictor().torque_entries().second, 0);
 }
 
 }  // namespace

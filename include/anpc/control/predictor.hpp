@@ -6,6 +6,7 @@
 // told apart.
 
 #include <Eigen/Core>
+#include <utility>
 
 #include "anpc/core/types.hpp"
 
@@ -60,6 +61,11 @@ class Predictor {
                             Torques& /*w_tau*/) const noexcept {
     return false;
   }
+
+  /// The entries of z that hold applied torques (the identifier's tau(k-1)), as (first, count):
+  /// known inputs, not uncertain state, so an estimator's process noise does not reach them and
+  /// no measurement corrects them. Default: none.
+  [[nodiscard]] virtual std::pair<int, int> torque_entries() const { return {0, 0}; }
 
   /// What wheel encoders measure, as a function of the state: the mean velocity (v [m/s],
   /// omega [rad/s]) over the sample that ended in z, under the torques `last_tau` held over it.

@@ -104,6 +104,7 @@ class StateEstimator {
   EstimatorSettings settings_;
   control::Predictor& predictor_;
   int n_;
+  int torque_first_ = 0, torque_count_ = 0;  // Predictor::torque_entries
   bool fuse_encoders_ = false;
   Eigen::Matrix3d pose_noise_ = Eigen::Matrix3d::Zero();          // R of the pose
   Eigen::Matrix2d velocity_noise_ = Eigen::Matrix2d::Zero();      // R of (v, omega) from wheels

@@ -73,6 +73,11 @@ class PostureIdentifier final : public control::Predictor {
                      Eigen::Vector2d& velocity,
                      Eigen::MatrixXd* d_velocity_d_state) const noexcept override;
 
+  /// tau(k-1) in the increment form; none in the paper form.
+  [[nodiscard]] std::pair<int, int> torque_entries() const override {
+    return previous_torque_offset_ < 0 ? std::pair{0, 0} : std::pair{previous_torque_offset_, 2};
+  }
+
   // ---- Layout of z -------------------------------------------------------------------------
   /// First index of o(k-1), of tau(k-1) (increment form; -1 in the paper form) and of ctx(k).
   [[nodiscard]] int increment_offset() const { return increment_offset_; }
