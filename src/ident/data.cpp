@@ -126,6 +126,18 @@ IdentificationData generate_data(const DataSettings& settings) {
   plant::PoseSensor sensor(sensor_settings);
   sensor.reset(robot.state());
 
+  // The waypoint feedback is a controller like the others: it sees the sensor's measurements
+  // through a state estimator on the catalogue robot (the EKF when the pose is not ideal; else
+  // the measured pose and the velocity of the last two poses, exact on the undisturbed plant).
+  control::NominalPredictor model(control::NominalPredictor::Settings{
+      settings.robot.parameters, settings.sample_time_s, settings.robot.panels_per_sample});
+  estimation::StateEstimator estimator(
+      estimation::EstimatorSettings::from_sensor(sensor_settings, settings.sample_time_s,
+                                                 settings.robot.parameters),
+      model);
+  estimator.reset(q0);
+  Torques applied = Torques::Zero();
+
   std::mt19937_64 rng(settings.seed ^ 0xC0FFEEULL);
   Waypoint waypoint = draw_waypoint(rng, e);
 
@@ -146,14 +158,23 @@ IdentificationData generate_data(const DataSettings& settings) {
     d.measured.push_back(m.pose);
     if (m.has_wheel_speeds) d.wheel_speeds.push_back(m.wheel_speeds_radps);
     if (k == n) break;
-    while (std::hypot(waypoint.x - s.x_m, waypoint.y - s.y_m) < e.waypoint_reached_m) {
+    (void)estimator.update(m, applied);
+    const Eigen::VectorXd& z = estimator.state();
+    PlantState seen;
+    seen.x_m = z[0];
+    seen.y_m = z[1];
+    seen.theta_rad = z[2];
+    seen.v_mps = z[3];
+    seen.omega_radps = z[4];
+    while (std::hypot(waypoint.x - seen.x_m, waypoint.y - seen.y_m) < e.waypoint_reached_m) {
       waypoint = draw_waypoint(rng, e);
     }
     const Eigen::Vector2d excitation_sd = prbs.value(k);
-    const Eigen::Vector2d feedback_sd = feedback_torques(e, robot.parameters(), s, waypoint);
+    const Eigen::Vector2d feedback_sd =
+        feedback_torques(e, settings.robot.parameters, seen, waypoint);
     d.excitation.push_back(wheel_torques(excitation_sd));
-    d.torque.push_back(
-        robot.step(wheel_torques(excitation_sd + feedback_sd), settings.sample_time_s));
+    applied = robot.step(wheel_torques(excitation_sd + feedback_sd), settings.sample_time_s);
+    d.torque.push_back(applied);
   }
   return d;
 }

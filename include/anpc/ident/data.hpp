@@ -3,7 +3,8 @@
 // superposed on a weak stabilising feedback that drives the robot to random waypoints inside the
 // working region, so that the data cover the trajectories' region and speeds while the PRBS
 // dominates the torques (a strong feedback correlates the torques with the state and biases the
-// learned gains: closed-loop identification bias).
+// learned gains: closed-loop identification bias). The feedback sees the robot through the sensor
+// and a state estimator on the catalogue robot, like every controller.
 //
 // The PRBS is drawn on the sum torque (tau_L + tau_R, which accelerates) and on the difference
 // torque (tau_L - tau_R, which turns; paper's sign: positive turns counter-clockwise) because the
