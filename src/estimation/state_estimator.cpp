@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -263,7 +264,12 @@ Status StateEstimator::update(const plant::Measurement& measurement,
   // The model learns (when it adapts) from the filtered pose of the sample the measurement
   // belongs to, on its own time line; the forward prediction is the model's own and teaches
   // it nothing.
-  if (k - d >= 1) predictor_.observe(delayed_.head<3>(), torque_history_[slot(j - 1)]);
+  // A lost pose teaches nothing either: the model is handed none and coasts.
+  if (k - d >= 1) {
+    predictor_.observe(pose_ok ? Pose(delayed_.head<3>())
+                               : Pose::Constant(std::numeric_limits<double>::quiet_NaN()),
+                       torque_history_[slot(j - 1)]);
+  }
   return pose_ok && torques_ok ? Status::Ok : Status::InvalidInput;
 }
 

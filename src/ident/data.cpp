@@ -129,8 +129,8 @@ IdentificationData generate_data(const DataSettings& settings) {
   // The waypoint feedback is a controller like the others: it sees the sensor's measurements
   // through a state estimator on the catalogue robot (the EKF when the pose is not ideal; else
   // the measured pose and the velocity of the last two poses, exact on the undisturbed plant).
-  control::NominalPredictor model(control::NominalPredictor::Settings{
-      settings.robot.parameters, settings.sample_time_s, settings.robot.panels_per_sample});
+  control::NominalPredictor model(
+      control::NominalPredictor::Settings{settings.robot.parameters, settings.sample_time_s, 2});
   estimation::StateEstimator estimator(
       estimation::EstimatorSettings::from_sensor(sensor_settings, settings.sample_time_s,
                                                  settings.robot.parameters),

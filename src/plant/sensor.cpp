@@ -49,8 +49,10 @@ void PoseSensor::reset(const Pose& initial) {
 void PoseSensor::reset(const PlantState& initial_state) {
   rng_.seed(settings_.seed);
   dropout_rng_.seed(settings_.seed ^ 0xD809D809D809D809ULL);
+  encoder_rng_.seed(settings_.seed ^ 0xE7C0DE5E7C0DE5EULL);
   normal_.reset();
   uniform_.reset();
+  encoder_normal_.reset();
   for (auto& p : history_) p = initial_state.pose();
   head_ = 0;
   last_counts_ = {counts(initial_state.wheel_angle_right_rad),
@@ -96,8 +98,8 @@ Measurement PoseSensor::measure(const PlantState& true_state, double sample_time
                              ? Eigen::Vector2d((now - last_counts_) * per_count / sample_time_s)
                              : Eigen::Vector2d::Zero();
   if (e.noise_std_radps > 0.0) {
-    m.wheel_speeds_radps.x() += e.noise_std_radps * normal_(rng_);
-    m.wheel_speeds_radps.y() += e.noise_std_radps * normal_(rng_);
+    m.wheel_speeds_radps.x() += e.noise_std_radps * encoder_normal_(encoder_rng_);
+    m.wheel_speeds_radps.y() += e.noise_std_radps * encoder_normal_(encoder_rng_);
   }
   last_counts_ = now;
   return m;

@@ -219,16 +219,24 @@ TEST(Encoders, NoiseIsSeeded) {
   EXPECT_MATRIX_NEAR(sensor.measure(rest, kTs).wheel_speeds_radps, first, 0.0);
 }
 
-// Without dropout the sensor draws what it always drew: per sample, normal draws for x, y and
-// theta, then one per wheel, from mt19937_64(seed) (no draw for the dropout).
-TEST(Encoders, WithoutDropoutTheDrawsAreTheSensorsOwn) {
+// The encoders draw from a stream of their own: a sensor with encoders measures the same poses
+// as its twin without them (and the same as before encoders existed: x, y, theta from
+// mt19937_64(seed)), and its wheel readings do not depend on the pose's noise.
+TEST(Encoders, TheEncodersLeaveThePosesDrawsAlone) {
   SensorSettings s = with_encoders(0.1, 0);
   s.noise_std_position_m = 0.01;
   s.noise_std_heading_rad = 0.02;
   s.seed = 17;
-  PoseSensor sensor(s);
+  SensorSettings without = s;
+  without.encoders = {};
+  SensorSettings quiet = s;  // the encoders alone
+  quiet.noise_std_position_m = 0.0;
+  quiet.noise_std_heading_rad = 0.0;
+  PoseSensor sensor(s), twin(without), encoders_only(quiet);
   PlantState rest{0.3, 0.4, 0.5, 0.0, 0.0};
   sensor.reset(rest);
+  twin.reset(rest);
+  encoders_only.reset(rest);
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (int k = 0; k < 50; ++k) {
@@ -237,10 +245,11 @@ TEST(Encoders, WithoutDropoutTheDrawsAreTheSensorsOwn) {
     pose.x() += 0.01 * normal(rng);
     pose.y() += 0.01 * normal(rng);
     pose.z() += 0.02 * normal(rng);
-    const double wr = 0.1 * normal(rng);
-    const double wl = 0.1 * normal(rng);
     EXPECT_MATRIX_NEAR(m.pose, pose, 0.0) << "sample " << k;
-    EXPECT_MATRIX_NEAR(m.wheel_speeds_radps, Eigen::Vector2d(wr, wl), 0.0) << "sample " << k;
+    EXPECT_MATRIX_NEAR(twin.measure(rest, kTs).pose, pose, 0.0) << "sample " << k;
+    EXPECT_MATRIX_NEAR(encoders_only.measure(rest, kTs).wheel_speeds_radps, m.wheel_speeds_radps,
+                       0.0)
+        << "sample " << k;
   }
 }
 

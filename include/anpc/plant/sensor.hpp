@@ -40,7 +40,8 @@ struct SensorSettings {
 struct Measurement {
   Pose pose{0, 0, 0};  ///< non-finite when the sample was lost
   bool has_wheel_speeds = false;
-  /// (right, left) mean wheel angular speed over the sample that ended [rad/s]; zero at k = 0.
+  /// (right, left) mean wheel angular speed over the sample that ended [rad/s]; at k = 0, when
+  /// no sample has ended, noise alone.
   Eigen::Vector2d wheel_speeds_radps{0, 0};
 };
 
@@ -65,8 +66,10 @@ class PoseSensor {
   SensorSettings settings_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  std::mt19937_64 dropout_rng_;  // a stream of its own: dropout leaves the noise draws as they were
+  // Streams of their own, so that dropout and encoders leave the pose's noise draws as they were.
+  std::mt19937_64 dropout_rng_, encoder_rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::normal_distribution<double> encoder_normal_{0.0, 1.0};
   std::vector<Pose> history_;  // ring buffer of delay + 1 true poses
   std::size_t head_ = 0;
   Eigen::Vector2d last_counts_{0, 0};  // (right, left) at the last sample
