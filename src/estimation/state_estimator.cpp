@@ -37,6 +37,14 @@ bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
 constexpr double kMinPositionStd_m = 1e-6;
 constexpr double kMinHeadingStd_rad = 1e-6;
 constexpr double kMinWheelSpeedStd_radps = 1e-6;
+
+// Wheel speeds (w_R, w_L) -> (v, omega) = (r (w_R + w_L) / 2, r (w_L - w_R) / L).
+Eigen::Matrix2d wheel_speeds_to_velocity(const plant::Parameters& p) {
+  Eigen::Matrix2d m;
+  m << p.wheel_radius_m / 2, p.wheel_radius_m / 2, -p.wheel_radius_m / p.axle_length_m,
+      p.wheel_radius_m / p.axle_length_m;
+  return m;
+}
 }  // namespace
 
 EstimatorSettings EstimatorSettings::from_sensor(const plant::SensorSettings& sensor,
@@ -110,9 +118,7 @@ StateEstimator::StateEstimator(EstimatorSettings settings, control::Predictor& p
     const double q = 2.0 * std::numbers::pi / (s.counts_per_revolution * s.sample_time_s);
     wheel_var += q * q / 6.0;
   }
-  Eigen::Matrix2d to_velocity;
-  to_velocity << p.wheel_radius_m / 2, p.wheel_radius_m / 2, -p.wheel_radius_m / p.axle_length_m,
-      p.wheel_radius_m / p.axle_length_m;
+  const Eigen::Matrix2d to_velocity = wheel_speeds_to_velocity(p);
   velocity_noise_ = wheel_var * to_velocity * to_velocity.transpose();
 
   // The process accelerations (a_v, a_omega) as wheel torques on the catalogue robot:
@@ -192,11 +198,7 @@ void StateEstimator::update_encoders(Eigen::VectorXd& z, Eigen::MatrixXd& p,
                                      const Eigen::Vector2d& wheel_speeds_radps) noexcept {
   Eigen::Vector2d predicted;
   if (!predictor_.mean_velocity(z, last_tau, predicted, &h_velocity_)) return;
-  const plant::Parameters& geometry = settings_.nominal;
-  const Eigen::Vector2d measured(
-      geometry.wheel_radius_m * (wheel_speeds_radps.x() + wheel_speeds_radps.y()) / 2,
-      geometry.wheel_radius_m * (wheel_speeds_radps.y() - wheel_speeds_radps.x()) /
-          geometry.axle_length_m);
+  const Eigen::Vector2d measured = wheel_speeds_to_velocity(settings_.nominal) * wheel_speeds_radps;
   cross_.noalias() = p * h_velocity_.transpose();  // P H^T
   Eigen::Matrix2d s;
   s.noalias() = h_velocity_ * cross_;

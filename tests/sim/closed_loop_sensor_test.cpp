@@ -125,16 +125,22 @@ TEST(ClosedLoopSensor, ControllersSeeOnlyTheMeasurements) {
   }
 }
 
+// The lemniscate on the exact model (no disturbance), the pose `delay` samples late, the EKF.
+sim::Scenario late_on_exact_model(int delay) {
+  sim::Scenario s = sim::paper_lemniscate();
+  s.duration_s = 25.0;
+  s.robot.disturbance = plant::Disturbance::none();
+  s.sensor.delay_samples = delay;
+  s.estimator_kind = estimation::EstimatorKind::Ekf;
+  return s;
+}
+
 TEST(ClosedLoopSensor, AKnownDelayIsCompensated) {
   // The exact model: no disturbance, the nominal predictor is the plant; no noise. The
   // estimate at every sample is then the plant's state whether the pose arrives on time or
   // late, and so are the torques and the run.
   const auto run_with_delay = [](int delay) {
-    sim::Scenario s = sim::paper_lemniscate();
-    s.duration_s = 25.0;
-    s.robot.disturbance = plant::Disturbance::none();
-    s.sensor.delay_samples = delay;
-    s.estimator_kind = estimation::EstimatorKind::Ekf;
+    const sim::Scenario s = late_on_exact_model(delay);
     const auto reference = sim::make_trajectory(s.trajectory);
     Built b = anpc_nominal(s);
     return sim::run_closed_loop(sim::closed_loop_settings(s, *reference), *reference,
@@ -153,11 +159,7 @@ TEST(ClosedLoopSensor, AKnownDelayIsCompensated) {
     }
     EXPECT_LT(worst, 1e-5) << "the late run departs from the run on time";
     // Without the compensation (the estimator told of no delay) the late run is visibly worse.
-    sim::Scenario s = sim::paper_lemniscate();
-    s.duration_s = 25.0;
-    s.robot.disturbance = plant::Disturbance::none();
-    s.sensor.delay_samples = delay;
-    s.estimator_kind = estimation::EstimatorKind::Ekf;
+    const sim::Scenario s = late_on_exact_model(delay);
     const auto reference = sim::make_trajectory(s.trajectory);
     sim::ClosedLoopSettings settings = sim::closed_loop_settings(s, *reference);
     sim::Scenario unaware = s;
