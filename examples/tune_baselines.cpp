@@ -64,7 +64,7 @@ Row evaluate(const std::string& setting, control::Controller& controller,
     row.rms_position_m = std::max(row.rms_position_m, m.rms_after_transient.head<2>().norm());
     row.effort += m.control_effort;
     row.total_variation += m.torque_total_variation;
-    row.reversals += m.velocity_reversals;
+    row.reversals += m.velocity_reversals_after_transient;
   }
   return row;
 }
@@ -127,7 +127,7 @@ void print_paper_cases() {
           m.max_abs_error_after_transient.z(),
           1e3 * m.max_position_error_at_samples_after_transient_m,
           1e3 * m.max_position_error_between_samples_m, m.control_effort, m.torque_total_variation,
-          m.max_abs_torque.maxCoeff(), m.velocity_reversals);
+          m.max_abs_torque.maxCoeff(), m.velocity_reversals_after_transient);
     }
   }
 }

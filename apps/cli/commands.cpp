@@ -45,6 +45,9 @@ int run(int argc, char** argv) {
   const std::vector<std::string> args = arguments_of(argc, argv);
   try {
     for (auto* sub : app.get_subcommands()) commands.at(sub->get_name())(args);
+  } catch (const RunLost& e) {
+    std::cerr << "anpc: " << e.what() << "\n";
+    return 3;
   } catch (const io::InputError& e) {
     std::cerr << "anpc: " << e.what() << "\n";
     return 2;

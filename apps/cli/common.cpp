@@ -1,5 +1,7 @@
 #include "cli/common.hpp"
 
+#include <cstdio>
+
 #include <filesystem>
 
 #include "io/csv.hpp"
@@ -83,6 +85,29 @@ std::unique_ptr<trajectory::Trajectory> load_trajectory(const sim::Scenario& s) 
 
 std::vector<std::string> arguments_of(int argc, char** argv) {
   return std::vector<std::string>(argv + 1, argv + argc);
+}
+
+void warn_about_run(const sim::Metrics& m, const std::string& what) {
+  if (m.max_iterations_fraction() > 0.2) {
+    std::fprintf(stderr,
+                 "warning: %s: %d of %d steps stopped on the optimiser's iteration limit: the "
+                 "optimiser did not converge there (raise --max-iterations or check the "
+                 "weights)\n",
+                 what.c_str(), m.status_counts[static_cast<std::size_t>(Status::MaxIterations)],
+                 m.samples);
+  }
+}
+
+std::string motion_summary(const sim::Metrics& m, double transient_s) {
+  char text[256];
+  std::snprintf(
+      text, sizeof text,
+      "velocity reversals %d over the run (%d after %g s), peak speed %.2f m/s (%.2gx "
+      "the reference's)",
+      m.velocity_reversals_whole_run, m.velocity_reversals_after_transient, transient_s,
+      m.peak_speed_mps,
+      m.reference_peak_speed_mps > 0 ? m.peak_speed_mps / m.reference_peak_speed_mps : 0.0);
+  return text;
 }
 
 }  // namespace anpc::cli

@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
+#include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
 
 namespace anpc::cli {
@@ -30,6 +32,21 @@ struct ScenarioOptions {
 
 /// The reference trajectory of a scenario (loading a CSV file when it names one).
 [[nodiscard]] std::unique_ptr<trajectory::Trajectory> load_trajectory(const sim::Scenario& s);
+
+/// Thrown by a command after it wrote its outputs when a run lost the robot (sim::TrackingLoss):
+/// the CLI prints what() on stderr and exits with code 3.
+class RunLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Warnings on stderr about a run whose numbers need a caveat: more than a fifth of the steps on
+/// the optimiser's iteration limit. `what` names the run.
+void warn_about_run(const sim::Metrics& m, const std::string& what);
+
+/// The reversals and peak speed as one phrase, e.g. "velocity reversals 0 over the run (0 after
+/// 10 s), peak speed 0.50 m/s (1.9x the reference's)".
+[[nodiscard]] std::string motion_summary(const sim::Metrics& m, double transient_s);
 
 /// The arguments as strings, for the run record.
 [[nodiscard]] std::vector<std::string> arguments_of(int argc, char** argv);

@@ -2,6 +2,7 @@
 
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cli/controller_spec.hpp"
@@ -112,12 +113,17 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
     io::CsvText csv({"scenario", "controller", "mse_x", "mse_y", "mse_theta", "rms_after_x",
                      "rms_after_y", "rms_after_theta", "max_after_x", "max_after_y",
                      "max_after_theta", "max_between_samples_m", "control_effort",
-                     "torque_total_variation", "velocity_reversals", "step_us_median"});
+                     "torque_total_variation", "velocity_reversals_whole_run",
+                     "velocity_reversals_after_transient", "peak_speed_mps", "step_us_median",
+                     "tracking_lost_at_s"});
     std::string md =
         "| scenario | controller | MSE x [m²] | MSE y [m²] | MSE θ [rad²] | RMS after transient "
         "x, y [m], θ [rad] | max after transient x, y [m], θ [rad] | max between samples [m] | "
-        "effort Σ τ² [N² m²] | torque TV [N m] | reversals |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "effort Σ τ² [N² m²] | torque TV [N m] | reversals, whole run (after transient) | "
+        "peak speed [m/s] | tracking |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    std::vector<std::string> lost_runs;
+    int run_count = 0;
     nlohmann::json runs = nlohmann::json::array();
     std::vector<sim::Scenario> resolved;
     std::vector<plot::Figure> figures;
@@ -146,7 +152,12 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
                  m.max_abs_error_after_transient.x(), m.max_abs_error_after_transient.y(),
                  m.max_abs_error_after_transient.z(), m.max_position_error_between_samples_m,
                  m.control_effort, m.torque_total_variation,
-                 static_cast<double>(m.velocity_reversals), m.compute_us_median});
+                 static_cast<double>(m.velocity_reversals_whole_run),
+                 static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
+                 m.compute_us_median,
+                 m.lost ? m.lost->t_s : std::numeric_limits<double>::quiet_NaN()});
+        ++run_count;
+        if (m.lost) lost_runs.push_back(s.name + " / " + e.label + ": " + sim::describe(*m.lost));
         md += "| " + s.name + " | " + e.label + " | " + fixed(m.mse.x(), 3) + " | " +
               fixed(m.mse.y(), 3) + " | " + fixed(m.mse.z(), 3) + " | " +
               fixed(m.rms_after_transient.x(), 2) + ", " + fixed(m.rms_after_transient.y(), 2) +
@@ -156,7 +167,10 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
               fixed(m.max_abs_error_after_transient.z(), 2) + " | " +
               fixed(m.max_position_error_between_samples_m, 2) + " | " +
               fixed(m.control_effort, 3) + " | " + fixed(m.torque_total_variation, 3) + " | " +
-              std::to_string(m.velocity_reversals) + " |\n";
+              std::to_string(m.velocity_reversals_whole_run) + " (" +
+              std::to_string(m.velocity_reversals_after_transient) + ") | " +
+              fixed(m.peak_speed_mps, 3) + " | " +
+              (m.lost ? "**lost at " + fixed(m.lost->t_s, 4) + " s**" : std::string("ok")) + " |\n";
         nlohmann::json run = metrics_to_json(m, s.transient_s);
         run["scenario"] = s.name;
         run["controller"] = r.controller_json;
@@ -189,7 +203,14 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
     record["runs"] = runs;
     write_json(out / "compare.json", record);
     if (o.plots) plot::render_all(figures, out / "figures");
-    std::cout << md << "\nwrote " << out.string() << "/{compare.csv,compare.md,compare.json}\n";
+    std::cout << md << "\n";
+    if (lost_runs.empty()) {
+      std::cout << "every run (" << run_count << ") tracked to its end\n";
+    } else {
+      std::cout << lost_runs.size() << " of " << run_count << " runs lost the robot:\n";
+      for (const auto& entry : lost_runs) std::cout << "  " << entry << "\n";
+    }
+    std::cout << "wrote " << out.string() << "/{compare.csv,compare.md,compare.json}\n";
   };
 }
 

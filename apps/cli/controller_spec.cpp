@@ -43,6 +43,10 @@ ControllerSpec default_controller_spec() {
   spec.anpc.q_theta = 1.0;
   spec.anpc.r = 0.1;
   spec.anpc.r_rate = 1.0;
+  // The speed error of each predicted sample: no reversal and at most twice the reference's
+  // speed from the paper's starts and from 0.5 m / 45 degrees off (docs/control.md, "A start a
+  // robot can take"); with the speed limits of control::MotionLimits' defaults.
+  spec.anpc.q_v = 100.0;
   spec.anpc.optimizer = control::Optimizer::GaussNewton;
   spec.anpc.max_iterations = 20;
   return spec;
@@ -75,6 +79,11 @@ void ControllerSpec::read(const io::YamlReader& r) {
                 "q_theta",
                 "r",
                 "r_rate",
+                "q_v",
+                "q_omega",
+                "max_speed_mps",
+                "max_reverse_speed_mps",
+                "max_angular_speed_radps",
                 "max_iterations",
                 "tolerance",
                 "paper_learning_rate",
@@ -112,6 +121,17 @@ void ControllerSpec::read(const io::YamlReader& r) {
   anpc.q_theta = r.number_or("q_theta", anpc.q_theta, 0.0, kBig);
   anpc.r = r.number_or("r", anpc.r, 0.0, kBig);
   anpc.r_rate = r.number_or("r_rate", anpc.r_rate, 0.0, kBig);
+  anpc.q_v = r.number_or("q_v", anpc.q_v, 0.0, kBig);
+  anpc.q_omega = r.number_or("q_omega", anpc.q_omega, 0.0, kBig);
+  control::MotionLimits motion_limits = motion();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  motion_limits.max_speed_mps =
+      r.number_or("max_speed_mps", motion_limits.max_speed_mps, 1e-6, inf);
+  motion_limits.max_reverse_speed_mps =
+      r.number_or("max_reverse_speed_mps", motion_limits.max_reverse_speed_mps, 0.0, inf);
+  motion_limits.max_angular_speed_radps =
+      r.number_or("max_angular_speed_radps", motion_limits.max_angular_speed_radps, 1e-6, inf);
+  set_motion(motion_limits);
   anpc.max_iterations =
       static_cast<int>(r.integer("max_iterations", 0, 10000).value_or(anpc.max_iterations));
   anpc.tolerance = r.number_or("tolerance", anpc.tolerance, 0.0, 1.0);
@@ -155,6 +175,10 @@ void ControllerSpec::read(const io::YamlReader& r) {
     linear_mpc.velocity_loop_gain =
         m.number_or("velocity_loop_gain", linear_mpc.velocity_loop_gain, 1e-6, 1.0);
   }
+}
+
+void ControllerSpec::set_motion(const control::MotionLimits& limits) {
+  anpc.motion = kanayama.motion = linear_mpc.motion = limits;
 }
 
 void ControllerSpec::apply_scenario(const sim::Scenario& s) {

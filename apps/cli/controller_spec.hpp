@@ -43,6 +43,9 @@ struct ControllerSpec {
 
   /// Reads the `controller:` mapping (docs/scenarios.md); throws io::InputError.
   void read(const io::YamlReader& node);
+  /// The speed limits of every controller (they are the robot's).
+  void set_motion(const control::MotionLimits& limits);
+  [[nodiscard]] const control::MotionLimits& motion() const { return anpc.motion; }
   /// Gives the sampling time, limits and nominal parameters of the scenario to every controller.
   void apply_scenario(const sim::Scenario& s);
 };

@@ -10,21 +10,32 @@ nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s) {
                  Status::InvalidInput}) {
     statuses[std::string(to_string(s))] = m.status_counts[static_cast<std::size_t>(s)];
   }
-  return {{"samples", m.samples},
-          {"transient_s", transient_s},
-          {"mse", pose_json(m.mse)},
-          {"max_abs_error_after_transient", pose_json(m.max_abs_error_after_transient)},
-          {"rms_after_transient", pose_json(m.rms_after_transient)},
-          {"max_abs_torque", {{"right", m.max_abs_torque.x()}, {"left", m.max_abs_torque.y()}}},
-          {"control_effort", m.control_effort},
-          {"torque_total_variation", m.torque_total_variation},
-          {"max_position_error_at_samples_after_transient",
-           m.max_position_error_at_samples_after_transient_m},
-          {"max_position_error_between_samples", m.max_position_error_between_samples_m},
-          {"velocity_reversals", m.velocity_reversals},
-          {"compute_time_us",
-           {{"median", m.compute_us_median}, {"p99", m.compute_us_p99}, {"max", m.compute_us_max}}},
-          {"status_counts", statuses}};
+  return {
+      {"samples", m.samples},
+      {"transient_s", transient_s},
+      {"mse", pose_json(m.mse)},
+      {"max_abs_error_after_transient", pose_json(m.max_abs_error_after_transient)},
+      {"rms_after_transient", pose_json(m.rms_after_transient)},
+      {"max_abs_torque", {{"right", m.max_abs_torque.x()}, {"left", m.max_abs_torque.y()}}},
+      {"control_effort", m.control_effort},
+      {"torque_total_variation", m.torque_total_variation},
+      {"max_position_error_at_samples_after_transient",
+       m.max_position_error_at_samples_after_transient_m},
+      {"max_position_error_between_samples", m.max_position_error_between_samples_m},
+      {"velocity_reversals_whole_run", m.velocity_reversals_whole_run},
+      {"velocity_reversals_after_transient", m.velocity_reversals_after_transient},
+      {"peak_speed_mps", m.peak_speed_mps},
+      {"peak_angular_speed_radps", m.peak_angular_speed_radps},
+      {"reference_peak_speed_mps", m.reference_peak_speed_mps},
+      {"motion_limited_samples", m.motion_limited_samples},
+      {"max_iterations_fraction", m.max_iterations_fraction()},
+      {"tracking_lost_at_s", m.lost ? nlohmann::json(m.lost->t_s) : nlohmann::json(nullptr)},
+      {"tracking_lost_reason", m.lost ? nlohmann::json(std::string(sim::to_string(m.lost->reason)))
+                                      : nlohmann::json(nullptr)},
+      {"tracking_lost", m.lost ? nlohmann::json(sim::describe(*m.lost)) : nlohmann::json(nullptr)},
+      {"compute_time_us",
+       {{"median", m.compute_us_median}, {"p99", m.compute_us_p99}, {"max", m.compute_us_max}}},
+      {"status_counts", statuses}};
 }
 
 io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples) {
@@ -37,6 +48,8 @@ io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples) {
                    "theta",
                    "v",
                    "omega",
+                   "v_r",
+                   "omega_r",
                    "tau_r",
                    "tau_l",
                    "tau_ref_r",
@@ -55,6 +68,7 @@ io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples) {
                    "max_position_error_between",
                    "iterations",
                    "status",
+                   "motion_limited",
                    "compute_us"});
   for (const auto& r : samples) {
     csv.row({r.t_s,
@@ -66,6 +80,8 @@ io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples) {
              r.state.theta_rad,
              r.state.v_mps,
              r.state.omega_radps,
+             r.reference_velocity.x(),
+             r.reference_velocity.y(),
              r.tau.x(),
              r.tau.y(),
              r.tau_ref.x(),
@@ -84,6 +100,7 @@ io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples) {
              r.max_position_error_between_m,
              static_cast<double>(r.iterations),
              static_cast<double>(static_cast<int>(r.status)),
+             r.motion_limited ? 1.0 : 0.0,
              r.compute_us});
   }
   return csv;

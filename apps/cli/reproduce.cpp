@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "anpc/ident/metrics.hpp"
 #include "cli/batch.hpp"
+#include "cli/common.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/parallel.hpp"
 #include "cli/progress.hpp"
@@ -40,10 +42,17 @@ struct Case {
 };
 const std::vector<Case> kCases{{"lemniscate", 1}, {"lemniscate", 5}, {"square", 1}, {"square", 5}};
 
-// Paper figure numbers of track_figures' five figures per scenario.
-std::vector<std::string> paper_numbers(const std::string& scenario) {
-  if (scenario == "lemniscate") return {"fig11a", "fig11b", "fig12a", "fig12b", "fig13"};
-  return {"fig14a", "fig14b", "fig15a", "fig15b", "fig16"};
+// The paper's number of a track_figures figure ("fig11a"), or "" for a figure the paper has not.
+std::string paper_number(const std::string& scenario, const std::string& figure) {
+  const bool lemniscate = scenario == "lemniscate";
+  const std::map<std::string, std::string> numbers{
+      {"path", lemniscate ? "fig11a" : "fig14a"},
+      {"orientation", lemniscate ? "fig11b" : "fig14b"},
+      {"wheel_torques", lemniscate ? "fig12a" : "fig15a"},
+      {"linear_angular_torques", lemniscate ? "fig12b" : "fig15b"},
+      {"errors", lemniscate ? "fig13" : "fig16"}};
+  const auto it = numbers.find(figure);
+  return it == numbers.end() ? "" : it->second;
 }
 
 // The figures of one scenario with the runs at each N overlaid (the desired curves once).
@@ -51,16 +60,18 @@ std::vector<plot::Figure> overlaid_track_figures(const std::string& scenario,
                                                  const std::vector<int>& horizons,
                                                  const std::vector<const sim::RunResult*>& runs) {
   std::vector<plot::Figure> merged;
-  const auto numbers = paper_numbers(scenario);
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const auto figures = plot::track_figures(runs[r]->samples, scenario);
     for (std::size_t f = 0; f < figures.size(); ++f) {
       if (r == 0) {
+        const std::string number = paper_number(scenario, figures[f].name);
         merged.push_back(figures[f]);
-        merged[f].name = numbers[f] + "_" + scenario + "_" + figures[f].name;
-        merged[f].title = scenario + " at N = 1 and N = 5: " +
-                          figures[f].title.substr(figures[f].title.find(": ") + 2) + " (" +
-                          numbers[f].substr(0, 3) + ". " + numbers[f].substr(3) + ")";
+        merged[f].name = (number.empty() ? "" : number + "_") + scenario + "_" + figures[f].name;
+        merged[f].title =
+            scenario +
+            " at N = 1 and N = 5: " + figures[f].title.substr(figures[f].title.find(": ") + 2) +
+            (number.empty() ? std::string()
+                            : " (" + number.substr(0, 3) + ". " + number.substr(3) + ")");
         merged[f].series.clear();
       }
       for (const auto& s : figures[f].series) {
@@ -370,18 +381,43 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     write_json(out / "results.json", results_json);
 
-    std::printf("%-11s %2s %30s %30s %24s %10s\n", "case", "N", "MSE x, y, theta", "paper's MSE",
-                "ratio (ours/paper)", "effort");
+    std::printf("%-11s %2s %30s %30s %24s %10s %9s %s\n", "case", "N", "MSE x, y, theta",
+                "paper's MSE", "ratio (ours/paper)", "effort", "reversals", "tracking");
+    std::vector<std::string> lost;
     for (const auto& row : doc.results) {
       const Pose& m = row.metrics.mse;
       const Pose ratio = row.paper_mse ? Pose(m.cwiseQuotient(*row.paper_mse)) : Pose(0, 0, 0);
       const Pose paper = row.paper_mse.value_or(Pose(0, 0, 0));
-      std::printf("%-11s %2d   %8.5f %8.5f %8.5f   %8.5f %8.5f %8.5f   %6.3f %6.3f %6.3f %10.4g\n",
-                  row.scenario.c_str(), row.horizon, m.x(), m.y(), m.z(), paper.x(), paper.y(),
-                  paper.z(), ratio.x(), ratio.y(), ratio.z(), row.metrics.control_effort);
+      const auto& loss = row.metrics.lost;
+      char tracking[64] = "ok";
+      if (loss) std::snprintf(tracking, sizeof tracking, "LOST at %g s", loss->t_s);
+      std::printf(
+          "%-11s %2d   %8.5f %8.5f %8.5f   %8.5f %8.5f %8.5f   %6.3f %6.3f %6.3f %10.4g %9d %s\n",
+          row.scenario.c_str(), row.horizon, m.x(), m.y(), m.z(), paper.x(), paper.y(), paper.z(),
+          ratio.x(), ratio.y(), ratio.z(), row.metrics.control_effort,
+          row.metrics.velocity_reversals_whole_run, tracking);
+      const std::string what = row.scenario + " N = " + std::to_string(row.horizon);
+      if (loss) lost.push_back(what + ": " + sim::describe(*loss));
+      warn_about_run(row.metrics, what);
     }
-    std::printf("wrote %s/{report.html,results.json,figures/,runs/,sweep/} in %.1f s\n",
-                out.string().c_str(), results_json["wall_time_s"].get<double>());
+    std::size_t sweep_lost = 0;
+    for (const auto& row : sweep_rows) sweep_lost += row.metrics.lost ? 1 : 0;
+    std::printf("wrote %s/{report.html,results.json,figures/,runs/,sweep/} in %.1f s; %s\n",
+                out.string().c_str(), results_json["wall_time_s"].get<double>(),
+                lost.empty() ? "every case tracked to its end"
+                             : (std::to_string(lost.size()) + " of " +
+                                std::to_string(doc.results.size()) + " cases lost the robot")
+                                   .c_str());
+    if (sweep_lost > 0) {
+      std::printf("the sweep: %zu of %zu runs lost the robot (sweep/sweep.csv)\n", sweep_lost,
+                  sweep_rows.size());
+    }
+    if (!lost.empty()) {
+      std::string message = "the paper's cases were not reproduced, tracking lost:";
+      for (const auto& l : lost) message += " " + l + ";";
+      message.pop_back();
+      throw RunLost(message);
+    }
   };
 }
 

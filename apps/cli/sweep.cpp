@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -18,6 +19,10 @@
 #include "plot/track_figures.hpp"
 
 namespace anpc::cli {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 namespace {
 
@@ -40,7 +45,11 @@ const std::vector<std::string>& numeric_columns() {
                                "max_after_y",
                                "max_after_theta",
                                "max_between_samples_m",
-                               "velocity_reversals",
+                               "velocity_reversals_whole_run",
+                               "velocity_reversals_after_transient",
+                               "peak_speed_mps",
+                               "tracking_lost_at_s",
+                               "tracking_lost_reason",
                                "control_effort",
                                "torque_total_variation",
                                "samples"};
@@ -154,7 +163,11 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
                           m.max_abs_error_after_transient.y(),
                           m.max_abs_error_after_transient.z(),
                           m.max_position_error_between_samples_m,
-                          static_cast<double>(m.velocity_reversals),
+                          static_cast<double>(m.velocity_reversals_whole_run),
+                          static_cast<double>(m.velocity_reversals_after_transient),
+                          m.peak_speed_mps,
+                          m.lost ? m.lost->t_s : kNaN,
+                          m.lost ? static_cast<double>(m.lost->reason) : kNaN,
                           m.control_effort,
                           m.torque_total_variation,
                           static_cast<double>(m.samples)};
@@ -195,7 +208,20 @@ std::vector<SweepRow> read_sweep_csv(const std::filesystem::path& path) {
     m.max_abs_error_after_transient =
         Pose(c["max_after_x"][i], c["max_after_y"][i], c["max_after_theta"][i]);
     m.max_position_error_between_samples_m = c["max_between_samples_m"][i];
-    m.velocity_reversals = static_cast<int>(c["velocity_reversals"][i]);
+    m.velocity_reversals_whole_run = static_cast<int>(c["velocity_reversals_whole_run"][i]);
+    m.velocity_reversals_after_transient =
+        static_cast<int>(c["velocity_reversals_after_transient"][i]);
+    m.peak_speed_mps = c["peak_speed_mps"][i];
+    const double lost_at = c["tracking_lost_at_s"][i];
+    const double reason = c["tracking_lost_reason"][i];
+    if (std::isfinite(lost_at)) {
+      if (!(reason >= 0 && reason <= static_cast<double>(sim::LossReason::NonFiniteState))) {
+        throw io::input_error(path.string(), "",
+                              "line " + std::to_string(i + 2) + ": unknown tracking_lost_reason");
+      }
+      m.lost = sim::TrackingLoss{lost_at, static_cast<sim::LossReason>(static_cast<int>(reason)),
+                                 kNaN, kNaN};
+    }
     m.control_effort = c["control_effort"][i];
     m.torque_total_variation = c["torque_total_variation"][i];
     m.samples = static_cast<int>(c["samples"][i]);
@@ -277,17 +303,25 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
     write_json(out / "run.json", record);
     if (opt.plots) plot::render_all(sweep_figures(rows), out / "figures");
 
-    std::printf("%-10s %-10s %3s %6s %12s %12s %12s %10s\n", "Q", "R", "N", "seed", "MSE x",
-                "MSE y", "MSE theta", "effort");
+    std::printf("%-10s %-10s %3s %6s %12s %12s %12s %10s %9s %s\n", "Q", "R", "N", "seed", "MSE x",
+                "MSE y", "MSE theta", "effort", "reversals", "tracking");
+    std::size_t lost = 0;
     for (const auto& row : rows) {
       const auto& m = row.metrics;
-      std::printf("%-10g %-10g %3d %6llu %12.5g %12.5g %12.5g %10.4g\n", row.q, row.r, row.horizon,
-                  static_cast<unsigned long long>(row.seed), m.mse.x(), m.mse.y(), m.mse.z(),
-                  m.control_effort);
+      char tracking[64] = "ok";
+      if (m.lost) std::snprintf(tracking, sizeof tracking, "LOST at %g s", m.lost->t_s);
+      std::printf("%-10g %-10g %3d %6llu %12.5g %12.5g %12.5g %10.4g %9d %s\n", row.q, row.r,
+                  row.horizon, static_cast<unsigned long long>(row.seed), m.mse.x(), m.mse.y(),
+                  m.mse.z(), m.control_effort, m.velocity_reversals_whole_run, tracking);
+      if (m.lost) ++lost;
     }
     std::cout << "wrote " << out.string() << "/{sweep.csv,run.json"
               << (opt.plots ? ",figures/" : "") << "} (" << rows.size() << " runs on "
-              << worker_count() << " threads)\n";
+              << worker_count() << " threads; "
+              << (lost == 0 ? std::string("every run tracked to its end")
+                            : std::to_string(lost) + " of " + std::to_string(rows.size()) +
+                                  " runs lost the robot")
+              << ")\n";
   };
 }
 

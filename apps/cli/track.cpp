@@ -39,8 +39,15 @@ std::string fixed_text(double v) {
 }
 
 nlohmann::json spec_json(const ControllerSpec& spec) {
+  const control::MotionLimits& motion = spec.motion();
+  const auto limit = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   nlohmann::json j{{"kind", to_string(spec.kind)},
-                   {"estimator", estimation::to_string(spec.anpc.estimator.kind)}};
+                   {"estimator", estimation::to_string(spec.anpc.estimator.kind)},
+                   {"max_speed_mps", limit(motion.max_speed_mps)},
+                   {"max_reverse_speed_mps", limit(motion.max_reverse_speed_mps)},
+                   {"max_angular_speed_radps", limit(motion.max_angular_speed_radps)}};
   if (spec.kind == ControllerKind::Anpc) {
     const auto& a = spec.anpc;
     j.update({{"predictor", to_string(spec.predictor)},
@@ -57,6 +64,8 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
               {"q_theta", a.q_theta},
               {"r", a.r},
               {"r_rate", a.r_rate},
+              {"q_v", a.q_v},
+              {"q_omega", a.q_omega},
               {"max_iterations", a.max_iterations},
               {"tolerance", a.tolerance},
               {"paper_learning_rate", a.paper_learning_rate},
@@ -237,7 +246,9 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
       std::cout << " (N = " << spec.anpc.horizon << ", " << to_string(spec.predictor)
                 << " predictor, " << control::to_string(spec.anpc.optimizer) << ")";
     }
-    std::cout << ", " << m.samples << " samples\n";
+    std::cout << ", " << m.samples << " samples";
+    if (m.lost) std::cout << " (LOST at t = " << fixed_text(m.lost->t_s) << " s)";
+    std::cout << "\n";
     if (result.identifier_check) {
       const ident::PredictionCheck& c = *result.identifier_check;
       std::printf(
@@ -260,8 +271,13 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     const std::string after = "RMS after " + fixed_text(s.transient_s) + " s (m, rad)";
     row(after.c_str(), m.rms_after_transient);
     row("max |error| after transient", m.max_abs_error_after_transient);
-    std::printf("  control effort %.4g N^2 m^2, velocity reversals %d, step median %.1f us\n",
-                m.control_effort, m.velocity_reversals, m.compute_us_median);
+    std::printf("  %s\n", motion_summary(m, s.transient_s).c_str());
+    std::printf("  control effort %.4g N^2 m^2, step median %.1f us", m.control_effort,
+                m.compute_us_median);
+    if (m.motion_limited_samples > 0) {
+      std::printf(", speed limits held %d of %d samples", m.motion_limited_samples, m.samples);
+    }
+    std::printf("\n");
     std::cout << "wrote " << out.string() << "/{trajectory.csv,metrics.json,run.json"
               << (result.models.identifier && needs_trained_identifier(result.spec)
                       ? ",identifier.json"
@@ -270,6 +286,11 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
                       ? ",feedforward.json"
                       : "")
               << (o.plots ? ",figures/" : "") << "}\n";
+    warn_about_run(m, s.name);
+    if (m.lost) {
+      throw RunLost("tracking lost: " + sim::describe(*m.lost) + "; the outputs in " +
+                    out.string() + " stop there");
+    }
   };
 }
 

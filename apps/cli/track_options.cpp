@@ -1,6 +1,12 @@
 #include "cli/track_options.hpp"
 
+#include <limits>
+
 namespace anpc::cli {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 
 void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
   if (with_controller_kind) {
@@ -42,6 +48,24 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--r-rate", r_rate, "weight on the torque rate [1/(N m)^2] (not in the paper)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--q-v", q_v,
+                 "weight on each predicted sample's speed error (v_r - v)^2 [s^2/m^2] (not in the "
+                 "paper)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--q-omega", q_omega,
+                 "weight on each predicted sample's (omega_r - omega)^2 [s^2/rad^2] (not in the "
+                 "paper)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-speed", max_speed,
+                 "speed limit |v| of every controller [m/s] (inf: none; default 0.5)")
+      ->check(CLI::Range(1e-9, kInf));
+  app.add_option("--max-reverse-speed", max_reverse_speed,
+                 "reverse speed limit -v of every controller [m/s] (inf: none; default 0, forward "
+                 "only)")
+      ->check(CLI::Range(0.0, kInf));
+  app.add_option("--max-angular-speed", max_angular_speed,
+                 "angular speed limit |omega| of every controller [rad/s] (inf: none; default 3)")
+      ->check(CLI::Range(1e-9, kInf));
   app.add_option("--apply", apply, "first (receding horizon) or last (literal eq. 75)")
       ->check(CLI::IsMember({"first", "last"}));
   app.add_option("--max-iterations", max_iterations, "optimiser iterations per step at most")
@@ -81,6 +105,13 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
   if (q_theta) spec.anpc.q_theta = *q_theta;
   if (r) spec.anpc.r = *r;
   if (r_rate) spec.anpc.r_rate = *r_rate;
+  if (q_v) spec.anpc.q_v = *q_v;
+  if (q_omega) spec.anpc.q_omega = *q_omega;
+  control::MotionLimits motion = spec.motion();
+  if (max_speed) motion.max_speed_mps = *max_speed;
+  if (max_reverse_speed) motion.max_reverse_speed_mps = *max_reverse_speed;
+  if (max_angular_speed) motion.max_angular_speed_radps = *max_angular_speed;
+  spec.set_motion(motion);
   if (time_budget_us) spec.anpc.time_budget_us = *time_budget_us;
 }
 

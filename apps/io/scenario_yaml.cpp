@@ -142,15 +142,17 @@ void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
 
 sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) {
   const YamlReader r = YamlReader::load_file(path);
-  r.allow_only({"name", "sample_time_s", "duration_s", "transient_s", "seed", "trajectory",
-                "initial_pose", "plant", "disturbance", "torque_limits", "sensor", "events",
-                "excitation", "estimator", "controller", "identifier"});
+  r.allow_only({"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m",
+                "seed", "trajectory", "initial_pose", "plant", "disturbance", "torque_limits",
+                "sensor", "events", "excitation", "estimator", "controller", "identifier"});
   // `controller` and `identifier` are read by the commands that use them.
   sim::Scenario s = base;
   s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
   s.sample_time_s = r.number_or("sample_time_s", s.sample_time_s, 1e-4, 100.0);
   if (auto d = r.number("duration_s", 0.0, 1e6)) s.duration_s = *d;
   s.transient_s = r.number_or("transient_s", s.transient_s, 0.0, 1e6);
+  s.lost_position_error_m = r.number_or("lost_position_error_m", s.lost_position_error_m, 1e-6,
+                                        std::numeric_limits<double>::infinity());
   if (auto seed = r.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) {
     s.seed = static_cast<std::uint64_t>(*seed);
   }
@@ -300,6 +302,7 @@ nlohmann::json to_json(const sim::Scenario& s) {
   j["sample_time_s"] = s.sample_time_s;
   j["duration_s"] = s.duration_s ? nlohmann::json(*s.duration_s) : nlohmann::json(nullptr);
   j["transient_s"] = s.transient_s;
+  j["lost_position_error_m"] = limit(s.lost_position_error_m);
   j["seed"] = s.seed;
   nlohmann::json t;
   t["kind"] = std::string(sim::to_string(s.trajectory.kind));

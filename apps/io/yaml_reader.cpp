@@ -91,7 +91,8 @@ std::optional<double> YamlReader::number(const std::string& key, double min, dou
   } catch (const YAML::Exception&) {
     throw error(key, "expected " + range.str() + ", got '" + v.as<std::string>() + "'");
   }
-  if (!std::isfinite(value) || value < min || value > max) {
+  // An infinity is a number of the range only when the range reaches it (a bound that is off).
+  if (std::isnan(value) || value < min || value > max) {
     throw error(key, "expected " + range.str() + ", got " + v.as<std::string>());
   }
   return value;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +33,80 @@ void append_number(std::string& s, double v) {
   s.append(buffer, r.ptr);
 }
 
+std::string plot_command(const Figure& f, int panel, int last_panel) {
+  std::string s = "plot ";
+  bool first = true;
+  for (std::size_t i = 0; i < f.series.size(); ++i) {
+    const Series& series = f.series[i];
+    if (std::clamp(series.panel, 0, last_panel) != panel) continue;
+    if (!first) s += ", ";
+    first = false;
+    s += "$d" + std::to_string(i) + " using 1:2 with " + series.style + " lw 2";
+    // The figure's i-th colour, as in a one-panel plot, so that no two panels share one.
+    if (last_panel > 0) s += " lc " + std::to_string(i + 1);
+    if (!series.dash.empty()) s += " dt " + series.dash;
+    s += " title " + quoted(series.title);
+  }
+  if (first) s += "NaN notitle";  // a panel without series stays in the layout, empty
+  return s + "\n";
+}
+
+// The smallest of 1, 2, 2.5, 5 times a power of ten that is at least `v` (> 0).
+double nice_step(double v) {
+  const double decade = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {1.0, 2.0, 2.5, 5.0}) {
+    if (m * decade >= v * (1 - 1e-9)) return m * decade;
+  }
+  return 10 * decade;
+}
+
+// Ranges, tics and tic labels of a figure with equal axes, readable for any extent (from
+// millimetres to a diverged run's 1e7 m): the narrower axis widened to at least a third of the
+// wider, since the same scale would otherwise leave it a sliver whose tic labels run together;
+// one tic step for both axes, six or fewer to the wider; labels of as many digits as the step
+// needs, with powers of ten as x10^n.
+std::string equal_axes_settings(const Figure& f) {
+  std::string s = "set size ratio -1\n";
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (const Series& series : f.series) {
+    for (std::size_t k = 0; k < series.x.size() && k < series.y.size(); ++k) {
+      const double p[2] = {series.x[k], series.y[k]};
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1])) continue;
+      for (int a = 0; a < 2; ++a) {
+        lo[a] = std::min(lo[a], p[a]);
+        hi[a] = std::max(hi[a], p[a]);
+      }
+    }
+  }
+  const double wide = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  if (!(wide > 0) || !std::isfinite(wide)) return s;  // no points, one point, or overflow
+  const double step = nice_step(wide / 6);
+  double largest = 0;  // the largest |tic value|
+  for (int a = 0; a < 2; ++a) {
+    const std::string axis = a == 0 ? "x" : "y";
+    const double span = hi[a] - lo[a];
+    if (span < wide / 3) {
+      // Out to whole tic steps, so that the range ends on tics (the wider one's autoscale does).
+      const double centre = (lo[a] + hi[a]) / 2;
+      lo[a] = std::floor((centre - wide / 6) / step) * step;
+      hi[a] = std::ceil((centre + wide / 6) / step) * step;
+      s += "set " + axis + "range [";
+      append_number(s, lo[a]);
+      s += ':';
+      append_number(s, hi[a]);
+      s += "]\n";
+    }
+    largest = std::max({largest, std::abs(lo[a]) + step, std::abs(hi[a]) + step});
+    s += "set " + axis + "tics ";
+    append_number(s, step);
+    s += '\n';
+  }
+  const int digits = std::clamp(
+      static_cast<int>(std::floor(std::log10(largest)) - std::floor(std::log10(step))) + 2, 2, 8);
+  s += "set format xy \"%." + std::to_string(digits) + "h\"\n";
+  return s;
+}
+
 std::string script(const Figure& f, const std::string& terminal, const std::string& output) {
   std::string s;
   for (std::size_t i = 0; i < f.series.size(); ++i) {
@@ -46,19 +121,46 @@ std::string script(const Figure& f, const std::string& terminal, const std::stri
     s += "EOD\n";
   }
   s += terminal + "\nset output " + quoted(output) + "\n";
-  s += "set title " + quoted(f.title) + "\nset xlabel " + quoted(f.x_label) + "\nset ylabel " +
-       quoted(f.y_label) + "\n";
   s += "set grid\nset key outside right top box\nset border lw 1.2\n";
-  if (f.equal_axes) s += "set size ratio -1\n";
-  s += "plot ";
-  for (std::size_t i = 0; i < f.series.size(); ++i) {
-    const Series& series = f.series[i];
-    if (i) s += ", ";
-    s += "$d" + std::to_string(i) + " using 1:2 with " + series.style + " lw 2";
-    if (!series.dash.empty()) s += " dt " + series.dash;
-    s += " title " + quoted(series.title);
+  if (f.equal_axes) s += equal_axes_settings(f);
+  const int last_panel = static_cast<int>(f.lower_panel_y_labels.size());
+  if (last_panel == 0) {
+    s += "set title " + quoted(f.title) + "\nset xlabel " + quoted(f.x_label) + "\nset ylabel " +
+         quoted(f.y_label) + "\n";
+    s += plot_command(f, 0, 0);
+  } else {
+    // Stacked panels in fixed margins (so that their x axes line up whatever their tic labels
+    // and keys; the left one in characters, room for a label like -1.25x10^10 and the y label),
+    // over one x range: the data's.
+    double x_lo = INFINITY, x_hi = -INFINITY;
+    for (const Series& series : f.series) {
+      for (double x : series.x) {
+        if (!std::isfinite(x)) continue;
+        x_lo = std::min(x_lo, x);
+        x_hi = std::max(x_hi, x);
+      }
+    }
+    s += "set multiplot layout " + std::to_string(last_panel + 1) + ",1 title " + quoted(f.title) +
+         " margins char 15, screen 0.78, screen 0.1, screen 0.92 spacing 0,0.07\n";
+    if (x_lo < x_hi) {
+      s += "set xrange [";
+      append_number(s, x_lo);
+      s += ':';
+      append_number(s, x_hi);
+      s += "]\n";
+    }
+    for (int p = 0; p <= last_panel; ++p) {
+      const bool bottom_panel = p == last_panel;
+      s += "set ylabel " +
+           quoted(p == 0 ? f.y_label : f.lower_panel_y_labels[static_cast<std::size_t>(p - 1)]) +
+           "\n";
+      s += "set xlabel " + quoted(bottom_panel ? f.x_label : std::string()) + "\n";
+      s += bottom_panel ? "set format x\n" : "set format x \"\"\n";
+      s += plot_command(f, p, last_panel);
+    }
+    s += "unset multiplot\n";
   }
-  s += "\nunset output\n";
+  s += "unset output\n";
   return s;
 }
 

@@ -13,6 +13,7 @@ struct Series {
   std::vector<double> x, y;
   std::string style = "lines";  ///< a gnuplot style: lines, points, linespoints, steps
   std::string dash;             ///< empty for solid, else a gnuplot dash type such as "2"
+  int panel = 0;                ///< 0 the figure's top panel, k its k-th lower panel
 };
 
 struct Figure {
@@ -20,7 +21,12 @@ struct Figure {
   std::string title;
   std::string x_label, y_label;  ///< with units, e.g. "t [s]"
   std::vector<Series> series;
-  bool equal_axes = false;  ///< same scale on x and y (paths)
+  /// Same scale on x and y (paths), with ranges and tic labels that read at any extent, from
+  /// millimetres to a diverged run's 1e7 m.
+  bool equal_axes = false;
+  /// Panels stacked below the top one (whose y label is y_label), one per y label, sharing its x
+  /// axis: for quantities of other units. Empty for a figure of one panel.
+  std::vector<std::string> lower_panel_y_labels{};
 };
 
 /// True when a gnuplot with the svg and pngcairo terminals is on the PATH.

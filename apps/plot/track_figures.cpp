@@ -6,7 +6,7 @@ namespace anpc::plot {
 
 std::vector<Figure> track_figures(const std::vector<sim::SampleRecord>& samples,
                                   const std::string& label) {
-  std::vector<double> t, xr, yr, thr, x, y, th, tr, tl, lin, ang, ex, ey, eth;
+  std::vector<double> t, xr, yr, thr, x, y, th, tr, tl, lin, ang, ex_mm, ey_mm, eth, v, vr, w, wr;
   for (const auto& r : samples) {
     t.push_back(r.t_s);
     xr.push_back(r.reference.x());
@@ -19,9 +19,13 @@ std::vector<Figure> track_figures(const std::vector<sim::SampleRecord>& samples,
     tl.push_back(r.tau.y());
     lin.push_back(r.tau.x() + r.tau.y());
     ang.push_back(r.tau.y() - r.tau.x());
-    ex.push_back(r.error.x());
-    ey.push_back(r.error.y());
+    ex_mm.push_back(1000 * r.error.x());
+    ey_mm.push_back(1000 * r.error.y());
     eth.push_back(r.error.z());
+    v.push_back(r.state.v_mps);
+    vr.push_back(r.reference_velocity.x());
+    w.push_back(r.state.omega_radps);
+    wr.push_back(r.reference_velocity.y());
   }
   std::vector<Figure> figures;
   figures.push_back({"path",
@@ -46,13 +50,27 @@ std::vector<Figure> track_figures(const std::vector<sim::SampleRecord>& samples,
                      "torque [N m]",
                      {{"τ_R + τ_L (linear)", t, lin, "steps", ""},
                       {"τ_L − τ_R (angular)", t, ang, "steps", "2"}}});
+  // Position errors in mm above, the heading error in rad below: on one axis the one would
+  // flatten the other.
   figures.push_back({"errors",
                      label + ": pose errors q_r − q",
                      "t [s]",
-                     "error [m], [rad]",
-                     {{"e_x [m]", t, ex, "lines", ""},
-                      {"e_y [m]", t, ey, "lines", "2"},
-                      {"e_θ [rad]", t, eth, "lines", "4"}}});
+                     "position error [mm]",
+                     {{"e_x [mm]", t, ex_mm, "lines", "", 0},
+                      {"e_y [mm]", t, ey_mm, "lines", "2", 0},
+                      {"e_θ [rad]", t, eth, "lines", "", 1}},
+                     false,
+                     {"heading error e_θ [rad]"}});
+  figures.push_back({"velocities",
+                     label + ": linear and angular velocities",
+                     "t [s]",
+                     "v [m/s]",
+                     {{"desired v_r", t, vr, "lines", "2", 0},
+                      {"actual v", t, v, "lines", "", 0},
+                      {"desired ω_r", t, wr, "lines", "2", 1},
+                      {"actual ω", t, w, "lines", "", 1}},
+                     false,
+                     {"ω [rad/s]"}});
   return figures;
 }
 

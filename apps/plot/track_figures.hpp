@@ -10,7 +10,9 @@
 
 namespace anpc::plot {
 
-/// Path, orientation, wheel torques, linear and angular torques, pose errors.
+/// Path, orientation, wheel torques, linear and angular torques, pose errors (position in mm,
+/// heading in rad, in two panels), then linear and angular velocities beside the reference's (in
+/// two panels). The first five are the paper's, in the order `reproduce` numbers them.
 [[nodiscard]] std::vector<Figure> track_figures(const std::vector<sim::SampleRecord>& samples,
                                                 const std::string& label);
 

@@ -94,11 +94,13 @@ figcaption { font-size: 0.9em; color: #555; }
 .body { fill: #ffcc66; stroke: #333; } .wheel { fill: #333; } .mark { stroke: #ddd; }
 .nose { fill: #c0392b; } .target { fill: #2ca02c; }
 .notes { font-size: 0.9em; color: #444; }
+.warning { border: 2px solid #c0392b; background: #fdecea; color: #7b1f16; padding: 0.5em 1em;
+           margin: 0.5em 0; font-weight: 600; }
 </style>
 </head>
 <body>
 <h1>{{title}}</h1>
-<h2>Setup</h2>
+{{warnings}}<h2>Setup</h2>
 <dl class="setup">
 {{setup}}</dl>
 <h2>Mean-square errors beside the paper's</h2>
@@ -205,7 +207,8 @@ std::string table_html(const std::vector<ResultRow>& rows) {
       "<table id=\"results\">\n<tr><th class=\"text\">case</th><th>N</th><th>seed</th>"
       "<th>MSE x, y [m²], θ [rad²]</th><th>paper's MSE</th><th>ratio (ours / paper)</th>"
       "<th>RMS after the transient x, y [m], θ [rad]</th><th>max |error| after the transient"
-      "</th><th>control effort Σ τ² [N² m²]</th><th>velocity reversals</th></tr>\n";
+      "</th><th>control effort Σ τ² [N² m²]</th><th>velocity reversals, whole run (after the "
+      "transient)</th><th>peak speed [m/s]</th><th class=\"text\">tracking</th></tr>\n";
   for (const auto& r : rows) {
     const sim::Metrics& m = r.metrics;
     s += "<tr><td class=\"text\">" + escape(r.scenario) + "</td><td>" + std::to_string(r.horizon) +
@@ -214,9 +217,35 @@ std::string table_html(const std::vector<ResultRow>& rows) {
          (r.paper_mse ? triple(m.mse.cwiseQuotient(*r.paper_mse), "%.2f") : "–") + "</td><td>" +
          triple(m.rms_after_transient) + " (t ≥ " + number(r.transient_s) + " s)</td><td>" +
          triple(m.max_abs_error_after_transient) + "</td><td>" + number(m.control_effort) +
-         "</td><td>" + std::to_string(m.velocity_reversals) + "</td></tr>\n";
+         "</td><td>" + std::to_string(m.velocity_reversals_whole_run) + " (" +
+         std::to_string(m.velocity_reversals_after_transient) + ")</td><td>" +
+         number(m.peak_speed_mps) + "</td><td class=\"text\">" +
+         (m.lost ? "<strong>lost at " + number(m.lost->t_s, "%g") + " s</strong>"
+                 : std::string("ok")) +
+         "</td></tr>\n";
   }
   return s + "</table>\n";
+}
+
+std::string warnings_html(const std::vector<ResultRow>& rows) {
+  std::string s;
+  for (const auto& r : rows) {
+    const sim::Metrics& m = r.metrics;
+    const std::string run = escape(r.scenario) + ", N = " + std::to_string(r.horizon);
+    const std::string id = escape(r.scenario) + "-n" + std::to_string(r.horizon);
+    if (m.lost) {
+      s += "<div class=\"warning\" id=\"lost-" + id + "\">Tracking lost in " + run + ": " +
+           escape(sim::describe(*m.lost)) +
+           ". Its run stops there; its figures and numbers cover only the samples before.</div>\n";
+    }
+    if (m.max_iterations_fraction() > 0.2) {
+      s += "<div class=\"warning\" id=\"iterations-" + id + "\">" + run + ": " +
+           std::to_string(m.status_counts[static_cast<std::size_t>(Status::MaxIterations)]) +
+           " of " + std::to_string(m.samples) +
+           " steps stopped on the optimiser's iteration limit.</div>\n";
+    }
+  }
+  return s;
 }
 
 std::string figures_html(const std::vector<Figure>& figures) {
@@ -369,18 +398,22 @@ nlohmann::json result_json(const ResultRow& row) {
   auto pose = [](const Pose& p) {
     return nlohmann::json{{"x", p.x()}, {"y", p.y()}, {"theta", p.z()}};
   };
-  nlohmann::json j{{"scenario", row.scenario},
-                   {"horizon", row.horizon},
-                   {"seed", row.seed},
-                   {"mse", pose(m.mse)},
-                   {"transient_s", row.transient_s},
-                   {"rms_after_transient", pose(m.rms_after_transient)},
-                   {"max_abs_error_after_transient", pose(m.max_abs_error_after_transient)},
-                   {"control_effort", m.control_effort},
-                   {"torque_total_variation", m.torque_total_variation},
-                   {"velocity_reversals", m.velocity_reversals},
-                   {"samples", m.samples},
-                   {"settings", row.settings}};
+  nlohmann::json j{
+      {"scenario", row.scenario},
+      {"horizon", row.horizon},
+      {"seed", row.seed},
+      {"mse", pose(m.mse)},
+      {"transient_s", row.transient_s},
+      {"rms_after_transient", pose(m.rms_after_transient)},
+      {"max_abs_error_after_transient", pose(m.max_abs_error_after_transient)},
+      {"control_effort", m.control_effort},
+      {"torque_total_variation", m.torque_total_variation},
+      {"velocity_reversals_whole_run", m.velocity_reversals_whole_run},
+      {"velocity_reversals_after_transient", m.velocity_reversals_after_transient},
+      {"peak_speed_mps", m.peak_speed_mps},
+      {"tracking_lost_at_s", m.lost ? nlohmann::json(m.lost->t_s) : nlohmann::json(nullptr)},
+      {"samples", m.samples},
+      {"settings", row.settings}};
   if (row.paper_mse) {
     j["paper_mse"] = pose(*row.paper_mse);
     j["ratio"] = pose(m.mse.cwiseQuotient(*row.paper_mse));
@@ -410,6 +443,7 @@ std::string render_html(const Document& d) {
     blob.replace(at, 2, "<\\/");
   }
   return fill(kPage, {{"title", escape(d.title)},
+                      {"warnings", warnings_html(d.results)},
                       {"setup", setup_html(d)},
                       {"table", table_html(d.results)},
                       {"notes", escape(d.notes)},

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "anpc/control/baselines/torque_stage.hpp"
 #include "small_cholesky.hpp"
 
 namespace anpc::control {
@@ -38,6 +39,11 @@ void PredictiveSettings::validate() const {
   require(std::isfinite(r) && r >= 0, "r must be finite and >= 0");
   require(std::isfinite(r_rate) && r_rate >= 0, "r_rate must be finite and >= 0");
   require(q + q_theta > 0, "q and q_theta cannot both be 0");
+  require(std::isfinite(q_v) && q_v >= 0, "q_v must be finite and >= 0");
+  require(std::isfinite(q_omega) && q_omega >= 0, "q_omega must be finite and >= 0");
+  require(std::isfinite(motion_limit_weight) && motion_limit_weight >= 0,
+          "motion_limit_weight must be finite and >= 0");
+  motion.validate();
   require(max_iterations >= 0 && max_iterations <= 10000, "max_iterations must be in [0, 10000]");
   require(std::isfinite(tolerance) && tolerance >= 0, "tolerance must be finite and >= 0");
   require(std::isfinite(paper_learning_rate) && paper_learning_rate > 0,
@@ -63,8 +69,16 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   nz_ = predictor_.state_size();
   require(nz_ >= 3, "the predictor's state must start with the pose");
   nu_ = 2 * n;
-  nr_ = 3 * p + 2 * nu_;  // pose errors, effort, rate
+  const bool speed = settings_.q_v > 0 || settings_.q_omega > 0;
+  const bool limit = settings_.motion.active() && settings_.motion_limit_weight > 0;
+  rows_per_sample_ = 3 + (speed ? 2 : 0) + (limit ? 2 : 0);
+  extra_rows_ = rows_per_sample_ - 3;
+  nr_ = rows_per_sample_ * p + 2 * nu_;  // pose errors (and speeds, limits), effort, rate
   sq_q_ = std::sqrt(settings_.q);
+  sq_q_v_ = std::sqrt(settings_.q_v);
+  sq_q_omega_ = std::sqrt(settings_.q_omega);
+  sq_limit_ = std::sqrt(settings_.motion_limit_weight);
+  extra_d_pose_.assign(static_cast<std::size_t>(p), Eigen::Matrix<double, 4, 6>::Zero());
   sq_q_theta_ = std::sqrt(settings_.q_theta);
   sq_r_ = std::sqrt(settings_.r);
   sq_r_rate_ = std::sqrt(settings_.r_rate);
@@ -89,7 +103,7 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   jacobian_.setZero(nr_, nu_);
   // The effort and rate rows of the residual Jacobian do not depend on u: written once here
   // (predict() writes only the pose rows), and so is their part of J^T J.
-  const int effort = 3 * p;
+  const int effort = rows_per_sample_ * p;
   const int rate = effort + nu_;
   jacobian_.block(effort, 0, nu_, nu_).diagonal().setConstant(sq_r_);
   for (int i = 0; i < nu_; ++i) {
@@ -139,6 +153,8 @@ void PredictiveController::set_up_horizon(const ControlInput& input) {
     reference_[static_cast<std::size_t>(i)] = input.reference[i];
   }
   last_applied_ = input.last_applied;
+  previous_pose_ = have_previous_ ? present_pose_ : z0_.head<3>();
+  present_pose_ = z0_.head<3>();
   // The 2 pi k that wraps the present orientation error into (-pi, pi]: the predicted errors
   // are measured from the same branch, so that the cost has no jump inside the optimiser.
   const double present_error = reference_[0].z() - z0_[2];
@@ -165,9 +181,67 @@ double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with
   return predict(u, with_jacobian ? Derivatives::Full : Derivatives::None);
 }
 
+namespace {
+/// Speed (v, omega) over one sample from its two poses (see the header) and its derivatives with
+/// respect to the later pose (columns 0-2) and the earlier one (3-5).
+struct SampleSpeed {
+  Eigen::Vector2d value;
+  Eigen::Matrix<double, 2, 6> d_pose;
+};
+SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts) {
+  const double dx = to.x() - from.x();
+  const double dy = to.y() - from.y();
+  const double mid = 0.5 * (from.z() + to.z());
+  const double c = std::cos(mid) / ts;
+  const double s = std::sin(mid) / ts;
+  const double d_mid = 0.5 * (-dx * s + dy * c);  // dv / dtheta of either pose
+  SampleSpeed out;
+  out.value = {dx * c + dy * s, (to.z() - from.z()) / ts};
+  out.d_pose << c, s, d_mid, -c, -s, d_mid,  //
+      0, 0, 1.0 / ts, 0, 0, -1.0 / ts;
+  return out;
+}
+}  // namespace
+
+void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
+  if (extra_rows_ == 0) return;
+  const double ts = settings_.sample_time_s;
+  const auto k = static_cast<std::size_t>(i);
+  const SampleSpeed speed = sample_speed(from, to, ts);
+  Eigen::Matrix<double, 4, 6>& d = extra_d_pose_[k];
+  int row = rows_per_sample_ * i + 3;
+  int e = 0;
+  if (settings_.q_v > 0 || settings_.q_omega > 0) {
+    const Eigen::Vector2d reference = sample_speed(reference_[k], reference_[k + 1], ts).value;
+    const Eigen::Vector2d weight(sq_q_v_, sq_q_omega_);
+    for (int j = 0; j < 2; ++j, ++e) {
+      residuals_[row + e] = weight[j] * (speed.value[j] - reference[j]);
+      d.row(e) = weight[j] * speed.d_pose.row(j);
+    }
+  }
+  if (extra_rows_ > e) {
+    const MotionLimits& m = settings_.motion;
+    const Eigen::Vector2d high(m.max_speed_mps, m.max_angular_speed_radps);
+    const Eigen::Vector2d low(-m.max_reverse_speed_mps, -m.max_angular_speed_radps);
+    for (int j = 0; j < 2; ++j, ++e) {
+      const double value = speed.value[j];
+      const double excess = value > high[j] ? value - high[j] : low[j] - value;
+      if (excess > 0) {
+        const double sign = value > high[j] ? 1.0 : -1.0;
+        residuals_[row + e] = sq_limit_ * excess;
+        d.row(e) = sq_limit_ * sign * speed.d_pose.row(j);
+      } else {
+        residuals_[row + e] = 0.0;
+        d.row(e).setZero();
+      }
+    }
+  }
+}
+
 double PredictiveController::predict(const Eigen::VectorXd& u, Derivatives derivatives) {
   const int n = settings_.horizon;
   const int steps = prediction_steps();
+  const int rows = rows_per_sample_;
   const bool full = derivatives == Derivatives::Full;
   states_.col(0) = z0_;
   for (int i = 0; i < steps; ++i) {
@@ -187,19 +261,35 @@ double PredictiveController::predict(const Eigen::VectorXd& u, Derivatives deriv
         if (i < n) sensitivity_next_.middleCols<2>(2 * i) = b_[k];
         sensitivity_.swap(sensitivity_next_);
         const int next_cols = std::min(2 * (i + 1), nu_);
-        jacobian_.block(3 * i, 0, 2, next_cols) = -sq_q_ * sensitivity_.block(0, 0, 2, next_cols);
-        jacobian_.block(3 * i + 2, 0, 1, next_cols) =
+        jacobian_.block(rows * i, 0, 2, next_cols) =
+            -sq_q_ * sensitivity_.block(0, 0, 2, next_cols);
+        jacobian_.block(rows * i + 2, 0, 1, next_cols) =
             -sq_q_theta_ * sensitivity_.block(2, 0, 1, next_cols);
       }
     }
     states_.col(i + 1) = z_next_;
     const Pose& ref = reference_[k + 1];
-    residuals_[3 * i] = sq_q_ * (ref.x() - z_next_[0]);
-    residuals_[3 * i + 1] = sq_q_ * (ref.y() - z_next_[1]);
+    residuals_[rows * i] = sq_q_ * (ref.x() - z_next_[0]);
+    residuals_[rows * i + 1] = sq_q_ * (ref.y() - z_next_[1]);
     // The orientation error on the branch chosen once per step (see prepare): continuous in u.
-    residuals_[3 * i + 2] = sq_q_theta_ * (ref.z() - z_next_[2] - theta_branch_);
+    residuals_[rows * i + 2] = sq_q_theta_ * (ref.z() - z_next_[2] - theta_branch_);
+    if (extra_rows_ > 0) {
+      speed_rows(i, states_.col(i).head<3>(), z_next_.head<3>());
+      if (full) {
+        // The speed rows of sample i see poses i + 1 (sensitivity_, now) and i (the one before,
+        // in sensitivity_next_ after the swap, whose first 2i columns are set).
+        const int next_cols = std::min(2 * (i + 1), nu_);
+        const int cols = std::min(2 * i, nu_);
+        const auto& d = extra_d_pose_[k];
+        auto block = jacobian_.block(rows * i + 3, 0, extra_rows_, next_cols);
+        block.noalias() =
+            d.topLeftCorner(extra_rows_, 3) * sensitivity_.topRows<3>().leftCols(next_cols);
+        block.leftCols(cols).noalias() +=
+            d.block(0, 3, extra_rows_, 3) * sensitivity_next_.topRows<3>().leftCols(cols);
+      }
+    }
   }
-  const int effort = 3 * steps;
+  const int effort = rows * steps;
   const int rate = effort + nu_;
   residuals_.segment(effort, nu_) = sq_r_ * u;
   for (int i = 0; i < n; ++i) {
@@ -227,9 +317,20 @@ bool PredictiveController::adjoint_gradient(const Eigen::VectorXd& u, Eigen::Vec
   for (int i = steps - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     // z_{i+1}'s own residuals: r = sqrt(q) (reference - pose).
-    adjoint_[0] -= sq_q_ * residuals_[3 * i];
-    adjoint_[1] -= sq_q_ * residuals_[3 * i + 1];
-    adjoint_[2] -= sq_q_theta_ * residuals_[3 * i + 2];
+    const int row = rows_per_sample_ * i;
+    adjoint_[0] -= sq_q_ * residuals_[row];
+    adjoint_[1] -= sq_q_ * residuals_[row + 1];
+    adjoint_[2] -= sq_q_theta_ * residuals_[row + 2];
+    // The speed rows of sample i (z_{i+1} its later pose) and of sample i + 1 (its earlier).
+    if (extra_rows_ > 0) {
+      const auto e = static_cast<Eigen::Index>(extra_rows_);
+      adjoint_.head<3>().noalias() +=
+          extra_d_pose_[k].topLeftCorner(e, 3).transpose() * residuals_.segment(row + 3, e);
+      if (i + 1 < steps) {
+        adjoint_.head<3>().noalias() += extra_d_pose_[k + 1].block(0, 3, e, 3).transpose() *
+                                        residuals_.segment(row + rows_per_sample_ + 3, e);
+      }
+    }
     const Torques tau = i < n ? Torques(tau_ref_[k] + u.segment<2>(2 * i)) : tau_ref_[k];
     Torques d_tau;
     if (!predictor_.step_adjoint(states_.col(i), tau, adjoint_, adjoint_next_, d_tau)) {
@@ -246,8 +347,9 @@ void PredictiveController::paper_gradient(const Eigen::VectorXd& u,
   const int n = settings_.horizon;
   for (int i = 0; i < n; ++i) {
     // e(t+i+1) weighted: Q e = sqrt(Q) * residual.
-    const Eigen::Vector3d weighted_error(sq_q_ * residuals_[3 * i], sq_q_ * residuals_[3 * i + 1],
-                                         sq_q_theta_ * residuals_[3 * i + 2]);
+    const int row = rows_per_sample_ * i;
+    const Eigen::Vector3d weighted_error(sq_q_ * residuals_[row], sq_q_ * residuals_[row + 1],
+                                         sq_q_theta_ * residuals_[row + 2]);
     const Eigen::Matrix<double, 3, 2> jac = b_[static_cast<std::size_t>(i)].topRows<3>();
     gradient.segment<2>(2 * i) =
         -jac.transpose() * weighted_error + settings_.r * u.segment<2>(2 * i);
@@ -261,15 +363,16 @@ Eigen::Matrix<double, 3, 2> PredictiveController::one_step_jacobian(int n) const
 Pose PredictiveController::predicted_pose(int n) const { return states_.col(n).head<3>(); }
 
 void PredictiveController::factor_hessian() {
-  // J^T J: the pose rows change with u, the effort and rate rows do not. Column a of the pose
-  // rows is zero above row 3 (a / 2) (u_a acts from sample a / 2 + 1 on): the lower triangle
+  // J^T J: the pose rows (with the speed and limit rows of each sample) change with u, the
+  // effort and rate rows do not. Column a of the pose rows is zero above sample a / 2's rows
+  // (u_a acts from pose a / 2 + 1 on, so on sample a / 2's speed): the lower triangle
   // over the nonzero rows only. Then the damping, and the Cholesky factor in its place.
-  const int pose_rows = 3 * prediction_steps();
+  const int pose_rows = rows_per_sample_ * prediction_steps();
   for (int a = 0; a < nu_; ++a) {
-    const int first = 3 * (a / 2);
+    const int first = rows_per_sample_ * (a / 2);
     const auto column = jacobian_.col(a).segment(first, pose_rows - first);
     for (int b = a; b < nu_; ++b) {
-      const int from = 3 * (b / 2);
+      const int from = rows_per_sample_ * (b / 2);
       hessian_(b, a) =
           column.tail(pose_rows - from).dot(jacobian_.col(b).segment(from, pose_rows - from)) +
           hessian_constant_(b, a);
@@ -463,6 +566,39 @@ void PredictiveController::hold_last_plan(ControlOutput& output) noexcept {
   output.tau_ref = tau_ref;
   output.tau_feedback = tau_feedback;
   output.tau = tau;
+  limit_motion(output);
+}
+
+Eigen::Vector2d PredictiveController::present_velocity() const {
+  // The mean velocity over the sample that ended, moved to its end by half the acceleration the
+  // applied torques give on the catalogue robot (the torques are held, eqs. 8-9).
+  Eigen::Vector2d mean;
+  if (!predictor_.mean_velocity(z0_, last_applied_, mean, nullptr)) {
+    mean = {0.0, 0.0};
+    if (have_previous_) {
+      const Pose from = previous_pose_;
+      const Pose to = z0_.head<3>();
+      const double ts = settings_.sample_time_s;
+      const double mid = 0.5 * (from.z() + to.z());
+      mean = {((to.x() - from.x()) * std::cos(mid) + (to.y() - from.y()) * std::sin(mid)) / ts,
+              (to.z() - from.z()) / ts};
+    }
+  }
+  return mean +
+         0.5 * settings_.sample_time_s *
+             baselines::accelerations_for_torques(settings_.estimator.nominal, last_applied_);
+}
+
+void PredictiveController::limit_motion(ControlOutput& output) const noexcept {
+  if (!settings_.motion.active()) return;
+  const Torques limited =
+      control::limit_motion(settings_.motion, settings_.estimator.nominal, settings_.sample_time_s,
+                            present_velocity(), output.tau, settings_.limits);
+  if (limited != output.tau) {
+    output.motion_limited = true;
+    output.tau_feedback = limited - output.tau_ref;  // not a sum: tau may be huge
+    output.tau = limited;
+  }
 }
 
 Status PredictiveController::step(const ControlInput& input, ControlOutput& output) noexcept {
@@ -524,6 +660,7 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   output.tau_ref = tau_ref_[0].allFinite() ? tau_ref_[0] : Torques::Zero();
   output.tau_feedback = u_.segment<2>(2 * applied);
   output.tau = settings_.limits.clamp(output.tau_ref + output.tau_feedback);
+  limit_motion(output);
   if (!output.tau.allFinite()) {
     output.tau.setZero();
     status = Status::NonFinite;

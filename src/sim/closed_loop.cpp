@@ -1,8 +1,12 @@
 #include "anpc/sim/closed_loop.hpp"
 
+#include "anpc/control/baselines/torque_stage.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace anpc::sim {
@@ -18,7 +22,41 @@ void ClosedLoopSettings::validate() const {
   if (!std::isfinite(transient_s) || transient_s < 0.0) {
     throw std::invalid_argument("transient_s must be finite and >= 0");
   }
+  if (!(lost_position_error_m > 0.0)) {
+    throw std::invalid_argument("lost_position_error_m must be positive (or infinite)");
+  }
   sensor.validate();
+}
+
+std::string_view to_string(LossReason reason) {
+  switch (reason) {
+    case LossReason::PositionError:
+      return "position_error";
+    case LossReason::NonFiniteEstimate:
+      return "non_finite_estimate";
+    case LossReason::NonFiniteState:
+      return "non_finite_state";
+  }
+  return "unknown";
+}
+
+std::string describe(const TrackingLoss& loss) {
+  const auto number = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.4g", v);
+    return std::string(buffer);
+  };
+  const std::string at = " at t = " + number(loss.t_s) + " s";
+  switch (loss.reason) {
+    case LossReason::PositionError:
+      return "the position error " + number(loss.position_error_m) + " m passed the bound of " +
+             number(loss.bound_m) + " m" + at;
+    case LossReason::NonFiniteEstimate:
+      return "the controller's state estimate stopped being finite" + at;
+    case LossReason::NonFiniteState:
+      return "the robot's state stopped being finite" + at;
+  }
+  return "lost" + at;
 }
 
 RunResult run_closed_loop(const ClosedLoopSettings& settings,
@@ -39,6 +77,7 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
   std::vector<Pose> window(static_cast<std::size_t>(controller.horizon()) + 1);
   std::vector<Pose> substeps(static_cast<std::size_t>(panels));
   RunResult result;
+  std::optional<TrackingLoss> lost;
   result.samples.reserve(static_cast<std::size_t>(steps) + 1);
   Torques last_applied = Torques::Zero();
 
@@ -48,6 +87,9 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     SampleRecord rec;
     rec.t_s = t;
     rec.reference = reference.pose(t);
+    rec.reference_velocity =
+        0.5 * (control::baselines::interval_velocity(reference.pose(t - ts), rec.reference, ts) +
+               control::baselines::interval_velocity(rec.reference, reference.pose(t + ts), ts));
     rec.state = s;
     // The controller sees only what the sensor gives.
     const plant::Measurement measurement = sensor.measure(s, k == 0 ? 0.0 : ts);
@@ -73,8 +115,23 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     rec.estimated = output.estimated_pose;
     rec.tau_ref = output.tau_ref;
     rec.tau_feedback = output.tau_feedback;
+    rec.motion_limited = output.motion_limited;
 
-    if (k < steps) {
+    // Lost: the run stops at this sample, which is recorded with the torques it would apply.
+    const double position_error = rec.error.head<2>().norm();
+    std::optional<LossReason> loss;
+    if (!s.pose().allFinite() || !std::isfinite(s.v_mps) || !std::isfinite(s.omega_radps)) {
+      loss = LossReason::NonFiniteState;
+    } else if (!output.estimated_pose.allFinite()) {
+      loss = LossReason::NonFiniteEstimate;
+    } else if (position_error > settings.lost_position_error_m) {
+      loss = LossReason::PositionError;
+    }
+    if (loss) {
+      lost = TrackingLoss{t, *loss, position_error, settings.lost_position_error_m};
+    }
+
+    if (k < steps && !loss) {
       rec.tau = robot.step(output.tau.allFinite() ? output.tau : Torques::Zero(), ts, substeps);
       double worst = 0.0;
       for (int j = 0; j < panels; ++j) {
@@ -87,8 +144,10 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
       rec.tau = settings.robot.limits.clamp(output.tau.allFinite() ? output.tau : Torques::Zero());
     }
     result.samples.push_back(rec);
+    if (loss) break;
   }
   result.metrics = compute_metrics(result.samples, settings.transient_s);
+  result.metrics.lost = lost;
   return result;
 }
 
@@ -97,7 +156,17 @@ Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transie
   m.samples = static_cast<int>(samples.size());
   if (samples.empty()) return m;
   int after = 0;
-  double last_v_sign = 0.0;
+  double last_sign_whole = 0.0, last_sign_after = 0.0;
+  // A reversal is a change of the direction of travel: v crossing from above +eps to below
+  // -eps or back (eps = 1 mm/s, so that stopping at a corner is not counted).
+  constexpr double kReversalThreshold_mps = 1e-3;
+  const auto count_reversal = [&](double v, double& last_sign, int& count) {
+    const double sign =
+        v > kReversalThreshold_mps ? 1.0 : (v < -kReversalThreshold_mps ? -1.0 : 0.0);
+    if (sign == 0.0) return;
+    if (last_sign != 0.0 && sign != last_sign) ++count;
+    last_sign = sign;
+  };
   std::vector<double> times;
   times.reserve(samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -109,6 +178,20 @@ Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transie
     if (k > 0) m.torque_total_variation += (r.tau - samples[k - 1].tau).cwiseAbs().sum();
     m.status_counts[static_cast<std::size_t>(r.status)] += 1;
     times.push_back(r.compute_us);
+    count_reversal(r.state.v_mps, last_sign_whole, m.velocity_reversals_whole_run);
+    m.peak_speed_mps = std::max(m.peak_speed_mps, std::abs(r.state.v_mps));
+    m.peak_angular_speed_radps =
+        std::max(m.peak_angular_speed_radps, std::abs(r.state.omega_radps));
+    if (r.motion_limited) ++m.motion_limited_samples;
+    if (k > 0) {
+      const Pose& a = samples[k - 1].reference;
+      const Pose& b = r.reference;
+      const double dt = r.t_s - samples[k - 1].t_s;
+      if (dt > 0) {
+        m.reference_peak_speed_mps =
+            std::max(m.reference_peak_speed_mps, std::hypot(b.x() - a.x(), b.y() - a.y()) / dt);
+      }
+    }
     if (r.t_s + 1e-9 >= transient_s) {
       ++after;
       m.rms_after_transient += e2;
@@ -120,20 +203,20 @@ Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transie
         m.max_position_error_between_samples_m =
             std::max(m.max_position_error_between_samples_m, r.max_position_error_between_m);
       }
-      // A reversal is a change of the direction of travel: v crossing from above +eps to below
-      // -eps or back (eps = 1 mm/s, so that stopping at a corner is not counted).
-      constexpr double kReversalThreshold_mps = 1e-3;
-      const double v = r.state.v_mps;
-      const double sign =
-          v > kReversalThreshold_mps ? 1.0 : (v < -kReversalThreshold_mps ? -1.0 : 0.0);
-      if (sign != 0.0) {
-        if (last_v_sign != 0.0 && sign != last_v_sign) ++m.velocity_reversals;
-        last_v_sign = sign;
-      }
+      count_reversal(r.state.v_mps, last_sign_after, m.velocity_reversals_after_transient);
     }
   }
   m.mse /= static_cast<double>(samples.size());
-  if (after > 0) m.rms_after_transient = (m.rms_after_transient / after).cwiseSqrt();
+  if (after > 0) {
+    m.rms_after_transient = (m.rms_after_transient / after).cwiseSqrt();
+  } else {
+    // No sample after the transient (a run lost before it): no figure, not a perfect one.
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    m.rms_after_transient.setConstant(nan);
+    m.max_abs_error_after_transient.setConstant(nan);
+    m.max_position_error_at_samples_after_transient_m = nan;
+    m.max_position_error_between_samples_m = nan;
+  }
   std::sort(times.begin(), times.end());
   const auto at = [&](double q) {
     const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(times.size())) - 1);

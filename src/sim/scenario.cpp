@@ -102,6 +102,7 @@ ClosedLoopSettings closed_loop_settings(const Scenario& s,
   c.duration_s = duration(s, reference);
   c.initial_pose = initial_pose(s, reference);
   c.transient_s = s.transient_s;
+  c.lost_position_error_m = s.lost_position_error_m;
   c.robot = s.robot;
   c.sensor = s.sensor;
   c.sensor.seed = s.seed * 0x9E3779B97F4A7C15ull + 1;  // a stream of its own, fixed by the seed

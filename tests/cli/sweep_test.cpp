@@ -3,6 +3,8 @@
 // identify folders; bad input writes nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "anpc_test/cli_runner.hpp"
@@ -47,7 +49,12 @@ TEST(Sweep, RowsAreTheNumbersOfTrackForTheSameSettingsAndSeed) {
   EXPECT_EQ(table.numbers("mse_theta")[row], m["mse"]["theta"].get<double>());
   EXPECT_EQ(table.numbers("rms_after_y")[row], m["rms_after_transient"]["y"].get<double>());
   EXPECT_EQ(table.numbers("control_effort")[row], m["control_effort"].get<double>());
-  EXPECT_EQ(table.numbers("velocity_reversals")[row], m["velocity_reversals"].get<double>());
+  EXPECT_EQ(table.numbers("velocity_reversals_whole_run")[row],
+            m["velocity_reversals_whole_run"].get<double>());
+  EXPECT_EQ(table.numbers("velocity_reversals_after_transient")[row],
+            m["velocity_reversals_after_transient"].get<double>());
+  EXPECT_EQ(table.numbers("peak_speed_mps")[row], m["peak_speed_mps"].get<double>());
+  EXPECT_TRUE(std::isnan(table.numbers("tracking_lost_at_s")[row]));
   EXPECT_EQ(table.numbers("status_ok")[row], m["status_counts"]["ok"].get<double>());
   // Different seeds are different runs.
   EXPECT_NE(table.numbers("mse_x")[0], table.numbers("mse_x")[2]);

@@ -17,34 +17,12 @@
 #include "io/model_json.hpp"
 
 namespace {
+using anpc_test::read_csv;
 using anpc_test::read_json;
 using anpc_test::run_cli;
+using anpc_test::Table;
 using anpc_test::TempDir;
 using nlohmann::json;
-
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, double>> rows;
-};
-
-Table read_csv(const std::filesystem::path& p) {
-  std::istringstream in(anpc_test::read_text(p));
-  Table t;
-  std::string line, cell;
-  std::getline(in, line);
-  std::istringstream h(line);
-  while (std::getline(h, cell, ',')) t.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::istringstream r(line);
-    std::map<std::string, double> row;
-    for (const auto& name : t.header) {
-      std::getline(r, cell, ',');
-      row[name] = std::stod(cell);
-    }
-    t.rows.push_back(row);
-  }
-  return t;
-}
 
 // One run of the default controller (neural predictor and feedforward, trained first) on a short
 // lemniscate, shared by the tests below.
@@ -103,10 +81,17 @@ TEST_F(Track, MetricsJsonHasEveryFigureAndMatchesTheCsv) {
     ASSERT_TRUE(m.contains(key)) << key;
     for (const char* c : {"x", "y", "theta"}) EXPECT_TRUE(m[key][c].is_number()) << key << c;
   }
-  for (const char* key : {"max_abs_torque", "control_effort", "torque_total_variation",
-                          "max_position_error_between_samples", "velocity_reversals"}) {
+  for (const char* key :
+       {"max_abs_torque", "control_effort", "torque_total_variation",
+        "max_position_error_between_samples", "velocity_reversals_whole_run",
+        "velocity_reversals_after_transient", "peak_speed_mps", "peak_angular_speed_radps",
+        "reference_peak_speed_mps", "motion_limited_samples", "max_iterations_fraction"}) {
     EXPECT_TRUE(m.contains(key)) << key;
   }
+  // A run that tracked to its end says so.
+  ASSERT_TRUE(m.contains("tracking_lost_at_s"));
+  EXPECT_TRUE(m["tracking_lost_at_s"].is_null());
+  EXPECT_TRUE(m["tracking_lost_reason"].is_null());
   ASSERT_TRUE(m.contains("compute_time_us"));
   for (const char* key : {"median", "p99", "max"}) {
     EXPECT_GE(m["compute_time_us"][key].get<double>(), 0.0) << key;
@@ -252,8 +237,18 @@ TEST(TrackInput, ARealSensorScenarioRunsBehindTheEkf) {
                                "model-inverse --no-plots --out '" +
                                (dir / "off").string() + "'",
                            dir);
-  ASSERT_EQ(off.exit_code, 0) << off.err;
-  EXPECT_EQ(read_json(dir / "off" / "metrics.json")["controller"]["estimator"], "none");
+  // Without the filter, 1 cm of noise and a sample of delay lose the robot: exit code 3, the
+  // reason on stderr, the outputs up to there.
+  EXPECT_EQ(off.exit_code, 3) << off.err;
+  EXPECT_NE(off.err.find("tracking lost: the position error"), std::string::npos) << off.err;
+  const json off_metrics = read_json(dir / "off" / "metrics.json");
+  EXPECT_EQ(off_metrics["controller"]["estimator"], "none");
+  ASSERT_TRUE(off_metrics["tracking_lost_at_s"].is_number());
+  EXPECT_EQ(off_metrics["tracking_lost_reason"], "position_error");
+  const Table off_rows = read_csv(dir / "off" / "trajectory.csv");
+  ASSERT_FALSE(off_rows.rows.empty());
+  EXPECT_EQ(off_rows.rows.back().at("t"), off_metrics["tracking_lost_at_s"].get<double>());
+  EXPECT_EQ(static_cast<int>(off_rows.rows.size()), off_metrics["samples"].get<int>());
 
   {
     std::ofstream f(dir / "bad.yaml");

@@ -153,6 +153,16 @@ PredictiveSettings random_settings(Random& r, double ts, std::ostringstream& wha
   s.tolerance = tolerances[r.integer(0, 2)];
   s.paper_learning_rate = r.log_uniform(1e-4, 10.0);
   s.warm_start = r.chance(0.8);
+  s.q_v = r.chance(0.5) ? 0.0 : r.log_uniform(1e-2, 1e3);
+  s.q_omega = r.chance(0.7) ? 0.0 : r.log_uniform(1e-3, 1e2);
+  if (r.chance(0.3)) {
+    s.motion = MotionLimits::none();
+  } else {
+    s.motion.max_speed_mps = r.log_uniform(0.01, 2.0);
+    s.motion.max_reverse_speed_mps = r.chance(0.5) ? 0.0 : r.log_uniform(0.01, 2.0);
+    s.motion.max_angular_speed_radps = r.log_uniform(0.05, 10.0);
+    s.motion_limit_weight = r.log_uniform(1.0, 1e6);
+  }
   const int limits = r.integer(0, 3);
   if (limits == 1) s.limits.max_abs_right_Nm = limit_of(r);
   if (limits == 2) s.limits.max_abs_left_Nm = limit_of(r);
@@ -163,9 +173,11 @@ PredictiveSettings random_settings(Random& r, double ts, std::ostringstream& wha
   what << to_string(s.optimizer) << " N " << s.horizon << " tail " << s.tail_steps << " ts " << ts
        << " q " << s.q << " q_theta " << s.q_theta << " r " << s.r << " r_rate " << s.r_rate
        << " iterations " << s.max_iterations << " tolerance " << s.tolerance << " eta "
-       << s.paper_learning_rate << (s.apply == ApplyRule::Last ? " apply last" : "")
-       << (s.warm_start ? "" : " cold") << " limits " << s.limits.max_abs_right_Nm << " "
-       << s.limits.max_abs_left_Nm;
+       << s.paper_learning_rate << " q_v " << s.q_v << " q_omega " << s.q_omega << " motion "
+       << s.motion.max_speed_mps << " " << s.motion.max_reverse_speed_mps << " "
+       << s.motion.max_angular_speed_radps << " w " << s.motion_limit_weight
+       << (s.apply == ApplyRule::Last ? " apply last" : "") << (s.warm_start ? "" : " cold")
+       << " limits " << s.limits.max_abs_right_Nm << " " << s.limits.max_abs_left_Nm;
   return s;
 }
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -155,6 +156,72 @@ TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
       check_horizon_derivatives(c, random_corrections(4, rng));
     }
   }
+}
+
+// The speed and limit rows: q_v, q_omega on each sample's speed error and the penalty beyond
+// tight limits (active on some samples, so that both sides of the hinge are checked).
+PredictiveSettings speed_settings(int horizon, int tail) {
+  PredictiveSettings s = settings_with(horizon, tail);
+  s.q_v = 50.0;
+  s.q_omega = 3.0;
+  s.motion.max_speed_mps = 0.22;
+  s.motion.max_reverse_speed_mps = 0.0;
+  s.motion.max_angular_speed_radps = 0.31;
+  s.motion_limit_weight = 40.0;
+  return s;
+}
+
+TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
+  std::mt19937 rng(28);
+  int active = 0;
+  for (const int horizon : {1, 4})
+    for (const int tail : {0, 2}) {
+      SCOPED_TRACE(::testing::Message() << "N " << horizon << " tail " << tail);
+      NominalPredictor predictor = anpc_test::nominal_predictor();
+      ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+      PredictiveController c(speed_settings(horizon, tail), predictor, ff);
+      MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
+      for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::VectorXd u = random_corrections(horizon, rng);
+        check_horizon_derivatives(c, u);
+        // Each sample's rows: the pose (3), the speeds (2), the excess over the limits (2).
+        c.predict_horizon(u, false);
+        const PredictiveSettings& s = c.settings();
+        for (int i = 0; i < c.prediction_steps(); ++i) {
+          const Pose from = i == 0 ? Pose(run.input.measured_pose) : c.predicted_pose(i);
+          const Pose to = c.predicted_pose(i + 1);
+          const double mid = 0.5 * (from.z() + to.z());
+          const double v =
+              ((to.x() - from.x()) * std::cos(mid) + (to.y() - from.y()) * std::sin(mid)) / 0.5;
+          const double omega = (to.z() - from.z()) / 0.5;
+          const Pose& a = run.window[static_cast<std::size_t>(i)];
+          const Pose& b = run.window[static_cast<std::size_t>(i) + 1];
+          const double ref_mid = 0.5 * (a.z() + b.z());
+          const double v_r =
+              ((b.x() - a.x()) * std::cos(ref_mid) + (b.y() - a.y()) * std::sin(ref_mid)) / 0.5;
+          const double omega_r = (b.z() - a.z()) / 0.5;
+          const auto row = static_cast<Eigen::Index>(7 * i);
+          EXPECT_NEAR(c.residuals()[row + 3], std::sqrt(s.q_v) * (v - v_r), 1e-12) << i;
+          EXPECT_NEAR(c.residuals()[row + 4], std::sqrt(s.q_omega) * (omega - omega_r), 1e-12);
+          const double excess_v = std::max({v - 0.22, -v, 0.0});
+          const double excess_omega = std::max(std::abs(omega) - 0.31, 0.0);
+          EXPECT_NEAR(c.residuals()[row + 5], std::sqrt(40.0) * excess_v, 1e-12) << i;
+          EXPECT_NEAR(c.residuals()[row + 6], std::sqrt(40.0) * excess_omega, 1e-12) << i;
+          active += (excess_v > 0) + (excess_omega > 0);
+        }
+      }
+    }
+  EXPECT_GT(active, 5);  // the hinge was on for some rows
+}
+
+TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {
+  std::mt19937 rng(29);
+  ident::PostureIdentifier predictor(
+      anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc, 5, 6));
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveController c(speed_settings(3, 1), predictor, ff);
+  MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
+  for (int trial = 0; trial < 3; ++trial) check_horizon_derivatives(c, random_corrections(3, rng));
 }
 
 TEST(PredictiveController, OrientationErrorIsMeasuredOnThePresentBranch) {
@@ -334,7 +401,11 @@ TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   const int horizon = 4;
-  PredictiveController c(settings_with(horizon, 1), predictor, ff);
+  // Without speed limits, so that the applied correction is the plan's first (limit_motion is
+  // tested on its own).
+  PredictiveSettings s = settings_with(horizon, 1);
+  s.motion = MotionLimits::none();
+  PredictiveController c(s, predictor, ff);
   trajectory::Lemniscate reference;
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
   const Pose start = trajectory::Lemniscate::paper_initial_pose();
@@ -364,6 +435,7 @@ TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   PredictiveSettings s = settings_with(3, 0);
   s.apply = ApplyRule::Last;
+  s.motion = MotionLimits::none();  // the applied correction is the plan's, unlimited
   PredictiveController c(s, predictor, ff);
   trajectory::Lemniscate reference;
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
@@ -456,7 +528,10 @@ NominalRun nominal_lemniscate(Optimizer optimizer, double ts_s) {
   PredictiveController c(settings, predictor, ff);
   const auto reference = sim::make_trajectory(s.trajectory);
   NominalRun r;
-  r.run = sim::run_closed_loop(sim::closed_loop_settings(s, *reference), *reference, c);
+  // Never stopped as lost: the paper's optimiser diverges, and its whole run is what is checked.
+  sim::ClosedLoopSettings loop = sim::closed_loop_settings(s, *reference);
+  loop.lost_position_error_m = std::numeric_limits<double>::infinity();
+  r.run = sim::run_closed_loop(loop, *reference, c);
   for (const auto& rec : r.run.samples) {
     if (rec.t_s >= 10.0) {
       r.max_error_after_transient_m =
@@ -472,7 +547,7 @@ TEST(ClosedLoop, NominalModelTracksTheLemniscateWithinOneCentimetre) {
   EXPECT_LT(r.max_error_after_transient_m, 0.01);
   // Between the samples too (no ripple bought for low errors at the samples).
   EXPECT_LT(r.run.metrics.max_position_error_between_samples_m, 0.01);
-  EXPECT_EQ(r.run.metrics.velocity_reversals, 0);
+  EXPECT_EQ(r.run.metrics.velocity_reversals_after_transient, 0);
   EXPECT_EQ(r.run.metrics.status_counts[static_cast<std::size_t>(Status::NonFinite)], 0);
   EXPECT_EQ(r.run.metrics.status_counts[static_cast<std::size_t>(Status::InvalidInput)], 0);
   RecordProperty("max_error_after_transient_m", std::to_string(r.max_error_after_transient_m));

@@ -169,8 +169,15 @@ TEST(ClosedLoopSensor, AKnownDelayIsCompensated) {
     control::ModelInverseFeedforward ff(s.robot.parameters, s.sample_time_s);
     control::PredictiveController c(p, model, ff);
     const sim::RunResult blind = sim::run_closed_loop(settings, *reference, c);
-    EXPECT_GT(blind.metrics.rms_after_transient.head<2>().norm(),
-              10.0 * std::max(late.metrics.rms_after_transient.head<2>().norm(), 1e-6));
+    EXPECT_FALSE(late.metrics.lost.has_value());
+    // It loses the robot (the run stops there), or tracks ten times worse.
+    if (!blind.metrics.lost) {
+      EXPECT_GT(blind.metrics.rms_after_transient.head<2>().norm(),
+                10.0 * std::max(late.metrics.rms_after_transient.head<2>().norm(), 1e-6));
+    } else {
+      EXPECT_LT(blind.samples.size(), late.samples.size());
+      EXPECT_GT(blind.samples.back().error.head<2>().norm(), settings.lost_position_error_m);
+    }
   }
 }
 

@@ -36,7 +36,9 @@ struct ControlOutput {
   /// The controller's estimate of the present pose (its state estimator's), for the record.
   Pose estimated_pose{0, 0, 0};
   int iterations = 0;  ///< optimiser iterations spent this step (0 if none)
-  double cost = 0.0;   ///< the controller's objective after the step, if it has one
+  /// The speed limits (control::MotionLimits) changed the torques this step.
+  bool motion_limited = false;
+  double cost = 0.0;  ///< the controller's objective after the step, if it has one
   Status status = Status::Ok;
 };
 

@@ -4,12 +4,18 @@
 //
 //   J1 = 1/2 sum_{n=1..N} [ q (ex^2 + ey^2) + q_theta etheta^2 ](t+n)
 //      + 1/2 r sum_{n=0..N-1} |tau'(t+n)|^2 + 1/2 r_rate sum_{n=0..N-1} |tau(t+n) - tau(t+n-1)|^2
+//      + 1/2 sum_{n=0..N-1} [ q_v (v_r - v)^2 + q_omega (omega_r - omega)^2 ](t+n)
+//      + 1/2 w_limit sum_{n=0..N-1} [ d(v, [-v_rev, v_max])^2 + d(omega, +/-omega_max)^2 ](t+n)
 //
-// (eq. 52; the rate term is not in the paper and is off by default), predicted through any
-// control::Predictor. Three optimisers: the paper's gradient descent with the one-step Jacobians
-// of eqs. 69-74, gradient descent with the exact horizon gradient and a backtracking step, and
-// Gauss-Newton / Levenberg-Marquardt on the exact Jacobian of the residuals. Torque limits are
-// box constraints handled inside the optimiser by projection.
+// (eq. 52; the rate, speed and limit terms are not in the paper and are off by default),
+// predicted through any control::Predictor. The speeds are those of each predicted sample, from
+// its two poses: v = ((x(n+1) - x(n)) cos(theta_m) + (y(n+1) - y(n)) sin(theta_m)) / Ts with
+// theta_m the mean heading, omega = (theta(n+1) - theta(n)) / Ts; the reference's the same way;
+// d(., [a, b]) is the distance outside the interval (MotionLimits). Three optimisers: the paper's
+// gradient descent with the one-step Jacobians of eqs. 69-74, gradient descent with the exact
+// horizon gradient and a backtracking step, and Gauss-Newton / Levenberg-Marquardt on the exact
+// Jacobian of the residuals. Torque limits are box constraints handled inside the optimiser by
+// projection.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -17,6 +23,7 @@
 
 #include "anpc/control/controller.hpp"
 #include "anpc/control/feedforward.hpp"
+#include "anpc/control/motion_limits.hpp"
 #include "anpc/control/predictor.hpp"
 #include "anpc/estimation/state_estimator.hpp"
 #include "anpc/plant/robot.hpp"
@@ -41,6 +48,13 @@ struct PredictiveSettings {
   double q_theta = 1.0;  ///< weight on etheta^2 [1/rad^2]
   double r = 1e-3;       ///< weight on |tau'|^2 [1/(N m)^2]
   double r_rate = 0.0;   ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
+  double q_v = 0.0;      ///< weight on the speed error (v_r - v)^2 of each sample [s^2/m^2]
+  double q_omega = 0.0;  ///< weight on (omega_r - omega)^2 of each sample [s^2/rad^2]
+  /// Speed limits: planned within by the penalty below, and made hard on the applied torques by
+  /// limit_motion() on the catalogue robot (estimator.nominal); MotionLimits::none() for the
+  /// paper's controller as it was.
+  MotionLimits motion;
+  double motion_limit_weight = 1e4;  ///< w_limit on the predicted excess speed [s^2/m^2]
   Optimizer optimizer = Optimizer::GaussNewton;
   ApplyRule apply = ApplyRule::First;
   int max_iterations = 20;
@@ -132,15 +146,21 @@ class PredictiveController final : public Controller {
   int optimise_paper(std::chrono::steady_clock::time_point start);
   /// On an unusable input: the last plan's next sample, or zero once the plan is used up.
   void hold_last_plan(ControlOutput& output) noexcept;
+  /// The velocity (v, omega) at the present sample, from the estimate.
+  [[nodiscard]] Eigen::Vector2d present_velocity() const;
+  /// Passes output.tau through control::limit_motion (the hard speed limits).
+  void limit_motion(ControlOutput& output) const noexcept;
 
   PredictiveSettings settings_;
   Predictor& predictor_;
   Feedforward& feedforward_;
   estimation::StateEstimator estimator_;
-  int nz_;  // predictor state size
-  int nu_;  // 2N
-  int nr_;  // residual count
-  double sq_q_, sq_q_theta_, sq_r_, sq_r_rate_;
+  int nz_;               // predictor state size
+  int nu_;               // 2N
+  int nr_;               // residual count
+  int rows_per_sample_;  // pose (3), speed (2 if q_v or q_omega), limit (2 if motion.active())
+  int extra_rows_;       // rows_per_sample_ - 3
+  double sq_q_, sq_q_theta_, sq_r_, sq_r_rate_, sq_q_v_, sq_q_omega_, sq_limit_;
 
   // Workspace, allocated once.
   Eigen::VectorXd z0_;
@@ -153,12 +173,19 @@ class PredictiveController final : public Controller {
   std::vector<Torques> tau_ref_;            // N
   std::vector<Pose> reference_;             // N + 1
   Torques last_applied_ = Torques::Zero();
+  Pose present_pose_ = Pose::Zero(), previous_pose_ = Pose::Zero();  // estimated, at k and k - 1
   double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
   Eigen::VectorXd u_, u_trial_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;
   Eigen::VectorXd residuals_;  // nr
-  Eigen::MatrixXd jacobian_;   // nr x 2N
-  Eigen::MatrixXd hessian_;    // 2N x 2N: damped J^T J, then its Cholesky factor (lower)
+  /// The speed and limit rows of each sample as functions of its two poses: their derivatives
+  /// with respect to the later pose (first 3 columns) and the earlier one (last 3).
+  std::vector<Eigen::Matrix<double, 4, 6>> extra_d_pose_;
+  /// Fills the speed and limit residuals of sample i (poses i and i + 1) and their pose
+  /// derivatives.
+  void speed_rows(int i, const Pose& from, const Pose& to);
+  Eigen::MatrixXd jacobian_;  // nr x 2N
+  Eigen::MatrixXd hessian_;   // 2N x 2N: damped J^T J, then its Cholesky factor (lower)
   bool hessian_factored_ = false;
   Eigen::MatrixXd hessian_constant_;  // 2N x 2N, J^T J of the effort and rate rows
   double step_size_ = 1.0;            // remembered gradient step

@@ -3,6 +3,9 @@
 // and the tracking metrics of a run.
 
 #include <array>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "anpc/control/controller.hpp"
@@ -17,6 +20,8 @@ struct ClosedLoopSettings {
   double duration_s = 50.0;    ///< the run covers t = 0 .. duration (duration / Ts + 1 samples)
   Pose initial_pose{0, 0, 0};  ///< the robot starts here at rest
   double transient_s = 10.0;   ///< metrics "after the transient" count samples with t >= this
+  /// The run stops as lost when the position error passes this [m] (infinity: never).
+  double lost_position_error_m = 1.0;
   plant::Robot::Settings robot;
   plant::SensorSettings sensor;
   void validate() const;  ///< throws std::invalid_argument
@@ -26,6 +31,9 @@ struct ClosedLoopSettings {
 struct SampleRecord {
   double t_s = 0.0;
   Pose reference{0, 0, 0};
+  /// The reference's (v_r, omega_r) at t: the mean of its arc velocities over [t - Ts, t] and
+  /// [t, t + Ts] (control/baselines/torque_stage.hpp, interval_velocity).
+  Eigen::Vector2d reference_velocity{0, 0};
   PlantState state;         ///< true state at t (before measurement noise)
   Pose measured{0, 0, 0};   ///< what the controller saw
   Pose estimated{0, 0, 0};  ///< the controller's estimate of the pose at t
@@ -37,11 +45,31 @@ struct SampleRecord {
   Pose error{0, 0, 0};  ///< q_r - q in the world frame, theta wrapped
   int iterations = 0;
   Status status = Status::Ok;
-  double compute_us = 0.0;  ///< wall time of the controller's step
+  bool motion_limited = false;  ///< the speed limits changed the controller's torques
+  double compute_us = 0.0;      ///< wall time of the controller's step
   /// Largest position error against the reference on the plant's internal steps within
   /// [t, t + Ts] (0 on the last sample).
   double max_position_error_between_m = 0.0;
 };
+
+/// Why a run stopped before its end.
+enum class LossReason {
+  PositionError,      ///< the position error passed ClosedLoopSettings::lost_position_error_m
+  NonFiniteEstimate,  ///< the controller's state estimate stopped being finite
+  NonFiniteState,     ///< the plant's state stopped being finite
+};
+[[nodiscard]] std::string_view to_string(LossReason reason);
+
+/// A run that lost the robot: the sample where it did, and why. Its samples end there.
+struct TrackingLoss {
+  double t_s = 0.0;
+  LossReason reason = LossReason::PositionError;
+  double position_error_m = 0.0;  ///< |(e_x, e_y)| at that sample
+  double bound_m = 0.0;           ///< the bound it passed (for PositionError)
+};
+/// One line that says what happened, e.g. "the position error 1.23 m passed the bound of 1 m
+/// at t = 12.5 s".
+[[nodiscard]] std::string describe(const TrackingLoss& loss);
 
 struct Metrics {
   Pose mse{0, 0, 0};  ///< over all samples (the paper's figure)
@@ -52,10 +80,25 @@ struct Metrics {
   double torque_total_variation = 0.0;  ///< sum of |tau(k+1) - tau(k)| over both wheels
   double max_position_error_at_samples_after_transient_m = 0.0;
   double max_position_error_between_samples_m = 0.0;  ///< after the transient
-  int velocity_reversals = 0;  ///< direction changes of v (beyond +/-1 mm/s) after the transient
-  std::array<int, 5> status_counts{};  ///< indexed by Status
+  /// Direction changes of v, crossing from beyond +1 mm/s to beyond -1 mm/s or back (so that a
+  /// stop is not one), over the whole run and over the samples after the transient.
+  int velocity_reversals_whole_run = 0;
+  int velocity_reversals_after_transient = 0;
+  double peak_speed_mps = 0.0;            ///< max |v| at the samples, whole run
+  double peak_angular_speed_radps = 0.0;  ///< max |omega| at the samples, whole run
+  double reference_peak_speed_mps = 0.0;  ///< the reference's fastest sample (chord / Ts)
+  int motion_limited_samples = 0;         ///< samples whose torques the speed limits changed
+  std::array<int, 5> status_counts{};     ///< indexed by Status
   double compute_us_median = 0.0, compute_us_p99 = 0.0, compute_us_max = 0.0;
   int samples = 0;
+  /// Set when the run stopped early, having lost the robot (run_closed_loop).
+  std::optional<TrackingLoss> lost;
+  /// The fraction of the steps that stopped on the iteration limit.
+  [[nodiscard]] double max_iterations_fraction() const {
+    return samples > 0 ? status_counts[static_cast<std::size_t>(Status::MaxIterations)] /
+                             static_cast<double>(samples)
+                       : 0.0;
+  }
 };
 
 struct RunResult {
@@ -63,7 +106,9 @@ struct RunResult {
   Metrics metrics;
 };
 
-/// Runs the closed loop. The controller is reset to the initial pose first.
+/// Runs the closed loop. The controller is reset to the initial pose first. The run stops at the
+/// first sample whose position error passes the bound or whose state estimate or plant state is
+/// not finite (Metrics::lost); that sample is the last recorded.
 [[nodiscard]] RunResult run_closed_loop(const ClosedLoopSettings& settings,
                                         const trajectory::Trajectory& reference,
                                         control::Controller& controller);

@@ -35,6 +35,8 @@ struct Scenario {
   double sample_time_s = 0.5;
   std::optional<double> duration_s;  ///< default: one lap of the trajectory
   double transient_s = 10.0;
+  /// The run stops as lost when the position error passes this [m] (infinity: never).
+  double lost_position_error_m = 1.0;
   std::uint64_t seed = 1;
   TrajectorySpec trajectory;
   std::optional<Pose> initial_pose;  ///< default: the paper's for its cases, else q_r(0)

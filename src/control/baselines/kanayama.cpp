@@ -23,6 +23,7 @@ void KanayamaSettings::validate() const {
           "must be finite and > 0");
   nominal.validate();
   limits.validate();
+  motion.validate();
 }
 
 Kanayama::Kanayama(Settings settings) : settings_(settings) {
@@ -56,11 +57,14 @@ Status Kanayama::control(const Pose& pose, const Eigen::Vector2d& velocity,
   const double ts = settings_.sample_time_s;
   const Pose e = pose_error_robot_frame(input.reference[0], pose);
   const baselines::ReferenceMotion ref = baselines::reference_motion(input.reference, 0, ts);
-  const Eigen::Vector2d command = velocity_command(e, ref.velocity);
+  const Eigen::Vector2d command =
+      baselines::clamp_velocity(velocity_command(e, ref.velocity), settings_.motion);
   const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
       settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command, velocity,
       ref.acceleration);
-  output.tau = t.tau;
+  output.tau =
+      limit_motion(settings_.motion, settings_.nominal, ts, velocity, t.tau, settings_.limits);
+  output.motion_limited = output.tau != t.tau;
   output.tau_ref = t.tau_ref;
   output.tau_feedback = t.tau - t.tau_ref;
   if (!output.tau.allFinite()) {  // only a degenerate setting could get here; fail safe

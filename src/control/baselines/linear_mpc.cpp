@@ -42,6 +42,7 @@ void LinearMpcSettings::validate() const {
   require(qp_max_iterations >= 1, "qp_max_iterations", "must be >= 1");
   nominal.validate();
   limits.validate();
+  motion.validate();
 }
 
 void discretise_zoh(const LinearMpc::StateMatrix& a_continuous,
@@ -347,14 +348,19 @@ Status LinearMpc::control(const Pose& pose, const Eigen::Vector2d& velocity,
     output.tau = settings_.limits.clamp(tau_ref_[0] + first);  // the clamp only removes rounding
   } else {
     // u = (v_r cos(e_theta) - v_c, omega_r - omega_c): the commanded velocities.
-    const Eigen::Vector2d command(now.velocity.x() * std::cos(e.z()) - first.x(),
-                                  now.velocity.y() - first.y());
+    const Eigen::Vector2d command = baselines::clamp_velocity(
+        {now.velocity.x() * std::cos(e.z()) - first.x(), now.velocity.y() - first.y()},
+        settings_.motion);
     const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
         settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command, velocity,
         now.acceleration);
     output.tau = t.tau;
     output.tau_ref = t.tau_ref;
   }
+  const Torques planned = output.tau;
+  output.tau =
+      limit_motion(settings_.motion, settings_.nominal, ts, velocity, planned, settings_.limits);
+  output.motion_limited = output.tau != planned;
   output.tau_feedback = output.tau - output.tau_ref;
   output.cost = evaluate_cost(last_inputs());
   output.status = status;

@@ -46,6 +46,11 @@ Torques scale_into_limits(const Torques& tau, const plant::TorqueLimits& limits)
   return limits.clamp(tau / ratio);  // the clamp only removes rounding beyond the limit
 }
 
+Eigen::Vector2d clamp_velocity(const Eigen::Vector2d& command, const MotionLimits& limits) {
+  return {std::clamp(command.x(), -limits.max_reverse_speed_mps, limits.max_speed_mps),
+          std::clamp(command.y(), -limits.max_angular_speed_radps, limits.max_angular_speed_radps)};
+}
+
 TorqueStageResult velocity_torque_stage(const plant::Parameters& nominal,
                                         const plant::TorqueLimits& limits, double ts_s,
                                         double velocity_loop_gain,

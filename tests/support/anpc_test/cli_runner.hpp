@@ -6,10 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace anpc_test {
 
@@ -27,6 +29,31 @@ inline std::string read_text(const std::filesystem::path& p) {
 }
 
 /// A JSON file the CLI wrote, parsed.
+/// A CSV file of numbers: its header and its rows by column name.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, double>> rows;
+};
+
+inline Table read_csv(const std::filesystem::path& p) {
+  std::istringstream in(anpc_test::read_text(p));
+  Table t;
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream h(line);
+  while (std::getline(h, cell, ',')) t.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::map<std::string, double> row;
+    for (const auto& name : t.header) {
+      std::getline(r, cell, ',');
+      row[name] = std::stod(cell);
+    }
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
 inline nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(read_text(p));
 }

@@ -33,6 +33,7 @@
 #include "anpc/control/baselines/estimated_state.hpp"
 #include "anpc/control/baselines/torque_stage.hpp"
 #include "anpc/control/controller.hpp"
+#include "anpc/control/motion_limits.hpp"
 #include "anpc/plant/robot.hpp"
 
 namespace anpc::control {
@@ -56,7 +57,10 @@ struct LinearMpcSettings {
   double sample_time_s = 0.5;       ///< Ts the controller runs at
   plant::Parameters nominal;        ///< the model the prediction and torque stage use
   plant::TorqueLimits limits;       ///< wheel torque limits the output respects
-  int qp_max_iterations = 100;      ///< box-QP: active-set changes at most
+  /// Speed limits (control/motion_limits.hpp): the velocity command is clamped to them (the
+  /// kinematic model) and the torques pass through limit_motion() on the nominal model.
+  MotionLimits motion;
+  int qp_max_iterations = 100;  ///< box-QP: active-set changes at most
   /// How the pose and velocity are estimated from the measurements; its `nominal` and
   /// `sample_time_s` are this controller's.
   estimation::EstimatorSettings estimator;

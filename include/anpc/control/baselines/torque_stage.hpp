@@ -7,6 +7,7 @@
 
 #include <span>
 
+#include "anpc/control/motion_limits.hpp"
 #include "anpc/core/types.hpp"
 #include "anpc/plant/robot.hpp"
 
@@ -56,6 +57,10 @@ struct TorqueStageResult {
     const plant::Parameters& nominal, const plant::TorqueLimits& limits, double ts_s,
     double velocity_loop_gain, const Eigen::Vector2d& commanded_velocity,
     const Eigen::Vector2d& measured_velocity, const Eigen::Vector2d& reference_acceleration);
+
+/// The velocity command (v, omega) clamped into the speed limits.
+[[nodiscard]] Eigen::Vector2d clamp_velocity(const Eigen::Vector2d& command,
+                                             const MotionLimits& limits);
 
 /// True when the measurement and the first `count` reference poses are finite.
 [[nodiscard]] bool input_is_finite(const Pose& measured_pose,

@@ -1,0 +1,48 @@
+#include "anpc/control/motion_limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "anpc/control/baselines/torque_stage.hpp"
+
+namespace anpc::control {
+
+void MotionLimits::validate() const {
+  if (!(max_speed_mps > 0)) {
+    throw std::invalid_argument("motion limits: max_speed_mps must be positive");
+  }
+  if (!(max_reverse_speed_mps >= 0)) {
+    throw std::invalid_argument("motion limits: max_reverse_speed_mps must be >= 0");
+  }
+  if (!(max_angular_speed_radps > 0)) {
+    throw std::invalid_argument("motion limits: max_angular_speed_radps must be positive");
+  }
+}
+
+Torques limit_motion(const MotionLimits& limits, const plant::Parameters& nominal, double ts_s,
+                     const Eigen::Vector2d& velocity, const Torques& tau,
+                     const plant::TorqueLimits& torque_limits) {
+  if (!limits.active() || !velocity.allFinite() || !tau.allFinite()) {
+    return torque_limits.clamp(tau);
+  }
+  const Eigen::Vector2d high(limits.max_speed_mps, limits.max_angular_speed_radps);
+  const Eigen::Vector2d low(-limits.max_reverse_speed_mps, -limits.max_angular_speed_radps);
+  Eigen::Vector2d a = baselines::accelerations_for_torques(nominal, tau);
+  bool changed = false;
+  for (int j = 0; j < 2; ++j) {
+    const double end = velocity[j] + ts_s * a[j];
+    // Beyond the limit already (a disturbance, a push): never further out.
+    const double upper = std::max(high[j], velocity[j]);
+    const double lower = std::min(low[j], velocity[j]);
+    const double clamped = std::clamp(end, lower, upper);
+    if (clamped != end) {
+      a[j] = (clamped - velocity[j]) / ts_s;
+      changed = true;
+    }
+  }
+  if (!changed) return torque_limits.clamp(tau);
+  return torque_limits.clamp(baselines::torques_for_accelerations(nominal, a));
+}
+
+}  // namespace anpc::control

@@ -1,0 +1,220 @@
+// The closed loop's metrics and its honest failure: the reversal counts over the whole run and
+// after the transient and the peak speeds, against hand-made samples; a run that loses the robot
+// stops at that sample and says why; and every controller keeps to the speed limits
+// (control/motion_limits.hpp) on the plant, from a start far off the path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "anpc/control/baselines/kanayama.hpp"
+#include "anpc/control/baselines/linear_mpc.hpp"
+#include "anpc/control/feedforward.hpp"
+#include "anpc/control/nominal_predictor.hpp"
+#include "anpc/control/predictive_controller.hpp"
+#include "anpc/sim/closed_loop.hpp"
+#include "anpc/sim/scenario.hpp"
+#include "anpc/trajectory/trajectory.hpp"
+
+namespace {
+using namespace anpc;
+
+std::vector<sim::SampleRecord> samples_with_speeds(const std::vector<double>& v, double ts) {
+  std::vector<sim::SampleRecord> samples(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    samples[k].t_s = static_cast<double>(k) * ts;
+    samples[k].state.v_mps = v[k];
+    samples[k].state.omega_radps = -0.1 * static_cast<double>(k);
+    // The reference moves 0.1 m per sample, 0.3 m over the third.
+    const double x = 0.1 * static_cast<double>(k) + (k >= 3 ? 0.2 : 0.0);
+    samples[k].reference = Pose(x, 0.0, 0.0);
+  }
+  return samples;
+}
+
+TEST(ClosedLoopMetrics, ReversalsAreCountedOverTheWholeRunAndAfterTheTransient) {
+  // t = 0 .. 4.5 s at Ts = 0.5: forward, backward (a reversal), a stop within the 1 mm/s dead
+  // band (not one), backward again (still none), forward (a reversal, after the transient),
+  // creeping at -0.5 mm/s (not one), forward.
+  const std::vector<double> v{0.0, 0.3, -0.2, 0.0005, -0.1, -0.05, 0.2, -0.0005, 0.1, 0.1};
+  const sim::Metrics m = sim::compute_metrics(samples_with_speeds(v, 0.5), 2.0);
+  EXPECT_EQ(m.velocity_reversals_whole_run, 2);
+  EXPECT_EQ(m.velocity_reversals_after_transient, 1);  // t >= 2 s: -0.1, -0.05, 0.2, ...
+  EXPECT_DOUBLE_EQ(m.peak_speed_mps, 0.3);
+  EXPECT_DOUBLE_EQ(m.peak_angular_speed_radps, 0.9);
+  EXPECT_NEAR(m.reference_peak_speed_mps, 0.6, 1e-12);  // 0.3 m over 0.5 s
+  EXPECT_EQ(m.motion_limited_samples, 0);
+  EXPECT_FALSE(m.lost.has_value());
+  // A transient longer than the run: nothing after it.
+  EXPECT_EQ(
+      sim::compute_metrics(samples_with_speeds(v, 0.5), 100.0).velocity_reversals_after_transient,
+      0);
+}
+
+TEST(ClosedLoopMetrics, TheIterationLimitFractionCountsTheSteps) {
+  std::vector<sim::SampleRecord> samples = samples_with_speeds(std::vector<double>(10, 0.1), 0.5);
+  for (int k = 0; k < 3; ++k) samples[static_cast<std::size_t>(k)].status = Status::MaxIterations;
+  samples[4].motion_limited = true;
+  const sim::Metrics m = sim::compute_metrics(samples, 0.0);
+  EXPECT_DOUBLE_EQ(m.max_iterations_fraction(), 0.3);
+  EXPECT_EQ(m.motion_limited_samples, 1);
+}
+
+// A controller that applies no torque and reports the pose it is given: the robot stays put.
+class Idle final : public control::Controller {
+ public:
+  explicit Idle(int lose_estimate_at = -1) : lose_at_(lose_estimate_at) {}
+  void reset(const Pose&) override { k_ = 0; }
+  Status step(const control::ControlInput& input,
+              control::ControlOutput& output) noexcept override {
+    output = {};
+    output.estimated_pose = input.measured_pose;
+    if (k_++ == lose_at_) output.estimated_pose.x() = std::numeric_limits<double>::quiet_NaN();
+    return output.status;
+  }
+  [[nodiscard]] int horizon() const override { return 1; }
+  [[nodiscard]] std::string_view name() const override { return "idle"; }
+
+ private:
+  int lose_at_;
+  int k_ = 0;
+};
+
+sim::ClosedLoopSettings line_settings() {
+  sim::ClosedLoopSettings s;
+  s.sample_time_s = 0.5;
+  s.duration_s = 30.0;
+  s.robot.disturbance = plant::Disturbance{};
+  return s;
+}
+
+TEST(ClosedLoop, ARunStopsWhereThePositionErrorPassesTheBound) {
+  // The reference leaves a robot that does not move at 0.1 m/s: 1 m away at t = 10 s.
+  const trajectory::Line line;
+  Idle idle;
+  const sim::ClosedLoopSettings settings = line_settings();
+  const sim::RunResult r = sim::run_closed_loop(settings, line, idle);
+  ASSERT_TRUE(r.metrics.lost.has_value());
+  const sim::TrackingLoss& loss = *r.metrics.lost;
+  EXPECT_EQ(loss.reason, sim::LossReason::PositionError);
+  // The first sample beyond 1 m is t = 10.5 s (at 10 s the error is exactly 1 m, not beyond).
+  EXPECT_DOUBLE_EQ(loss.t_s, 10.5);
+  EXPECT_NEAR(loss.position_error_m, 1.05, 1e-12);
+  EXPECT_EQ(loss.bound_m, 1.0);
+  ASSERT_EQ(r.samples.size(), 22U);  // t = 0 .. 10.5 s, and no further
+  EXPECT_EQ(r.samples.back().t_s, 10.5);
+  EXPECT_EQ(r.metrics.samples, 22);
+  EXPECT_EQ(sim::describe(loss), "the position error 1.05 m passed the bound of 1 m at t = 10.5 s");
+  // The bound is a setting; without one the run goes to its end.
+  sim::ClosedLoopSettings relaxed = settings;
+  relaxed.lost_position_error_m = 2.5;
+  EXPECT_DOUBLE_EQ(sim::run_closed_loop(relaxed, line, idle).metrics.lost->t_s, 25.5);
+  relaxed.lost_position_error_m = std::numeric_limits<double>::infinity();
+  const sim::RunResult whole = sim::run_closed_loop(relaxed, line, idle);
+  EXPECT_FALSE(whole.metrics.lost.has_value());
+  EXPECT_EQ(whole.samples.size(), 61U);
+  relaxed.lost_position_error_m = 0.0;
+  EXPECT_THROW((void)sim::run_closed_loop(relaxed, line, idle), std::invalid_argument);
+}
+
+TEST(ClosedLoop, ARunStopsWhereTheEstimateStopsBeingFinite) {
+  const trajectory::Line line;
+  Idle idle(4);
+  const sim::RunResult r = sim::run_closed_loop(line_settings(), line, idle);
+  ASSERT_TRUE(r.metrics.lost.has_value());
+  EXPECT_EQ(r.metrics.lost->reason, sim::LossReason::NonFiniteEstimate);
+  EXPECT_DOUBLE_EQ(r.metrics.lost->t_s, 2.0);
+  EXPECT_EQ(r.samples.size(), 5U);
+  EXPECT_EQ(sim::to_string(r.metrics.lost->reason), "non_finite_estimate");
+}
+
+// Each controller on the exact model (no disturbance), from 0.5 m and 45 degrees off the
+// lemniscate, with limits the start would break by far.
+struct Case {
+  const char* name;
+  std::function<std::unique_ptr<control::Controller>(const control::MotionLimits&, double)> make;
+};
+
+TEST(ClosedLoop, EveryControllerKeepsToTheSpeedLimits) {
+  sim::Scenario scenario = sim::paper_lemniscate();
+  scenario.robot.disturbance = plant::Disturbance{};
+  scenario.initial_pose = Pose(0.75 - 0.5 * std::cos(1.212), -0.5 * std::sin(1.212), 1.212 + 0.785);
+  scenario.duration_s = 25.0;
+  const auto reference = sim::make_trajectory(scenario.trajectory);
+  const double ts = scenario.sample_time_s;
+  const plant::Parameters robot = scenario.robot.parameters;
+  control::NominalPredictor predictor({robot, ts, 2});
+  control::ModelInverseFeedforward ff(robot, ts);
+  const std::vector<Case> cases{
+      {"anpc",
+       [&](const control::MotionLimits& m, double) {
+         control::PredictiveSettings s;
+         s.horizon = 5;
+         s.tail_steps = 2;
+         s.q = 100;
+         s.r = 0.1;
+         s.r_rate = 1;
+         s.sample_time_s = ts;
+         s.motion = m;
+         s.estimator.nominal = robot;
+         return std::make_unique<control::PredictiveController>(s, predictor, ff);
+       }},
+      {"kanayama",
+       [&](const control::MotionLimits& m, double) {
+         control::KanayamaSettings s;
+         s.sample_time_s = ts;
+         s.nominal = robot;
+         s.motion = m;
+         return std::make_unique<control::Kanayama>(s);
+       }},
+      {"linear-mpc",
+       [&](const control::MotionLimits& m, double) {
+         control::LinearMpcSettings s;
+         s.sample_time_s = ts;
+         s.nominal = robot;
+         s.motion = m;
+         return std::make_unique<control::LinearMpc>(s);
+       }},
+      {"linear-mpc kinematic", [&](const control::MotionLimits& m, double) {
+         control::LinearMpcSettings s = control::LinearMpcSettings::kinematic();
+         s.sample_time_s = ts;
+         s.nominal = robot;
+         s.motion = m;
+         return std::make_unique<control::LinearMpc>(s);
+       }}};
+  control::MotionLimits limits;
+  limits.max_speed_mps = 0.35;
+  limits.max_reverse_speed_mps = 0.02;
+  limits.max_angular_speed_radps = 0.6;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    // Unlimited, the start breaks the limits (so that the test has something to hold)...
+    auto free = c.make(control::MotionLimits::none(), ts);
+    const sim::RunResult unlimited =
+        sim::run_closed_loop(sim::closed_loop_settings(scenario, *reference), *reference, *free);
+    double worst = 0.0;
+    for (const auto& rec : unlimited.samples) {
+      worst = std::max({worst, rec.state.v_mps / limits.max_speed_mps,
+                        -rec.state.v_mps / limits.max_reverse_speed_mps,
+                        std::abs(rec.state.omega_radps) / limits.max_angular_speed_radps});
+    }
+    EXPECT_GT(worst, 1.05);
+    // ... and with the limits, every sample keeps to them on the plant.
+    auto limited = c.make(limits, ts);
+    const sim::RunResult r =
+        sim::run_closed_loop(sim::closed_loop_settings(scenario, *reference), *reference, *limited);
+    ASSERT_FALSE(r.metrics.lost.has_value()) << sim::describe(*r.metrics.lost);
+    for (const auto& rec : r.samples) {
+      ASSERT_LE(rec.state.v_mps, limits.max_speed_mps + 1e-9) << "t " << rec.t_s;
+      ASSERT_GE(rec.state.v_mps, -limits.max_reverse_speed_mps - 1e-9) << "t " << rec.t_s;
+      ASSERT_LE(std::abs(rec.state.omega_radps), limits.max_angular_speed_radps + 1e-9)
+          << "t " << rec.t_s;
+    }
+    EXPECT_GT(r.metrics.motion_limited_samples, 0);
+  }
+}
+
+}  // namespace
