@@ -42,6 +42,7 @@ inline control::PredictiveSettings track_settings(int horizon, control::Optimize
   s.q_theta = 1.0;
   s.r = 0.1;
   s.r_rate = 1.0;
+  s.q_v = 100.0;  // and the default speed limits (control::MotionLimits)
   s.optimizer = optimizer;
   s.max_iterations = 20;
   s.sample_time_s = scenario.sample_time_s;

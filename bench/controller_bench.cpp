@@ -38,6 +38,12 @@ struct Setup {
   /// The EKF behind a sensor with pose noise 0.01 m / 0.02 rad (docs/robustness.md); else the
   /// ideal sensor and no estimator.
   bool ekf = false;
+  /// The speed weight and the speed limits of the recipe (docs/control.md, "A start a robot can
+  /// take"); false: neither (three residual rows per sample instead of seven).
+  bool speed_terms = true;
+  /// The plan keeps to the speed limits too (the default motion_limit_weight, two rows per
+  /// sample); false: only the applied torque (weight 0).
+  bool plan_limits = true;
 };
 
 plant::SensorSettings sensor_for(const Setup& setup) {
@@ -87,6 +93,11 @@ class Loop {
     s.reuse_hessian = setup.reuse_hessian;
     s.paper_learning_rate = setup.paper_learning_rate;
     s.max_iterations = setup.max_iterations;
+    if (!setup.plan_limits) s.motion_limit_weight = 0.0;
+    if (!setup.speed_terms) {
+      s.q_v = 0.0;
+      s.motion = control::MotionLimits::none();
+    }
     s.estimator =
         estimation::EstimatorSettings::from_sensor(sensor_for(setup), s.sample_time_s, {});
     return s;
@@ -257,6 +268,11 @@ BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_one_iteration, Setup{.max_iter
 // What the parts cost: without the identifier's adaptation (`anpc track`'s default), with the
 // model-inverse feedforward instead of the MLP, and with the physics as the predictor.
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_adapt, Setup{.adapt = false})->Arg(5);
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_plan_limits, Setup{.plan_limits = false})
+    ->Arg(5);
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_speed_terms, Setup{.speed_terms = false})
+    ->Arg(5)
+    ->Arg(10);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_model_inverse, Setup{.neural_feedforward = false})
     ->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal,

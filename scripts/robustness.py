@@ -2,7 +2,8 @@
 """The robustness table of docs/robustness.md: every scenario of configs/robustness/ (and the
 paper's two cases), for each controller and seed, through `anpc track`; prints one markdown row
 per (scenario, controller) with the position RMS after the transient (mean and worst over the
-seeds), the velocity reversals after the transient and whether every run stayed bounded.
+seeds), the velocity reversals after the transient and whether every run tracked to its end (a lost run
+exits 3).
 
   scripts/robustness.py [--anpc build/anpc] [--seeds 1-5] [--jobs 2] [--filter TEXT]
                         [--controllers anpc,anpc-nominal,kanayama,linear-mpc] [-- extra track args]
@@ -35,11 +36,11 @@ def seeds_of(text):
     return out
 
 
-def run(anpc, scenario, controller, seed, extra, workdir):
-    out = os.path.join(workdir, f"{os.path.basename(scenario)}-{controller}-{seed}")
-    cmd = [anpc, "track", "--scenario", scenario, "--seed", str(seed), "--out", out,
-           "--no-plots"] + CONTROLLERS[controller] + extra
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+def track(anpc, out, args):
+    """`anpc track ARGS --out OUT --no-plots`: its metrics.json with the exit code and the stderr
+    lines, or {"error": ...} when it wrote none."""
+    proc = subprocess.run([anpc, "track"] + args + ["--out", out, "--no-plots"],
+                          capture_output=True, text=True)
     metrics_file = os.path.join(out, "metrics.json")
     if not os.path.exists(metrics_file):
         return {"error": proc.stderr.strip() or f"exit {proc.returncode}"}
@@ -47,6 +48,12 @@ def run(anpc, scenario, controller, seed, extra, workdir):
     m["exit_code"] = proc.returncode
     m["warnings"] = [line for line in proc.stderr.splitlines() if line.strip()]
     return m
+
+
+def run(anpc, scenario, controller, seed, extra, workdir):
+    out = os.path.join(workdir, f"{os.path.basename(scenario)}-{controller}-{seed}")
+    return track(anpc, out,
+                 ["--scenario", scenario, "--seed", str(seed)] + CONTROLLERS[controller] + extra)
 
 
 def main():
@@ -80,16 +87,20 @@ def main():
             if bad:
                 print(f"| {os.path.basename(s)} | {c} | error: {bad[0]['error'][:80]} | | | |")
                 continue
-            rx = [1e3 * r["rms_after_transient"]["x"] for r in runs]
-            ry = [1e3 * r["rms_after_transient"]["y"] for r in runs]
+            # A run lost before the transient has no figure after it (null).
+            rx = [1e3 * (r["rms_after_transient"]["x"] or float("nan")) for r in runs]
+            ry = [1e3 * (r["rms_after_transient"]["y"] or float("nan")) for r in runs]
             rev = [r.get("velocity_reversals_after_transient", r.get("velocity_reversals", 0))
                    for r in runs]
-            mx = max(1e3 * r["max_position_error_at_samples_after_transient"] for r in runs)
-            bounded = all(r["exit_code"] == 0 and mx < 1e3 for r in runs)
+            mx = max(1e3 * (r["max_position_error_at_samples_after_transient"] or float("nan"))
+                     for r in runs)
+            lost = [r for r in runs if r.get("tracking_lost_at_s") is not None]
+            bounded = ("yes" if all(r["exit_code"] == 0 for r in runs) and not lost
+                       else f"LOST in {len(lost)} of {len(runs)}")
             name = os.path.basename(s).removesuffix(".yaml")
             print(f"| {name} | {c} | {sum(rx)/len(rx):.2f}, {sum(ry)/len(ry):.2f} "
                   f"({max(rx):.2f}, {max(ry):.2f}) | {sum(rev)/len(rev):.1f} ({max(rev)}) | "
-                  f"{mx:.1f} | {'yes' if bounded else 'NO'} |")
+                  f"{mx:.1f} | {bounded} |")
             sys.stdout.flush()
 
 

@@ -83,6 +83,7 @@ void ControllerSpec::read(const io::YamlReader& r) {
                 "q_omega",
                 "max_speed_mps",
                 "max_reverse_speed_mps",
+                "motion_limit_weight",
                 "max_angular_speed_radps",
                 "max_iterations",
                 "tolerance",
@@ -123,6 +124,8 @@ void ControllerSpec::read(const io::YamlReader& r) {
   anpc.r_rate = r.number_or("r_rate", anpc.r_rate, 0.0, kBig);
   anpc.q_v = r.number_or("q_v", anpc.q_v, 0.0, kBig);
   anpc.q_omega = r.number_or("q_omega", anpc.q_omega, 0.0, kBig);
+  anpc.motion_limit_weight =
+      r.number_or("motion_limit_weight", anpc.motion_limit_weight, 0.0, kBig);
   control::MotionLimits motion_limits = motion();
   constexpr double inf = std::numeric_limits<double>::infinity();
   motion_limits.max_speed_mps =

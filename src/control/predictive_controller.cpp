@@ -69,10 +69,16 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   nz_ = predictor_.state_size();
   require(nz_ >= 3, "the predictor's state must start with the pose");
   nu_ = 2 * n;
-  const bool speed = settings_.q_v > 0 || settings_.q_omega > 0;
-  const bool limit = settings_.motion.active() && settings_.motion_limit_weight > 0;
-  rows_per_sample_ = 3 + (speed ? 2 : 0) + (limit ? 2 : 0);
-  extra_rows_ = rows_per_sample_ - 3;
+  // A row per term that can be nonzero: the speed errors with a weight, the limits that are set.
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const MotionLimits& m = settings_.motion;
+  const bool limit = settings_.motion_limit_weight > 0;
+  speed_row_[0] = settings_.q_v > 0;
+  speed_row_[1] = settings_.q_omega > 0;
+  limit_row_[0] = limit && (m.max_speed_mps < inf || m.max_reverse_speed_mps < inf);
+  limit_row_[1] = limit && m.max_angular_speed_radps < inf;
+  extra_rows_ = speed_row_[0] + speed_row_[1] + limit_row_[0] + limit_row_[1];
+  rows_per_sample_ = 3 + extra_rows_;
   nr_ = rows_per_sample_ * p + 2 * nu_;  // pose errors (and speeds, limits), effort, rate
   sq_q_ = std::sqrt(settings_.q);
   sq_q_v_ = std::sqrt(settings_.q_v);
@@ -211,19 +217,22 @@ void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
   Eigen::Matrix<double, 4, 6>& d = extra_d_pose_[k];
   int row = rows_per_sample_ * i + 3;
   int e = 0;
-  if (settings_.q_v > 0 || settings_.q_omega > 0) {
+  if (speed_row_[0] || speed_row_[1]) {
     const Eigen::Vector2d reference = sample_speed(reference_[k], reference_[k + 1], ts).value;
     const Eigen::Vector2d weight(sq_q_v_, sq_q_omega_);
-    for (int j = 0; j < 2; ++j, ++e) {
+    for (int j = 0; j < 2; ++j) {
+      if (!speed_row_[j]) continue;
       residuals_[row + e] = weight[j] * (speed.value[j] - reference[j]);
       d.row(e) = weight[j] * speed.d_pose.row(j);
+      ++e;
     }
   }
-  if (extra_rows_ > e) {
+  if (limit_row_[0] || limit_row_[1]) {
     const MotionLimits& m = settings_.motion;
     const Eigen::Vector2d high(m.max_speed_mps, m.max_angular_speed_radps);
     const Eigen::Vector2d low(-m.max_reverse_speed_mps, -m.max_angular_speed_radps);
-    for (int j = 0; j < 2; ++j, ++e) {
+    for (int j = 0; j < 2; ++j) {
+      if (!limit_row_[j]) continue;
       const double value = speed.value[j];
       const double excess = value > high[j] ? value - high[j] : low[j] - value;
       if (excess > 0) {
@@ -234,6 +243,7 @@ void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
         residuals_[row + e] = 0.0;
         d.row(e).setZero();
       }
+      ++e;
     }
   }
 }

@@ -88,6 +88,13 @@ TEST_F(Track, MetricsJsonHasEveryFigureAndMatchesTheCsv) {
         "reference_peak_speed_mps", "motion_limited_samples", "max_iterations_fraction"}) {
     EXPECT_TRUE(m.contains(key)) << key;
   }
+  // The paper's start (0.25 m behind, at rest) without a reversal, at most twice the
+  // reference's speed, within the default speed limit (docs/control.md).
+  EXPECT_EQ(m["velocity_reversals_whole_run"], 0);
+  EXPECT_LE(m["peak_speed_mps"].get<double>(), 2.0 * m["reference_peak_speed_mps"].get<double>());
+  EXPECT_LE(m["peak_speed_mps"].get<double>(), 0.5 + 0.02);  // the disturbance may push past
+  EXPECT_GT(m["peak_speed_mps"].get<double>(), 0.3);         // it had to catch up
+  EXPECT_EQ(m["controller"]["max_speed_mps"], 0.5);
   // A run that tracked to its end says so.
   ASSERT_TRUE(m.contains("tracking_lost_at_s"));
   EXPECT_TRUE(m["tracking_lost_at_s"].is_null());

@@ -219,9 +219,17 @@ TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {
   ident::PostureIdentifier predictor(
       anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc, 5, 6));
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveController c(speed_settings(3, 1), predictor, ff);
-  MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
-  for (int trial = 0; trial < 3; ++trial) check_horizon_derivatives(c, random_corrections(3, rng));
+  // Every row, and only the rows that are on: the speed error of v alone and the limit on v.
+  PredictiveSettings some = speed_settings(3, 1);
+  some.q_omega = 0.0;
+  some.motion.max_angular_speed_radps = std::numeric_limits<double>::infinity();
+  for (const PredictiveSettings& s : {speed_settings(3, 1), some}) {
+    PredictiveController c(s, predictor, ff);
+    MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
+    EXPECT_EQ(c.residuals().size(),
+              (s.q_omega > 0 ? 7 : 5) * c.prediction_steps() + 2 * 2 * s.horizon);
+    for (int trial = 0; trial < 3; ++trial) check_horizon_derivatives(c, random_corrections(3, rng));
+  }
 }
 
 TEST(PredictiveController, OrientationErrorIsMeasuredOnThePresentBranch) {

@@ -12,6 +12,7 @@
 // beyond it, moves towards it.
 
 #include <limits>
+#include <numbers>
 
 #include "anpc/core/types.hpp"
 #include "anpc/plant/robot.hpp"
@@ -25,8 +26,10 @@ struct MotionLimits {
   double max_speed_mps = 0.5;
   /// -v at most [m/s]: 0 drives forward only, as every reference of the paper does.
   double max_reverse_speed_mps = 0.0;
-  /// |omega| at most [rad/s]: the wheels then differ by omega L / 2 = 0.16 m/s.
-  double max_angular_speed_radps = 3.0;
+  /// |omega| at most [rad/s]: a turn a second, the wheels then at +/- omega L / 2 = 0.33 m/s
+  /// on the spot. Above the pi rad/s of the square's corners at Ts = 0.5 s, which turn the
+  /// reference by pi / 2 within a sample.
+  double max_angular_speed_radps = 2.0 * std::numbers::pi;
 
   /// No limits at all (what the paper's controller had).
   [[nodiscard]] static MotionLimits none() {

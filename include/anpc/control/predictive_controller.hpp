@@ -7,7 +7,8 @@
 //      + 1/2 sum_{n=0..N-1} [ q_v (v_r - v)^2 + q_omega (omega_r - omega)^2 ](t+n)
 //      + 1/2 w_limit sum_{n=0..N-1} [ d(v, [-v_rev, v_max])^2 + d(omega, +/-omega_max)^2 ](t+n)
 //
-// (eq. 52; the rate, speed and limit terms are not in the paper and are off by default),
+// (eq. 52; the rate, speed and limit terms are not in the paper; the limits are also kept by
+// limit_motion() on the applied torque),
 // predicted through any control::Predictor. The speeds are those of each predicted sample, from
 // its two poses: v = ((x(n+1) - x(n)) cos(theta_m) + (y(n+1) - y(n)) sin(theta_m)) / Ts with
 // theta_m the mean heading, omega = (theta(n+1) - theta(n)) / Ts; the reference's the same way;
@@ -18,6 +19,7 @@
 // projection.
 
 #include <Eigen/Core>
+#include <array>
 #include <chrono>
 #include <vector>
 
@@ -50,11 +52,12 @@ struct PredictiveSettings {
   double r_rate = 0.0;   ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
   double q_v = 0.0;      ///< weight on the speed error (v_r - v)^2 of each sample [s^2/m^2]
   double q_omega = 0.0;  ///< weight on (omega_r - omega)^2 of each sample [s^2/rad^2]
-  /// Speed limits: planned within by the penalty below, and made hard on the applied torques by
-  /// limit_motion() on the catalogue robot (estimator.nominal); MotionLimits::none() for the
-  /// paper's controller as it was.
+  /// Speed limits, hard on the applied torques by limit_motion() on the catalogue robot
+  /// (estimator.nominal); MotionLimits::none() for the paper's controller as it was.
   MotionLimits motion;
-  double motion_limit_weight = 1e4;  ///< w_limit on the predicted excess speed [s^2/m^2]
+  /// w_limit on each predicted sample's speed beyond the limits [s^2/m^2]: the plan keeps to them
+  /// too, not only the applied torque (0: only the applied torque; docs/control.md measures both).
+  double motion_limit_weight = 1e4;
   Optimizer optimizer = Optimizer::GaussNewton;
   ApplyRule apply = ApplyRule::First;
   int max_iterations = 20;
@@ -155,11 +158,13 @@ class PredictiveController final : public Controller {
   Predictor& predictor_;
   Feedforward& feedforward_;
   estimation::StateEstimator estimator_;
-  int nz_;               // predictor state size
-  int nu_;               // 2N
-  int nr_;               // residual count
-  int rows_per_sample_;  // pose (3), speed (2 if q_v or q_omega), limit (2 if motion.active())
-  int extra_rows_;       // rows_per_sample_ - 3
+  int nz_;                           // predictor state size
+  int nu_;                           // 2N
+  int nr_;                           // residual count
+  int rows_per_sample_;              // pose (3), then the speed and limit rows that are on
+  int extra_rows_;                   // rows_per_sample_ - 3
+  std::array<bool, 2> speed_row_{};  // (v, omega): a row for the speed error
+  std::array<bool, 2> limit_row_{};  // (v, omega): a row for the excess over the limits
   double sq_q_, sq_q_theta_, sq_r_, sq_r_rate_, sq_q_v_, sq_q_omega_, sq_limit_;
 
   // Workspace, allocated once.
