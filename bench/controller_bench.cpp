@@ -39,7 +39,7 @@ struct Setup {
   /// ideal sensor and no estimator.
   bool ekf = false;
   /// The speed weight and the speed limits of the recipe (docs/control.md, "A start a robot can
-  /// take"); false: neither (three residual rows per sample instead of seven).
+  /// take"); false: neither (three residual rows per predicted sample instead of six).
   bool speed_terms = true;
   /// The plan keeps to the speed limits too (the default motion_limit_weight, two rows per
   /// sample); false: only the applied torque (weight 0).

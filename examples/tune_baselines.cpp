@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,10 @@ Row evaluate(const std::string& setting, control::Controller& controller,
   Row row{setting};
   for (const Case& c : cases) {
     const sim::Metrics m = sim::run_closed_loop(c.loop, c.circle, controller).metrics;
+    if (m.lost) {  // a setting that loses the robot is the worst, whatever it did before
+      row.score_m = row.rms_position_m = std::numeric_limits<double>::infinity();
+      continue;
+    }
     row.score_m = std::max({row.score_m, m.max_position_error_at_samples_after_transient_m,
                             m.max_position_error_between_samples_m});
     row.rms_position_m = std::max(row.rms_position_m, m.rms_after_transient.head<2>().norm());

@@ -87,16 +87,22 @@ def main():
             if bad:
                 print(f"| {os.path.basename(s)} | {c} | error: {bad[0]['error'][:80]} | | | |")
                 continue
-            # A run lost before the transient has no figure after it (null).
-            rx = [1e3 * (r["rms_after_transient"]["x"] or float("nan")) for r in runs]
-            ry = [1e3 * (r["rms_after_transient"]["y"] or float("nan")) for r in runs]
-            rev = [r.get("velocity_reversals_after_transient", r.get("velocity_reversals", 0))
-                   for r in runs]
-            mx = max(1e3 * (r["max_position_error_at_samples_after_transient"] or float("nan"))
-                     for r in runs)
+            # A run lost before the transient has no figure after it (null): the figures are
+            # over the runs that have one, and the last column says which were lost.
+            def figures(key, axis=None):
+                values = [r[key] if axis is None else r[key][axis] for r in runs]
+                return [1e3 * v for v in values if v is not None]
+            rx, ry = figures("rms_after_transient", "x"), figures("rms_after_transient", "y")
+            rev = [r["velocity_reversals_after_transient"] for r in runs]
+            at = figures("max_position_error_at_samples_after_transient")
+            mx = max(at) if at else float("nan")
             lost = [r for r in runs if r.get("tracking_lost_at_s") is not None]
             bounded = ("yes" if all(r["exit_code"] == 0 for r in runs) and not lost
                        else f"LOST in {len(lost)} of {len(runs)}")
+            if not rx:
+                print(f"| {os.path.basename(s).removesuffix('.yaml')} | {c} | – | – | – | "
+                      f"{bounded} |")
+                continue
             name = os.path.basename(s).removesuffix(".yaml")
             print(f"| {name} | {c} | {sum(rx)/len(rx):.2f}, {sum(ry)/len(ry):.2f} "
                   f"({max(rx):.2f}, {max(ry):.2f}) | {sum(rev)/len(rev):.1f} ({max(rev)}) | "

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cli/common.hpp"
 #include "cli/controller_spec.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/run_record.hpp"
@@ -158,6 +159,7 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
                  m.lost ? m.lost->t_s : std::numeric_limits<double>::quiet_NaN()});
         ++run_count;
         if (m.lost) lost_runs.push_back(s.name + " / " + e.label + ": " + sim::describe(*m.lost));
+        warn_about_run(m, s.name + " / " + e.label);
         md += "| " + s.name + " | " + e.label + " | " + fixed(m.mse.x(), 3) + " | " +
               fixed(m.mse.y(), 3) + " | " + fixed(m.mse.z(), 3) + " | " +
               fixed(m.rms_after_transient.x(), 2) + ", " + fixed(m.rms_after_transient.y(), 2) +

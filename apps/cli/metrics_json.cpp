@@ -1,5 +1,7 @@
 #include "cli/metrics_json.hpp"
 
+#include "io/error.hpp"
+
 namespace anpc::cli {
 
 nlohmann::json pose_json(const Pose& p) { return {{"x", p.x()}, {"y", p.y()}, {"theta", p.z()}}; }
@@ -36,6 +38,31 @@ nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s) {
       {"compute_time_us",
        {{"median", m.compute_us_median}, {"p99", m.compute_us_p99}, {"max", m.compute_us_max}}},
       {"status_counts", statuses}};
+}
+
+nlohmann::json loss_to_json(const std::optional<sim::TrackingLoss>& loss) {
+  if (!loss) return nullptr;
+  return {{"t_s", loss->t_s},
+          {"reason", std::string(sim::to_string(loss->reason))},
+          {"position_error_m", loss->position_error_m},
+          {"bound_m", loss->bound_m}};
+}
+
+std::optional<sim::TrackingLoss> loss_from_json(const nlohmann::json& j, const std::string& file) {
+  if (j.is_null()) return std::nullopt;
+  sim::TrackingLoss loss;
+  loss.t_s = j.value("t_s", 0.0);
+  loss.position_error_m = j.value("position_error_m", 0.0);
+  loss.bound_m = j.value("bound_m", 0.0);
+  const std::string reason = j.value("reason", std::string());
+  for (auto r : {sim::LossReason::PositionError, sim::LossReason::NonFiniteEstimate,
+                 sim::LossReason::NonFiniteState}) {
+    if (reason == sim::to_string(r)) {
+      loss.reason = r;
+      return loss;
+    }
+  }
+  throw io::input_error(file, "lost.reason", "unknown reason '" + reason + "'");
 }
 
 io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples) {

@@ -2,6 +2,8 @@
 // Run metrics and trajectories in the files users read: metrics.json and trajectory.csv.
 
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "anpc/sim/closed_loop.hpp"
 #include "io/csv.hpp"
@@ -10,6 +12,11 @@ namespace anpc::cli {
 
 [[nodiscard]] nlohmann::json pose_json(const Pose& p);
 [[nodiscard]] nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s);
+/// A run's loss as run.json records it ({t_s, reason, position_error_m, bound_m}, or null), and
+/// back; throws io::InputError on an unknown reason.
+[[nodiscard]] nlohmann::json loss_to_json(const std::optional<sim::TrackingLoss>& loss);
+[[nodiscard]] std::optional<sim::TrackingLoss> loss_from_json(const nlohmann::json& j,
+                                                              const std::string& file);
 /// One row per sample: t, reference, true state, measurement, torques, errors, status.
 [[nodiscard]] io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples);
 

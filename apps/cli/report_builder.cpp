@@ -1,5 +1,7 @@
 #include "cli/report_builder.hpp"
 
+#include "cli/metrics_json.hpp"
+
 #include "cli/paper_figures.hpp"
 #include "cli/parallel.hpp"
 #include "io/csv.hpp"
@@ -129,9 +131,11 @@ std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
   doc.title =
       "anpc track: " + name + ", " + kind + (horizon ? ", N = " + std::to_string(horizon) : "");
   doc.setup = report_setup(record);
+  sim::Metrics metrics = sim::compute_metrics(samples, transient_s);
+  metrics.lost =
+      loss_from_json(record.value("lost", nlohmann::json()), (dir / "run.json").string());
   doc.results.push_back(result_row(name, horizon, record.value("seed", std::uint64_t{0}),
-                                   transient_s, sim::compute_metrics(samples, transient_s),
-                                   controller));
+                                   transient_s, metrics, controller));
   doc.notes =
       "The paper's MSE counts every sample, so the initial offset dominates it; the RMS after "
       "the transient and the control effort say how the tracking itself went.";

@@ -285,6 +285,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       nlohmann::json record = run_record("track", track_args, s);
       record["controller"] = results[i].controller_json;
       record["part_of"] = "reproduce";
+      record["lost"] = loss_to_json(results[i].run.metrics.lost);
       write_json(dir / "run.json", record);
     }
     {
@@ -381,8 +382,8 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     write_json(out / "results.json", results_json);
 
-    std::printf("%-11s %2s %30s %30s %24s %10s %9s %s\n", "case", "N", "MSE x, y, theta",
-                "paper's MSE", "ratio (ours/paper)", "effort", "reversals", "tracking");
+    std::printf("%-11s %2s %30s %30s %24s %10s %10s %s\n", "case", "N", "MSE x, y, theta",
+                "paper's MSE", "ratio (ours/paper)", "effort", "rev. (run)", "tracking");
     std::vector<std::string> lost;
     for (const auto& row : doc.results) {
       const Pose& m = row.metrics.mse;
@@ -392,7 +393,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       char tracking[64] = "ok";
       if (loss) std::snprintf(tracking, sizeof tracking, "LOST at %g s", loss->t_s);
       std::printf(
-          "%-11s %2d   %8.5f %8.5f %8.5f   %8.5f %8.5f %8.5f   %6.3f %6.3f %6.3f %10.4g %9d %s\n",
+          "%-11s %2d   %8.5f %8.5f %8.5f   %8.5f %8.5f %8.5f   %6.3f %6.3f %6.3f %10.4g %10d %s\n",
           row.scenario.c_str(), row.horizon, m.x(), m.y(), m.z(), paper.x(), paper.y(), paper.z(),
           ratio.x(), ratio.y(), ratio.z(), row.metrics.control_effort,
           row.metrics.velocity_reversals_whole_run, tracking);

@@ -303,17 +303,21 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
     write_json(out / "run.json", record);
     if (opt.plots) plot::render_all(sweep_figures(rows), out / "figures");
 
-    std::printf("%-10s %-10s %3s %6s %12s %12s %12s %10s %9s %s\n", "Q", "R", "N", "seed", "MSE x",
+    std::printf("%-10s %-10s %3s %6s %12s %12s %12s %10s %10s %s\n", "Q", "R", "N", "seed", "MSE x",
                 "MSE y", "MSE theta", "effort", "reversals", "tracking");
     std::size_t lost = 0;
     for (const auto& row : rows) {
       const auto& m = row.metrics;
       char tracking[64] = "ok";
       if (m.lost) std::snprintf(tracking, sizeof tracking, "LOST at %g s", m.lost->t_s);
-      std::printf("%-10g %-10g %3d %6llu %12.5g %12.5g %12.5g %10.4g %9d %s\n", row.q, row.r,
+      std::printf("%-10g %-10g %3d %6llu %12.5g %12.5g %12.5g %10.4g %10d %s\n", row.q, row.r,
                   row.horizon, static_cast<unsigned long long>(row.seed), m.mse.x(), m.mse.y(),
                   m.mse.z(), m.control_effort, m.velocity_reversals_whole_run, tracking);
       if (m.lost) ++lost;
+      char what[128];
+      std::snprintf(what, sizeof what, "Q %g R %g N %d seed %llu", row.q, row.r, row.horizon,
+                    static_cast<unsigned long long>(row.seed));
+      warn_about_run(m, what);
     }
     std::cout << "wrote " << out.string() << "/{sweep.csv,run.json"
               << (opt.plots ? ",figures/" : "") << "} (" << rows.size() << " runs on "

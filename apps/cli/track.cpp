@@ -66,6 +66,7 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
               {"r_rate", a.r_rate},
               {"q_v", a.q_v},
               {"q_omega", a.q_omega},
+              {"motion_limit_weight", a.motion_limit_weight},
               {"max_iterations", a.max_iterations},
               {"tolerance", a.tolerance},
               {"paper_learning_rate", a.paper_learning_rate},
@@ -223,6 +224,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     write_json(out / "metrics.json", metrics);
     nlohmann::json record = run_record("track", args, s);
     record["controller"] = result.controller_json;
+    record["lost"] = loss_to_json(result.run.metrics.lost);
     // The networks it ran with, reusable with --model and --feedforward-model.
     auto source = [](const std::string& file) { return file.empty() ? "trained" : file; };
     if (result.models.identifier && needs_trained_identifier(result.spec)) {
@@ -264,9 +266,12 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     };
     std::printf("  %-34s %10s %10s %10s\n", "", "x", "y", "theta");
     row("MSE, all samples (m^2, rad^2)", m.mse);
-    if (paper) {
+    if (paper && !m.lost) {
       row("paper's MSE", *paper);
       row("ratio (ours / paper)", m.mse.cwiseQuotient(*paper));
+    } else if (m.lost) {
+      std::printf(
+          "  (the MSE covers the samples up to the loss: not comparable with the paper's)\n");
     }
     const std::string after = "RMS after " + fixed_text(s.transient_s) + " s (m, rad)";
     row(after.c_str(), m.rms_after_transient);

@@ -32,17 +32,19 @@ Torques limit_motion(const MotionLimits& limits, const plant::Parameters& nomina
   bool changed = false;
   for (int j = 0; j < 2; ++j) {
     const double end = velocity[j] + ts_s * a[j];
-    // Beyond the limit already (a disturbance, a push): never further out.
-    const double upper = std::max(high[j], velocity[j]);
-    const double lower = std::min(low[j], velocity[j]);
-    const double clamped = std::clamp(end, lower, upper);
+    // Beyond the limit already (a disturbance, a push), back to it.
+    const double clamped = std::clamp(end, low[j], high[j]);
     if (clamped != end) {
       a[j] = (clamped - velocity[j]) / ts_s;
       changed = true;
     }
   }
   if (!changed) return torque_limits.clamp(tau);
-  return torque_limits.clamp(baselines::torques_for_accelerations(nominal, a));
+  // Scaled as a whole into the wheel limits, not clipped per wheel: that keeps both accelerations
+  // between zero and what they were, so each end velocity stays between the present one and its
+  // limit (a clip of one wheel can turn the sum or the difference of the torques around).
+  return baselines::scale_into_limits(baselines::torques_for_accelerations(nominal, a),
+                                      torque_limits);
 }
 
 }  // namespace anpc::control

@@ -72,9 +72,12 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   // A row per term that can be nonzero: the speed errors with a weight, the limits that are set.
   constexpr double inf = std::numeric_limits<double>::infinity();
   const MotionLimits& m = settings_.motion;
-  const bool limit = settings_.motion_limit_weight > 0;
-  speed_row_[0] = settings_.q_v > 0;
-  speed_row_[1] = settings_.q_omega > 0;
+  // The paper's optimiser follows eqs. 55-58, which have no speed terms: it keeps the paper's
+  // cost (limit_motion still holds the limits on what it applies).
+  const bool paper = settings_.optimizer == Optimizer::Paper;
+  const bool limit = settings_.motion_limit_weight > 0 && !paper;
+  speed_row_[0] = settings_.q_v > 0 && !paper;
+  speed_row_[1] = settings_.q_omega > 0 && !paper;
   limit_row_[0] = limit && (m.max_speed_mps < inf || m.max_reverse_speed_mps < inf);
   limit_row_[1] = limit && m.max_angular_speed_radps < inf;
   extra_rows_ = speed_row_[0] + speed_row_[1] + limit_row_[0] + limit_row_[1];
@@ -130,6 +133,7 @@ void PredictiveController::reset(const Pose& initial_pose) {
   u_.setZero();
   last_applied_.setZero();
   have_previous_ = false;
+  pose_gap_ = false;
   missed_samples_ = 0;
   diagnostics_ = {};
 }
@@ -159,8 +163,11 @@ void PredictiveController::set_up_horizon(const ControlInput& input) {
     reference_[static_cast<std::size_t>(i)] = input.reference[i];
   }
   last_applied_ = input.last_applied;
-  previous_pose_ = have_previous_ ? present_pose_ : z0_.head<3>();
+  // The last step's pose, unless a sample was missed since (then none: a speed over two samples
+  // is not one over one).
+  previous_pose_ = have_previous_ && !pose_gap_ ? present_pose_ : z0_.head<3>();
   present_pose_ = z0_.head<3>();
+  pose_gap_ = false;
   // The 2 pi k that wraps the present orientation error into (-pi, pi]: the predicted errors
   // are measured from the same branch, so that the cost has no jump inside the optimiser.
   const double present_error = reference_[0].z() - z0_[2];
@@ -630,7 +637,10 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   if (!reference_ok || !estimate_ok || !input.last_applied.allFinite() ||
       !std::isfinite(input.t_s)) {
     // No optimisation on garbage: the last plan's next sample is applied open loop, for as many
-    // samples as the plan reaches; then zero torque.
+    // samples as the plan reaches; then zero torque. The speed limits see the present estimate.
+    if (estimator_.state().allFinite()) z0_ = estimator_.state();
+    if (input.last_applied.allFinite()) last_applied_ = input.last_applied;
+    pose_gap_ = true;
     hold_last_plan(output);
     output.estimated_pose = estimator_.pose();
     output.status = Status::InvalidInput;

@@ -86,6 +86,22 @@ TEST(HonestFailure, ATrackThatLosesTheRobotExitsWith3AndItsOutputsStopThere) {
   EXPECT_EQ(m["samples"].get<int>(), static_cast<int>(t.rows.size()));
   // Far short of the lemniscate's 50 s (101 samples).
   EXPECT_LT(t.rows.size(), 101u);
+  // Lost before the transient (10 s): no figure after it, not a perfect one.
+  ASSERT_LT(m["tracking_lost_at_s"].get<double>(), 10.0);
+  for (const char* axis : {"x", "y", "theta"}) {
+    EXPECT_TRUE(m["rms_after_transient"][axis].is_null()) << axis;
+    EXPECT_TRUE(m["max_abs_error_after_transient"][axis].is_null()) << axis;
+  }
+  EXPECT_TRUE(m["max_position_error_between_samples"].is_null());
+  // run.json records the loss, and the report redrawn from the folder warns at the top.
+  const json record = read_json(out / "run.json");
+  EXPECT_EQ(record["lost"]["t_s"], m["tracking_lost_at_s"]);
+  EXPECT_EQ(record["lost"]["reason"], "position_error");
+  const auto plotted = run_cli("plot '" + out.string() + "'", dir);
+  ASSERT_EQ(plotted.exit_code, 0) << plotted.err;  // make test installs gnuplot
+  const std::string html = anpc_test::read_text(out / "report.html");
+  EXPECT_NE(html.find("class=\"warning\" id=\"lost-"), std::string::npos);
+  EXPECT_NE(html.find("<strong>lost at"), std::string::npos);
 
   // The run stops at the first sample whose position error passes the bound.
   EXPECT_GT(position_error(t.rows.back()), 1.0);

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <regex>
+#include <cctype>
 #include <set>
 #include <sstream>
 
@@ -244,17 +244,44 @@ struct SvgLabel {
   std::string text;    ///< a power of ten's tspans joined: "-2x10" and "5" give "-2x105"
 };
 
+// Scanned by hand: std::regex trips GCC 12's -Wmaybe-uninitialized in its own headers.
 std::vector<SvgLabel> svg_numbers(const std::string& svg) {
-  const std::regex label(
-      R"re(<g transform="translate\(([-0-9.]+),([-0-9.]+)\)"[^>]*text-anchor="(\w+)">\s*<text>([\s\S]*?)</text>)re");
-  const std::regex tag("<[^>]*>");
-  const std::regex number("-?[0-9.]+(x10-?[0-9]+)?");
+  const std::string opening = "<g transform=\"translate(";
   std::vector<SvgLabel> labels;
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), label); it != std::sregex_iterator();
-       ++it) {
-    const std::string text = std::regex_replace((*it)[4].str(), tag, "");
-    if (!std::regex_match(text, number)) continue;
-    labels.push_back({std::stod((*it)[1]), std::stod((*it)[2]), (*it)[3], text});
+  for (std::size_t at = svg.find(opening); at != std::string::npos;
+       at = svg.find(opening, at + 1)) {
+    const std::size_t numbers = at + opening.size();
+    const std::size_t close = svg.find(')', numbers);
+    const std::size_t tag_end = svg.find('>', numbers);
+    if (close == std::string::npos || tag_end == std::string::npos) break;
+    const std::string tag = svg.substr(at, tag_end - at);
+    const std::size_t anchor_at = tag.find("text-anchor=\"");
+    const std::size_t text_at = svg.find("<text>", tag_end);
+    const std::size_t text_end = svg.find("</text>", tag_end);
+    if (anchor_at == std::string::npos || text_at == std::string::npos ||
+        text_end == std::string::npos || text_at > text_end ||
+        svg.find(opening, tag_end) < text_at) {
+      continue;
+    }
+    const std::size_t anchor_from = anchor_at + 13;
+    const std::string anchor = tag.substr(anchor_from, tag.find('"', anchor_from) - anchor_from);
+    // The label's text without its tspan tags.
+    std::string text;
+    bool in_tag = false;
+    for (std::size_t k = text_at + 6; k < text_end; ++k) {
+      const char c = svg[k];
+      if (c == '<') in_tag = true;
+      if (!in_tag && c != '\n' && c != '\t' && c != ' ') text += c;
+      if (c == '>') in_tag = false;
+    }
+    const bool is_number = !text.empty() &&
+                           text.find_first_not_of("-0123456789.x") == std::string::npos &&
+                           std::isdigit(static_cast<unsigned char>(text.back())) != 0;
+    if (!is_number) continue;
+    const std::string pair = svg.substr(numbers, close - numbers);
+    const std::size_t comma = pair.find(',');
+    labels.push_back(
+        {std::stod(pair.substr(0, comma)), std::stod(pair.substr(comma + 1)), anchor, text});
   }
   return labels;
 }

@@ -24,7 +24,7 @@ Eigen::Vector2d end_velocity(const plant::Parameters& p, const Eigen::Vector2d& 
 
 TEST(MotionLimits, TorquesWithinTheLimitsPassUnchanged) {
   const plant::Parameters p;
-  const MotionLimits limits;  // 0.5 m/s forward, none backwards, 3 rad/s
+  const MotionLimits limits;  // 0.5 m/s forward, none backwards, 2 pi rad/s
   const Torques tau(0.001, 0.002);
   const Eigen::Vector2d v(0.2, 0.1);
   ASSERT_LT(end_velocity(p, v, tau).x(), limits.max_speed_mps);
@@ -57,21 +57,42 @@ TEST(MotionLimits, TheEndVelocityStopsAtEachLimitAndTheOtherAccelerationIsKept) 
   EXPECT_NEAR(got_back.y(), 0.5, 1e-12);
 }
 
-TEST(MotionLimits, BeyondTheLimitAlreadyTheRobotIsNeverPushedFurther) {
+TEST(MotionLimits, BeyondTheLimitAlreadyTheRobotIsBroughtBackToIt) {
   const plant::Parameters p;
   MotionLimits limits;
   limits.max_speed_mps = 0.3;
   limits.max_reverse_speed_mps = 0.0;
-  // Pushed to 0.4 m/s (a disturbance): accelerating further is cut to holding 0.4, braking is
-  // allowed as asked.
+  // Pushed to 0.4 m/s (a disturbance): accelerating is turned into braking back to 0.3, and a
+  // harder brake than that is left as asked.
   const Eigen::Vector2d v(0.4, 0.0);
-  EXPECT_NEAR(end_velocity(p, v, limit_motion(limits, p, kTs, v, {0.1, 0.1}, {})).x(), 0.4, 1e-12);
-  const Torques brake(-0.001, -0.001);
+  EXPECT_NEAR(end_velocity(p, v, limit_motion(limits, p, kTs, v, {0.1, 0.1}, {})).x(), 0.3, 1e-12);
+  const Torques brake(-0.005, -0.005);
+  ASSERT_LT(end_velocity(p, v, brake).x(), 0.3);
   EXPECT_EQ(limit_motion(limits, p, kTs, v, brake, {}), brake);
-  // Rolling backwards at -0.05 with reverse forbidden: no more reverse, forward is fine.
+  // Rolling backwards at -0.05 with reverse forbidden: back to a stop at least.
   const Eigen::Vector2d rolling(-0.05, 0.0);
   EXPECT_NEAR(end_velocity(p, rolling, limit_motion(limits, p, kTs, rolling, {-0.1, -0.1}, {})).x(),
-              -0.05, 1e-12);
+              0.0, 1e-12);
+}
+
+TEST(MotionLimits, UnequalWheelLimitsScaleTheTorquesAndKeepTheSpeedBetweenNowAndTheLimit) {
+  // A clip of one wheel alone would turn the torque sum around: (0.01, 0.1) limited to 0.5 m/s
+  // from 0.45 m/s needs a smaller sum with the same difference, i.e. a right torque far below
+  // -0.01; clipped, the sum would be positive again and the robot would end at 1.29 m/s.
+  const plant::Parameters p;
+  const MotionLimits limits;  // 0.5 m/s
+  plant::TorqueLimits wheels;
+  wheels.max_abs_right_Nm = 0.01;
+  wheels.max_abs_left_Nm = 0.1;
+  const Eigen::Vector2d v(0.45, 0.0);
+  const Torques out = limit_motion(limits, p, kTs, v, {0.01, 0.1}, wheels);
+  EXPECT_LE(std::abs(out.x()), 0.01 + 1e-15);
+  EXPECT_LE(std::abs(out.y()), 0.1 + 1e-15);
+  const Eigen::Vector2d end = end_velocity(p, v, out);
+  EXPECT_LE(end.x(), 0.5 + 1e-12);
+  EXPECT_GE(end.x(), 0.45 - 1e-12);
+  EXPECT_GE(end.y(), 0.0);  // still turning the way it was asked to
+  EXPECT_LE(end.y(), limits.max_angular_speed_radps);
 }
 
 TEST(MotionLimits, RandomTorquesAndVelocitiesKeepEveryLimitOrTheWheelLimitsWin) {
@@ -93,16 +114,25 @@ TEST(MotionLimits, RandomTorquesAndVelocitiesKeepEveryLimitOrTheWheelLimitsWin) 
     ASSERT_TRUE(out.allFinite());
     ASSERT_LE(std::abs(out.x()), wheels.max_abs_right_Nm + 1e-15);
     ASSERT_LE(std::abs(out.y()), wheels.max_abs_left_Nm + 1e-15);
-    if (with_wheels) continue;  // the wheel limits may leave a speed the robot cannot avoid
     const Eigen::Vector2d end = end_velocity(p, v, out);
-    ASSERT_LE(end.x(), std::max(limits.max_speed_mps, v.x()) + 1e-12) << trial;
-    ASSERT_GE(end.x(), std::min(-limits.max_reverse_speed_mps, v.x()) - 1e-12) << trial;
-    ASSERT_LE(std::abs(end.y()), std::max(limits.max_angular_speed_radps, std::abs(v.y())) + 1e-12)
-        << trial;
+    // Within the limits; with wheel limits, at least no further out than the robot is now (they
+    // may not leave the torque to come back).
+    const double high = with_wheels ? std::max(limits.max_speed_mps, v.x()) : limits.max_speed_mps;
+    const double low = with_wheels ? std::min(-limits.max_reverse_speed_mps, v.x())
+                                   : -limits.max_reverse_speed_mps;
+    const double turn = with_wheels ? std::max(limits.max_angular_speed_radps, std::abs(v.y()))
+                                    : limits.max_angular_speed_radps;
+    ASSERT_LE(end.x(), high + 1e-12) << trial;
+    ASSERT_GE(end.x(), low - 1e-12) << trial;
+    ASSERT_LE(std::abs(end.y()), turn + 1e-12) << trial;
+    if (with_wheels) continue;
     // Only what breaks a limit changes: a velocity inside stays what the torques asked for.
     const Eigen::Vector2d asked = end_velocity(p, v, tau);
     if (asked.x() <= limits.max_speed_mps && asked.x() >= -limits.max_reverse_speed_mps) {
       ASSERT_NEAR(end.x(), asked.x(), 1e-12) << trial;
+    }
+    if (std::abs(asked.y()) <= limits.max_angular_speed_radps) {
+      ASSERT_NEAR(end.y(), asked.y(), 1e-12) << trial;
     }
   }
 }

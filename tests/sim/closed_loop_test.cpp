@@ -10,11 +10,13 @@
 #include <memory>
 #include <vector>
 
+#include "../control/predictive_support.hpp"
 #include "anpc/control/baselines/kanayama.hpp"
 #include "anpc/control/baselines/linear_mpc.hpp"
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/control/predictive_controller.hpp"
+#include "anpc/ident/identifier.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "anpc/trajectory/trajectory.hpp"
@@ -138,30 +140,47 @@ struct Case {
   std::function<std::unique_ptr<control::Controller>(const control::MotionLimits&, double)> make;
 };
 
-TEST(ClosedLoop, EveryControllerKeepsToTheSpeedLimits) {
+// On the exact model every sample keeps to the limits to rounding, or, through the identifier,
+// to its velocity estimate's error (under the 1 mm/s of a reversal's dead band). With the paper's
+// disturbance (0.01 sin(2t) on both accelerations, unknown to the controllers) to what it adds
+// before the estimate catches it: 0.005 m/s a sample, 0.01 m/s allowed.
+void check_speed_limits(bool disturbed);
+
+TEST(ClosedLoop, EveryControllerKeepsToTheSpeedLimits) { check_speed_limits(false); }
+TEST(ClosedLoop, EveryControllerKeepsToTheSpeedLimitsUnderTheDisturbance) {
+  check_speed_limits(true);
+}
+
+void check_speed_limits(bool disturbed) {
   sim::Scenario scenario = sim::paper_lemniscate();
-  scenario.robot.disturbance = plant::Disturbance{};
+  if (!disturbed) scenario.robot.disturbance = plant::Disturbance{};
+  const double exact_slack = disturbed ? 0.01 : 1e-9;
   scenario.initial_pose = Pose(0.75 - 0.5 * std::cos(1.212), -0.5 * std::sin(1.212), 1.212 + 0.785);
   scenario.duration_s = 25.0;
   const auto reference = sim::make_trajectory(scenario.trajectory);
   const double ts = scenario.sample_time_s;
   const plant::Parameters robot = scenario.robot.parameters;
   control::NominalPredictor predictor({robot, ts, 2});
+  static const ident::IdentifierModel model = anpc_test::trained_identifier();
+  ident::PostureIdentifier identifier(model);
   control::ModelInverseFeedforward ff(robot, ts);
+  // The recipe's weights without its speed weight (the limits alone are under test).
+  const auto predictive = [&](const control::MotionLimits& m, control::Predictor& through) {
+    control::PredictiveSettings s;
+    s.horizon = 5;
+    s.tail_steps = 2;
+    s.q = 100;
+    s.r = 0.1;
+    s.r_rate = 1;
+    s.sample_time_s = ts;
+    s.motion = m;
+    s.estimator.nominal = robot;
+    return std::make_unique<control::PredictiveController>(s, through, ff);
+  };
   const std::vector<Case> cases{
-      {"anpc",
-       [&](const control::MotionLimits& m, double) {
-         control::PredictiveSettings s;
-         s.horizon = 5;
-         s.tail_steps = 2;
-         s.q = 100;
-         s.r = 0.1;
-         s.r_rate = 1;
-         s.sample_time_s = ts;
-         s.motion = m;
-         s.estimator.nominal = robot;
-         return std::make_unique<control::PredictiveController>(s, predictor, ff);
-       }},
+      {"anpc", [&](const control::MotionLimits& m, double) { return predictive(m, predictor); }},
+      {"anpc, neural identifier",
+       [&](const control::MotionLimits& m, double) { return predictive(m, identifier); }},
       {"kanayama",
        [&](const control::MotionLimits& m, double) {
          control::KanayamaSettings s;
@@ -191,6 +210,8 @@ TEST(ClosedLoop, EveryControllerKeepsToTheSpeedLimits) {
   limits.max_angular_speed_radps = 0.6;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
+    const bool learned = std::string(c.name).find("neural") != std::string::npos;
+    const double slack = exact_slack + (learned ? 1e-3 : 0.0);
     // Unlimited, the start breaks the limits (so that the test has something to hold)...
     auto free = c.make(control::MotionLimits::none(), ts);
     const sim::RunResult unlimited =
@@ -208,9 +229,9 @@ TEST(ClosedLoop, EveryControllerKeepsToTheSpeedLimits) {
         sim::run_closed_loop(sim::closed_loop_settings(scenario, *reference), *reference, *limited);
     ASSERT_FALSE(r.metrics.lost.has_value()) << sim::describe(*r.metrics.lost);
     for (const auto& rec : r.samples) {
-      ASSERT_LE(rec.state.v_mps, limits.max_speed_mps + 1e-9) << "t " << rec.t_s;
-      ASSERT_GE(rec.state.v_mps, -limits.max_reverse_speed_mps - 1e-9) << "t " << rec.t_s;
-      ASSERT_LE(std::abs(rec.state.omega_radps), limits.max_angular_speed_radps + 1e-9)
+      ASSERT_LE(rec.state.v_mps, limits.max_speed_mps + slack) << "t " << rec.t_s;
+      ASSERT_GE(rec.state.v_mps, -limits.max_reverse_speed_mps - slack) << "t " << rec.t_s;
+      ASSERT_LE(std::abs(rec.state.omega_radps), limits.max_angular_speed_radps + slack)
           << "t " << rec.t_s;
     }
     EXPECT_GT(r.metrics.motion_limited_samples, 0);

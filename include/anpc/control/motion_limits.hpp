@@ -9,7 +9,7 @@
 //   v(t + Ts) = v(t) + Ts (tau_R + tau_L) / (M r),
 //   omega(t + Ts) = omega(t) + Ts L (tau_L - tau_R) / (2 r I)
 // (eqs. 8-9 without the disturbance), stays within the limits, or, when the robot is already
-// beyond it, moves towards it.
+// beyond one, comes back to it (as far as the wheel torque limits let it).
 
 #include <limits>
 #include <numbers>
@@ -47,8 +47,9 @@ struct MotionLimits {
 
 /// The torques closest to `tau` (in the robot's linear and angular acceleration, each clamped on
 /// its own) whose end-of-sample velocity on the `nominal` model, from `velocity` = (v, omega) at
-/// t, stays within `limits`; then within the wheel torque limits, which win. Returns `tau`
-/// unchanged when it already keeps to them. Allocation-free.
+/// t, is within `limits`; then scaled as a whole into the wheel torque limits, which win (the
+/// velocity then ends between the present one and the limit). Returns `tau` unchanged when it
+/// already keeps to them. Allocation-free.
 [[nodiscard]] Torques limit_motion(const MotionLimits& limits, const plant::Parameters& nominal,
                                    double ts_s, const Eigen::Vector2d& velocity, const Torques& tau,
                                    const plant::TorqueLimits& torque_limits);

@@ -4,19 +4,19 @@
 //
 //   J1 = 1/2 sum_{n=1..N} [ q (ex^2 + ey^2) + q_theta etheta^2 ](t+n)
 //      + 1/2 r sum_{n=0..N-1} |tau'(t+n)|^2 + 1/2 r_rate sum_{n=0..N-1} |tau(t+n) - tau(t+n-1)|^2
-//      + 1/2 sum_{n=0..N-1} [ q_v (v_r - v)^2 + q_omega (omega_r - omega)^2 ](t+n)
-//      + 1/2 w_limit sum_{n=0..N-1} [ d(v, [-v_rev, v_max])^2 + d(omega, +/-omega_max)^2 ](t+n)
+//      + 1/2 sum_{n=0..N+T-1} [ q_v (v_r - v)^2 + q_omega (omega_r - omega)^2 ](t+n)
+//      + 1/2 w_limit sum_{n=0..N+T-1} [ d(v, [-v_rev, v_max])^2 + d(omega, +/-omega_max)^2 ](t+n)
 //
 // (eq. 52; the rate, speed and limit terms are not in the paper; the limits are also kept by
 // limit_motion() on the applied torque),
-// predicted through any control::Predictor. The speeds are those of each predicted sample, from
-// its two poses: v = ((x(n+1) - x(n)) cos(theta_m) + (y(n+1) - y(n)) sin(theta_m)) / Ts with
-// theta_m the mean heading, omega = (theta(n+1) - theta(n)) / Ts; the reference's the same way;
-// d(., [a, b]) is the distance outside the interval (MotionLimits). Three optimisers: the paper's
-// gradient descent with the one-step Jacobians of eqs. 69-74, gradient descent with the exact
-// horizon gradient and a backtracking step, and Gauss-Newton / Levenberg-Marquardt on the exact
-// Jacobian of the residuals. Torque limits are box constraints handled inside the optimiser by
-// projection.
+// predicted through any control::Predictor (T = tail_steps). The speeds are those of each predicted
+// sample, from its two poses: v = ((x(n+1) - x(n)) cos(theta_m) + (y(n+1) - y(n)) sin(theta_m)) /
+// Ts with theta_m the mean heading, omega = (theta(n+1) - theta(n)) / Ts; the reference's the same
+// way; d(., [a, b]) is the distance outside the interval (MotionLimits). Three optimisers: the
+// paper's gradient descent with the one-step Jacobians of eqs. 69-74, gradient descent with the
+// exact horizon gradient and a backtracking step, and Gauss-Newton / Levenberg-Marquardt on the
+// exact Jacobian of the residuals. Torque limits are box constraints handled inside the optimiser
+// by projection.
 
 #include <Eigen/Core>
 #include <array>
@@ -50,7 +50,9 @@ struct PredictiveSettings {
   double q_theta = 1.0;  ///< weight on etheta^2 [1/rad^2]
   double r = 1e-3;       ///< weight on |tau'|^2 [1/(N m)^2]
   double r_rate = 0.0;   ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
-  double q_v = 0.0;      ///< weight on the speed error (v_r - v)^2 of each sample [s^2/m^2]
+  /// Weight on the speed error (v_r - v)^2 of each predicted sample [s^2/m^2]. The speed and limit
+  /// terms are the exact-gradient optimisers'; Optimizer::Paper (eqs. 55-58) leaves them out.
+  double q_v = 0.0;
   double q_omega = 0.0;  ///< weight on (omega_r - omega)^2 of each sample [s^2/rad^2]
   /// Speed limits, hard on the applied torques by limit_motion() on the catalogue robot
   /// (estimator.nominal); MotionLimits::none() for the paper's controller as it was.
@@ -179,6 +181,7 @@ class PredictiveController final : public Controller {
   std::vector<Pose> reference_;             // N + 1
   Torques last_applied_ = Torques::Zero();
   Pose present_pose_ = Pose::Zero(), previous_pose_ = Pose::Zero();  // estimated, at k and k - 1
+  bool pose_gap_ = false;      // a sample was unusable since present_pose_
   double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
   Eigen::VectorXd u_, u_trial_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;

@@ -66,7 +66,7 @@ Status Kanayama::control(const Pose& pose, const Eigen::Vector2d& velocity,
       limit_motion(settings_.motion, settings_.nominal, ts, velocity, t.tau, settings_.limits);
   output.motion_limited = output.tau != t.tau;
   output.tau_ref = t.tau_ref;
-  output.tau_feedback = t.tau - t.tau_ref;
+  output.tau_feedback = output.tau - output.tau_ref;
   if (!output.tau.allFinite()) {  // only a degenerate setting could get here; fail safe
     output = ControlOutput{};
     output.status = Status::NonFinite;
