@@ -64,7 +64,8 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
                  "only)")
       ->check(CLI::Range(0.0, kInf));
   app.add_option("--max-angular-speed", max_angular_speed,
-                 "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 pi, a turn a second)")
+                 "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 "
+                 "pi, a turn a second)")
       ->check(CLI::Range(1e-9, kInf));
   app.add_option("--apply", apply, "first (receding horizon) or last (literal eq. 75)")
       ->check(CLI::IsMember({"first", "last"}));

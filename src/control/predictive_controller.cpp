@@ -28,6 +28,26 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("predictive controller: " + what);
 }
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Speed (v, omega) over one sample from its two poses (see the header) and its derivatives with
+/// respect to the later pose (columns 0-2) and the earlier one (3-5).
+struct SampleSpeed {
+  Eigen::Vector2d value;
+  Eigen::Matrix<double, 2, 6> d_pose;
+};
+SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts) {
+  const double dx = to.x() - from.x();
+  const double dy = to.y() - from.y();
+  const double mid = 0.5 * (from.z() + to.z());
+  const double c = std::cos(mid) / ts;
+  const double s = std::sin(mid) / ts;
+  const double d_mid = 0.5 * (-dx * s + dy * c);  // dv / dtheta of either pose
+  SampleSpeed out;
+  out.value = {dx * c + dy * s, (to.z() - from.z()) / ts};
+  out.d_pose << c, s, d_mid, -c, -s, d_mid,  //
+      0, 0, 1.0 / ts, 0, 0, -1.0 / ts;
+  return out;
+}
 }  // namespace
 
 void PredictiveSettings::validate() const {
@@ -70,7 +90,6 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   require(nz_ >= 3, "the predictor's state must start with the pose");
   nu_ = 2 * n;
   // A row per term that can be nonzero: the speed errors with a weight, the limits that are set.
-  constexpr double inf = std::numeric_limits<double>::infinity();
   const MotionLimits& m = settings_.motion;
   // The paper's optimiser follows eqs. 55-58, which have no speed terms: it keeps the paper's
   // cost (limit_motion still holds the limits on what it applies).
@@ -78,8 +97,8 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   const bool limit = settings_.motion_limit_weight > 0 && !paper;
   speed_row_[0] = settings_.q_v > 0 && !paper;
   speed_row_[1] = settings_.q_omega > 0 && !paper;
-  limit_row_[0] = limit && (m.max_speed_mps < inf || m.max_reverse_speed_mps < inf);
-  limit_row_[1] = limit && m.max_angular_speed_radps < inf;
+  limit_row_[0] = limit && (m.max_speed_mps < kInf || m.max_reverse_speed_mps < kInf);
+  limit_row_[1] = limit && m.max_angular_speed_radps < kInf;
   extra_rows_ = speed_row_[0] + speed_row_[1] + limit_row_[0] + limit_row_[1];
   rows_per_sample_ = 3 + extra_rows_;
   nr_ = rows_per_sample_ * p + 2 * nu_;  // pose errors (and speeds, limits), effort, rate
@@ -88,6 +107,7 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   sq_q_omega_ = std::sqrt(settings_.q_omega);
   sq_limit_ = std::sqrt(settings_.motion_limit_weight);
   extra_d_pose_.assign(static_cast<std::size_t>(p), Eigen::Matrix<double, 4, 6>::Zero());
+  reference_speed_.assign(static_cast<std::size_t>(p), Eigen::Vector2d::Zero());
   sq_q_theta_ = std::sqrt(settings_.q_theta);
   sq_r_ = std::sqrt(settings_.r);
   sq_r_rate_ = std::sqrt(settings_.r_rate);
@@ -162,6 +182,14 @@ void PredictiveController::set_up_horizon(const ControlInput& input) {
   for (int i = 0; i <= prediction_steps(); ++i) {
     reference_[static_cast<std::size_t>(i)] = input.reference[i];
   }
+  // The reference's speeds, which the speed rows of every prediction compare with.
+  if (speed_row_[0] || speed_row_[1]) {
+    for (int i = 0; i < prediction_steps(); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      reference_speed_[k] =
+          sample_speed(reference_[k], reference_[k + 1], settings_.sample_time_s).value;
+    }
+  }
   last_applied_ = input.last_applied;
   // The last step's pose, unless a sample was missed since (then none: a speed over two samples
   // is not one over one).
@@ -194,28 +222,6 @@ double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with
   return predict(u, with_jacobian ? Derivatives::Full : Derivatives::None);
 }
 
-namespace {
-/// Speed (v, omega) over one sample from its two poses (see the header) and its derivatives with
-/// respect to the later pose (columns 0-2) and the earlier one (3-5).
-struct SampleSpeed {
-  Eigen::Vector2d value;
-  Eigen::Matrix<double, 2, 6> d_pose;
-};
-SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts) {
-  const double dx = to.x() - from.x();
-  const double dy = to.y() - from.y();
-  const double mid = 0.5 * (from.z() + to.z());
-  const double c = std::cos(mid) / ts;
-  const double s = std::sin(mid) / ts;
-  const double d_mid = 0.5 * (-dx * s + dy * c);  // dv / dtheta of either pose
-  SampleSpeed out;
-  out.value = {dx * c + dy * s, (to.z() - from.z()) / ts};
-  out.d_pose << c, s, d_mid, -c, -s, d_mid,  //
-      0, 0, 1.0 / ts, 0, 0, -1.0 / ts;
-  return out;
-}
-}  // namespace
-
 void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
   if (extra_rows_ == 0) return;
   const double ts = settings_.sample_time_s;
@@ -225,7 +231,7 @@ void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
   int row = rows_per_sample_ * i + 3;
   int e = 0;
   if (speed_row_[0] || speed_row_[1]) {
-    const Eigen::Vector2d reference = sample_speed(reference_[k], reference_[k + 1], ts).value;
+    const Eigen::Vector2d& reference = reference_speed_[k];
     const Eigen::Vector2d weight(sq_q_v_, sq_q_omega_);
     for (int j = 0; j < 2; ++j) {
       if (!speed_row_[j]) continue;
@@ -589,17 +595,11 @@ void PredictiveController::hold_last_plan(ControlOutput& output) noexcept {
 Eigen::Vector2d PredictiveController::present_velocity() const {
   // The mean velocity over the sample that ended, moved to its end by half the acceleration the
   // applied torques give on the catalogue robot (the torques are held, eqs. 8-9).
+  // Without it in the predictor's state, from the last two estimated poses (the same pose twice,
+  // so zero, on the first step and after a missed sample).
   Eigen::Vector2d mean;
   if (!predictor_.mean_velocity(z0_, last_applied_, mean, nullptr)) {
-    mean = {0.0, 0.0};
-    if (have_previous_) {
-      const Pose from = previous_pose_;
-      const Pose to = z0_.head<3>();
-      const double ts = settings_.sample_time_s;
-      const double mid = 0.5 * (from.z() + to.z());
-      mean = {((to.x() - from.x()) * std::cos(mid) + (to.y() - from.y()) * std::sin(mid)) / ts,
-              (to.z() - from.z()) / ts};
-    }
+    mean = sample_speed(previous_pose_, z0_.head<3>(), settings_.sample_time_s).value;
   }
   return mean +
          0.5 * settings_.sample_time_s *

@@ -228,7 +228,8 @@ TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {
     MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
     EXPECT_EQ(c.residuals().size(),
               (s.q_omega > 0 ? 7 : 5) * c.prediction_steps() + 2 * 2 * s.horizon);
-    for (int trial = 0; trial < 3; ++trial) check_horizon_derivatives(c, random_corrections(3, rng));
+    for (int trial = 0; trial < 3; ++trial)
+      check_horizon_derivatives(c, random_corrections(3, rng));
   }
 }
 

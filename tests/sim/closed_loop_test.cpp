@@ -137,7 +137,7 @@ TEST(ClosedLoop, ARunStopsWhereTheEstimateStopsBeingFinite) {
 // lemniscate, with limits the start would break by far.
 struct Case {
   const char* name;
-  std::function<std::unique_ptr<control::Controller>(const control::MotionLimits&, double)> make;
+  std::function<std::unique_ptr<control::Controller>(const control::MotionLimits&)> make;
 };
 
 // On the exact model every sample keeps to the limits to rounding, or, through the identifier,
@@ -177,12 +177,18 @@ void check_speed_limits(bool disturbed) {
     s.estimator.nominal = robot;
     return std::make_unique<control::PredictiveController>(s, through, ff);
   };
+  const auto linear_mpc = [&](control::LinearMpcSettings s, const control::MotionLimits& m) {
+    s.sample_time_s = ts;
+    s.nominal = robot;
+    s.motion = m;
+    return std::make_unique<control::LinearMpc>(s);
+  };
   const std::vector<Case> cases{
-      {"anpc", [&](const control::MotionLimits& m, double) { return predictive(m, predictor); }},
+      {"anpc", [&](const control::MotionLimits& m) { return predictive(m, predictor); }},
       {"anpc, neural identifier",
-       [&](const control::MotionLimits& m, double) { return predictive(m, identifier); }},
+       [&](const control::MotionLimits& m) { return predictive(m, identifier); }},
       {"kanayama",
-       [&](const control::MotionLimits& m, double) {
+       [&](const control::MotionLimits& m) {
          control::KanayamaSettings s;
          s.sample_time_s = ts;
          s.nominal = robot;
@@ -190,19 +196,9 @@ void check_speed_limits(bool disturbed) {
          return std::make_unique<control::Kanayama>(s);
        }},
       {"linear-mpc",
-       [&](const control::MotionLimits& m, double) {
-         control::LinearMpcSettings s;
-         s.sample_time_s = ts;
-         s.nominal = robot;
-         s.motion = m;
-         return std::make_unique<control::LinearMpc>(s);
-       }},
-      {"linear-mpc kinematic", [&](const control::MotionLimits& m, double) {
-         control::LinearMpcSettings s = control::LinearMpcSettings::kinematic();
-         s.sample_time_s = ts;
-         s.nominal = robot;
-         s.motion = m;
-         return std::make_unique<control::LinearMpc>(s);
+       [&](const control::MotionLimits& m) { return linear_mpc(control::LinearMpcSettings{}, m); }},
+      {"linear-mpc kinematic", [&](const control::MotionLimits& m) {
+         return linear_mpc(control::LinearMpcSettings::kinematic(), m);
        }}};
   control::MotionLimits limits;
   limits.max_speed_mps = 0.35;
@@ -213,7 +209,7 @@ void check_speed_limits(bool disturbed) {
     const bool learned = std::string(c.name).find("neural") != std::string::npos;
     const double slack = exact_slack + (learned ? 1e-3 : 0.0);
     // Unlimited, the start breaks the limits (so that the test has something to hold)...
-    auto free = c.make(control::MotionLimits::none(), ts);
+    auto free = c.make(control::MotionLimits::none());
     const sim::RunResult unlimited =
         sim::run_closed_loop(sim::closed_loop_settings(scenario, *reference), *reference, *free);
     double worst = 0.0;
@@ -224,7 +220,7 @@ void check_speed_limits(bool disturbed) {
     }
     EXPECT_GT(worst, 1.05);
     // ... and with the limits, every sample keeps to them on the plant.
-    auto limited = c.make(limits, ts);
+    auto limited = c.make(limits);
     const sim::RunResult r =
         sim::run_closed_loop(sim::closed_loop_settings(scenario, *reference), *reference, *limited);
     ASSERT_FALSE(r.metrics.lost.has_value()) << sim::describe(*r.metrics.lost);

@@ -189,6 +189,7 @@ class PredictiveController final : public Controller {
   /// The speed and limit rows of each sample as functions of its two poses: their derivatives
   /// with respect to the later pose (first 3 columns) and the earlier one (last 3).
   std::vector<Eigen::Matrix<double, 4, 6>> extra_d_pose_;
+  std::vector<Eigen::Vector2d> reference_speed_;  // (v_r, omega_r) of each predicted sample
   /// Fills the speed and limit residuals of sample i (poses i and i + 1) and their pose
   /// derivatives.
   void speed_rows(int i, const Pose& from, const Pose& to);
