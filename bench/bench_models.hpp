@@ -1,14 +1,14 @@
 #pragma once
 // What the benchmarks share: the identifier `anpc track` trains without --model (1000 samples,
 // the default training, so the default 7-6-3 increment topology with D), trained once per
-// process, and the controller settings of `anpc track` (apps/cli/controller_spec.cpp
-// default_controller_spec, restated here because the benchmarks link the library only).
+// process, and the controller settings of `anpc track` (recipe::tuned_controller).
 
 #include "anpc/control/neural_feedforward.hpp"
 #include "anpc/control/predictive_controller.hpp"
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/training.hpp"
+#include "anpc/recipe/controller_spec.hpp"
 #include "anpc/sim/scenario.hpp"
 
 namespace anpc::bench {
@@ -32,22 +32,13 @@ inline const control::FeedforwardModel& trained_feedforward() {
   return model;
 }
 
-/// default_controller_spec() with the paper lemniscate's sampling time and limits.
+/// recipe::tuned_controller() with the paper lemniscate's sampling time and limits.
 inline control::PredictiveSettings track_settings(int horizon, control::Optimizer optimizer) {
-  const sim::Scenario scenario = sim::paper_lemniscate();
-  control::PredictiveSettings s;
-  s.horizon = horizon;
-  s.tail_steps = 2;
-  s.q = 100.0;
-  s.q_theta = 1.0;
-  s.r = 0.1;
-  s.r_rate = 1.0;
-  s.q_v = 100.0;  // and the default speed limits (control::MotionLimits)
-  s.optimizer = optimizer;
-  s.max_iterations = 20;
-  s.sample_time_s = scenario.sample_time_s;
-  s.limits = scenario.robot.limits;
-  return s;
+  recipe::ControllerSpec spec = recipe::tuned_controller();
+  spec.anpc.horizon = horizon;
+  spec.anpc.optimizer = optimizer;
+  spec.apply_scenario(sim::paper_lemniscate());
+  return spec.anpc;
 }
 
 }  // namespace anpc::bench

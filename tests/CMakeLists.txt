@@ -22,7 +22,8 @@ foreach(src ${ANPC_TEST_SOURCES})
     target_compile_options(test_${name} PRIVATE -Wno-mismatched-new-delete)
   endif()
   target_compile_definitions(test_${name} PRIVATE ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                  ANPC_CLI="$<TARGET_FILE:anpc_cli>")
+                                                  ANPC_CLI="$<TARGET_FILE:anpc_cli>"
+                                                  ANPC_EXAMPLES_DIR="${PROJECT_BINARY_DIR}/examples")
   # One ctest entry per executable, not per test case: the suites that train a network in
   # SetUpTestSuite (the feedforward, the identifier, track) then train it once, not once per
   # case. Per case, that training was most of the suite's time (about 11 s a case in Release,

@@ -8,39 +8,6 @@
 
 namespace anpc::cli {
 
-namespace {
-ident::IdentificationData identification_set(const sim::Scenario& scenario, bool validation) {
-  ident::DataSettings data;
-  data.samples = 1000;
-  data.sample_time_s = scenario.sample_time_s;
-  data.seed = scenario.seed;
-  data.robot = scenario.robot;
-  data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
-  data.robot.events.clear();
-  data.sensor = scenario.sensor;
-  if (validation) data.seed = ident::validation_seed(scenario.seed);
-  // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
-  return ident::condition_for_learning(ident::generate_data(data), data.sensor,
-                                       sim::estimator_settings(scenario));
-}
-}  // namespace
-
-IdentificationSets identification_sets(const sim::Scenario& scenario) {
-  return {identification_set(scenario, false), identification_set(scenario, true)};
-}
-
-ident::IdentificationData validation_set(const sim::Scenario& scenario) {
-  return identification_set(scenario, true);
-}
-
-ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
-                                        const IdentificationSets& sets,
-                                        const ident::ProgressCallback& progress) {
-  ident::TrainingSettings settings;
-  settings.seed = scenario.seed;
-  return ident::train(sets.training, sets.validation, settings, progress).model;
-}
-
 std::string identifier_key(const sim::Scenario& scenario) {
   const nlohmann::json j = io::to_json(scenario);
   nlohmann::json key;
@@ -48,14 +15,6 @@ std::string identifier_key(const sim::Scenario& scenario) {
     if (j.contains(k)) key[k] = j[k];
   }
   return key.dump();
-}
-
-control::FeedforwardModel train_feedforward_model(
-    const sim::Scenario& scenario, const ident::IdentifierModel& identifier,
-    const control::FeedforwardProgressCallback& progress) {
-  control::FeedforwardTrainingSettings settings;
-  settings.seed = scenario.seed;
-  return control::train_feedforward(ident::PostureIdentifier(identifier), settings, progress).model;
 }
 
 namespace {
@@ -94,7 +53,7 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
       ControllerSpec spec = work[i].second->spec;
       spec.apply_scenario(work[i].second->scenario);
       trained[i] =
-          train_models(work[i].second->scenario, spec, cached_models(cache, work[i].first));
+          recipe::train_models(work[i].second->scenario, spec, cached_models(cache, work[i].first));
       const std::lock_guard lock(mutex);
       if (progress) progress("training networks", ++done, total);
     });

@@ -8,10 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "anpc/control/neural_feedforward.hpp"
-#include "anpc/ident/data.hpp"
-#include "anpc/ident/model.hpp"
-#include "anpc/ident/training.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "cli/controller_spec.hpp"
 #include "cli/track.hpp"
@@ -25,25 +21,6 @@ struct Job {
 
 /// Progress of a stage: `done` of `total` items. Called from one thread at a time.
 using BatchProgress = std::function<void(const std::string& stage, int done, int total)>;
-
-/// The data default_identifier trains on (the scenario's robot without its disturbance and
-/// events, 1000 samples, training and validation seeds from the scenario's).
-struct IdentificationSets {
-  ident::IdentificationData training, validation;
-};
-[[nodiscard]] IdentificationSets identification_sets(const sim::Scenario& scenario);
-/// The validation set of identification_sets alone.
-[[nodiscard]] ident::IdentificationData validation_set(const sim::Scenario& scenario);
-
-/// default_identifier(scenario), trained on `sets`, reporting every epoch to `progress`.
-[[nodiscard]] ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
-                                                      const IdentificationSets& sets,
-                                                      const ident::ProgressCallback& progress);
-
-/// default_feedforward(scenario, identifier), reporting its validation checks to `progress`.
-[[nodiscard]] control::FeedforwardModel train_feedforward_model(
-    const sim::Scenario& scenario, const ident::IdentifierModel& identifier,
-    const control::FeedforwardProgressCallback& progress);
 
 /// Equal for scenarios whose default identifier and feedforward are the same (robot, sensor, Ts,
 /// seed).

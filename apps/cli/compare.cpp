@@ -10,6 +10,7 @@
 #include "cli/metrics_json.hpp"
 #include "cli/run_record.hpp"
 #include "cli/track.hpp"
+#include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/scenario_yaml.hpp"
 #include "plot/track_figures.hpp"
@@ -140,7 +141,7 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
       for (const Entry& e : controllers(o.scenarios[i])) {
         ControllerSpec spec = e.spec;
         spec.apply_scenario(s);
-        models = train_models(s, spec, std::move(models));
+        models = recipe::train_models(s, spec, std::move(models));
       }
       std::vector<std::string> labels;
       std::vector<sim::RunResult> scenario_runs;
@@ -204,6 +205,11 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
     nlohmann::json record = run_record("compare", args, resolved.front());
     record["runs"] = runs;
     write_json(out / "compare.json", record);
+    // Each scenario with the controller section the four runs vary the kind and predictor of.
+    for (std::size_t i = 0; i < resolved.size(); ++i) {
+      write_scenario(out / ("scenario-" + std::to_string(i + 1) + ".yaml"), resolved[i],
+                     io::controller_to_json(controller_spec_from(o.scenarios[i])));
+    }
     if (o.plots) plot::render_all(figures, out / "figures");
     std::cout << md << "\n";
     if (lost_runs.empty()) {

@@ -199,9 +199,10 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
     io::write_file_atomically(out / "identification.csv", csv);
     write_json(out / "metrics.json", metrics);
     write_json(out / "run.json", record);
+    write_scenario(out / "scenario.yaml", s);
     std::cout << "wrote " << (out / "model.json").string() << ", identification.csv, "
-              << "metrics.json and run.json (" << opt.form << " form, " << training.samples()
-              << " samples, " << result.seconds << " s)\n"
+              << "metrics.json, run.json and scenario.yaml (" << opt.form << " form, "
+              << training.samples() << " samples, " << result.seconds << " s)\n"
               << "parallel MSE over " << ident::kPaperWindow << " samples: training ("
               << m.train_mse_parallel.transpose() << "), validation ("
               << m.validation_mse_parallel.transpose() << "); jacobian error ("

@@ -15,6 +15,7 @@
 #include "cli/report_builder.hpp"
 #include "cli/run_record.hpp"
 #include "cli/sweep.hpp"
+#include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/scenario_yaml.hpp"
@@ -180,9 +181,9 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     //    robot and seed are the same.
     stages.begin("identification");
     IdentifierCache cache;
-    const IdentificationSets sets = identification_sets(lemniscate);
+    const recipe::IdentificationSets sets = recipe::identification_sets(lemniscate);
     const ident::IdentifierModel model =
-        train_identifier(lemniscate, sets, [&stages](const ident::TrainingProgress& p) {
+        recipe::train_identifier(lemniscate, sets, [&stages](const ident::TrainingProgress& p) {
           std::ostringstream detail;
           detail.precision(3);
           detail << (p.phase == ident::TrainingPhase::SeriesParallel ? "series-parallel"
@@ -209,7 +210,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     TrainedModels& shared = cache[identifier_key(lemniscate)];
     shared.identifier = model;
     if (needs_trained_feedforward(base_spec)) {
-      shared.feedforward = train_feedforward_model(
+      shared.feedforward = recipe::train_feedforward(
           lemniscate, model, [&stages](const control::FeedforwardTrainingProgress& p) {
             std::ostringstream detail;
             detail.precision(3);
@@ -287,6 +288,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       record["part_of"] = "reproduce";
       record["lost"] = loss_to_json(results[i].run.metrics.lost);
       write_json(dir / "run.json", record);
+      write_scenario(dir / "scenario.yaml", s, io::controller_to_json(results[i].spec));
     }
     {
       const std::filesystem::path dir = out / "sweep";

@@ -76,6 +76,7 @@ std::function<void(const std::vector<std::string>&)> add_simulate(CLI::App& app)
     record["excitation"] = schedule ? nlohmann::json{{"kind", "torque_file"}, {"file", o.torques}}
                                     : nlohmann::json{{"kind", "prbs"}, {"seed", s.seed}};
     write_json(out / "run.json", record);
+    write_scenario(out / "scenario.yaml", s);
     std::cout << "wrote " << (out / "simulation.csv").string() << " (" << steps + 1 << " samples, "
               << duration << " s) and " << (out / "run.json").string() << "\n";
   };

@@ -13,6 +13,7 @@
 #include "cli/progress.hpp"
 #include "cli/run_record.hpp"
 #include "cli/track_options.hpp"
+#include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/table.hpp"
@@ -260,17 +261,8 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
       ->check(CLI::Range(1, 50));
   cmd->add_option("--seeds", o.seeds, "seeds, comma-separated (default: the scenario's)")
       ->delimiter(',');
-  ControllerOptions& c = o.controller;
-  cmd->add_option("--predictor", c.predictor, "neural (the identifier) or nominal (true physics)")
-      ->check(CLI::IsMember({"neural", "nominal"}));
-  cmd->add_option("--optimizer", c.optimizer, "paper, gradient or gauss-newton")
-      ->check(CLI::IsMember({"paper", "gradient", "gauss-newton"}));
-  cmd->add_option("--feedforward", c.feedforward, "neural, model-inverse or none")
-      ->check(CLI::IsMember({"neural", "model-inverse", "none"}));
-  cmd->add_option("--q-theta", c.q_theta, "weight on the orientation error [1/rad^2]")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--max-iterations", c.max_iterations, "optimiser iterations per step at most")
-      ->check(CLI::Range(0, 10000));
+  // Every other controller flag of track; Q, R and N are the grid.
+  o.controller.add_to(*cmd, {"kind", "q", "r", "horizon"}, false);
   cmd->add_flag("--plots,!--no-plots", o.plots,
                 "draw the figures into OUT/figures (gnuplot; default on)");
 
@@ -301,6 +293,7 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
     record["runs"] = rows.size();
     record["threads"] = worker_count();
     write_json(out / "run.json", record);
+    write_scenario(out / "scenario.yaml", s, io::controller_to_json(spec));
     if (opt.plots) plot::render_all(sweep_figures(rows), out / "figures");
 
     std::printf("%-10s %-10s %3s %6s %12s %12s %12s %10s %10s %s\n", "Q", "R", "N", "seed", "MSE x",
@@ -319,7 +312,7 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
                     static_cast<unsigned long long>(row.seed));
       warn_about_run(m, what);
     }
-    std::cout << "wrote " << out.string() << "/{sweep.csv,run.json"
+    std::cout << "wrote " << out.string() << "/{sweep.csv,run.json,scenario.yaml"
               << (opt.plots ? ",figures/" : "") << "} (" << rows.size() << " runs on "
               << worker_count() << " threads; "
               << (lost == 0 ? std::string("every run tracked to its end")

@@ -16,10 +16,12 @@
 #include "cli/paper_figures.hpp"
 #include "cli/run_record.hpp"
 #include "cli/track_options.hpp"
+#include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
 #include "io/model_json.hpp"
+#include "io/scenario_yaml.hpp"
 #include "plot/track_figures.hpp"
 
 namespace anpc::cli {
@@ -38,58 +40,6 @@ std::string fixed_text(double v) {
   return s.str();
 }
 
-nlohmann::json spec_json(const ControllerSpec& spec) {
-  const control::MotionLimits& motion = spec.motion();
-  const auto limit = [](double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-  };
-  nlohmann::json j{{"kind", to_string(spec.kind)},
-                   {"estimator", estimation::to_string(spec.anpc.estimator.kind)},
-                   {"max_speed_mps", limit(motion.max_speed_mps)},
-                   {"max_reverse_speed_mps", limit(motion.max_reverse_speed_mps)},
-                   {"max_angular_speed_radps", limit(motion.max_angular_speed_radps)}};
-  if (spec.kind == ControllerKind::Anpc) {
-    const auto& a = spec.anpc;
-    j.update({{"predictor", to_string(spec.predictor)},
-              {"feedforward", to_string(spec.feedforward)},
-              {"adapt", spec.adaptation.enabled},
-              {"adapt_feedforward", spec.adapt_feedforward},
-              {"adapt_forgetting", spec.adaptation.forgetting},
-              {"adapt_initial_covariance", spec.adaptation.initial_covariance},
-              {"horizon", a.horizon},
-              {"tail_steps", a.tail_steps},
-              {"optimizer", control::to_string(a.optimizer)},
-              {"apply", a.apply == control::ApplyRule::First ? "first" : "last"},
-              {"q", a.q},
-              {"q_theta", a.q_theta},
-              {"r", a.r},
-              {"r_rate", a.r_rate},
-              {"q_v", a.q_v},
-              {"q_omega", a.q_omega},
-              {"motion_limit_weight", a.motion_limit_weight},
-              {"max_iterations", a.max_iterations},
-              {"tolerance", a.tolerance},
-              {"paper_learning_rate", a.paper_learning_rate},
-              {"time_budget_us", a.time_budget_us},
-              {"warm_start", a.warm_start},
-              {"reuse_hessian", a.reuse_hessian}});
-  } else if (spec.kind == ControllerKind::Kanayama) {
-    const auto& k = spec.kanayama;
-    j.update({{"k_x_per_s", k.k_x_per_s},
-              {"k_y_per_m2", k.k_y_per_m2},
-              {"k_theta_per_m", k.k_theta_per_m},
-              {"velocity_loop_gain", k.velocity_loop_gain}});
-  } else {
-    const auto& m = spec.linear_mpc;
-    j.update(
-        {{"model", m.model == control::MpcModel::Kinematic ? "kinematic" : "velocity-augmented"},
-         {"horizon", m.horizon},
-         {"pose_weight", {m.pose_weight.x(), m.pose_weight.y(), m.pose_weight.z()}},
-         {"velocity_weight", {m.velocity_weight.x(), m.velocity_weight.y()}},
-         {"input_weight", {m.input_weight.x(), m.input_weight.y()}}});
-  }
-  return j;
-}
 }  // namespace
 
 nlohmann::json to_json(const ident::PredictionCheck& c) {
@@ -110,79 +60,13 @@ void warn_poor_identifier(const ident::PredictionCheck& c) {
                ident::PredictionCheck::kUsable);
 }
 
-ident::IdentifierModel default_identifier(const sim::Scenario& scenario) {
-  return train_identifier(scenario, identification_sets(scenario), {});
-}
-
-control::FeedforwardModel default_feedforward(const sim::Scenario& scenario,
-                                              const ident::IdentifierModel& identifier) {
-  return train_feedforward_model(scenario, identifier, {});
-}
-
-bool needs_trained_identifier(const ControllerSpec& spec) {
-  return spec.kind == ControllerKind::Anpc &&
-         (spec.predictor == PredictorKind::Neural || spec.feedforward == FeedforwardKind::Neural);
-}
-
-bool needs_trained_feedforward(const ControllerSpec& spec) {
-  return spec.kind == ControllerKind::Anpc && spec.feedforward == FeedforwardKind::Neural;
-}
-
-TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& spec,
-                           TrainedModels given) {
-  if (needs_trained_feedforward(spec) && given.feedforward &&
-      std::abs(given.feedforward->sample_time_s - scenario.sample_time_s) > 1e-12) {
-    throw io::InputError("track: the feedforward model was trained at Ts = " +
-                         std::to_string(given.feedforward->sample_time_s) +
-                         " s, the scenario samples at " + std::to_string(scenario.sample_time_s) +
-                         " s");
-  }
-  // The neural predictor runs through the identifier; a feedforward still to train is trained
-  // through it.
-  const bool identifier_needed =
-      (spec.kind == ControllerKind::Anpc && spec.predictor == PredictorKind::Neural) ||
-      (needs_trained_feedforward(spec) && !given.feedforward);
-  if (identifier_needed && !given.identifier) given.identifier = default_identifier(scenario);
-  if (needs_trained_feedforward(spec) && !given.feedforward) {
-    given.feedforward = default_feedforward(scenario, *given.identifier);
-  }
-  return given;
-}
-
 TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
-                      const std::optional<ident::IdentifierModel>& identifier) {
-  return run_track(scenario, spec, TrainedModels{identifier, std::nullopt});
-}
-
-TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec_in,
                       const TrainedModels& given) {
-  ControllerSpec spec = spec_in;
-  spec.apply_scenario(scenario);
-  const TrainedModels models = train_models(scenario, spec, given);
   const auto reference = load_trajectory(scenario);
-  std::unique_ptr<control::Predictor> neural;
-  if (spec.kind == ControllerKind::Anpc && spec.predictor == PredictorKind::Neural) {
-    neural = std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
-  }
-  std::unique_ptr<control::Feedforward> neural_ff;
-  if (needs_trained_feedforward(spec)) {
-    control::NeuralFeedforwardSettings ff;
-    ff.adapt = spec.adapt_feedforward;
-    // The feedforward adapts through the predictor's torque Jacobian; build_controller keeps
-    // the predictor alive beside it.
-    neural_ff = std::make_unique<control::NeuralFeedforward>(*models.feedforward, neural.get(), ff);
-  }
-  ControllerBundle bundle = build_controller(spec, std::move(neural), std::move(neural_ff));
-  const sim::ClosedLoopSettings settings = sim::closed_loop_settings(scenario, *reference);
   TrackResult result;
-  if (needs_trained_identifier(spec) && models.identifier) {
-    result.identifier_check =
-        ident::check_predictions(*models.identifier, validation_set(scenario), spec.anpc.horizon);
-  }
-  result.run = sim::run_closed_loop(settings, *reference, *bundle.controller);
-  result.spec = spec;
-  result.controller_json = spec_json(spec);
-  result.models = models;
+  static_cast<recipe::Run&>(result) = recipe::run(scenario, *reference, spec, given);
+  result.controller_json = io::controller_to_json(result.spec);
+  result.controller_json["estimator"] = estimation::to_string(result.spec.anpc.estimator.kind);
   return result;
 }
 
@@ -193,7 +77,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
       "Track a reference in closed loop; writes OUT/trajectory.csv, OUT/metrics.json "
       "and OUT/run.json");
   options->scenario.add_to(*cmd, "out/track", true);
-  options->controller.add_to(*cmd, true);
+  options->controller.add_to(*cmd, {}, true);
   cmd->add_option("--transient", options->transient_s,
                   "metrics after the transient start here [s] (overrides the scenario)")
       ->check(CLI::NonNegativeNumber);
@@ -236,6 +120,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
       record["feedforward"] = source(o.controller.feedforward_model);
     }
     write_json(out / "run.json", record);
+    write_scenario(out / "scenario.yaml", s, io::controller_to_json(result.spec));
     if (o.plots) {
       plot::render_all(plot::track_figures(result.run.samples,
                                            s.name + ", " + std::string(to_string(spec.kind))),
@@ -283,7 +168,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
       std::printf(", speed limits held %d of %d samples", m.motion_limited_samples, m.samples);
     }
     std::printf("\n");
-    std::cout << "wrote " << out.string() << "/{trajectory.csv,metrics.json,run.json"
+    std::cout << "wrote " << out.string() << "/{trajectory.csv,metrics.json,run.json,scenario.yaml"
               << (result.models.identifier && needs_trained_identifier(result.spec)
                       ? ",identifier.json"
                       : "")

@@ -1,26 +1,26 @@
 #pragma once
-// The controller flags shared by `track`, `compare` and `sweep`.
+// The controller flags shared by `track`, `compare` and `sweep`: one per key of the scenario's
+// `controller:` section (recipe::controller_options), with the model files.
 
 #include <CLI/CLI.hpp>
-#include <optional>
+#include <initializer_list>
 #include <string>
 
 #include "cli/controller_spec.hpp"
+#include "io/option_table.hpp"
 
 namespace anpc::cli {
 
 struct ControllerOptions {
-  std::optional<std::string> controller, predictor, feedforward, optimizer, apply;
-  std::optional<int> horizon, tail_steps, max_iterations;
-  std::optional<double> q, q_theta, r, r_rate, q_v, q_omega, max_speed, max_reverse_speed,
-      max_angular_speed, time_budget_us, forgetting, initial_covariance;
-  std::optional<bool> adapt, adapt_feedforward;
+  io::OptionFlags<ControllerSpec> flags;
   std::string model;              ///< identifier model file (model.json of anpc identify)
   std::string feedforward_model;  ///< feedforward model file (feedforward.json of anpc track)
 
-  void add_to(CLI::App& app, bool with_controller_kind);
+  /// The flags of every controller key except those in `skip`, and the model files' when
+  /// `with_model_files`.
+  void add_to(CLI::App& app, std::initializer_list<const char*> skip, bool with_model_files);
   /// The scenario's controller section with these flags on top.
-  void apply_to(ControllerSpec& spec) const;
+  void apply_to(ControllerSpec& spec) const { flags.apply(spec); }
 };
 
 }  // namespace anpc::cli

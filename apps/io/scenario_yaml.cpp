@@ -1,5 +1,8 @@
 #include "io/scenario_yaml.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -144,8 +147,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   const YamlReader r = YamlReader::load_file(path);
   r.allow_only({"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m",
                 "seed", "trajectory", "initial_pose", "plant", "disturbance", "torque_limits",
-                "sensor", "events", "excitation", "estimator", "controller", "identifier"});
-  // `controller` and `identifier` are read by the commands that use them.
+                "sensor", "events", "excitation", "estimator", "controller"});
+  // `controller` is read by the commands that use it (cli::controller_spec_from).
   sim::Scenario s = base;
   s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
   s.sample_time_s = r.number_or("sample_time_s", s.sample_time_s, 1e-4, 100.0);
@@ -176,8 +179,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   if (r.has("torque_limits")) {
     const YamlReader l = r.child("torque_limits");
     l.allow_only({"right_Nm", "left_Nm"});
-    s.robot.limits.max_abs_right_Nm = l.number_or("right_Nm", kInf, 1e-9, kBig);
-    s.robot.limits.max_abs_left_Nm = l.number_or("left_Nm", kInf, 1e-9, kBig);
+    s.robot.limits.max_abs_right_Nm = l.number_or("right_Nm", kInf, 1e-9, kInf);
+    s.robot.limits.max_abs_left_Nm = l.number_or("left_Nm", kInf, 1e-9, kInf);
   }
   if (r.has("sensor")) {
     const YamlReader n = r.child("sensor");
@@ -291,10 +294,67 @@ nlohmann::json to_json(const std::vector<plant::DisturbanceTerm>& terms) {
   return out;
 }
 
-nlohmann::json limit(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+void emit(YAML::Emitter& out, const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object:
+      out << YAML::BeginMap;
+      for (const auto& [key, value] : j.items()) {
+        if (value.is_null()) continue;
+        out << YAML::Key << key << YAML::Value;
+        emit(out, value);
+      }
+      out << YAML::EndMap;
+      break;
+    case nlohmann::json::value_t::array: {
+      const bool numbers =
+          std::all_of(j.begin(), j.end(), [](const auto& v) { return v.is_number(); });
+      if (numbers) out << YAML::Flow;
+      out << YAML::BeginSeq;
+      for (const auto& v : j) emit(out, v);
+      out << YAML::EndSeq;
+      break;
+    }
+    case nlohmann::json::value_t::number_float:
+      out << j.get<double>();
+      break;
+    case nlohmann::json::value_t::number_integer:
+      out << j.get<std::int64_t>();
+      break;
+    case nlohmann::json::value_t::number_unsigned:
+      out << j.get<std::uint64_t>();
+      break;
+    case nlohmann::json::value_t::boolean:
+      out << j.get<bool>();
+      break;
+    case nlohmann::json::value_t::string:
+      out << YAML::DoubleQuoted << j.get<std::string>();
+      break;
+    default:
+      out << YAML::Null;
+      break;
+  }
 }
 }  // namespace
+
+std::string to_yaml(const nlohmann::json& j) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(std::numeric_limits<double>::max_digits10);
+  out.SetBoolFormat(YAML::TrueFalseBool);
+  out.SetBoolFormat(YAML::LowerCase);
+  emit(out, j);
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string scenario_yaml(const sim::Scenario& s, const nlohmann::json& controller) {
+  nlohmann::json j = to_json(s);
+  if (s.trajectory.kind == sim::TrajectorySpec::Kind::File) {
+    j["trajectory"]["file"] =
+        std::filesystem::absolute(s.trajectory.file).lexically_normal().string();
+  }
+  if (!controller.is_null()) j["controller"] = controller;
+  return "# The resolved scenario of this run: `anpc track --scenario` of this file repeats it.\n" +
+         to_yaml(j);
+}
 
 nlohmann::json to_json(const sim::Scenario& s) {
   nlohmann::json j;
@@ -302,7 +362,7 @@ nlohmann::json to_json(const sim::Scenario& s) {
   j["sample_time_s"] = s.sample_time_s;
   j["duration_s"] = s.duration_s ? nlohmann::json(*s.duration_s) : nlohmann::json(nullptr);
   j["transient_s"] = s.transient_s;
-  j["lost_position_error_m"] = limit(s.lost_position_error_m);
+  j["lost_position_error_m"] = s.lost_position_error_m;
   j["seed"] = s.seed;
   nlohmann::json t;
   t["kind"] = std::string(sim::to_string(s.trajectory.kind));
@@ -355,8 +415,8 @@ nlohmann::json to_json(const sim::Scenario& s) {
   j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
   j["disturbance"] = {{"linear", to_json(s.robot.disturbance.linear)},
                       {"angular", to_json(s.robot.disturbance.angular)}};
-  j["torque_limits"] = {{"right_Nm", limit(s.robot.limits.max_abs_right_Nm)},
-                        {"left_Nm", limit(s.robot.limits.max_abs_left_Nm)}};
+  j["torque_limits"] = {{"right_Nm", s.robot.limits.max_abs_right_Nm},
+                        {"left_Nm", s.robot.limits.max_abs_left_Nm}};
   j["sensor"] = {{"noise_std_position_m", s.sensor.noise_std_position_m},
                  {"noise_std_heading_rad", s.sensor.noise_std_heading_rad},
                  {"delay_samples", s.sensor.delay_samples},

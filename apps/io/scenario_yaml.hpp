@@ -18,7 +18,18 @@ namespace anpc::io {
 /// A built-in scenario by name ("lemniscate", "square"), or a file path.
 [[nodiscard]] sim::Scenario scenario_by_name_or_file(const std::string& name_or_path);
 
-/// The resolved scenario as JSON (what run.json records).
+/// The resolved scenario as JSON (what run.json records; infinite limits are doubles, which a
+/// JSON file writes as null).
 [[nodiscard]] nlohmann::json to_json(const sim::Scenario& s);
+
+/// JSON as YAML block style: numbers to the last digit (a double reads back bit for bit),
+/// infinities as .inf, null members left out (an unset optional, whose default applies).
+[[nodiscard]] std::string to_yaml(const nlohmann::json& j);
+
+/// The resolved scenario as a scenario file, with `controller` (the `controller:` section,
+/// io::controller_to_json) when given: load_scenario of it gives `s` back, and a file
+/// trajectory's path is absolute so that the file can be read from anywhere.
+[[nodiscard]] std::string scenario_yaml(const sim::Scenario& s,
+                                        const nlohmann::json& controller = nullptr);
 
 }  // namespace anpc::io

@@ -48,14 +48,16 @@ InputError YamlReader::error(const std::string& key, const std::string& expectat
 }
 
 void YamlReader::allow_only(std::initializer_list<const char*> allowed) const {
+  allow_only(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void YamlReader::allow_only(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) throw error("", "expected a mapping");
   for (const auto& item : node_) {
     const std::string key = item.first.as<std::string>();
-    const bool known =
-        std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
-    if (!known) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       throw input_error(file_, key_path(key),
                         "unknown key; expected one of: " + list + line_of(item.first));
     }

@@ -22,6 +22,7 @@ class YamlReader {
 
   /// Throws when the node is not a mapping or has a key not in `allowed`.
   void allow_only(std::initializer_list<const char*> allowed) const;
+  void allow_only(const std::vector<std::string>& allowed) const;
   [[nodiscard]] bool has(const std::string& key) const;
   [[nodiscard]] bool is_map() const { return node_.IsMap(); }
   [[nodiscard]] bool is_scalar() const { return node_.IsScalar(); }

@@ -23,6 +23,21 @@ std::string_view to_string(Optimizer o) {
   return "unknown";
 }
 
+std::optional<Optimizer> optimizer_from_string(std::string_view s) {
+  for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton}) {
+    if (to_string(o) == s) return o;
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(ApplyRule a) { return a == ApplyRule::First ? "first" : "last"; }
+
+std::optional<ApplyRule> apply_rule_from_string(std::string_view s) {
+  if (s == "first") return ApplyRule::First;
+  if (s == "last") return ApplyRule::Last;
+  return std::nullopt;
+}
+
 namespace {
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("predictive controller: " + what);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "anpc/ident/metrics.hpp"
+#include "anpc/recipe/run.hpp"
 #include "anpc_test/cli_runner.hpp"
 #include "cli/batch.hpp"
 #include "cli/parallel.hpp"
@@ -18,15 +19,15 @@
 namespace {
 using namespace anpc;
 
-TEST(Batch, TrainIdentifierIsTheDefaultIdentifier) {
+TEST(Batch, TrainIdentifierWithProgressIsTheRecipesIdentifier) {
   sim::Scenario s = sim::paper_square();
   s.seed = 3;
-  const cli::IdentificationSets sets = cli::identification_sets(s);
+  const recipe::IdentificationSets sets = recipe::identification_sets(s);
   int calls = 0;
   const auto model =
-      cli::train_identifier(s, sets, [&](const ident::TrainingProgress&) { ++calls; });
+      recipe::train_identifier(s, sets, [&](const ident::TrainingProgress&) { ++calls; });
   EXPECT_GT(calls, 0);
-  const auto reference = cli::default_identifier(s);
+  const auto reference = recipe::train_identifier(s);
   const auto a = ident::predict(model, sets.validation);
   const auto b = ident::predict(reference, sets.validation);
   ASSERT_EQ(a.parallel.size(), b.parallel.size());
@@ -36,14 +37,14 @@ TEST(Batch, TrainIdentifierIsTheDefaultIdentifier) {
   }
 }
 
-TEST(Batch, TrainFeedforwardModelIsTheDefaultFeedforward) {
+TEST(Batch, TrainFeedforwardWithProgressIsTheRecipesFeedforward) {
   const sim::Scenario s = sim::paper_lemniscate();
-  const auto identifier = cli::default_identifier(s);
+  const auto identifier = recipe::train_identifier(s);
   int calls = 0;
-  const auto model = cli::train_feedforward_model(
+  const auto model = recipe::train_feedforward(
       s, identifier, [&](const control::FeedforwardTrainingProgress&) { ++calls; });
   EXPECT_GT(calls, 0);
-  const auto reference = cli::default_feedforward(s, identifier);
+  const auto reference = recipe::train_feedforward(s, identifier);
   EXPECT_EQ(model.network.parameters(), reference.network.parameters());
   EXPECT_EQ(model.scaling.input_offset, reference.scaling.input_offset);
   EXPECT_EQ(model.scaling.output_scale, reference.scaling.output_scale);

@@ -11,15 +11,15 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/training.hpp"
+#include "anpc/recipe/controller_spec.hpp"
 #include "anpc/sim/scenario.hpp"
-#include "cli/controller_spec.hpp"
 
 namespace anpc_test {
 
-/// The controller settings of `anpc track` for a scenario (default_controller_spec with the
+/// The controller settings of `anpc track` for a scenario (recipe::tuned_controller with the
 /// scenario's sampling time and limits).
 inline anpc::control::PredictiveSettings track_settings(const anpc::sim::Scenario& s) {
-  anpc::cli::ControllerSpec spec = anpc::cli::default_controller_spec();
+  anpc::recipe::ControllerSpec spec = anpc::recipe::tuned_controller();
   spec.apply_scenario(s);
   return spec.anpc;
 }

@@ -21,6 +21,8 @@
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "anpc/control/controller.hpp"
@@ -33,11 +35,16 @@
 namespace anpc::control {
 
 enum class Optimizer { Paper, Gradient, GaussNewton };
+/// "paper", "gradient", "gauss-newton".
 [[nodiscard]] std::string_view to_string(Optimizer o);
+[[nodiscard]] std::optional<Optimizer> optimizer_from_string(std::string_view s);
 
 /// Which element of the optimised sequence is applied: the first (receding horizon, default) or
 /// the last, the literal reading of eqs. 75-76.
 enum class ApplyRule { First, Last };
+/// "first", "last".
+[[nodiscard]] std::string_view to_string(ApplyRule a);
+[[nodiscard]] std::optional<ApplyRule> apply_rule_from_string(std::string_view s);
 
 struct PredictiveSettings {
   int horizon = 5;  ///< N

@@ -21,6 +21,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
+std::string_view to_string(MpcModel m) {
+  return m == MpcModel::Kinematic ? "kinematic" : "velocity-augmented";
+}
+
+std::optional<MpcModel> mpc_model_from_string(std::string_view s) {
+  if (s == "kinematic") return MpcModel::Kinematic;
+  if (s == "velocity-augmented") return MpcModel::VelocityAugmented;
+  return std::nullopt;
+}
+
 LinearMpcSettings LinearMpcSettings::kinematic() {
   LinearMpcSettings s;
   s.model = MpcModel::Kinematic;

@@ -84,11 +84,12 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-/// Runs `anpc ARGS` (ARGS already shell-quoted as needed) from the source directory.
-inline CliResult run_cli(const std::string& args, const TempDir& scratch) {
+/// Runs `PROGRAM ARGS` (ARGS already shell-quoted as needed) from the source directory.
+inline CliResult run_program(const std::string& program, const std::string& args,
+                             const TempDir& scratch) {
   const auto out = scratch / ".stdout";
   const auto err = scratch / ".stderr";
-  const std::string command = std::string("cd '") + ANPC_SOURCE_DIR + "' && '" + ANPC_CLI + "' " +
+  const std::string command = std::string("cd '") + ANPC_SOURCE_DIR + "' && '" + program + "' " +
                               args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(command.c_str());
   CliResult r;
@@ -98,6 +99,21 @@ inline CliResult run_cli(const std::string& args, const TempDir& scratch) {
   r.out = read_text(out);
   r.err = read_text(err);
   return r;
+}
+
+/// Runs `anpc ARGS` (ARGS already shell-quoted as needed) from the source directory.
+inline CliResult run_cli(const std::string& args, const TempDir& scratch) {
+  return run_program(ANPC_CLI, args, scratch);
+}
+
+/// A trajectory.csv without its wall-clock column (compute_us), line by line: what two runs of
+/// the same scenario share bit for bit.
+inline std::vector<std::string> trajectory_without_timing(const std::filesystem::path& p) {
+  std::istringstream in(read_text(p));
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line.substr(0, line.rfind(',')));
+  return lines;
 }
 
 }  // namespace anpc_test

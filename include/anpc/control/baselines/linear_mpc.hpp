@@ -23,6 +23,7 @@
 // primal active set from the clipped unconstrained solution). The first input is applied.
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -42,6 +43,9 @@ enum class MpcModel {
   Kinematic,          ///< Klancar and Skrjanc's 3-state error model, velocity inputs
   VelocityAugmented,  ///< 5-state model with the velocity errors, torque inputs
 };
+/// "kinematic", "velocity-augmented".
+[[nodiscard]] std::string_view to_string(MpcModel m);
+[[nodiscard]] std::optional<MpcModel> mpc_model_from_string(std::string_view s);
 
 struct LinearMpcSettings {
   MpcModel model = MpcModel::VelocityAugmented;

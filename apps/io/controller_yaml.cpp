@@ -1,0 +1,30 @@
+#include "io/controller_yaml.hpp"
+
+#include "anpc/recipe/options.hpp"
+#include "io/option_table.hpp"
+
+namespace anpc::io {
+
+void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
+  r.allow_only(option_keys(recipe::controller_options(), {"kanayama", "linear_mpc"}));
+  read_options(r, recipe::controller_options(), spec);
+  if (r.has("kanayama")) {
+    const YamlReader k = r.child("kanayama");
+    k.allow_only(option_keys(recipe::kanayama_options()));
+    read_options(k, recipe::kanayama_options(), spec.kanayama);
+  }
+  if (r.has("linear_mpc")) {
+    const YamlReader m = r.child("linear_mpc");
+    m.allow_only(option_keys(recipe::linear_mpc_options()));
+    read_options(m, recipe::linear_mpc_options(), spec.linear_mpc);
+  }
+}
+
+nlohmann::json controller_to_json(const recipe::ControllerSpec& spec) {
+  nlohmann::json j = options_to_json(recipe::controller_options(), spec);
+  j["kanayama"] = options_to_json(recipe::kanayama_options(), spec.kanayama);
+  j["linear_mpc"] = options_to_json(recipe::linear_mpc_options(), spec.linear_mpc);
+  return j;
+}
+
+}  // namespace anpc::io

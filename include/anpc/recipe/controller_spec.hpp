@@ -1,0 +1,67 @@
+#pragma once
+// Which controller a run uses, with every setting it takes, and the named presets: the tuned
+// recipe (docs/control.md says how it was chosen) and the paper's own controller. Plain data; the
+// CLI reads it from a scenario's `controller:` section and its flags (recipe/options.hpp has the
+// table of keys), and recipe/run.hpp builds and runs it.
+
+#include <optional>
+#include <string_view>
+
+#include "anpc/control/baselines/kanayama.hpp"
+#include "anpc/control/baselines/linear_mpc.hpp"
+#include "anpc/control/motion_limits.hpp"
+#include "anpc/control/predictive_controller.hpp"
+#include "anpc/ident/identifier.hpp"
+#include "anpc/sim/scenario.hpp"
+
+namespace anpc::recipe {
+
+enum class ControllerKind { Anpc, Kanayama, LinearMpc };
+enum class PredictorKind { Neural, Nominal };
+enum class FeedforwardKind { Neural, ModelInverse, None };
+
+/// "anpc", "kanayama", "linear-mpc".
+[[nodiscard]] std::string_view to_string(ControllerKind k);
+[[nodiscard]] std::optional<ControllerKind> controller_kind_from_string(std::string_view s);
+/// "neural", "nominal".
+[[nodiscard]] std::string_view to_string(PredictorKind k);
+[[nodiscard]] std::optional<PredictorKind> predictor_kind_from_string(std::string_view s);
+/// "neural", "model-inverse", "none".
+[[nodiscard]] std::string_view to_string(FeedforwardKind k);
+[[nodiscard]] std::optional<FeedforwardKind> feedforward_kind_from_string(std::string_view s);
+
+struct ControllerSpec {
+  ControllerKind kind = ControllerKind::Anpc;
+  PredictorKind predictor = PredictorKind::Neural;
+  FeedforwardKind feedforward = FeedforwardKind::Neural;
+  /// Online adaptation of the neural identifier: `enabled` (off by default, docs/control.md)
+  /// and how it adapts.
+  ident::AdaptationSettings adaptation;
+  bool adapt_feedforward = false;  ///< online adaptation of the neural feedforward
+  /// The speed limits of every controller (they are the robot's); apply_scenario() hands them
+  /// to the three controllers' settings.
+  control::MotionLimits motion;
+  control::PredictiveSettings anpc;
+  control::KanayamaSettings kanayama;
+  control::LinearMpcSettings linear_mpc;
+  /// What the model-based parts believe the robot is: the scenario's plant parameters at t = 0
+  /// (parameter events are not known to any controller).
+  plant::Parameters nominal;
+
+  /// Gives the sampling time, torque limits, nominal parameters and estimator of the scenario,
+  /// and `motion`, to every controller's settings.
+  void apply_scenario(const sim::Scenario& s);
+};
+
+/// The tuned controller, `anpc track`'s default: from the sweep of docs/control.md, smooth (no
+/// reversals, no ripple between samples) on both of the paper's cases at N = 1 and N = 5 and
+/// below the paper's MSE in all twelve figures; the speed-error weight q_v and the speed limits
+/// of control::MotionLimits' defaults give a start without a reversal from 0.5 m / 45 degrees
+/// off (docs/control.md, "A start a robot can take").
+[[nodiscard]] ControllerSpec tuned_controller();
+
+/// The paper's controller as section III.C writes it: the cost of eq. 52 without the rate,
+/// speed and limit terms, no tail, the gradient descent of eqs. 55-58, no speed limits.
+[[nodiscard]] ControllerSpec paper_controller();
+
+}  // namespace anpc::recipe

@@ -1,0 +1,96 @@
+#pragma once
+// The recipe from a scenario to a run, in the library so that a program using only the library
+// gets the numbers `anpc track` prints: the identification data and the training of the posture
+// identifier and of the neural feedforward (seeded by the scenario's seed), the controller a
+// ControllerSpec describes with what it predicts and feeds forward through, and the closed-loop
+// run. `anpc track`, `compare`, `sweep` and `reproduce` call these.
+
+#include <memory>
+#include <optional>
+
+#include "anpc/control/controller.hpp"
+#include "anpc/control/feedforward.hpp"
+#include "anpc/control/neural_feedforward.hpp"
+#include "anpc/control/predictor.hpp"
+#include "anpc/ident/data.hpp"
+#include "anpc/ident/metrics.hpp"
+#include "anpc/ident/model.hpp"
+#include "anpc/ident/training.hpp"
+#include "anpc/recipe/controller_spec.hpp"
+#include "anpc/sim/closed_loop.hpp"
+#include "anpc/sim/scenario.hpp"
+#include "anpc/trajectory/trajectory.hpp"
+
+namespace anpc::recipe {
+
+/// The data the identifier is trained on: the scenario's robot without its disturbance and
+/// events (the paper adds the disturbance only in control), 1000 samples of the default PRBS at
+/// the scenario's Ts, measured by the scenario's sensor and conditioned for learning
+/// (ident::condition_for_learning); training and validation seeds from the scenario's.
+struct IdentificationSets {
+  ident::IdentificationData training, validation;
+};
+[[nodiscard]] IdentificationSets identification_sets(const sim::Scenario& scenario);
+/// The validation set of identification_sets alone.
+[[nodiscard]] ident::IdentificationData validation_set(const sim::Scenario& scenario);
+
+/// The identifier of the recipe: the default form and training, seeded by the scenario's seed.
+[[nodiscard]] ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
+                                                      const IdentificationSets& sets,
+                                                      const ident::ProgressCallback& progress = {});
+[[nodiscard]] ident::IdentifierModel train_identifier(const sim::Scenario& scenario);
+
+/// The neural feedforward of the recipe: the default training through a fresh (unadapted)
+/// identifier of `identifier`, seeded by the scenario's seed.
+[[nodiscard]] control::FeedforwardModel train_feedforward(
+    const sim::Scenario& scenario, const ident::IdentifierModel& identifier,
+    const control::FeedforwardProgressCallback& progress = {});
+
+/// The trained networks a run uses: given (loaded from files) or trained for it.
+struct TrainedModels {
+  std::optional<ident::IdentifierModel> identifier;
+  std::optional<control::FeedforwardModel> feedforward;
+};
+
+/// Whether `spec` runs through a trained identifier (the neural predictor, or the neural
+/// feedforward, which is trained through it), and through a trained feedforward.
+[[nodiscard]] bool needs_trained_identifier(const ControllerSpec& spec);
+[[nodiscard]] bool needs_trained_feedforward(const ControllerSpec& spec);
+
+/// `given`, with what `spec` needs and `given` lacks trained by the recipe (the identifier first,
+/// the feedforward through it). Throws std::invalid_argument when a given feedforward was
+/// trained at another sampling time than the scenario's.
+[[nodiscard]] TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& spec,
+                                         TrainedModels given = {});
+
+/// A controller with the objects it predicts and feeds forward through (it refers to them).
+struct ControllerBundle {
+  std::unique_ptr<control::Predictor> predictor;
+  std::unique_ptr<control::Feedforward> feedforward;
+  std::unique_ptr<control::Controller> controller;
+};
+
+/// The controller `spec` describes (after spec.apply_scenario), through `models` where it needs
+/// trained networks; throws std::invalid_argument when a network it needs is missing.
+[[nodiscard]] ControllerBundle build_controller(const ControllerSpec& spec,
+                                                const TrainedModels& models);
+
+struct Run {
+  sim::RunResult run;
+  ControllerSpec spec;   ///< with the scenario applied
+  TrainedModels models;  ///< the networks it ran with
+  /// How well the identifier it ran through predicts over the horizon, on the scenario's
+  /// validation data (when it ran through one).
+  std::optional<ident::PredictionCheck> identifier_check;
+};
+
+/// One closed-loop run of `scenario` against `reference` with the controller of `spec`, training
+/// what `given` lacks (train_models).
+[[nodiscard]] Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
+                      const ControllerSpec& spec, const TrainedModels& given = {});
+/// The same against the scenario's analytic trajectory (sim::make_trajectory; not kind File,
+/// whose file the caller loads).
+[[nodiscard]] Run run(const sim::Scenario& scenario, const ControllerSpec& spec,
+                      const TrainedModels& given = {});
+
+}  // namespace anpc::recipe

@@ -1,0 +1,202 @@
+#include "anpc/recipe/options.hpp"
+
+#include <array>
+#include <limits>
+
+namespace anpc::recipe {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kBig = 1e12;  // "any non-negative weight"
+
+template <typename S>
+constexpr Option<S> number(std::string_view key, std::string_view flag, std::string_view help,
+                           double min, double max, double& (*at)(S&), bool above_min = false) {
+  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Number};
+  o.min = min;
+  o.max = max;
+  o.above_min = above_min;
+  o.number = at;
+  return o;
+}
+template <typename S>
+constexpr Option<S> integer(std::string_view key, std::string_view flag, std::string_view help,
+                            int min, int max, int& (*at)(S&)) {
+  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Integer};
+  o.min = min;
+  o.max = max;
+  o.integer = at;
+  return o;
+}
+template <typename S>
+constexpr Option<S> boolean(std::string_view key, std::string_view flag, std::string_view help,
+                            bool& (*at)(S&)) {
+  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Boolean};
+  o.boolean = at;
+  return o;
+}
+template <typename S>
+constexpr Option<S> choice(std::string_view key, std::string_view flag, std::string_view help,
+                           std::span<const std::string_view> names,
+                           std::string_view (*get)(const S&), void (*set)(S&, std::string_view)) {
+  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Choice};
+  o.choices = names;
+  o.choice = get;
+  o.set_choice = set;
+  return o;
+}
+template <typename S>
+constexpr Option<S> numbers(std::string_view key, std::string_view help, std::size_t count,
+                            double min, double max, double* (*at)(S&), bool above_min = false) {
+  Option<S> o{.key = key, .flag = {}, .help = help, .type = OptionType::Numbers};
+  o.min = min;
+  o.max = max;
+  o.above_min = above_min;
+  o.count = count;
+  o.numbers = at;
+  return o;
+}
+
+using C = ControllerSpec;
+constexpr std::array<std::string_view, 3> kKinds{"anpc", "kanayama", "linear-mpc"};
+constexpr std::array<std::string_view, 2> kPredictors{"neural", "nominal"};
+constexpr std::array<std::string_view, 3> kFeedforwards{"neural", "model-inverse", "none"};
+constexpr std::array<std::string_view, 3> kOptimizers{"paper", "gradient", "gauss-newton"};
+constexpr std::array<std::string_view, 2> kApplyRules{"first", "last"};
+constexpr std::array<std::string_view, 2> kMpcModels{"kinematic", "velocity-augmented"};
+
+// The names above are the enums' own (to_string/from_string): options_test checks each.
+const std::array kControllerOptions{
+    choice<C>(
+        "kind", "--controller", "controller: anpc (default), kanayama or linear-mpc", kKinds,
+        [](const C& s) { return to_string(s.kind); },
+        [](C& s, std::string_view n) { s.kind = *controller_kind_from_string(n); }),
+    choice<C>(
+        "predictor", "--predictor",
+        "anpc's predictor: neural (the identifier) or nominal (the physics)", kPredictors,
+        [](const C& s) { return to_string(s.predictor); },
+        [](C& s, std::string_view n) { s.predictor = *predictor_kind_from_string(n); }),
+    choice<C>(
+        "feedforward", "--feedforward",
+        "anpc's feedforward: neural (trained through the identifier), model-inverse or none",
+        kFeedforwards, [](const C& s) { return to_string(s.feedforward); },
+        [](C& s, std::string_view n) { s.feedforward = *feedforward_kind_from_string(n); }),
+    integer<C>("horizon", "--horizon,-N", "prediction horizon N of the anpc controller", 1, 50,
+               [](C& s) -> int& { return s.anpc.horizon; }),
+    integer<C>("tail_steps", "--tail", "samples judged past the horizon with tau' = 0", 0, 50,
+               [](C& s) -> int& { return s.anpc.tail_steps; }),
+    choice<C>(
+        "optimizer", "--optimizer", "anpc's optimiser: paper, gradient or gauss-newton",
+        kOptimizers, [](const C& s) { return control::to_string(s.anpc.optimizer); },
+        [](C& s, std::string_view n) { s.anpc.optimizer = *control::optimizer_from_string(n); }),
+    number<C>("q", "--q", "weight Q on the position errors [1/m^2]", 0.0, kBig,
+              [](C& s) -> double& { return s.anpc.q; }),
+    number<C>("q_theta", "--q-theta", "weight on the orientation error [1/rad^2]", 0.0, kBig,
+              [](C& s) -> double& { return s.anpc.q_theta; }),
+    number<C>("r", "--r", "weight R on the feedback torques [1/(N m)^2]", 0.0, kBig,
+              [](C& s) -> double& { return s.anpc.r; }),
+    number<C>("r_rate", "--r-rate", "weight on the torque rate [1/(N m)^2] (not in the paper)", 0.0,
+              kBig, [](C& s) -> double& { return s.anpc.r_rate; }),
+    number<C>("q_v", "--q-v",
+              "weight on each predicted sample's speed error (v_r - v)^2 [s^2/m^2] (not in the "
+              "paper)",
+              0.0, kBig, [](C& s) -> double& { return s.anpc.q_v; }),
+    number<C>("q_omega", "--q-omega",
+              "weight on each predicted sample's (omega_r - omega)^2 [s^2/rad^2] (not in the "
+              "paper)",
+              0.0, kBig, [](C& s) -> double& { return s.anpc.q_omega; }),
+    number<C>("max_speed_mps", "--max-speed",
+              "speed limit |v| of every controller [m/s] (inf: none; default 0.5)", 1e-6, kInf,
+              [](C& s) -> double& { return s.motion.max_speed_mps; }),
+    number<C>("max_reverse_speed_mps", "--max-reverse-speed",
+              "reverse speed limit -v of every controller [m/s] (inf: none; default 0, forward "
+              "only)",
+              0.0, kInf, [](C& s) -> double& { return s.motion.max_reverse_speed_mps; }),
+    number<C>("max_angular_speed_radps", "--max-angular-speed",
+              "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 pi, "
+              "a turn a second)",
+              1e-6, kInf, [](C& s) -> double& { return s.motion.max_angular_speed_radps; }),
+    number<C>("motion_limit_weight", "--motion-limit-weight",
+              "anpc: weight on each predicted sample's speed beyond the limits [s^2/m^2] (0: only "
+              "the applied torque keeps them)",
+              0.0, kBig, [](C& s) -> double& { return s.anpc.motion_limit_weight; }),
+    integer<C>("max_iterations", "--max-iterations", "optimiser iterations per step at most", 0,
+               10000, [](C& s) -> int& { return s.anpc.max_iterations; }),
+    number<C>("tolerance", "--tolerance",
+              "stop when an iteration lowers J by less than this fraction", 0.0, 1.0,
+              [](C& s) -> double& { return s.anpc.tolerance; }),
+    number<C>("paper_learning_rate", "--paper-learning-rate",
+              "the paper optimiser's step eta (eqs. 55-58)", 1e-12, kBig,
+              [](C& s) -> double& { return s.anpc.paper_learning_rate; }),
+    choice<C>(
+        "apply", "--apply", "first (receding horizon) or last (literal eq. 75)", kApplyRules,
+        [](const C& s) { return control::to_string(s.anpc.apply); },
+        [](C& s, std::string_view n) { s.anpc.apply = *control::apply_rule_from_string(n); }),
+    number<C>("time_budget_us", "--time-budget-us",
+              "stop optimising after this long per step [us] (0: no budget)", 0.0, 1e9,
+              [](C& s) -> double& { return s.anpc.time_budget_us; }),
+    boolean<C>("warm_start", "--warm-start",
+               "start from the last solution shifted by one sample (true/false)",
+               [](C& s) -> bool& { return s.anpc.warm_start; }),
+    boolean<C>("reuse_hessian", "--reuse-hessian",
+               "Gauss-Newton: keep the first iteration's J^T J, with adjoint gradients "
+               "(true/false)",
+               [](C& s) -> bool& { return s.anpc.reuse_hessian; }),
+    boolean<C>("adapt", "--adapt",
+               "online adaptation of the neural identifier (true/false; default false)",
+               [](C& s) -> bool& { return s.adaptation.enabled; }),
+    number<C>("adapt_forgetting", "--adapt-forgetting",
+              "forgetting factor of the identifier's recursive least squares, in (0, 1]", 1e-3, 1.0,
+              [](C& s) -> double& { return s.adaptation.forgetting; }),
+    number<C>("adapt_initial_covariance", "--adapt-p0",
+              "initial covariance of the recursive least squares (trust in the offline weights: "
+              "smaller is more trust)",
+              1e-12, 1e6, [](C& s) -> double& { return s.adaptation.initial_covariance; }),
+    boolean<C>("adapt_feedforward", "--adapt-feedforward",
+               "online adaptation of the neural feedforward (true/false; default false)",
+               [](C& s) -> bool& { return s.adapt_feedforward; }),
+};
+
+using K = control::KanayamaSettings;
+const std::array kKanayamaOptions{
+    number<K>("k_x_per_s", {}, "gain k_x [1/s]", 0.0, kBig,
+              [](K& s) -> double& { return s.k_x_per_s; }),
+    number<K>("k_y_per_m2", {}, "gain k_y [1/m^2]", 0.0, kBig,
+              [](K& s) -> double& { return s.k_y_per_m2; }),
+    number<K>("k_theta_per_m", {}, "gain k_theta [1/m]", 0.0, kBig,
+              [](K& s) -> double& { return s.k_theta_per_m; }),
+    number<K>("velocity_loop_gain", {}, "fraction of the deadbeat velocity loop, in (0, 1]", 1e-6,
+              1.0, [](K& s) -> double& { return s.velocity_loop_gain; }),
+};
+
+using M = control::LinearMpcSettings;
+const std::array kLinearMpcOptions{
+    choice<M>(
+        "model", {}, "kinematic or velocity-augmented", kMpcModels,
+        [](const M& s) { return control::to_string(s.model); },
+        [](M& s, std::string_view n) {
+          const control::MpcModel model = *control::mpc_model_from_string(n);
+          // The kinematic model's own defaults (docs/baselines.md) replace the augmented one's.
+          if (model != s.model && model == control::MpcModel::Kinematic) s = M::kinematic();
+          s.model = model;
+        }),
+    integer<M>("horizon", {}, "prediction steps N", 1, 100, [](M& s) -> int& { return s.horizon; }),
+    numbers<M>("pose_weight", "Q on (e_x [m], e_y [m], e_theta [rad])", 3, 0.0, kBig,
+               [](M& s) -> double* { return s.pose_weight.data(); }),
+    numbers<M>("velocity_weight", "Q on (v_r - v [m/s], omega_r - omega [rad/s])", 2, 0.0, kBig,
+               [](M& s) -> double* { return s.velocity_weight.data(); }),
+    numbers<M>(
+        "input_weight", "R on the two inputs, each > 0", 2, 0.0, kBig,
+        [](M& s) -> double* { return s.input_weight.data(); }, true),
+    number<M>("velocity_loop_gain", {}, "torque stage of the kinematic model, in (0, 1]", 1e-6, 1.0,
+              [](M& s) -> double& { return s.velocity_loop_gain; }),
+};
+}  // namespace
+
+std::span<const Option<ControllerSpec>> controller_options() { return kControllerOptions; }
+std::span<const Option<control::KanayamaSettings>> kanayama_options() { return kKanayamaOptions; }
+std::span<const Option<control::LinearMpcSettings>> linear_mpc_options() {
+  return kLinearMpcOptions;
+}
+
+}  // namespace anpc::recipe

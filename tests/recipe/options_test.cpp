@@ -1,0 +1,148 @@
+// The settings tables of recipe/options.hpp: each choice's names are its enum's own, keys and
+// flags are unique, a section written out reads back to the same settings, and the keys read are
+// exactly the keys docs/scenarios.md documents.
+#include <gtest/gtest.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "anpc/recipe/options.hpp"
+#include "io/controller_yaml.hpp"
+#include "io/option_table.hpp"
+#include "io/scenario_yaml.hpp"
+
+namespace {
+using namespace anpc;
+
+template <typename S>
+void expect_consistent(std::span<const recipe::Option<S>> table) {
+  std::set<std::string_view> keys, flags;
+  for (const auto& o : table) {
+    EXPECT_TRUE(keys.insert(o.key).second) << "duplicate key " << o.key;
+    if (!o.flag.empty()) {
+      EXPECT_TRUE(flags.insert(o.flag).second) << "duplicate flag " << o.flag;
+    }
+    EXPECT_FALSE(o.help.empty()) << o.key;
+    if (o.type == recipe::OptionType::Choice) {
+      ASSERT_FALSE(o.choices.empty()) << o.key;
+      for (const std::string_view name : o.choices) {
+        S s{};
+        o.set_choice(s, name);
+        EXPECT_EQ(o.choice(s), name) << o.key;  // the enum's to_string gives the name back
+      }
+    } else if (o.type != recipe::OptionType::Boolean) {
+      EXPECT_LE(o.min, o.max) << o.key;
+    }
+  }
+}
+
+TEST(Options, TablesAreConsistent) {
+  expect_consistent(recipe::controller_options());
+  expect_consistent(recipe::kanayama_options());
+  expect_consistent(recipe::linear_mpc_options());
+}
+
+TEST(Options, EnumNamesRoundTrip) {
+  for (auto k : {recipe::ControllerKind::Anpc, recipe::ControllerKind::Kanayama,
+                 recipe::ControllerKind::LinearMpc}) {
+    EXPECT_EQ(recipe::controller_kind_from_string(recipe::to_string(k)), k);
+  }
+  for (auto k : {recipe::PredictorKind::Neural, recipe::PredictorKind::Nominal}) {
+    EXPECT_EQ(recipe::predictor_kind_from_string(recipe::to_string(k)), k);
+  }
+  for (auto k : {recipe::FeedforwardKind::Neural, recipe::FeedforwardKind::ModelInverse,
+                 recipe::FeedforwardKind::None}) {
+    EXPECT_EQ(recipe::feedforward_kind_from_string(recipe::to_string(k)), k);
+  }
+  for (auto o :
+       {control::Optimizer::Paper, control::Optimizer::Gradient, control::Optimizer::GaussNewton}) {
+    EXPECT_EQ(control::optimizer_from_string(control::to_string(o)), o);
+  }
+  for (auto a : {control::ApplyRule::First, control::ApplyRule::Last}) {
+    EXPECT_EQ(control::apply_rule_from_string(control::to_string(a)), a);
+  }
+  for (auto m : {control::MpcModel::Kinematic, control::MpcModel::VelocityAugmented}) {
+    EXPECT_EQ(control::mpc_model_from_string(control::to_string(m)), m);
+  }
+  EXPECT_FALSE(recipe::controller_kind_from_string("Anpc"));
+  EXPECT_FALSE(control::optimizer_from_string("gauss_newton"));
+}
+
+// The controller section written as YAML and read back over the defaults gives the same
+// settings, for the presets and for a spec with every value changed.
+TEST(Options, ControllerSectionReadsBack) {
+  recipe::ControllerSpec changed = recipe::tuned_controller();
+  changed.kind = recipe::ControllerKind::LinearMpc;
+  changed.anpc.q = 0.1 + 0.2;  // a double that prints with 17 digits
+  changed.motion.max_speed_mps = std::numeric_limits<double>::infinity();
+  changed.anpc.warm_start = false;
+  changed.linear_mpc = control::LinearMpcSettings::kinematic();
+  changed.linear_mpc.pose_weight.z() = 1.0 / 3.0;
+  changed.kanayama.k_y_per_m2 = 12.5;
+  for (const recipe::ControllerSpec& spec :
+       {recipe::tuned_controller(), recipe::paper_controller(), changed}) {
+    const nlohmann::json written = io::controller_to_json(spec);
+    const YAML::Node node = YAML::Load(io::to_yaml(written));
+    recipe::ControllerSpec read;
+    io::read_controller(io::YamlReader(node, "test.yaml", ""), read);
+    EXPECT_EQ(io::controller_to_json(read), written) << io::to_yaml(written);
+  }
+}
+
+TEST(Options, OutOfRangeValueNamesTheKeyAndTheRange) {
+  const YAML::Node node = YAML::Load("horizon: 0\n");
+  recipe::ControllerSpec spec;
+  try {
+    io::read_controller(io::YamlReader(node, "f.yaml", "controller"), spec);
+    FAIL() << "accepted horizon 0";
+  } catch (const io::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("controller.horizon"), std::string::npos) << what;
+    EXPECT_NE(what.find("[1, 50]"), std::string::npos) << what;
+  }
+}
+
+// The backquoted names in the first column of the table under `heading` in docs/scenarios.md.
+std::set<std::string> documented_keys(const std::string& heading) {
+  std::ifstream in(std::filesystem::path(ANPC_SOURCE_DIR) / "docs" / "scenarios.md");
+  std::string line;
+  bool inside = false;
+  std::set<std::string> keys;
+  while (std::getline(in, line)) {
+    if (line.rfind("#", 0) == 0) {
+      inside = line == heading;
+      continue;
+    }
+    if (!inside || line.rfind("| `", 0) != 0) continue;
+    const std::string first = line.substr(1, line.find('|', 1) - 1);
+    std::size_t at = 0;
+    while ((at = first.find('`', at)) != std::string::npos) {
+      const std::size_t end = first.find('`', at + 1);
+      keys.insert(first.substr(at + 1, end - at - 1));
+      at = end + 1;
+    }
+  }
+  return keys;
+}
+
+template <typename S>
+std::set<std::string> table_keys(std::span<const recipe::Option<S>> table) {
+  std::set<std::string> keys;
+  for (const auto& o : table) keys.emplace(o.key);
+  return keys;
+}
+
+TEST(Options, KeysAreTheDocumentedOnes) {
+  std::set<std::string> controller = table_keys(recipe::controller_options());
+  controller.insert({"kanayama", "linear_mpc"});
+  EXPECT_EQ(documented_keys("## `controller`"), controller);
+  EXPECT_EQ(documented_keys("### `controller.kanayama`"), table_keys(recipe::kanayama_options()));
+  EXPECT_EQ(documented_keys("### `controller.linear_mpc`"),
+            table_keys(recipe::linear_mpc_options()));
+}
+
+}  // namespace
