@@ -25,8 +25,9 @@ using control::Optimizer;
 
 enum class PredictorKind { Neural, Nominal };
 
-// What a benchmark's controller is made of. The default is the whole step of issue 6: the
-// neural feedforward (the paper's MLP, `anpc track`'s default) and the identifier adapting online.
+// What a benchmark's controller is made of. The default is the whole control step
+// (docs/performance.md, "The benchmarks"): the neural feedforward (the paper's MLP, `anpc track`'s
+// default) and the identifier adapting online.
 struct Setup {
   Optimizer optimizer = Optimizer::GaussNewton;
   PredictorKind predictor = PredictorKind::Neural;

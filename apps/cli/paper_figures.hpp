@@ -1,6 +1,6 @@
 #pragma once
-// The paper's reported mean-square errors (section IV; READING.md sec. 6), for side-by-side
-// tables.
+// The paper's reported mean-square errors (section IV; docs/paper-notes.md sec. 8), for
+// side-by-side tables.
 
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 // `anpc identify` end to end: the files it writes, the metrics it reports (the default form meets
-// issue #3's targets), and bad input.
+// the targets of docs/identification.md, "Measured figures"), and bad input.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

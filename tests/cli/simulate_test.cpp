@@ -41,7 +41,7 @@ Table read_csv(const std::filesystem::path& p) {
   return t;
 }
 
-// The paper's plant written again from READING.md sec. 1, independently of the library:
+// The paper's plant written again from eqs. 4, 8 and 9, independently of the library:
 // plain RK4 with many substeps, torques held over the sample, disturbance 0.01 sin(2t).
 using State = Eigen::Matrix<double, 5, 1>;
 State paper_plant_rhs(const State& s, double t, double tau_r, double tau_l) {

@@ -1,5 +1,5 @@
 // Accuracy of the plant's integrator: independence of the internal step, and agreement with an
-// independent RK4 written here from the equations of READING.md sec. 1.
+// independent RK4 written here from the equations of the paper (eqs. 4, 8, 9).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -78,7 +78,7 @@ TEST(RobotAccuracy, HalvingTheInternalStepChangesNothing) {
   RecordProperty("worst_heading_change_rad", std::to_string(worst_heading));
 }
 
-// The right-hand side of READING.md sec. 1, written out here on purpose (not the library's).
+// The right-hand side of eqs. 4, 8 and 9, written out here on purpose (not the library's).
 State5 derivative(const State5& s, double t, const Torques& tau) {
   constexpr double M = 0.65, I = 0.36, L = 0.105, r = 0.033;
   const double tau_r = tau(0), tau_l = tau(1);

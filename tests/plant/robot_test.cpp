@@ -1,4 +1,4 @@
-// Known-value tests of the plant (READING.md sec. 1): closed forms, saturation, parameter events,
+// Known-value tests of the plant (eqs. 4, 8, 9): closed forms, saturation, parameter events,
 // substep poses and the validation of settings.
 #include "anpc/plant/robot.hpp"
 
@@ -49,7 +49,7 @@ TEST(Parameters, GainsArePapersFormulas) {
   const Parameters p;
   EXPECT_DOUBLE_EQ(p.linear_gain(), 1.0 / (kMass * kRadius));
   EXPECT_DOUBLE_EQ(p.angular_gain(), kAxle / (2.0 * kRadius * kInertia));
-  EXPECT_NEAR(p.linear_gain(), 46.62, 0.01);  // READING.md sec. 7: 46.6 m/s^2 per N m
+  EXPECT_NEAR(p.linear_gain(), 46.62, 0.01);  // 1 / (M r): docs/paper-notes.md sec. 1
   EXPECT_NEAR(p.angular_gain(), 4.419, 0.001);
 }
 

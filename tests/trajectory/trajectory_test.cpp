@@ -1,5 +1,5 @@
-// Reference trajectories of READING.md sec. 2: positions, continuous headings, the sampled
-// trajectory and its validation.
+// Reference trajectories (eqs. 77-79, docs/paper-notes.md sec. 2): positions, continuous headings,
+// the sampled trajectory and its validation.
 #include "anpc/trajectory/trajectory.hpp"
 
 #include <gtest/gtest.h>

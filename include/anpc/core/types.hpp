@@ -14,7 +14,7 @@ using Pose = Eigen::Vector3d;
 /// ...]).
 using Torques = Eigen::Vector2d;
 
-/// Full plant state s = (x, y, theta, v, omega) of READING.md section 1.
+/// Full plant state s = (x, y, theta, v, omega) of eqs. 4, 8, 9 (docs/paper-notes.md sec. 1).
 struct PlantState {
   double x_m = 0.0;
   double y_m = 0.0;
@@ -61,7 +61,8 @@ enum class Status {
   return a <= -std::numbers::pi ? a + two_pi : a;
 }
 
-/// Pose error q_r - q in the world frame with the orientation error wrapped (READING.md sec. 2).
+/// Pose error q_r - q in the world frame with the orientation error wrapped (docs/paper-notes.md
+/// sec. 2).
 [[nodiscard]] inline Pose pose_error(const Pose& reference, const Pose& actual) {
   Pose e = reference - actual;
   e.z() = wrap_angle(e.z());

@@ -1,5 +1,5 @@
 #pragma once
-// Identification data (READING.md sec. 7): PRBS on the wheel torques, 0.5 s sample time,
+// Identification data (docs/paper-notes.md sec. 4): PRBS on the wheel torques, 0.5 s sample time,
 // superposed on a weak stabilising feedback that drives the robot to random waypoints inside the
 // working region, so that the data cover the trajectories' region and speeds while the PRBS
 // dominates the torques (a strong feedback correlates the torques with the state and biases the

@@ -1,6 +1,7 @@
 #pragma once
-// How well an identifier fits, predicts and linearises the plant (issue #3's metrics). Every
-// figure is per pose component {x, y, theta}, in m^2 and rad^2 for the MSEs (theta errors wrapped).
+// How well an identifier fits, predicts and linearises the plant (the metrics of
+// docs/identification.md, "Measured figures"). Every figure is per pose component {x, y, theta},
+// in m^2 and rad^2 for the MSEs (theta errors wrapped).
 
 #include <Eigen/Core>
 #include <vector>

@@ -1,5 +1,6 @@
 #pragma once
-// Additive disturbances on the two accelerations of the plant (eqs. 8-9, READING.md sec. 1).
+// Additive disturbances on the two accelerations of the plant (eqs. 8-9, docs/paper-notes.md
+// sec. 1).
 // Each channel is a sum of constant, step and sinusoid terms; the plant integrates them in
 // closed form, so they cost nothing in accuracy.
 

@@ -54,8 +54,9 @@ struct Scenario {
 /// the sample time and the catalogue robot (the plant's parameters at t = 0).
 [[nodiscard]] estimation::EstimatorSettings estimator_settings(const Scenario& s);
 
-/// The paper's two cases (READING.md sec. 2 and 6): lemniscate for 50 s from (0.75, -0.25, pi/2)
-/// and square for 80 s from (0, -0.1, 0), both with the paper's disturbance and Ts = 0.5 s.
+/// The paper's two cases (docs/paper-notes.md sec. 2 and sec. 8): the lemniscate for 50 s from
+/// (0.75, -0.25, pi/2) and the square for 80 s from (0, -0.1, 0), both with the paper's
+/// disturbance and Ts = 0.5 s.
 [[nodiscard]] Scenario paper_lemniscate();
 [[nodiscard]] Scenario paper_square();
 

@@ -1,6 +1,6 @@
 #pragma once
-// Reference trajectories (READING.md section 2). Each gives the reference pose at any time, with
-// a continuous (unwrapped) heading, and the next samples of it.
+// Reference trajectories (eqs. 77-79, docs/paper-notes.md sec. 2). Each gives the reference pose at
+// any time, with a continuous (unwrapped) heading, and the next samples of it.
 
 #include <memory>
 #include <span>
