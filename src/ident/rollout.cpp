@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "anpc/ident/step.hpp"
+
 namespace anpc::ident {
 
 PreparedSet prepare(const IdentificationData& data, ModelForm form,
@@ -61,7 +63,6 @@ Rollout::Rollout(const IdentifierModel& model, Eigen::Index max_steps, RolloutSe
   raw_ = Eigen::MatrixXd::Zero(kOutputs, max_steps);
   poses_ = Eigen::MatrixXd::Zero(3, max_steps + 1);
   all_contexts_ = Eigen::MatrixXd::Zero(nh, max_steps + 1);
-  raw_input_ = Eigen::VectorXd::Zero(ni);
   d_input_ = Eigen::VectorXd::Zero(ni);
   d_context_ = Eigen::VectorXd::Zero(nh);
   d_context_prev_ = Eigen::VectorXd::Zero(nh);
@@ -106,12 +107,9 @@ double Rollout::run(const IdentifierModel& model, const PreparedSet& set, Eigen:
       o_prev = set.increment.col(k - 1);
     }
     const Pose pose = parallel ? Pose(poses_.col(i)) : Pose(set.pose.col(k));
-    raw_input(form, tau, pose, o_prev, tau_prev, raw_input_);
-    inputs_.col(i) = (raw_input_ - sc.input_offset).cwiseQuotient(sc.input_scale);
-    net.forward_step(inputs_.col(i), contexts_.col(i), hidden_.col(i), outputs_.col(i));
-    net.update_context(contexts_.col(i), hidden_.col(i), contexts_.col(i + 1));
-    raw_.col(i) = outputs_.col(i).cwiseProduct(sc.output_scale) + sc.output_offset;
-    poses_.col(i + 1) = next_pose(form, model.coordinates, pose, raw_.col(i));
+    poses_.col(i + 1) = step_forward(
+        model, {pose, o_prev, tau_prev}, tau, contexts_.col(i),
+        {inputs_.col(i), hidden_.col(i), outputs_.col(i), raw_.col(i), contexts_.col(i + 1)});
     const Eigen::Vector3d target_scaled =
         (set.target.col(k) - sc.output_offset).cwiseQuotient(sc.output_scale);
     const double output_error = (outputs_.col(i) - target_scaled).squaredNorm();

@@ -1,13 +1,16 @@
 // Every analytic derivative of the identifier against central finite differences (the shared
-// helper): the pose composition, the predictor's step Jacobians, the BPTT gradients of the
-// series-parallel and parallel losses, and the forward sensitivities of Levenberg-Marquardt.
+// helper): the pose composition, the step's Jacobians (state, torques, weights), the BPTT
+// gradients of the series-parallel and parallel losses, and the forward sensitivities of
+// Levenberg-Marquardt.
 #include <gtest/gtest.h>
 
 #include <tuple>
+#include <utility>
 
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/rollout.hpp"
 #include "anpc/ident/sensitivity.hpp"
+#include "anpc/ident/step.hpp"
 #include "anpc_test/eigen_assert.hpp"
 #include "anpc_test/finite_difference.hpp"
 #include "test_models.hpp"
@@ -74,6 +77,84 @@ TEST_P(Derivatives, PredictorStepJacobians) {
     id.step(z, x.tail<2>(), z, nullptr, nullptr);
     EXPECT_EQ(z, z_next);
   }
+}
+
+// The step's weight Jacobian dF/dw at fixed z (what the sensitivities of Levenberg-Marquardt
+// chain); asking for it changes neither the step nor its other Jacobians.
+TEST_P(Derivatives, StepWeightJacobian) {
+  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 13);
+  const IdentifierStep step(model);
+  const Eigen::Index n = step.layout().size, np = model.network.parameter_count();
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd z(n);
+    for (Eigen::Index i = 0; i < n; ++i) z[i] = u(rng);
+    const Torques tau(0.2 * u(rng), 0.2 * u(rng));
+    Eigen::VectorXd z_next(n), z_alone(n);
+    Eigen::MatrixXd d_state(n, n), d_tau(n, 2), d_weights(n, np), d_state_alone(n, n),
+        d_tau_alone(n, 2);
+    step.step(z, tau, z_next, {&d_state, &d_tau, &d_weights});
+    step.step(z, tau, z_alone, {&d_state_alone, &d_tau_alone, nullptr});
+    EXPECT_EQ(z_next, z_alone);
+    EXPECT_EQ(d_state, d_state_alone);
+    EXPECT_EQ(d_tau, d_tau_alone);
+    EXPECT_TRUE(check_jacobian(
+        [&](const Eigen::VectorXd& w) -> Eigen::VectorXd {
+          IdentifierModel m = model;
+          m.network.set_parameters(w);
+          const IdentifierStep probe(m);
+          Eigen::VectorXd out(n);
+          probe.step(z, tau, out);
+          return out;
+        },
+        model.network.parameters(), d_weights, 1e-6, 1e-8));
+  }
+}
+
+// The named layout is where the step writes the pose, the increment, the torques and the
+// context, and what the predictor reports of its state.
+TEST_P(Derivatives, TheLayoutNamesWhatTheStepWrites) {
+  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 15, 5);
+  const PostureIdentifier id(model);
+  const StateLayout& l = id.layout();
+  EXPECT_EQ(l.hidden, 5);
+  EXPECT_EQ(l.size, id.state_size());
+  EXPECT_EQ(l.context + l.hidden, l.size);
+  Eigen::VectorXd z = Eigen::VectorXd::Constant(l.size, 0.1), z_next(l.size);
+  z.segment<3>(StateLayout::kPose) << 0.3, -0.2, 0.7;
+  const Torques tau(0.02, -0.01);
+  id.step(z, tau, z_next, nullptr, nullptr);
+  const Pose pose = z.segment<3>(StateLayout::kPose), next = z_next.segment<3>(StateLayout::kPose);
+  if (form() == ModelForm::Increment) {
+    EXPECT_EQ(l.size, 8 + 5);
+    EXPECT_EQ(l.fed_back, l.increment);
+    EXPECT_EQ(id.torque_entries(), (std::pair<int, int>{static_cast<int>(l.previous_torque), 2}));
+    EXPECT_EQ(Torques(z_next.segment<2>(l.previous_torque)), tau);
+    EXPECT_LT((encode_increment(coordinates(), pose, next) -
+               Eigen::Vector3d(z_next.segment<3>(l.increment)))
+                  .norm(),
+              1e-14);
+  } else {
+    EXPECT_EQ(l.size, 3 + 5);
+    EXPECT_EQ(l.increment, -1);
+    EXPECT_EQ(l.fed_back, StateLayout::kPose);
+    EXPECT_EQ(id.torque_entries().second, 0);
+  }
+  // The context follows eq. 12 from the one in z.
+  Eigen::VectorXd input(model.network.inputs()), hidden(l.hidden), output(3);
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  Torques previous_tau = Torques::Zero();
+  if (l.has_increment()) {
+    previous = z.segment<3>(l.increment);
+    previous_tau = z.segment<2>(l.previous_torque);
+  }
+  raw_input(form(), tau, pose, previous, previous_tau, input);
+  input = (input - model.scaling.input_offset).cwiseQuotient(model.scaling.input_scale);
+  model.network.forward_step(input, z.segment(l.context, l.hidden), hidden, output);
+  Eigen::VectorXd context(l.hidden);
+  model.network.update_context(z.segment(l.context, l.hidden), hidden, context);
+  EXPECT_EQ(Eigen::VectorXd(z_next.segment(l.context, l.hidden)), context);
 }
 
 // The tangent step (what the controller's horizon uses) against the step Jacobians above, also

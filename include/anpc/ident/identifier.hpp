@@ -2,12 +2,9 @@
 // The posture identifier as the controller's predictor (control::Predictor): the trained
 // network in its form, its recurrent state, its step Jacobians and the online adaptation.
 //
-// State z (pose first, theta continuous):
-//   increment form: z = (x, y, theta, o(k-1) [3], tau_R(k-1), tau_L(k-1), ctx(k) [hidden])
-//                   o(k-1): the last increment in the model's coordinates (model.hpp), raw units
-//   paper form:     z = (x, y, theta, ctx(k) [hidden])
-// step(z, tau) runs one network step (eqs. 65, 67, 11, 12) and composes the pose; its Jacobians
-// are analytic (the network's step Jacobians chained with the scaling and the composition).
+// State z: StateLayout (step.hpp). step(z, tau) runs one network step (eqs. 65, 67, 11, 12)
+// and composes the pose (IdentifierStep); its Jacobians are analytic (the network's step
+// Jacobians chained with the scaling and the composition).
 //
 // observe(q(k+1), tau(k)) is the series-parallel update: the network steps from the present
 // state, then the pose (and the last increment) are replaced by the measurement. With adaptation
@@ -19,6 +16,7 @@
 
 #include "anpc/control/predictor.hpp"
 #include "anpc/ident/model.hpp"
+#include "anpc/ident/step.hpp"
 
 namespace anpc::ident {
 
@@ -31,7 +29,7 @@ namespace anpc::ident {
 ///             with its own curvature instead of a fixed step. The first layer is held.
 struct AdaptationSettings {
   enum class Method { Gradient, RecursiveLeastSquares };
-  bool enabled = false;  ///< the issue's `adapt`
+  bool enabled = false;  ///< adapt the weights online
   Method method = Method::RecursiveLeastSquares;
   double learning_rate = 0.02;        ///< Gradient: step on the scaled one-step loss
   double gradient_clip = 1.0;         ///< Gradient: norm limit of each step's gradient
@@ -46,7 +44,7 @@ class PostureIdentifier final : public control::Predictor {
   /// Throws std::invalid_argument when the model or the settings are unusable.
   explicit PostureIdentifier(IdentifierModel model, AdaptationSettings adaptation = {});
 
-  [[nodiscard]] int state_size() const override { return state_size_; }
+  [[nodiscard]] int state_size() const override { return static_cast<int>(layout().size); }
   void reset(const Pose& initial) override;
   void observe(const Pose& measured, const Torques& last_applied) noexcept override;
   void current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept override;
@@ -75,16 +73,15 @@ class PostureIdentifier final : public control::Predictor {
 
   /// tau(k-1) in the increment form; none in the paper form.
   [[nodiscard]] std::pair<int, int> torque_entries() const override {
-    return previous_torque_offset_ < 0 ? std::pair{0, 0} : std::pair{previous_torque_offset_, 2};
+    return layout().has_increment() ? std::pair{static_cast<int>(layout().previous_torque), 2}
+                                    : std::pair{0, 0};
   }
 
-  // ---- Layout of z -------------------------------------------------------------------------
-  /// First index of o(k-1), of tau(k-1) (increment form; -1 in the paper form) and of ctx(k).
-  [[nodiscard]] int increment_offset() const { return increment_offset_; }
-  [[nodiscard]] int previous_torque_offset() const { return previous_torque_offset_; }
-  [[nodiscard]] int context_offset() const { return context_offset_; }
+  [[nodiscard]] const StateLayout& layout() const { return step_.layout(); }
+  /// First index of o(k-1) in z (increment form; -1 in the paper form).
+  [[nodiscard]] int increment_offset() const { return static_cast<int>(layout().increment); }
 
-  [[nodiscard]] const IdentifierModel& model() const { return model_; }
+  [[nodiscard]] const IdentifierModel& model() const { return step_.model(); }
   [[nodiscard]] const AdaptationSettings& adaptation() const { return adaptation_; }
   /// Throws std::invalid_argument on bad settings.
   void set_adaptation(const AdaptationSettings& adaptation);
@@ -97,40 +94,17 @@ class PostureIdentifier final : public control::Predictor {
   [[nodiscard]] Status last_status() const { return status_; }
 
  private:
-  /// The network step from z under tau (eqs. 65, 67, 11, 12): fills input_, hidden_,
-  /// output_, increment_, next_context_ and returns the next pose.
-  Pose forward(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
-               Eigen::Matrix3d* d_next_d_pose, Eigen::Matrix3d* d_next_d_output) const noexcept;
-  /// Writes the state after forward() (z_next may be the z it read).
-  void write_next(const Pose& next, const Torques& tau,
-                  Eigen::Ref<Eigen::VectorXd> z_next) const noexcept;
-  /// dF/dtau (n x 2) after forward(), with slope_ set from its hidden units.
-  void torque_jacobian(const Eigen::Matrix3d& d_next_d_output, Eigen::MatrixXd& ju) const noexcept;
-  /// The weights in raw units for step_sensitivity, after any change of the weights.
-  void refresh_scaled_weights() noexcept;
   void adapt(const Eigen::Vector3d& target_raw) noexcept;
   void adapt_recursive_least_squares(const Eigen::Vector3d& target_raw) noexcept;
 
-  IdentifierModel model_;
+  IdentifierStep step_;  // the model and the step's workspace
   AdaptationSettings adaptation_;
-  int state_size_ = 0;
-  int increment_offset_ = -1, previous_torque_offset_ = -1, context_offset_ = 3;
   Eigen::VectorXd z_;  // present state
   Pose last_prediction_ = Pose::Zero();
   double last_error_ = 0.0;
   Status status_ = Status::Ok;
 
-  // Workspace (mutable: step() is const for the caller but reuses these).
-  mutable Eigen::VectorXd raw_input_, input_, hidden_, output_, next_context_;
-  mutable nn::ElmanStepJacobians jacobians_;
-  mutable Eigen::MatrixXd d_output_d_state_;                     // do(k)/dz, raw [3 x n]
-  mutable Eigen::Vector3d increment_ = Eigen::Vector3d::Zero();  // o(k), raw
-  mutable Eigen::VectorXd slope_;                                // f'(net) [hidden]
-  mutable Eigen::VectorXd hidden_work_;                          // [hidden]
-  // The layers seen from raw z and tau (the input scaling folded in, the output scaling too):
-  // first layer on the fed-back slots [hidden x (inputs - 2)] and on the torques [hidden x 2],
-  // output layer [3 x hidden], direct connection on the fed-back slots and on the torques.
-  Eigen::MatrixXd vh_fed_, vh_tau_, w_out_, d_fed_, d_tau_;
+  // Workspace of observe and the adaptation.
   Eigen::VectorXd z_next_, gradient_, d_input_, d_context_, zero_context_, d_output_;
   Eigen::MatrixXd covariance_;  // RLS P over the regressor (h, 1, G) [f x f]
   Eigen::VectorXd regressor_, gain_, covariance_regressor_;

@@ -75,7 +75,7 @@ class Rollout {
   Eigen::MatrixXd raw_;       // raw o(k) [3 x max]
   Eigen::MatrixXd poses_;     // q_m(k) [3 x (max + 1)]
   Eigen::MatrixXd all_contexts_;
-  Eigen::VectorXd raw_input_, d_input_, d_context_, d_context_prev_, d_output_;
+  Eigen::VectorXd d_input_, d_context_, d_context_prev_, d_output_;
 };
 
 }  // namespace anpc::ident
