@@ -1,10 +1,11 @@
 // Identification costs: offline training on the paper's schedule (125 samples, gradient descent
 // at 0.1, 3244 + 294 epochs, the paper's form) and the default (Levenberg-Marquardt, increment
-// form, 1000 samples), and one predictor step with its Jacobians (what the controller pays per
-// predicted sample).
+// form, 1000 samples), one loss and BPTT gradient of the training rollout, and one predictor step
+// with its Jacobians (what the controller pays per predicted sample).
 #include <benchmark/benchmark.h>
 
 #include "anpc/ident/identifier.hpp"
+#include "anpc/ident/rollout.hpp"
 #include "anpc/ident/training.hpp"
 
 namespace {
@@ -31,6 +32,23 @@ void BM_OfflineIdentificationDefault(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(train(training, validation, s).model);
 }
 BENCHMARK(BM_OfflineIdentificationDefault)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Loss and full BPTT gradient over the paper's 125 training patterns, parallel configuration,
+// the paper's form.
+void BM_RolloutGradient125(benchmark::State& state) {
+  const IdentifierModel model =
+      IdentifierModel::untrained(ModelForm::Paper, IncrementCoordinates::Arc, 6, false, 0.5, 1);
+  const PreparedSet set = prepare(data(125, 1), model.form, model.coordinates);
+  Rollout rollout(model, set.samples());
+  const Eigen::VectorXd context = Eigen::VectorXd::Zero(model.network.hidden());
+  Eigen::VectorXd gradient(model.network.parameter_count());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        rollout.run(model, set, 0, set.samples(), Configuration::Parallel, context, &gradient));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_RolloutGradient125);
 
 void BM_IdentifierStep(benchmark::State& state) {
   TrainingSettings s;

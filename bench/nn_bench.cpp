@@ -1,9 +1,8 @@
-// Benchmarks of the neural networks: the identifier's step and Jacobians, its BPTT gradient, and
-// the controller's MLP.
+// Benchmarks of the neural networks: the identifier's step and Jacobians, and the controller's
+// MLP (the identifier's BPTT gradient: ident_bench.cpp).
 #include <benchmark/benchmark.h>
 
 #include "anpc/nn/elman.hpp"
-#include "anpc/nn/elman_sequence.hpp"
 #include "anpc/nn/mlp.hpp"
 
 namespace {
@@ -51,23 +50,6 @@ void BM_IdentifierStepJacobians(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_IdentifierStepJacobians);
-
-// Loss and full BPTT gradient over the paper's 125 training patterns, parallel configuration.
-void BM_IdentifierBptt125(benchmark::State& state) {
-  const anpc::nn::ElmanNetwork net;
-  const Eigen::Index steps = 125;
-  const Eigen::MatrixXd inputs = 0.5 * Eigen::MatrixXd::Random(5, steps);
-  const Eigen::MatrixXd targets = 0.5 * Eigen::MatrixXd::Random(3, steps);
-  const Eigen::VectorXd context = Eigen::VectorXd::Zero(6);
-  anpc::nn::ElmanSequence sequence(
-      net.topology(), anpc::nn::SequenceSettings::parallel({{2, 0}, {3, 1}, {4, 2}}), steps);
-  Eigen::VectorXd gradient(net.parameter_count());
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(sequence.loss_and_gradient(net, inputs, targets, context, gradient));
-    benchmark::ClobberMemory();
-  }
-}
-BENCHMARK(BM_IdentifierBptt125);
 
 // One pass of the paper's 8-11-2 controller.
 void BM_MlpForward(benchmark::State& state) {
