@@ -1,6 +1,7 @@
 #include "anpc/ident/training.hpp"
 
 #include "anpc/ident/sensitivity.hpp"
+#include "anpc/training/training.hpp"
 
 #include <Eigen/Cholesky>
 #include <chrono>
@@ -94,40 +95,6 @@ void initialise_output_layer(IdentifierModel& model, const PreparedSet& set, Rol
   if (direct) net.D() = solution.bottomRows(ni).transpose();
 }
 
-class Optimiser {
- public:
-  Optimiser(Optimizer kind, Eigen::Index n, double clip)
-      : kind_(kind), clip_(clip), m_(Eigen::VectorXd::Zero(n)), v_(Eigen::VectorXd::Zero(n)) {}
-
-  void update(Eigen::Ref<Eigen::VectorXd> parameters, Eigen::VectorXd& gradient, double rate) {
-    const double norm = gradient.norm();
-    if (norm > clip_) gradient *= clip_ / norm;
-    if (kind_ == Optimizer::GradientDescent) {
-      parameters -= rate * gradient;
-      return;
-    }
-    constexpr double beta1 = 0.9, beta2 = 0.999, epsilon = 1e-12;
-    ++t_;
-    m_ = beta1 * m_ + (1.0 - beta1) * gradient;
-    v_ = beta2 * v_ + (1.0 - beta2) * gradient.cwiseProduct(gradient);
-    const double c1 = 1.0 - std::pow(beta1, static_cast<double>(t_));
-    const double c2 = 1.0 - std::pow(beta2, static_cast<double>(t_));
-    parameters.array() -= rate * (m_.array() / c1) / ((v_.array() / c2).sqrt() + epsilon);
-  }
-
- private:
-  Optimizer kind_;
-  double clip_;
-  Eigen::VectorXd m_, v_;
-  long t_ = 0;
-};
-
-double rate_at(const PhaseSettings& p, int epoch) {
-  if (p.epochs <= 1) return p.learning_rate;
-  const double f = static_cast<double>(epoch) / static_cast<double>(p.epochs - 1);
-  return p.learning_rate * std::pow(p.final_learning_rate / p.learning_rate, f);
-}
-
 // Loss (and gradient) of a configuration over a whole set: one run in series-parallel; in
 // parallel, runs of `window` samples from measured states and series-parallel contexts,
 // averaged.
@@ -183,10 +150,9 @@ int run_levenberg_marquardt(IdentifierModel& model, const TrainingSettings& s,
   Eigen::MatrixXd jacobian;
   residuals(model, set, c, s.parallel_window, w, r, &jacobian);
   double cost = 0.5 * r.squaredNorm();
-  Eigen::VectorXd best = model.network.parameters();
-  best_validation = validation_loss(model, c, nullptr);
+  training::EarlyStopping stopping(model.network.parameters(), validation_loss(model, c, nullptr),
+                                   p.patience);
   double damping = p.learning_rate;
-  int checks_without_progress = 0;
   int epoch = 0;
   const Eigen::Index np = model.network.parameter_count();
   Eigen::MatrixXd normal(np, np);
@@ -220,30 +186,20 @@ int run_levenberg_marquardt(IdentifierModel& model, const TrainingSettings& s,
     }
     residuals(model, set, c, s.parallel_window, w, r, &jacobian);
     final_training_loss = cost;
-    const bool last = epoch + 1 == p.epochs;
-    if ((epoch + 1) % p.validation_every == 0 || last) {
+    if (training::validation_due(epoch + 1, p.epochs, p.validation_every)) {
       const double latest = validation_loss(model, c, nullptr);
-      if (std::isfinite(latest) && latest < best_validation) {
-        best_validation = latest;
-        best = model.network.parameters();
-        checks_without_progress = 0;
-      } else {
-        ++checks_without_progress;
-      }
+      const bool stop = stopping.check(model.network.parameters(), latest);
       if (progress) progress({phase, epoch + 1, p.epochs, cost, latest});
-      if (p.patience > 0 && checks_without_progress >= p.patience) {
+      if (stop) {
         ++epoch;
         break;
       }
     }
   }
   // A final check, so that the last steps count even between validation checks.
-  const double latest = validation_loss(model, c, nullptr);
-  if (std::isfinite(latest) && latest < best_validation) {
-    best_validation = latest;
-    best = model.network.parameters();
-  }
-  model.network.set_parameters(best);
+  (void)stopping.check(model.network.parameters(), validation_loss(model, c, nullptr));
+  model.network.set_parameters(stopping.best_parameters());
+  best_validation = stopping.best_loss();
   residuals(model, set, c, s.parallel_window, w, r, nullptr);
   final_training_loss = 0.5 * r.squaredNorm();
   return epoch;
@@ -260,40 +216,25 @@ int run_phase(IdentifierModel& model, const TrainingSettings& s, const PhaseSett
   }
   const Configuration c = phase == TrainingPhase::SeriesParallel ? Configuration::SeriesParallel
                                                                  : Configuration::Parallel;
-  Eigen::VectorXd gradient(model.network.parameter_count());
-  Optimiser optimiser(s.optimizer, model.network.parameter_count(), s.gradient_clip);
-  Eigen::VectorXd best = model.network.parameters();
-  best_validation = validation_loss(model, c, nullptr);
-  double latest_validation = best_validation;
-  int checks_without_progress = 0;
-  int epoch = 0;
-  final_training_loss = train_loss(model, c, nullptr);
-  for (; epoch < p.epochs; ++epoch) {
-    final_training_loss = train_loss(model, c, &gradient);
-    if (!std::isfinite(final_training_loss) || !gradient.allFinite()) break;
-    optimiser.update(model.network.mutable_parameters(), gradient, rate_at(p, epoch));
-    const bool last = epoch + 1 == p.epochs;
-    if ((epoch + 1) % p.validation_every == 0 || last) {
-      latest_validation = validation_loss(model, c, nullptr);
-      if (std::isfinite(latest_validation) && latest_validation < best_validation) {
-        best_validation = latest_validation;
-        best = model.network.parameters();
-        checks_without_progress = 0;
-      } else {
-        ++checks_without_progress;
-      }
-      if (progress) {
-        progress({phase, epoch + 1, p.epochs, final_training_loss, latest_validation});
-      }
-      if (p.patience > 0 && checks_without_progress >= p.patience) {
-        ++epoch;
-        break;
-      }
-    }
-  }
-  model.network.set_parameters(best);
-  final_training_loss = train_loss(model, c, nullptr);
-  return epoch;
+  training::DescentSettings d;
+  d.method = s.optimizer == Optimizer::GradientDescent ? training::Method::GradientDescent
+                                                       : training::Method::Adam;
+  d.epochs = p.epochs;
+  d.learning_rate = {p.learning_rate, p.final_learning_rate,
+                     training::GeometricSchedule::Arithmetic::Power};
+  d.gradient_clip = s.gradient_clip;
+  d.validation_every = p.validation_every;
+  d.patience = p.patience;
+  const training::DescentResult r = training::descend(
+      model.network.mutable_parameters(),
+      [&](Eigen::VectorXd* gradient) { return train_loss(model, c, gradient); },
+      [&] { return validation_loss(model, c, nullptr); }, d,
+      [&](const training::DescentProgress& q) {
+        if (progress) progress({phase, q.epoch, q.epochs, q.training_loss, q.validation_loss});
+      });
+  final_training_loss = r.final_loss;
+  best_validation = r.best_validation_loss;
+  return r.epochs;
 }
 
 }  // namespace

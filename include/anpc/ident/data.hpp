@@ -1,5 +1,5 @@
 #pragma once
-// Identification data (READING.md sec. 7): PRBS on the wheel torques, 0.5 s sample time,
+// Identification data (fig. 7, section IV): PRBS on the wheel torques, 0.5 s sample time,
 // superposed on a weak stabilising feedback that drives the robot to random waypoints inside the
 // working region, so that the data cover the trajectories' region and speeds while the PRBS
 // dominates the torques (a strong feedback correlates the torques with the state and biases the
@@ -17,6 +17,7 @@
 #include "anpc/estimation/state_estimator.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
+#include "anpc/training/training.hpp"
 
 namespace anpc::ident {
 
@@ -82,7 +83,7 @@ struct IdentificationData {
 
 /// Seed of the validation set for a training seed (another PRBS, other waypoints).
 [[nodiscard]] constexpr std::uint64_t validation_seed(std::uint64_t training_seed) {
-  return training_seed ^ 0x5DEECE66DULL;
+  return training::validation_seed(training_seed, 0x5DEECE66DULL);
 }
 
 }  // namespace anpc::ident

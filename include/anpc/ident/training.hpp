@@ -2,8 +2,9 @@
 // Offline training of the posture identifier (not real-time): series-parallel first, then
 // parallel (section III.A, eq. 13), on scaled data, with gradient clipping, early stopping on the
 // validation set, and either the paper's plain gradient descent (learning rate 0.1) or Adam with
-// full back-propagation through time, or Levenberg-Marquardt. Seeded and deterministic. The library
-// does no I/O: the caller sees the progress through a callback.
+// full back-propagation through time, or Levenberg-Marquardt. The optimisers, the learning-rate
+// schedule and the early stopping are training/training.hpp's. Seeded and deterministic. The
+// library does no I/O: the caller sees the progress through a callback.
 
 #include <cstdint>
 #include <functional>
