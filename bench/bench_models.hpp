@@ -9,6 +9,7 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/training.hpp"
+#include "anpc/learning/feedforward_training.hpp"
 #include "anpc/sim/scenario.hpp"
 
 namespace anpc::bench {
@@ -28,7 +29,7 @@ inline const ident::IdentifierModel& trained_identifier() {
 /// The feedforward MLP `anpc track` trains through that identifier (the default training).
 inline const control::FeedforwardModel& trained_feedforward() {
   static const control::FeedforwardModel model =
-      control::train_feedforward(ident::PostureIdentifier(trained_identifier())).model;
+      learning::train_feedforward(ident::PostureIdentifier(trained_identifier())).model;
   return model;
 }
 

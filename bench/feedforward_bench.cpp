@@ -9,6 +9,7 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/training.hpp"
+#include "anpc/learning/feedforward_training.hpp"
 #include "anpc/trajectory/trajectory.hpp"
 #include "bench_models.hpp"
 
@@ -24,7 +25,7 @@ using bench::trained_identifier;
 void BM_FeedforwardTraining(benchmark::State& state) {
   const ident::PostureIdentifier identifier(trained_identifier());
   for (auto _ : state) {
-    auto result = control::train_feedforward(identifier);
+    auto result = learning::train_feedforward(identifier);
     benchmark::DoNotOptimize(result.final_loss);
   }
 }

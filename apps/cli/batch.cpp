@@ -52,10 +52,11 @@ std::string identifier_key(const sim::Scenario& scenario) {
 
 control::FeedforwardModel train_feedforward_model(
     const sim::Scenario& scenario, const ident::IdentifierModel& identifier,
-    const control::FeedforwardProgressCallback& progress) {
-  control::FeedforwardTrainingSettings settings;
+    const learning::FeedforwardProgressCallback& progress) {
+  learning::FeedforwardTrainingSettings settings;
   settings.seed = scenario.seed;
-  return control::train_feedforward(ident::PostureIdentifier(identifier), settings, progress).model;
+  return learning::train_feedforward(ident::PostureIdentifier(identifier), settings, progress)
+      .model;
 }
 
 namespace {

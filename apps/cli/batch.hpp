@@ -12,6 +12,7 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/model.hpp"
 #include "anpc/ident/training.hpp"
+#include "anpc/learning/feedforward_training.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "cli/controller_spec.hpp"
 #include "cli/track.hpp"
@@ -43,7 +44,7 @@ struct IdentificationSets {
 /// default_feedforward(scenario, identifier), reporting its validation checks to `progress`.
 [[nodiscard]] control::FeedforwardModel train_feedforward_model(
     const sim::Scenario& scenario, const ident::IdentifierModel& identifier,
-    const control::FeedforwardProgressCallback& progress);
+    const learning::FeedforwardProgressCallback& progress);
 
 /// Equal for scenarios whose default identifier and feedforward are the same (robot, sensor, Ts,
 /// seed).

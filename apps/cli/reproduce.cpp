@@ -210,7 +210,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     shared.identifier = model;
     if (needs_trained_feedforward(base_spec)) {
       shared.feedforward = train_feedforward_model(
-          lemniscate, model, [&stages](const control::FeedforwardTrainingProgress& p) {
+          lemniscate, model, [&stages](const learning::FeedforwardTrainingProgress& p) {
             std::ostringstream detail;
             detail.precision(3);
             detail << "loss " << std::scientific << p.training_loss << "  validation "

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "anpc/core/pose_increment.hpp"
+
 namespace anpc::ident {
 
 namespace {
@@ -114,15 +116,11 @@ void raw_input(ModelForm form, const Torques& tau, const Pose& pose,
 
 Eigen::Vector3d encode_increment(IncrementCoordinates coordinates, const Pose& pose,
                                  const Pose& next) {
+  if (coordinates == IncrementCoordinates::Arc) return arc_increment(pose, next);
   const double dtheta = wrap_angle(next.z() - pose.z());
   const double dx = next.x() - pose.x(), dy = next.y() - pose.y();
-  if (coordinates == IncrementCoordinates::RobotFrame) {
-    const double c = std::cos(pose.z()), s = std::sin(pose.z());
-    return {c * dx + s * dy, -s * dx + c * dy, dtheta};
-  }
-  const double phi = pose.z() + 0.5 * dtheta;
-  const double c = std::cos(phi), s = std::sin(phi);
-  return {(c * dx + s * dy) / sinc(0.5 * dtheta), -s * dx + c * dy, dtheta};
+  const double c = std::cos(pose.z()), s = std::sin(pose.z());
+  return {c * dx + s * dy, -s * dx + c * dy, dtheta};
 }
 
 Eigen::Vector3d output_target(ModelForm form, IncrementCoordinates coordinates, const Pose& pose,

@@ -41,7 +41,7 @@ TEST(Batch, TrainFeedforwardModelIsTheDefaultFeedforward) {
   const auto identifier = cli::default_identifier(s);
   int calls = 0;
   const auto model = cli::train_feedforward_model(
-      s, identifier, [&](const control::FeedforwardTrainingProgress&) { ++calls; });
+      s, identifier, [&](const learning::FeedforwardTrainingProgress&) { ++calls; });
   EXPECT_GT(calls, 0);
   const auto reference = cli::default_feedforward(s, identifier);
   EXPECT_EQ(model.network.parameters(), reference.network.parameters());

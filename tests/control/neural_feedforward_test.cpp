@@ -1,7 +1,6 @@
-// The feedforward neural controller (section III.B, eqs. 23-33): its training gradient against
-// finite differences, training, determinism, the real-time path (no allocation, finite
-// outputs), online adaptation, and measured comparisons with zero torques and the model
-// inverse.
+// The feedforward neural controller's inference (section III.B): the real-time path (no
+// allocation, finite outputs, windows reused only where they are the same), online adaptation,
+// and measured comparisons of a trained model with zero torques and the model inverse.
 
 #include "anpc/control/neural_feedforward.hpp"
 
@@ -16,140 +15,22 @@
 #include <vector>
 
 #include "../ident/test_models.hpp"
+#include "../learning/feedforward_models.hpp"
 #include "anpc/ident/identifier.hpp"
+#include "anpc/learning/feedforward_training.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/trajectory/trajectory.hpp"
 #include "anpc_test/allocation_counter.hpp"
-#include "anpc_test/finite_difference.hpp"
-#include "predictive_support.hpp"
 
 namespace {
 
 using namespace anpc;
 using control::FeedforwardInputs;
 using control::FeedforwardModel;
-using control::FeedforwardTrainingSettings;
 using control::NeuralFeedforward;
 using control::NeuralFeedforwardSettings;
 
-FeedforwardTrainingSettings small_settings(FeedforwardInputs inputs) {
-  FeedforwardTrainingSettings s;
-  s.inputs = inputs;
-  s.references = 3;
-  s.samples_per_reference = 6;
-  s.hidden = 4;
-  s.torque_rate_weight = 2.0;  // every term of the loss in the check
-  s.seed = 5;
-  return s;
-}
-
-// A model whose every weight is non-zero, so that no derivative hides behind a zero.
-FeedforwardModel random_feedforward(const control::FeedforwardTrainingData& data,
-                                    const FeedforwardTrainingSettings& s, bool direct) {
-  FeedforwardModel m;
-  m.inputs = s.inputs;
-  m.network = nn::Mlp(nn::MlpTopology{8, s.hidden, 2, direct}, 11);
-  Eigen::VectorXd p = m.network.parameters();
-  for (Eigen::Index i = 0; i < p.size(); ++i)
-    p[i] += 0.05 * std::sin(1.7 * static_cast<double>(i) + 0.3);
-  m.network.set_parameters(p);
-  m.scaling = control::feedforward_scaling(data, s.inputs, s.torque_scale_Nm);
-  return m;
-}
-
-// ---- Derivatives -----------------------------------------------------------------------------
-
-struct GradientCase {
-  FeedforwardInputs inputs;
-  ident::ModelForm identifier_form;
-  bool direct;
-};
-
-class TrainingGradient : public ::testing::TestWithParam<GradientCase> {};
-
-TEST_P(TrainingGradient, MatchesCentralDifferences) {
-  const GradientCase c = GetParam();
-  const ident::PostureIdentifier identifier(
-      anpc_test::random_model(c.identifier_form, ident::IncrementCoordinates::Arc, 3));
-  const FeedforwardTrainingSettings s = small_settings(c.inputs);
-  const auto data = control::generate_feedforward_references(s, 0.5, 17);
-  FeedforwardModel model = random_feedforward(data, s, c.direct);
-
-  Eigen::VectorXd analytic;
-  const double loss = control::feedforward_loss(identifier, model, data, s, &analytic);
-  EXPECT_DOUBLE_EQ(loss, control::feedforward_loss(identifier, model, data, s));
-  const auto f = [&](const Eigen::VectorXd& p) {
-    FeedforwardModel m = model;
-    m.network.set_parameters(p);
-    return control::feedforward_loss(identifier, m, data, s);
-  };
-  const Eigen::VectorXd numeric =
-      anpc_test::central_difference_gradient(f, model.network.parameters(), 1e-6);
-  EXPECT_TRUE(
-      anpc_test::derivative_matches(analytic.transpose(), numeric.transpose(), 1e-5, 1e-12));
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    FormsAndTopologies, TrainingGradient,
-    ::testing::Values(GradientCase{FeedforwardInputs::Increment, ident::ModelForm::Increment,
-                                   false},
-                      GradientCase{FeedforwardInputs::Increment, ident::ModelForm::Increment, true},
-                      GradientCase{FeedforwardInputs::Paper, ident::ModelForm::Increment, false},
-                      GradientCase{FeedforwardInputs::Paper, ident::ModelForm::Paper, true}));
-
-// ---- Training ------------------------------------------------------------------------------
-
-// A neural identifier trained as `anpc track` trains it, and the default feedforward training
-// through it, shared by the tests that need trained models.
-class Trained : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    identifier_model_ = new ident::IdentifierModel(anpc_test::trained_identifier());
-    const ident::PostureIdentifier identifier(*identifier_model_);
-    result_ = new control::FeedforwardTrainingResult(control::train_feedforward(identifier));
-    std::cout << "default feedforward training: " << result_->seconds << " s, loss "
-              << result_->initial_loss << " -> " << result_->final_loss << ", validation "
-              << result_->initial_validation_loss << " -> " << result_->validation_loss << "\n";
-  }
-  static void TearDownTestSuite() {
-    delete identifier_model_;
-    delete result_;
-  }
-  static ident::IdentifierModel* identifier_model_;
-  static control::FeedforwardTrainingResult* result_;
-};
-ident::IdentifierModel* Trained::identifier_model_ = nullptr;
-control::FeedforwardTrainingResult* Trained::result_ = nullptr;
-
-TEST_F(Trained, TrainingLowersTheLoss) {
-  EXPECT_EQ(result_->epochs, FeedforwardTrainingSettings{}.epochs);
-  // Measured: 3.4e-4 -> 3.8e-6 (training), 2.3e-4 -> 3.6e-6 (validation).
-  EXPECT_LT(result_->final_loss, 0.05 * result_->initial_loss);
-  EXPECT_LT(result_->validation_loss, 0.05 * result_->initial_validation_loss);
-  EXPECT_NO_THROW(result_->model.validate());
-}
-
-TEST_F(Trained, TrainingIsDeterministic) {
-  const ident::PostureIdentifier identifier(*identifier_model_);
-  FeedforwardTrainingSettings s;
-  s.references = 6;
-  s.samples_per_reference = 20;
-  s.epochs = 40;
-  int calls = 0;
-  const auto a =
-      control::train_feedforward(identifier, s, [&](const control::FeedforwardTrainingProgress& p) {
-        ++calls;
-        EXPECT_TRUE(std::isfinite(p.training_loss));
-        EXPECT_EQ(p.epochs, s.epochs);
-      });
-  EXPECT_EQ(calls, s.epochs / s.validation_every);
-  EXPECT_LT(a.final_loss, a.initial_loss);
-  const auto b = control::train_feedforward(identifier, s);
-  EXPECT_EQ(a.model.network.parameters(), b.model.network.parameters());  // same seed
-  s.seed = 2;
-  const auto c = control::train_feedforward(identifier, s);
-  EXPECT_NE(a.model.network.parameters(), c.model.network.parameters());
-}
+using Trained = anpc_test::TrainedFeedforward;
 
 // Open loop on `reference` from its pose and velocity at t = 0, no disturbance, tau = tau_ref(k)
 // only: the RMS position error over `samples` and the torques applied.
@@ -254,39 +135,10 @@ TEST_F(Trained, SteadyCircleNeedsAboutZeroTorque) {
   EXPECT_LT(rms(n.torques), 2e-3);
 }
 
-TEST(FeedforwardTraining, RejectsBadSettings) {
-  const ident::PostureIdentifier identifier(
-      anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc, 4));
-  FeedforwardTrainingSettings s;
-  s.references = 0;
-  EXPECT_THROW((void)control::train_feedforward(identifier, s), std::invalid_argument);
-  s = {};
-  s.max_speed_mps = 0.01;  // below min_speed_mps
-  EXPECT_THROW((void)control::train_feedforward(identifier, s), std::invalid_argument);
+TEST(NeuralFeedforward, RejectsBadSettings) {
   NeuralFeedforwardSettings n;
   n.adaptation_gain = 2.0;
   EXPECT_THROW(n.validate(), std::invalid_argument);
-}
-
-TEST(FeedforwardReferences, StayWithinTheSpeedAndTurnRateLimits) {
-  FeedforwardTrainingSettings s;
-  const auto data = control::generate_feedforward_references(s, 0.5, 9);
-  ASSERT_EQ(data.references.size(), static_cast<std::size_t>(s.references));
-  double fastest = 0.0, slowest = 1e9, sharpest = 0.0;
-  for (const auto& r : data.references) {
-    ASSERT_EQ(r.size(), static_cast<std::size_t>(s.samples_per_reference) + 3);
-    double peak = 0.0;
-    for (std::size_t k = 1; k < r.size(); ++k) {
-      peak = std::max(peak, (r[k] - r[k - 1]).head<2>().norm() / 0.5);
-      sharpest = std::max(sharpest, std::abs(r[k].z() - r[k - 1].z()) / 0.5);
-    }
-    fastest = std::max(fastest, peak);
-    slowest = std::min(slowest, peak);
-  }
-  EXPECT_LE(fastest, s.max_speed_mps * 1.01);
-  EXPECT_GT(fastest, 0.5 * s.max_speed_mps);  // the range is covered
-  EXPECT_LT(slowest, 0.1);
-  EXPECT_LE(sharpest, s.max_turn_rate_radps * 1.01);
 }
 
 // ---- The real-time path ----------------------------------------------------------------------
@@ -294,9 +146,9 @@ TEST(FeedforwardReferences, StayWithinTheSpeedAndTurnRateLimits) {
 class RealTime : public ::testing::Test {
  protected:
   void SetUp() override {
-    FeedforwardTrainingSettings s = small_settings(FeedforwardInputs::Increment);
-    const auto data = control::generate_feedforward_references(s, 0.5, 17);
-    model_ = random_feedforward(data, s, false);
+    const auto s = anpc_test::small_feedforward_settings(FeedforwardInputs::Increment);
+    const auto data = learning::generate_feedforward_references(s, 0.5, 17);
+    model_ = anpc_test::random_feedforward(data, s, false);
     trajectory::Lemniscate lemniscate;
     window_.resize(10);
     lemniscate.sample(3.0, 0.5, window_);

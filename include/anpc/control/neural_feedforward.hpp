@@ -1,13 +1,14 @@
 #pragma once
 // The feedforward neural controller of section III.B (eqs. 23-33): an MLP (8-11-2 by default)
 // giving the steady-state torques tau_ref = (tau_ref_R, tau_ref_L) [N m], trained offline through
-// the posture identifier (fig. 6) and adapted online. docs/feedforward.md measures the choices.
+// the posture identifier (fig. 6; learning/feedforward_training.hpp) and adapted online. This
+// header is its inference only. docs/feedforward.md measures the choices.
 //
 // Inputs x(k) [8], two forms (the paper does not list its inputs):
 //   increment (default): [o_des(k) [3], o_des(k) - o(k-1) [3], s_des(k+1) - s_des(k),
 //                         dtheta_des(k+1) - dtheta_des(k)]
 //       o_des(k) = p(k) -> q_r(k+1), o(k-1) = p(k-1) -> p(k): pose increments in the robot frame
-//       (ident::encode_increment, arc coordinates: arc length s, lateral offset, heading change
+//       (arc_increment, core/pose_increment.hpp: arc length s, lateral offset, heading change
 //       dtheta), and how the reference's arc length and heading change differ over the sample
 //       after (the velocity the robot must leave sample k with: the model inverse's
 //       look-ahead). Differences rather than the increments themselves, because the torques
@@ -15,35 +16,21 @@
 //       does not depend on where the robot is or which way it faces, and it is not recursive
 //       in its own torques.
 //   paper:  [x_r(k+1), y_r(k+1), theta_r(k+1), x(k), y(k), theta(k), tau_R(k-1), tau_L(k-1)]
-//       READING.md's default (the headings wrapped); tau(k-1) is the feedforward's previous
-//       output (or, at sample k with PresentState::Measured, the torques applied).
+//       the shape of an inverse model: desired next pose, present pose, last torques (the
+//       headings wrapped); tau(k-1) is the feedforward's previous output (or, at sample k
+//       with PresentState::Measured, the torques applied).
 // p(k) is the presumed present pose: for the samples after k the reference (steady state: the
 // robot on the reference); at sample k itself either the same (PresentState::Reference,
 // default) or the measurement (PresentState::Measured).
-//
-// Offline training (train_feedforward) runs each training reference through the identifier with
-// the robot presumed on it (series-parallel: the pose and the last increment are the
-// reference's, the torques and the context are the rollout's own) and minimises eq. 23 on the
-// robot-frame error of eq. 27 between q_r(k+1) and the identifier's prediction q_m(k+1) for the
-// MLP's torques. The gradient goes back through the identifier's step Jacobians (eqs. 28-29,
-// d q_m(k+1) / d tau) into the MLP (eqs. 24-33), and through the carried state (the previous
-// torques and the context) to the earlier samples: back-propagation through time.
 
 #include <Eigen/Core>
 #include <array>
-#include <cstdint>
-#include <functional>
 #include <span>
 #include <string_view>
-#include <vector>
 
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/predictor.hpp"
 #include "anpc/nn/mlp.hpp"
-
-namespace anpc::ident {
-class PostureIdentifier;
-}
 
 namespace anpc::control {
 
@@ -64,8 +51,8 @@ void feedforward_input(FeedforwardInputs form, const Pose& previous, const Pose&
                        const Pose& desired_next, const Pose& desired_after,
                        const Torques& previous_tau, Eigen::Ref<Eigen::VectorXd> x) noexcept;
 /// The increment form's x(k) from the three increments it is made of: p(k-1) -> p(k) (before),
-/// p(k) -> q_r(k+1) (desired) and q_r(k+1) -> q_r(k+2) (after), each ident::encode_increment's
-/// in arc coordinates. Along a reference window consecutive samples share two of them.
+/// p(k) -> q_r(k+1) (desired) and q_r(k+1) -> q_r(k+2) (after), each an arc_increment. Along a
+/// reference window consecutive samples share two of them.
 void increment_feedforward_input(const Eigen::Vector3d& before, const Eigen::Vector3d& desired,
                                  const Eigen::Vector3d& after,
                                  Eigen::Ref<Eigen::VectorXd> x) noexcept;
@@ -184,75 +171,5 @@ class NeuralFeedforward final : public Feedforward {
   Eigen::VectorXd z_, z_next_;
   Eigen::MatrixXd d_next_d_tau_;  // nz x 2
 };
-
-// ---- Offline training (not real-time) ------------------------------------------------------
-
-/// The random reference motions of the training set: lemniscates, circles and lines of random
-/// size, centre, direction and speed inside the working region, sampled at Ts, each with one
-/// sample before its start (the presumed previous pose).
-struct FeedforwardTrainingSettings {
-  FeedforwardInputs inputs = FeedforwardInputs::Increment;
-  Eigen::Index hidden = 11;
-  bool direct_input_output = false;  ///< the MLP's linear connection D
-  int references = 40;               ///< training motions (as many again for validation)
-  int samples_per_reference = 60;    ///< samples of each (plus the one before its start)
-  double min_speed_mps = 0.02, max_speed_mps = 0.3;  ///< peak speed of each motion
-  double max_turn_rate_radps = 0.8;
-  double theta_weight = 1.0;      ///< weight of e_theta^2 in eq. 23 [m^2/rad^2]
-  double torque_rate_weight = 0;  ///< optional 1/2 w |tau(k) - tau(k-1)|^2 [m^2/(N m)^2]
-  double torque_scale_Nm = 0.05;  ///< output scale and scale of the tau(k-1) inputs
-  int epochs = 400;               ///< full-batch Adam steps
-  double learning_rate = 1e-2, final_learning_rate = 1e-3;  ///< geometric decay
-  double gradient_clip = 10.0;
-  int validation_every = 10;  ///< the best-validation weights are kept
-  std::uint64_t seed = 1;     ///< references and initial weights
-  void validate() const;      ///< throws std::invalid_argument naming the setting
-};
-
-/// A set of reference motions: references[m][i] = q_r(t_0 + (i - 1) Ts), i = 0 .. samples + 2;
-/// the loss counts samples 1 .. samples.
-struct FeedforwardTrainingData {
-  std::vector<std::vector<Pose>> references;
-};
-
-/// The training (or, with another seed, validation) motions of `settings`.
-[[nodiscard]] FeedforwardTrainingData generate_feedforward_references(
-    const FeedforwardTrainingSettings& settings, double sample_time_s, std::uint64_t seed);
-
-/// The input and output scaling for `data`.
-[[nodiscard]] FeedforwardScaling feedforward_scaling(const FeedforwardTrainingData& data,
-                                                     FeedforwardInputs inputs,
-                                                     double torque_scale_Nm);
-
-/// The training loss (eq. 23 with eq. 27, mean over all samples, plus the optional torque-rate
-/// term) of `model` on `data` through `identifier`; with `d_loss_d_parameters`
-/// [parameter_count], its exact gradient by back-propagation through the identifier and time.
-[[nodiscard]] double feedforward_loss(const ident::PostureIdentifier& identifier,
-                                      const FeedforwardModel& model,
-                                      const FeedforwardTrainingData& data,
-                                      const FeedforwardTrainingSettings& settings,
-                                      Eigen::VectorXd* d_loss_d_parameters = nullptr);
-
-struct FeedforwardTrainingProgress {
-  int epoch = 0, epochs = 0;
-  double training_loss = 0.0;
-  double validation_loss = 0.0;  ///< latest check
-};
-using FeedforwardProgressCallback = std::function<void(const FeedforwardTrainingProgress&)>;
-
-struct FeedforwardTrainingResult {
-  FeedforwardModel model;
-  double initial_loss = 0.0, final_loss = 0.0;                  ///< training set
-  double initial_validation_loss = 0.0, validation_loss = 0.0;  ///< of the kept weights
-  int epochs = 0;
-  double seconds = 0.0;
-};
-
-/// Trains the feedforward controller through a trained identifier (fig. 6). Seeded and
-/// deterministic; `progress` is called at every validation check. Throws std::invalid_argument
-/// on bad settings.
-[[nodiscard]] FeedforwardTrainingResult train_feedforward(
-    const ident::PostureIdentifier& identifier, const FeedforwardTrainingSettings& settings = {},
-    const FeedforwardProgressCallback& progress = {});
 
 }  // namespace anpc::control
