@@ -211,7 +211,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     shared.identifier = model;
     if (needs_trained_feedforward(base_spec)) {
       shared.feedforward = recipe::train_feedforward(
-          lemniscate, model, [&stages](const control::FeedforwardTrainingProgress& p) {
+          lemniscate, model, [&stages](const learning::FeedforwardTrainingProgress& p) {
             std::ostringstream detail;
             detail.precision(3);
             detail << "loss " << std::scientific << p.training_loss << "  validation "

@@ -51,10 +51,10 @@ ident::IdentifierModel train_identifier(const sim::Scenario& scenario) {
 
 control::FeedforwardModel train_feedforward(const sim::Scenario& scenario,
                                             const ident::IdentifierModel& identifier,
-                                            const control::FeedforwardProgressCallback& progress) {
-  control::FeedforwardTrainingSettings settings;
+                                            const learning::FeedforwardProgressCallback& progress) {
+  learning::FeedforwardTrainingSettings settings;
   settings.seed = scenario.seed;
-  return control::train_feedforward(ident::PostureIdentifier(identifier), settings, progress).model;
+  return learning::train_feedforward(ident::PostureIdentifier(identifier), settings, progress).model;
 }
 
 bool needs_trained_identifier(const ControllerSpec& spec) {

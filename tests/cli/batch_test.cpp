@@ -42,7 +42,7 @@ TEST(Batch, TrainFeedforwardWithProgressIsTheRecipesFeedforward) {
   const auto identifier = recipe::train_identifier(s);
   int calls = 0;
   const auto model = recipe::train_feedforward(
-      s, identifier, [&](const control::FeedforwardTrainingProgress&) { ++calls; });
+      s, identifier, [&](const learning::FeedforwardTrainingProgress&) { ++calls; });
   EXPECT_GT(calls, 0);
   const auto reference = recipe::train_feedforward(s, identifier);
   EXPECT_EQ(model.network.parameters(), reference.network.parameters());

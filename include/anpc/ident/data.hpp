@@ -17,6 +17,7 @@
 #include "anpc/estimation/state_estimator.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
+#include "anpc/training/training.hpp"
 
 namespace anpc::ident {
 
@@ -82,7 +83,7 @@ struct IdentificationData {
 
 /// Seed of the validation set for a training seed (another PRBS, other waypoints).
 [[nodiscard]] constexpr std::uint64_t validation_seed(std::uint64_t training_seed) {
-  return training_seed ^ 0x5DEECE66DULL;
+  return training::validation_seed(training_seed, 0x5DEECE66DULL);
 }
 
 }  // namespace anpc::ident

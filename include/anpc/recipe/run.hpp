@@ -16,6 +16,7 @@
 #include "anpc/ident/metrics.hpp"
 #include "anpc/ident/model.hpp"
 #include "anpc/ident/training.hpp"
+#include "anpc/learning/feedforward_training.hpp"
 #include "anpc/recipe/controller_spec.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
@@ -44,7 +45,7 @@ struct IdentificationSets {
 /// identifier of `identifier`, seeded by the scenario's seed.
 [[nodiscard]] control::FeedforwardModel train_feedforward(
     const sim::Scenario& scenario, const ident::IdentifierModel& identifier,
-    const control::FeedforwardProgressCallback& progress = {});
+    const learning::FeedforwardProgressCallback& progress = {});
 
 /// The trained networks a run uses: given (loaded from files) or trained for it.
 struct TrainedModels {
