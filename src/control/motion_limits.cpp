@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "anpc/control/baselines/torque_stage.hpp"
+#include "anpc/plant/kinematics.hpp"
 
 namespace anpc::control {
 
@@ -28,7 +29,7 @@ Torques limit_motion(const MotionLimits& limits, const plant::Parameters& nomina
   }
   const Eigen::Vector2d high(limits.max_speed_mps, limits.max_angular_speed_radps);
   const Eigen::Vector2d low(-limits.max_reverse_speed_mps, -limits.max_angular_speed_radps);
-  Eigen::Vector2d a = baselines::accelerations_for_torques(nominal, tau);
+  Eigen::Vector2d a = plant::accelerations_for_torques(nominal, tau);
   bool changed = false;
   for (int j = 0; j < 2; ++j) {
     const double end = velocity[j] + ts_s * a[j];
@@ -43,8 +44,7 @@ Torques limit_motion(const MotionLimits& limits, const plant::Parameters& nomina
   // Scaled as a whole into the wheel limits, not clipped per wheel: that keeps both accelerations
   // between zero and what they were, so each end velocity stays between the present one and its
   // limit (a clip of one wheel can turn the sum or the difference of the torques around).
-  return baselines::scale_into_limits(baselines::torques_for_accelerations(nominal, a),
-                                      torque_limits);
+  return baselines::scale_into_limits(plant::torques_for_accelerations(nominal, a), torque_limits);
 }
 
 }  // namespace anpc::control

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "anpc/control/baselines/torque_stage.hpp"
+#include "anpc/plant/kinematics.hpp"
 #include "small_cholesky.hpp"
 
 namespace anpc::control {
@@ -601,9 +601,8 @@ Eigen::Vector2d PredictiveController::present_velocity() const {
   if (!predictor_.mean_velocity(z0_, last_applied_, mean, nullptr)) {
     mean = sample_speed(previous_pose_, z0_.head<3>(), settings_.sample_time_s).value;
   }
-  return mean +
-         0.5 * settings_.sample_time_s *
-             baselines::accelerations_for_torques(settings_.estimator.nominal, last_applied_);
+  return mean + 0.5 * settings_.sample_time_s *
+                    plant::accelerations_for_torques(settings_.estimator.nominal, last_applied_);
 }
 
 void PredictiveController::limit_motion(ControlOutput& output) const noexcept {

@@ -4,19 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "anpc/plant/kinematics.hpp"
+
 namespace anpc::ident {
 
 namespace {
-
-// sinc(a) = sin(a) / a and its derivative, with their series near zero.
-double sinc(double a) {
-  if (std::abs(a) < 1e-4) return 1.0 - a * a / 6.0;
-  return std::sin(a) / a;
-}
-double sinc_derivative(double a) {
-  if (std::abs(a) < 1e-4) return -a / 3.0;
-  return (a * std::cos(a) - std::sin(a)) / (a * a);
-}
 
 // The rotation R(phi) of the plane through its cosine and sine, computed once per composition
 // (a step and its Jacobians use R(phi) up to five times).
@@ -122,7 +114,7 @@ Eigen::Vector3d encode_increment(IncrementCoordinates coordinates, const Pose& p
   }
   const double phi = pose.z() + 0.5 * dtheta;
   const double c = std::cos(phi), s = std::sin(phi);
-  return {(c * dx + s * dy) / sinc(0.5 * dtheta), -s * dx + c * dy, dtheta};
+  return {(c * dx + s * dy) / plant::chord_per_arc(0.5 * dtheta), -s * dx + c * dy, dtheta};
 }
 
 Eigen::Vector3d output_target(ModelForm form, IncrementCoordinates coordinates, const Pose& pose,
@@ -158,7 +150,7 @@ Pose next_pose(ModelForm form, IncrementCoordinates coordinates, const Pose& pos
   // Arc: the chord (u, w) in the frame at mid-sample, u = arc length * sinc(dtheta / 2).
   const double half = 0.5 * o.z();
   const Rotation r(theta + half);
-  const double c = sinc(half);
+  const double c = plant::chord_per_arc(half);
   const double u = o.x() * c;
   const Eigen::Vector2d dp = r.apply(u, o.y());
   if (d_next_d_pose || d_next_d_output) {
@@ -172,7 +164,7 @@ Pose next_pose(ModelForm form, IncrementCoordinates coordinates, const Pose& pos
       d_next_d_output->block<2, 1>(0, 0) = r.apply(c, 0.0);
       d_next_d_output->block<2, 1>(0, 1) << -r.s, r.c;
       d_next_d_output->block<2, 1>(0, 2) =
-          0.5 * d_phi + r.apply(0.5 * o.x() * sinc_derivative(half), 0.0);
+          0.5 * d_phi + r.apply(0.5 * o.x() * plant::chord_per_arc_derivative(half), 0.0);
       (*d_next_d_output)(2, 2) = 1.0;
     }
   }

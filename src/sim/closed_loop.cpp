@@ -1,13 +1,13 @@
 #include "anpc/sim/closed_loop.hpp"
 
-#include "anpc/control/baselines/torque_stage.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+
+#include "anpc/plant/kinematics.hpp"
 
 namespace anpc::sim {
 
@@ -87,9 +87,8 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     SampleRecord rec;
     rec.t_s = t;
     rec.reference = reference.pose(t);
-    rec.reference_velocity =
-        0.5 * (control::baselines::interval_velocity(reference.pose(t - ts), rec.reference, ts) +
-               control::baselines::interval_velocity(rec.reference, reference.pose(t + ts), ts));
+    rec.reference_velocity = 0.5 * (plant::arc_velocity(reference.pose(t - ts), rec.reference, ts) +
+                                    plant::arc_velocity(rec.reference, reference.pose(t + ts), ts));
     rec.state = s;
     // The controller sees only what the sensor gives.
     const plant::Measurement measurement = sensor.measure(s, k == 0 ? 0.0 : ts);

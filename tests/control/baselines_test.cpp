@@ -43,23 +43,7 @@ std::string thrown_message(const auto& make) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Shared pieces: sign convention, reference motion, discretisation.
-
-TEST(BaselinesTorqueStage, LeftTorqueTurnsCounterClockwise) {
-  const plant::Parameters p;
-  const Torques turn = baselines::torques_for_accelerations(p, {0.0, 1.0});
-  EXPECT_GT(turn.y(), turn.x());  // tau_L > tau_R for omega_dot > 0
-  EXPECT_NEAR(turn.x() + turn.y(), 0.0, 1e-15);
-  EXPECT_NEAR(turn.y() - turn.x(), 1.0 / p.angular_gain(), 1e-15);
-  const Torques straight = baselines::torques_for_accelerations(p, {1.0, 0.0});
-  EXPECT_NEAR(straight.x(), straight.y(), 1e-15);
-  EXPECT_NEAR(straight.sum(), 1.0 / p.linear_gain(), 1e-15);
-  // The plant's own derivative agrees with the stage.
-  const auto d = plant::state_derivative(p, plant::Disturbance::none(), {}, 0.0,
-                                         baselines::torques_for_accelerations(p, {0.3, -0.7}));
-  EXPECT_NEAR(d(3), 0.3, 1e-12);
-  EXPECT_NEAR(d(4), -0.7, 1e-12);
-}
+// Shared pieces: scaling into the limits, reference motion, discretisation.
 
 TEST(BaselinesTorqueStage, ScalingKeepsTheRatioAndTheLimits) {
   plant::TorqueLimits limits{0.05, 0.02};

@@ -48,8 +48,4 @@ class ModelInverseFeedforward final : public Feedforward {
   double ts_;
 };
 
-/// Reference linear and angular velocity over [t_i, t_{i+1}] from two reference poses: the arc
-/// of constant curvature through them (chord -> arc), signed by the direction of travel.
-[[nodiscard]] Eigen::Vector2d reference_velocity(const Pose& from, const Pose& to, double ts_s);
-
 }  // namespace anpc::control

@@ -32,7 +32,7 @@ struct SampleRecord {
   double t_s = 0.0;
   Pose reference{0, 0, 0};
   /// The reference's (v_r, omega_r) at t: the mean of its arc velocities over [t - Ts, t] and
-  /// [t, t + Ts] (control/baselines/torque_stage.hpp, interval_velocity).
+  /// [t, t + Ts] (plant/kinematics.hpp, arc_velocity).
   Eigen::Vector2d reference_velocity{0, 0};
   PlantState state;         ///< true state at t (before measurement noise)
   Pose measured{0, 0, 0};   ///< what the controller saw

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "anpc/plant/kinematics.hpp"
+
 namespace anpc::control {
 
 namespace {
@@ -127,7 +129,7 @@ void LinearMpc::discretise_horizon(std::span<const Pose> reference) {
   const plant::Parameters& p = settings_.nominal;
   for (int i = 0; i < settings_.horizon; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Eigen::Vector2d mean = baselines::interval_velocity(reference[k], reference[k + 1], ts);
+    const Eigen::Vector2d mean = plant::arc_velocity(reference[k], reference[k + 1], ts);
     StateMatrix a = StateMatrix::Zero();
     InputMatrix b = InputMatrix::Zero();
     a(0, 1) = mean.y();   // e_x' = omega_r e_y + ...
@@ -141,7 +143,7 @@ void LinearMpc::discretise_horizon(std::span<const Pose> reference) {
       b(3, 1) = -p.linear_gain();
       b(4, 0) = p.angular_gain();
       b(4, 1) = -p.angular_gain();
-      tau_ref_[k] = baselines::torques_for_accelerations(
+      tau_ref_[k] = plant::torques_for_accelerations(
           p, baselines::reference_motion(reference, i, ts).acceleration);
     } else {
       b(0, 0) = 1.0;  // u_1

@@ -3,40 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
-namespace anpc::control::baselines {
+#include "anpc/plant/kinematics.hpp"
 
-Eigen::Vector2d interval_velocity(const Pose& from, const Pose& to, double ts_s) {
-  const double dtheta = wrap_angle(to.z() - from.z());
-  const double mid = from.z() + 0.5 * dtheta;
-  const double along = std::cos(mid) * (to.x() - from.x()) + std::sin(mid) * (to.y() - from.y());
-  // Chord to arc: an arc of angle dtheta is (dtheta / 2) / sin(dtheta / 2) times its chord.
-  const double half = 0.5 * dtheta;
-  const double arc_factor = std::abs(half) < 1e-6 ? 1.0 + half * half / 6.0 : half / std::sin(half);
-  return {along * arc_factor / ts_s, dtheta / ts_s};
-}
+namespace anpc::control::baselines {
 
 ReferenceMotion reference_motion(std::span<const Pose> window, int i, double ts_s) {
   const auto at = [&](int j) { return window[static_cast<std::size_t>(j)]; };
-  const Eigen::Vector2d here = interval_velocity(at(i), at(i + 1), ts_s);
-  const Eigen::Vector2d next = interval_velocity(at(i + 1), at(i + 2), ts_s);
+  const Eigen::Vector2d here = plant::arc_velocity(at(i), at(i + 1), ts_s);
+  const Eigen::Vector2d next = plant::arc_velocity(at(i + 1), at(i + 2), ts_s);
   const Eigen::Vector2d before =
-      i == 0 ? Eigen::Vector2d(2.0 * here - next) : interval_velocity(at(i - 1), at(i), ts_s);
+      i == 0 ? Eigen::Vector2d(2.0 * here - next) : plant::arc_velocity(at(i - 1), at(i), ts_s);
   ReferenceMotion m;
   m.velocity = 0.5 * (before + here);
   m.acceleration = (0.5 * (here + next) - m.velocity) / ts_s;
   return m;
-}
-
-Torques torques_for_accelerations(const plant::Parameters& nominal,
-                                  const Eigen::Vector2d& accelerations) {
-  const double sum = accelerations.x() / nominal.linear_gain();    // tau_R + tau_L
-  const double diff = accelerations.y() / nominal.angular_gain();  // tau_L - tau_R
-  return {0.5 * (sum - diff), 0.5 * (sum + diff)};
-}
-
-Eigen::Vector2d accelerations_for_torques(const plant::Parameters& nominal, const Torques& tau) {
-  return {nominal.linear_gain() * (tau.x() + tau.y()),
-          nominal.angular_gain() * (tau.y() - tau.x())};
 }
 
 Torques scale_into_limits(const Torques& tau, const plant::TorqueLimits& limits) {
@@ -60,8 +40,8 @@ TorqueStageResult velocity_torque_stage(const plant::Parameters& nominal,
   const Eigen::Vector2d accelerations =
       reference_acceleration + velocity_loop_gain / ts_s * (commanded_velocity - measured_velocity);
   TorqueStageResult r;
-  r.tau_ref = torques_for_accelerations(nominal, reference_acceleration);
-  r.tau = scale_into_limits(torques_for_accelerations(nominal, accelerations), limits);
+  r.tau_ref = plant::torques_for_accelerations(nominal, reference_acceleration);
+  r.tau = scale_into_limits(plant::torques_for_accelerations(nominal, accelerations), limits);
   return r;
 }
 

@@ -20,25 +20,11 @@ struct ReferenceMotion {
   Eigen::Vector2d acceleration{0, 0};  ///< (a_r [m/s^2], alpha_r [rad/s^2]) over the sample
 };
 
-/// Mean velocity (v, omega) of the reference over [window[j], window[j + 1]]: the arc of constant
-/// curvature from one pose to the next (distance along the mean heading, stretched from chord to
-/// arc), divided by ts.
-[[nodiscard]] Eigen::Vector2d interval_velocity(const Pose& from, const Pose& to, double ts_s);
-
 /// Reference motion at sample i of the window (needs window.size() >= i + 3) by finite
-/// differences: the velocity at a sample is the mean of the two neighbouring interval velocities
+/// differences: the velocity at a sample is the mean of the two neighbouring arc velocities
 /// (extrapolated to second order at i = 0, where no earlier sample exists), the acceleration the
 /// difference of the velocities at i and i + 1 over ts.
 [[nodiscard]] ReferenceMotion reference_motion(std::span<const Pose> window, int i, double ts_s);
-
-/// Wheel torques (tau_R, tau_L) [N m] that give the accelerations (a_v [m/s^2], a_omega
-/// [rad/s^2]) on the nominal model: tau_R + tau_L = a_v M r, tau_L - tau_R = a_omega 2 r I / L.
-[[nodiscard]] Torques torques_for_accelerations(const plant::Parameters& nominal,
-                                                const Eigen::Vector2d& accelerations);
-
-/// Accelerations (a_v, a_omega) the nominal model gives for the wheel torques (tau_R, tau_L).
-[[nodiscard]] Eigen::Vector2d accelerations_for_torques(const plant::Parameters& nominal,
-                                                        const Torques& tau);
 
 /// Brings `tau` inside the wheel limits by scaling it as a whole towards zero, which keeps the
 /// ratio of linear to angular acceleration (the curvature the robot accelerates along).
