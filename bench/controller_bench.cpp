@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "../tests/control/predictive_controller_access.hpp"
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/plant/robot.hpp"
@@ -22,17 +23,17 @@ namespace {
 
 using namespace anpc;
 using control::Optimizer;
+using Access = control::PredictiveControllerTestAccess;
 
 enum class PredictorKind { Neural, Nominal };
 
-// What a benchmark's controller is made of. The default is the whole step of issue 6: the
+// What a benchmark's controller is made of. The default is the whole step of `anpc track`: the
 // neural feedforward (the paper's MLP, `anpc track`'s default) and the identifier adapting online.
 struct Setup {
   Optimizer optimizer = Optimizer::GaussNewton;
   PredictorKind predictor = PredictorKind::Neural;
   bool adapt = true;               ///< the identifier's online RLS
   bool neural_feedforward = true;  ///< else the model inverse (cost about nil)
-  bool reuse_hessian = false;
   double paper_learning_rate = 1.0;
   int max_iterations = 20;  ///< 1: one Gauss-Newton iteration per step (real-time iteration)
   /// The EKF behind a sensor with pose noise 0.01 m / 0.02 rad (docs/robustness.md); else the
@@ -90,7 +91,6 @@ class Loop {
 
   static control::PredictiveSettings settings(int horizon, const Setup& setup) {
     control::PredictiveSettings s = bench::track_settings(horizon, setup.optimizer);
-    s.reuse_hessian = setup.reuse_hessian;
     s.paper_learning_rate = setup.paper_learning_rate;
     s.max_iterations = setup.max_iterations;
     if (!setup.plan_limits) s.motion_limit_weight = 0.0;
@@ -159,8 +159,8 @@ void at_closed_loop_state(benchmark::State& state, Body body) {
   Loop loop(static_cast<int>(state.range(0)), Setup{});
   for (int k = 0; k < 20; ++k) loop.sample();
   control::PredictiveController& c = loop.controller();
-  c.prepare(loop.input());
-  const Eigen::VectorXd u = c.corrections();
+  Access::prepare(c, loop.input());
+  const Eigen::VectorXd u = Access::corrections(c);
   for (auto _ : state) {
     body(c, u);
     benchmark::ClobberMemory();
@@ -171,8 +171,8 @@ void at_closed_loop_state(benchmark::State& state, Body body) {
 void BM_HorizonGradient(benchmark::State& state) {
   Eigen::VectorXd gradient(2 * state.range(0));
   at_closed_loop_state(state, [&](control::PredictiveController& c, const Eigen::VectorXd& u) {
-    benchmark::DoNotOptimize(c.predict_horizon(u, true));
-    c.horizon_gradient(gradient);
+    benchmark::DoNotOptimize(Access::predict_horizon(c, u, true));
+    Access::horizon_gradient(c, gradient);
     benchmark::DoNotOptimize(gradient.data());
   });
 }
@@ -183,8 +183,8 @@ BENCHMARK(BM_HorizonGradient)->Arg(1)->Arg(5)->Arg(10);
 void BM_AdjointGradient(benchmark::State& state) {
   Eigen::VectorXd gradient(2 * state.range(0));
   at_closed_loop_state(state, [&](control::PredictiveController& c, const Eigen::VectorXd& u) {
-    benchmark::DoNotOptimize(c.predict_horizon(u, false));
-    benchmark::DoNotOptimize(c.adjoint_gradient(u, gradient));
+    benchmark::DoNotOptimize(Access::predict_horizon(c, u, false));
+    benchmark::DoNotOptimize(Access::adjoint_gradient(c, u, gradient));
     benchmark::DoNotOptimize(gradient.data());
   });
 }
@@ -193,7 +193,7 @@ BENCHMARK(BM_AdjointGradient)->Arg(1)->Arg(5)->Arg(10);
 // One prediction over the horizon without derivatives (a line-search trial).
 void BM_HorizonPrediction(benchmark::State& state) {
   at_closed_loop_state(state, [](control::PredictiveController& c, const Eigen::VectorXd& u) {
-    benchmark::DoNotOptimize(c.predict_horizon(u, false));
+    benchmark::DoNotOptimize(Access::predict_horizon(c, u, false));
   });
 }
 BENCHMARK(BM_HorizonPrediction)->Arg(1)->Arg(5)->Arg(10);
@@ -244,8 +244,9 @@ void BM_ControllerStep(benchmark::State& state, const Setup& setup) {
       benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton, Setup{})->Arg(1)->Arg(5)->Arg(10);
-// Gauss-Newton with the first iteration's J^T J and adjoint gradients (reuse_hessian = true).
-BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_reuse, Setup{.reuse_hessian = true})
+// Gauss-Newton with the first iteration's J^T J and adjoint gradients.
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_reuse,
+                  Setup{.optimizer = Optimizer::GaussNewtonReusedHessian})
     ->Arg(1)
     ->Arg(5)
     ->Arg(10);

@@ -114,10 +114,12 @@ void ControllerSpec::read(const io::YamlReader& r) {
                         std::pair{"none", FeedforwardKind::None}});
   anpc.horizon = static_cast<int>(r.integer("horizon", 1, 50).value_or(anpc.horizon));
   anpc.tail_steps = static_cast<int>(r.integer("tail_steps", 0, 50).value_or(anpc.tail_steps));
-  anpc.optimizer = choose(r, "optimizer", anpc.optimizer,
-                          {std::pair{"paper", control::Optimizer::Paper},
-                           std::pair{"gradient", control::Optimizer::Gradient},
-                           std::pair{"gauss-newton", control::Optimizer::GaussNewton}});
+  anpc.optimizer = choose(
+      r, "optimizer", anpc.optimizer,
+      {std::pair{"paper", control::Optimizer::Paper},
+       std::pair{"gradient", control::Optimizer::Gradient},
+       std::pair{"gauss-newton", control::Optimizer::GaussNewton},
+       std::pair{"gauss-newton-reused-hessian", control::Optimizer::GaussNewtonReusedHessian}});
   anpc.q = r.number_or("q", anpc.q, 0.0, kBig);
   anpc.q_theta = r.number_or("q_theta", anpc.q_theta, 0.0, kBig);
   anpc.r = r.number_or("r", anpc.r, 0.0, kBig);
@@ -145,7 +147,11 @@ void ControllerSpec::read(const io::YamlReader& r) {
       {std::pair{"first", control::ApplyRule::First}, std::pair{"last", control::ApplyRule::Last}});
   anpc.time_budget_us = r.number_or("time_budget_us", anpc.time_budget_us, 0.0, 1e9);
   anpc.warm_start = r.boolean("warm_start").value_or(anpc.warm_start);
-  anpc.reuse_hessian = r.boolean("reuse_hessian").value_or(anpc.reuse_hessian);
+  // The older spelling of optimizer: gauss-newton-reused-hessian.
+  if (r.boolean("reuse_hessian").value_or(false) &&
+      anpc.optimizer == control::Optimizer::GaussNewton) {
+    anpc.optimizer = control::Optimizer::GaussNewtonReusedHessian;
+  }
   if (r.has("kanayama")) {
     const io::YamlReader k = r.child("kanayama");
     k.allow_only({"k_x_per_s", "k_y_per_m2", "k_theta_per_m", "velocity_loop_gain"});

@@ -71,8 +71,7 @@ nlohmann::json spec_json(const ControllerSpec& spec) {
               {"tolerance", a.tolerance},
               {"paper_learning_rate", a.paper_learning_rate},
               {"time_budget_us", a.time_budget_us},
-              {"warm_start", a.warm_start},
-              {"reuse_hessian", a.reuse_hessian}});
+              {"warm_start", a.warm_start}});
   } else if (spec.kind == ControllerKind::Kanayama) {
     const auto& k = spec.kanayama;
     j.update({{"k_x_per_s", k.k_x_per_s},

@@ -17,8 +17,9 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
       ->check(CLI::Range(1, 50));
   app.add_option("--tail", tail_steps, "samples judged past the horizon with tau' = 0")
       ->check(CLI::Range(0, 50));
-  app.add_option("--optimizer", optimizer, "paper, gradient or gauss-newton")
-      ->check(CLI::IsMember({"paper", "gradient", "gauss-newton"}));
+  app.add_option("--optimizer", optimizer,
+                 "paper, gradient, gauss-newton or gauss-newton-reused-hessian")
+      ->check(CLI::IsMember({"paper", "gradient", "gauss-newton", "gauss-newton-reused-hessian"}));
   app.add_option("--predictor", predictor, "neural (the identifier) or nominal (true physics)")
       ->check(CLI::IsMember({"neural", "nominal"}));
   app.add_option("--feedforward", feedforward, "neural, model-inverse or none")
@@ -89,9 +90,7 @@ void ControllerOptions::apply_to(ControllerSpec& spec) const {
                                                          : FeedforwardKind::None;
   }
   if (optimizer) {
-    spec.anpc.optimizer = *optimizer == "paper"      ? control::Optimizer::Paper
-                          : *optimizer == "gradient" ? control::Optimizer::Gradient
-                                                     : control::Optimizer::GaussNewton;
+    spec.anpc.optimizer = *control::optimizer_from_string(*optimizer);  // checked above
   }
   if (apply)
     spec.anpc.apply = *apply == "last" ? control::ApplyRule::Last : control::ApplyRule::First;

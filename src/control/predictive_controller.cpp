@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "anpc/plant/kinematics.hpp"
 #include "small_cholesky.hpp"
@@ -19,8 +21,18 @@ std::string_view to_string(Optimizer o) {
       return "gradient";
     case Optimizer::GaussNewton:
       return "gauss-newton";
+    case Optimizer::GaussNewtonReusedHessian:
+      return "gauss-newton-reused-hessian";
   }
   return "unknown";
+}
+
+std::optional<Optimizer> optimizer_from_string(std::string_view name) {
+  for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton,
+                            Optimizer::GaussNewtonReusedHessian}) {
+    if (to_string(o) == name) return o;
+  }
+  return std::nullopt;
 }
 
 namespace {
@@ -141,9 +153,9 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   }
   hessian_constant_ = jacobian_.bottomRows(2 * nu_).transpose() * jacobian_.bottomRows(2 * nu_);
   hessian_.setZero(nu_, nu_);
-  // Whether the predictor has an adjoint (reuse_hessian needs one): asked once, at z = 0.
+  // Whether the predictor has an adjoint (the reused J^T J needs one): asked once, at z = 0.
   Torques unused;
-  reuse_hessian_ = settings_.reuse_hessian &&
+  reuse_hessian_ = settings_.optimizer == Optimizer::GaussNewtonReusedHessian &&
                    predictor_.step_adjoint(z0_, Torques::Zero(), adjoint_, adjoint_next_, unused);
 }
 
@@ -166,13 +178,6 @@ bool PredictiveController::over_budget(std::chrono::steady_clock::time_point sta
   if (settings_.time_budget_us <= 0.0) return false;
   const auto elapsed = std::chrono::steady_clock::now() - start;
   return std::chrono::duration<double, std::micro>(elapsed).count() >= settings_.time_budget_us;
-}
-
-void PredictiveController::prepare(const ControlInput& input) {
-  (void)estimator_.update(input.measurement(), input.last_applied);
-  ControlInput estimated = input;
-  estimated.measured_pose = estimator_.pose();
-  set_up_horizon(settings_.estimator.kind == estimation::EstimatorKind::None ? input : estimated);
 }
 
 void PredictiveController::set_up_horizon(const ControlInput& input) {
@@ -216,10 +221,6 @@ void PredictiveController::set_up_horizon(const ControlInput& input) {
   }
   if (!u_.allFinite()) u_.setZero();
   project(u_);
-}
-
-double PredictiveController::predict_horizon(const Eigen::VectorXd& u, bool with_jacobian) {
-  return predict(u, with_jacobian ? Derivatives::Full : Derivatives::None);
 }
 
 void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
@@ -294,7 +295,8 @@ double PredictiveController::predict(const Eigen::VectorXd& u, Derivatives deriv
     const Pose& ref = reference_[k + 1];
     residuals_[rows * i] = sq_q_ * (ref.x() - z_next_[0]);
     residuals_[rows * i + 1] = sq_q_ * (ref.y() - z_next_[1]);
-    // The orientation error on the branch chosen once per step (see prepare): continuous in u.
+    // The orientation error on the branch chosen once per step (see set_up_horizon): continuous in
+    // u.
     residuals_[rows * i + 2] = sq_q_theta_ * (ref.z() - z_next_[2] - theta_branch_);
     if (extra_rows_ > 0) {
       speed_rows(i, states_.col(i).head<3>(), z_next_.head<3>());
@@ -379,12 +381,6 @@ void PredictiveController::paper_gradient(const Eigen::VectorXd& u,
   }
 }
 
-Eigen::Matrix<double, 3, 2> PredictiveController::one_step_jacobian(int n) const {
-  return b_[static_cast<std::size_t>(n)].topRows<3>();
-}
-
-Pose PredictiveController::predicted_pose(int n) const { return states_.col(n).head<3>(); }
-
 void PredictiveController::factor_hessian() {
   // J^T J: the pose rows (with the speed and limit rows of each sample) change with u, the
   // effort and rate rows do not. Column a of the pose rows is zero above sample a / 2's rows
@@ -405,18 +401,28 @@ void PredictiveController::factor_hessian() {
   hessian_factored_ = detail::cholesky_in_place(hessian_);
 }
 
-// Levenberg-Marquardt on the residuals. With reuse_hessian the first iteration's J^T J (and its
+// What the Gauss-Newton iterations carry from one to the next: where the workspace's prediction,
+// derivatives and J^T J were taken, and the iteration's trial.
+struct PredictiveController::GaussNewtonIterate {
+  double cost = 0.0;             // J1 at u_
+  bool derivatives_at_u = true;  // jacobian_ and gradient_ are u_'s
+  bool prediction_at_u = true;   // states_ and residuals_ are u_'s
+  bool hessian_at_u = false;     // hessian_ holds the factor of J^T J at u_
+  bool have_hessian = false;     // ... at u_ or at an earlier point of this step
+  double last_decrease = kInf;   // what the last accepted iteration lowered J1 by
+  bool last = false;             // this iteration is the last (see gauss_newton_solve)
+  bool first_trial = false;      // the line search accepted the full step
+  double trial_cost = 0.0;       // J1 at u_trial_
+};
+
+// Levenberg-Marquardt on the residuals. With reuse_hessian_ the first iteration's J^T J (and its
 // factor) serves the later ones, whose gradient comes from the adjoint at the prediction each
 // trial already made: an iteration costs a prediction and a backward pass instead of a
 // prediction with 2N forward directions. When such a step fails, J is formed anew at u.
 int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_point start) {
-  double cost = predict(u_, Derivatives::Full);
-  diagnostics_.initial_cost = cost;
-  bool derivatives_at_u = true;  // jacobian_ (and so J^T J) is at u_
-  bool prediction_at_u = true;   // states_ and residuals_ are u_'s
-  bool hessian_current = false;  // hessian_ holds the factor of J^T J at u_
-  bool have_hessian = false;     // ... at an earlier point of this step
-  double last_decrease = kInf;   // what the last accepted iteration lowered J by
+  GaussNewtonIterate it;
+  it.cost = predict(u_, Derivatives::Full);
+  diagnostics_.initial_cost = it.cost;
   horizon_gradient(gradient_);
   int iterations = 0;
   for (; iterations < settings_.max_iterations; ++iterations) {
@@ -424,83 +430,99 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
       diagnostics_.stopped_on_budget = true;
       break;
     }
-    if (!have_hessian || !reuse_hessian_) {
-      if (!derivatives_at_u) {
-        cost = predict(u_, Derivatives::Full);
-        horizon_gradient(gradient_);
-        prediction_at_u = derivatives_at_u = true;
-      }
-      factor_hessian();
-      hessian_current = have_hessian = true;
-    }
-    delta_ = -gradient_;
-    if (hessian_factored_) {
-      detail::cholesky_solve_in_place(hessian_, delta_);
-    } else {
-      // The damped J^T J is positive definite whenever it is finite (the damping is > 0): the
-      // factor fails only on non-finite derivatives. No step then; the step ends below with
-      // the corrections it had and more damping for the next.
-      delta_.setConstant(std::numeric_limits<double>::quiet_NaN());
-    }
-    // The last iteration needs no derivatives at its trial: the one the bound allows, or one
-    // whose full step the Gauss-Newton model, J ~ J(u) + g^T d + 1/2 d^T H d, says lowers J by
-    // less than the tolerance (1/2 g^T H^-1 g, with the damped H).
-    const bool last = iterations + 1 == settings_.max_iterations ||
-                      -0.5 * gradient_.dot(delta_) < settings_.tolerance * cost;
-    bool accepted = false;
-    double trial_cost = cost;
-    double alpha = 1.0;
-    int search = 0;
-    // With a J^T J from an earlier point, a failed full step means it no longer fits: no line
-    // search on it, a new one instead.
-    const int searches = hessian_current ? 12 : 1;
-    for (; search < searches && delta_.allFinite(); ++search, alpha *= 0.5) {
-      u_trial_ = u_ + alpha * delta_;
-      project(u_trial_);
-      // Without reuse the full step is nearly always taken: predict it with the derivatives the
-      // next iteration needs, instead of predicting it again once accepted.
-      const bool full = search == 0 && !reuse_hessian_ && !last;
-      trial_cost = predict(u_trial_, full ? Derivatives::Full : Derivatives::None);
-      prediction_at_u = derivatives_at_u = false;
-      if (std::isfinite(trial_cost) && trial_cost < cost) {
-        accepted = true;
+    gauss_newton_linearise(it);
+    gauss_newton_solve(it, iterations);
+    if (!gauss_newton_line_search(it)) {
+      if (it.hessian_at_u) {
+        damping_ = std::min(damping_ * 10.0, 1e6);
         break;
       }
+      it.have_hessian = false;  // a J^T J from an earlier point no longer fits: form it at u_
+      continue;
     }
-    if (!accepted) {
-      if (!hessian_current) {
-        have_hessian = false;  // form J^T J at u_ and try again
-        continue;
-      }
-      damping_ = std::min(damping_ * 10.0, 1e6);
-      break;
-    }
-    damping_ = std::max(damping_ * 0.3, 1e-9);
-    const double decrease = (cost - trial_cost) / std::max(cost, 1e-300);
-    // A J^T J from an earlier point is kept while it converges fast: while each iteration
-    // lowers J by at most a tenth of what the one before did. Slower, and the next forms it anew.
-    if (!hessian_current && cost - trial_cost > 0.1 * last_decrease) have_hessian = false;
-    last_decrease = cost - trial_cost;
-    u_ = u_trial_;
-    cost = trial_cost;
-    prediction_at_u = true;
-    derivatives_at_u = !reuse_hessian_ && search == 0 && !last;
-    hessian_current = false;
-    ++diagnostics_.accepted_iterations;
-    if (last || decrease < settings_.tolerance) {
+    if (gauss_newton_accept(it)) {
       ++iterations;
       break;
     }
-    if (derivatives_at_u) {
-      horizon_gradient(gradient_);
-    } else if (reuse_hessian_) {
-      (void)adjoint_gradient(u_, gradient_);  // the predictor has one (see the constructor)
-    }
   }
   // The prediction left in the workspace is that of the returned corrections.
-  if (!prediction_at_u) cost = predict(u_, Derivatives::None);
-  diagnostics_.final_cost = cost;
+  if (!it.prediction_at_u) it.cost = predict(u_, Derivatives::None);
+  diagnostics_.final_cost = it.cost;
   return iterations;
+}
+
+void PredictiveController::gauss_newton_linearise(GaussNewtonIterate& it) {
+  if (it.have_hessian && reuse_hessian_) return;
+  if (!it.derivatives_at_u) {
+    it.cost = predict(u_, Derivatives::Full);
+    horizon_gradient(gradient_);
+    it.prediction_at_u = it.derivatives_at_u = true;
+  }
+  factor_hessian();
+  it.hessian_at_u = it.have_hessian = true;
+}
+
+void PredictiveController::gauss_newton_solve(GaussNewtonIterate& it, int iteration) {
+  delta_ = -gradient_;
+  if (hessian_factored_) {
+    detail::cholesky_solve_in_place(hessian_, delta_);
+  } else {
+    // The damped J^T J is positive definite whenever it is finite (the damping is > 0): the
+    // factor fails only on non-finite derivatives. No step then; the step ends with the
+    // corrections it had and more damping for the next.
+    delta_.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  // The last iteration needs no derivatives at its trial: the one the bound allows, or one
+  // whose full step the Gauss-Newton model, J ~ J(u) + g^T d + 1/2 d^T H d, says lowers J by
+  // less than the tolerance (1/2 g^T H^-1 g, with the damped H).
+  it.last = iteration + 1 == settings_.max_iterations ||
+            -0.5 * gradient_.dot(delta_) < settings_.tolerance * it.cost;
+}
+
+bool PredictiveController::gauss_newton_line_search(GaussNewtonIterate& it) {
+  // With a J^T J from an earlier point, a failed full step means it no longer fits: no line
+  // search on it, a new one instead.
+  const int searches = it.hessian_at_u ? 12 : 1;
+  if (!delta_.allFinite()) return false;
+  double alpha = 1.0;
+  for (int search = 0; search < searches; ++search, alpha *= 0.5) {
+    u_trial_ = u_ + alpha * delta_;
+    project(u_trial_);
+    // Without reuse the full step is nearly always taken: predict it with the derivatives the
+    // next iteration needs, instead of predicting it again once accepted.
+    const bool full = search == 0 && !reuse_hessian_ && !it.last;
+    it.trial_cost = predict(u_trial_, full ? Derivatives::Full : Derivatives::None);
+    it.prediction_at_u = it.derivatives_at_u = false;
+    if (std::isfinite(it.trial_cost) && it.trial_cost < it.cost) {
+      it.first_trial = search == 0;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool PredictiveController::gauss_newton_accept(GaussNewtonIterate& it) {
+  damping_ = std::max(damping_ * 0.3, 1e-9);
+  const double decrease = (it.cost - it.trial_cost) / std::max(it.cost, 1e-300);
+  // A J^T J from an earlier point is kept while it converges fast: while each iteration
+  // lowers J by at most a tenth of what the one before did. Slower, and the next forms it anew.
+  if (!it.hessian_at_u && it.cost - it.trial_cost > 0.1 * it.last_decrease) {
+    it.have_hessian = false;
+  }
+  it.last_decrease = it.cost - it.trial_cost;
+  u_ = u_trial_;
+  it.cost = it.trial_cost;
+  it.prediction_at_u = true;
+  it.derivatives_at_u = !reuse_hessian_ && it.first_trial && !it.last;
+  it.hessian_at_u = false;
+  ++diagnostics_.accepted_iterations;
+  if (it.last || decrease < settings_.tolerance) return true;
+  if (it.derivatives_at_u) {
+    horizon_gradient(gradient_);
+  } else if (reuse_hessian_) {
+    (void)adjoint_gradient(u_, gradient_);  // the predictor has one (see the constructor)
+  }
+  return false;
 }
 
 int PredictiveController::optimise_gradient(std::chrono::steady_clock::time_point start) {
@@ -654,6 +676,7 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   int iterations = 0;
   switch (settings_.optimizer) {
     case Optimizer::GaussNewton:
+    case Optimizer::GaussNewtonReusedHessian:
       iterations = optimise_gauss_newton(start);
       break;
     case Optimizer::Gradient:

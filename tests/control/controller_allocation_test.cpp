@@ -178,9 +178,8 @@ TEST_F(ControllerAllocation, GaussNewtonWithAReusedHessianAllocatesNothing) {
   adaptation.enabled = true;
   ident::PostureIdentifier predictor(*model_, adaptation);
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveSettings s = settings_for(Optimizer::GaussNewton);
-  s.reuse_hessian = true;  // the adjoint's backward pass
-  PredictiveController c(s, predictor, ff);
+  // The adjoint's backward pass.
+  PredictiveController c(settings_for(Optimizer::GaussNewtonReusedHessian), predictor, ff);
   const Counts counts = count_closed_loop(c, 500);
   EXPECT_EQ(counts.news, 0);
   EXPECT_EQ(counts.mallocs, 0);

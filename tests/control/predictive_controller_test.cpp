@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "anpc/trajectory/trajectory.hpp"
 #include "anpc_test/eigen_assert.hpp"
 #include "anpc_test/finite_difference.hpp"
+#include "predictive_controller_access.hpp"
 #include "predictive_support.hpp"
 
 namespace {
@@ -31,6 +33,7 @@ using anpc::Status;
 using anpc::Torques;
 using anpc::wrap_angle;
 using namespace anpc::control;
+using Access = PredictiveControllerTestAccess;
 namespace ident = anpc::ident;
 namespace plant = anpc::plant;
 namespace sim = anpc::sim;
@@ -72,7 +75,7 @@ struct MidRun {
     input.t_s = t_s - ts;
     input.measured_pose = start;
     input.reference = window;
-    c.prepare(input);
+    Access::prepare(c, input);
     const Torques applied = robot.step(first, ts);
     reference.sample(t_s, ts, window);
     input.t_s = t_s;
@@ -82,7 +85,7 @@ struct MidRun {
       ControlOutput out;
       c.step(input, out);
     } else {
-      c.prepare(input);
+      Access::prepare(c, input);
     }
   }
 };
@@ -101,24 +104,24 @@ Eigen::VectorXd random_corrections(int horizon, std::mt19937& rng) {
 // Checks residual_jacobian() and horizon_gradient() at u against central differences of
 // residuals() and of the cost.
 void check_horizon_derivatives(PredictiveController& c, const Eigen::VectorXd& u) {
-  c.predict_horizon(u, true);
-  const Eigen::MatrixXd jacobian = c.residual_jacobian();
+  Access::predict_horizon(c, u, true);
+  const Eigen::MatrixXd jacobian = Access::residual_jacobian(c);
   Eigen::VectorXd gradient(u.size());
-  c.horizon_gradient(gradient);
+  Access::horizon_gradient(c, gradient);
   EXPECT_TRUE(anpc_test::check_jacobian(
       [&](const Eigen::VectorXd& v) {
-        c.predict_horizon(v, false);
-        return Eigen::VectorXd(c.residuals());
+        Access::predict_horizon(c, v, false);
+        return Eigen::VectorXd(Access::residuals(c));
       },
       u, jacobian, 1e-6, 1e-9));
   const Eigen::VectorXd numeric = anpc_test::central_difference_gradient(
-      [&](const Eigen::VectorXd& v) { return c.predict_horizon(v, false); }, u);
+      [&](const Eigen::VectorXd& v) { return Access::predict_horizon(c, v, false); }, u);
   EXPECT_TRUE(anpc_test::derivative_matches(gradient, numeric, 1e-6, 1e-9));
   EXPECT_GT(gradient.norm(), 1e-3);  // not a check of zeros
   // The same gradient by the backward pass, after a prediction without derivatives.
-  c.predict_horizon(u, false);
+  Access::predict_horizon(c, u, false);
   Eigen::VectorXd adjoint(u.size());
-  ASSERT_TRUE(c.adjoint_gradient(u, adjoint));
+  ASSERT_TRUE(Access::adjoint_gradient(c, u, adjoint));
   EXPECT_MATRIX_NEAR(adjoint, gradient, 1e-12 * gradient.norm());
 }
 
@@ -185,11 +188,11 @@ TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
         const Eigen::VectorXd u = random_corrections(horizon, rng);
         check_horizon_derivatives(c, u);
         // Each sample's rows: the pose (3), the speeds (2), the excess over the limits (2).
-        c.predict_horizon(u, false);
+        Access::predict_horizon(c, u, false);
         const PredictiveSettings& s = c.settings();
         for (int i = 0; i < c.prediction_steps(); ++i) {
-          const Pose from = i == 0 ? Pose(run.input.measured_pose) : c.predicted_pose(i);
-          const Pose to = c.predicted_pose(i + 1);
+          const Pose from = i == 0 ? Pose(run.input.measured_pose) : Access::predicted_pose(c, i);
+          const Pose to = Access::predicted_pose(c, i + 1);
           const double mid = 0.5 * (from.z() + to.z());
           const double v =
               ((to.x() - from.x()) * std::cos(mid) + (to.y() - from.y()) * std::sin(mid)) / 0.5;
@@ -201,12 +204,13 @@ TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
               ((b.x() - a.x()) * std::cos(ref_mid) + (b.y() - a.y()) * std::sin(ref_mid)) / 0.5;
           const double omega_r = (b.z() - a.z()) / 0.5;
           const auto row = static_cast<Eigen::Index>(7 * i);
-          EXPECT_NEAR(c.residuals()[row + 3], std::sqrt(s.q_v) * (v - v_r), 1e-12) << i;
-          EXPECT_NEAR(c.residuals()[row + 4], std::sqrt(s.q_omega) * (omega - omega_r), 1e-12);
+          EXPECT_NEAR(Access::residuals(c)[row + 3], std::sqrt(s.q_v) * (v - v_r), 1e-12) << i;
+          EXPECT_NEAR(Access::residuals(c)[row + 4], std::sqrt(s.q_omega) * (omega - omega_r),
+                      1e-12);
           const double excess_v = std::max({v - 0.22, -v, 0.0});
           const double excess_omega = std::max(std::abs(omega) - 0.31, 0.0);
-          EXPECT_NEAR(c.residuals()[row + 5], std::sqrt(40.0) * excess_v, 1e-12) << i;
-          EXPECT_NEAR(c.residuals()[row + 6], std::sqrt(40.0) * excess_omega, 1e-12) << i;
+          EXPECT_NEAR(Access::residuals(c)[row + 5], std::sqrt(40.0) * excess_v, 1e-12) << i;
+          EXPECT_NEAR(Access::residuals(c)[row + 6], std::sqrt(40.0) * excess_omega, 1e-12) << i;
           active += (excess_v > 0) + (excess_omega > 0);
         }
       }
@@ -226,7 +230,7 @@ TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {
   for (const PredictiveSettings& s : {speed_settings(3, 1), some}) {
     PredictiveController c(s, predictor, ff);
     MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
-    EXPECT_EQ(c.residuals().size(),
+    EXPECT_EQ(Access::residuals(c).size(),
               (s.q_omega > 0 ? 7 : 5) * c.prediction_steps() + 2 * 2 * s.horizon);
     for (int trial = 0; trial < 3; ++trial)
       check_horizon_derivatives(c, random_corrections(3, rng));
@@ -242,15 +246,15 @@ TEST(PredictiveController, OrientationErrorIsMeasuredOnThePresentBranch) {
   PredictiveController shifted(settings_with(3, 1), predictor, ff);
   MidRun run(shifted, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 1.0);
   const Eigen::VectorXd u = random_corrections(3, rng);
-  const double cost_shifted = shifted.predict_horizon(u, true);
-  const Eigen::VectorXd residuals_shifted = shifted.residuals();
+  const double cost_shifted = Access::predict_horizon(shifted, u, true);
+  const Eigen::VectorXd residuals_shifted = Access::residuals(shifted);
   check_horizon_derivatives(shifted, u);
 
   NominalPredictor predictor2 = anpc_test::nominal_predictor();
   PredictiveController plain(settings_with(3, 1), predictor2, ff);
   MidRun run2(plain, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 0.0);
-  EXPECT_NEAR(plain.predict_horizon(u, false), cost_shifted, 1e-9 * cost_shifted);
-  EXPECT_MATRIX_NEAR(plain.residuals(), residuals_shifted, 1e-9);
+  EXPECT_NEAR(Access::predict_horizon(plain, u, false), cost_shifted, 1e-9 * cost_shifted);
+  EXPECT_MATRIX_NEAR(Access::residuals(plain), residuals_shifted, 1e-9);
 }
 
 // Predicts the horizon independently through the predictor and checks predicted_pose,
@@ -259,9 +263,9 @@ void check_paper_gradient(PredictiveController& c, Predictor& predictor, Feedfor
                           const MidRun& run, const Eigen::VectorXd& u) {
   const PredictiveSettings& s = c.settings();
   const int n_steps = c.prediction_steps();
-  c.predict_horizon(u, true);
+  Access::predict_horizon(c, u, true);
   Eigen::VectorXd gradient(u.size());
-  c.paper_gradient(u, gradient);
+  Access::paper_gradient(c, u, gradient);
 
   std::vector<Torques> tau_ref(static_cast<std::size_t>(n_steps));
   ff.reference_torques(run.input, tau_ref);
@@ -276,8 +280,8 @@ void check_paper_gradient(PredictiveController& c, Predictor& predictor, Feedfor
     predictor.step(z, tau, z_next, nullptr, &b);
     z = z_next;
     const Eigen::Matrix<double, 3, 2> b_pose = b.topRows<3>();
-    EXPECT_MATRIX_NEAR(c.one_step_jacobian(n), b_pose, 1e-14);
-    EXPECT_MATRIX_NEAR(c.predicted_pose(n + 1), Pose(z.head<3>()), 1e-14);
+    EXPECT_MATRIX_NEAR(Access::one_step_jacobian(c, n), b_pose, 1e-14);
+    EXPECT_MATRIX_NEAR(Access::predicted_pose(c, n + 1), Pose(z.head<3>()), 1e-14);
     Eigen::Vector3d e = run.window[static_cast<std::size_t>(n) + 1] - Pose(z.head<3>());
     e.z() -= branch;
     const Eigen::Vector3d weights(s.q, s.q, s.q_theta);
@@ -309,20 +313,20 @@ TEST(PredictiveController, PaperGradientIsExactForOneStepWithoutTailOrRate) {
   PredictiveController c(settings_with(1, 0, 0.0), predictor, ff);
   MidRun run(c, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
   const Eigen::VectorXd u = random_corrections(1, rng);
-  c.predict_horizon(u, true);
+  Access::predict_horizon(c, u, true);
   Eigen::VectorXd paper(2), exact(2);
-  c.paper_gradient(u, paper);
-  c.horizon_gradient(exact);
+  Access::paper_gradient(c, u, paper);
+  Access::horizon_gradient(c, exact);
   EXPECT_MATRIX_NEAR(paper, exact, 1e-12 * exact.norm());
   // ... and a longer horizon makes them differ (the velocity a torque leaves persists).
   NominalPredictor predictor5 = anpc_test::nominal_predictor();
   PredictiveController c5(settings_with(5, 0, 0.0), predictor5, ff);
   MidRun run5(c5, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
   const Eigen::VectorXd u5 = random_corrections(5, rng);
-  c5.predict_horizon(u5, true);
+  Access::predict_horizon(c5, u5, true);
   Eigen::VectorXd paper5(10), exact5(10);
-  c5.paper_gradient(u5, paper5);
-  c5.horizon_gradient(exact5);
+  Access::paper_gradient(c5, u5, paper5);
+  Access::horizon_gradient(c5, exact5);
   EXPECT_GT((paper5 - exact5).norm(), 0.1 * exact5.norm());
 }
 
@@ -358,7 +362,7 @@ TEST(PredictiveController, PaperFormOneStepJacobiansAreEquations69To74) {
   PredictiveController c(settings_with(horizon, 0), predictor, ff);
   MidRun run(c, 14.0, {0.03, -0.05, 0.15}, {0.01, 0.03});
   const Eigen::VectorXd u = random_corrections(horizon, rng);
-  c.predict_horizon(u, true);
+  Access::predict_horizon(c, u, true);
   check_paper_gradient(c, predictor, ff, run, u);
 
   // By hand from the weights: net = VH G~ + VC ctx + Vb (65), h = 2 / (1 + e^-net) - 1 (67),
@@ -398,8 +402,9 @@ TEST(PredictiveController, PaperFormOneStepJacobiansAreEquations69To74) {
         by_hand(k, i) = sc.output_scale[k] * sum / sc.input_scale[i];
       }
     }
-    EXPECT_MATRIX_NEAR(c.one_step_jacobian(n), by_hand, 1e-12 * by_hand.norm()) << "n " << n;
-    EXPECT_MATRIX_NEAR(c.predicted_pose(n + 1), next, 1e-12) << "n " << n;
+    EXPECT_MATRIX_NEAR(Access::one_step_jacobian(c, n), by_hand, 1e-12 * by_hand.norm())
+        << "n " << n;
+    EXPECT_MATRIX_NEAR(Access::predicted_pose(c, n + 1), next, 1e-12) << "n " << n;
     EXPECT_GT(by_hand.norm(), 1e-3);
     context = net.alpha().cwiseProduct(context) + net.beta().cwiseProduct(h);
     pose = next;
@@ -425,7 +430,7 @@ TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
   input.reference = window;
   ControlOutput out;
   ASSERT_NE(c.step(input, out), Status::InvalidInput);
-  const Eigen::VectorXd solution = c.corrections();
+  const Eigen::VectorXd solution = Access::corrections(c);
   EXPECT_GT(solution.norm(), 1e-4);
   EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(solution.head<2>()), 0.0);
   EXPECT_MATRIX_NEAR(out.tau, Torques(out.tau_ref + out.tau_feedback), 1e-15);
@@ -433,10 +438,10 @@ TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
   input.t_s = 0.5;
   input.measured_pose = start + Pose(0.001, 0.002, 0.0);
   input.last_applied = out.tau;
-  c.prepare(input);
+  Access::prepare(c, input);
   Eigen::VectorXd shifted = solution;
   for (int i = 0; i + 1 < horizon; ++i) shifted.segment<2>(2 * i) = solution.segment<2>(2 * i + 2);
-  EXPECT_MATRIX_NEAR(c.corrections(), shifted, 0.0);
+  EXPECT_MATRIX_NEAR(Access::corrections(c), shifted, 0.0);
 }
 
 TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
@@ -455,35 +460,45 @@ TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
   input.reference = window;
   ControlOutput out;
   c.step(input, out);
-  EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(c.corrections().tail<2>()), 0.0);
-  EXPECT_GT((c.corrections().tail<2>() - c.corrections().head<2>()).norm(), 1e-6);
+  EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(Access::corrections(c).tail<2>()), 0.0);
+  EXPECT_GT((Access::corrections(c).tail<2>() - Access::corrections(c).head<2>()).norm(), 1e-6);
+}
+
+TEST(PredictiveController, OptimizerNamesReadBackAsTheirOptimizer) {
+  for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton,
+                            Optimizer::GaussNewtonReusedHessian}) {
+    EXPECT_EQ(optimizer_from_string(to_string(o)), o) << to_string(o);
+  }
+  EXPECT_EQ(to_string(Optimizer::GaussNewtonReusedHessian), "gauss-newton-reused-hessian");
+  EXPECT_EQ(optimizer_from_string("gauss_newton"), std::nullopt);
+  EXPECT_EQ(optimizer_from_string(""), std::nullopt);
 }
 
 TEST(PredictiveController, GaussNewtonConvergesToAStationaryPointWithoutLimits) {
   Eigen::VectorXd exact;
   // With a new J^T J at every iteration, and with one reused while it converges fast (its
   // gradients by the adjoint): the same stationary point.
-  for (const bool reuse : {false, true}) {
-    SCOPED_TRACE(reuse ? "reused J^T J" : "new J^T J each iteration");
+  for (const Optimizer o : {Optimizer::GaussNewton, Optimizer::GaussNewtonReusedHessian}) {
+    SCOPED_TRACE(to_string(o));
     NominalPredictor predictor = anpc_test::nominal_predictor();
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
     PredictiveSettings s = settings_with(5, 2);
     s.max_iterations = 50;
     s.tolerance = 0.0;
-    s.reuse_hessian = reuse;
+    s.optimizer = o;
     PredictiveController c(s, predictor, ff);
     MidRun run(c, 21.0, {0.05, -0.05, 0.3}, {0.01, 0.03}, 0.0, true);
-    const Eigen::VectorXd u = c.corrections();
+    const Eigen::VectorXd u = Access::corrections(c);
     const double initial = c.diagnostics().initial_cost;
     Eigen::VectorXd gradient(u.size()), at_zero(u.size());
-    c.predict_horizon(u, true);
-    c.horizon_gradient(gradient);
-    c.predict_horizon(Eigen::VectorXd::Zero(u.size()), true);
-    c.horizon_gradient(at_zero);
+    Access::predict_horizon(c, u, true);
+    Access::horizon_gradient(c, gradient);
+    Access::predict_horizon(c, Eigen::VectorXd::Zero(u.size()), true);
+    Access::horizon_gradient(c, at_zero);
     EXPECT_LT(c.diagnostics().final_cost, 0.5 * initial);
     EXPECT_LT(gradient.norm(), 1e-6 * at_zero.norm())
         << "gradient " << gradient.transpose() << " at zero " << at_zero.transpose();
-    if (reuse) {
+    if (o == Optimizer::GaussNewtonReusedHessian) {
       EXPECT_MATRIX_NEAR(u, exact, 1e-6 * exact.norm());
     } else {
       exact = u;

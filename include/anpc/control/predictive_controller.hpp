@@ -15,12 +15,14 @@
 // way; d(., [a, b]) is the distance outside the interval (MotionLimits). Three optimisers: the
 // paper's gradient descent with the one-step Jacobians of eqs. 69-74, gradient descent with the
 // exact horizon gradient and a backtracking step, and Gauss-Newton / Levenberg-Marquardt on the
-// exact Jacobian of the residuals. Torque limits are box constraints handled inside the optimiser
-// by projection.
+// exact Jacobian of the residuals (also in a variant that keeps its first J^T J). Torque limits are
+// box constraints handled inside the optimiser by projection.
 
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "anpc/control/controller.hpp"
@@ -32,8 +34,16 @@
 
 namespace anpc::control {
 
-enum class Optimizer { Paper, Gradient, GaussNewton };
+/// GaussNewtonReusedHessian is Gauss-Newton that keeps the first iteration's J^T J for the
+/// step's later iterations and takes their exact gradient by the predictor's adjoint (a backward
+/// pass) instead of a new residual Jacobian (forward sensitivities in 2N directions); the minimum
+/// is the same. A new J^T J is formed when its step fails or converges slowly. It needs
+/// Predictor::step_adjoint; without it, it is GaussNewton (docs/performance.md compares the two).
+enum class Optimizer { Paper, Gradient, GaussNewton, GaussNewtonReusedHessian };
+/// "paper", "gradient", "gauss-newton", "gauss-newton-reused-hessian".
 [[nodiscard]] std::string_view to_string(Optimizer o);
+/// The optimiser to_string names `name`, or none.
+[[nodiscard]] std::optional<Optimizer> optimizer_from_string(std::string_view name);
 
 /// Which element of the optimised sequence is applied: the first (receding horizon, default) or
 /// the last, the literal reading of eqs. 75-76.
@@ -67,13 +77,7 @@ struct PredictiveSettings {
   double paper_learning_rate = 1.0;  ///< eta of eqs. 55-58
   double time_budget_us = 0.0;       ///< stop iterating after this long (0: no budget)
   bool warm_start = true;            ///< start from the last solution shifted by one sample
-  /// Gauss-Newton: keep the first iteration's J^T J for the step's later iterations and take
-  /// their exact gradient by the predictor's adjoint (a backward pass) instead of a new residual
-  /// Jacobian (forward sensitivities in 2N directions); the minimum is the same. A new J^T J is
-  /// formed when its step fails. Needs Predictor::step_adjoint; without it, or when false, every
-  /// iteration forms J (docs/performance.md compares the two).
-  bool reuse_hessian = false;
-  plant::TorqueLimits limits;  ///< per-wheel |tau| limits, respected by the optimiser
+  plant::TorqueLimits limits;        ///< per-wheel |tau| limits, respected by the optimiser
   /// The present state from the measurements (None: the predictor's series-parallel observe;
   /// Ekf: a Kalman filter on the predictor); its `sample_time_s` is this controller's.
   estimation::EstimatorSettings estimator;
@@ -110,41 +114,43 @@ class PredictiveController final : public Controller {
   [[nodiscard]] const PredictiveDiagnostics& diagnostics() const { return diagnostics_; }
   [[nodiscard]] const estimation::StateEstimator& estimator() const { return estimator_; }
 
-  // The steps of the optimisation, public so that tests can check each against its definition.
+ private:
+  /// Reaches the steps below, so that tests can check each against its definition
+  /// (tests/control/predictive_controller_access.hpp).
+  friend struct PredictiveControllerTestAccess;
 
-  /// Predicts the N poses for corrections u (2N: tau'_R(t), tau'_L(t), tau'_R(t+1), ...) from the
-  /// present state, and returns J1. With `with_jacobian`, also the residual Jacobian
-  /// d residuals / d u and the one-step torque Jacobians along the prediction.
-  double predict_horizon(const Eigen::VectorXd& u, bool with_jacobian);
-  /// Exact gradient of J1 with respect to u (valid after predict_horizon(u, true)).
+  /// Exact gradient of J1 with respect to u (valid after a prediction with Derivatives::Full).
   void horizon_gradient(Eigen::VectorXd& gradient) const;
-  /// The same gradient by the predictor's adjoint, one backward pass over the prediction (valid
-  /// after predict_horizon(u, any)). Returns false if the predictor has no adjoint.
+  /// The same gradient by the predictor's adjoint, one backward pass over the prediction of u
+  /// (with any derivatives). Returns false if the predictor has no adjoint.
   bool adjoint_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient);
   /// The paper's gradient (eqs. 55-58 with the one-step Jacobians of eqs. 69-74): each tau'(t+n)
-  /// sees only the pose error at t+n+1, through dq(t+n+1)/dtau(t+n) (valid after
-  /// predict_horizon(u, true)).
+  /// sees only the pose error at t+n+1, through dq(t+n+1)/dtau(t+n) (valid after a prediction
+  /// with Derivatives::OneStep or Full).
   void paper_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const;
-  /// Estimates the present state from the input's measurement and sets up tau_ref and the
-  /// reference for the horizon (the first part of step()); exposed for tests.
-  void prepare(const ControlInput& input);
-  [[nodiscard]] const Eigen::VectorXd& corrections() const { return u_; }
-  [[nodiscard]] const Eigen::MatrixXd& residual_jacobian() const { return jacobian_; }
-  [[nodiscard]] const Eigen::VectorXd& residuals() const { return residuals_; }
-  /// One-step torque Jacobian dq(t+n+1)/dtau(t+n) (3 x 2) along the last prediction.
-  [[nodiscard]] Eigen::Matrix<double, 3, 2> one_step_jacobian(int n) const;
-  [[nodiscard]] Pose predicted_pose(int n) const;  ///< n = 1 .. N
-
- private:
   /// What a prediction computes besides the residuals: nothing, the one-step torque Jacobians
-  /// B_n (the paper's gradient), or also the residual Jacobian.
+  /// B_n (the paper's gradient), or also the residual Jacobian d residuals / d u.
   enum class Derivatives { None, OneStep, Full };
+  /// Predicts the N + tail poses for corrections u (2N: tau'_R(t), tau'_L(t), tau'_R(t+1), ...)
+  /// from the present state into states_ and residuals_, and returns J1.
   double predict(const Eigen::VectorXd& u, Derivatives derivatives);
-  /// prepare() after the estimate: z0, tau_ref, the reference, the bounds and the warm start.
+  /// The first part of step() after the estimate: z0, tau_ref, the reference, the bounds and the
+  /// warm start.
   void set_up_horizon(const ControlInput& input);
   void project(Eigen::VectorXd& u) const;
   bool over_budget(std::chrono::steady_clock::time_point start) const;
+  /// Levenberg-Marquardt on the residuals: Optimizer::GaussNewton, and GaussNewtonReusedHessian
+  /// when reuse_hessian_.
   int optimise_gauss_newton(std::chrono::steady_clock::time_point start);
+  /// What the Gauss-Newton iterations carry from one to the next (in the source).
+  struct GaussNewtonIterate;
+  /// The steps of one Gauss-Newton iteration: a J^T J (at u_, or an earlier one kept), the damped
+  /// step delta_ from it, the line search along delta_ (true when a trial lowered J1), and
+  /// the accepted trial made u_ (true when the iterations stop).
+  void gauss_newton_linearise(GaussNewtonIterate& it);
+  void gauss_newton_solve(GaussNewtonIterate& it, int iteration);
+  bool gauss_newton_line_search(GaussNewtonIterate& it);
+  bool gauss_newton_accept(GaussNewtonIterate& it);
   /// J^T J + damping from the residual Jacobian of the last full prediction, factored.
   void factor_hessian();
   int optimise_gradient(std::chrono::steady_clock::time_point start);
@@ -199,7 +205,7 @@ class PredictiveController final : public Controller {
   Eigen::MatrixXd hessian_constant_;  // 2N x 2N, J^T J of the effort and rate rows
   double step_size_ = 1.0;            // remembered gradient step
   double damping_ = 1e-6;             // Levenberg-Marquardt
-  bool reuse_hessian_ = false;        // settings_.reuse_hessian and the predictor has an adjoint
+  bool reuse_hessian_ = false;        // GaussNewtonReusedHessian and the predictor has an adjoint
   bool have_previous_ = false;
   int missed_samples_ = 0;  // consecutive unusable inputs
   PredictiveDiagnostics diagnostics_;
