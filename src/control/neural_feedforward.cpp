@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "anpc/core/pose_increment.hpp"
+#include "anpc/plant/kinematics.hpp"
 
 namespace anpc::control {
 
@@ -21,9 +21,9 @@ void feedforward_input(FeedforwardInputs form, const Pose& previous, const Pose&
                        const Pose& desired_next, const Pose& desired_after,
                        const Torques& previous_tau, Eigen::Ref<Eigen::VectorXd> x) noexcept {
   if (form == FeedforwardInputs::Increment) {
-    increment_feedforward_input(arc_increment(previous, present),
-                                arc_increment(present, desired_next),
-                                arc_increment(desired_next, desired_after), x);
+    increment_feedforward_input(plant::arc_increment(previous, present),
+                                plant::arc_increment(present, desired_next),
+                                plant::arc_increment(desired_next, desired_after), x);
     return;
   }
   // The paper's absolute poses; the headings wrapped so that laps do not leave the range.
@@ -195,9 +195,9 @@ void NeuralFeedforward::later_samples(std::span<const Pose> ref, std::size_t fro
       continue;
     }
     if (model_.inputs == FeedforwardInputs::Increment) {
-      const Eigen::Vector3d before = n == 1 ? arc_increment(ref[0], ref[1]) : last_desired_;
-      last_desired_ = n == 1 ? arc_increment(ref[1], ref[2]) : last_after_;
-      last_after_ = arc_increment(ref[n + 1], ref[n + 2]);
+      const Eigen::Vector3d before = n == 1 ? plant::arc_increment(ref[0], ref[1]) : last_desired_;
+      last_desired_ = n == 1 ? plant::arc_increment(ref[1], ref[2]) : last_after_;
+      last_after_ = plant::arc_increment(ref[n + 1], ref[n + 2]);
       increment_feedforward_input(before, last_desired_, last_after_, x_raw_);
     } else {
       feedforward_input(model_.inputs, ref[n - 1], ref[n], ref[n + 1], ref[n + 2], out[n - 1],

@@ -4,21 +4,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "anpc/core/pose_increment.hpp"
+#include "anpc/plant/kinematics.hpp"
 
 namespace anpc::ident {
 
 namespace {
-
-// sinc(a) = sin(a) / a and its derivative, with their series near zero.
-double sinc(double a) {
-  if (std::abs(a) < 1e-4) return 1.0 - a * a / 6.0;
-  return std::sin(a) / a;
-}
-double sinc_derivative(double a) {
-  if (std::abs(a) < 1e-4) return -a / 3.0;
-  return (a * std::cos(a) - std::sin(a)) / (a * a);
-}
 
 // The rotation R(phi) of the plane through its cosine and sine, computed once per composition
 // (a step and its Jacobians use R(phi) up to five times).
@@ -116,7 +106,7 @@ void raw_input(ModelForm form, const Torques& tau, const Pose& pose,
 
 Eigen::Vector3d encode_increment(IncrementCoordinates coordinates, const Pose& pose,
                                  const Pose& next) {
-  if (coordinates == IncrementCoordinates::Arc) return arc_increment(pose, next);
+  if (coordinates == IncrementCoordinates::Arc) return plant::arc_increment(pose, next);
   const double dtheta = wrap_angle(next.z() - pose.z());
   const double dx = next.x() - pose.x(), dy = next.y() - pose.y();
   const double c = std::cos(pose.z()), s = std::sin(pose.z());
@@ -156,7 +146,7 @@ Pose next_pose(ModelForm form, IncrementCoordinates coordinates, const Pose& pos
   // Arc: the chord (u, w) in the frame at mid-sample, u = arc length * sinc(dtheta / 2).
   const double half = 0.5 * o.z();
   const Rotation r(theta + half);
-  const double c = sinc(half);
+  const double c = plant::chord_per_arc(half);
   const double u = o.x() * c;
   const Eigen::Vector2d dp = r.apply(u, o.y());
   if (d_next_d_pose || d_next_d_output) {
@@ -170,7 +160,7 @@ Pose next_pose(ModelForm form, IncrementCoordinates coordinates, const Pose& pos
       d_next_d_output->block<2, 1>(0, 0) = r.apply(c, 0.0);
       d_next_d_output->block<2, 1>(0, 1) << -r.s, r.c;
       d_next_d_output->block<2, 1>(0, 2) =
-          0.5 * d_phi + r.apply(0.5 * o.x() * sinc_derivative(half), 0.0);
+          0.5 * d_phi + r.apply(0.5 * o.x() * plant::chord_per_arc_derivative(half), 0.0);
       (*d_next_d_output)(2, 2) = 1.0;
     }
   }

@@ -61,7 +61,8 @@ using C = ControllerSpec;
 constexpr std::array<std::string_view, 3> kKinds{"anpc", "kanayama", "linear-mpc"};
 constexpr std::array<std::string_view, 2> kPredictors{"neural", "nominal"};
 constexpr std::array<std::string_view, 3> kFeedforwards{"neural", "model-inverse", "none"};
-constexpr std::array<std::string_view, 3> kOptimizers{"paper", "gradient", "gauss-newton"};
+constexpr std::array<std::string_view, 4> kOptimizers{"paper", "gradient", "gauss-newton",
+                                                     "gauss-newton-reused-hessian"};
 constexpr std::array<std::string_view, 2> kApplyRules{"first", "last"};
 constexpr std::array<std::string_view, 2> kMpcModels{"kinematic", "velocity-augmented"};
 
@@ -86,7 +87,8 @@ const std::array kControllerOptions{
     integer<C>("tail_steps", "--tail", "samples judged past the horizon with tau' = 0", 0, 50,
                [](C& s) -> int& { return s.anpc.tail_steps; }),
     choice<C>(
-        "optimizer", "--optimizer", "anpc's optimiser: paper, gradient or gauss-newton",
+        "optimizer", "--optimizer",
+        "anpc's optimiser: paper, gradient, gauss-newton or gauss-newton-reused-hessian",
         kOptimizers, [](const C& s) { return control::to_string(s.anpc.optimizer); },
         [](C& s, std::string_view n) { s.anpc.optimizer = *control::optimizer_from_string(n); }),
     number<C>("q", "--q", "weight Q on the position errors [1/m^2]", 0.0, kBig,
@@ -138,10 +140,6 @@ const std::array kControllerOptions{
     boolean<C>("warm_start", "--warm-start",
                "start from the last solution shifted by one sample (true/false)",
                [](C& s) -> bool& { return s.anpc.warm_start; }),
-    boolean<C>("reuse_hessian", "--reuse-hessian",
-               "Gauss-Newton: keep the first iteration's J^T J, with adjoint gradients "
-               "(true/false)",
-               [](C& s) -> bool& { return s.anpc.reuse_hessian; }),
     boolean<C>("adapt", "--adapt",
                "online adaptation of the neural identifier (true/false; default false)",
                [](C& s) -> bool& { return s.adaptation.enabled; }),

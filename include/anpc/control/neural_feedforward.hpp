@@ -8,7 +8,7 @@
 //   increment (default): [o_des(k) [3], o_des(k) - o(k-1) [3], s_des(k+1) - s_des(k),
 //                         dtheta_des(k+1) - dtheta_des(k)]
 //       o_des(k) = p(k) -> q_r(k+1), o(k-1) = p(k-1) -> p(k): pose increments in the robot frame
-//       (arc_increment, core/pose_increment.hpp: arc length s, lateral offset, heading change
+//       (plant::arc_increment, plant/kinematics.hpp: arc length s, lateral offset, heading change
 //       dtheta), and how the reference's arc length and heading change differ over the sample
 //       after (the velocity the robot must leave sample k with: the model inverse's
 //       look-ahead). Differences rather than the increments themselves, because the torques

@@ -58,7 +58,6 @@ controller:
   apply: first
   time_budget_us: 0
   warm_start: false
-  reuse_hessian: false
   adapt: false
   adapt_forgetting: 0.95
   adapt_initial_covariance: 0.2
