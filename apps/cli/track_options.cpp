@@ -1,12 +1,8 @@
 #include "cli/track_options.hpp"
 
-#include <limits>
+#include "cli/flag_checks.hpp"
 
 namespace anpc::cli {
-
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-}  // namespace
 
 void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
   if (with_controller_kind) {
@@ -14,9 +10,9 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
         ->check(CLI::IsMember({"anpc", "kanayama", "linear-mpc"}));
   }
   app.add_option("--horizon,-N", horizon, "prediction horizon N of the anpc controller")
-      ->check(CLI::Range(1, 50));
+      ->check(integer_in(1, 50));
   app.add_option("--tail", tail_steps, "samples judged past the horizon with tau' = 0")
-      ->check(CLI::Range(0, 50));
+      ->check(integer_in(0, 50));
   app.add_option("--optimizer", optimizer, "paper, gradient or gauss-newton")
       ->check(CLI::IsMember({"paper", "gradient", "gauss-newton"}));
   app.add_option("--predictor", predictor, "neural (the identifier) or nominal (true physics)")
@@ -29,50 +25,48 @@ void ControllerOptions::add_to(CLI::App& app, bool with_controller_kind) {
                  "online adaptation of the neural feedforward (true/false; default false)");
   app.add_option("--adapt-forgetting", forgetting,
                  "forgetting factor of the identifier's recursive least squares, in (0, 1]")
-      ->check(CLI::Range(1e-3, 1.0));
+      ->check(number_in(1e-3, 1.0));
   app.add_option("--adapt-p0", initial_covariance,
                  "initial covariance of the recursive least squares (trust in the offline "
                  "weights: smaller is more trust)")
-      ->check(CLI::Range(1e-12, 1e6));
+      ->check(number_in(1e-12, 1e6));
   app.add_option("--model", model,
                  "identifier model file (model.json of anpc identify, identifier.json of track)")
       ->check(CLI::ExistingFile);
   app.add_option("--feedforward-model", feedforward_model,
                  "feedforward model file (feedforward.json of anpc track)")
       ->check(CLI::ExistingFile);
-  app.add_option("--q", q, "weight Q on the position errors [1/m^2]")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--q", q, "weight Q on the position errors [1/m^2]")->check(non_negative());
   app.add_option("--q-theta", q_theta, "weight on the orientation error [1/rad^2]")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--r", r, "weight R on the feedback torques [1/(N m)^2]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
+  app.add_option("--r", r, "weight R on the feedback torques [1/(N m)^2]")->check(non_negative());
   app.add_option("--r-rate", r_rate, "weight on the torque rate [1/(N m)^2] (not in the paper)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app.add_option("--q-v", q_v,
                  "weight on each predicted sample's speed error (v_r - v)^2 [s^2/m^2] (not in the "
                  "paper)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app.add_option("--q-omega", q_omega,
                  "weight on each predicted sample's (omega_r - omega)^2 [s^2/rad^2] (not in the "
                  "paper)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app.add_option("--max-speed", max_speed,
                  "speed limit |v| of every controller [m/s] (inf: none; default 0.5)")
-      ->check(CLI::Range(1e-9, kInf));
+      ->check(positive_or_inf());
   app.add_option("--max-reverse-speed", max_reverse_speed,
                  "reverse speed limit -v of every controller [m/s] (inf: none; default 0, forward "
                  "only)")
-      ->check(CLI::Range(0.0, kInf));
+      ->check(non_negative_or_inf());
   app.add_option("--max-angular-speed", max_angular_speed,
                  "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 "
                  "pi, a turn a second)")
-      ->check(CLI::Range(1e-9, kInf));
+      ->check(positive_or_inf());
   app.add_option("--apply", apply, "first (receding horizon) or last (literal eq. 75)")
       ->check(CLI::IsMember({"first", "last"}));
   app.add_option("--max-iterations", max_iterations, "optimiser iterations per step at most")
-      ->check(CLI::Range(0, 10000));
+      ->check(integer_in(0, 10000));
   app.add_option("--time-budget-us", time_budget_us, "stop optimising after this long per step")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
 }
 
 void ControllerOptions::apply_to(ControllerSpec& spec) const {
