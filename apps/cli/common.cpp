@@ -1,9 +1,14 @@
 #include "cli/common.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
-
+#include <cstring>
 #include <filesystem>
+#include <vector>
 
+#include "cli/flag_checks.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/scenario_yaml.hpp"
@@ -14,11 +19,12 @@ void ScenarioOptions::add_to(CLI::App& app, const std::string& default_out, bool
   out = default_out;
   app.add_option("--scenario", scenario,
                  "scenario YAML file (docs/scenarios.md) or a built-in: lemniscate, square");
-  app.add_option("--seed", seed, "seed of every random draw (overrides the scenario)");
+  app.add_option("--seed", seed, "seed of every random draw (overrides the scenario)")
+      ->check(non_negative_integer());
   app.add_option("--duration", duration_s, "run length [s] (overrides the scenario)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app.add_option("--ts", sample_time_s, "sampling time [s] (overrides the scenario)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   app.add_option("--disturbance", disturbance, "none or paper (overrides the scenario)")
       ->check(CLI::IsMember({"none", "paper"}));
   if (with_trajectory) {
@@ -74,6 +80,38 @@ sim::Scenario ScenarioOptions::resolve(const sim::Scenario& fallback) const {
         *disturbance == "paper" ? plant::Disturbance::paper() : plant::Disturbance::none();
   }
   return s;
+}
+
+void check_output_dir(const std::filesystem::path& dir, const std::string& flag) {
+  namespace fs = std::filesystem;
+  const auto problem = [&](const std::string& what) {
+    return io::InputError(flag + " " + dir.string() + ": " + what);
+  };
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw problem("is a file, not a folder");
+  // The folders the check makes, deepest first, removed again after it.
+  std::vector<fs::path> made;
+  for (fs::path p = dir; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    made.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  const auto remove_made = [&made] {
+    std::error_code ignored;
+    for (const auto& p : made) fs::remove(p, ignored);
+  };
+  fs::create_directories(dir, ec);
+  if (ec) {
+    remove_made();
+    throw problem("cannot create the folder (" + ec.message() + ")");
+  }
+  const fs::path probe = dir / (".anpc-write-check-" + std::to_string(::getpid()));
+  std::FILE* file = std::fopen(probe.c_str(), "w");
+  const int error = errno;
+  if (file != nullptr) std::fclose(file);
+  fs::remove(probe, ec);
+  remove_made();
+  if (file == nullptr)
+    throw problem(std::string("cannot write in the folder (") + std::strerror(error) + ")");
 }
 
 std::unique_ptr<trajectory::Trajectory> load_trajectory(const sim::Scenario& s) {

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -29,6 +30,11 @@ struct ScenarioOptions {
   /// The scenario file (or built-in) with the flags applied; throws io::InputError.
   [[nodiscard]] sim::Scenario resolve(const sim::Scenario& fallback) const;
 };
+
+/// Checks, before any work, that a command can write into the folder `dir` (named `flag` in the
+/// message, e.g. "--out"): it is a folder or can be made one, and a file can be written in it.
+/// Leaves nothing behind; throws io::InputError, e.g. "--out x.csv: is a file, not a folder".
+void check_output_dir(const std::filesystem::path& dir, const std::string& flag = "--out");
 
 /// The reference trajectory of a scenario (loading a CSV file when it names one).
 [[nodiscard]] std::unique_ptr<trajectory::Trajectory> load_trajectory(const sim::Scenario& s);

@@ -7,6 +7,7 @@
 
 #include "cli/common.hpp"
 #include "cli/controller_spec.hpp"
+#include "cli/flag_checks.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/run_record.hpp"
 #include "cli/track.hpp"
@@ -104,13 +105,15 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
                          "OUT/compare.md");
   cmd->add_option("--scenario", options->scenarios,
                   "scenario files or built-in names (default: lemniscate square)");
-  cmd->add_option("--seed", options->seed, "seed of every random draw (overrides the scenarios)");
+  cmd->add_option("--seed", options->seed, "seed of every random draw (overrides the scenarios)")
+      ->check(non_negative_integer());
   cmd->add_option("--out", options->out, "output folder")->capture_default_str();
   cmd->add_flag("--plots,!--no-plots", options->plots,
                 "draw overlaid paths and errors into OUT/figures (gnuplot; default on)");
 
   return [options](const std::vector<std::string>& args) {
     const CompareOptions& o = *options;
+    check_output_dir(o.out);
     io::CsvText csv({"scenario", "controller", "mse_x", "mse_y", "mse_theta", "rms_after_x",
                      "rms_after_y", "rms_after_theta", "max_after_x", "max_after_y",
                      "max_after_theta", "max_between_samples_m", "control_effort",

@@ -10,6 +10,8 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/metrics.hpp"
 #include "anpc/ident/training.hpp"
+#include "cli/common.hpp"
+#include "cli/flag_checks.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_record.hpp"
 #include "cli/track.hpp"
@@ -105,21 +107,22 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
                   "at 0.1 and its schedule)")
       ->check(CLI::IsMember({"lm", "adam", "gd"}));
   cmd->add_option("--samples", o.samples, "training samples (the paper: 125)")
-      ->check(CLI::Range(10, 1000000))
+      ->check(integer_in(10, 1000000))
       ->capture_default_str();
   cmd->add_option("--validation-samples", o.validation_samples, "validation samples")
-      ->check(CLI::Range(10, 1000000))
+      ->check(integer_in(10, 1000000))
       ->capture_default_str();
   cmd->add_option("--seed", o.seed,
                   "seed of the training data and the weights (overrides the "
                   "scenario); the validation set uses another seed")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_integer());
   cmd->add_option("--disturbance", o.disturbance, "none (default) or paper")
       ->check(CLI::IsMember({"none", "paper"}));
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
 
   return [options](const std::vector<std::string>& args) {
     const IdentifyOptions& opt = *options;
+    check_output_dir(opt.out);
     sim::Scenario s =
         opt.scenario.empty() ? sim::paper_lemniscate() : io::scenario_by_name_or_file(opt.scenario);
     if (opt.seed) s.seed = *opt.seed;

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "cli/common.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/paper_figures.hpp"
 #include "cli/report_builder.hpp"
@@ -140,6 +141,7 @@ std::function<void(const std::vector<std::string>&)> add_plot(CLI::App& app) {
     const std::filesystem::path dir(options->dir);
     const nlohmann::json record = read_json_file(dir / "run.json");
     const std::string command = record.value("command", "");
+    check_output_dir(dir / "figures", "plot:");
     std::vector<std::string> written;
     if (command == "track") {
       const auto samples = read_trajectory_csv(dir / "trajectory.csv");

@@ -9,6 +9,7 @@
 #include "anpc/ident/metrics.hpp"
 #include "cli/batch.hpp"
 #include "cli/common.hpp"
+#include "cli/flag_checks.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/parallel.hpp"
 #include "cli/progress.hpp"
@@ -150,18 +151,20 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       "OUT/report.html");
   ReproduceOptions& o = *options;
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
-  cmd->add_option("--seed", o.seed, "seed of every random draw (default: the scenarios', 1)");
+  cmd->add_option("--seed", o.seed, "seed of every random draw (default: the scenarios', 1)")
+      ->check(non_negative_integer());
   cmd->add_option("--q", o.q, "the sweep's weights Q [1/m^2], comma-separated")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   cmd->add_option("--r", o.r, "the sweep's weights R [1/(N m)^2], comma-separated")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
 
   return [options](const std::vector<std::string>& args) {
     const ReproduceOptions& opt = *options;
+    check_output_dir(opt.out);
     const auto wall_start = std::chrono::steady_clock::now();
     const std::filesystem::path out(opt.out);
     const std::filesystem::path figures_dir = out / "figures";

@@ -41,6 +41,7 @@ std::function<void(const std::vector<std::string>&)> add_simulate(CLI::App& app)
     if (!o.prbs && o.torques.empty()) {
       throw io::InputError("simulate: expected --prbs or --torques FILE.csv");
     }
+    check_output_dir(o.scenario.out);
     sim::Scenario s = o.scenario.resolve(sim::paper_lemniscate());
     std::optional<io::TorqueSchedule> schedule;
     if (!o.torques.empty()) schedule = io::read_torque_file(o.torques);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli/common.hpp"
+#include "cli/flag_checks.hpp"
 #include "cli/parallel.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_record.hpp"
@@ -248,18 +249,19 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
   o.scenario.add_to(*cmd, "out/sweep", true);
   cmd->add_option("--q", o.q, "weights Q on the position errors [1/m^2], comma-separated")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->capture_default_str();
   cmd->add_option("--r", o.r, "weights R on the feedback torques [1/(N m)^2], comma-separated")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->capture_default_str();
   cmd->add_option("--horizon,-N", o.horizon,
                   "prediction horizons N, comma-separated (default: the scenario's)")
       ->delimiter(',')
-      ->check(CLI::Range(1, 50));
+      ->check(integer_in(1, 50));
   cmd->add_option("--seeds", o.seeds, "seeds, comma-separated (default: the scenario's)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(non_negative_integer());
   ControllerOptions& c = o.controller;
   cmd->add_option("--predictor", c.predictor, "neural (the identifier) or nominal (true physics)")
       ->check(CLI::IsMember({"neural", "nominal"}));
@@ -268,14 +270,15 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
   cmd->add_option("--feedforward", c.feedforward, "neural, model-inverse or none")
       ->check(CLI::IsMember({"neural", "model-inverse", "none"}));
   cmd->add_option("--q-theta", c.q_theta, "weight on the orientation error [1/rad^2]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--max-iterations", c.max_iterations, "optimiser iterations per step at most")
-      ->check(CLI::Range(0, 10000));
+      ->check(integer_in(0, 10000));
   cmd->add_flag("--plots,!--no-plots", o.plots,
                 "draw the figures into OUT/figures (gnuplot; default on)");
 
   return [options](const std::vector<std::string>& args) {
     const SweepOptions& opt = *options;
+    check_output_dir(opt.scenario.out);
     const sim::Scenario s = opt.scenario.resolve(sim::paper_lemniscate());
     ControllerSpec spec = controller_spec_from(opt.scenario.scenario);
     opt.controller.apply_to(spec);
