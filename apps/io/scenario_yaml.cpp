@@ -149,7 +149,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   sim::Scenario s = base;
   s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
   s.sample_time_s = r.number_or("sample_time_s", s.sample_time_s, 1e-4, 100.0);
-  if (auto d = r.number("duration_s", 0.0, 1e6)) s.duration_s = *d;
+  // Without duration_s, one lap of the file's own trajectory (sim::duration), not the base's.
+  s.duration_s = r.number("duration_s", 0.0, 1e6);
   s.transient_s = r.number_or("transient_s", s.transient_s, 0.0, 1e6);
   s.lost_position_error_m = r.number_or("lost_position_error_m", s.lost_position_error_m, 1e-6,
                                         std::numeric_limits<double>::infinity());

@@ -11,7 +11,8 @@ namespace anpc::io {
 
 /// Reads a scenario file; unknown keys, wrong types and out-of-range values throw InputError
 /// naming the file, the key and what was expected. Keys absent from the file keep the defaults
-/// of `base` (by default the paper's lemniscate case).
+/// of `base` (by default the paper's lemniscate case), except the run's length: without
+/// duration_s the run lasts one lap of the file's trajectory (a CSV trajectory: to its end).
 [[nodiscard]] sim::Scenario load_scenario(const std::string& path,
                                           const sim::Scenario& base = sim::paper_lemniscate());
 
