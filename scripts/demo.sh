@@ -6,7 +6,6 @@
 set -euo pipefail
 build=${1:-build}
 out=out/demo
-"$build/anpc" track --scenario configs/lemniscate.yaml --horizon 5 --no-plots --out "$out"
-"$build/anpc" plot "$out"
+"$build/anpc" track --scenario configs/lemniscate.yaml --horizon 5 --out "$out"
 echo "figures: $out/figures/*.png (and .svg)"
 echo "report:  $out/report.html (open it in a browser; it needs no network)"

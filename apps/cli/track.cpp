@@ -12,15 +12,16 @@
 #include "cli/batch.hpp"
 #include "cli/common.hpp"
 #include "cli/controller_spec.hpp"
+#include "cli/flag_checks.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/paper_figures.hpp"
+#include "cli/report_builder.hpp"
 #include "cli/run_record.hpp"
 #include "cli/track_options.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
 #include "io/model_json.hpp"
-#include "plot/track_figures.hpp"
 
 namespace anpc::cli {
 
@@ -30,6 +31,7 @@ struct TrackOptions {
   ControllerOptions controller;
   std::optional<double> transient_s;
   bool plots = true;
+  bool report = true;
 };
 
 std::string fixed_text(double v) {
@@ -190,18 +192,23 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
   auto options = std::make_shared<TrackOptions>();
   CLI::App* cmd = app.add_subcommand(
       "track",
-      "Track a reference in closed loop; writes OUT/trajectory.csv, OUT/metrics.json "
-      "and OUT/run.json");
+      "Track a reference in closed loop; writes OUT/trajectory.csv, OUT/metrics.json, "
+      "OUT/run.json, the figures and OUT/report.html");
   options->scenario.add_to(*cmd, "out/track", true);
   options->controller.add_to(*cmd, true);
   cmd->add_option("--transient", options->transient_s,
                   "metrics after the transient start here [s] (overrides the scenario)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_flag("--plots,!--no-plots", options->plots,
-                "draw the figures into OUT/figures (gnuplot; default on)");
+                "draw the figures into OUT/figures (gnuplot; default on); --no-plots also skips "
+                "the report, which embeds them");
+  cmd->add_flag("--report,!--no-report", options->report,
+                "write OUT/report.html, one self-contained page with the results, the figures and "
+                "an animation of the run (default on)");
 
   return [options](const std::vector<std::string>& args) {
     const TrackOptions& o = *options;
+    check_output_dir(o.scenario.out);
     sim::Scenario s = o.scenario.resolve(sim::paper_lemniscate());
     if (o.transient_s) s.transient_s = *o.transient_s;
     ControllerSpec spec = controller_spec_from(o.scenario.scenario);
@@ -236,11 +243,8 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
       record["feedforward"] = source(o.controller.feedforward_model);
     }
     write_json(out / "run.json", record);
-    if (o.plots) {
-      plot::render_all(plot::track_figures(result.run.samples,
-                                           s.name + ", " + std::string(to_string(spec.kind))),
-                       out / "figures");
-    }
+    const bool report = o.plots && o.report;
+    if (o.plots) write_track_outputs(out, result.run.samples, record, report);
 
     const auto& m = result.run.metrics;
     std::cout << "tracked " << s.name << " with " << to_string(spec.kind);
@@ -290,7 +294,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
               << (result.models.feedforward && needs_trained_feedforward(result.spec)
                       ? ",feedforward.json"
                       : "")
-              << (o.plots ? ",figures/" : "") << "}\n";
+              << (o.plots ? ",figures/" : "") << (report ? ",report.html" : "") << "}\n";
     warn_about_run(m, s.name);
     if (m.lost) {
       throw RunLost("tracking lost: " + sim::describe(*m.lost) + "; the outputs in " +
