@@ -5,7 +5,7 @@ WERROR ?= OFF
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-asan demo reproduce bench bench-smoke clean format
+.PHONY: all deps configure build cli test test-asan demo reproduce bench bench-smoke clean format
 
 all: build
 
@@ -18,6 +18,11 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS) -- --no-print-directory
 
+# The command-line tool alone: what the demo and `make reproduce` run (no tests, benchmarks or
+# examples to compile).
+cli: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target anpc_cli -- --no-print-directory
+
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
@@ -26,11 +31,11 @@ test-asan:
 	@$(MAKE) --no-print-directory test BUILD=build-asan BUILD_TYPE=RelWithDebInfo \
 	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF"
 
-demo: build
+demo: cli
 	@bash scripts/demo.sh $(BUILD)
 
 # The paper's section IV in one command: figures, out/reproduce/report.html and results.json.
-reproduce: build
+reproduce: cli
 	@$(BUILD)/anpc reproduce --out out/reproduce
 
 bench: build

@@ -22,16 +22,27 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The installers' own output goes to a log, shown only when they fail.
+log=${TMPDIR:-/tmp}/anpc-install-deps.log
+: >"$log"
+quietly() {
+  if ! "$@" >>"$log" 2>&1; then
+    cat "$log" >&2
+    echo "install-deps: '$*' failed; its output is above and in $log" >&2
+    exit 1
+  fi
+}
+
 if [ ${#missing[@]} -gt 0 ]; then
-  echo "installing: ${missing[*]}"
+  echo "installing ${#missing[@]} Debian packages (compiler, libraries, gnuplot, test tools): ${missing[*]}"
   sudo=""
   if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
   export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  quietly $sudo apt-get update -qq
+  quietly $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
 if [ ! -d tests/report/node_modules/playwright-core ]; then
-  echo "installing: playwright-core (npm ci in tests/report)"
-  (cd tests/report && npm ci --no-audit --no-fund --loglevel=error)
+  echo "installing playwright-core for the report's browser test (npm ci in tests/report)"
+  (cd tests/report && quietly npm ci --no-audit --no-fund --loglevel=error)
 fi
