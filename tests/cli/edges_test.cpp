@@ -108,14 +108,14 @@ INSTANTIATE_TEST_SUITE_P(
                               "--seeds: expected an integer >= 0, got 'x'" + kHelp},
                       Refused{"reproduce_weight", "reproduce --r 0 --out {D}/x",
                               "--r: expected a number > 0, got 0" + kHelp}),
-    [](const auto& info) { return info.param.name; });
+    [](const auto& test_info) { return test_info.param.name; });
 
 INSTANTIATE_TEST_SUITE_P(Commands, RefusedInput,
                          ::testing::Values(Refused{"unknown", "trak --out {D}/x",
                                                    "unknown command 'trak'; " + kCommands},
                                            Refused{"none", "",
                                                    "a command is required; " + kCommands}),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& test_info) { return test_info.param.name; });
 
 // Before any work: the scenario would load and the runs would start, but the folder is checked
 // first. A file cannot be made a folder, nor can a folder be made inside one or inside /proc.
@@ -139,7 +139,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "--out {D}/file/sweep: cannot create the folder (Not a directory)"},
         Refused{"reproduce", "reproduce --out {D}/file", "--out {D}/file: is a file, not a folder"},
         Refused{"plot", "plot {D}/run", "plot: {D}/run/figures: is a file, not a folder"}),
-    [](const auto& info) { return info.param.name; });
+    [](const auto& test_info) { return test_info.param.name; });
 
 // `track` of the scenario file `yaml` in `dir`, without figures, into `out`.
 anpc_test::CliResult track_file(const TempDir& dir, const std::string& yaml,
