@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli/common.hpp"
+#include "cli/flag_checks.hpp"
 #include "cli/parallel.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_record.hpp"
@@ -249,18 +250,19 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
   o.scenario.add_to(*cmd, "out/sweep", true);
   cmd->add_option("--q", o.q, "weights Q on the position errors [1/m^2], comma-separated")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->capture_default_str();
   cmd->add_option("--r", o.r, "weights R on the feedback torques [1/(N m)^2], comma-separated")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->capture_default_str();
   cmd->add_option("--horizon,-N", o.horizon,
                   "prediction horizons N, comma-separated (default: the scenario's)")
       ->delimiter(',')
-      ->check(CLI::Range(1, 50));
+      ->check(integer_in(1, 50));
   cmd->add_option("--seeds", o.seeds, "seeds, comma-separated (default: the scenario's)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(non_negative_integer());
   // Every other controller flag of track; Q, R and N are the grid.
   o.controller.add_to(*cmd, {"kind", "q", "r", "horizon"}, false);
   cmd->add_flag("--plots,!--no-plots", o.plots,
@@ -268,6 +270,7 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
 
   return [options](const std::vector<std::string>& args) {
     const SweepOptions& opt = *options;
+    check_output_dir(opt.scenario.out);
     const sim::Scenario s = opt.scenario.resolve(sim::paper_lemniscate());
     ControllerSpec spec = controller_spec_from(opt.scenario.scenario);
     opt.controller.apply_to(spec);

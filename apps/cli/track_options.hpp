@@ -7,12 +7,12 @@
 #include <string>
 
 #include "cli/controller_spec.hpp"
-#include "io/option_table.hpp"
+#include "cli/option_flags.hpp"
 
 namespace anpc::cli {
 
 struct ControllerOptions {
-  io::OptionFlags<ControllerSpec> flags;
+  OptionFlags<ControllerSpec> flags;
   std::string model;              ///< identifier model file (model.json of anpc identify)
   std::string feedforward_model;  ///< feedforward model file (feedforward.json of anpc track)
 

@@ -3,12 +3,8 @@
 // struct (every key typed and range-checked), the struct written as JSON for run.json and
 // scenario.yaml, and the command-line flags with their help, all from the one table.
 
-#include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <limits>
-#include <map>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -17,6 +13,7 @@
 #include <vector>
 
 #include "anpc/recipe/options.hpp"
+#include "io/number_text.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace anpc::io {
@@ -31,44 +28,35 @@ std::vector<std::string> option_keys(std::span<const recipe::Option<S>> table,
   return keys;
 }
 
-/// "a number in [0, 1]", "a number > 0", "an integer in [1, 50]", "one of: a, b".
+/// What a value of `o` must be, worded as the command line's checks word it
+/// (cli/flag_checks.hpp): "a number >= 0", "a number > 0 or inf", "an integer in [1, 50]",
+/// "a number in [1e-12, 1e6]", "one of: a, b", "a list of 3 numbers >= 0".
 template <typename S>
 std::string expectation(const recipe::Option<S>& o) {
-  std::ostringstream s;
-  const auto bound = [&](double v) -> std::string {
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    std::ostringstream b;
-    b << v;
-    return b.str();
-  };
+  std::string what;
   switch (o.type) {
     case recipe::OptionType::Boolean:
       return "true or false";
     case recipe::OptionType::Choice: {
-      s << "one of: ";
-      for (std::size_t i = 0; i < o.choices.size(); ++i) s << (i ? ", " : "") << o.choices[i];
-      return s.str();
+      what = "one of: ";
+      for (std::size_t i = 0; i < o.choices.size(); ++i) {
+        what += (i ? ", " : "") + std::string(o.choices[i]);
+      }
+      return what;
     }
-    case recipe::OptionType::Numbers:
-      s << "a list of " << o.count << " numbers";
-      break;
     case recipe::OptionType::Integer:
-      s << "an integer";
+      return "an integer in [" + number_text(o.min) + ", " + number_text(o.max) + "]";
+    case recipe::OptionType::Numbers:
+      what = "a list of " + std::to_string(o.count) + " numbers";
       break;
     case recipe::OptionType::Number:
-      s << "a number";
+      what = "a number";
       break;
   }
-  if (o.above_min && std::isinf(o.max)) {
-    s << " > " << bound(o.min);
-  } else if (o.above_min) {
-    s << " in (" << bound(o.min) << ", " << bound(o.max) << "]";
-  } else if (std::isinf(o.max) && o.min == 0.0) {
-    s << " >= 0 (.inf: none)";
-  } else {
-    s << " in [" << bound(o.min) << ", " << bound(o.max) << "]";
-  }
-  return s.str();
+  const std::string low = number_text(o.min);
+  if (std::isinf(o.max)) return what + (o.above_min ? " > " : " >= ") + low + " or inf";
+  if (o.max >= recipe::kUnbounded) return what + (o.above_min ? " > " : " >= ") + low;
+  return what + " in " + (o.above_min ? "(" : "[") + low + ", " + number_text(o.max) + "]";
 }
 
 /// Reads every key of `table` that the mapping `r` has into `settings`, in the table's order;
@@ -145,99 +133,5 @@ nlohmann::json options_to_json(std::span<const recipe::Option<S>> table, const S
   }
   return j;
 }
-
-/// The command-line flags of `table`'s options that have one: each stores its value, and
-/// apply() writes the ones given over a settings struct.
-template <typename S>
-class OptionFlags {
- public:
-  /// Adds the flags to `app`, except those whose key is in `skip`.
-  void add_to(CLI::App& app, std::span<const recipe::Option<S>> table,
-              std::initializer_list<const char*> skip = {}) {
-    for (const auto& o : table) {
-      if (o.flag.empty()) continue;
-      bool skipped = false;
-      for (const char* k : skip) skipped = skipped || o.key == k;
-      if (skipped) continue;
-      auto& value = values_[&o];
-      const std::string help = std::string(o.help);
-      CLI::Option* flag = nullptr;
-      switch (o.type) {
-        case recipe::OptionType::Number:
-        case recipe::OptionType::Integer:
-        case recipe::OptionType::Numbers:
-          flag = app.add_option(std::string(o.flag), value.number, help);
-          flag->check(range_check(o));
-          break;
-        case recipe::OptionType::Boolean:
-          flag = app.add_option(std::string(o.flag), value.boolean, help);
-          break;
-        case recipe::OptionType::Choice: {
-          std::vector<std::string> names(o.choices.begin(), o.choices.end());
-          flag = app.add_option(std::string(o.flag), value.choice, help);
-          flag->check(CLI::IsMember(names));
-          break;
-        }
-      }
-      flag->type_name(type_name(o));
-    }
-  }
-
-  /// The flags given, over `settings`.
-  void apply(S& settings) const {
-    for (const auto& [o, v] : values_) {
-      if (v.number) {
-        if (o->type == recipe::OptionType::Integer) {
-          o->integer(settings) = static_cast<int>(*v.number);
-        } else {
-          o->number(settings) = *v.number;
-        }
-      }
-      if (v.boolean) o->boolean(settings) = *v.boolean;
-      if (v.choice) o->set_choice(settings, *v.choice);
-    }
-  }
-
- private:
-  struct Value {
-    std::optional<double> number;
-    std::optional<bool> boolean;
-    std::optional<std::string> choice;
-  };
-  static std::string type_name(const recipe::Option<S>& o) {
-    switch (o.type) {
-      case recipe::OptionType::Integer:
-        return "INT";
-      case recipe::OptionType::Boolean:
-        return "BOOLEAN";
-      case recipe::OptionType::Choice:
-        return "NAME";
-      default:
-        return "NUMBER";
-    }
-  }
-  static CLI::Validator range_check(const recipe::Option<S>& o) {
-    const recipe::Option<S> copy = o;
-    return CLI::Validator(
-        [copy](std::string& text) -> std::string {
-          double v = 0.0;
-          std::size_t used = 0;
-          try {
-            v = std::stod(text, &used);
-          } catch (const std::exception&) {
-            used = 0;
-          }
-          const bool integral = copy.type != recipe::OptionType::Integer || v == std::floor(v);
-          if (used != text.size() || std::isnan(v) || !integral || v < copy.min || v > copy.max ||
-              (copy.above_min && v <= copy.min)) {
-            return "expected " + expectation(copy) + ", got " + text;
-          }
-          return {};
-        },
-        "", "");
-  }
-  // By the table's entry (the tables are static): std::map keeps the table's addresses apart.
-  std::map<const recipe::Option<S>*, Value> values_;
-};
 
 }  // namespace anpc::io

@@ -7,7 +7,7 @@ namespace anpc::recipe {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kBig = 1e12;  // "any non-negative weight"
+constexpr double kBig = kUnbounded;  // "any non-negative weight"
 
 template <typename S>
 constexpr Option<S> number(std::string_view key, std::string_view flag, std::string_view help,
@@ -62,7 +62,7 @@ constexpr std::array<std::string_view, 3> kKinds{"anpc", "kanayama", "linear-mpc
 constexpr std::array<std::string_view, 2> kPredictors{"neural", "nominal"};
 constexpr std::array<std::string_view, 3> kFeedforwards{"neural", "model-inverse", "none"};
 constexpr std::array<std::string_view, 4> kOptimizers{"paper", "gradient", "gauss-newton",
-                                                     "gauss-newton-reused-hessian"};
+                                                      "gauss-newton-reused-hessian"};
 constexpr std::array<std::string_view, 2> kApplyRules{"first", "last"};
 constexpr std::array<std::string_view, 2> kMpcModels{"kinematic", "velocity-augmented"};
 
@@ -107,17 +107,19 @@ const std::array kControllerOptions{
               "weight on each predicted sample's (omega_r - omega)^2 [s^2/rad^2] (not in the "
               "paper)",
               0.0, kBig, [](C& s) -> double& { return s.anpc.q_omega; }),
-    number<C>("max_speed_mps", "--max-speed",
-              "speed limit |v| of every controller [m/s] (inf: none; default 0.5)", 1e-6, kInf,
-              [](C& s) -> double& { return s.motion.max_speed_mps; }),
+    number<C>(
+        "max_speed_mps", "--max-speed",
+        "speed limit |v| of every controller [m/s] (inf: none; default 0.5)", 0.0, kInf,
+        [](C& s) -> double& { return s.motion.max_speed_mps; }, true),
     number<C>("max_reverse_speed_mps", "--max-reverse-speed",
               "reverse speed limit -v of every controller [m/s] (inf: none; default 0, forward "
               "only)",
               0.0, kInf, [](C& s) -> double& { return s.motion.max_reverse_speed_mps; }),
-    number<C>("max_angular_speed_radps", "--max-angular-speed",
-              "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 pi, "
-              "a turn a second)",
-              1e-6, kInf, [](C& s) -> double& { return s.motion.max_angular_speed_radps; }),
+    number<C>(
+        "max_angular_speed_radps", "--max-angular-speed",
+        "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 pi, "
+        "a turn a second)",
+        0.0, kInf, [](C& s) -> double& { return s.motion.max_angular_speed_radps; }, true),
     number<C>("motion_limit_weight", "--motion-limit-weight",
               "anpc: weight on each predicted sample's speed beyond the limits [s^2/m^2] (0: only "
               "the applied torque keeps them)",

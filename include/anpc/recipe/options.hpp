@@ -17,6 +17,9 @@ namespace anpc::recipe {
 
 enum class OptionType { Number, Integer, Boolean, Choice, Numbers };
 
+/// An upper bound at or above this is no bound ("any weight >= 0").
+inline constexpr double kUnbounded = 1e12;
+
 template <typename Settings>
 struct Option {
   std::string_view key;   ///< the YAML and JSON key

@@ -1,0 +1,24 @@
+#include "io/number_text.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace anpc::io {
+
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char text[32];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(text, sizeof text, "%.*g", precision, v);
+    if (std::strtod(text, nullptr) == v) break;
+  }
+  std::string s(text);
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  const bool negative = s[e + 1] == '-';
+  const auto digits = s.find_first_not_of('0', e + 2);
+  return s.substr(0, e) + (negative ? "e-" : "e") + s.substr(digits);
+}
+
+}  // namespace anpc::io
