@@ -6,12 +6,41 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "io/yaml_reader.hpp"
 
 namespace anpc::io {
 
 namespace {
+
+const std::vector<ScenarioSection> kSections{
+    {"disturbance term", {"kind", "amplitude", "frequency_radps", "phase_rad", "start_s"}},
+    {"top level",
+     {"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m", "seed",
+      "trajectory", "initial_pose", "plant", "disturbance", "torque_limits", "sensor", "events",
+      "excitation", "estimator", "controller"}},
+    {"plant", {"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m", "panels_per_sample"}},
+    {"torque_limits", {"right_Nm", "left_Nm"}},
+    {"sensor",
+     {"noise_std_position_m", "noise_std_heading_rad", "delay_samples", "dropout_probability",
+      "encoders"}},
+    {"sensor.encoders", {"noise_std_radps", "counts_per_revolution"}},
+    {"estimator",
+     {"kind", "use_encoders", "process_linear_acceleration_std_mps2",
+      "process_angular_acceleration_std_radps2", "process_position_std_m",
+      "process_heading_std_rad", "initial_position_std_m", "initial_heading_std_rad"}},
+    {"events", {"time_s", "mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m"}},
+    {"excitation",
+     {"sample_time_s", "amplitude_Nm", "offset_Nm", "switch_probability", "min_hold_samples"}},
+};
+
+const std::vector<std::string>& keys_of(const std::string& section) {
+  for (const auto& s : kSections) {
+    if (s.name == section) return s.keys;
+  }
+  throw std::logic_error("no scenario section " + section);
+}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kBig = 1e9;
@@ -24,7 +53,7 @@ void read_parameters(const YamlReader& r, plant::Parameters& p) {
 }
 
 plant::DisturbanceTerm read_term(const YamlReader& r) {
-  r.allow_only({"kind", "amplitude", "frequency_radps", "phase_rad", "start_s"});
+  r.allow_only(keys_of("disturbance term"));
   const auto kind = r.string("kind");
   if (!kind) throw r.error("kind", "expected one of: constant, step, sine");
   plant::DisturbanceTerm t;
@@ -145,9 +174,7 @@ void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
 
 sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) {
   const YamlReader r = YamlReader::load_file(path);
-  r.allow_only({"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m",
-                "seed", "trajectory", "initial_pose", "plant", "disturbance", "torque_limits",
-                "sensor", "events", "excitation", "estimator", "controller"});
+  r.allow_only(keys_of("top level"));
   // `controller` is read by the commands that use it (cli::controller_spec_from).
   sim::Scenario s = base;
   s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
@@ -169,8 +196,7 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   if (auto q = r.numbers("initial_pose", 3)) s.initial_pose = Pose((*q)[0], (*q)[1], (*q)[2]);
   if (r.has("plant")) {
     const YamlReader p = r.child("plant");
-    p.allow_only(
-        {"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m", "panels_per_sample"});
+    p.allow_only(keys_of("plant"));
     read_parameters(p, s.robot.parameters);
     if (auto n = p.integer("panels_per_sample", 1, 10000)) {
       s.robot.panels_per_sample = static_cast<int>(*n);
@@ -179,14 +205,13 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   if (r.has("disturbance")) s.robot.disturbance = read_disturbance(r);
   if (r.has("torque_limits")) {
     const YamlReader l = r.child("torque_limits");
-    l.allow_only({"right_Nm", "left_Nm"});
+    l.allow_only(keys_of("torque_limits"));
     s.robot.limits.max_abs_right_Nm = l.number_or("right_Nm", kInf, 1e-9, kInf);
     s.robot.limits.max_abs_left_Nm = l.number_or("left_Nm", kInf, 1e-9, kInf);
   }
   if (r.has("sensor")) {
     const YamlReader n = r.child("sensor");
-    n.allow_only({"noise_std_position_m", "noise_std_heading_rad", "delay_samples",
-                  "dropout_probability", "encoders"});
+    n.allow_only(keys_of("sensor"));
     s.sensor.noise_std_position_m = n.number_or("noise_std_position_m", 0.0, 0.0, 100.0);
     s.sensor.noise_std_heading_rad = n.number_or("noise_std_heading_rad", 0.0, 0.0, 100.0);
     s.sensor.delay_samples = static_cast<int>(n.integer("delay_samples", 0, 1000).value_or(0));
@@ -194,7 +219,7 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
     s.sensor.encoders = {};
     if (n.has("encoders")) {
       const YamlReader e = n.child("encoders");
-      e.allow_only({"noise_std_radps", "counts_per_revolution"});
+      e.allow_only(keys_of("sensor.encoders"));
       s.sensor.encoders.enabled = true;
       s.sensor.encoders.noise_std_radps = e.number_or("noise_std_radps", 0.0, 0.0, 1e3);
       s.sensor.encoders.counts_per_revolution =
@@ -203,9 +228,7 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   }
   if (r.has("estimator")) {
     const YamlReader e = r.child("estimator");
-    e.allow_only({"kind", "use_encoders", "process_linear_acceleration_std_mps2",
-                  "process_angular_acceleration_std_radps2", "process_position_std_m",
-                  "process_heading_std_rad", "initial_position_std_m", "initial_heading_std_rad"});
+    e.allow_only(keys_of("estimator"));
     if (const auto kind = e.string("kind")) {
       if (*kind == "auto") {
         s.estimator_kind.reset();
@@ -239,7 +262,7 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
     double last_time = -kInf;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YamlReader e = list.element(i);
-      e.allow_only({"time_s", "mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m"});
+      e.allow_only(keys_of("events"));
       const auto t = e.number("time_s", 0.0, 1e9);
       if (!t) throw e.error("time_s", "expected the time of the change [s]");
       if (*t < last_time) throw e.error("time_s", "expected events in time order");
@@ -250,8 +273,7 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   }
   if (r.has("excitation")) {
     const YamlReader x = r.child("excitation");
-    x.allow_only(
-        {"sample_time_s", "amplitude_Nm", "offset_Nm", "switch_probability", "min_hold_samples"});
+    x.allow_only(keys_of("excitation"));
     auto& e = s.excitation;
     e.sample_time_s = x.number_or("sample_time_s", e.sample_time_s, 1e-4, 1e4);
     if (auto a = x.numbers("amplitude_Nm", 2)) e.amplitude_Nm = Torques((*a)[0], (*a)[1]);
@@ -265,6 +287,8 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
   }
   return s;
 }
+
+const std::vector<ScenarioSection>& scenario_sections() { return kSections; }
 
 sim::Scenario scenario_by_name_or_file(const std::string& name_or_path) {
   if (name_or_path == "lemniscate") return sim::paper_lemniscate();

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "anpc/sim/scenario.hpp"
 
@@ -15,6 +16,16 @@ namespace anpc::io {
 /// duration_s the run lasts one lap of the file's trajectory (a CSV trajectory: to its end).
 [[nodiscard]] sim::Scenario load_scenario(const std::string& path,
                                           const sim::Scenario& base = sim::paper_lemniscate());
+
+/// The keys load_scenario accepts in each mapping of a scenario file, by section: "top level",
+/// "plant", "disturbance term", "torque_limits", "sensor", "sensor.encoders", "estimator",
+/// "events" (one event) and "excitation" (tests/recipe/options_test.cpp compares them with
+/// docs/scenarios.md).
+struct ScenarioSection {
+  std::string name;
+  std::vector<std::string> keys;
+};
+[[nodiscard]] const std::vector<ScenarioSection>& scenario_sections();
 
 /// A built-in scenario by name ("lemniscate", "square"), or a file path.
 [[nodiscard]] sim::Scenario scenario_by_name_or_file(const std::string& name_or_path);

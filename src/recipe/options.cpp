@@ -12,7 +12,11 @@ constexpr double kBig = kUnbounded;  // "any non-negative weight"
 template <typename S>
 constexpr Option<S> number(std::string_view key, std::string_view flag, std::string_view help,
                            double min, double max, double& (*at)(S&), bool above_min = false) {
-  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Number};
+  Option<S> o;
+  o.key = key;
+  o.flag = flag;
+  o.help = help;
+  o.type = OptionType::Number;
   o.min = min;
   o.max = max;
   o.above_min = above_min;
@@ -22,7 +26,11 @@ constexpr Option<S> number(std::string_view key, std::string_view flag, std::str
 template <typename S>
 constexpr Option<S> integer(std::string_view key, std::string_view flag, std::string_view help,
                             int min, int max, int& (*at)(S&)) {
-  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Integer};
+  Option<S> o;
+  o.key = key;
+  o.flag = flag;
+  o.help = help;
+  o.type = OptionType::Integer;
   o.min = min;
   o.max = max;
   o.integer = at;
@@ -31,7 +39,11 @@ constexpr Option<S> integer(std::string_view key, std::string_view flag, std::st
 template <typename S>
 constexpr Option<S> boolean(std::string_view key, std::string_view flag, std::string_view help,
                             bool& (*at)(S&)) {
-  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Boolean};
+  Option<S> o;
+  o.key = key;
+  o.flag = flag;
+  o.help = help;
+  o.type = OptionType::Boolean;
   o.boolean = at;
   return o;
 }
@@ -39,7 +51,11 @@ template <typename S>
 constexpr Option<S> choice(std::string_view key, std::string_view flag, std::string_view help,
                            std::span<const std::string_view> names,
                            std::string_view (*get)(const S&), void (*set)(S&, std::string_view)) {
-  Option<S> o{.key = key, .flag = flag, .help = help, .type = OptionType::Choice};
+  Option<S> o;
+  o.key = key;
+  o.flag = flag;
+  o.help = help;
+  o.type = OptionType::Choice;
   o.choices = names;
   o.choice = get;
   o.set_choice = set;
@@ -48,7 +64,10 @@ constexpr Option<S> choice(std::string_view key, std::string_view flag, std::str
 template <typename S>
 constexpr Option<S> numbers(std::string_view key, std::string_view help, std::size_t count,
                             double min, double max, double* (*at)(S&), bool above_min = false) {
-  Option<S> o{.key = key, .flag = {}, .help = help, .type = OptionType::Numbers};
+  Option<S> o;
+  o.key = key;
+  o.help = help;
+  o.type = OptionType::Numbers;
   o.min = min;
   o.max = max;
   o.above_min = above_min;

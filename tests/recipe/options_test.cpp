@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 
@@ -143,6 +144,23 @@ TEST(Options, KeysAreTheDocumentedOnes) {
   EXPECT_EQ(documented_keys("### `controller.kanayama`"), table_keys(recipe::kanayama_options()));
   EXPECT_EQ(documented_keys("### `controller.linear_mpc`"),
             table_keys(recipe::linear_mpc_options()));
+}
+
+TEST(Options, ScenarioKeysAreTheDocumentedOnes) {
+  const std::map<std::string, std::string> heading{{"top level", "## Top level"},
+                                                   {"plant", "## `plant`"},
+                                                   {"disturbance term", "## `disturbance`"},
+                                                   {"torque_limits", "## `torque_limits`"},
+                                                   {"sensor", "## `sensor`"},
+                                                   {"sensor.encoders", "### `sensor.encoders`"},
+                                                   {"estimator", "## `estimator`"},
+                                                   {"events", "## `events`"},
+                                                   {"excitation", "## `excitation`"}};
+  ASSERT_EQ(io::scenario_sections().size(), heading.size());
+  for (const auto& section : io::scenario_sections()) {
+    const std::set<std::string> keys(section.keys.begin(), section.keys.end());
+    EXPECT_EQ(documented_keys(heading.at(section.name)), keys) << section.name;
+  }
 }
 
 }  // namespace
