@@ -16,11 +16,6 @@ foreach(src ${ANPC_TEST_SOURCES})
   if(TARGET anpc_cli_lib)
     target_link_libraries(test_${name} PRIVATE anpc_cli_lib)
   endif()
-  # The allocation tests replace the global operator new with malloc and delete with free; GCC
-  # 12 at -O1 (the sanitizer build) inlines them into gtest and reports a new/free mismatch.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(test_${name} PRIVATE -Wno-mismatched-new-delete)
-  endif()
   target_compile_definitions(test_${name} PRIVATE ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   ANPC_CLI="$<TARGET_FILE:anpc_cli>")
   # One ctest entry per executable, not per test case: the suites that train a network in

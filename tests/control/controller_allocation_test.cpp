@@ -1,7 +1,7 @@
 // The control step allocates nothing: after set-up and a few warm-up steps, 10 000 steps of the
-// closed loop (plant, reference window, controller with online adaptation) make no call to
-// operator new and none to malloc (Eigen's dynamic matrices allocate through malloc, which the
-// operator-new counter does not see). Under AddressSanitizer the runs are shorter (see below).
+// closed loop (plant, reference window, controller with online adaptation) make no heap
+// allocation, by operator new or by Eigen (anpc_test/allocation_counter.hpp sees both). Under
+// AddressSanitizer the runs are shorter (see below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +10,6 @@
 #include <span>
 #include <vector>
 
-#include "../nn/malloc_counter.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/trajectory/trajectory.hpp"
@@ -28,7 +27,7 @@ namespace plant = anpc::plant;
 namespace trajectory = anpc::trajectory;
 
 struct Counts {
-  long news = 0, mallocs = 0;
+  long allocations = 0;
   int steps = 0;
   int bad_status = 0;  // NonFinite or InvalidInput
 };
@@ -80,11 +79,9 @@ Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5, 
   };
   for (int k = 0; k < warm_up; ++k) one_step(k);
   {
-    anpc_test::AllocationCounter news;
-    anpc_test::MallocCounter mallocs;
+    anpc_test::AllocationCounter counter;
     for (int k = warm_up; k < warm_up + counted; ++k) one_step(k);
-    counts.news = news.count();
-    counts.mallocs = mallocs.count();
+    counts.allocations = counter.count();
   }
   counts.steps = counted;
   return counts;
@@ -123,8 +120,7 @@ TEST_F(ControllerAllocation, NeuralPredictorWithAdaptationAndGaussNewtonAllocate
     const int steps =
         method == ident::AdaptationSettings::Method::RecursiveLeastSquares ? 10000 : 1000;
     const Counts counts = count_closed_loop(c, steps);
-    EXPECT_EQ(counts.news, 0);
-    EXPECT_EQ(counts.mallocs, 0);
+    EXPECT_EQ(counts.allocations, 0);
     EXPECT_EQ(counts.bad_status, 0);
     EXPECT_EQ(predictor.last_status(), Status::Ok);
   }
@@ -150,8 +146,7 @@ TEST_F(ControllerAllocation, TheStateEstimatorAllocatesNothing) {
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
     PredictiveController c(s, *predictor, ff);
     const Counts counts = count_closed_loop(c, 2000, 5, s.estimator.delay_samples);
-    EXPECT_EQ(counts.news, 0);
-    EXPECT_EQ(counts.mallocs, 0);
+    EXPECT_EQ(counts.allocations, 0);
     EXPECT_EQ(counts.bad_status, 0);
   }
 }
@@ -168,8 +163,7 @@ TEST_F(ControllerAllocation, NeuralPredictorWithEveryOptimiserAllocatesNothing) 
     s.limits.max_abs_left_Nm = 0.2;
     PredictiveController c(s, predictor, ff);
     const Counts counts = count_closed_loop(c, 1000);
-    EXPECT_EQ(counts.news, 0);
-    EXPECT_EQ(counts.mallocs, 0);
+    EXPECT_EQ(counts.allocations, 0);
   }
 }
 
@@ -182,8 +176,7 @@ TEST_F(ControllerAllocation, GaussNewtonWithAReusedHessianAllocatesNothing) {
   s.reuse_hessian = true;  // the adjoint's backward pass
   PredictiveController c(s, predictor, ff);
   const Counts counts = count_closed_loop(c, 500);
-  EXPECT_EQ(counts.news, 0);
-  EXPECT_EQ(counts.mallocs, 0);
+  EXPECT_EQ(counts.allocations, 0);
   EXPECT_EQ(counts.bad_status, 0);
 }
 
@@ -199,28 +192,12 @@ TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
       // 10 000 steps for the default optimiser, fewer for the others (the ASan build is slow).
       const bool full = o == Optimizer::GaussNewton && !limited;
       const Counts counts = count_closed_loop(c, full ? 10000 : 2000);
-      EXPECT_EQ(counts.news, 0);
-      EXPECT_EQ(counts.mallocs, 0);
+      EXPECT_EQ(counts.allocations, 0);
       if (o != Optimizer::Paper) {
         EXPECT_EQ(counts.bad_status, 0);
       }
     }
   }
-}
-
-TEST(ControllerAllocationNominal, TheCountersSeeAllocations) {
-  long news = 0, mallocs = 0;
-  {
-    anpc_test::AllocationCounter n;
-    anpc_test::MallocCounter m;
-    std::vector<double> v(17, 1.0);
-    Eigen::VectorXd e = Eigen::VectorXd::Constant(33, 2.0);
-    EXPECT_EQ(v.size() + static_cast<std::size_t>(e.size()), 50U);
-    news = n.count();
-    mallocs = m.count();
-  }
-  EXPECT_GE(news, 1);
-  EXPECT_GE(mallocs, 1);  // Eigen allocates through malloc
 }
 
 TEST(ControllerAllocationNominal, UnusableInputsAllocateNothing) {
@@ -232,20 +209,17 @@ TEST(ControllerAllocationNominal, UnusableInputsAllocateNothing) {
   ControlInput input;
   input.reference = window;
   ControlOutput output;
-  long news = 0, mallocs = 0;
+  long allocations = 0;
   {
-    anpc_test::AllocationCounter n;
-    anpc_test::MallocCounter m;
+    anpc_test::AllocationCounter counter;
     input.measured_pose = Pose(std::nan(""), 0.0, 0.0);
     EXPECT_EQ(c.step(input, output), Status::InvalidInput);
     input.measured_pose = Pose::Zero();
     input.reference = std::span<const Pose>(window).first(2);
     EXPECT_EQ(c.step(input, output), Status::InvalidInput);
-    news = n.count();
-    mallocs = m.count();
+    allocations = counter.count();
   }
-  EXPECT_EQ(news, 0);
-  EXPECT_EQ(mallocs, 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

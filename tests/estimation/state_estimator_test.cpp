@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "../ident/test_models.hpp"
-#include "../nn/malloc_counter.hpp"
 #include "../plant/torque_sequence.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/ident/identifier.hpp"
@@ -727,20 +726,17 @@ TEST(StateEstimator, UpdateAllocatesNothing) {
     estimator.reset(kStart);
     (void)estimator.update(measured[0], Torques::Zero());
     int bad = 0, lost = 0;
-    long news = 0, mallocs = 0;
+    long allocations = 0;
     {
-      anpc_test::AllocationCounter new_counter;
-      anpc_test::MallocCounter malloc_counter;
+      anpc_test::AllocationCounter counter;
       for (int k = 1; k <= kCounted; ++k) {
         const Status s = estimator.update(measured[k], torques[k - 1]);
         if (s == Status::InvalidInput) ++lost;
         if (s == Status::NonFinite) ++bad;
       }
-      news = new_counter.count();
-      mallocs = malloc_counter.count();
+      allocations = counter.count();
     }
-    EXPECT_EQ(news, 0);
-    EXPECT_EQ(mallocs, 0);
+    EXPECT_EQ(allocations, 0);
     EXPECT_EQ(lost, 2);
     EXPECT_EQ(bad, 0);
     EXPECT_TRUE(estimator.state().allFinite());

@@ -8,7 +8,6 @@
 #include "anpc_test/allocation_counter.hpp"
 #include "anpc_test/eigen_assert.hpp"
 #include "anpc_test/finite_difference.hpp"
-#include "malloc_counter.hpp"
 #include "random_values.hpp"
 
 namespace {
@@ -243,18 +242,15 @@ TEST(ElmanSequence, RepeatedTrainingCallsAllocateNothing) {
   const VectorXd context = VectorXd::Zero(6);
   ElmanSequence sequence(net.topology(), parallel_settings(), steps);
   VectorXd gradient(net.parameter_count());
-  long allocations = 0, mallocs = 0;
+  long allocations = 0;
   SequenceResult a, b;
   {
     anpc_test::AllocationCounter counter;
-    anpc_test::MallocCounter malloc_counter;
     a = sequence.loss_and_gradient(net, inputs, targets, context, gradient);
     b = sequence.loss(net, inputs.leftCols(150), targets.leftCols(150), context);
     allocations = counter.count();
-    mallocs = malloc_counter.count();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(mallocs, 0);
   EXPECT_EQ(a.status, Status::Ok);
   EXPECT_EQ(b.status, Status::Ok);
 }

@@ -8,7 +8,6 @@
 #include "anpc_test/allocation_counter.hpp"
 #include "anpc_test/eigen_assert.hpp"
 #include "anpc_test/finite_difference.hpp"
-#include "malloc_counter.hpp"
 #include "random_values.hpp"
 
 namespace {
@@ -158,18 +157,15 @@ TEST(Mlp, ForwardJacobianAndBackwardAllocateNothing) {
   VectorXd hidden(11), output(2), d_input(8);
   VectorXd gradient = VectorXd::Zero(mlp.parameter_count());
   MatrixXd jacobian(2, 8);
-  long allocations = 0, mallocs = 0;
+  long allocations = 0;
   {
     anpc_test::AllocationCounter counter;
-    anpc_test::MallocCounter malloc_counter;
     mlp.forward(input, hidden, output);
     mlp.d_output_d_input(hidden, jacobian);
     mlp.backward(input, hidden, d_loss_d_output, d_input, gradient);
     allocations = counter.count();
-    mallocs = malloc_counter.count();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(mallocs, 0);
   EXPECT_TRUE(output.allFinite() && jacobian.allFinite() && gradient.allFinite());
 }
 
