@@ -1,8 +1,13 @@
 #include "io/csv.hpp"
 
-// fast-cpp-csv-parser trips GCC's string-operation warnings inside its own code.
+// fast-cpp-csv-parser reads in this thread: otherwise it starts a thread per block of a file,
+// for files of a few kilobytes. It trips GCC's string-operation warnings inside its own code
+// (a warning clang does not have).
+#define CSV_IO_NO_THREAD
 #pragma GCC diagnostic push
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wstringop-truncation"
+#endif
 #include <libfccp/csv.h>
 #pragma GCC diagnostic pop
 #include <unistd.h>
@@ -65,8 +70,16 @@ std::vector<std::vector<double>> read_columns(const std::string& path, unsigned 
   return columns;
 }
 
-void require_increasing(const std::string& path, const std::vector<double>& t) {
-  if (t.empty()) throw input_error(path, "", "expected at least one data row");
+// At least `rows` data rows, with strictly increasing times. `columns` names them for the
+// message ("t,x,y[,theta]").
+void require_rows(const std::string& path, const std::vector<double>& t, std::size_t rows,
+                  const char* columns) {
+  if (t.size() < rows) {
+    throw input_error(path, "",
+                      "expected at least " +
+                          std::string(rows == 1 ? "one data row" : "two data rows") + " of " +
+                          columns + " after the header, got " + std::to_string(t.size()));
+  }
   for (std::size_t i = 1; i < t.size(); ++i) {
     if (!(t[i] > t[i - 1])) {
       throw input_error(path, "",
@@ -87,7 +100,7 @@ Torques TorqueSchedule::at(double t) const {
 TorqueSchedule read_torque_file(const std::string& path) {
   std::vector<bool> present;
   auto c = read_columns<3>(path, 3, present, "t", "tau_r", "tau_l");
-  require_increasing(path, c[0]);
+  require_rows(path, c[0], 1, "t,tau_r,tau_l");
   TorqueSchedule s;
   s.t_s = c[0];
   for (std::size_t i = 0; i < c[0].size(); ++i) s.torque.emplace_back(c[1][i], c[2][i]);
@@ -97,8 +110,7 @@ TorqueSchedule read_torque_file(const std::string& path) {
 trajectory::Sampled read_trajectory_file(const std::string& path) {
   std::vector<bool> present;
   auto c = read_columns<4>(path, 3, present, "t", "x", "y", "theta");
-  require_increasing(path, c[0]);
-  if (c[0].size() < 2) throw input_error(path, "", "expected at least two data rows");
+  require_rows(path, c[0], 2, "t,x,y[,theta]");
   return trajectory::Sampled(c[0], c[1], c[2], present[3] ? c[3] : std::vector<double>{},
                              std::filesystem::path(path).stem().string());
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -40,11 +41,24 @@ class JsonReader {
     if (!std::isfinite(d)) throw error(key, "expected a finite number");
     return d;
   }
-  [[nodiscard]] std::int64_t integer(const std::string& key, std::int64_t min) const {
+  /// An integer in [min, max].
+  [[nodiscard]] std::int64_t integer(
+      const std::string& key, std::int64_t min,
+      std::int64_t max = std::numeric_limits<std::int64_t>::max()) const {
     const nlohmann::json& v = field(key);
-    if (!v.is_number_integer()) throw error(key, "expected an integer");
+    const std::string expected =
+        max == std::numeric_limits<std::int64_t>::max()
+            ? "expected an integer >= " + std::to_string(min)
+            : "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+    if (!v.is_number_integer()) throw error(key, expected);
+    // An unsigned beyond int64 (up to 2^64 - 1) is too large, not negative.
+    if (v.is_number_unsigned() &&
+        v.get<std::uint64_t>() >
+            static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+      throw error(key, expected);
+    }
     const auto i = v.get<std::int64_t>();
-    if (i < min) throw error(key, "expected an integer >= " + std::to_string(min));
+    if (i < min || i > max) throw error(key, expected);
     return i;
   }
   [[nodiscard]] std::uint64_t unsigned_integer(const std::string& key) const {
@@ -103,7 +117,10 @@ class JsonReader {
   return {v.data(), v.data() + v.size()};
 }
 
-/// Parses a JSON file; throws InputError naming the file when it cannot be read or parsed.
+/// Parses JSON text from `file`; throws InputError naming the file, the field and the line when
+/// it is not JSON (a NaN, an infinity or a number beyond a double: "expected a finite number").
+[[nodiscard]] nlohmann::json parse_json(const std::string& text, const std::string& file);
+/// Parses a JSON file (parse_json); throws InputError naming the file when it cannot be read.
 [[nodiscard]] nlohmann::json read_json_file(const std::string& path);
 
 }  // namespace anpc::io

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "io/csv.hpp"
@@ -87,12 +88,14 @@ ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
   read_scaling(scaling, topology.inputs, ident::kOutputs, m.scaling);
 
   const Reader t = r.child("training");
+  constexpr std::int64_t kMaxCount = std::numeric_limits<int>::max();  // the record's ints
   m.training.optimizer = t.string("optimizer");
   m.training.seed = t.unsigned_integer("seed");
-  m.training.training_samples = static_cast<int>(t.integer("training_samples", 0));
-  m.training.validation_samples = static_cast<int>(t.integer("validation_samples", 0));
-  m.training.series_parallel_epochs = static_cast<int>(t.integer("series_parallel_epochs", 0));
-  m.training.parallel_epochs = static_cast<int>(t.integer("parallel_epochs", 0));
+  m.training.training_samples = static_cast<int>(t.integer("training_samples", 0, kMaxCount));
+  m.training.validation_samples = static_cast<int>(t.integer("validation_samples", 0, kMaxCount));
+  m.training.series_parallel_epochs =
+      static_cast<int>(t.integer("series_parallel_epochs", 0, kMaxCount));
+  m.training.parallel_epochs = static_cast<int>(t.integer("parallel_epochs", 0, kMaxCount));
   m.training.series_parallel_loss = t.number("series_parallel_loss");
   m.training.parallel_loss = t.number("parallel_loss");
   m.training.validation_loss = t.number("validation_loss");

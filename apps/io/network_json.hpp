@@ -33,14 +33,17 @@ template <typename Network>
           {"parameters", net.parameter_count()}};
 }
 
-/// The topology in "sizes" (each size >= 1); the caller checks what its network needs, then
-/// check_parameter_count.
+/// The largest size read: the layout's products of sizes then stay far from overflowing.
+inline constexpr std::int64_t kMaxNetworkSize = 100000;
+
+/// The topology in "sizes" (each size in [1, kMaxNetworkSize]); the caller checks what its
+/// network needs, then check_parameter_count.
 template <typename Topology>
 [[nodiscard]] Topology read_topology(const JsonReader& sizes) {
   Topology t;
-  t.inputs = sizes.integer("inputs", 1);
-  t.hidden = sizes.integer("hidden", 1);
-  t.outputs = sizes.integer("outputs", 1);
+  t.inputs = sizes.integer("inputs", 1, kMaxNetworkSize);
+  t.hidden = sizes.integer("hidden", 1, kMaxNetworkSize);
+  t.outputs = sizes.integer("outputs", 1, kMaxNetworkSize);
   t.direct_input_output = sizes.boolean("direct_input_output");
   return t;
 }

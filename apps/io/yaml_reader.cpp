@@ -9,6 +9,40 @@
 namespace anpc::io {
 
 namespace {
+// Whether `s` is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF).
+// YAML text is Unicode, and the strings read end up in JSON (run.json), which must be UTF-8.
+bool is_utf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;                   // continuation bytes
+    unsigned char lo = 0x80, hi = 0xbf;  // range of the first continuation byte
+    if (c >= 0xc2 && c <= 0xdf) {
+      n = 1;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      n = 2;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      n = 3;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
+    } else {
+      return false;
+    }
+    if (s.size() - i <= n) return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xbf)) return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
 std::string line_of(const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   return mark.line >= 0 ? " (line " + std::to_string(mark.line + 1) + ")" : "";
@@ -50,6 +84,10 @@ InputError YamlReader::error(const std::string& key, const std::string& expectat
 void YamlReader::allow_only(std::initializer_list<const char*> allowed) const {
   if (!node_.IsMap()) throw error("", "expected a mapping");
   for (const auto& item : node_) {
+    if (!item.first.IsScalar()) {
+      throw input_error(file_, path_,
+                        "expected names as keys, got a list or mapping" + line_of(item.first));
+    }
     const std::string key = item.first.as<std::string>();
     const bool known =
         std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
@@ -76,7 +114,9 @@ YamlReader YamlReader::element(std::size_t index) const {
 
 std::string YamlReader::scalar() const {
   if (!node_.IsScalar()) throw error("", "expected a single value");
-  return node_.as<std::string>();
+  std::string value = node_.as<std::string>();
+  if (!is_utf8(value)) throw error("", "expected UTF-8 text");
+  return value;
 }
 
 std::optional<double> YamlReader::number(const std::string& key, double min, double max) const {
@@ -125,7 +165,9 @@ std::optional<std::string> YamlReader::string(const std::string& key) const {
   if (!has(key)) return std::nullopt;
   const YAML::Node v = node_[key];
   if (!v.IsScalar()) throw error(key, "expected a string");
-  return v.as<std::string>();
+  std::string value = v.as<std::string>();
+  if (!is_utf8(value)) throw error(key, "expected UTF-8 text");
+  return value;
 }
 
 std::optional<bool> YamlReader::boolean(const std::string& key) const {
@@ -147,6 +189,7 @@ std::optional<std::vector<double>> YamlReader::numbers(const std::string& key,
   if (!v.IsSequence() || v.size() != n) throw error(key, "expected " + expect);
   std::vector<double> out;
   for (const auto& item : v) {
+    if (!item.IsScalar()) throw error(key, "expected " + expect + ", got a nested list or mapping");
     try {
       out.push_back(item.as<double>());
     } catch (const YAML::Exception&) {

@@ -1,0 +1,119 @@
+// The readers of user files refuse what they cannot use with an io::InputError of one line that
+// names the file and the field. Each case here is a bug found by the fuzzers (fuzz/) or while
+// writing them; its input is in the seed corpus fuzz/corpus/<target>/ as well.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "anpc_test/cli_runner.hpp"
+#include "cli/controller_spec.hpp"
+#include "io/error.hpp"
+#include "io/feedforward_json.hpp"
+#include "io/model_json.hpp"
+#include "io/scenario_yaml.hpp"
+
+namespace {
+using anpc_test::read_text;
+using anpc_test::TempDir;
+
+std::string corpus(const std::string& name) {
+  return read_text(std::filesystem::path(ANPC_SOURCE_DIR) / "fuzz" / "corpus" / name);
+}
+
+// `text` with `from` replaced by `to` (once).
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// `read` throws an InputError of one line that starts with `file` and contains `expected`.
+template <typename Read>
+void expect_refusal(const std::filesystem::path& file, const std::string& expected, Read read) {
+  try {
+    read();
+    ADD_FAILURE() << "accepted " << file;
+  } catch (const anpc::io::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
+    EXPECT_NE(what.find(expected), std::string::npos) << what;
+  }
+}
+
+TEST(Readers, AModelSizeTooLargeIsRefusedBeforeTheLayoutIsComputed) {
+  // hidden = 5e9 made the layout's hidden * hidden overflow (undefined behaviour).
+  TempDir dir;
+  const auto file = dir / "model.json";
+  dir.write("model.json", edited(corpus("identifier_model/paper-2-hidden.json"), "\"hidden\": 2",
+                                 "\"hidden\": 5000000000"));
+  expect_refusal(file, "key 'sizes.hidden': expected an integer in [1, 100000]",
+                 [&] { (void)anpc::io::load_model(file.string()); });
+  const auto ff = dir / "feedforward.json";
+  dir.write("feedforward.json", edited(corpus("feedforward_model/increment-2-hidden.json"),
+                                       "\"hidden\": 2", "\"hidden\": 3037000500"));
+  expect_refusal(ff, "key 'sizes.hidden': expected an integer in [1, 100000]",
+                 [&] { (void)anpc::io::load_feedforward(ff.string()); });
+}
+
+TEST(Readers, ATrainingCountBeyondAnIntIsRefused) {
+  // It was cast to int: 4294967297 read as 1.
+  TempDir dir;
+  const auto file = dir / "model.json";
+  dir.write("model.json", edited(corpus("identifier_model/paper-2-hidden.json"),
+                                 "\"training_samples\": 1000", "\"training_samples\": 4294967297"));
+  expect_refusal(file, "key 'training.training_samples': expected an integer in [0, 2147483647]",
+                 [&] { (void)anpc::io::load_model(file.string()); });
+}
+
+TEST(Readers, AScenarioKeyThatIsAListIsRefused) {
+  // yaml-cpp's conversion error escaped: "anpc: error: bad conversion", exit 1.
+  TempDir dir;
+  const auto file = dir / "s.yaml";
+  dir.write("s.yaml", "name: x\n[a, b]: 1\n");
+  expect_refusal(file, "expected names as keys, got a list or mapping (line 2)",
+                 [&] { (void)anpc::io::load_scenario(file.string()); });
+  dir.write("s.yaml", "controller:\n  {kind: anpc}: 1\n");
+  expect_refusal(file, "key 'controller': expected names as keys",
+                 [&] { (void)anpc::cli::controller_spec_from(file.string()); });
+}
+
+TEST(Readers, ANestedListWhereNumbersBelongIsRefused) {
+  // The same conversion error, from the message's own conversion of the element.
+  TempDir dir;
+  const auto file = dir / "s.yaml";
+  dir.write("s.yaml", "initial_pose: [[1], 2, 3]\n");
+  expect_refusal(file, "key 'initial_pose': expected a list of 3 numbers, got a nested list",
+                 [&] { (void)anpc::io::load_scenario(file.string()); });
+}
+
+TEST(Readers, AValueWithALineBreakIsQuotedOnOneLine) {
+  TempDir dir;
+  const auto file = dir / "s.yaml";
+  dir.write("s.yaml", "estimator: {kind: \"e\\nkf\\t\"}\n");
+  expect_refusal(file, "key 'estimator.kind': expected one of: auto, none, ekf, got 'e\\nkf\\x09'",
+                 [&] { (void)anpc::io::load_scenario(file.string()); });
+  dir.write("s.yaml", "controller: {kind: \"an\\npc\"}\n");
+  expect_refusal(file, "got 'an\\npc'",
+                 [&] { (void)anpc::cli::controller_spec_from(file.string()); });
+}
+
+TEST(Readers, AScenarioStringThatIsNotUtf8IsRefused) {
+  // It was read, and run.json's writer threw nlohmann's "invalid UTF-8 byte" after the run.
+  TempDir dir;
+  const auto file = dir / "s.yaml";
+  dir.write("s.yaml", "name: caf\xe9\n");
+  expect_refusal(file, "key 'name': expected UTF-8 text",
+                 [&] { (void)anpc::io::load_scenario(file.string()); });
+  dir.write("s.yaml", "name: caf\xc3\xa9 \xf0\x9f\x9a\x97\n");  // "cafe" with an accent, a car
+  EXPECT_EQ(anpc::io::load_scenario(file.string()).name, "caf\xc3\xa9 \xf0\x9f\x9a\x97");
+  for (const char* bad : {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x82"}) {
+    dir.write("s.yaml", std::string("trajectory: {kind: file, file: \"") + bad + "\"}\n");
+    expect_refusal(file, "key 'trajectory.file': expected UTF-8 text",
+                   [&] { (void)anpc::io::load_scenario(file.string()); });
+  }
+}
+
+}  // namespace
