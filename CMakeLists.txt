@@ -14,6 +14,7 @@ option(ANPC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ANPC_BUILD_TESTS "Build the tests" ON)
 option(ANPC_BUILD_BENCH "Build the benchmarks" ON)
 option(ANPC_BUILD_APPS "Build the command-line tool" ON)
+option(ANPC_BUILD_FUZZ "Build the libFuzzer targets of the file readers (clang++ only)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -33,6 +34,19 @@ if(ANPC_SANITIZE)
   # tests/control/predictive_controller_test.cpp), and CI builds everything twice.
   target_compile_options(anpc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                          -fno-sanitize-recover=undefined -O1 -g1)
+  target_link_options(anpc_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(ANPC_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ANPC_BUILD_FUZZ needs clang++ (libFuzzer): configure a separate build "
+                        "folder with -DCMAKE_CXX_COMPILER=clang++ (see fuzz/README.md)")
+  endif()
+  # Coverage for libFuzzer and the sanitizers on everything the readers run; the fuzz targets
+  # themselves link -fsanitize=fuzzer (fuzz/CMakeLists.txt). The library is built without
+  # optimisation (`make fuzz` configures the build type None), which compiles faster: the
+  # readers, optimised (fuzz/CMakeLists.txt), spend little of their time in it.
+  target_compile_options(anpc_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
   target_link_options(anpc_options INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -59,6 +73,9 @@ if(ANPC_BUILD_TESTS)
 endif()
 if(ANPC_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ANPC_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Install and export, so that find_package(anpc) works.

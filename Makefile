@@ -5,7 +5,7 @@ WERROR ?= OFF
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-asan demo reproduce bench bench-smoke clean format
+.PHONY: all deps configure build test test-asan fuzz demo reproduce bench bench-smoke clean format
 
 all: build
 
@@ -26,6 +26,16 @@ test-asan:
 	@$(MAKE) --no-print-directory test BUILD=build-asan BUILD_TYPE=RelWithDebInfo \
 	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF"
 
+# libFuzzer on the readers of user files (scenario, CSV trajectory, both model files), each for
+# FUZZ_SECONDS under ASan and UBSan: clang++ in its own build folder (fuzz/README.md).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None \
+	  -DANPC_BUILD_FUZZ=ON -DANPC_BUILD_APPS=OFF -DANPC_BUILD_TESTS=OFF -DANPC_BUILD_BENCH=OFF \
+	  -DANPC_BUILD_EXAMPLES=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build-fuzz -j $(JOBS) -- --no-print-directory
+	@bash scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
+
 demo: build
 	@bash scripts/demo.sh $(BUILD)
 
@@ -44,4 +54,4 @@ format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	@rm -rf build build-asan
+	@rm -rf build build-asan build-fuzz

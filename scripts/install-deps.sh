@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the build, the tests and the demo need, only those missing, and
+# Installs the Debian packages the build, the tests, the demo and `make fuzz` need (clang and
+# its libFuzzer and sanitizer runtimes, Debian 12's LLVM 14), only those missing, and
 # the npm package of the report's browser test (tests/report, pinned by its package-lock.json).
 # Runs `apt-get update` once, and only when something has to be installed.
 set -euo pipefail
@@ -11,6 +12,7 @@ packages=(
   libgtest-dev googletest libbenchmark-dev
   libfccp-dev gnuplot-nox
   chromium
+  clang libclang-rt-14-dev
 )
 # Node and npm drive Chromium in the report's test; a node installed from elsewhere is kept
 # (Debian's npm package would conflict with it).

@@ -1,0 +1,4 @@
+name: x
+[a, b]: 1
+controller:
+  {kind: anpc}: 1

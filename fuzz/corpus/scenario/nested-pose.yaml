@@ -1,0 +1,1 @@
+initial_pose: [[1], 2, 3]

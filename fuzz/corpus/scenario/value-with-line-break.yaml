@@ -1,0 +1,2 @@
+estimator: {kind: "e\nkf\t"}
+controller: {kind: "an\npc"}
