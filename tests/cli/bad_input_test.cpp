@@ -79,7 +79,7 @@ TEST(BadInput, ANonFiniteNumberInTheFeedforwardModelNamesTheField) {
                                             "\"weights\": [\n  ", "\"weights\": [\n  nan, "));
   expect_refused(dir,
                  std::string("track") + kFastController + " --feedforward-model " + quoted(file),
-                 file, "key 'weights[0]': expected a finite number, got 'nan' (line 17, column 3)");
+                 file, "key 'weights[0]': expected a finite number, got 'nan' (line 15, column 3)");
 }
 
 TEST(BadInput, JsonThatIsNotJsonSaysWhereAndWhy) {
