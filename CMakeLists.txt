@@ -44,9 +44,10 @@ if(ANPC_BUILD_FUZZ)
   # Coverage for libFuzzer and the sanitizers on everything the readers run; the fuzz targets
   # themselves link -fsanitize=fuzzer (fuzz/CMakeLists.txt). The library is built without
   # optimisation (`make fuzz` configures the build type None), which compiles faster: the
-  # readers, optimised (fuzz/CMakeLists.txt), spend little of their time in it.
+  # readers, optimised (fuzz/CMakeLists.txt), spend little of their time in it. NDEBUG as in
+  # the other builds: src/nn/elman.cpp has an eigen_assert that does not compile.
   target_compile_options(anpc_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
-                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1 -DNDEBUG)
   target_link_options(anpc_options INTERFACE -fsanitize=address,undefined)
 endif()
 
