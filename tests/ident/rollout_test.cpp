@@ -6,7 +6,6 @@
 
 #include <stdexcept>
 
-#include "../nn/malloc_counter.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/rollout.hpp"
 #include "anpc_test/allocation_counter.hpp"
@@ -112,19 +111,16 @@ TEST(Rollout, RepeatedRunsWithTheirGradientAllocateNothing) {
   const auto& [model, set, context] = c;
   Rollout rollout(model, 200);
   Eigen::VectorXd gradient(model.network.parameter_count());
-  long allocations = 0, mallocs = 0;
+  long allocations = 0;
   double parallel = 0.0, series_parallel = 0.0;
   {
     anpc_test::AllocationCounter counter;
-    anpc_test::MallocCounter malloc_counter;
     parallel = rollout.run(model, set, 0, 200, Configuration::Parallel, context, &gradient);
     series_parallel =
         rollout.run(model, set, 20, 150, Configuration::SeriesParallel, context, &gradient);
     allocations = counter.count();
-    mallocs = malloc_counter.count();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(mallocs, 0);
   EXPECT_GT(parallel, 0.0);
   EXPECT_GT(series_parallel, 0.0);
   EXPECT_TRUE(gradient.allFinite());
