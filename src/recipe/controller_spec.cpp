@@ -65,32 +65,49 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
   linear_mpc.estimator = estimator;
 }
 
-ControllerSpec tuned_controller() {
+namespace {
+// The anpc controller at N = 5 with the cost of eq. 52 and the terms it adds.
+struct Cost {
+  int tail_steps;
+  double q, q_theta, r, r_rate, q_v;
+  control::Optimizer optimizer;
+};
+ControllerSpec anpc_with(const Cost& c) {
   ControllerSpec spec;
-  spec.anpc.horizon = 5;
-  spec.anpc.tail_steps = 2;
-  spec.anpc.q = 100.0;
-  spec.anpc.q_theta = 1.0;
-  spec.anpc.r = 0.1;
-  spec.anpc.r_rate = 1.0;
-  spec.anpc.q_v = 100.0;
-  spec.anpc.optimizer = control::Optimizer::GaussNewton;
-  spec.anpc.max_iterations = 20;
+  control::PredictiveSettings& a = spec.anpc;
+  a.horizon = 5;
+  a.tail_steps = c.tail_steps;
+  a.q = c.q;
+  a.q_theta = c.q_theta;
+  a.r = c.r;
+  a.r_rate = c.r_rate;
+  a.q_v = c.q_v;
+  a.q_omega = 0.0;
+  a.optimizer = c.optimizer;
+  a.max_iterations = 20;
   return spec;
+}
+}  // namespace
+
+ControllerSpec tuned_controller() {
+  return anpc_with({.tail_steps = 2,
+                    .q = 100.0,
+                    .q_theta = 1.0,
+                    .r = 0.1,
+                    .r_rate = 1.0,
+                    .q_v = 100.0,
+                    .optimizer = control::Optimizer::GaussNewton});
 }
 
 ControllerSpec paper_controller() {
-  ControllerSpec spec;
   // Q on the three pose errors and R on the torques (eq. 52), the paper's best of fig. 10.
-  spec.anpc.horizon = 5;
-  spec.anpc.tail_steps = 0;
-  spec.anpc.q = 0.01;
-  spec.anpc.q_theta = 0.01;
-  spec.anpc.r = 1.0;
-  spec.anpc.r_rate = 0.0;
-  spec.anpc.q_v = 0.0;
-  spec.anpc.q_omega = 0.0;
-  spec.anpc.optimizer = control::Optimizer::Paper;
+  ControllerSpec spec = anpc_with({.tail_steps = 0,
+                                   .q = 0.01,
+                                   .q_theta = 0.01,
+                                   .r = 1.0,
+                                   .r_rate = 0.0,
+                                   .q_v = 0.0,
+                                   .optimizer = control::Optimizer::Paper});
   spec.motion = control::MotionLimits::none();
   return spec;
 }

@@ -54,7 +54,8 @@ control::FeedforwardModel train_feedforward(const sim::Scenario& scenario,
                                             const learning::FeedforwardProgressCallback& progress) {
   learning::FeedforwardTrainingSettings settings;
   settings.seed = scenario.seed;
-  return learning::train_feedforward(ident::PostureIdentifier(identifier), settings, progress).model;
+  return learning::train_feedforward(ident::PostureIdentifier(identifier), settings, progress)
+      .model;
 }
 
 bool needs_trained_identifier(const ControllerSpec& spec) {
