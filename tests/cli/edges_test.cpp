@@ -216,7 +216,7 @@ TEST(Edges, TrackWritesItsReportUnlessTold) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "no-plots" / "figures"));
   EXPECT_FALSE(std::filesystem::exists(dir / "no-plots" / "report.html"));
-  EXPECT_NE(r.out.find(",run.json}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(",run.json,scenario.yaml}"), std::string::npos) << r.out;
 }
 
 }  // namespace
