@@ -27,3 +27,10 @@ foreach(src ${ANPC_TEST_SOURCES})
   set_tests_properties(test_${name} PROPERTIES ENVIRONMENT "ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                                                TIMEOUT 1800)
 endforeach()
+
+# GCC 12 reports -Wmaybe-uninitialized inside <regex> when it inlines std::function at -O1 (the
+# sanitizer build), a false positive in the standard library's own code (GCC bug 105562).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/docs/standalone_test.cpp
+                              PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
