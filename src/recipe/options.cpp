@@ -65,15 +65,21 @@ constexpr Option<S> numbers(std::string_view key, std::string_view help, std::si
 }
 
 using C = ControllerSpec;
-constexpr std::array<std::string_view, 3> kKinds{"anpc", "kanayama", "linear-mpc"};
-constexpr std::array<std::string_view, 2> kPredictors{"neural", "nominal"};
-constexpr std::array<std::string_view, 3> kFeedforwards{"neural", "model-inverse", "none"};
-constexpr std::array<std::string_view, 4> kOptimizers{"paper", "gradient", "gauss-newton",
-                                                      "gauss-newton-reused-hessian"};
-constexpr std::array<std::string_view, 2> kApplyRules{"first", "last"};
-constexpr std::array<std::string_view, 2> kMpcModels{"kinematic", "velocity-augmented"};
-
-// The names above are the enums' own (to_string/from_string): options_test checks each.
+// Each choice's names are its enum's own to_string, so that a name is written once.
+const std::array kKinds{to_string(ControllerKind::Anpc), to_string(ControllerKind::Kanayama),
+                        to_string(ControllerKind::LinearMpc)};
+const std::array kPredictors{to_string(PredictorKind::Neural), to_string(PredictorKind::Nominal)};
+const std::array kFeedforwards{to_string(FeedforwardKind::Neural),
+                               to_string(FeedforwardKind::ModelInverse),
+                               to_string(FeedforwardKind::None)};
+const std::array kOptimizers{control::to_string(control::Optimizer::Paper),
+                             control::to_string(control::Optimizer::Gradient),
+                             control::to_string(control::Optimizer::GaussNewton),
+                             control::to_string(control::Optimizer::GaussNewtonReusedHessian)};
+const std::array kApplyRules{control::to_string(control::ApplyRule::First),
+                             control::to_string(control::ApplyRule::Last)};
+const std::array kMpcModels{control::to_string(control::MpcModel::Kinematic),
+                            control::to_string(control::MpcModel::VelocityAugmented)};
 const std::array kControllerOptions{
     choice<C>(
         "kind", "--controller", "controller: anpc (default), kanayama or linear-mpc", kKinds,
