@@ -5,31 +5,45 @@ WERROR ?= OFF
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build cli test test-asan fuzz demo reproduce bench bench-smoke clean format
+.PHONY: all deps deps-tool configure configure-tool build cli test test-asan fuzz demo reproduce \
+	bench bench-smoke clean format
 
 all: build
 
 deps:
 	@bash scripts/install-deps.sh
 
+# Only what the command-line tool needs to build and run (no test or fuzz tools).
+deps-tool:
+	@bash scripts/install-deps.sh tool
+
+# Every part; the parts are named because a `make demo` before may have switched them off in the
+# same folder (the library's objects are shared between the two).
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DANPC_WERROR=$(WERROR) $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DANPC_WERROR=$(WERROR) \
+	  -DANPC_BUILD_TESTS=ON -DANPC_BUILD_BENCH=ON -DANPC_BUILD_EXAMPLES=ON $(CMAKE_FLAGS) >/dev/null
+
+# The library and the tool only: configuring finds neither GoogleTest nor Google Benchmark.
+configure-tool: deps-tool
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DANPC_WERROR=$(WERROR) \
+	  -DANPC_BUILD_TESTS=OFF -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF $(CMAKE_FLAGS) >/dev/null
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS) -- --no-print-directory
 
 # The command-line tool alone: what the demo and `make reproduce` run (no tests, benchmarks or
 # examples to compile).
-cli: configure
+cli: configure-tool
 	@cmake --build $(BUILD) -j $(JOBS) --target anpc_cli -- --no-print-directory
 
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# AddressSanitizer and UBSan build of everything, tests run under it.
+# AddressSanitizer and UBSan build of everything, tests run under it; file by file (no unity
+# build), so that each file is also checked to compile on its own includes.
 test-asan:
 	@$(MAKE) --no-print-directory test BUILD=build-asan BUILD_TYPE=RelWithDebInfo \
-	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF"
+	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_UNITY_BUILD=OFF -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF"
 
 # libFuzzer on the readers of user files (scenario, CSV trajectory, both model files), each for
 # FUZZ_SECONDS under ASan and UBSan: clang++ in its own build folder (fuzz/README.md).

@@ -3,21 +3,35 @@
 # its libFuzzer and sanitizer runtimes, Debian 12's LLVM 14), only those missing, and
 # the npm package of the report's browser test (tests/report, pinned by its package-lock.json).
 # Runs `apt-get update` once, and only when something has to be installed.
+#
+#   scripts/install-deps.sh        everything (`make test`, `make fuzz`, `make bench`)
+#   scripts/install-deps.sh tool   only what the command-line tool needs to build and run
+#                                  (`make demo`, `make reproduce`): no test or fuzz tools
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scope=${1:-all}
+case "$scope" in
+  all | tool) ;;
+  *)
+    echo "install-deps: unknown scope '$scope' (all or tool)" >&2
+    exit 2
+    ;;
+esac
 
+# The tool: compiler, its libraries, and gnuplot for the figures.
 packages=(
   cmake g++ make pkg-config
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev googletest libbenchmark-dev
-  libfccp-dev gnuplot-nox
-  chromium
-  clang libclang-rt-14-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfccp-dev
+  gnuplot-nox
 )
-# Node and npm drive Chromium in the report's test; a node installed from elsewhere is kept
-# (Debian's npm package would conflict with it).
-if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
-  packages+=(nodejs npm)
+if [ "$scope" = all ]; then
+  # Tests, benchmarks, the report's browser test and the fuzzers.
+  packages+=(libgtest-dev googletest libbenchmark-dev chromium clang libclang-rt-14-dev)
+  # Node and npm drive Chromium in the report's test; a node installed from elsewhere is kept
+  # (Debian's npm package would conflict with it).
+  if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+    packages+=(nodejs npm)
+  fi
 fi
 
 missing=()
@@ -36,7 +50,9 @@ quietly() {
 }
 
 if [ ${#missing[@]} -gt 0 ]; then
-  echo "installing ${#missing[@]} Debian packages (compiler, libraries, gnuplot, test tools): ${missing[*]}"
+  what="compiler, libraries, gnuplot"
+  if [ "$scope" = all ]; then what+=", test tools"; fi
+  echo "installing ${#missing[@]} Debian packages ($what): ${missing[*]}"
   sudo=""
   if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
   export DEBIAN_FRONTEND=noninteractive
@@ -44,7 +60,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   quietly $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-if [ ! -d tests/report/node_modules/playwright-core ]; then
+if [ "$scope" = all ] && [ ! -d tests/report/node_modules/playwright-core ]; then
   echo "installing playwright-core for the report's browser test (npm ci in tests/report)"
   (cd tests/report && quietly npm ci --no-audit --no-fund --loglevel=error)
 fi

@@ -7,20 +7,23 @@
 namespace anpc::control {
 
 namespace {
-void require(bool ok, const char* setting, const char* expected) {
+void require_kanayama(bool ok, const char* setting, const char* expected) {
   if (!ok) throw std::invalid_argument(std::string("KanayamaSettings.") + setting + " " + expected);
 }
 }  // namespace
 
 void KanayamaSettings::validate() const {
-  require(std::isfinite(k_x_per_s) && k_x_per_s > 0, "k_x_per_s", "must be finite and > 0");
-  require(std::isfinite(k_y_per_m2) && k_y_per_m2 > 0, "k_y_per_m2", "must be finite and > 0");
-  require(std::isfinite(k_theta_per_m) && k_theta_per_m > 0, "k_theta_per_m",
-          "must be finite and > 0");
-  require(std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
-          "velocity_loop_gain", "must be in (0, 1]");
-  require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
-          "must be finite and > 0");
+  require_kanayama(std::isfinite(k_x_per_s) && k_x_per_s > 0, "k_x_per_s",
+                   "must be finite and > 0");
+  require_kanayama(std::isfinite(k_y_per_m2) && k_y_per_m2 > 0, "k_y_per_m2",
+                   "must be finite and > 0");
+  require_kanayama(std::isfinite(k_theta_per_m) && k_theta_per_m > 0, "k_theta_per_m",
+                   "must be finite and > 0");
+  require_kanayama(
+      std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
+      "velocity_loop_gain", "must be in (0, 1]");
+  require_kanayama(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
+                   "must be finite and > 0");
   nominal.validate();
   limits.validate();
   motion.validate();

@@ -12,7 +12,7 @@ namespace anpc::control {
 
 namespace {
 
-void require(bool ok, const char* setting, const char* expected) {
+void require_mpc(bool ok, const char* setting, const char* expected) {
   if (!ok)
     throw std::invalid_argument(std::string("LinearMpcSettings.") + setting + " " + expected);
 }
@@ -42,16 +42,17 @@ LinearMpcSettings LinearMpcSettings::kinematic() {
 }
 
 void LinearMpcSettings::validate() const {
-  require(horizon >= 1 && horizon <= 200, "horizon", "must be in [1, 200]");
-  require(finite_nonnegative(pose_weight), "pose_weight", "must be finite and >= 0");
-  require(finite_nonnegative(velocity_weight), "velocity_weight", "must be finite and >= 0");
-  require(input_weight.allFinite() && (input_weight.array() > 0.0).all(), "input_weight",
-          "must be finite and > 0");
-  require(std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
-          "velocity_loop_gain", "must be in (0, 1]");
-  require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
-          "must be finite and > 0");
-  require(qp_max_iterations >= 1, "qp_max_iterations", "must be >= 1");
+  require_mpc(horizon >= 1 && horizon <= 200, "horizon", "must be in [1, 200]");
+  require_mpc(finite_nonnegative(pose_weight), "pose_weight", "must be finite and >= 0");
+  require_mpc(finite_nonnegative(velocity_weight), "velocity_weight", "must be finite and >= 0");
+  require_mpc(input_weight.allFinite() && (input_weight.array() > 0.0).all(), "input_weight",
+              "must be finite and > 0");
+  require_mpc(
+      std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
+      "velocity_loop_gain", "must be in (0, 1]");
+  require_mpc(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
+              "must be finite and > 0");
+  require_mpc(qp_max_iterations >= 1, "qp_max_iterations", "must be >= 1");
   nominal.validate();
   limits.validate();
   motion.validate();
