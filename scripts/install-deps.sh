@@ -27,6 +27,8 @@ packages=(
 if [ "$scope" = all ]; then
   # Tests, benchmarks, the report's browser test and the fuzzers.
   packages+=(libgtest-dev googletest libbenchmark-dev chromium clang libclang-rt-14-dev)
+  # The study's test on a single-node Slurm cluster (tests/slurm).
+  packages+=(slurm-wlm munge)
   # Node and npm drive Chromium in the report's test; a node installed from elsewhere is kept
   # (Debian's npm package would conflict with it).
   if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

@@ -34,3 +34,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/docs/standalone_test.cpp
                               PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
+
+# The study on a single-node Slurm cluster the test starts and stops (needs root; 77 = skipped).
+if(TARGET anpc_cli)
+  add_test(NAME test_slurm_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_study_test.sh
+                                         $<TARGET_FILE:anpc_cli>)
+  set_tests_properties(test_slurm_study PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -27,7 +27,7 @@ const TrainedModels& cached_models(const IdentifierCache& cache, const std::stri
 }  // namespace
 
 std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache& cache,
-                                   const BatchProgress& progress) {
+                                   const BatchProgress& progress, unsigned threads) {
   std::mutex mutex;  // guards `progress` and the counters
   // Per robot and seed, one job that needs the most (the feedforward needs the identifier).
   std::map<std::string, const Job*> to_train;
@@ -49,7 +49,7 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
     int done = 0;
     const int total = static_cast<int>(work.size());
     if (progress) progress("training networks", 0, total);
-    parallel_for(work.size(), worker_count(), [&](std::size_t i) {
+    parallel_for(work.size(), threads, [&](std::size_t i) {
       ControllerSpec spec = work[i].second->spec;
       spec.apply_scenario(work[i].second->scenario);
       trained[i] =
@@ -64,7 +64,7 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
   int done = 0;
   const int total = static_cast<int>(jobs.size());
   if (progress) progress("closed-loop runs", 0, total);
-  parallel_for(jobs.size(), worker_count(), [&](std::size_t i) {
+  parallel_for(jobs.size(), threads, [&](std::size_t i) {
     const Job& job = jobs[i];
     results[i] =
         run_track(job.scenario, job.spec, cached_models(cache, identifier_key(job.scenario)));

@@ -10,6 +10,7 @@
 
 #include "anpc/sim/scenario.hpp"
 #include "cli/controller_spec.hpp"
+#include "cli/parallel.hpp"
 #include "cli/track.hpp"
 
 namespace anpc::cli {
@@ -29,10 +30,11 @@ using BatchProgress = std::function<void(const std::string& stage, int done, int
 /// The trained networks by identifier_key.
 using IdentifierCache = std::map<std::string, TrainedModels>;
 
-/// Runs every job (in parallel), training first, also in parallel, the networks the jobs need
-/// and `cache` lacks (train_models). results[i] belongs to jobs[i].
+/// Runs every job (in parallel on `threads` threads), training first, also in parallel, the
+/// networks the jobs need and `cache` lacks (train_models). results[i] belongs to jobs[i].
 [[nodiscard]] std::vector<TrackResult> run_batch(const std::vector<Job>& jobs,
                                                  IdentifierCache& cache,
-                                                 const BatchProgress& progress);
+                                                 const BatchProgress& progress,
+                                                 unsigned threads = worker_count());
 
 }  // namespace anpc::cli

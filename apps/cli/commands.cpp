@@ -12,6 +12,7 @@
 #include "cli/plot.hpp"
 #include "cli/reproduce.hpp"
 #include "cli/simulate.hpp"
+#include "cli/study.hpp"
 #include "cli/sweep.hpp"
 #include "cli/track.hpp"
 #include "io/error.hpp"
@@ -52,6 +53,7 @@ int run(int argc, char** argv) {
   commands["track"] = add_track(app);
   commands["compare"] = add_compare(app);
   commands["sweep"] = add_sweep(app);
+  commands["study"] = add_study(app);
   commands["reproduce"] = add_reproduce(app);
   commands["plot"] = add_plot(app);
 

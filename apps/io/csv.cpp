@@ -150,6 +150,10 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
+std::vector<std::string> pose_columns(const std::string& prefix) {
+  return {prefix + "_x", prefix + "_y", prefix + "_theta"};
+}
+
 CsvText::CsvText(const std::vector<std::string>& columns) : columns_(columns.size()) {
   for (std::size_t i = 0; i < columns.size(); ++i) text_ += (i ? "," : "") + columns[i];
   text_ += '\n';
@@ -159,13 +163,26 @@ CsvText& CsvText::row(std::initializer_list<double> values) {
   return row(std::vector<double>(values));
 }
 
-CsvText& CsvText::row(const std::vector<double>& values) {
-  if (values.size() != columns_) throw std::logic_error("CSV row has the wrong number of values");
+CsvText& CsvText::row(const std::vector<double>& values) { return row({}, values); }
+
+CsvText& CsvText::row(const std::vector<std::string>& text, const std::vector<double>& values) {
+  if (text.size() + values.size() != columns_) {
+    throw std::logic_error("CSV row has the wrong number of values");
+  }
+  bool first = true;
+  auto separate = [&] {
+    if (!first) text_ += ',';
+    first = false;
+  };
+  for (const auto& t : text) {
+    separate();
+    text_ += t;
+  }
   char buffer[32];
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i) text_ += ',';
+  for (double v : values) {
+    separate();
     // The shortest text that reads back to the same double.
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, values[i]);
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
     text_.append(buffer, r.ptr);
   }
   text_ += '\n';

@@ -33,6 +33,9 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 /// Creates the output folder (and parents); throws InputError when that fails.
 void make_output_dir(const std::filesystem::path& dir);
 
+/// The column names of a pose quantity: PREFIX_x, PREFIX_y, PREFIX_theta.
+[[nodiscard]] std::vector<std::string> pose_columns(const std::string& prefix);
+
 /// Builds CSV text with a header; numbers are written in the shortest form that reads back
 /// exactly.
 class CsvText {
@@ -40,6 +43,8 @@ class CsvText {
   explicit CsvText(const std::vector<std::string>& columns);
   CsvText& row(std::initializer_list<double> values);
   CsvText& row(const std::vector<double>& values);
+  /// A row whose first columns are text (names without commas or quotes), then numbers.
+  CsvText& row(const std::vector<std::string>& text, const std::vector<double>& values);
   [[nodiscard]] const std::string& str() const { return text_; }
 
  private:

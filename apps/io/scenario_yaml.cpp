@@ -173,11 +173,16 @@ void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
 }  // namespace
 
 sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) {
-  const YamlReader r = YamlReader::load_file(path);
+  return read_scenario(YamlReader::load_file(path), std::filesystem::path(path).stem().string(),
+                       base);
+}
+
+sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
+                            const sim::Scenario& base) {
   r.allow_only(keys_of("top level"));
   // `controller` is read by the commands that use it (cli::controller_spec_from).
   sim::Scenario s = base;
-  s.name = r.string("name").value_or(std::filesystem::path(path).stem().string());
+  s.name = r.string("name").value_or(name);
   s.sample_time_s = r.number_or("sample_time_s", s.sample_time_s, 1e-4, 100.0);
   // Without duration_s, one lap of the file's own trajectory (sim::duration), not the base's.
   s.duration_s = r.number("duration_s", 0.0, 1e6);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "anpc/sim/scenario.hpp"
+#include "io/yaml_reader.hpp"
 
 namespace anpc::io {
 
@@ -16,6 +17,11 @@ namespace anpc::io {
 /// duration_s the run lasts one lap of the file's trajectory (a CSV trajectory: to its end).
 [[nodiscard]] sim::Scenario load_scenario(const std::string& path,
                                           const sim::Scenario& base = sim::paper_lemniscate());
+
+/// The same for a mapping already read (e.g. a variation in a study's suite file), named `name`
+/// unless it has a `name:` key.
+[[nodiscard]] sim::Scenario read_scenario(const YamlReader& mapping, const std::string& name,
+                                          const sim::Scenario& base);
 
 /// The keys load_scenario accepts in each mapping of a scenario file, by section: "top level",
 /// "plant", "disturbance term", "torque_limits", "sensor", "sensor.encoders", "estimator",

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 
 #include "io/error.hpp"
 
@@ -181,7 +182,13 @@ bool gnuplot_available() {
   return std::system("gnuplot -e 'set terminal pngcairo; set terminal svg' >/dev/null 2>&1") == 0;
 }
 
-void render(const Figure& figure, const std::filesystem::path& dir) {
+namespace {
+
+// Writes DIR/NAME.svg and .png from `script_for(terminal, output)`, each through a temporary file
+// and a rename.
+void render_script(
+    const std::string& name, const std::filesystem::path& dir,
+    const std::function<std::string(const std::string&, const std::string&)>& script_for) {
   const std::string tag = ".tmp" + std::to_string(::getpid());
   for (const auto& [extension, terminal] :
        {std::pair<std::string, std::string>{
@@ -190,9 +197,9 @@ void render(const Figure& figure, const std::filesystem::path& dir) {
         std::pair<std::string, std::string>{"png",
                                             "set terminal pngcairo size 1200,800 enhanced font "
                                             "'Sans,13' background rgb 'white'"}}) {
-    const auto final_path = dir / (figure.name + "." + extension);
-    const auto tmp = dir / ("." + figure.name + tag + "." + extension);
-    run_gnuplot(script(figure, terminal, tmp.string()), final_path.string());
+    const auto final_path = dir / (name + "." + extension);
+    const auto tmp = dir / ("." + name + tag + "." + extension);
+    run_gnuplot(script_for(terminal, tmp.string()), final_path.string());
     std::error_code ec;
     std::filesystem::rename(tmp, final_path, ec);
     if (ec) {
@@ -200,6 +207,138 @@ void render(const Figure& figure, const std::filesystem::path& dir) {
       throw io::InputError("cannot write " + final_path.string());
     }
   }
+}
+
+// `set xtics (...)` naming positions 0, 1, ... by `names`.
+std::string named_tics(const std::string& axis, const std::vector<std::string>& names,
+                       double first = 0.0, double step = 1.0) {
+  std::string s = "set " + axis + "tics (";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) s += ", ";
+    s += quoted(names[i]) + " ";
+    append_number(s, first + step * static_cast<double>(i));
+  }
+  return s + ")\n";
+}
+
+std::string box_script(const BoxPlot& f, const std::string& terminal, const std::string& output) {
+  const std::size_t n = f.series.size();
+  const double width = 0.8 / static_cast<double>(std::max<std::size_t>(n, 1));
+  std::string s, labels, plot;
+  // Per series one block: x, q1, low, high, q3, median of each group's box (candlesticks: a
+  // box of identical samples draws too, where gnuplot's boxplot style gives up).
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string block = "$b" + std::to_string(k);
+    s += block + " << EOD\n";
+    for (std::size_t g = 0; g < f.groups.size(); ++g) {
+      const Box& b = f.boxes[g][k];
+      const double x = static_cast<double>(g) - 0.4 + width * (static_cast<double>(k) + 0.5);
+      if (b.left_out > 0) {
+        labels += "set label " + quoted(std::to_string(b.left_out) + " lost") + " at first ";
+        append_number(labels, x);
+        labels += ", graph 0.97 right rotate by 90 tc rgb 'red' font ',9'\n";
+      }
+      if (b.drawn == 0) continue;
+      for (double v : {x, b.q1, b.low, b.high, b.q3, b.median}) {
+        append_number(s, v);
+        s += ' ';
+      }
+      s += '\n';
+    }
+    s += "EOD\n";
+    const bool any = std::any_of(f.boxes.begin(), f.boxes.end(),
+                                 [k](const std::vector<Box>& group) { return group[k].drawn > 0; });
+    if (!any) continue;  // gnuplot refuses a series without points
+    if (!plot.empty()) plot += ", ";
+    const std::string colour = " lc " + std::to_string(k + 1);
+    plot += block + " using 1:2:3:4:5 with candlesticks whiskerbars" + colour + " fs solid 0.35" +
+            " title " + quoted(f.series[k]) + ", " + block + " using 1:6:6:6:6 with candlesticks" +
+            colour + " lw 2 notitle";
+  }
+  s += terminal + "\nset output " + quoted(output) + "\n";
+  s += "set grid ytics\nset key outside right top box\nset border lw 1.2\n";
+  s += "set boxwidth ";
+  append_number(s, width * 0.9);
+  s += "\nset xrange [-0.6:";
+  append_number(s, static_cast<double>(f.groups.size()) - 0.4);
+  s += "]\n" + named_tics("x", f.groups) + "set xtics rotate by -30 left\n";
+  if (f.log_y) s += "set logscale y\n";
+  s += "set title " + quoted(f.title) + "\nset ylabel " + quoted(f.y_label) + "\n" + labels;
+  // Nothing drawn (every run lost): an empty frame with its labels, on a range of its own.
+  if (plot.empty()) s += f.log_y ? "set yrange [1:1000]\n" : "set yrange [0:1]\n";
+  s += "plot " + (plot.empty() ? std::string("NaN notitle") : plot) + "\nunset output\n";
+  return s;
+}
+
+std::string heat_script(const HeatMap& f, const std::string& terminal, const std::string& output) {
+  std::string s = "$m << EOD\n";
+  std::string labels;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& row : f.values) {
+    for (double v : row) {
+      if (std::isfinite(v) && (!f.log_colour || v > 0)) {
+        const double c = f.log_colour ? std::log10(v) : v;
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
+      }
+    }
+  }
+  if (!(lo <= hi)) lo = 0, hi = 1;
+  if (lo == hi) hi = lo + 1;
+  for (std::size_t r = 0; r < f.rows.size(); ++r) {
+    for (std::size_t c = 0; c < f.columns.size(); ++c) {
+      const double v = f.values[r][c];
+      const bool finite = std::isfinite(v) && (!f.log_colour || v > 0);
+      append_number(s, static_cast<double>(c));
+      s += ' ';
+      append_number(s, static_cast<double>(r));
+      s += ' ';
+      append_number(s, finite ? (f.log_colour ? std::log10(v) : v) : hi);  // lost: the worst
+      s += '\n';
+      labels += "set label " + quoted(finite ? f.cell_text[r][c] : "lost") + " at ";
+      append_number(labels, static_cast<double>(c));
+      labels += ", ";
+      append_number(labels, static_cast<double>(r));
+      labels += " center front font ',10'\n";
+    }
+    s += '\n';
+  }
+  s += "EOD\n" + terminal + "\nset output " + quoted(output) + "\n";
+  s += "set title " + quoted(f.title) + "\nset border lw 1.2\nunset key\n";
+  s += named_tics("x", f.columns) + named_tics("y", f.rows);
+  s += "set xtics rotate by -30 left\n";
+  s += "set palette defined (0 '#e8f4e8', 0.5 '#fff2b3', 1 '#f4a582')\n";
+  s += "set cbrange [";
+  append_number(s, lo);
+  s += ':';
+  append_number(s, hi);
+  s += "]\nset cblabel " + quoted(f.value_label) + "\n";
+  s += "set xrange [-0.5:";
+  append_number(s, static_cast<double>(f.columns.size()) - 0.5);
+  s += "]\nset yrange [";
+  append_number(s, static_cast<double>(f.rows.size()) - 0.5);
+  s += ":-0.5]\n" + labels + "plot $m using 1:2:3 with image\nunset output\n";
+  return s;
+}
+
+}  // namespace
+
+void render(const BoxPlot& figure, const std::filesystem::path& dir) {
+  render_script(figure.name, dir, [&](const std::string& terminal, const std::string& output) {
+    return box_script(figure, terminal, output);
+  });
+}
+
+void render(const HeatMap& figure, const std::filesystem::path& dir) {
+  render_script(figure.name, dir, [&](const std::string& terminal, const std::string& output) {
+    return heat_script(figure, terminal, output);
+  });
+}
+
+void render(const Figure& figure, const std::filesystem::path& dir) {
+  render_script(figure.name, dir, [&](const std::string& terminal, const std::string& output) {
+    return script(figure, terminal, output);
+  });
 }
 
 }  // namespace anpc::plot

@@ -29,10 +29,43 @@ struct Figure {
   std::vector<std::string> lower_panel_y_labels{};
 };
 
+/// One box of a box plot: the quartiles and the extremes of the samples drawn (whiskers from the
+/// smallest to the largest), and how many samples were left out (a lost run).
+struct Box {
+  double low = 0, q1 = 0, median = 0, q3 = 0, high = 0;
+  int drawn = 0;     ///< samples behind the box; no box when 0
+  int left_out = 0;  ///< counted above the box
+};
+
+/// For each group (a tic on the x axis) one box per series, side by side.
+struct BoxPlot {
+  std::string name;
+  std::string title;
+  std::string y_label;
+  std::vector<std::string> groups;
+  std::vector<std::string> series;
+  std::vector<std::vector<Box>> boxes;  ///< [group][series]
+  bool log_y = false;
+};
+
+/// A table of numbers as coloured cells, each labelled with its value (`cell_text`, or "lost" for
+/// a value that is not finite); the colour follows log10 of the value when `log_colour`.
+struct HeatMap {
+  std::string name;
+  std::string title;
+  std::string value_label;
+  std::vector<std::string> rows, columns;
+  std::vector<std::vector<double>> values;  ///< [row][column]
+  std::vector<std::vector<std::string>> cell_text;
+  bool log_colour = false;
+};
+
 /// True when a gnuplot with the svg and pngcairo terminals is on the PATH.
 [[nodiscard]] bool gnuplot_available();
 
 /// Writes DIR/NAME.svg and DIR/NAME.png. Throws io::InputError when gnuplot fails.
 void render(const Figure& figure, const std::filesystem::path& dir);
+void render(const BoxPlot& figure, const std::filesystem::path& dir);
+void render(const HeatMap& figure, const std::filesystem::path& dir);
 
 }  // namespace anpc::plot

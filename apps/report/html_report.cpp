@@ -103,7 +103,6 @@ figcaption { font-size: 0.9em; color: #555; }
 {{warnings}}<h2>Setup</h2>
 <dl class="setup">
 {{setup}}</dl>
-<h2>Mean-square errors beside the paper's</h2>
 {{table}}
 <p class="notes">{{notes}}</p>
 {{animations}}
@@ -203,8 +202,10 @@ std::string setup_html(const Document& d) {
 }
 
 std::string table_html(const std::vector<ResultRow>& rows) {
+  if (rows.empty()) return "";
   std::string s =
-      "<table id=\"results\">\n<tr><th class=\"text\">case</th><th>N</th><th>seed</th>"
+      "<h2>Mean-square errors beside the paper's</h2>\n<table id=\"results\">\n<tr><th "
+      "class=\"text\">case</th><th>N</th><th>seed</th>"
       "<th>MSE x, y [m²], θ [rad²]</th><th>paper's MSE</th><th>ratio (ours / paper)</th>"
       "<th>RMS after the transient x, y [m], θ [rad]</th><th>max |error| after the transient"
       "</th><th>control effort Σ τ² [N² m²]</th><th>velocity reversals, whole run (after the "
@@ -225,6 +226,26 @@ std::string table_html(const std::vector<ResultRow>& rows) {
          "</td></tr>\n";
   }
   return s + "</table>\n";
+}
+
+std::string tables_html(const std::vector<Table>& tables) {
+  std::string s;
+  for (const auto& t : tables) {
+    s += "<h2>" + escape(t.heading) + "</h2>\n<table id=\"" + escape(t.id) + "\">\n<tr>";
+    for (const auto& h : t.header) s += "<th class=\"text\">" + escape(h) + "</th>";
+    s += "</tr>\n";
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const bool strong = i < t.strong.size() && t.strong[i];
+      s += strong ? "<tr class=\"strong\">" : "<tr>";
+      for (const auto& cell : t.rows[i]) {
+        s += "<td class=\"text\">" +
+             (strong ? "<strong>" + escape(cell) + "</strong>" : escape(cell)) + "</td>";
+      }
+      s += "</tr>\n";
+    }
+    s += "</table>\n";
+  }
+  return s;
 }
 
 std::string warnings_html(const std::vector<ResultRow>& rows) {
@@ -445,7 +466,7 @@ std::string render_html(const Document& d) {
   return fill(kPage, {{"title", escape(d.title)},
                       {"warnings", warnings_html(d.results)},
                       {"setup", setup_html(d)},
-                      {"table", table_html(d.results)},
+                      {"table", table_html(d.results) + tables_html(d.tables)},
                       {"notes", escape(d.notes)},
                       {"animations", animations},
                       {"figures", figures_html(d.figures)},

@@ -44,10 +44,21 @@ struct ResultRow {
   nlohmann::json settings;        ///< the controller's settings
 };
 
+/// A table of text (e.g. a study's summary): rows of cells under a heading; `strong[i]` marks row
+/// i (a winner) in bold.
+struct Table {
+  std::string id;  ///< the element id
+  std::string heading;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<bool> strong;
+};
+
 struct Document {
   std::string title;
   std::vector<std::pair<std::string, std::string>> setup;  ///< label, value (plain text)
-  std::vector<ResultRow> results;
+  std::vector<ResultRow> results;  ///< the table beside the paper's, when not empty
+  std::vector<Table> tables;       ///< after it
   std::vector<Figure> figures;
   std::vector<Animation> animations;
   std::string notes;  ///< plain text under the table (may be empty)

@@ -1,7 +1,9 @@
 // Opens an anpc report.html in headless Chromium (Debian's /usr/bin/chromium, or $CHROMIUM) and
 // checks it: no console errors and no network, every figure present and non-empty, each
-// animation's robot moves with its time slider and with play. Saves a screenshot.
-//   node check_report.mjs REPORT_HTML SCREENSHOT_PNG
+// animation's robot moves with its time slider and with play, each table named in TABLE_IDS
+// (comma-separated) has rows; a report without tables to check must have animations. Saves a
+// screenshot.
+//   node check_report.mjs REPORT_HTML SCREENSHOT_PNG [TABLE_IDS]
 // Prints one line per check; exits 1 on the first failed batch of checks.
 import { chromium } from "playwright-core";
 import fs from "node:fs";
@@ -9,7 +11,8 @@ import os from "node:os";
 import path from "node:path";
 import { pathToFileURL } from "node:url";
 
-const [reportPath, screenshotPath] = process.argv.slice(2);
+const [reportPath, screenshotPath, tableList] = process.argv.slice(2);
+const tables = (tableList || "").split(",").filter((t) => t.length > 0);
 if (!reportPath || !screenshotPath) {
   console.error("usage: node check_report.mjs REPORT_HTML SCREENSHOT_PNG");
   process.exit(2);
@@ -64,7 +67,13 @@ try {
           `figure ${name}: ${width}x${height} px, ${paths} paths`);
   }
 
-  check(data.animations.length > 0, `the report has ${data.animations.length} animations`);
+  for (const id of tables) {
+    const rows = await page.locator(`table#${id} tr`).count();
+    check(rows > 1, `table ${id}: ${rows - 1} rows`);
+  }
+  if (tables.length === 0) {
+    check(data.animations.length > 0, `the report has ${data.animations.length} animations`);
+  }
   for (const a of data.animations) {
     const robot = page.locator(`#robot-${a.id}`);
     const slider = page.locator(`#slider-${a.id}`);

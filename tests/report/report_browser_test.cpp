@@ -1,13 +1,13 @@
-// `anpc reproduce` end to end, then its report.html in headless Chromium (Debian's, driven by
-// playwright-core from tests/report/node_modules; scripts/install-deps.sh installs both): no
-// console errors, every figure present and non-empty, each robot moves with its time slider. One
-// reproduce run serves every check. The screenshots go to BUILD/test-artifacts/.
+// `anpc reproduce` end to end, then its report.html in headless Chromium
+// (tests/support/anpc_test/browser.hpp): no console errors, every figure present and non-empty,
+// each robot moves with its time slider. One reproduce run serves every check.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "anpc_test/browser.hpp"
 #include "anpc_test/cli_runner.hpp"
 
 namespace {
@@ -74,24 +74,6 @@ void check_cases_against_runs(const std::filesystem::path& out, const TempDir& d
   }
 }
 
-void check_report_in_chromium(const std::filesystem::path& out, const TempDir& dir) {
-  const std::filesystem::path scripts = std::filesystem::path(ANPC_SOURCE_DIR) / "tests/report";
-  ASSERT_TRUE(std::filesystem::exists(scripts / "node_modules/playwright-core"))
-      << "playwright-core is missing: run scripts/install-deps.sh (npm ci in tests/report)";
-  const auto artifacts = std::filesystem::path(ANPC_CLI).parent_path() / "test-artifacts";
-  const auto screenshot = artifacts / "report.png";
-  const auto log = dir / "browser.log";
-  const std::string command = "cd '" + scripts.string() + "' && node check_report.mjs '" +
-                              (out / "report.html").string() + "' '" + screenshot.string() +
-                              "' >'" + log.string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  const std::string output = anpc_test::read_text(log);
-  EXPECT_EQ(status, 0) << output;
-  EXPECT_EQ(output.find("FAIL"), std::string::npos) << output;
-  EXPECT_NE(output.find("the slider moves the robot"), std::string::npos) << output;
-  EXPECT_TRUE(std::filesystem::exists(screenshot)) << output;
-}
-
 // ctest runs each TEST in its own process: one TEST, so that one reproduce run serves every check.
 TEST(Reproduce, WritesEveryFigureAndTheResultsAndTheReportWorksInChromium) {
   TempDir dir;
@@ -112,7 +94,9 @@ TEST(Reproduce, WritesEveryFigureAndTheResultsAndTheReportWorksInChromium) {
   }
   {
     SCOPED_TRACE("report.html in Chromium");
-    check_report_in_chromium(out, dir);
+    const std::string output =
+        anpc_test::check_report_in_chromium(out / "report.html", "report.png", dir);
+    EXPECT_NE(output.find("the slider moves the robot"), std::string::npos) << output;
   }
 }
 

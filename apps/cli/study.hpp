@@ -1,0 +1,126 @@
+#pragma once
+// `anpc study`: every (variation, controller, seed) of a suite file (docs/study.md), each run the
+// `anpc track` of its scenario, with the identifiers trained once per plant and seed and shared.
+// A study can be cut into shards (--shard K/N, e.g. one per Slurm array task) and the shards
+// merged into the same files a single run writes.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "anpc/sim/scenario.hpp"
+#include "cli/batch.hpp"
+#include "cli/controller_spec.hpp"
+#include "plot/gnuplot.hpp"
+#include "report/html_report.hpp"
+
+namespace anpc::cli {
+
+/// Registers the subcommand; the returned function runs it.
+std::function<void(const std::vector<std::string>&)> add_study(CLI::App& app);
+
+struct StudyVariation {
+  std::string name;
+  sim::Scenario scenario;
+};
+
+struct StudyController {
+  std::string name;
+  ControllerSpec spec;
+};
+
+/// A suite file resolved: the scenarios of its variations, its controllers and its seeds.
+struct Suite {
+  std::string name;
+  std::vector<StudyVariation> variations;
+  std::vector<StudyController> controllers;
+  std::vector<std::uint64_t> seeds;
+};
+
+/// The controllers a suite names without settings of its own: anpc (neural predictor),
+/// anpc-adaptive (with online adaptation of the identifier), anpc-nominal (the nominal
+/// predictor), kanayama and linear-mpc, each over `base` (the tuned preset).
+[[nodiscard]] std::vector<StudyController> builtin_study_controllers(const ControllerSpec& base);
+
+/// Reads a suite file; every error (an unknown key, a duplicate name, a bad scenario key) throws
+/// io::InputError naming the file and the key.
+[[nodiscard]] Suite load_suite(const std::string& path);
+
+/// Seeds as a list "1,2,7" or ranges "1-5" (and both: "1-3,9"); throws io::InputError naming
+/// `what` otherwise.
+[[nodiscard]] std::vector<std::uint64_t> parse_seeds(const std::string& text,
+                                                     const std::string& what);
+
+/// Shard `index` (1-based) of `count`: the (variation, seed) groups g = 0, 1, ... with
+/// g % count == index - 1, each with every controller (so the group's identifier is trained in
+/// one shard only).
+struct Shard {
+  int index = 1;
+  int count = 1;
+};
+/// "K/N" with 1 <= K <= N; throws io::InputError.
+[[nodiscard]] Shard parse_shard(const std::string& text);
+
+/// One run of a study: its figures as study.csv holds them.
+struct StudyRow {
+  std::string scenario, controller;
+  std::uint64_t seed = 0;
+  bool lost = false;
+  double tracking_lost_at_s = 0.0;  ///< NaN when the run tracked to its end
+  Pose mse{0, 0, 0};
+  Pose rms_after{0, 0, 0};
+  double max_after_position_m = 0.0;
+  int velocity_reversals = 0;  ///< over the whole run
+  int velocity_reversals_after_transient = 0;
+  double peak_speed_mps = 0.0;
+  double control_effort = 0.0;
+  int motion_limited_samples = 0;
+  int max_iteration_steps = 0;
+  int samples = 0;
+  double step_us_median = 0.0;
+  /// |(e_x, e_y)| RMS after the transient; +inf for a lost run, so that it ranks last.
+  [[nodiscard]] double position_rms_after_m() const;
+};
+
+/// The (variation, controller, seed) runs of `shard`, in the order variations, controllers,
+/// seeds; on `threads` threads.
+[[nodiscard]] std::vector<StudyRow> run_study(const Suite& suite, const Shard& shard,
+                                              unsigned threads, IdentifierCache& cache,
+                                              const BatchProgress& progress);
+
+/// study.csv: one row per run (docs/study.md lists the columns).
+[[nodiscard]] std::string study_csv(const std::vector<StudyRow>& rows);
+/// Reads study.csv back; throws io::InputError naming the file, the line and the column.
+[[nodiscard]] std::vector<StudyRow> read_study_csv(const std::filesystem::path& path);
+
+/// Per (variation, controller): the position RMS after the transient over the seeds.
+struct SummaryRow {
+  std::string scenario, controller;
+  int runs = 0;
+  int lost = 0;
+  double median_m = 0.0, p90_m = 0.0, worst_m = 0.0;  ///< +inf where lost runs reach them
+  int velocity_reversals = 0;                         ///< summed over the runs
+  bool winner = false;  ///< fewest lost runs, then the smallest median, then the smallest p90
+};
+[[nodiscard]] std::vector<SummaryRow> summarise(const Suite& suite,
+                                                const std::vector<StudyRow>& rows);
+[[nodiscard]] std::string summary_csv(const std::vector<SummaryRow>& rows);
+[[nodiscard]] std::string summary_markdown(const Suite& suite, const std::vector<SummaryRow>& rows);
+
+/// The position RMS after the transient [mm] of every run: a box per controller for each
+/// variation, lost runs counted above their box.
+[[nodiscard]] plot::BoxPlot study_box_plot(const Suite& suite, const std::vector<StudyRow>& rows);
+/// The median position RMS after the transient [mm], variation x controller.
+[[nodiscard]] plot::HeatMap study_heat_map(const Suite& suite,
+                                           const std::vector<SummaryRow>& summary);
+/// The summary as the report's table (winners in bold).
+[[nodiscard]] report::Table summary_table(const std::vector<SummaryRow>& summary);
+
+/// The rows of all shards in the order run_study gives them; throws io::InputError when a run is
+/// missing, repeated, or not of the suite.
+[[nodiscard]] std::vector<StudyRow> ordered_rows(const Suite& suite, std::vector<StudyRow> rows);
+
+}  // namespace anpc::cli

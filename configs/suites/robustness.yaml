@@ -1,0 +1,29 @@
+# The default study (docs/study.md): the paper's two cases and the conditions of a real robot,
+# for every controller, over five seeds. `anpc study` runs it; `--seeds 1-20` for more.
+name: robustness
+base: ../lemniscate.yaml
+seeds: 1-5
+controllers: [anpc, anpc-adaptive, anpc-nominal, kanayama, linear-mpc]
+variations:
+  - name: paper-lemniscate
+  - name: paper-square
+    base: ../square.yaml
+  # Pose noise of a real sensor (docs/robustness.md).
+  - name: noise-1cm
+    scenario: {sensor: {noise_std_position_m: 0.01, noise_std_heading_rad: 0.02}}
+  - name: noise-2cm
+    scenario: {sensor: {noise_std_position_m: 0.02, noise_std_heading_rad: 0.04}}
+  # The pose one sample late, alone and with noise.
+  - name: delay-1
+    scenario: {sensor: {delay_samples: 1}}
+  - name: delay-1-noise-1cm
+    scenario: {sensor: {delay_samples: 1, noise_std_position_m: 0.01, noise_std_heading_rad: 0.02}}
+  # Each wheel's torque saturated (the reference needs up to about 0.01 N m).
+  - name: torque-limit-0.02
+    scenario: {torque_limits: {right_Nm: 0.02, left_Nm: 0.02}}
+  # A payload: the mass doubles at 20 s.
+  - name: payload-step
+    scenario: {events: [{time_s: 20, mass_kg: 1.3}]}
+  # A start 0.5 m in front of the reference's first pose, 45 degrees off its heading.
+  - name: initial-offset
+    scenario: ../start/lemniscate-ahead-plus45.yaml

@@ -1,0 +1,314 @@
+// `anpc study` end to end on a small suite (fast controllers: the nominal predictor with the
+// model-inverse feedforward, Kanayama, linear MPC): the rows are the runs `anpc track` gives for
+// the same scenario and seed, the shards merge into the files one run writes, the summary's
+// statistics and winners follow their definitions, a lost run is loud, and a bad suite is one
+// line on stderr with exit code 2.
+#include "cli/study.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "anpc_test/cli_runner.hpp"
+#include "io/error.hpp"
+
+namespace {
+using anpc_test::read_json;
+using anpc_test::read_text;
+using anpc_test::run_cli;
+using anpc_test::TempDir;
+
+// A CSV file as text cells by column name.
+std::vector<std::map<std::string, std::string>> cells(const std::filesystem::path& p) {
+  std::istringstream in(read_text(p));
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::istringstream h(line);
+  while (std::getline(h, cell, ',')) header.push_back(cell);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::map<std::string, std::string> row;
+    for (const auto& name : header) {
+      std::getline(r, cell, ',');
+      row[name] = cell;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// study.csv without the wall-clock column: what two runs of the same suite share bit for bit.
+std::string without_timing(const std::filesystem::path& p) {
+  std::istringstream in(read_text(p));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+constexpr const char* kSuite = R"(name: small
+base: lemniscate
+scenario: {duration_s: 12}
+seeds: [3, 4]
+controllers:
+  - {name: fast, like: anpc-nominal, controller: {feedforward: model-inverse}}
+  - kanayama
+  - linear-mpc
+variations:
+  - name: clean
+  - name: noisy
+    scenario: {duration_s: 12, sensor: {noise_std_position_m: 0.01}}
+  - name: square
+    base: square
+    scenario: {duration_s: 12}
+)";
+
+class Study : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    dir_->write("suite.yaml", kSuite);
+    const auto r = run_cli(
+        "study --suite " + (*dir_ / "suite.yaml").string() + " --out " + (*dir_ / "all").string(),
+        *dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static TempDir* dir_;
+};
+TempDir* Study::dir_ = nullptr;
+
+TEST_F(Study, OneRowPerRunWithTheDocumentedColumns) {
+  const auto rows = cells(*dir_ / "all" / "study.csv");
+  ASSERT_EQ(rows.size(), 3u * 3u * 2u);
+  for (const char* column :
+       {"scenario", "controller", "seed", "status", "tracking_lost_at_s", "mse_x", "mse_y",
+        "mse_theta", "rms_after_x", "rms_after_y", "rms_after_theta", "max_after_position_m",
+        "velocity_reversals", "peak_speed_mps", "control_effort", "step_us_median"}) {
+    EXPECT_TRUE(rows.front().count(column)) << column;
+  }
+  // Variations, then controllers, then seeds.
+  EXPECT_EQ(rows[0].at("scenario"), "clean");
+  EXPECT_EQ(rows[0].at("controller"), "fast");
+  EXPECT_EQ(rows[0].at("seed"), "3");
+  EXPECT_EQ(rows[1].at("seed"), "4");
+  EXPECT_EQ(rows[2].at("controller"), "kanayama");
+  EXPECT_EQ(rows[17].at("scenario"), "square");
+  EXPECT_EQ(rows[17].at("controller"), "linear-mpc");
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.at("status"), "ok");
+    EXPECT_EQ(r.at("tracking_lost_at_s"), "nan");
+    EXPECT_EQ(r.at("samples"), "25");  // 12 s at 0.5 s
+  }
+  const auto record = read_json(*dir_ / "all" / "run.json");
+  EXPECT_EQ(record["command"], "study");
+  EXPECT_EQ(record["runs"], 18);
+  EXPECT_EQ(record["suite"]["seeds"], nlohmann::json({3, 4}));
+  EXPECT_EQ(record["suite"]["variations"].size(), 3u);
+}
+
+// A row is the run `anpc track` gives for the scenario file the study wrote and the row's seed.
+TEST_F(Study, RowsAreTheRunsTrackGives) {
+  const auto rows = cells(*dir_ / "all" / "study.csv");
+  // clean/fast/4, noisy/kanayama/3, square/linear-mpc/4 (row = 6 variation + 2 controller + seed)
+  for (const std::size_t i : {1u, 8u, 17u}) {
+    const auto& row = rows[i];
+    const std::filesystem::path file =
+        *dir_ / "all" / "scenarios" / (row.at("scenario") + "." + row.at("controller") + ".yaml");
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    const std::filesystem::path out = *dir_ / ("track" + std::to_string(i));
+    const auto r = run_cli("track --scenario " + file.string() + " --seed " + row.at("seed") +
+                               " --no-plots --no-report --out " + out.string(),
+                           *dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto m = read_json(out / "metrics.json");
+    EXPECT_EQ(std::stod(row.at("mse_x")), m["mse"]["x"].get<double>()) << i;
+    EXPECT_EQ(std::stod(row.at("mse_y")), m["mse"]["y"].get<double>()) << i;
+    EXPECT_EQ(std::stod(row.at("mse_theta")), m["mse"]["theta"].get<double>()) << i;
+  }
+}
+
+TEST_F(Study, ShardsMergeIntoTheFilesOneRunWrites) {
+  const std::string suite = (*dir_ / "suite.yaml").string();
+  for (const char* k : {"1", "2", "3"}) {
+    const auto r = run_cli("study --suite " + suite + " --shard " + k + "/3 --jobs 1 --out " +
+                               (*dir_ / ("shard" + std::string(k))).string(),
+                           *dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(*dir_ / ("shard" + std::string(k)) / "summary.csv"));
+  }
+  // Missing a shard: refused, naming what is missing.
+  const auto partial =
+      run_cli("study --suite " + suite + " --merge " + (*dir_ / "shard1").string() + "," +
+                  (*dir_ / "shard3").string() + " --out " + (*dir_ / "bad").string(),
+              *dir_);
+  EXPECT_EQ(partial.exit_code, 2);
+  EXPECT_EQ(partial.err, "anpc: --merge: 2 of 3 shards given\n");
+  EXPECT_FALSE(std::filesystem::exists(*dir_ / "bad" / "study.csv"));
+
+  const auto r = run_cli("study --suite " + suite + " --merge " + (*dir_ / "shard3").string() +
+                             "," + (*dir_ / "shard1").string() + "," + (*dir_ / "shard2").string() +
+                             " --out " + (*dir_ / "merged").string(),
+                         *dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(without_timing(*dir_ / "merged" / "study.csv"),
+            without_timing(*dir_ / "all" / "study.csv"));
+  EXPECT_EQ(read_text(*dir_ / "merged" / "summary.md"), read_text(*dir_ / "all" / "summary.md"));
+  EXPECT_EQ(read_text(*dir_ / "merged" / "summary.csv"), read_text(*dir_ / "all" / "summary.csv"));
+
+  // Other seeds than the shards ran: refused.
+  const auto other =
+      run_cli("study --suite " + suite + " --seeds 3-5 --merge " + (*dir_ / "shard1").string() +
+                  "," + (*dir_ / "shard2").string() + "," + (*dir_ / "shard3").string() +
+                  " --out " + (*dir_ / "bad").string(),
+              *dir_);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("another suite (or other seeds)"), std::string::npos) << other.err;
+}
+
+// The summary from study.csv by the definitions: per (scenario, controller) the median, 90th
+// percentile (linear between order statistics) and worst of |(rms_x, rms_y)|, one winner each.
+TEST_F(Study, SummaryFollowsItsDefinitions) {
+  const auto rows = cells(*dir_ / "all" / "study.csv");
+  const auto summary = cells(*dir_ / "all" / "summary.csv");
+  ASSERT_EQ(summary.size(), 9u);
+  std::map<std::string, int> winners;
+  for (const auto& s : summary) {
+    std::vector<double> rms;
+    for (const auto& r : rows) {
+      if (r.at("scenario") != s.at("scenario") || r.at("controller") != s.at("controller")) {
+        continue;
+      }
+      rms.push_back(std::hypot(std::stod(r.at("rms_after_x")), std::stod(r.at("rms_after_y"))));
+    }
+    ASSERT_EQ(rms.size(), 2u);
+    const double lo = std::min(rms[0], rms[1]), hi = std::max(rms[0], rms[1]);
+    EXPECT_DOUBLE_EQ(std::stod(s.at("median_position_rms_after_m")), 0.5 * (lo + hi));
+    EXPECT_DOUBLE_EQ(std::stod(s.at("p90_position_rms_after_m")), lo + 0.9 * (hi - lo));
+    EXPECT_EQ(std::stod(s.at("worst_position_rms_after_m")), hi);
+    EXPECT_EQ(s.at("lost"), "0");
+    winners[s.at("scenario")] += s.at("winner") == "1" ? 1 : 0;
+  }
+  for (const auto& [scenario, count] : winners) EXPECT_EQ(count, 1) << scenario;
+}
+
+TEST(StudySummary, LostRunsRankLastAndDecideTheWinner) {
+  anpc::cli::Suite suite;
+  suite.name = "s";
+  suite.variations = {{"v", {}}};
+  suite.controllers = {{"a", {}}, {"b", {}}};
+  suite.seeds = {1, 2, 3, 4, 5};
+  std::vector<anpc::cli::StudyRow> rows;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    anpc::cli::StudyRow a;
+    a.scenario = "v";
+    a.controller = "a";
+    a.seed = seed;
+    a.rms_after = anpc::Pose(0.001 * static_cast<double>(seed), 0, 0);  // 1..5 mm
+    a.lost = seed == 5;                                                 // one lost run
+    anpc::cli::StudyRow b = a;
+    b.controller = "b";
+    b.rms_after = anpc::Pose(0.01, 0, 0);  // 10 mm, never lost
+    b.lost = false;
+    rows.push_back(a);
+    rows.push_back(b);
+  }
+  const auto summary = anpc::cli::summarise(suite, anpc::cli::ordered_rows(suite, rows));
+  ASSERT_EQ(summary.size(), 2u);
+  EXPECT_EQ(summary[0].lost, 1);
+  EXPECT_DOUBLE_EQ(summary[0].median_m, 0.003);
+  EXPECT_EQ(summary[0].worst_m, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(summary[0].p90_m, std::numeric_limits<double>::infinity());  // between 4 mm and lost
+  // b loses no run: it wins although a's median is smaller.
+  EXPECT_FALSE(summary[0].winner);
+  EXPECT_TRUE(summary[1].winner);
+  EXPECT_NE(anpc::cli::summary_markdown(suite, summary).find("| v | **b** | 5 | 0 | **10.00** |"),
+            std::string::npos);
+}
+
+TEST(StudyInput, SeedsAndShards) {
+  using anpc::cli::parse_seeds;
+  EXPECT_EQ(parse_seeds("1-3,9", "--seeds"), (std::vector<std::uint64_t>{1, 2, 3, 9}));
+  EXPECT_EQ(parse_seeds("7", "--seeds"), (std::vector<std::uint64_t>{7}));
+  for (const char* bad : {"", "1-", "3-1", "a", "1,,2", "1,1", "-2"}) {
+    EXPECT_THROW((void)parse_seeds(bad, "--seeds"), anpc::io::InputError) << bad;
+  }
+  EXPECT_EQ(anpc::cli::parse_shard("2/5").index, 2);
+  EXPECT_EQ(anpc::cli::parse_shard("2/5").count, 5);
+  for (const char* bad : {"0/2", "3/2", "1", "1/0", "a/b", "1/2/3"}) {
+    EXPECT_THROW((void)anpc::cli::parse_shard(bad), anpc::io::InputError) << bad;
+  }
+}
+
+// A run that loses the robot: status lost in its row, counted in the summary, exit code 3.
+TEST(StudyLost, IsLoud) {
+  TempDir dir;
+  dir.write("suite.yaml", R"(base: lemniscate
+scenario: {duration_s: 20, torque_limits: {right_Nm: 0.0001, left_Nm: 0.0001}}
+seeds: [1]
+controllers: [kanayama]
+variations: [{name: weak}]
+)");
+  const auto r = run_cli(
+      "study --suite " + (dir / "suite.yaml").string() + " --out " + (dir / "o").string(), dir);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("1 of 1 runs lost the robot"), std::string::npos) << r.err;
+  const auto rows = cells(dir / "o" / "study.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].at("status"), "lost");
+  EXPECT_NE(rows[0].at("tracking_lost_at_s"), "nan");
+  EXPECT_EQ(cells(dir / "o" / "summary.csv")[0].at("lost"), "1");
+  EXPECT_NE(read_text(dir / "o" / "summary.md").find("| lost |"), std::string::npos);
+}
+
+struct BadSuite {
+  std::string name, text, message;  // message: after "anpc: {file}"
+};
+
+class BadSuites : public ::testing::TestWithParam<BadSuite> {};
+
+TEST_P(BadSuites, OneLineExit2NothingWritten) {
+  TempDir dir;
+  dir.write("suite.yaml", GetParam().text);
+  const std::string file = (dir / "suite.yaml").string();
+  const auto r = run_cli("study --suite " + file + " --out " + (dir / "o").string(), dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "anpc: " + file + GetParam().message + "\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "o" / "study.csv"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Study, BadSuites,
+    ::testing::Values(
+        BadSuite{"unknown_key", "seeds: [1]\nvariations: [{name: a}]\nvariation: []\n",
+                 ": key 'variation': unknown key; expected one of: name, base, scenario, seeds, "
+                 "controllers, variations (line 3)"},
+        BadSuite{"no_seeds", "variations: [{name: a}]\n",
+                 ": key 'seeds': expected the seeds, e.g. [1, 2, 3] or 1-5 (line 1)"},
+        BadSuite{"twice", "seeds: [1]\nvariations: [{name: a}, {name: a}]\n",
+                 ": key 'variations': expected different names, 'a' is there twice (line 2)"},
+        BadSuite{"controller", "seeds: [1]\ncontrollers: [pid]\nvariations: [{name: a}]\n",
+                 ": key 'controllers[0]': expected one of: anpc, anpc-adaptive, anpc-nominal, "
+                 "kanayama, linear-mpc, got 'pid' (line 2)"},
+        BadSuite{"scenario_key", "seeds: [1]\nvariations: [{name: a, scenario: {sensr: {}}}]\n",
+                 ": key 'variations[0].scenario.sensr': unknown key; expected one of: name, "
+                 "sample_time_s, duration_s, transient_s, lost_position_error_m, seed, trajectory, "
+                 "initial_pose, plant, disturbance, torque_limits, sensor, events, excitation, "
+                 "estimator, controller (line 2)"},
+        BadSuite{"controller_in_variation",
+                 "seeds: [1]\nvariations: [{name: a, scenario: {controller: {q: 1}}}]\n",
+                 ": key 'variations[0].scenario.controller': a study's controllers are its "
+                 "`controllers:` list (line 2)"}),
+    [](const auto& param_info) { return param_info.param.name; });
+
+}  // namespace
