@@ -54,6 +54,7 @@ int run(int argc, char** argv) {
   commands["compare"] = add_compare(app);
   commands["sweep"] = add_sweep(app);
   commands["study"] = add_study(app);
+  commands["merge"] = add_merge(app);
   commands["reproduce"] = add_reproduce(app);
   commands["plot"] = add_plot(app);
 

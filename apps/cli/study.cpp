@@ -237,9 +237,9 @@ Shard parse_shard(const std::string& text) {
     return !v.empty() && r.ec == std::errc() && r.ptr == v.data() + v.size();
   };
   if (slash == std::string::npos || !number(std::string_view(text).substr(0, slash), s.index) ||
-      !number(std::string_view(text).substr(slash + 1), s.count) || s.count < 1 || s.index < 1 ||
-      s.index > s.count) {
-    throw io::InputError("--shard: expected K/N with 1 <= K <= N, got '" + text + "'");
+      !number(std::string_view(text).substr(slash + 1), s.count) || s.count < 1 || s.index < 0 ||
+      s.index >= s.count) {
+    throw io::InputError("--shard: expected K/N with 0 <= K < N, got '" + text + "'");
   }
   return s;
 }
@@ -311,7 +311,7 @@ std::vector<StudyRow> run_study(const Suite& suite, const Shard& shard, unsigned
     for (std::size_t c = 0; c < suite.controllers.size(); ++c) {
       for (std::size_t k = 0; k < suite.seeds.size(); ++k) {
         const std::size_t group = v * suite.seeds.size() + k;
-        if (static_cast<int>(group % static_cast<std::size_t>(shard.count)) != shard.index - 1)
+        if (static_cast<int>(group % static_cast<std::size_t>(shard.count)) != shard.index)
           continue;
         Job job{suite.variations[v].scenario, suite.controllers[c].spec};
         job.scenario.seed = suite.seeds[k];
@@ -567,19 +567,8 @@ report::Table summary_table(const std::vector<SummaryRow>& summary) {
 
 namespace {
 
-struct StudyOptions {
-  std::string suite = "configs/suites/robustness.yaml";
-  std::string out = "out/study";
-  std::string seeds;
-  std::string shard;
-  std::vector<std::string> merge;
-  unsigned jobs = 0;
-  bool plots = true;
-  bool report = true;
-};
-
-// The suite as run.json records it: what each run was, so that a shard can be checked against
-// the others before they are merged.
+// The suite as run.json records it (as it reads back: an infinite limit is null there): what
+// each run was, so that the shards can be checked against each other before they are merged.
 nlohmann::json suite_json(const Suite& suite) {
   nlohmann::json j;
   j["name"] = suite.name;
@@ -590,49 +579,129 @@ nlohmann::json suite_json(const Suite& suite) {
   for (const auto& c : suite.controllers) {
     j["controllers"].push_back({{"name", c.name}, {"controller", io::controller_to_json(c.spec)}});
   }
-  return j;
+  return nlohmann::json::parse(j.dump());
 }
 
-// Rows of the shards in `dirs`, checked to be the shards 1..N of this suite, once each.
-std::vector<StudyRow> merged_rows(const Suite& suite, const std::vector<std::string>& dirs) {
-  // As a record reads back (an infinite limit is null there).
-  const nlohmann::json expected = nlohmann::json::parse(suite_json(suite).dump());
-  std::set<int> seen;
-  int count = 0;
-  std::vector<StudyRow> rows;
-  for (const auto& dir : dirs) {
-    const std::filesystem::path record_file = std::filesystem::path(dir) / "run.json";
-    nlohmann::json record;
-    try {
-      std::ifstream in(record_file);
-      if (!in) throw io::InputError(record_file.string() + ": cannot be read");
-      record = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw io::InputError(record_file.string() + ": not a study's run.json (" + e.what() + ")");
+// The names and seeds of a recorded suite: what merging, the summary and the figures need.
+Suite suite_names(const nlohmann::json& j, const std::string& file) {
+  Suite suite;
+  try {
+    suite.name = j.at("name").get<std::string>();
+    suite.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
+    for (const auto& v : j.at("variations")) {
+      suite.variations.push_back({v.at("name").get<std::string>(), {}});
     }
-    if (record.value("command", "") != "study" || !record.contains("shard")) {
-      throw io::InputError(record_file.string() + ": not the run.json of a study's shard");
+    for (const auto& c : j.at("controllers")) {
+      suite.controllers.push_back({c.at("name").get<std::string>(), {}});
     }
-    if (record["suite"] != expected) {
-      throw io::InputError(record_file.string() +
-                           ": the shard ran another suite (or other seeds) than --suite");
-    }
-    const int k = record["shard"].value("index", 0), n = record["shard"].value("count", 0);
-    if (count == 0) count = n;
-    if (n != count || !seen.insert(k).second) {
-      throw io::InputError(record_file.string() + ": shard " + std::to_string(k) + "/" +
-                           std::to_string(n) + " does not fit the others");
-    }
-    for (auto& r : read_study_csv(std::filesystem::path(dir) / "study.csv")) {
-      rows.push_back(std::move(r));
-    }
+  } catch (const nlohmann::json::exception& e) {
+    throw io::InputError(file + ": key 'suite': not a study's suite (" + e.what() + ")");
   }
-  if (static_cast<int>(seen.size()) != count) {
-    throw io::InputError("--merge: " + std::to_string(seen.size()) + " of " +
-                         std::to_string(count) + " shards given");
-  }
-  return ordered_rows(suite, std::move(rows));
+  return suite;
 }
+
+nlohmann::json read_record(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw io::InputError(file.string() + ": cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw io::InputError(file.string() + ": not JSON (" + e.what() + ")");
+  }
+}
+
+struct Outputs {
+  bool plots = true;
+  bool report = true;
+};
+
+// Writes a study's files into `out` from its rows; a shard (`partial`) writes study.csv,
+// run.json and the scenario files only. Throws RunLost after writing when a run lost the robot.
+void write_study(const std::filesystem::path& out, const Suite& suite,
+                 const std::vector<StudyRow>& rows, nlohmann::json record, bool partial,
+                 const Outputs& o,
+                 const std::function<void(const std::filesystem::path&)>& write_scenarios) {
+  io::make_output_dir(out);
+  io::write_file_atomically(out / "study.csv", study_csv(rows));
+  int lost = 0;
+  for (const auto& r : rows) lost += r.lost ? 1 : 0;
+  record["runs"] = rows.size();
+  record["lost"] = lost;
+  io::make_output_dir(out / "scenarios");
+  write_scenarios(out / "scenarios");
+  std::string wrote = "study.csv,run.json,scenarios/";
+  if (!partial) {
+    const std::vector<SummaryRow> summary = summarise(suite, rows);
+    io::write_file_atomically(out / "summary.csv", summary_csv(summary));
+    const std::string md = summary_markdown(suite, summary);
+    io::write_file_atomically(out / "summary.md", md);
+    wrote += ",summary.csv,summary.md";
+    std::vector<report::Figure> figures;
+    if (o.plots) {
+      const std::filesystem::path dir = out / "figures";
+      io::make_output_dir(dir);
+      const plot::BoxPlot box = study_box_plot(suite, rows);
+      const plot::HeatMap heat = study_heat_map(suite, summary);
+      plot::render(box, dir);
+      plot::render(heat, dir);
+      figures.push_back(
+          {box.name, box.title + ": a box per controller", dir / (box.name + ".svg")});
+      figures.push_back({heat.name, heat.title, dir / (heat.name + ".svg")});
+      wrote += ",figures/";
+    }
+    if (o.report) {
+      report::Document d;
+      d.title = "anpc study: " + suite.name;
+      d.setup = {
+          {"runs", std::to_string(rows.size()) + " (" + std::to_string(suite.variations.size()) +
+                       " scenarios x " + std::to_string(suite.controllers.size()) +
+                       " controllers x " + std::to_string(suite.seeds.size()) + " seeds)"},
+          {"lost runs", std::to_string(lost)},
+          {"version", ANPC_VERSION}};
+      d.tables.push_back(summary_table(summary));
+      d.figures = figures;
+      d.notes =
+          "A lost run ranks last; the winner of each scenario (bold) has the fewest lost runs, "
+          "then the smallest median, then the smallest 90th percentile.";
+      io::write_file_atomically(out / "report.html", report::render_html(d));
+      wrote += ",report.html";
+    }
+    std::cout << md;
+  }
+  write_json(out / "run.json", record);
+  std::cout << "wrote " << out.string() << "/{" << wrote << "} (" << rows.size() << " runs; "
+            << (lost == 0 ? std::string("every run tracked to its end")
+                          : std::to_string(lost) + " of " + std::to_string(rows.size()) +
+                                " runs lost the robot")
+            << ")\n";
+  if (lost > 0) {
+    throw RunLost("study: " + std::to_string(lost) + " of " + std::to_string(rows.size()) +
+                  " runs lost the robot (status lost in study.csv)");
+  }
+}
+
+void add_output_flags(CLI::App& cmd, Outputs& o) {
+  cmd.add_flag("--plots,!--no-plots", o.plots,
+               "draw the box plot and the heat map into OUT/figures (gnuplot; default on)");
+  cmd.add_flag("--report,!--no-report", o.report,
+               "write OUT/report.html, one self-contained page with the summary and the figures "
+               "(default on)");
+}
+
+struct StudyOptions {
+  std::string suite = "configs/suites/robustness.yaml";
+  std::string out = "out/study";
+  std::string seeds;
+  std::string shard;
+  unsigned jobs = 0;
+  Outputs outputs;
+};
+
+struct MergeOptions {
+  std::string out;
+  std::vector<std::string> shards;
+  Outputs outputs;
+};
 
 }  // namespace
 
@@ -642,24 +711,17 @@ std::function<void(const std::vector<std::string>&)> add_study(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "study",
       "Run every (variation, controller, seed) of a suite file (docs/study.md); writes "
-      "OUT/study.csv (one row per run), OUT/summary.csv and .md, and OUT/run.json");
+      "OUT/study.csv (one row per run), OUT/summary.csv and .md, the figures, OUT/report.html "
+      "and OUT/run.json");
   cmd->add_option("--suite", o.suite, "the suite file (YAML)")->capture_default_str();
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
   cmd->add_option("--seeds", o.seeds, "seeds instead of the suite's, e.g. 1-10 or 1,4,9");
   cmd->add_option("--shard", o.shard,
-                  "run only shard K of N (K/N): every N-th (variation, seed) group, for a "
-                  "cluster's array job; merge the shards with --merge");
-  cmd->add_option("--merge", o.merge,
-                  "merge the output folders of the shards 1..N of the same suite (comma-separated) "
-                  "instead of running")
-      ->delimiter(',');
+                  "run only shard K of N (K/N, K from 0): every N-th (variation, seed) group, "
+                  "e.g. one Slurm array task; `anpc merge` combines the shards");
   cmd->add_option("--jobs,-j", o.jobs, "runs at once (default: the machine's threads)")
       ->check(integer_in(1, 1024));
-  cmd->add_flag("--plots,!--no-plots", o.plots,
-                "draw the box plot and the heat map into OUT/figures (gnuplot; default on)");
-  cmd->add_flag("--report,!--no-report", o.report,
-                "write OUT/report.html, one self-contained page with the summary and the "
-                "figures (default on)");
+  add_output_flags(*cmd, o.outputs);
 
   return [options](const std::vector<std::string>& args) {
     const StudyOptions& opt = *options;
@@ -667,99 +729,103 @@ std::function<void(const std::vector<std::string>&)> add_study(CLI::App& app) {
     Suite suite = load_suite(opt.suite);
     if (!opt.seeds.empty()) suite.seeds = parse_seeds(opt.seeds, "--seeds");
     const Shard shard = opt.shard.empty() ? Shard{} : parse_shard(opt.shard);
-    if (!opt.merge.empty() && !opt.shard.empty()) {
-      throw io::InputError("--merge and --shard: a merge runs nothing, give one of them");
-    }
     const unsigned threads = opt.jobs > 0 ? opt.jobs : worker_count();
 
-    std::vector<StudyRow> rows;
-    if (!opt.merge.empty()) {
-      rows = merged_rows(suite, opt.merge);
-    } else {
-      IdentifierCache cache;
-      ProgressBar bar(std::cerr, stderr_is_tty());
-      rows = run_study(suite, shard, threads, cache,
-                       [&bar](const std::string& stage, int done, int total) {
-                         bar.update("study: " + stage, done, total, "");
-                       });
-      bar.finish();
-    }
-    const bool partial = shard.count > 1;
+    IdentifierCache cache;
+    ProgressBar bar(std::cerr, stderr_is_tty());
+    const std::vector<StudyRow> rows = run_study(
+        suite, shard, threads, cache, [&bar](const std::string& stage, int done, int total) {
+          bar.update("study: " + stage, done, total, "");
+        });
+    bar.finish();
 
-    const std::filesystem::path out(opt.out);
-    io::make_output_dir(out);
-    io::write_file_atomically(out / "study.csv", study_csv(rows));
     nlohmann::json record = run_record("study", args, suite.variations.front().scenario);
     record["suite"] = suite_json(suite);
     record["suite_file"] = opt.suite;
-    if (partial) record["shard"] = {{"index", shard.index}, {"count", shard.count}};
-    if (!opt.merge.empty()) record["merged"] = opt.merge;
-    record["runs"] = rows.size();
     record["threads"] = threads;
-    int lost = 0;
-    for (const auto& r : rows) lost += r.lost ? 1 : 0;
-    record["lost"] = lost;
-
+    const bool partial = !opt.shard.empty();
+    if (partial) record["shard"] = {{"index", shard.index}, {"count", shard.count}};
     // Each (variation, controller) as a scenario file: `anpc track --scenario FILE --seed S`
     // repeats the study's run of seed S.
-    io::make_output_dir(out / "scenarios");
-    for (const auto& v : suite.variations) {
-      for (const auto& c : suite.controllers) {
-        write_scenario(out / "scenarios" / (v.name + "." + c.name + ".yaml"), v.scenario,
-                       io::controller_to_json(c.spec));
+    write_study(opt.out, suite, rows, record, partial, opt.outputs,
+                [&suite](const std::filesystem::path& dir) {
+                  for (const auto& v : suite.variations) {
+                    for (const auto& c : suite.controllers) {
+                      write_scenario(dir / (v.name + "." + c.name + ".yaml"), v.scenario,
+                                     io::controller_to_json(c.spec));
+                    }
+                  }
+                });
+  };
+}
+
+std::function<void(const std::vector<std::string>&)> add_merge(CLI::App& app) {
+  auto options = std::make_shared<MergeOptions>();
+  MergeOptions& o = *options;
+  CLI::App* cmd = app.add_subcommand(
+      "merge",
+      "Combine the folders of the shards 0..N-1 of one study (anpc study --shard K/N) into the "
+      "files an unsharded run writes (docs/study.md)");
+  cmd->add_option("--out", o.out, "output folder")->required();
+  cmd->add_option("shards", o.shards, "the shards' output folders")->required();
+  add_output_flags(*cmd, o.outputs);
+
+  return [options](const std::vector<std::string>& args) {
+    const MergeOptions& opt = *options;
+    check_output_dir(opt.out);
+    nlohmann::json first;
+    Suite suite;
+    std::set<int> seen;
+    int count = 0;
+    std::vector<StudyRow> rows;
+    for (const auto& dir : opt.shards) {
+      const std::filesystem::path file = std::filesystem::path(dir) / "run.json";
+      const nlohmann::json record = read_record(file);
+      if (record.value("command", "") != "study" || !record.contains("shard") ||
+          !record.contains("suite")) {
+        throw io::InputError(file.string() + ": not the run.json of a study's shard");
+      }
+      if (first.is_null()) {
+        first = record;
+        suite = suite_names(record["suite"], file.string());
+      } else if (record["suite"] != first["suite"]) {
+        throw io::InputError(file.string() + ": the shard ran another suite or other seeds than " +
+                             opt.shards.front());
+      }
+      const int k = record["shard"].value("index", -1), n = record["shard"].value("count", 0);
+      if (count == 0) count = n;
+      if (n != count || k < 0 || k >= n || !seen.insert(k).second) {
+        throw io::InputError(file.string() + ": shard " + std::to_string(k) + "/" +
+                             std::to_string(n) + " does not fit the others");
+      }
+      for (auto& r : read_study_csv(std::filesystem::path(dir) / "study.csv")) {
+        rows.push_back(std::move(r));
       }
     }
-    std::string wrote = "study.csv,run.json,scenarios/";
-    if (!partial) {
-      const std::vector<SummaryRow> summary = summarise(suite, rows);
-      io::write_file_atomically(out / "summary.csv", summary_csv(summary));
-      const std::string md = summary_markdown(suite, summary);
-      io::write_file_atomically(out / "summary.md", md);
-      wrote += ",summary.csv,summary.md";
-      std::vector<report::Figure> figures;
-      if (opt.plots) {
-        const std::filesystem::path dir = out / "figures";
-        io::make_output_dir(dir);
-        const plot::BoxPlot box = study_box_plot(suite, rows);
-        const plot::HeatMap heat = study_heat_map(suite, summary);
-        plot::render(box, dir);
-        plot::render(heat, dir);
-        figures.push_back(
-            {box.name, box.title + ": a box per controller", dir / (box.name + ".svg")});
-        figures.push_back({heat.name, heat.title, dir / (heat.name + ".svg")});
-        wrote += ",figures/";
+    if (static_cast<int>(seen.size()) != count) {
+      std::string missing;
+      for (int k = 0; k < count; ++k) {
+        if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
       }
-      if (opt.report) {
-        report::Document d;
-        d.title = "anpc study: " + suite.name;
-        d.setup = {
-            {"suite", opt.suite},
-            {"runs", std::to_string(rows.size()) + " (" + std::to_string(suite.variations.size()) +
-                         " scenarios x " + std::to_string(suite.controllers.size()) +
-                         " controllers x " + std::to_string(suite.seeds.size()) + " seeds)"},
-            {"lost runs", std::to_string(lost)},
-            {"version", ANPC_VERSION}};
-        d.tables.push_back(summary_table(summary));
-        d.figures = figures;
-        d.notes =
-            "A lost run ranks last; the winner of each scenario (bold) has the fewest "
-            "lost runs, then the smallest median, then the smallest 90th percentile.";
-        io::write_file_atomically(out / "report.html", report::render_html(d));
-        wrote += ",report.html";
-      }
-      std::cout << md;
+      throw io::InputError("merge: " + std::to_string(seen.size()) + " of " +
+                           std::to_string(count) + " shards given; missing: " + missing);
     }
-    write_json(out / "run.json", record);
-    std::cout << "wrote " << out.string() << "/{" << wrote << "} (" << rows.size() << " runs"
-              << (partial ? ", shard " + opt.shard : std::string()) << "; "
-              << (lost == 0 ? std::string("every run tracked to its end")
-                            : std::to_string(lost) + " of " + std::to_string(rows.size()) +
-                                  " runs lost the robot")
-              << ")\n";
-    if (lost > 0) {
-      throw RunLost("study: " + std::to_string(lost) + " of " + std::to_string(rows.size()) +
-                    " runs lost the robot (status lost in study.csv)");
-    }
+    rows = ordered_rows(suite, std::move(rows));
+
+    nlohmann::json record = run_record("merge", args, sim::Scenario{});
+    record["scenario"] = first["scenario"];
+    record["suite"] = first["suite"];
+    record["suite_file"] = first.value("suite_file", "");
+    record["shards"] = opt.shards;
+    const std::filesystem::path scenarios = std::filesystem::path(opt.shards.front()) / "scenarios";
+    write_study(opt.out, suite, rows, record, false, opt.outputs,
+                [&scenarios](const std::filesystem::path& dir) {
+                  // Every shard wrote the same scenario files.
+                  for (const auto& e : std::filesystem::directory_iterator(scenarios)) {
+                    std::filesystem::copy_file(e.path(), dir / e.path().filename(),
+                                               std::filesystem::copy_options::overwrite_existing);
+                  }
+                });
   };
 }
 

@@ -21,6 +21,8 @@ namespace anpc::cli {
 
 /// Registers the subcommand; the returned function runs it.
 std::function<void(const std::vector<std::string>&)> add_study(CLI::App& app);
+/// `anpc merge --out DIR SHARD_DIR...`: the shards of a study into the files one run writes.
+std::function<void(const std::vector<std::string>&)> add_merge(CLI::App& app);
 
 struct StudyVariation {
   std::string name;
@@ -54,14 +56,14 @@ struct Suite {
 [[nodiscard]] std::vector<std::uint64_t> parse_seeds(const std::string& text,
                                                      const std::string& what);
 
-/// Shard `index` (1-based) of `count`: the (variation, seed) groups g = 0, 1, ... with
-/// g % count == index - 1, each with every controller (so the group's identifier is trained in
-/// one shard only).
+/// Shard `index` (from 0) of `count`: the (variation, seed) groups g = 0, 1, ... (variations
+/// outermost) with g % count == index, each with every controller (so the group's identifier is
+/// trained in one shard only).
 struct Shard {
-  int index = 1;
+  int index = 0;
   int count = 1;
 };
-/// "K/N" with 1 <= K <= N; throws io::InputError.
+/// "K/N" with 0 <= K < N; throws io::InputError.
 [[nodiscard]] Shard parse_shard(const std::string& text);
 
 /// One run of a study: its figures as study.csv holds them.

@@ -72,7 +72,7 @@ TEST_P(RefusedInput, OneLineExit2NothingWritten) {
 
 const std::string kHelp = " (see anpc --help)";
 const std::string kCommands =
-    "commands: simulate, identify, track, compare, sweep, study, reproduce, plot" + kHelp;
+    "commands: simulate, identify, track, compare, sweep, study, merge, reproduce, plot" + kHelp;
 
 INSTANTIATE_TEST_SUITE_P(
     NumericFlags, RefusedInput,

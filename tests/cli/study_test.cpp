@@ -140,40 +140,58 @@ TEST_F(Study, RowsAreTheRunsTrackGives) {
 
 TEST_F(Study, ShardsMergeIntoTheFilesOneRunWrites) {
   const std::string suite = (*dir_ / "suite.yaml").string();
-  for (const char* k : {"1", "2", "3"}) {
-    const auto r = run_cli("study --suite " + suite + " --shard " + k + "/3 --jobs 1 --out " +
-                               (*dir_ / ("shard" + std::string(k))).string(),
-                           *dir_);
+  auto shard = [](const char* k) { return (*dir_ / ("shard" + std::string(k))).string(); };
+  for (const char* k : {"0", "1", "2"}) {
+    const auto r = run_cli(
+        "study --suite " + suite + " --shard " + k + "/3 --jobs 1 --out " + shard(k), *dir_);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_FALSE(std::filesystem::exists(*dir_ / ("shard" + std::string(k)) / "summary.csv"));
+    EXPECT_FALSE(std::filesystem::exists(shard(k) + "/summary.csv"));
   }
-  // Missing a shard: refused, naming what is missing.
-  const auto partial =
-      run_cli("study --suite " + suite + " --merge " + (*dir_ / "shard1").string() + "," +
-                  (*dir_ / "shard3").string() + " --out " + (*dir_ / "bad").string(),
-              *dir_);
+  // Shard k holds the (variation, seed) groups g with g mod 3 = k: shard 1 has clean/seed 4 and
+  // square/seed 3, with every controller.
+  const auto one = cells(shard("1") + "/study.csv");
+  ASSERT_EQ(one.size(), 6u);
+  for (const auto& r : one) {
+    EXPECT_TRUE((r.at("scenario") == "clean" && r.at("seed") == "4") ||
+                (r.at("scenario") == "square" && r.at("seed") == "3"))
+        << r.at("scenario") << " " << r.at("seed");
+  }
+
+  // Missing a shard: refused, naming what is missing, nothing written.
+  const auto partial = run_cli(
+      "merge --out " + (*dir_ / "bad").string() + " " + shard("0") + " " + shard("2"), *dir_);
   EXPECT_EQ(partial.exit_code, 2);
-  EXPECT_EQ(partial.err, "anpc: --merge: 2 of 3 shards given\n");
+  EXPECT_EQ(partial.err, "anpc: merge: 2 of 3 shards given; missing: 1\n");
   EXPECT_FALSE(std::filesystem::exists(*dir_ / "bad" / "study.csv"));
 
-  const auto r = run_cli("study --suite " + suite + " --merge " + (*dir_ / "shard3").string() +
-                             "," + (*dir_ / "shard1").string() + "," + (*dir_ / "shard2").string() +
-                             " --out " + (*dir_ / "merged").string(),
+  const auto r = run_cli("merge --out " + (*dir_ / "merged").string() + " " + shard("2") + " " +
+                             shard("0") + " " + shard("1"),
                          *dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(without_timing(*dir_ / "merged" / "study.csv"),
             without_timing(*dir_ / "all" / "study.csv"));
-  EXPECT_EQ(read_text(*dir_ / "merged" / "summary.md"), read_text(*dir_ / "all" / "summary.md"));
-  EXPECT_EQ(read_text(*dir_ / "merged" / "summary.csv"), read_text(*dir_ / "all" / "summary.csv"));
+  for (const char* file : {"summary.md", "summary.csv"}) {
+    EXPECT_EQ(read_text(*dir_ / "merged" / file), read_text(*dir_ / "all" / file)) << file;
+  }
+  for (const auto& e : std::filesystem::directory_iterator(*dir_ / "all" / "scenarios")) {
+    EXPECT_EQ(read_text(*dir_ / "merged" / "scenarios" / e.path().filename()), read_text(e.path()))
+        << e.path();
+  }
+  EXPECT_TRUE(std::filesystem::exists(*dir_ / "merged" / "report.html"));
+  EXPECT_EQ(read_json(*dir_ / "merged" / "run.json")["suite"],
+            read_json(*dir_ / "all" / "run.json")["suite"]);
 
-  // Other seeds than the shards ran: refused.
-  const auto other =
-      run_cli("study --suite " + suite + " --seeds 3-5 --merge " + (*dir_ / "shard1").string() +
-                  "," + (*dir_ / "shard2").string() + "," + (*dir_ / "shard3").string() +
-                  " --out " + (*dir_ / "bad").string(),
-              *dir_);
+  // A shard of other seeds: refused.
+  const auto other_dir = (*dir_ / "other").string();
+  ASSERT_EQ(run_cli("study --suite " + suite + " --seeds 3-5 --shard 1/3 --out " + other_dir, *dir_)
+                .exit_code,
+            0);
+  const auto other = run_cli("merge --out " + (*dir_ / "bad").string() + " " + shard("0") + " " +
+                                 other_dir + " " + shard("2"),
+                             *dir_);
   EXPECT_EQ(other.exit_code, 2);
-  EXPECT_NE(other.err.find("another suite (or other seeds)"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("the shard ran another suite or other seeds"), std::string::npos)
+      << other.err;
 }
 
 // The summary from study.csv by the definitions: per (scenario, controller) the median, 90th
@@ -245,7 +263,8 @@ TEST(StudyInput, SeedsAndShards) {
   }
   EXPECT_EQ(anpc::cli::parse_shard("2/5").index, 2);
   EXPECT_EQ(anpc::cli::parse_shard("2/5").count, 5);
-  for (const char* bad : {"0/2", "3/2", "1", "1/0", "a/b", "1/2/3"}) {
+  EXPECT_EQ(anpc::cli::parse_shard("0/1").index, 0);
+  for (const char* bad : {"2/2", "-1/2", "1", "1/0", "a/b", "1/2/3"}) {
     EXPECT_THROW((void)anpc::cli::parse_shard(bad), anpc::io::InputError) << bad;
   }
 }

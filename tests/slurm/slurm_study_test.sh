@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# scripts/slurm-study.sh on a single-node Slurm cluster that this test starts and stops (munged,
-# slurmctld and slurmd in a scratch folder, on their own socket and ports, with
+# examples/slurm/study.sbatch on a single-node Slurm cluster that this test starts and stops
+# (munged, slurmctld and slurmd in a scratch folder, on their own socket and ports, with
 # proctrack/linuxproc and task/none): the study cut into three shards, run as an array job and
-# merged by a dependent job, writes the files one `anpc study` run writes (study.csv without its
-# wall-clock column, the summaries), and a merge missing a shard fails loudly.
+# merged by the dependent job it submits, writes the files one `anpc study` run writes, file by
+# file (study.csv without its wall-clock column), and a merge missing a shard fails loudly.
 #   tests/slurm/slurm_study_test.sh ANPC_BINARY
 # Needs root (the daemons) and slurm-wlm and munge (scripts/install-deps.sh); exits 77 (skipped)
 # without root.
@@ -95,30 +95,42 @@ variations:
     scenario: {duration_s: 12, sensor: {delay_samples: 1}}
 SUITE
 
-bash "$source_dir/scripts/slurm-study.sh" 3 "$t/out" --wait --anpc "$anpc" -- \
-  --suite "$t/suite.yaml" >"$t/submit.log" 2>&1 || { cat "$t/submit.log"; fail "the study on Slurm failed"; }
-grep -q "the merge ended with exit code 0" "$t/submit.log" || fail "no merge: $(cat "$t/submit.log")"
-for k in 1 2 3; do
+cd "$t"
+ANPC="$anpc" ANPC_SUITE="$t/suite.yaml" ANPC_OUT="$t/out" \
+  sbatch --parsable --wait --array=0-2 "$source_dir/examples/slurm/study.sbatch" >"$t/submit.log" 2>&1 ||
+  fail "the array job failed: $(cat "$t/submit.log")"
+# The merge job the array submitted: wait until the queue is empty.
+for _ in $(seq 1 120); do
+  [ -z "$(squeue -h 2>/dev/null)" ] && break
+  sleep 1
+done
+[ -z "$(squeue -h)" ] || fail "the merge job did not end"
+for k in 0 1 2; do
   [ -f "$t/out/shard-$k/study.csv" ] || fail "shard $k wrote no study.csv"
 done
+[ -f "$t/out/run.json" ] || fail "the merge wrote nothing: $(cat "$t/out/merge.log")"
+grep -q '"command": "merge"' "$t/out/run.json" || fail "run.json is not the merge's"
 
 "$anpc" study --suite "$t/suite.yaml" --out "$t/serial" >/dev/null 2>&1 || fail "the serial study failed"
 without_timing() { sed 's/,[^,]*$//' "$1"; }
 [ "$(without_timing "$t/out/study.csv")" = "$(without_timing "$t/serial/study.csv")" ] ||
   fail "study.csv on Slurm differs from the serial run's"
-cmp -s "$t/out/summary.csv" "$t/serial/summary.csv" || fail "summary.csv differs"
-cmp -s "$t/out/summary.md" "$t/serial/summary.md" || fail "summary.md differs"
-[ -f "$t/out/report.html" ] || fail "no report.html"
+for file in summary.csv summary.md $(cd "$t/serial" && ls scenarios/*); do
+  cmp -s "$t/out/$file" "$t/serial/$file" || fail "$file differs from the serial run's"
+done
+for file in report.html figures/study_position_rms.svg figures/study_median_heat_map.png; do
+  [ -s "$t/out/$file" ] || fail "no $file"
+done
 rows=$(($(wc -l <"$t/out/study.csv") - 1))
 [ "$rows" -eq 12 ] || fail "expected 12 runs in study.csv, got $rows"
 
 # A shard lost before the merge: the merge job fails and says which shards it has.
-rm -rf "$t/out/shard-2"
+rm -rf "$t/out/shard-1"
 set +e
-"$anpc" study --suite "$t/suite.yaml" --merge "$t/out/shard-1,$t/out/shard-3" --out "$t/again" \
-  2>"$t/merge.err"
+"$anpc" merge --out "$t/again" "$t/out/shard-0" "$t/out/shard-2" 2>"$t/merge.err"
 status=$?
 set -e
 [ $status -eq 2 ] || fail "a merge missing a shard exited $status"
-grep -q -- "--merge: 2 of 3 shards given" "$t/merge.err" || fail "merge message: $(cat "$t/merge.err")"
+grep -q -- "merge: 2 of 3 shards given; missing: 1" "$t/merge.err" ||
+  fail "merge message: $(cat "$t/merge.err")"
 echo "ok: 3 shards on Slurm merged into the serial study's files ($rows runs)"
