@@ -5,7 +5,38 @@
 #include <stdexcept>
 #include <string>
 
+#include "drivetrain.hpp"
+
 namespace anpc::plant {
+
+namespace detail {
+
+double next_disturbance_kink(const Disturbance& d, double t_a, double t_b) {
+  double out = t_b;
+  for (const auto* channel : {&d.linear, &d.angular}) {
+    for (const auto& term : *channel) {
+      if (!term.smooth() && term.start_s > t_a && term.start_s < out) out = term.start_s;
+    }
+  }
+  return out;
+}
+
+double next_event(std::span<const ParameterEvent> events, double t_a, double t_b) {
+  for (const auto& e : events) {  // sorted by time
+    if (e.time_s > t_a) return std::min(e.time_s, t_b);
+  }
+  return t_b;
+}
+
+const Parameters& parameters_at(const Robot::Settings& s, double t_s) {
+  const Parameters* p = &s.parameters;
+  for (const auto& e : s.events) {
+    if (e.time_s <= t_s) p = &e.parameters;
+  }
+  return *p;
+}
+
+}  // namespace detail
 
 namespace {
 
@@ -35,17 +66,6 @@ DisturbanceIntegrals disturbance_integrals(const Disturbance& d, double t) {
     const Eigen::Vector2d both = term.integrals(t);
     out.d1_w += both.x();
     out.d2_w += both.y();
-  }
-  return out;
-}
-
-// Earliest start of a step term in (t_a, t_b), or t_b: the state is not smooth there.
-double next_disturbance_kink(const Disturbance& d, double t_a, double t_b) {
-  double out = t_b;
-  for (const auto* channel : {&d.linear, &d.angular}) {
-    for (const auto& term : *channel) {
-      if (!term.smooth() && term.start_s > t_a && term.start_s < out) out = term.start_s;
-    }
   }
   return out;
 }
@@ -96,14 +116,6 @@ void advance_piece(const Parameters& p, const Disturbance& d, PlantState& s, dou
   if (disturbed) at_a = at_u;
 }
 
-// The time of the first event in (t_a, t_b), or t_b.
-double next_event(std::span<const ParameterEvent> events, double t_a, double t_b) {
-  for (const auto& e : events) {  // sorted by time
-    if (e.time_s > t_a) return std::min(e.time_s, t_b);
-  }
-  return t_b;
-}
-
 // Integrates over [t0, t0 + dt] in `panels` equal panels, each cut further at the parameter
 // events and at the starts of step disturbances inside it. `parameters_at(t)` gives the
 // parameters in force from t on. Writes the pose at the end of panel i to panel_poses[i] for the
@@ -118,7 +130,8 @@ PlantState integrate_panels(ParametersAt&& parameters_at, std::span<const Parame
   for (int panel = 0; panel < panels; ++panel) {
     const double panel_end = panel + 1 == panels ? t0 + dt : t0 + (panel + 1) * h;
     while (t < panel_end) {
-      const double piece_end = next_disturbance_kink(d, t, next_event(events, t, panel_end));
+      const double piece_end =
+          detail::next_disturbance_kink(d, t, detail::next_event(events, t, panel_end));
       advance_piece(parameters_at(t), d, s, t, piece_end, tau, at_t);
       t = piece_end;
     }
@@ -170,9 +183,14 @@ PlantState integrate_interval(const Parameters& p, const Disturbance& d, const P
 Robot::Robot(Settings settings) : settings_(std::move(settings)) {
   settings_.parameters.validate();
   settings_.limits.validate();
-  if (settings_.panels_per_sample < 1 || settings_.panels_per_sample > 10000) {
-    throw std::invalid_argument("panels_per_sample must be in [1, 10000], got " +
-                                std::to_string(settings_.panels_per_sample));
+  settings_.drivetrain.validate();
+  for (const auto& [count, name] :
+       {std::pair{settings_.panels_per_sample, "panels_per_sample"},
+        std::pair{settings_.rk4_steps_per_panel, "rk4_steps_per_panel"}}) {
+    if (count < 1 || count > 10000) {
+      throw std::invalid_argument(std::string(name) + " must be in [1, 10000], got " +
+                                  std::to_string(count));
+    }
   }
   for (const auto& e : settings_.events) {
     if (!std::isfinite(e.time_s)) throw std::invalid_argument("event time must be finite");
@@ -195,18 +213,28 @@ void Robot::reset(const PlantState& state, double t_s) {
   state_ = state;
   time_s_ = t_s;
   current_ = parameters_at(t_s);
+  motor_torques_ = Torques::Zero();
+  wheel_speeds_radps_ =
+      detail::wheel_speeds(current_, settings_.drivetrain, state.v_mps, state.omega_radps);
 }
 
 const Parameters& Robot::parameters_at(double t_s) const {
-  const Parameters* p = &settings_.parameters;
-  for (const auto& e : settings_.events) {
-    if (e.time_s <= t_s) p = &e.parameters;
-  }
-  return *p;
+  return detail::parameters_at(settings_, t_s);
 }
 
 Torques Robot::step(const Torques& tau_command, double ts_s, std::span<Pose> substep_poses) {
   const Torques tau = settings_.limits.clamp(tau_command);
+  if (!settings_.drivetrain.ideal()) {
+    detail::DrivetrainState s{state_, wheel_speeds_radps_, motor_torques_};
+    detail::integrate_drivetrain(settings_, s, time_s_, ts_s, tau, substep_poses);
+    state_ = s.plant;
+    wheel_speeds_radps_ = s.wheel_speeds_radps;
+    motor_torques_ = s.motor_torques;
+    time_s_ += ts_s;
+    current_ = parameters_at(time_s_);
+    return tau;
+  }
+  motor_torques_ = tau;
   state_ = integrate_panels([this](double t) -> const Parameters& { return parameters_at(t); },
                             settings_.events, settings_.disturbance, state_, time_s_, ts_s, tau,
                             settings_.panels_per_sample, substep_poses);

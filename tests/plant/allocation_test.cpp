@@ -43,6 +43,27 @@ TEST(Allocation, RobotStepAllocatesNothing) {
   EXPECT_EQ(counter.count(), 0);
 }
 
+// With friction (wheels stopping and breaking away), a motor lag and unequal radii, and events.
+TEST(Allocation, RobotStepWithADrivetrainAllocatesNothing) {
+  Robot::Settings s;
+  s.disturbance = Disturbance::paper();
+  anpc::plant::Parameters heavy;
+  heavy.mass_kg = 1.3;
+  s.events = {{2.25, heavy}};
+  s.drivetrain.right = s.drivetrain.left = {5e-4, 1e-3};
+  s.drivetrain.actuator_time_constant_s = 0.05;
+  s.drivetrain.wheel_radius_right_m = 0.034;
+  Robot robot(s);
+  std::array<Pose, 2> poses{};
+  anpc_test::AllocationCounter counter;
+  for (int k = 0; k < 20; ++k) {
+    robot.step(Torques(0.004 * (k % 3), 0.003), 0.5);
+    robot.step(Torques::Zero(), 0.5, poses);
+  }
+  robot.reset({}, 1.0);
+  EXPECT_EQ(counter.count(), 0);
+}
+
 TEST(Allocation, SensorMeasureAllocatesNothing) {
   anpc::plant::PoseSensor sensor(
       {.noise_std_position_m = 0.01, .noise_std_heading_rad = 0.01, .delay_samples = 3});

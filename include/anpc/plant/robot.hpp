@@ -11,8 +11,22 @@
 // x and y by composite 4-point Gauss-Legendre quadrature of v cos(theta), v sin(theta). Panels
 // are cut at parameter events and at the starts of step disturbances, where the integrand is not
 // smooth, so those cost no accuracy either.
+//
+// A Drivetrain (wheel friction, motor lag, unequal wheel radii) makes the plant differ from eqs.
+// 8-9: each wheel's torque is then tau_i + f_i with friction f_i, acting at its own radius r_i,
+//
+//   v_dot     = (tau_R + f_R) / (M r_R) + (tau_L + f_L) / (M r_L)                + d_v(t)
+//   omega_dot = L ((tau_L + f_L) / r_L - (tau_R + f_R) / r_R) / (2 I)            + d_omega(t)
+//   v = (r_R phi_R_dot + r_L phi_L_dot) / 2,   omega = (r_L phi_L_dot - r_R phi_R_dot) / L,
+//
+// and under a lag the motor torque follows the saturated command, tau_dot = (tau_c - tau) / T.
+// That state is integrated by RK4 on the wheel speeds (src/plant/drivetrain.cpp): a wheel's
+// Coulomb friction keeps one sign while it turns, the instant it stops or breaks away is found by
+// bisection, and a wheel at rest is held at rest while the friction it needs is within c.
+// With the default Drivetrain none of this runs: the closed form above, unchanged.
 
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -52,6 +66,34 @@ struct TorqueLimits {
   void validate() const;
 };
 
+/// One wheel's friction, a torque opposing its rotation phi_dot: b phi_dot (viscous) plus
+/// c sign(phi_dot) (Coulomb); a wheel at rest stays at rest while the torque needed to hold it
+/// is at most c.
+struct WheelFriction {
+  double viscous_Nms = 0.0;  ///< b [N m s/rad]
+  double coulomb_Nm = 0.0;   ///< c [N m]
+  friend bool operator==(const WheelFriction&, const WheelFriction&) = default;
+};
+
+/// How the simulated robot differs from the model of eqs. 8-9 beyond its Parameters: friction at
+/// each wheel, a first-order lag of the motors and each wheel's own radius. No controller knows
+/// these. The defaults are none of them, and the plant is then eqs. 8-9 exactly.
+struct Drivetrain {
+  WheelFriction right, left;
+  double actuator_time_constant_s = 0.0;       ///< T of the motors; 0: none
+  std::optional<double> wheel_radius_right_m;  ///< unset: Parameters::wheel_radius_m
+  std::optional<double> wheel_radius_left_m;   ///< unset: Parameters::wheel_radius_m
+
+  [[nodiscard]] bool ideal() const {
+    return right == WheelFriction{} && left == WheelFriction{} && actuator_time_constant_s == 0.0 &&
+           !wheel_radius_right_m && !wheel_radius_left_m;
+  }
+  /// Throws std::invalid_argument naming the setting when one is negative, not finite, or a
+  /// radius is not positive.
+  void validate() const;
+  friend bool operator==(const Drivetrain&, const Drivetrain&) = default;
+};
+
 /// From `time_s` on, the plant has `parameters` (e.g. a payload picked up mid-run).
 struct ParameterEvent {
   double time_s = 0.0;
@@ -74,7 +116,7 @@ struct ParameterEvent {
                                             const Torques& tau, int panels,
                                             std::span<Pose> panel_poses = {});
 
-/// The robot with its disturbance, actuator limits and parameter events.
+/// The robot with its disturbance, actuator limits, parameter events and drivetrain.
 class Robot {
  public:
   struct Settings {
@@ -87,6 +129,15 @@ class Robot {
     /// (measured: 1.6e-10 m; 1 panel gives 4e-8 m). The error scales as (ts / panels)^8: raise
     /// it for longer samples or faster motion, or for finer substep poses.
     int panels_per_sample = 2;
+    /// Friction, motor lag and each wheel's radius (none by default).
+    Drivetrain drivetrain;
+    /// RK4 steps per panel when the drivetrain is not ideal. The error scales as
+    /// (ts / (panels * steps))^4: over 200 samples of 0.5 s at up to 0.6 m/s and 3 rad/s, with
+    /// the friction, lag and radii of configs/mismatch.yaml, the pose moves by 2e-5 m at 16
+    /// steps against 2048, 1e-6 at 32, 1e-7 at 64, 6e-9 at 128 and 3e-10 (round-off) at 256
+    /// (tests/plant/drivetrain_test.cpp checks 128 against 256). A lag is what needs them:
+    /// without it 32 steps reach 2e-9 m. About 140 us a sample at 128.
+    int rk4_steps_per_panel = 128;
   };
 
   /// Throws std::invalid_argument on bad settings.
@@ -94,12 +145,13 @@ class Robot {
 
   void reset(const PlantState& state, double t_s = 0.0);
 
-  /// Applies `tau_command` (saturated to the limits) over [t, t + ts] and returns the torques
-  /// actually applied. substep_poses[i] receives the pose at the end of internal panel i, for the
-  /// first min(substep_poses.size(), panels_per_sample) panels (pass panels_per_sample poses for
-  /// all; the last is then the pose at the end of the sample). Event times and step
-  /// disturbances inside a sample split a panel, which only makes the integration finer.
-  /// Allocation-free.
+  /// Applies `tau_command` (saturated to the limits) over [t, t + ts] and returns the saturated
+  /// command, the torques actually applied (under a motor lag, what the motors were told; their
+  /// torque follows it, motor_torques()). substep_poses[i] receives the pose at the end of internal
+  /// panel i, for the first min(substep_poses.size(), panels_per_sample) panels (pass
+  /// panels_per_sample poses for all; the last is then the pose at the end of the sample). Event
+  /// times and step disturbances inside a sample split a panel, which only makes the integration
+  /// finer. Allocation-free.
   Torques step(const Torques& tau_command, double ts_s, std::span<Pose> substep_poses = {});
 
   [[nodiscard]] const PlantState& state() const { return state_; }
@@ -107,6 +159,9 @@ class Robot {
   /// Parameters in force at the present time.
   [[nodiscard]] const Parameters& parameters() const { return current_; }
   [[nodiscard]] const Settings& settings() const { return settings_; }
+  /// The motors' torque now (R, L) [N m]: under a lag, the state that follows the command (zero
+  /// after reset); without one, the last saturated command. Plant truth, for tests.
+  [[nodiscard]] const Torques& motor_torques() const { return motor_torques_; }
 
  private:
   [[nodiscard]] const Parameters& parameters_at(double t_s) const;
@@ -115,6 +170,11 @@ class Robot {
   PlantState state_{};
   double time_s_ = 0.0;
   Parameters current_{};
+  // The drivetrain's own state (used only when it is not ideal): the wheel speeds (R, L) [rad/s],
+  // kept so that a wheel at rest stays exactly at rest from one sample to the next, and the
+  // motor torques.
+  Eigen::Vector2d wheel_speeds_radps_{0, 0};
+  Torques motor_torques_{0, 0};
 };
 
 }  // namespace anpc::plant
