@@ -6,7 +6,8 @@
 namespace anpc::io {
 
 void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
-  r.allow_only(option_keys(recipe::controller_options(), {"kanayama", "linear_mpc"}));
+  r.allow_only(
+      option_keys(recipe::controller_options(), {"kanayama", "linear_mpc", "nominal_model"}));
   read_options(r, recipe::controller_options(), spec);
   if (r.has("kanayama")) {
     const YamlReader k = r.child("kanayama");
@@ -18,12 +19,22 @@ void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
     m.allow_only(option_keys(recipe::linear_mpc_options()));
     read_options(m, recipe::linear_mpc_options(), spec.linear_mpc);
   }
+  if (r.has("nominal_model")) {
+    const YamlReader n = r.child("nominal_model");
+    n.allow_only(option_keys(recipe::nominal_model_options()));
+    read_options(n, recipe::nominal_model_options(), spec.nominal);
+  }
 }
 
 nlohmann::json controller_to_json(const recipe::ControllerSpec& spec) {
   nlohmann::json j = options_to_json(recipe::controller_options(), spec);
   j["kanayama"] = options_to_json(recipe::kanayama_options(), spec.kanayama);
   j["linear_mpc"] = options_to_json(recipe::linear_mpc_options(), spec.linear_mpc);
+  // Written when it is not the catalogue robot, so that the record of a run on the catalogue
+  // stays as it was.
+  if (spec.nominal != plant::Parameters{}) {
+    j["nominal_model"] = options_to_json(recipe::nominal_model_options(), spec.nominal);
+  }
   return j;
 }
 

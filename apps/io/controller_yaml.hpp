@@ -12,8 +12,8 @@ namespace anpc::io {
 /// Reads the `controller:` mapping over `spec`; throws InputError.
 void read_controller(const YamlReader& r, recipe::ControllerSpec& spec);
 
-/// Every key of the section, with the `kanayama` and `linear_mpc` mappings: read_controller of
-/// it gives `spec` back.
+/// Every key of the section, with the `kanayama` and `linear_mpc` mappings and, when it is not
+/// the catalogue robot, `nominal_model`: read_controller of it gives `spec` back.
 [[nodiscard]] nlohmann::json controller_to_json(const recipe::ControllerSpec& spec);
 
 }  // namespace anpc::io

@@ -20,7 +20,10 @@ const std::vector<ScenarioSection> kSections{
      {"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m", "seed",
       "trajectory", "initial_pose", "plant", "disturbance", "torque_limits", "sensor", "events",
       "excitation", "estimator", "controller"}},
-    {"plant", {"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m", "panels_per_sample"}},
+    {"plant",
+     {"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m", "panels_per_sample",
+      "viscous_friction_Nms", "coulomb_friction_Nm", "actuator_time_constant_s",
+      "wheel_radius_right_m", "wheel_radius_left_m", "rk4_steps_per_panel"}},
     {"torque_limits", {"right_Nm", "left_Nm"}},
     {"sensor",
      {"noise_std_position_m", "noise_std_heading_rad", "delay_samples", "dropout_probability",
@@ -50,6 +53,31 @@ void read_parameters(const YamlReader& r, plant::Parameters& p) {
   p.inertia_kgm2 = r.number_or("inertia_kgm2", p.inertia_kgm2, 1e-9, kBig);
   p.axle_length_m = r.number_or("axle_length_m", p.axle_length_m, 1e-6, kBig);
   p.wheel_radius_m = r.number_or("wheel_radius_m", p.wheel_radius_m, 1e-6, kBig);
+}
+
+// A (right, left) pair of numbers >= 0, e.g. each wheel's friction.
+void read_wheel_pair(const YamlReader& r, const char* key, double& right, double& left) {
+  if (const auto pair = r.numbers(key, 2)) {
+    if ((*pair)[0] < 0.0 || (*pair)[1] < 0.0) {
+      throw r.error(key, "expected two numbers >= 0 (right, left)");
+    }
+    right = (*pair)[0];
+    left = (*pair)[1];
+  }
+}
+
+// The plant's drivetrain (friction, motor lag, each wheel's radius) and its RK4 steps.
+void read_drivetrain(const YamlReader& p, plant::Robot::Settings& robot) {
+  plant::Drivetrain& d = robot.drivetrain;
+  read_wheel_pair(p, "viscous_friction_Nms", d.right.viscous_Nms, d.left.viscous_Nms);
+  read_wheel_pair(p, "coulomb_friction_Nm", d.right.coulomb_Nm, d.left.coulomb_Nm);
+  d.actuator_time_constant_s =
+      p.number_or("actuator_time_constant_s", d.actuator_time_constant_s, 0.0, 1e3);
+  if (auto r = p.number("wheel_radius_right_m", 1e-6, kBig)) d.wheel_radius_right_m = *r;
+  if (auto r = p.number("wheel_radius_left_m", 1e-6, kBig)) d.wheel_radius_left_m = *r;
+  if (auto n = p.integer("rk4_steps_per_panel", 1, 10000)) {
+    robot.rk4_steps_per_panel = static_cast<int>(*n);
+  }
 }
 
 plant::DisturbanceTerm read_term(const YamlReader& r) {
@@ -201,6 +229,7 @@ sim::Scenario load_scenario(const std::string& path, const sim::Scenario& base) 
     if (auto n = p.integer("panels_per_sample", 1, 10000)) {
       s.robot.panels_per_sample = static_cast<int>(*n);
     }
+    read_drivetrain(p, s.robot);
   }
   if (r.has("disturbance")) s.robot.disturbance = read_disturbance(r);
   if (r.has("torque_limits")) {
@@ -438,6 +467,16 @@ nlohmann::json to_json(const sim::Scenario& s) {
           : nlohmann::json(nullptr);
   j["plant"] = to_json(s.robot.parameters);
   j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
+  // The drivetrain when there is one, so that a record of the catalogue plant stays as it was.
+  if (const plant::Drivetrain& d = s.robot.drivetrain; !d.ideal()) {
+    nlohmann::json& p = j["plant"];
+    p["viscous_friction_Nms"] = {d.right.viscous_Nms, d.left.viscous_Nms};
+    p["coulomb_friction_Nm"] = {d.right.coulomb_Nm, d.left.coulomb_Nm};
+    p["actuator_time_constant_s"] = d.actuator_time_constant_s;
+    if (d.wheel_radius_right_m) p["wheel_radius_right_m"] = *d.wheel_radius_right_m;
+    if (d.wheel_radius_left_m) p["wheel_radius_left_m"] = *d.wheel_radius_left_m;
+    p["rk4_steps_per_panel"] = s.robot.rk4_steps_per_panel;
+  }
   j["disturbance"] = {{"linear", to_json(s.robot.disturbance.linear)},
                       {"angular", to_json(s.robot.disturbance.angular)}};
   j["torque_limits"] = {{"right_Nm", s.robot.limits.max_abs_right_Nm},

@@ -130,10 +130,10 @@ IdentificationData generate_data(const DataSettings& settings) {
   // through a state estimator on the catalogue robot (the EKF when the pose is not ideal; else
   // the measured pose and the velocity of the last two poses, exact on the undisturbed plant).
   control::NominalPredictor model(
-      control::NominalPredictor::Settings{settings.robot.parameters, settings.sample_time_s, 2});
+      control::NominalPredictor::Settings{settings.nominal, settings.sample_time_s, 2});
   estimation::StateEstimator estimator(
       estimation::EstimatorSettings::from_sensor(sensor_settings, settings.sample_time_s,
-                                                 settings.robot.parameters),
+                                                 settings.nominal),
       model);
   estimator.reset(q0);
   Torques applied = Torques::Zero();
@@ -170,8 +170,7 @@ IdentificationData generate_data(const DataSettings& settings) {
       waypoint = draw_waypoint(rng, e);
     }
     const Eigen::Vector2d excitation_sd = prbs.value(k);
-    const Eigen::Vector2d feedback_sd =
-        feedback_torques(e, settings.robot.parameters, seen, waypoint);
+    const Eigen::Vector2d feedback_sd = feedback_torques(e, settings.nominal, seen, waypoint);
     d.excitation.push_back(wheel_torques(excitation_sd));
     applied = robot.step(wheel_torques(excitation_sd + feedback_sd), settings.sample_time_s);
     d.torque.push_back(applied);

@@ -54,12 +54,12 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
   anpc.limits = s.robot.limits;
   kanayama.sample_time_s = s.sample_time_s;
   kanayama.limits = s.robot.limits;
-  kanayama.nominal = s.robot.parameters;
+  kanayama.nominal = nominal;
   linear_mpc.sample_time_s = s.sample_time_s;
   linear_mpc.limits = s.robot.limits;
-  linear_mpc.nominal = s.robot.parameters;
-  nominal = s.robot.parameters;
-  const estimation::EstimatorSettings estimator = sim::estimator_settings(s);
+  linear_mpc.nominal = nominal;
+  estimation::EstimatorSettings estimator = sim::estimator_settings(s);
+  estimator.nominal = nominal;
   anpc.estimator = estimator;
   kanayama.estimator = estimator;
   linear_mpc.estimator = estimator;

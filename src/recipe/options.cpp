@@ -204,6 +204,22 @@ const std::array kLinearMpcOptions{
     number<M>("velocity_loop_gain", {}, "torque stage of the kinematic model, in (0, 1]", 1e-6, 1.0,
               [](M& s) -> double& { return s.velocity_loop_gain; }),
 };
+
+using P = plant::Parameters;
+const std::array kNominalModelOptions{
+    number<P>(
+        "mass_kg", {}, "M the controllers assume [kg]", 0.0, kBig,
+        [](P& s) -> double& { return s.mass_kg; }, true),
+    number<P>(
+        "inertia_kgm2", {}, "I the controllers assume [kg m^2]", 0.0, kBig,
+        [](P& s) -> double& { return s.inertia_kgm2; }, true),
+    number<P>(
+        "axle_length_m", {}, "L the controllers assume [m]", 0.0, kBig,
+        [](P& s) -> double& { return s.axle_length_m; }, true),
+    number<P>(
+        "wheel_radius_m", {}, "r the controllers assume [m]", 0.0, kBig,
+        [](P& s) -> double& { return s.wheel_radius_m; }, true),
+};
 }  // namespace
 
 std::span<const Option<ControllerSpec>> controller_options() { return kControllerOptions; }
@@ -211,5 +227,6 @@ std::span<const Option<control::KanayamaSettings>> kanayama_options() { return k
 std::span<const Option<control::LinearMpcSettings>> linear_mpc_options() {
   return kLinearMpcOptions;
 }
+std::span<const Option<plant::Parameters>> nominal_model_options() { return kNominalModelOptions; }
 
 }  // namespace anpc::recipe

@@ -100,7 +100,7 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
     case ControllerKind::Anpc:
       break;
   }
-  // The nominal model is the scenario's parameters at t = 0: what a user believes the robot is.
+  // The nominal model is what a user believes the robot is (ControllerSpec::nominal).
   const plant::Parameters& nominal = spec.nominal;
   if (spec.predictor == PredictorKind::Neural) {
     if (!models.identifier) throw std::invalid_argument("the neural predictor needs an identifier");

@@ -82,7 +82,7 @@ double duration(const Scenario& s, const trajectory::Trajectory& reference) {
 
 estimation::EstimatorSettings estimator_settings(const Scenario& s) {
   const estimation::EstimatorSettings from_sensor =
-      estimation::EstimatorSettings::from_sensor(s.sensor, s.sample_time_s, s.robot.parameters);
+      estimation::EstimatorSettings::from_sensor(s.sensor, s.sample_time_s, plant::Parameters{});
   estimation::EstimatorSettings e = s.estimator;
   e.kind = s.estimator_kind.value_or(from_sensor.kind);
   e.sample_time_s = from_sensor.sample_time_s;

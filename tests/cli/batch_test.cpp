@@ -59,6 +59,9 @@ TEST(Batch, IdentifierKeyDependsOnTheRobotAndSeedOnly) {
   b = a;
   b.robot.parameters.mass_kg *= 2;
   EXPECT_NE(cli::identifier_key(a), cli::identifier_key(b));
+  b = a;
+  b.robot.drivetrain.right.coulomb_Nm = 1e-3;  // an identifier learns the plant as it is
+  EXPECT_NE(cli::identifier_key(a), cli::identifier_key(b));
 }
 
 TEST(Parallel, EveryIndexRunsOnceOnAnyThreadCount) {

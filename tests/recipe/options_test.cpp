@@ -139,11 +139,13 @@ std::set<std::string> table_keys(std::span<const recipe::Option<S>> table) {
 
 TEST(Options, KeysAreTheDocumentedOnes) {
   std::set<std::string> controller = table_keys(recipe::controller_options());
-  controller.insert({"kanayama", "linear_mpc"});
+  controller.insert({"kanayama", "linear_mpc", "nominal_model"});
   EXPECT_EQ(documented_keys("## `controller`"), controller);
   EXPECT_EQ(documented_keys("### `controller.kanayama`"), table_keys(recipe::kanayama_options()));
   EXPECT_EQ(documented_keys("### `controller.linear_mpc`"),
             table_keys(recipe::linear_mpc_options()));
+  EXPECT_EQ(documented_keys("### `controller.nominal_model`"),
+            table_keys(recipe::nominal_model_options()));
 }
 
 TEST(Options, ScenarioKeysAreTheDocumentedOnes) {

@@ -47,6 +47,9 @@ struct DataSettings {
   plant::Robot::Settings robot;  ///< disturbance-free by default (the paper adds it only later)
   plant::SensorSettings sensor;  ///< noise-free by default; its seed is derived from `seed`
   ExcitationSettings excitation;
+  /// What the waypoint feedback and its state estimator believe the robot is: the catalogue's,
+  /// never the plant's (`robot`), which only the data record.
+  plant::Parameters nominal;
   void validate() const;  ///< throws std::invalid_argument
 };
 

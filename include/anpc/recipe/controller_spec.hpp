@@ -44,12 +44,14 @@ struct ControllerSpec {
   control::PredictiveSettings anpc;
   control::KanayamaSettings kanayama;
   control::LinearMpcSettings linear_mpc;
-  /// What the model-based parts believe the robot is: the scenario's plant parameters at t = 0
-  /// (parameter events are not known to any controller).
+  /// What the model-based parts believe the robot is (the nominal predictor, the model-inverse
+  /// feedforward, the baselines and every state estimator): the catalogue robot, the paper's
+  /// plant::Parameters{}, unless the scenario's `controller.nominal_model` says otherwise. Never
+  /// the simulated plant's parameters, its drivetrain or its events.
   plant::Parameters nominal;
 
-  /// Gives the sampling time, torque limits, nominal parameters and estimator of the scenario,
-  /// and `motion`, to every controller's settings.
+  /// Gives the sampling time, torque limits and estimator of the scenario, and `motion` and
+  /// `nominal`, to every controller's settings.
   void apply_scenario(const sim::Scenario& s);
 };
 

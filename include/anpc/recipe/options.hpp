@@ -41,13 +41,16 @@ struct Option {
   double* (*numbers)(Settings&) = nullptr;                    ///< Numbers: `count` values
 };
 
-/// The keys of a scenario's `controller:` section besides its `kanayama` and `linear_mpc`
-/// mappings, in the order they are read and written.
+/// The keys of a scenario's `controller:` section besides its `kanayama`, `linear_mpc` and
+/// `nominal_model` mappings, in the order they are read and written.
 [[nodiscard]] std::span<const Option<ControllerSpec>> controller_options();
 /// The `kanayama:` mapping.
 [[nodiscard]] std::span<const Option<control::KanayamaSettings>> kanayama_options();
 /// The `linear_mpc:` mapping; `model` comes first: choosing the kinematic model resets the
 /// other settings to LinearMpcSettings::kinematic() before they are read.
 [[nodiscard]] std::span<const Option<control::LinearMpcSettings>> linear_mpc_options();
+/// The `nominal_model:` mapping: ControllerSpec::nominal, what every controller believes the
+/// robot is (default: the catalogue's, plant::Parameters{}).
+[[nodiscard]] std::span<const Option<plant::Parameters>> nominal_model_options();
 
 }  // namespace anpc::recipe

@@ -40,8 +40,10 @@ struct Scenario {
   std::uint64_t seed = 1;
   TrajectorySpec trajectory;
   std::optional<Pose> initial_pose;  ///< default: the paper's for its cases, else q_r(0)
-  plant::Robot::Settings robot;      ///< parameters, disturbance, limits, events, accuracy
-  plant::SensorSettings sensor;      ///< its seed is derived from `seed`
+  /// The plant: parameters, disturbance, limits, events, drivetrain, accuracy. Only the plant
+  /// has these; the controllers' model is recipe::ControllerSpec::nominal.
+  plant::Robot::Settings robot;
+  plant::SensorSettings sensor;  ///< its seed is derived from `seed`
   excitation::PrbsSettings excitation;
   /// Every controller's state estimator: its kind (unset: the EKF when the sensor's pose is not
   /// ideal, else none) and the filter's process noise and initial uncertainty; the measurement
@@ -51,7 +53,8 @@ struct Scenario {
 };
 
 /// The estimator a scenario's controllers use, resolved: the kind, the sensor's noise and delay,
-/// the sample time and the catalogue robot (the plant's parameters at t = 0).
+/// the sample time and the catalogue robot (plant::Parameters{}, never the plant's parameters;
+/// recipe::ControllerSpec::apply_scenario gives it the controller's nominal model instead).
 [[nodiscard]] estimation::EstimatorSettings estimator_settings(const Scenario& s);
 
 /// The paper's two cases (docs/paper-notes.md sec. 2 and sec. 8): the lemniscate for 50 s from

@@ -8,7 +8,18 @@ lost_position_error_m: 2.5
 seed: 7
 trajectory: {kind: circle, center_x_m: 0.1, center_y_m: -0.2, radius_m: 0.9, period_s: 70, phase_rad: -1.2}
 initial_pose: [0.1, -1.15, 0.3]
-plant: {mass_kg: 0.7, inertia_kgm2: 0.34, axle_length_m: 0.11, wheel_radius_m: 0.034, panels_per_sample: 3}
+plant:
+  mass_kg: 0.7
+  inertia_kgm2: 0.34
+  axle_length_m: 0.11
+  wheel_radius_m: 0.034
+  panels_per_sample: 3
+  viscous_friction_Nms: [0.0004, 0.0005]
+  coulomb_friction_Nm: [0.0008, 0.001]
+  actuator_time_constant_s: 0.04
+  wheel_radius_right_m: 0.0345
+  wheel_radius_left_m: 0.0338
+  rk4_steps_per_panel: 64
 disturbance:
   linear:
     - {kind: sine, amplitude: 0.005, frequency_radps: 1.5, phase_rad: 0.2}
@@ -63,4 +74,5 @@ controller:
   adapt_initial_covariance: 0.2
   adapt_feedforward: false
   kanayama: {k_x_per_s: 0.6, k_y_per_m2: 30, k_theta_per_m: 7, velocity_loop_gain: 0.9}
+  nominal_model: {mass_kg: 0.66, inertia_kgm2: 0.35, axle_length_m: 0.104, wheel_radius_m: 0.0332}
   linear_mpc: {model: kinematic, horizon: 8, pose_weight: [2, 2, 0.05], velocity_weight: [0.1, 0.2], input_weight: [0.5, 0.6], velocity_loop_gain: 0.8}
