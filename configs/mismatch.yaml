@@ -3,9 +3,10 @@
 # right wheel 2 % larger than the left. For the 0.65 kg robot on 33 mm wheels:
 # - Coulomb 0.001 N m per wheel is a rolling resistance of 2 c / r = 0.061 N, 0.0095 of its
 #   weight, that of hard wheels on a hard floor;
-# - viscous 0.0005 N m s/rad per wheel, 0.0028 N m at the lemniscate's typical 0.19 m/s
-#   (5.6 rad/s at the wheel), a third of its typical torque; alone it slows the robot with a
-#   time constant M r^2 / (2 b) = 0.71 s;
+# - viscous 0.0001 N m s/rad per wheel, the gearbox's losses of a torque-controlled motor (the
+#   back-EMF is the current loop's to cancel): 0.00058 N m at the lemniscate's typical 0.19 m/s
+#   (5.8 rad/s at the wheel), 7 % of its typical wheel torque; alone it slows a coasting robot
+#   with the time constant M r^2 / (2 b) = 3.5 s;
 # - 0.05 s, a small geared DC motor's current and speed loop;
 # - 0.66 mm more radius on the right: a worn or under-inflated tyre, or a calibration error.
 # The controllers still believe the catalogue robot (no controller.nominal_model).
@@ -27,7 +28,7 @@ plant:
   inertia_kgm2: 0.36
   axle_length_m: 0.105
   wheel_radius_m: 0.033
-  viscous_friction_Nms: [0.0005, 0.0005]
+  viscous_friction_Nms: [0.0001, 0.0001]
   coulomb_friction_Nm: [0.001, 0.001]
   actuator_time_constant_s: 0.05
   wheel_radius_right_m: 0.03366

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -242,7 +243,8 @@ TEST(Drivetrain, ParameterEventsComposeWithFriction) {
   EXPECT_EQ(robot.parameters().mass_kg, 2 * kMass);
 }
 
-// The friction, lag and radii of configs/mismatch.yaml.
+// Friction, lag and radii of the order of configs/mismatch.yaml's (a stronger viscous friction,
+// which keeps the test torques' speeds realistic).
 Drivetrain mismatch() {
   Drivetrain d;
   d.right = d.left = WheelFriction{5e-4, 1e-3};
@@ -289,7 +291,9 @@ TEST(DrivetrainAccuracy, DoublingTheRk4StepsChangesNothing) {
   EXPECT_GT(max_omega, 1.0);
   EXPECT_LT(max_omega, 3.0);
   EXPECT_LT(worst, 1e-8);
-  RecordProperty("worst_position_change_m", std::to_string(worst));
+  char worst_text[32];
+  std::snprintf(worst_text, sizeof worst_text, "%.3g", worst);
+  RecordProperty("worst_position_change_m", worst_text);
   RecordProperty("max_v_mps", std::to_string(max_v));
   RecordProperty("max_omega_radps", std::to_string(max_omega));
 }

@@ -133,10 +133,10 @@ class Robot {
     Drivetrain drivetrain;
     /// RK4 steps per panel when the drivetrain is not ideal. The error scales as
     /// (ts / (panels * steps))^4: over 200 samples of 0.5 s at up to 0.6 m/s and 3 rad/s, with
-    /// the friction, lag and radii of configs/mismatch.yaml, the pose moves by 2e-5 m at 16
-    /// steps against 2048, 1e-6 at 32, 1e-7 at 64, 6e-9 at 128 and 3e-10 (round-off) at 256
-    /// (tests/plant/drivetrain_test.cpp checks 128 against 256). A lag is what needs them:
-    /// without it 32 steps reach 2e-9 m. About 140 us a sample at 128.
+    /// b = 5e-4 N m s/rad, c = 1e-3 N m, T = 0.05 s and a 2 % larger right wheel, the pose moves
+    /// by 2e-5 m at 16 steps against 2048, 1e-6 at 32, 1e-7 at 64, 6e-9 at 128 and 3e-10
+    /// (round-off) at 256 (tests/plant/drivetrain_test.cpp checks 128 against 256). The lag is
+    /// what needs them: without it 32 steps reach 2e-9 m. About 140 us a sample at 128.
     int rk4_steps_per_panel = 128;
   };
 
