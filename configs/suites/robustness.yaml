@@ -18,12 +18,23 @@ variations:
     scenario: {sensor: {delay_samples: 1}}
   - name: delay-1-noise-1cm
     scenario: {sensor: {delay_samples: 1, noise_std_position_m: 0.01, noise_std_heading_rad: 0.02}}
-  # Each wheel's torque saturated (the reference needs up to about 0.01 N m).
+  # Each wheel's torque saturated at 0.02 N m: the predictive controller and Kanayama lose the
+  # robot in most seeds (docs/control.md's start table has the single runs).
   - name: torque-limit-0.02
     scenario: {torque_limits: {right_Nm: 0.02, left_Nm: 0.02}}
   # A payload: the mass doubles at 20 s.
   - name: payload-step
     scenario: {events: [{time_s: 20, mass_kg: 1.3}]}
+  # A robot that differs from the catalogue the controllers know (configs/mismatch.yaml says
+  # why these values): each alone, then all together.
+  - name: friction
+    scenario: {plant: {viscous_friction_Nms: [0.0001, 0.0001], coulomb_friction_Nm: [0.001, 0.001]}}
+  - name: actuator-lag
+    scenario: {plant: {actuator_time_constant_s: 0.05}}
+  - name: wheel-radius-2pct
+    scenario: {plant: {wheel_radius_right_m: 0.03366}}
+  - name: mismatch-all
+    scenario: ../mismatch.yaml
   # A start 0.5 m in front of the reference's first pose, 45 degrees off its heading.
   - name: initial-offset
     scenario: ../start/lemniscate-ahead-plus45.yaml
