@@ -17,141 +17,14 @@
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
 #include "anpc/sim/closed_loop.hpp"
-#include "bench_models.hpp"
+#include "bench_loop.hpp"
 
 namespace {
 
 using namespace anpc;
+using namespace anpc::bench;
 using control::Optimizer;
 using Access = control::PredictiveControllerTestAccess;
-
-enum class PredictorKind { Neural, Nominal };
-
-// What a benchmark's controller is made of. The default is the whole control step
-// (docs/performance.md, "The benchmarks"): the neural feedforward (the paper's MLP, `anpc track`'s
-// default) and the identifier adapting online.
-struct Setup {
-  Optimizer optimizer = Optimizer::GaussNewton;
-  PredictorKind predictor = PredictorKind::Neural;
-  bool adapt = true;               ///< the identifier's online RLS
-  bool neural_feedforward = true;  ///< else the model inverse (cost about nil)
-  double paper_learning_rate = 1.0;
-  int max_iterations = 20;  ///< 1: one Gauss-Newton iteration per step (real-time iteration)
-  /// The EKF behind a sensor with pose noise 0.01 m / 0.02 rad (docs/robustness.md); else the
-  /// ideal sensor and no estimator.
-  bool ekf = false;
-  /// The speed weight and the speed limits of the recipe (docs/control.md, "A start a robot can
-  /// take"); false: neither (three residual rows per predicted sample instead of six).
-  bool speed_terms = true;
-  /// The plan keeps to the speed limits too (the default motion_limit_weight, two rows per
-  /// sample); false: only the applied torque (weight 0).
-  bool plan_limits = true;
-};
-
-plant::SensorSettings sensor_for(const Setup& setup) {
-  plant::SensorSettings s;
-  if (setup.ekf) {
-    s.noise_std_position_m = 0.01;
-    s.noise_std_heading_rad = 0.02;
-  }
-  return s;
-}
-
-std::unique_ptr<control::Predictor> make_predictor(const Setup& setup, double ts_s) {
-  if (setup.predictor == PredictorKind::Nominal) {
-    return std::make_unique<control::NominalPredictor>(
-        control::NominalPredictor::Settings{plant::Parameters{}, ts_s, 2});
-  }
-  ident::AdaptationSettings adaptation;
-  adaptation.enabled = setup.adapt;
-  return std::make_unique<ident::PostureIdentifier>(bench::trained_identifier(), adaptation);
-}
-
-std::unique_ptr<control::Feedforward> make_feedforward(const Setup& setup, double ts_s) {
-  if (setup.neural_feedforward) {
-    return std::make_unique<control::NeuralFeedforward>(bench::trained_feedforward(), nullptr);
-  }
-  return std::make_unique<control::ModelInverseFeedforward>(plant::Parameters{}, ts_s);
-}
-
-// The closed loop of the paper's lemniscate, one sample at a time; laps of 50 s repeat.
-class Loop {
- public:
-  Loop(int horizon, const Setup& setup)
-      : scenario_(sim::paper_lemniscate()),
-        predictor_(make_predictor(setup, scenario_.sample_time_s)),
-        pristine_(make_predictor(setup, scenario_.sample_time_s)),
-        feedforward_(make_feedforward(setup, scenario_.sample_time_s)),
-        controller_(settings(horizon, setup), *predictor_, *feedforward_),
-        robot_(scenario_.robot),
-        sensor_(sensor_for(setup)),
-        window_(static_cast<std::size_t>(controller_.horizon()) + 1) {
-    input_.reference = window_;
-    restart();
-  }
-
-  static control::PredictiveSettings settings(int horizon, const Setup& setup) {
-    control::PredictiveSettings s = bench::track_settings(horizon, setup.optimizer);
-    s.paper_learning_rate = setup.paper_learning_rate;
-    s.max_iterations = setup.max_iterations;
-    if (!setup.plan_limits) s.motion_limit_weight = 0.0;
-    if (!setup.speed_terms) {
-      s.q_v = 0.0;
-      s.motion = control::MotionLimits::none();
-    }
-    s.estimator =
-        estimation::EstimatorSettings::from_sensor(sensor_for(setup), s.sample_time_s, {});
-    return s;
-  }
-
-  /// One sample of the loop.
-  void sample() {
-    if (k_ > kSamplesPerLap) restart();
-    const double ts = scenario_.sample_time_s;
-    const double t = k_ * ts;
-    reference_.sample_window(k_, ts, window_);
-    input_.t_s = t;
-    input_.measured_pose = sensor_.measure(robot_.state().pose());
-    controller_.step(input_, output_);
-    input_.last_applied = robot_.step(output_.tau, ts);
-    ++k_;
-  }
-
-  /// Restarts the lap and puts the predictor back as it was before any adaptation.
-  void restore() {
-    if (auto* identifier = dynamic_cast<ident::PostureIdentifier*>(predictor_.get())) {
-      *identifier = *dynamic_cast<const ident::PostureIdentifier*>(pristine_.get());
-    }
-    restart();
-  }
-  control::PredictiveController& controller() { return controller_; }
-  const control::ControlInput& input() const { return input_; }
-  const control::ControlOutput& output() const { return output_; }
-
- private:
-  static constexpr int kSamplesPerLap = 100;  // 50 s at Ts = 0.5 s
-
-  void restart() {
-    const Pose start = trajectory::Lemniscate::paper_initial_pose();
-    robot_.reset({start.x(), start.y(), start.z(), 0.0, 0.0});
-    controller_.reset(start);
-    sensor_.reset(start);
-    input_.last_applied.setZero();
-    k_ = 0;
-  }
-
-  sim::Scenario scenario_;
-  std::unique_ptr<control::Predictor> predictor_, pristine_;
-  std::unique_ptr<control::Feedforward> feedforward_;
-  control::PredictiveController controller_;
-  plant::Robot robot_;
-  plant::PoseSensor sensor_;
-  trajectory::Lemniscate reference_;
-  std::vector<Pose> window_;
-  control::ControlInput input_;
-  control::ControlOutput output_;
-  int k_ = 0;
-};
 
 // Times body(controller, u) at a state of the closed loop (after 20 samples of the lemniscate),
 // with u the corrections the controller starts from there.
@@ -206,43 +79,9 @@ BENCHMARK(BM_HorizonPrediction)->Arg(1)->Arg(5)->Arg(10);
 // step.
 void BM_ControllerStep(benchmark::State& state, const Setup& setup) {
   const int horizon = static_cast<int>(state.range(0));
-  struct Sample {
-    control::ControlInput input;
-    std::vector<Pose> window;
-  };
-  std::vector<Sample> lap(101);
-  {
-    // Recorded with Gauss-Newton (in closed loop with these weights gradient descent tracks to
-    // tens of centimetres and the paper's optimiser loses the robot, docs/control.md), so that
-    // every optimiser is timed on the same, sane inputs.
-    Setup recording = setup;
-    recording.optimizer = Optimizer::GaussNewton;
-    Loop loop(horizon, recording);
-    for (Sample& s : lap) {
-      const Torques applied = loop.input().last_applied;
-      loop.sample();
-      // What the step saw: sample() fills the input, steps, then sets the torques applied.
-      s.input = loop.input();
-      s.input.last_applied = applied;
-      s.window.assign(loop.input().reference.begin(), loop.input().reference.end());
-    }
-  }
+  std::vector<LapSample> lap = recorded_lap(horizon, setup);
   Loop loop(horizon, setup);
-  control::PredictiveController& c = loop.controller();
-  control::ControlOutput output;
-  double iterations = 0.0;
-  std::size_t k = 0;
-  for (auto _ : state) {
-    if (k == lap.size()) k = 0;
-    if (k == 0) loop.restore();
-    Sample& s = lap[k++];
-    s.input.reference = s.window;
-    c.step(s.input, output);
-    iterations += output.iterations;
-    benchmark::DoNotOptimize(output.tau.data());
-  }
-  state.counters["optimiser_iterations"] =
-      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  time_lap(state, lap, loop.controller(), [&] { loop.restore(); });
 }
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton, Setup{})->Arg(1)->Arg(5)->Arg(10);
 // Gauss-Newton with the first iteration's J^T J and adjoint gradients.
@@ -279,7 +118,8 @@ BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_model_inverse, Setup{.neural_f
     ->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal,
                   Setup{.predictor = PredictorKind::Nominal})
-    ->Arg(5);
+    ->Arg(5)
+    ->Arg(10);
 // The step with its state estimator, the EKF on the predictor's state behind a noisy pose:
 // compare with gauss_newton_no_adapt/5 and gauss_newton_nominal/5 (docs/robustness.md).
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_ekf, Setup{.adapt = false, .ekf = true})->Arg(5);

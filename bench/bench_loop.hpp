@@ -1,0 +1,202 @@
+#pragma once
+// The closed loop the step benchmarks run (bench/controller_bench.cpp, bench/peers/): what a
+// benchmark's controller is made of, the paper's lemniscate one sample at a time, and a lap of
+// its inputs recorded once and replayed to the controller being timed.
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "anpc/control/feedforward.hpp"
+#include "anpc/control/nominal_predictor.hpp"
+#include "anpc/plant/robot.hpp"
+#include "anpc/plant/sensor.hpp"
+#include "anpc/sim/closed_loop.hpp"
+#include "bench_models.hpp"
+
+namespace anpc::bench {
+
+using control::Optimizer;
+
+enum class PredictorKind { Neural, Nominal };
+
+// What a benchmark's controller is made of. The default is the whole control step
+// (docs/performance.md, "The benchmarks"): the neural feedforward (the paper's MLP, `anpc track`'s
+// default) and the identifier adapting online.
+struct Setup {
+  Optimizer optimizer = Optimizer::GaussNewton;
+  PredictorKind predictor = PredictorKind::Neural;
+  bool adapt = true;               ///< the identifier's online RLS
+  bool neural_feedforward = true;  ///< else the model inverse (cost about nil)
+  double paper_learning_rate = 1.0;
+  int max_iterations = 20;  ///< 1: one Gauss-Newton iteration per step (real-time iteration)
+  /// The EKF behind a sensor with pose noise 0.01 m / 0.02 rad (docs/robustness.md); else the
+  /// ideal sensor and no estimator.
+  bool ekf = false;
+  /// The speed weight and the speed limits of the recipe (docs/control.md, "A start a robot can
+  /// take"); false: neither (three residual rows per predicted sample instead of six).
+  bool speed_terms = true;
+  /// The plan keeps to the speed limits too (the default motion_limit_weight, two rows per
+  /// sample); false: only the applied torque (weight 0).
+  bool plan_limits = true;
+};
+
+inline plant::SensorSettings sensor_for(const Setup& setup) {
+  plant::SensorSettings s;
+  if (setup.ekf) {
+    s.noise_std_position_m = 0.01;
+    s.noise_std_heading_rad = 0.02;
+  }
+  return s;
+}
+
+/// The physics as the predictor: the catalogue robot, 2 quadrature panels per sample.
+inline control::NominalPredictor::Settings nominal_settings(double ts_s) {
+  return {plant::Parameters{}, ts_s, 2};
+}
+
+inline std::unique_ptr<control::Predictor> make_predictor(const Setup& setup, double ts_s) {
+  if (setup.predictor == PredictorKind::Nominal) {
+    return std::make_unique<control::NominalPredictor>(nominal_settings(ts_s));
+  }
+  ident::AdaptationSettings adaptation;
+  adaptation.enabled = setup.adapt;
+  return std::make_unique<ident::PostureIdentifier>(bench::trained_identifier(), adaptation);
+}
+
+inline std::unique_ptr<control::Feedforward> make_feedforward(const Setup& setup, double ts_s) {
+  if (setup.neural_feedforward) {
+    return std::make_unique<control::NeuralFeedforward>(bench::trained_feedforward(), nullptr);
+  }
+  return std::make_unique<control::ModelInverseFeedforward>(plant::Parameters{}, ts_s);
+}
+
+// The closed loop of the paper's lemniscate, one sample at a time; laps of 50 s repeat.
+class Loop {
+ public:
+  Loop(int horizon, const Setup& setup)
+      : scenario_(sim::paper_lemniscate()),
+        predictor_(make_predictor(setup, scenario_.sample_time_s)),
+        pristine_(make_predictor(setup, scenario_.sample_time_s)),
+        feedforward_(make_feedforward(setup, scenario_.sample_time_s)),
+        controller_(settings(horizon, setup), *predictor_, *feedforward_),
+        robot_(scenario_.robot),
+        sensor_(sensor_for(setup)),
+        window_(static_cast<std::size_t>(controller_.horizon()) + 1) {
+    input_.reference = window_;
+    restart();
+  }
+
+  static control::PredictiveSettings settings(int horizon, const Setup& setup) {
+    control::PredictiveSettings s = bench::track_settings(horizon, setup.optimizer);
+    s.paper_learning_rate = setup.paper_learning_rate;
+    s.max_iterations = setup.max_iterations;
+    if (!setup.plan_limits) s.motion_limit_weight = 0.0;
+    if (!setup.speed_terms) {
+      s.q_v = 0.0;
+      s.motion = control::MotionLimits::none();
+    }
+    s.estimator =
+        estimation::EstimatorSettings::from_sensor(sensor_for(setup), s.sample_time_s, {});
+    return s;
+  }
+
+  /// One sample of the loop.
+  void sample() {
+    if (k_ > kSamplesPerLap) restart();
+    const double ts = scenario_.sample_time_s;
+    const double t = k_ * ts;
+    reference_.sample_window(k_, ts, window_);
+    input_.t_s = t;
+    input_.measured_pose = sensor_.measure(robot_.state().pose());
+    controller_.step(input_, output_);
+    input_.last_applied = robot_.step(output_.tau, ts);
+    ++k_;
+  }
+
+  /// Restarts the lap and puts the predictor back as it was before any adaptation.
+  void restore() {
+    if (auto* identifier = dynamic_cast<ident::PostureIdentifier*>(predictor_.get())) {
+      *identifier = *dynamic_cast<const ident::PostureIdentifier*>(pristine_.get());
+    }
+    restart();
+  }
+  control::PredictiveController& controller() { return controller_; }
+  const control::ControlInput& input() const { return input_; }
+  const control::ControlOutput& output() const { return output_; }
+
+ private:
+  static constexpr int kSamplesPerLap = 100;  // 50 s at Ts = 0.5 s
+
+  void restart() {
+    const Pose start = trajectory::Lemniscate::paper_initial_pose();
+    robot_.reset({start.x(), start.y(), start.z(), 0.0, 0.0});
+    controller_.reset(start);
+    sensor_.reset(start);
+    input_.last_applied.setZero();
+    k_ = 0;
+  }
+
+  sim::Scenario scenario_;
+  std::unique_ptr<control::Predictor> predictor_, pristine_;
+  std::unique_ptr<control::Feedforward> feedforward_;
+  control::PredictiveController controller_;
+  plant::Robot robot_;
+  plant::PoseSensor sensor_;
+  trajectory::Lemniscate reference_;
+  std::vector<Pose> window_;
+  control::ControlInput input_;
+  control::ControlOutput output_;
+  int k_ = 0;
+};
+
+/// What the step saw at one sample of a lap.
+struct LapSample {
+  control::ControlInput input;
+  std::vector<Pose> window;
+};
+
+/// The inputs of the first closed-loop lap (101 samples) of `setup` at N = `horizon`, recorded
+/// with Gauss-Newton (in closed loop with these weights gradient descent tracks to tens of
+/// centimetres and the paper's optimiser loses the robot, docs/control.md), so that every
+/// optimiser is timed on the same, sane inputs.
+inline std::vector<LapSample> recorded_lap(int horizon, const Setup& setup) {
+  std::vector<LapSample> lap(101);
+  Setup recording = setup;
+  recording.optimizer = Optimizer::GaussNewton;
+  Loop loop(horizon, recording);
+  for (LapSample& s : lap) {
+    const Torques applied = loop.input().last_applied;
+    loop.sample();
+    // What the step saw: sample() fills the input, steps, then sets the torques applied.
+    s.input = loop.input();
+    s.input.last_applied = applied;
+    s.window.assign(loop.input().reference.begin(), loop.input().reference.end());
+  }
+  return lap;
+}
+
+/// Times controller.step over the lap's inputs, without the plant, so that the CPU time is the
+/// step's alone; restore() puts the controller back as at the lap's start, at each lap, so
+/// every lap is the recorded one. Counter optimiser_iterations: per step.
+template <typename Restore>
+void time_lap(benchmark::State& state, std::vector<LapSample>& lap, control::Controller& controller,
+              Restore restore) {
+  control::ControlOutput output;
+  double iterations = 0.0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == lap.size()) k = 0;
+    if (k == 0) restore();
+    LapSample& s = lap[k++];
+    s.input.reference = s.window;
+    controller.step(s.input, output);
+    iterations += output.iterations;
+    benchmark::DoNotOptimize(output.tau.data());
+  }
+  state.counters["optimiser_iterations"] =
+      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+
+}  // namespace anpc::bench
