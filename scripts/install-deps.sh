@@ -4,7 +4,8 @@
 # the npm package of the report's browser test (tests/report, pinned by its package-lock.json).
 # Runs `apt-get update` once, and only when something has to be installed.
 #
-#   scripts/install-deps.sh        everything (`make test`, `make fuzz`, `make bench`)
+#   scripts/install-deps.sh        everything (`make test`, `make fuzz`, `make bench`, with Ceres
+#                                  and Ipopt for the benchmarks' other solvers)
 #   scripts/install-deps.sh tool   only what the command-line tool needs to build and run
 #                                  (`make demo`, `make reproduce`): no test or fuzz tools
 set -euo pipefail
@@ -27,6 +28,8 @@ packages=(
 if [ "$scope" = all ]; then
   # Tests, benchmarks, the report's browser test and the fuzzers.
   packages+=(libgtest-dev googletest libbenchmark-dev chromium clang libclang-rt-14-dev)
+  # The other solvers the benchmarks and tests/peers compare ours with (bench/peers/).
+  packages+=(libceres-dev coinor-libipopt-dev)
   # Node and npm drive Chromium in the report's test; a node installed from elsewhere is kept
   # (Debian's npm package would conflict with it).
   if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

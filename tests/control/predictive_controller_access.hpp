@@ -3,6 +3,9 @@
 // a friend of PredictiveController, so that the steps stay out of its public interface.
 
 #include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <vector>
 
 #include "anpc/control/predictive_controller.hpp"
 
@@ -46,6 +49,53 @@ struct PredictiveControllerTestAccess {
   }
   /// Predicted pose n = 1 .. N + tail of the last prediction (0: the present one).
   static Pose predicted_pose(const Controller& c, int n) { return c.states_.col(n).head<3>(); }
+
+  // What prepare() set up for the step's optimisation, for the benchmarks that solve the same
+  // problem with another solver (bench/peers/): the present state, the feedforward torques and
+  // the reference over the N + tail samples, the reference's speeds, the branch of the
+  // orientation error, the torques applied over the last sample, and the bounds on u.
+  static const Eigen::VectorXd& present_state(const Controller& c) { return c.z0_; }
+  static const std::vector<Torques>& reference_torques(const Controller& c) { return c.tau_ref_; }
+  static const std::vector<Pose>& reference(const Controller& c) { return c.reference_; }
+  static const std::vector<Eigen::Vector2d>& reference_speed(const Controller& c) {
+    return c.reference_speed_;
+  }
+  static double theta_branch(const Controller& c) { return c.theta_branch_; }
+  static const Torques& last_applied(const Controller& c) { return c.last_applied_; }
+  static const Eigen::VectorXd& lower_bounds(const Controller& c) { return c.lower_; }
+  static const Eigen::VectorXd& upper_bounds(const Controller& c) { return c.upper_; }
+  /// Which of the speed rows (v, omega) and limit rows (v, omega) the cost has.
+  static std::array<bool, 2> speed_rows(const Controller& c) { return c.speed_row_; }
+  static std::array<bool, 2> limit_rows(const Controller& c) { return c.limit_row_; }
+  static int residual_count(const Controller& c) { return c.nr_; }
+
+  /// The rest of step() after an optimisation that found `u` at cost `cost` in `iterations`
+  /// (another solver's): u becomes the controller's plan (the next warm start), and the output,
+  /// the speed limits and the feedforward's adaptation follow as in step() (valid input only).
+  static Status finish_step(Controller& c, const ControlInput& input, const Eigen::VectorXd& u,
+                            double cost, int iterations, ControlOutput& output) {
+    c.u_ = u;
+    c.have_previous_ = true;
+    c.diagnostics_ = {};
+    c.diagnostics_.final_cost = cost;
+    output = ControlOutput{};
+    const Status status = u.allFinite() && std::isfinite(cost) ? Status::Ok : Status::NonFinite;
+    if (status != Status::Ok) c.u_.setZero();
+    const int applied = c.settings_.apply == ApplyRule::First ? 0 : c.settings_.horizon - 1;
+    output.tau_ref = c.tau_ref_[0].allFinite() ? c.tau_ref_[0] : Torques::Zero();
+    output.tau_feedback = c.u_.segment<2>(2 * applied);
+    output.tau = c.settings_.limits.clamp(output.tau_ref + output.tau_feedback);
+    c.limit_motion(output);
+    output.iterations = iterations;
+    output.estimated_pose = c.estimator_.pose();
+    output.cost = cost;
+    output.status = status;
+    const bool filtered = c.settings_.estimator.kind != estimation::EstimatorKind::None;
+    ControlInput estimated = input;
+    estimated.measured_pose = c.estimator_.pose();
+    c.feedforward_.adapt(filtered ? estimated : input, output.tau);
+    return status;
+  }
 };
 
 }  // namespace anpc::control

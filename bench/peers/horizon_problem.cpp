@@ -1,0 +1,58 @@
+#include "horizon_problem.hpp"
+
+#include <limits>
+
+#include "../../tests/control/predictive_controller_access.hpp"
+
+namespace anpc::peers {
+
+using Access = control::PredictiveControllerTestAccess;
+
+NominalModel NominalModel::of(const control::NominalPredictor& predictor) {
+  const control::NominalPredictor::Settings& s = predictor.settings();
+  return {s.parameters.linear_gain(), s.parameters.angular_gain(), s.sample_time_s, s.panels};
+}
+
+HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
+                               const NominalModel& nominal)
+    : model(nominal) {
+  const control::PredictiveSettings& s = controller.settings();
+  horizon = s.horizon;
+  steps = controller.prediction_steps();
+  speed_row = Access::speed_rows(controller);
+  limit_row = Access::limit_rows(controller);
+  rows_per_sample = 3 + speed_row[0] + speed_row[1] + limit_row[0] + limit_row[1];
+  residual_count = Access::residual_count(controller);
+  sq_q = std::sqrt(s.q);
+  sq_q_theta = std::sqrt(s.q_theta);
+  sq_r = std::sqrt(s.r);
+  sq_r_rate = std::sqrt(s.r_rate);
+  sq_speed = {std::sqrt(s.q_v), std::sqrt(s.q_omega)};
+  sq_limit = std::sqrt(s.motion_limit_weight);
+  high = {s.motion.max_speed_mps, s.motion.max_angular_speed_radps};
+  low = {-s.motion.max_reverse_speed_mps, -s.motion.max_angular_speed_radps};
+  tau_ref.assign(static_cast<std::size_t>(steps), Torques::Zero());
+  reference.assign(static_cast<std::size_t>(steps) + 1, Pose::Zero());
+  reference_speed.assign(static_cast<std::size_t>(steps), Eigen::Vector2d::Zero());
+  lower.setConstant(2 * horizon, -std::numeric_limits<double>::infinity());
+  upper.setConstant(2 * horizon, std::numeric_limits<double>::infinity());
+}
+
+void HorizonProblem::load(const control::PredictiveController& controller) {
+  z0 = Access::present_state(controller);
+  tau_ref = Access::reference_torques(controller);
+  reference = Access::reference(controller);
+  reference_speed = Access::reference_speed(controller);
+  theta_branch = Access::theta_branch(controller);
+  last_applied = Access::last_applied(controller);
+  lower = Access::lower_bounds(controller);
+  upper = Access::upper_bounds(controller);
+}
+
+double HorizonProblem::cost(const Eigen::VectorXd& u) const {
+  Eigen::VectorXd r(residual_count);
+  residuals(u.data(), r.data());
+  return 0.5 * r.squaredNorm();
+}
+
+}  // namespace anpc::peers
