@@ -6,6 +6,10 @@ target_include_directories(anpc_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DI
 
 # One executable per test file: tests/<part>/<name>_test.cpp -> test_<part>_<name>.
 file(GLOB_RECURSE ANPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# tests/peers needs the other solvers (cmake/AnpcPeers.cmake), built when they are found.
+if(NOT ANPC_HAVE_PEERS)
+  list(FILTER ANPC_TEST_SOURCES EXCLUDE REGEX "/peers/[^/]*_test\\.cpp$")
+endif()
 foreach(src ${ANPC_TEST_SOURCES})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
   string(REGEX REPLACE "\\.cpp$" "" name ${rel})
@@ -15,6 +19,9 @@ foreach(src ${ANPC_TEST_SOURCES})
                                              GTest::gtest_main)
   if(TARGET anpc_cli_lib)
     target_link_libraries(test_${name} PRIVATE anpc_cli_lib)
+  endif()
+  if(name MATCHES "^peers_")
+    target_link_libraries(test_${name} PRIVATE anpc_peers)
   endif()
   target_compile_definitions(test_${name} PRIVATE ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   ANPC_CLI="$<TARGET_FILE:anpc_cli>"
