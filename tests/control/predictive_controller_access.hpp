@@ -79,13 +79,17 @@ struct PredictiveControllerTestAccess {
     c.diagnostics_ = {};
     c.diagnostics_.final_cost = cost;
     output = ControlOutput{};
-    const Status status = u.allFinite() && std::isfinite(cost) ? Status::Ok : Status::NonFinite;
+    Status status = u.allFinite() && std::isfinite(cost) ? Status::Ok : Status::NonFinite;
     if (status != Status::Ok) c.u_.setZero();
     const int applied = c.settings_.apply == ApplyRule::First ? 0 : c.settings_.horizon - 1;
     output.tau_ref = c.tau_ref_[0].allFinite() ? c.tau_ref_[0] : Torques::Zero();
     output.tau_feedback = c.u_.segment<2>(2 * applied);
     output.tau = c.settings_.limits.clamp(output.tau_ref + output.tau_feedback);
     c.limit_motion(output);
+    if (!output.tau.allFinite()) {
+      output.tau.setZero();
+      status = Status::NonFinite;
+    }
     output.iterations = iterations;
     output.estimated_pose = c.estimator_.pose();
     output.cost = cost;
