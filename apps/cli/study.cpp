@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 #include "cli/common.hpp"
 #include "cli/flag_checks.hpp"
@@ -166,6 +169,13 @@ int index_of(const std::vector<T>& items, const std::string& name) {
   return -1;
 }
 
+// `text` as a whole number of type T, all of it.
+template <typename T>
+bool whole_number(std::string_view text, T& out) {
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), out);
+  return !text.empty() && r.ec == std::errc() && r.ptr == text.data() + text.size();
+}
+
 std::string millimetres(double m) {
   if (std::isinf(m)) return "lost";
   char text[32];
@@ -204,8 +214,7 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::strin
   };
   auto number = [&](std::string_view s) {
     std::uint64_t v = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) throw fail();
+    if (!whole_number(s, v)) throw fail();
     return v;
   };
   std::istringstream parts(text);
@@ -232,13 +241,10 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::strin
 Shard parse_shard(const std::string& text) {
   Shard s;
   const auto slash = text.find('/');
-  auto number = [](std::string_view v, int& out) {
-    const auto r = std::from_chars(v.data(), v.data() + v.size(), out);
-    return !v.empty() && r.ec == std::errc() && r.ptr == v.data() + v.size();
-  };
-  if (slash == std::string::npos || !number(std::string_view(text).substr(0, slash), s.index) ||
-      !number(std::string_view(text).substr(slash + 1), s.count) || s.count < 1 || s.index < 0 ||
-      s.index >= s.count) {
+  if (slash == std::string::npos ||
+      !whole_number(std::string_view(text).substr(0, slash), s.index) ||
+      !whole_number(std::string_view(text).substr(slash + 1), s.count) || s.count < 1 ||
+      s.index < 0 || s.index >= s.count) {
     throw io::InputError("--shard: expected K/N with 0 <= K < N, got '" + text + "'");
   }
   return s;
@@ -395,7 +401,10 @@ std::vector<StudyRow> read_study_csv(const std::filesystem::path& path) {
 }
 
 std::vector<StudyRow> ordered_rows(const Suite& suite, std::vector<StudyRow> rows) {
-  auto key = [&](const StudyRow& r) {
+  // Each row's (variation, controller, seed) indices, found once.
+  std::vector<std::pair<std::array<std::size_t, 3>, std::size_t>> keys;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const StudyRow& r = rows[i];
     const int v = index_of(suite.variations, r.scenario);
     const int c = index_of(suite.controllers, r.controller);
     const auto s = std::find(suite.seeds.begin(), suite.seeds.end(), r.seed);
@@ -403,17 +412,21 @@ std::vector<StudyRow> ordered_rows(const Suite& suite, std::vector<StudyRow> row
       throw io::InputError("study: the run " + r.scenario + " / " + r.controller + " / seed " +
                            std::to_string(r.seed) + " is not one of the suite's");
     }
-    return std::array<std::size_t, 3>{static_cast<std::size_t>(v), static_cast<std::size_t>(c),
-                                      static_cast<std::size_t>(s - suite.seeds.begin())};
-  };
-  std::stable_sort(rows.begin(), rows.end(),
-                   [&](const StudyRow& a, const StudyRow& b) { return key(a) < key(b); });
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    if (key(rows[i]) == key(rows[i - 1])) {
-      throw io::InputError("study: the run " + rows[i].scenario + " / " + rows[i].controller +
-                           " / seed " + std::to_string(rows[i].seed) + " is there twice");
-    }
+    keys.push_back({{static_cast<std::size_t>(v), static_cast<std::size_t>(c),
+                     static_cast<std::size_t>(s - suite.seeds.begin())},
+                    i});
   }
+  std::sort(keys.begin(), keys.end());
+  std::vector<StudyRow> sorted;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const StudyRow& r = rows[keys[k].second];
+    if (k > 0 && keys[k].first == keys[k - 1].first) {
+      throw io::InputError("study: the run " + r.scenario + " / " + r.controller + " / seed " +
+                           std::to_string(r.seed) + " is there twice");
+    }
+    sorted.push_back(std::move(rows[keys[k].second]));
+  }
+  rows = std::move(sorted);
   const std::size_t expected =
       suite.variations.size() * suite.controllers.size() * suite.seeds.size();
   if (rows.size() != expected) {
