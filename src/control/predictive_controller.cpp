@@ -148,6 +148,7 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   delta_.setZero(nu_);
   lower_.setConstant(nu_, -kInf);
   upper_.setConstant(nu_, kInf);
+  active_.assign(static_cast<std::size_t>(nu_), 0);
   residuals_.setZero(nr_);
   jacobian_.setZero(nr_, nu_);
   // The effort and rate rows of the residual Jacobian do not depend on u: written once here
@@ -406,6 +407,18 @@ void PredictiveController::factor_hessian() {
     }
     hessian_(a, a) += damping_ * (1.0 + hessian_(a, a));
   }
+  // The active set: a correction at its bound whose descent direction points beyond it is held
+  // there; its row and column of the system become the identity's, so the solve gives it no
+  // step and the others the Newton step of the reduced problem.
+  for (int a = 0; a < nu_; ++a) {
+    const bool held =
+        (u_[a] <= lower_[a] && gradient_[a] > 0.0) || (u_[a] >= upper_[a] && gradient_[a] < 0.0);
+    active_[static_cast<std::size_t>(a)] = held;
+    if (!held) continue;
+    hessian_.row(a).head(a).setZero();
+    hessian_.col(a).tail(nu_ - a).setZero();
+    hessian_(a, a) = 1.0;
+  }
   hessian_factored_ = detail::cholesky_in_place(hessian_);
 }
 
@@ -442,6 +455,15 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     gauss_newton_solve(it, iterations);
     if (!gauss_newton_line_search(it)) {
       if (it.hessian_at_u) {
+        const bool bounded = std::isfinite(settings_.limits.max_abs_right_Nm) ||
+                             std::isfinite(settings_.limits.max_abs_left_Nm);
+        // Against bounds the projected step may climb where a shorter, more gradient-like one
+        // descends: more damping, and again from u_ (a new active set with it).
+        if (bounded && damping_ < 1e6) {
+          damping_ = std::min(damping_ * 10.0, 1e6);
+          it.have_hessian = false;
+          continue;
+        }
         damping_ = std::min(damping_ * 10.0, 1e6);
         break;
       }
@@ -472,6 +494,9 @@ void PredictiveController::gauss_newton_linearise(GaussNewtonIterate& it) {
 
 void PredictiveController::gauss_newton_solve(GaussNewtonIterate& it, int iteration) {
   delta_ = -gradient_;
+  for (int a = 0; a < nu_; ++a) {
+    if (active_[static_cast<std::size_t>(a)]) delta_[a] = 0.0;
+  }
   if (hessian_factored_) {
     detail::cholesky_solve_in_place(hessian_, delta_);
   } else {

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -503,6 +505,64 @@ TEST(PredictiveController, GaussNewtonConvergesToAStationaryPointWithoutLimits) 
     } else {
       exact = u;
     }
+  }
+}
+
+// The part of the gradient a box [lower, upper] lets a descent follow: all of it inside, only
+// the inward part at a bound (zero at a first-order point of the box).
+Eigen::VectorXd projected_gradient(const Eigen::VectorXd& u, const Eigen::VectorXd& g,
+                                   const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  Eigen::VectorXd p = g;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    if (u[i] <= lower[i]) p[i] = std::min(g[i], 0.0);
+    if (u[i] >= upper[i]) p[i] = std::max(g[i], 0.0);
+  }
+  return p;
+}
+
+// With torque limits that bind, Gauss-Newton holds the corrections its gradient pushes beyond
+// a bound and takes the Newton step over the rest, with more damping where the projected step
+// climbs: within its 100 iterations it ends below the cost of 5000 projected gradient
+// iterations, with most of the projected gradient gone.
+TEST(PredictiveController, GaussNewtonDescendsAlongTheBoundsWhereTorqueLimitsBind) {
+  double gradient_cost = 0.0;
+  for (const Optimizer o :
+       {Optimizer::Gradient, Optimizer::GaussNewton, Optimizer::GaussNewtonReusedHessian}) {
+    SCOPED_TRACE(to_string(o));
+    NominalPredictor predictor = anpc_test::nominal_predictor();
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveSettings s = settings_with(5, 2);
+    s.limits.max_abs_right_Nm = 0.02;
+    s.limits.max_abs_left_Nm = 0.02;
+    s.max_iterations = o == Optimizer::Gradient ? 5000 : 100;
+    s.tolerance = 0.0;
+    s.optimizer = o;
+    PredictiveController c(s, predictor, ff);
+    // 0.3 m off the path and turned away from it: the plan wants more torque than the limits.
+    MidRun run(c, 21.0, {0.3, -0.3, 0.8}, {0.02, -0.02}, 0.0, true);
+    const Eigen::VectorXd u = Access::corrections(c);
+    const Eigen::VectorXd& lower = Access::lower_bounds(c);
+    const Eigen::VectorXd& upper = Access::upper_bounds(c);
+    Eigen::VectorXd gradient(u.size()), at_zero(u.size());
+    const double cost = Access::predict_horizon(c, u, true);
+    Access::horizon_gradient(c, gradient);
+    if (o == Optimizer::Gradient) {
+      gradient_cost = cost;
+      continue;
+    }
+    Eigen::VectorXd zero = Eigen::VectorXd::Zero(u.size());
+    Access::predict_horizon(c, zero, true);
+    Access::horizon_gradient(c, at_zero);
+    int bound = 0;
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      ASSERT_GE(u[i], lower[i]);
+      ASSERT_LE(u[i], upper[i]);
+      bound += u[i] == lower[i] || u[i] == upper[i];
+    }
+    EXPECT_GT(bound, 0) << "the limits must bind for this test to mean anything";
+    EXPECT_LT(cost, gradient_cost);
+    EXPECT_LT(projected_gradient(u, gradient, lower, upper).norm(),
+              0.05 * projected_gradient(zero, at_zero, lower, upper).norm());
   }
 }
 

@@ -16,7 +16,9 @@
 // paper's gradient descent with the one-step Jacobians of eqs. 69-74, gradient descent with the
 // exact horizon gradient and a backtracking step, and Gauss-Newton / Levenberg-Marquardt on the
 // exact Jacobian of the residuals (also in a variant that keeps its first J^T J). Torque limits are
-// box constraints handled inside the optimiser by projection.
+// box constraints handled inside the optimiser by projection; Gauss-Newton also holds the
+// corrections at a bound the gradient pushes beyond out of its step (the active set), so that its
+// step is the Newton step over the free ones (docs/control.md, "Torque limits").
 
 #include <Eigen/Core>
 #include <array>
@@ -154,7 +156,8 @@ class PredictiveController final : public Controller {
   void gauss_newton_solve(GaussNewtonIterate& it, int iteration);
   bool gauss_newton_line_search(GaussNewtonIterate& it);
   bool gauss_newton_accept(GaussNewtonIterate& it);
-  /// J^T J + damping from the residual Jacobian of the last full prediction, factored.
+  /// J^T J + damping from the residual Jacobian of the last full prediction, factored, over the
+  /// corrections not held at a bound (active_: at a bound with the gradient pushing beyond it).
   void factor_hessian();
   int optimise_gradient(std::chrono::steady_clock::time_point start);
   int optimise_paper(std::chrono::steady_clock::time_point start);
@@ -194,6 +197,7 @@ class PredictiveController final : public Controller {
   double theta_branch_ = 0.0;  // 2 pi k subtracted from theta_r - theta
   Eigen::VectorXd u_, u_trial_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;
+  std::vector<char> active_;   // nu: held at its bound in the Gauss-Newton step
   Eigen::VectorXd residuals_;  // nr
   /// The speed and limit rows of each sample as functions of its two poses: their derivatives
   /// with respect to the later pose (first 3 columns) and the earlier one (last 3).
