@@ -10,6 +10,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -191,16 +192,19 @@ double StudyRow::position_rms_after_m() const {
 
 std::vector<StudyController> builtin_study_controllers(const ControllerSpec& base) {
   std::vector<StudyController> out;
+  // adapt: the identifier's online adaptation on or off; none keeps the base's (the recipe's
+  // default: on, behind its dead zone).
   auto add = [&](const std::string& name, ControllerKind kind, PredictorKind predictor,
-                 bool adapt) {
+                 std::optional<bool> adapt) {
     StudyController c{name, base};
     c.spec.kind = kind;
     c.spec.predictor = predictor;
-    c.spec.adaptation.enabled = adapt;
+    if (adapt) c.spec.adaptation.enabled = *adapt;
     out.push_back(std::move(c));
   };
-  add("anpc", ControllerKind::Anpc, PredictorKind::Neural, false);
+  add("anpc", ControllerKind::Anpc, PredictorKind::Neural, std::nullopt);
   add("anpc-adaptive", ControllerKind::Anpc, PredictorKind::Neural, true);
+  add("anpc-offline", ControllerKind::Anpc, PredictorKind::Neural, false);
   add("anpc-nominal", ControllerKind::Anpc, PredictorKind::Nominal, false);
   add("kanayama", ControllerKind::Kanayama, base.predictor, false);
   add("linear-mpc", ControllerKind::LinearMpc, base.predictor, false);

@@ -42,9 +42,10 @@ struct Suite {
   std::vector<std::uint64_t> seeds;
 };
 
-/// The controllers a suite names without settings of its own: anpc (neural predictor),
-/// anpc-adaptive (with online adaptation of the identifier), anpc-nominal (the nominal
-/// predictor), kanayama and linear-mpc, each over `base` (the tuned preset).
+/// The controllers a suite names without settings of its own, each over `base` (the tuned
+/// preset): anpc (neural predictor, the base's adaptation: by default on, behind its dead zone),
+/// anpc-adaptive (adaptation on), anpc-offline (adaptation off: the offline weights only),
+/// anpc-nominal (the nominal predictor), kanayama and linear-mpc.
 [[nodiscard]] std::vector<StudyController> builtin_study_controllers(const ControllerSpec& base);
 
 /// Reads a suite file; every error (an unknown key, a duplicate name, a bad scenario key) throws

@@ -1,5 +1,6 @@
 #include "cli/track.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -112,6 +113,9 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     metrics["scenario"] = s.name;
     metrics["seed"] = s.seed;
     if (result.identifier_check) metrics["identifier_check"] = to_json(*result.identifier_check);
+    metrics["adaptation_updates"] = result.adaptation_updates
+                                        ? nlohmann::json(*result.adaptation_updates)
+                                        : nlohmann::json(nullptr);
     write_json(out / "metrics.json", metrics);
     nlohmann::json record = run_record("track", args, s);
     record["controller"] = result.controller_json;
@@ -147,6 +151,14 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
           "%.2g of the distance covered\n",
           c.steps, 1e3 * c.rms_position_error_m, c.relative_error());
       if (!c.usable()) warn_poor_identifier(c);
+    }
+    if (result.adaptation_updates) {
+      const ident::AdaptationSettings& a = result.spec.adaptation;
+      std::printf(
+          "  online adaptation: the identifier's weights updated on %ld of %d samples (dead zone "
+          "%.1f mm)\n",
+          *result.adaptation_updates, m.samples,
+          1e3 * std::max(a.dead_zone_m, a.position_noise_std_m));
     }
     const auto paper =
         spec.kind == ControllerKind::Anpc ? paper_mse(s.name, spec.anpc.horizon) : std::nullopt;

@@ -1,19 +1,27 @@
-# How much the identifier's online adaptation (recursive least squares on its output layer)
-# should trust the offline weights: the initial covariance P0 and the forgetting factor, where
-# it helps (friction, a payload) and where it hurts (pose noise). docs/study.md has the table.
+# The identifier's online adaptation (recursive least squares on its output layer) and what gates
+# it: without a gate, behind the default dead zone (3 mm, or the sensor's position noise when
+# larger), and with smaller and larger zones; where it helps (friction, a payload) and where it
+# must cost nothing (the paper's cases, pose noise, delay). docs/study.md has the table.
 name: adaptation
 base: ../lemniscate.yaml
 seeds: 1-5
 controllers:
+  - anpc-offline
+  - {name: no-gate, like: anpc-adaptive, controller: {adapt_dead_zone_m: 0}}
+  - {name: zone-2mm, like: anpc-adaptive, controller: {adapt_dead_zone_m: 0.002}}
   - anpc
-  - anpc-adaptive
-  - {name: adapt-p0-0.01, like: anpc-adaptive, controller: {adapt_initial_covariance: 0.01}}
-  - {name: adapt-p0-1e-4, like: anpc-adaptive, controller: {adapt_initial_covariance: 0.0001}}
-  - {name: adapt-f-0.999, like: anpc-adaptive, controller: {adapt_forgetting: 0.999}}
+  - {name: zone-6mm, like: anpc-adaptive, controller: {adapt_dead_zone_m: 0.006}}
+  - {name: p0-1e-4, like: anpc-adaptive, controller: {adapt_dead_zone_m: 0, adapt_initial_covariance: 0.0001}}
 variations:
   - name: paper-lemniscate
+  - name: paper-square
+    base: ../square.yaml
   - name: noise-1cm
     scenario: {sensor: {noise_std_position_m: 0.01, noise_std_heading_rad: 0.02}}
+  - name: noise-2cm
+    scenario: {sensor: {noise_std_position_m: 0.02, noise_std_heading_rad: 0.04}}
+  - name: delay-1
+    scenario: {sensor: {delay_samples: 1}}
   - name: friction
     scenario: {plant: {viscous_friction_Nms: [0.0001, 0.0001], coulomb_friction_Nm: [0.001, 0.001]}}
   - name: payload-step

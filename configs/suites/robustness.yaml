@@ -3,7 +3,8 @@
 name: robustness
 base: ../lemniscate.yaml
 seeds: 1-5
-controllers: [anpc, anpc-adaptive, anpc-nominal, kanayama, linear-mpc]
+# anpc adapts online behind its dead zone (the default); anpc-offline keeps its offline weights.
+controllers: [anpc, anpc-offline, anpc-nominal, kanayama, linear-mpc]
 variations:
   - name: paper-lemniscate
   - name: paper-square

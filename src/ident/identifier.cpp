@@ -1,5 +1,6 @@
 #include "anpc/ident/identifier.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -19,6 +20,14 @@ void AdaptationSettings::validate() const {
   if (!(std::isfinite(initial_covariance) && initial_covariance > 0.0) ||
       !(std::isfinite(max_covariance_trace) && max_covariance_trace > 0.0)) {
     throw std::invalid_argument("adaptation: covariances must be finite and > 0");
+  }
+  if (!(std::isfinite(dead_zone_m) && dead_zone_m >= 0.0) ||
+      !(std::isfinite(position_noise_std_m) && position_noise_std_m >= 0.0)) {
+    throw std::invalid_argument(
+        "adaptation: dead_zone_m and position_noise_std_m must be finite and >= 0");
+  }
+  if (!(std::isfinite(gate_window) && gate_window >= 1.0)) {
+    throw std::invalid_argument("adaptation: gate_window must be finite and >= 1");
   }
 }
 
@@ -54,6 +63,8 @@ void PostureIdentifier::reset(const Pose& initial) {
   last_prediction_ = initial;
   last_error_ = 0.0;
   status_ = Status::Ok;
+  gate_mean_square_ = 0.0;
+  adaptation_updates_ = 0;
 }
 
 void PostureIdentifier::current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept { z = z_; }
@@ -114,8 +125,10 @@ void PostureIdentifier::observe(const Pose& measured, const Torques& last_applie
   const Eigen::Vector3d target = output_target(m.form, m.coordinates, pose, measured);
   status_ = z_next_.allFinite() ? Status::Ok : Status::NonFinite;
   if (status_ == Status::Ok) {
-    last_error_ = pose_error(measured, last_prediction_).squaredNorm();
-    if (adaptation_.enabled) {
+    const Pose error = pose_error(measured, last_prediction_);
+    last_error_ = error.squaredNorm();
+    if (adaptation_.enabled && gate_open(error)) {
+      ++adaptation_updates_;
       if (adaptation_.method == AdaptationSettings::Method::Gradient) {
         adapt(target);
       } else {
@@ -133,6 +146,15 @@ void PostureIdentifier::observe(const Pose& measured, const Torques& last_applie
     z_.segment<2>(layout().previous_torque) = last_applied;
   }
 }
+
+bool PostureIdentifier::gate_open(const Pose& error) noexcept {
+  const double square = error.head<2>().squaredNorm();
+  gate_mean_square_ += (square - gate_mean_square_) / adaptation_.gate_window;
+  const double zone = std::max(adaptation_.dead_zone_m, adaptation_.position_noise_std_m);
+  return gate_mean_square_ > zone * zone;
+}
+
+double PostureIdentifier::gate_error_m() const { return std::sqrt(gate_mean_square_); }
 
 // One series-parallel gradient step on 1/2 |O(k) - O*(k)|^2 (scaled), the context held.
 void PostureIdentifier::adapt(const Eigen::Vector3d& target_raw) noexcept {

@@ -61,6 +61,7 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
   estimation::EstimatorSettings estimator = sim::estimator_settings(s);
   estimator.nominal = nominal;
   anpc.estimator = estimator;
+  adaptation.position_noise_std_m = estimator.pose_std_position_m;
   kanayama.estimator = estimator;
   linear_mpc.estimator = estimator;
 }
@@ -90,13 +91,18 @@ ControllerSpec anpc_with(const Cost& c) {
 }  // namespace
 
 ControllerSpec tuned_controller() {
-  return anpc_with({.tail_steps = 2,
-                    .q = 100.0,
-                    .q_theta = 1.0,
-                    .r = 0.1,
-                    .r_rate = 1.0,
-                    .q_v = 100.0,
-                    .optimizer = control::Optimizer::GaussNewton});
+  ControllerSpec spec = anpc_with({.tail_steps = 2,
+                                   .q = 100.0,
+                                   .q_theta = 1.0,
+                                   .r = 0.1,
+                                   .r_rate = 1.0,
+                                   .q_v = 100.0,
+                                   .optimizer = control::Optimizer::GaussNewton});
+  // Online adaptation behind its dead zone: 3 mm, about twice the one-step error the paper's
+  // disturbance leaves the trained identifier (docs/study.md, "Gating the adaptation").
+  spec.adaptation.enabled = true;
+  spec.adaptation.dead_zone_m = 0.003;
+  return spec;
 }
 
 ControllerSpec paper_controller() {

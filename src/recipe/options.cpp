@@ -155,9 +155,11 @@ const std::array kControllerOptions{
     boolean<C>("warm_start", "--warm-start",
                "start from the last solution shifted by one sample (true/false)",
                [](C& s) -> bool& { return s.anpc.warm_start; }),
-    boolean<C>("adapt", "--adapt",
-               "online adaptation of the neural identifier (true/false; default false)",
-               [](C& s) -> bool& { return s.adaptation.enabled; }),
+    boolean<C>(
+        "adapt", "--adapt",
+        "online adaptation of the neural identifier (true/false; default true, behind its dead "
+        "zone)",
+        [](C& s) -> bool& { return s.adaptation.enabled; }),
     number<C>("adapt_forgetting", "--adapt-forgetting",
               "forgetting factor of the identifier's recursive least squares, in (0, 1]", 1e-3, 1.0,
               [](C& s) -> double& { return s.adaptation.forgetting; }),
@@ -165,6 +167,14 @@ const std::array kControllerOptions{
               "initial covariance of the recursive least squares (trust in the offline weights: "
               "smaller is more trust)",
               1e-12, 1e6, [](C& s) -> double& { return s.adaptation.initial_covariance; }),
+    number<C>("adapt_dead_zone_m", "--adapt-dead-zone",
+              "adapt only while the identifier's smoothed one-step position error exceeds this "
+              "and the sensor's position noise [m] (default 0.003; 0 and an ideal sensor: "
+              "always adapt)",
+              0.0, kBig, [](C& s) -> double& { return s.adaptation.dead_zone_m; }),
+    number<C>("adapt_gate_window", "--adapt-gate-window",
+              "samples the gate's error ratio is smoothed over (>= 1)", 1.0, 1e6,
+              [](C& s) -> double& { return s.adaptation.gate_window; }),
     boolean<C>("adapt_feedforward", "--adapt-feedforward",
                "online adaptation of the neural feedforward (true/false; default false)",
                [](C& s) -> bool& { return s.adapt_feedforward; }),

@@ -150,6 +150,11 @@ Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
   }
   result.run = sim::run_closed_loop(sim::closed_loop_settings(scenario, reference), reference,
                                     *bundle.controller);
+  if (const auto* identifier =
+          dynamic_cast<const ident::PostureIdentifier*>(bundle.predictor.get());
+      identifier && identifier->adaptation().enabled) {
+    result.adaptation_updates = identifier->adaptation_updates();
+  }
   return result;
 }
 

@@ -317,8 +317,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadSuite{"twice", "seeds: [1]\nvariations: [{name: a}, {name: a}]\n",
                  ": key 'variations': expected different names, 'a' is there twice (line 2)"},
         BadSuite{"controller", "seeds: [1]\ncontrollers: [pid]\nvariations: [{name: a}]\n",
-                 ": key 'controllers[0]': expected one of: anpc, anpc-adaptive, anpc-nominal, "
-                 "kanayama, linear-mpc, got 'pid' (line 2)"},
+                 ": key 'controllers[0]': expected one of: anpc, anpc-adaptive, anpc-offline, "
+                 "anpc-nominal, kanayama, linear-mpc, got 'pid' (line 2)"},
         BadSuite{"scenario_key", "seeds: [1]\nvariations: [{name: a, scenario: {sensr: {}}}]\n",
                  ": key 'variations[0].scenario.sensr': unknown key; expected one of: name, "
                  "sample_time_s, duration_s, transient_s, lost_position_error_m, seed, trajectory, "

@@ -1,6 +1,11 @@
-// The identifier on the real-time path: observe and step allocate nothing, and the online
-// adaptation follows a plant whose mass doubles mid-run.
+// The identifier on the real-time path: observe and step allocate nothing, the online
+// adaptation follows a plant whose mass doubles mid-run, and its dead zone holds the weights
+// until then.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
 
 #include "anpc/ident/identifier.hpp"
 #include "anpc/ident/training.hpp"
@@ -83,15 +88,20 @@ double mean(const std::vector<double>& v, int from, int to) {
   return s / (to - from);
 }
 
-TEST(Online, AdaptationFollowsAPlantWhoseMassDoubles) {
-  const IdentifierModel model = trained_model();
+// 700 samples of a robot whose mass doubles at t = 100 s, from sample 200 on.
+IdentificationData mass_doubling_data() {
   DataSettings s;
   s.samples = 700;
   s.seed = 9;
   plant::Parameters heavy;
   heavy.mass_kg *= 2.0;
-  s.robot.events.push_back({100.0, heavy});  // from sample 200 on
-  const IdentificationData data = generate_data(s);
+  s.robot.events.push_back({100.0, heavy});
+  return generate_data(s);
+}
+
+TEST(Online, AdaptationFollowsAPlantWhoseMassDoubles) {
+  const IdentifierModel model = trained_model();
+  const IdentificationData data = mass_doubling_data();
 
   PostureIdentifier fixed(model);
   AdaptationSettings adapt;
@@ -115,6 +125,78 @@ TEST(Online, AdaptationFollowsAPlantWhoseMassDoubles) {
   EXPECT_LT(mean(e_gradient, 600, 700), 1.5 * after_fixed);
   // And adaptation does not hurt while the plant is unchanged.
   EXPECT_LT(mean(e_adaptive, 100, 200), 3.0 * before);
+}
+
+// The dead zone: its statistic is the smoothed one-step position error; below it the weights
+// stay the offline ones (every prediction equals the fixed model's, bit for bit), above it the
+// adaptation runs and follows the change.
+TEST(Online, TheDeadZoneHoldsTheWeightsUntilThePlantChanges) {
+  const IdentifierModel model = trained_model();
+  const IdentificationData data = mass_doubling_data();
+  constexpr int kChange = 200;
+
+  PostureIdentifier fixed(model);
+  const std::vector<double> e_fixed = one_step_errors(fixed, data);
+
+  // A zone no error reaches: nothing adapts, and the statistic is the recurrence of its doc.
+  AdaptationSettings adapt;
+  adapt.enabled = true;
+  adapt.dead_zone_m = 1.0;
+  adapt.gate_window = 4.0;
+  PostureIdentifier closed(model, adapt);
+  closed.reset(data.measured[0]);
+  std::vector<double> gate(data.samples());
+  double mean_square = 0.0;
+  for (int k = 0; k < data.samples(); ++k) {
+    const Pose& measured = data.measured[static_cast<std::size_t>(k + 1)];
+    closed.observe(measured, data.torque[static_cast<std::size_t>(k)]);
+    ASSERT_EQ(closed.last_prediction_error(), e_fixed[static_cast<std::size_t>(k)]) << k;
+    const double square = (measured - closed.last_prediction()).head<2>().squaredNorm();
+    mean_square += (square - mean_square) / adapt.gate_window;
+    ASSERT_NEAR(closed.gate_error_m(), std::sqrt(mean_square), 1e-15) << k;
+    gate[static_cast<std::size_t>(k)] = closed.gate_error_m();
+  }
+  EXPECT_EQ(closed.adaptation_updates(), 0);
+
+  // The sensor's noise widens the zone the same way.
+  adapt.dead_zone_m = 0.0;
+  adapt.position_noise_std_m = 1.0;
+  PostureIdentifier noisy(model, adapt);
+  EXPECT_EQ(one_step_errors(noisy, data), e_fixed);
+  EXPECT_EQ(noisy.adaptation_updates(), 0);
+
+  // A zone between the error before the change and after it.
+  const double before = *std::max_element(gate.begin(), gate.begin() + kChange);
+  const double after = *std::min_element(gate.begin() + kChange + 20, gate.end());
+  ASSERT_LT(2.0 * before, after);
+  adapt.position_noise_std_m = 0.0;
+  adapt.dead_zone_m = 1.5 * before;
+  PostureIdentifier gated(model, adapt);
+  const std::vector<double> e_gated = one_step_errors(gated, data);
+  for (int k = 0; k < kChange; ++k) {
+    ASSERT_EQ(e_gated[static_cast<std::size_t>(k)], e_fixed[static_cast<std::size_t>(k)]) << k;
+  }
+  EXPECT_GT(gated.adaptation_updates(), 0);
+  EXPECT_LT(gated.adaptation_updates(), data.samples() - kChange);
+  EXPECT_LT(mean(e_gated, 600, 700), 0.3 * mean(e_fixed, 600, 700));
+
+  // No zone: every sample adapts.
+  adapt.dead_zone_m = 0.0;
+  PostureIdentifier open(model, adapt);
+  (void)one_step_errors(open, data);
+  EXPECT_EQ(open.adaptation_updates(), data.samples());
+}
+
+TEST(Online, TheDeadZoneSettingsAreChecked) {
+  for (const auto& [zone, noise, window] :
+       {std::tuple{-1e-3, 0.0, 5.0}, std::tuple{0.0, std::nan(""), 5.0},
+        std::tuple{0.0, 0.0, 0.5}}) {
+    AdaptationSettings a;
+    a.dead_zone_m = zone;
+    a.position_noise_std_m = noise;
+    a.gate_window = window;
+    EXPECT_THROW(a.validate(), std::invalid_argument) << zone << " " << noise << " " << window;
+  }
 }
 
 }  // namespace

@@ -36,7 +36,17 @@ struct AdaptationSettings {
   double forgetting = 0.98;           ///< RLS: weight of the past per sample, in (0, 1]
   double initial_covariance = 0.1;    ///< RLS: P(0) = this * I (trust in the offline weights)
   double max_covariance_trace = 1e3;  ///< RLS: no forgetting above this (no wind-up)
-  void validate() const;              ///< throws std::invalid_argument
+  /// The gate, a dead zone (docs/study.md, "Gating the adaptation"): the one-step position
+  /// error |(e_x, e_y)| of each sample, its mean square smoothed over gate_window samples; the
+  /// weights are updated (and the RLS covariance forgets) only while its root exceeds the
+  /// larger of dead_zone_m and position_noise_std_m. Both 0: every sample updates.
+  double dead_zone_m = 0.0;
+  /// The sensor's position noise (one standard deviation on x and y) [m]: errors the size of
+  /// the noise are not the model's to learn. recipe::ControllerSpec::apply_scenario copies it
+  /// from the scenario's sensor, as it does the estimator's.
+  double position_noise_std_m = 0.0;
+  double gate_window = 5.0;  ///< samples, >= 1 (1: the present sample alone)
+  void validate() const;     ///< throws std::invalid_argument
 };
 
 class PostureIdentifier final : public control::Predictor {
@@ -92,8 +102,14 @@ class PostureIdentifier final : public control::Predictor {
   /// Ok, or InvalidInput when the last observe got a non-finite measurement or torque (the
   /// state was kept), or NonFinite when the network produced one (the measurement was taken).
   [[nodiscard]] Status last_status() const { return status_; }
+  /// The gate's smoothed one-step position error [m] after the last observe, and the samples
+  /// since reset whose observe updated the weights.
+  [[nodiscard]] double gate_error_m() const;
+  [[nodiscard]] long adaptation_updates() const { return adaptation_updates_; }
 
  private:
+  // Updates the gate's statistic with the last one-step error; whether to adapt on it.
+  bool gate_open(const Pose& error) noexcept;
   void adapt(const Eigen::Vector3d& target_raw) noexcept;
   void adapt_recursive_least_squares(const Eigen::Vector3d& target_raw) noexcept;
 
@@ -103,6 +119,8 @@ class PostureIdentifier final : public control::Predictor {
   Pose last_prediction_ = Pose::Zero();
   double last_error_ = 0.0;
   Status status_ = Status::Ok;
+  double gate_mean_square_ = 0.0;  // the smoothed |(e_x, e_y)|^2 [m^2]
+  long adaptation_updates_ = 0;
 
   // Workspace of observe and the adaptation.
   Eigen::VectorXd z_next_, gradient_, d_input_, d_context_, zero_context_, d_output_;

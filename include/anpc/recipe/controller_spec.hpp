@@ -34,8 +34,8 @@ struct ControllerSpec {
   ControllerKind kind = ControllerKind::Anpc;
   PredictorKind predictor = PredictorKind::Neural;
   FeedforwardKind feedforward = FeedforwardKind::Neural;
-  /// Online adaptation of the neural identifier: `enabled` (off by default, docs/control.md)
-  /// and how it adapts.
+  /// Online adaptation of the neural identifier: whether (on in tuned_controller(), behind its
+  /// dead zone: docs/study.md) and how it adapts.
   ident::AdaptationSettings adaptation;
   bool adapt_feedforward = false;  ///< online adaptation of the neural feedforward
   /// The speed limits of every controller (they are the robot's); apply_scenario() hands them

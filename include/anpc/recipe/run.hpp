@@ -83,6 +83,9 @@ struct Run {
   /// How well the identifier it ran through predicts over the horizon, on the scenario's
   /// validation data (when it ran through one).
   std::optional<ident::PredictionCheck> identifier_check;
+  /// The samples whose measurement updated the identifier's weights (its online adaptation
+  /// behind the dead zone, ident::AdaptationSettings), when it ran through an adapting one.
+  std::optional<long> adaptation_updates;
 };
 
 /// One closed-loop run of `scenario` against `reference` with the controller of `spec`, training
