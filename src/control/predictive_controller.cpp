@@ -23,13 +23,15 @@ std::string_view to_string(Optimizer o) {
       return "gauss-newton";
     case Optimizer::GaussNewtonReusedHessian:
       return "gauss-newton-reused-hessian";
+    case Optimizer::RealTimeIteration:
+      return "rti";
   }
   return "unknown";
 }
 
 std::optional<Optimizer> optimizer_from_string(std::string_view name) {
   for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton,
-                            Optimizer::GaussNewtonReusedHessian}) {
+                            Optimizer::GaussNewtonReusedHessian, Optimizer::RealTimeIteration}) {
     if (to_string(o) == name) return o;
   }
   return std::nullopt;
@@ -161,6 +163,8 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   }
   hessian_constant_ = jacobian_.bottomRows(2 * nu_).transpose() * jacobian_.bottomRows(2 * nu_);
   hessian_.setZero(nu_, nu_);
+  prepared_window_.assign(static_cast<std::size_t>(p) + 2, Pose::Zero());
+  if (settings_.optimizer == Optimizer::RealTimeIteration) plan_.setZero(nu_);
   // Whether the predictor has an adjoint (the reused J^T J needs one): asked once, at z = 0.
   Torques unused;
   reuse_hessian_ = settings_.optimizer == Optimizer::GaussNewtonReusedHessian &&
@@ -175,6 +179,8 @@ void PredictiveController::reset(const Pose& initial_pose) {
   have_previous_ = false;
   pose_gap_ = false;
   missed_samples_ = 0;
+  prepared_ = false;
+  plan_.setZero();
   diagnostics_ = {};
 }
 
@@ -188,9 +194,9 @@ bool PredictiveController::over_budget(std::chrono::steady_clock::time_point sta
   return std::chrono::duration<double, std::micro>(elapsed).count() >= settings_.time_budget_us;
 }
 
-void PredictiveController::set_up_horizon(const ControlInput& input) {
+void PredictiveController::set_up_horizon(const ControlInput& input, const Eigen::VectorXd& z0) {
   const int n = settings_.horizon;
-  z0_ = estimator_.state();
+  z0_ = z0;
   feedforward_.reference_torques(input, tau_ref_);
   for (int i = 0; i <= prediction_steps(); ++i) {
     reference_[static_cast<std::size_t>(i)] = input.reference[i];
@@ -601,17 +607,20 @@ int PredictiveController::optimise_paper(std::chrono::steady_clock::time_point s
   return iterations;
 }
 
-void PredictiveController::hold_last_plan(ControlOutput& output) noexcept {
+void PredictiveController::hold_last_plan(ControlOutput& output, bool shift_plan) noexcept {
   const int n = settings_.horizon;
   const int steps = prediction_steps();
   ++missed_samples_;
   if (!have_previous_ || missed_samples_ >= steps || settings_.apply != ApplyRule::First) return;
-  // Shift the plan by one sample: element 0 is now the sample that starts.
-  for (int i = 0; i + 1 < steps; ++i) {
-    tau_ref_[static_cast<std::size_t>(i)] = tau_ref_[static_cast<std::size_t>(i) + 1];
+  // Shift the plan by one sample: element 0 is now the sample that starts (prepare() has shifted
+  // it and set tau_ref for this sample's window already).
+  if (shift_plan) {
+    for (int i = 0; i + 1 < steps; ++i) {
+      tau_ref_[static_cast<std::size_t>(i)] = tau_ref_[static_cast<std::size_t>(i) + 1];
+    }
+    for (int i = 0; i + 1 < n; ++i) u_.segment<2>(2 * i) = u_.segment<2>(2 * i + 2);
+    u_.segment<2>(2 * (n - 1)).setZero();
   }
-  for (int i = 0; i + 1 < n; ++i) u_.segment<2>(2 * i) = u_.segment<2>(2 * i + 2);
-  u_.segment<2>(2 * (n - 1)).setZero();
   const Torques tau_ref = tau_ref_[0];
   const Torques tau_feedback = u_.segment<2>(0);
   const Torques tau = settings_.limits.clamp(tau_ref + tau_feedback);
@@ -647,15 +656,18 @@ void PredictiveController::limit_motion(ControlOutput& output) const noexcept {
   }
 }
 
-Status PredictiveController::step(const ControlInput& input, ControlOutput& output) noexcept {
-  const auto start = std::chrono::steady_clock::now();
-  diagnostics_ = {};
-  const int n = settings_.horizon;
-  output = ControlOutput{};
-  const bool reference_ok =
-      input.reference.size() >= static_cast<std::size_t>(prediction_steps()) + 2 &&
-      std::all_of(input.reference.begin(), input.reference.end(),
-                  [](const Pose& p) { return p.allFinite(); });
+namespace {
+/// The window reaches t + (N + tail + 1) Ts and every pose in it is finite.
+bool window_usable(const ControlInput& input, int prediction_steps) {
+  return input.reference.size() >= static_cast<std::size_t>(prediction_steps) + 2 &&
+         std::all_of(input.reference.begin(), input.reference.end(),
+                     [](const Pose& p) { return p.allFinite(); });
+}
+}  // namespace
+
+bool PredictiveController::estimate_present_state(const ControlInput& input, ControlOutput& output,
+                                                  bool shift_plan) noexcept {
+  const bool reference_ok = window_usable(input, prediction_steps());
   // The estimate of the present state. Without a filter, a lost pose leaves none: the predictor
   // coasts on its model so that the next measurement meets the right sample.
   const Status estimate = estimator_.update(input.measurement(), input.last_applied);
@@ -670,17 +682,27 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
     if (estimator_.state().allFinite()) z0_ = estimator_.state();
     if (input.last_applied.allFinite()) last_applied_ = input.last_applied;
     pose_gap_ = true;
-    hold_last_plan(output);
+    hold_last_plan(output, shift_plan);
     output.estimated_pose = estimator_.pose();
     output.status = Status::InvalidInput;
-    return output.status;
+    return false;
   }
   missed_samples_ = 0;
+  return true;
+}
+
+Status PredictiveController::step(const ControlInput& input, ControlOutput& output) noexcept {
+  if (settings_.optimizer == Optimizer::RealTimeIteration) return feedback(input, output);
+  const auto start = std::chrono::steady_clock::now();
+  diagnostics_ = {};
+  output = ControlOutput{};
+  if (!estimate_present_state(input, output, true)) return output.status;
 
   // The feedforward and its adaptation see the estimated pose.
+  const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
   ControlInput estimated = input;
   estimated.measured_pose = estimator_.pose();
-  set_up_horizon(filtered ? estimated : input);
+  set_up_horizon(filtered ? estimated : input, estimator_.state());
   int iterations = 0;
   switch (settings_.optimizer) {
     case Optimizer::GaussNewton:
@@ -693,9 +715,16 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
     case Optimizer::Paper:
       iterations = optimise_paper(start);
       break;
+    case Optimizer::RealTimeIteration:
+      break;  // feedback(), above
   }
   have_previous_ = true;
+  return finish_step(filtered ? estimated : input, iterations, output);
+}
 
+Status PredictiveController::finish_step(const ControlInput& seen, int iterations,
+                                         ControlOutput& output) noexcept {
+  const int n = settings_.horizon;
   Status status = Status::Ok;
   if (!u_.allFinite() || !std::isfinite(diagnostics_.final_cost)) {
     u_.setZero();
@@ -703,7 +732,8 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   } else if (diagnostics_.stopped_on_budget) {
     status = Status::TimeBudget;
   } else if (iterations >= settings_.max_iterations && settings_.max_iterations > 0 &&
-             settings_.optimizer != Optimizer::Paper) {
+             settings_.optimizer != Optimizer::Paper &&
+             settings_.optimizer != Optimizer::RealTimeIteration) {
     status = Status::MaxIterations;
   }
   const int applied = settings_.apply == ApplyRule::First ? 0 : n - 1;
@@ -719,8 +749,106 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   output.estimated_pose = estimator_.pose();
   output.cost = diagnostics_.final_cost;
   output.status = status;
-  feedforward_.adapt(filtered ? estimated : input, output.tau);
+  feedforward_.adapt(seen, output.tau);
   return status;
+}
+
+// Real-time iteration (docs/control.md): the preparation phase does everything that does not need
+// the measurement at the state predicted for it, so that the feedback phase after the measurement
+// costs a prediction without derivatives, J^T r and two triangular solves.
+Status PredictiveController::prepare(const ControlInput& next) noexcept {
+  prepared_ = false;
+  if (settings_.optimizer != Optimizer::RealTimeIteration) return Status::Ok;
+  const Eigen::VectorXd& present = estimator_.state();
+  if (!window_usable(next, prediction_steps()) || !next.last_applied.allFinite() ||
+      !std::isfinite(next.t_s) || !present.allFinite()) {
+    return Status::InvalidInput;
+  }
+  if (have_previous_) {
+    // The state the measurement will be compared with: the present estimate one sample on under
+    // the torques applied over it. The feedforward sees its pose as the measured one.
+    predictor_.step(present, next.last_applied, z_next_, nullptr, nullptr);
+    ControlInput predicted = next;
+    predicted.measured_pose = z_next_.head<3>();
+    u_ = plan_;  // a second prepare() for another window shifts the same plan
+    set_up_horizon(predicted, z_next_);
+    (void)predict(u_, Derivatives::Full);
+    factor_hessian();
+  } else {
+    last_applied_ = next.last_applied;  // the first sample is solved in feedback (see there)
+  }
+  const std::size_t poses = prepared_window_.size();
+  std::copy_n(next.reference.begin(), poses, prepared_window_.begin());
+  prepared_t_s_ = next.t_s;
+  prepared_ = true;
+  return Status::Ok;
+}
+
+bool PredictiveController::prepared_for(const ControlInput& input) const noexcept {
+  return prepared_ && input.t_s == prepared_t_s_ && input.last_applied == last_applied_ &&
+         input.reference.size() >= prepared_window_.size() &&
+         std::equal(prepared_window_.begin(), prepared_window_.end(), input.reference.begin());
+}
+
+Status PredictiveController::feedback(const ControlInput& input, ControlOutput& output) noexcept {
+  if (settings_.optimizer != Optimizer::RealTimeIteration) return step(input, output);
+  if (!prepared_for(input)) (void)prepare(input);
+  const bool prepared = prepared_;
+  prepared_ = false;
+  diagnostics_ = {};
+  output = ControlOutput{};
+  if (!estimate_present_state(input, output, !prepared)) {
+    plan_ = u_;
+    return output.status;
+  }
+  const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
+  ControlInput estimated = input;
+  estimated.measured_pose = estimator_.pose();
+  const ControlInput& seen = filtered ? estimated : input;
+  if (!prepared && have_previous_) {
+    // No prepared linearisation (the estimate before this measurement was unusable): linearise
+    // at the estimate itself.
+    set_up_horizon(seen, estimator_.state());
+    (void)predict(u_, Derivatives::Full);
+    factor_hessian();
+  }
+  z0_ = estimator_.state();
+  present_pose_ = z0_.head<3>();
+  int iterations = 1;
+  if (!have_previous_) {
+    // The first sample after a reset has no plan to continue: it is solved to convergence, as
+    // GaussNewton would (one step from zero corrections loses the robot in the lemniscate's
+    // start, docs/control.md).
+    set_up_horizon(seen, estimator_.state());
+    iterations = optimise_gauss_newton(std::chrono::steady_clock::now());
+  } else {
+    iterations = real_time_iteration();
+  }
+  have_previous_ = true;
+  const Status status = finish_step(seen, iterations, output);
+  plan_ = u_;
+  return status;
+}
+
+int PredictiveController::real_time_iteration() {
+  // The residuals from the estimate, the gradient through the prepared Jacobian.
+  const double cost = predict(u_, Derivatives::None);
+  diagnostics_.initial_cost = diagnostics_.final_cost = cost;
+  horizon_gradient(gradient_);
+  if (!hessian_factored_) return 0;  // non-finite derivatives: no step (as gauss_newton_solve)
+  delta_ = -gradient_;
+  detail::cholesky_solve_in_place(hessian_, delta_);
+  u_trial_ = u_ + delta_;
+  project(u_trial_);
+  delta_ = u_trial_ - u_;
+  u_ = u_trial_;
+  // No prediction at the new corrections: the cost reported is the Gauss-Newton model's,
+  // 1/2 |r + J delta|^2 (the workspace's residuals become the model's).
+  residuals_.noalias() += jacobian_ * delta_;
+  diagnostics_.final_cost = 0.5 * residuals_.squaredNorm();
+  diagnostics_.accepted_iterations = 1;
+  diagnostics_.monotone = diagnostics_.final_cost <= cost;
+  return 1;
 }
 
 }  // namespace anpc::control

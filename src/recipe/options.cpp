@@ -75,7 +75,8 @@ const std::array kFeedforwards{to_string(FeedforwardKind::Neural),
 const std::array kOptimizers{control::to_string(control::Optimizer::Paper),
                              control::to_string(control::Optimizer::Gradient),
                              control::to_string(control::Optimizer::GaussNewton),
-                             control::to_string(control::Optimizer::GaussNewtonReusedHessian)};
+                             control::to_string(control::Optimizer::GaussNewtonReusedHessian),
+                             control::to_string(control::Optimizer::RealTimeIteration)};
 const std::array kApplyRules{control::to_string(control::ApplyRule::First),
                              control::to_string(control::ApplyRule::Last)};
 const std::array kMpcModels{control::to_string(control::MpcModel::Kinematic),
@@ -101,7 +102,8 @@ const std::array kControllerOptions{
                [](C& s) -> int& { return s.anpc.tail_steps; }),
     choice<C>(
         "optimizer", "--optimizer",
-        "anpc's optimiser: paper, gradient, gauss-newton or gauss-newton-reused-hessian",
+        "anpc's optimiser: paper, gradient, gauss-newton, gauss-newton-reused-hessian or rti "
+        "(one Gauss-Newton step per sample, real-time iteration)",
         kOptimizers, [](const C& s) { return control::to_string(s.anpc.optimizer); },
         [](C& s, std::string_view n) { s.anpc.optimizer = *control::optimizer_from_string(n); }),
     number<C>("q", "--q", "weight Q on the position errors [1/m^2]", 0.0, kBig,

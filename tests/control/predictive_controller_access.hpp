@@ -20,8 +20,9 @@ struct PredictiveControllerTestAccess {
     (void)c.estimator_.update(input.measurement(), input.last_applied);
     ControlInput estimated = input;
     estimated.measured_pose = c.estimator_.pose();
-    c.set_up_horizon(c.settings_.estimator.kind == estimation::EstimatorKind::None ? input
-                                                                                   : estimated);
+    c.set_up_horizon(
+        c.settings_.estimator.kind == estimation::EstimatorKind::None ? input : estimated,
+        c.estimator_.state());
   }
   /// Predicts the horizon for corrections u and returns J1; with `with_jacobian`, also the
   /// residual Jacobian and the one-step torque Jacobians along the prediction.

@@ -15,8 +15,9 @@
 // way; d(., [a, b]) is the distance outside the interval (MotionLimits). Three optimisers: the
 // paper's gradient descent with the one-step Jacobians of eqs. 69-74, gradient descent with the
 // exact horizon gradient and a backtracking step, and Gauss-Newton / Levenberg-Marquardt on the
-// exact Jacobian of the residuals (also in a variant that keeps its first J^T J). Torque limits are
-// box constraints handled inside the optimiser by projection.
+// exact Jacobian of the residuals (also in a variant that keeps its first J^T J, and as a real-time
+// iteration: one Gauss-Newton step per sample, linearised before the measurement arrives). Torque
+// limits are box constraints handled inside the optimiser by projection.
 
 #include <Eigen/Core>
 #include <array>
@@ -39,8 +40,12 @@ namespace anpc::control {
 /// pass) instead of a new residual Jacobian (forward sensitivities in 2N directions); the minimum
 /// is the same. A new J^T J is formed when its step fails or converges slowly. It needs
 /// Predictor::step_adjoint; without it, it is GaussNewton (docs/performance.md compares the two).
-enum class Optimizer { Paper, Gradient, GaussNewton, GaussNewtonReusedHessian };
-/// "paper", "gradient", "gauss-newton", "gauss-newton-reused-hessian".
+/// RealTimeIteration is one Gauss-Newton step per sample on the shifted warm start, linearised at
+/// the state predicted for the sample before its measurement arrives (PredictiveController::
+/// prepare, then feedback; docs/control.md): no line search, no iteration limit, no time budget.
+/// The first sample after a reset, with no plan to continue, is solved to convergence.
+enum class Optimizer { Paper, Gradient, GaussNewton, GaussNewtonReusedHessian, RealTimeIteration };
+/// "paper", "gradient", "gauss-newton", "gauss-newton-reused-hessian", "rti".
 [[nodiscard]] std::string_view to_string(Optimizer o);
 /// The optimiser to_string names `name`, or none.
 [[nodiscard]] std::optional<Optimizer> optimizer_from_string(std::string_view name);
@@ -75,7 +80,7 @@ struct PredictiveSettings {
   double motion_limit_weight = 1e4;
   Optimizer optimizer = Optimizer::GaussNewton;
   ApplyRule apply = ApplyRule::First;
-  int max_iterations = 20;
+  int max_iterations = 20;           ///< not read by RealTimeIteration (one step per sample)
   double tolerance = 1e-9;           ///< stop when an iteration lowers J by less than this fraction
   double paper_learning_rate = 1.0;  ///< eta of eqs. 55-58
   double time_budget_us = 0.0;       ///< stop iterating after this long (0: no budget)
@@ -105,7 +110,24 @@ class PredictiveController final : public Controller {
   /// One sample: observe, feedforward, optimise, adapt. On an unusable input (InvalidInput) the
   /// predictor coasts on its model and the last plan's next sample is applied, for at most
   /// N + tail - 1 samples in a row; after that, and with ApplyRule::Last, zero torque.
+  /// With Optimizer::RealTimeIteration it is prepare(input) (unless that was called with the same
+  /// window) then feedback(input).
   Status step(const ControlInput& input, ControlOutput& output) noexcept override;
+  /// The real-time iteration's preparation phase, for a robot loop to run between samples: for
+  /// the sample that `next` describes (its time, reference window and the torques applied over the
+  /// sample that ends there; its measurement is not read) it predicts the state one sample on from
+  /// the present estimate under those torques, sets up the horizon there (feedforward, bounds, the
+  /// warm start shifted by one sample), predicts it with the residual Jacobian and factors the
+  /// damped J^T J. Returns InvalidInput (and prepares nothing) on an unusable window or estimate;
+  /// with another optimiser it does nothing and returns Ok. Allocation-free, exception-free.
+  Status prepare(const ControlInput& next) noexcept;
+  /// The feedback phase: the measurement arrives, the estimator updates, the residuals are
+  /// predicted from the estimate (no derivatives) and the Gauss-Newton step -(J^T J)^-1 J^T r
+  /// from the prepared J and factor is taken, projected on the torque limits and applied. The
+  /// input must carry the window, time and applied torques given to prepare(); if it does not,
+  /// or prepare() was not called since the last sample, it prepares first (it is then step()).
+  /// With another optimiser it is step(). Allocation-free, exception-free.
+  Status feedback(const ControlInput& input, ControlOutput& output) noexcept;
   /// The reference window must reach t + (N + tail + 1) Ts (the feedforward looks one sample
   /// further than the prediction).
   [[nodiscard]] int horizon() const override { return prediction_steps() + 1; }
@@ -137,9 +159,22 @@ class PredictiveController final : public Controller {
   /// Predicts the N + tail poses for corrections u (2N: tau'_R(t), tau'_L(t), tau'_R(t+1), ...)
   /// from the present state into states_ and residuals_, and returns J1.
   double predict(const Eigen::VectorXd& u, Derivatives derivatives);
-  /// The first part of step() after the estimate: z0, tau_ref, the reference, the bounds and the
-  /// warm start.
-  void set_up_horizon(const ControlInput& input);
+  /// The first part of step() after the estimate: z0 (the present state `z0`), tau_ref, the
+  /// reference, the bounds and the warm start.
+  void set_up_horizon(const ControlInput& input, const Eigen::VectorXd& z0);
+  /// The estimate from the input's measurement. False on an unusable input, with `output` then
+  /// filled (hold_last_plan; the plan shifted first when `shift_plan`) and InvalidInput.
+  bool estimate_present_state(const ControlInput& input, ControlOutput& output,
+                              bool shift_plan) noexcept;
+  /// The rest of a step after the optimisation that took `iterations`: the status, the output,
+  /// the speed limits and the feedforward's adaptation (which sees `seen`).
+  Status finish_step(const ControlInput& seen, int iterations, ControlOutput& output) noexcept;
+  /// What a prepared real-time iteration was prepared for: the same window, time and torques.
+  [[nodiscard]] bool prepared_for(const ControlInput& input) const noexcept;
+  /// The real-time iteration's Gauss-Newton step from the prepared J and factor at the
+  /// residuals predicted from the present estimate; returns the iterations taken (1, or 0 when
+  /// the factor failed).
+  int real_time_iteration();
   void project(Eigen::VectorXd& u) const;
   bool over_budget(std::chrono::steady_clock::time_point start) const;
   /// Levenberg-Marquardt on the residuals: Optimizer::GaussNewton, and GaussNewtonReusedHessian
@@ -158,8 +193,9 @@ class PredictiveController final : public Controller {
   void factor_hessian();
   int optimise_gradient(std::chrono::steady_clock::time_point start);
   int optimise_paper(std::chrono::steady_clock::time_point start);
-  /// On an unusable input: the last plan's next sample, or zero once the plan is used up.
-  void hold_last_plan(ControlOutput& output) noexcept;
+  /// On an unusable input: the last plan's next sample, or zero once the plan is used up. The
+  /// plan is shifted by one sample first unless prepare() already did.
+  void hold_last_plan(ControlOutput& output, bool shift_plan = true) noexcept;
   /// The velocity (v, omega) at the present sample, from the estimate.
   [[nodiscard]] Eigen::Vector2d present_velocity() const;
   /// Passes output.tau through control::limit_motion (the hard speed limits).
@@ -211,6 +247,11 @@ class PredictiveController final : public Controller {
   bool reuse_hessian_ = false;        // GaussNewtonReusedHessian and the predictor has an adjoint
   bool have_previous_ = false;
   int missed_samples_ = 0;  // consecutive unusable inputs
+  // The real-time iteration: prepared for this window (N + tail + 2 poses), time and torques.
+  bool prepared_ = false;
+  std::vector<Pose> prepared_window_;
+  double prepared_t_s_ = 0.0;
+  Eigen::VectorXd plan_;  // 2N: the corrections of the last feedback, which prepare() shifts
   PredictiveDiagnostics diagnostics_;
 };
 
