@@ -179,8 +179,32 @@ TEST_F(ControllerAllocation, GaussNewtonWithAReusedHessianAllocatesNothing) {
   EXPECT_EQ(counts.bad_status, 0);
 }
 
+TEST_F(ControllerAllocation, TheRealTimeIterationAllocatesNothing) {
+  // The one-call step (prepare and feedback), behind the EKF too, and prepare() on its own.
+  for (const bool ekf : {false, true}) {
+    SCOPED_TRACE(ekf ? "ekf" : "no estimator");
+    ident::AdaptationSettings adaptation;
+    adaptation.enabled = true;
+    ident::PostureIdentifier predictor(*model_, adaptation);
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveSettings s = settings_for(Optimizer::RealTimeIteration);
+    if (ekf) s.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
+    PredictiveController c(s, predictor, ff);
+    const Counts counts = count_closed_loop(c, 2000);
+    EXPECT_EQ(counts.allocations, 0);
+    EXPECT_EQ(counts.bad_status, 0);
+    std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1, Pose(0.1, 0.2, 0.3));
+    ControlInput next;
+    next.reference = window;
+    anpc_test::AllocationCounter counter;
+    EXPECT_EQ(c.prepare(next), Status::Ok);
+    EXPECT_EQ(counter.count(), 0);
+  }
+}
+
 TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
-  for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton}) {
+  for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton,
+                            Optimizer::RealTimeIteration}) {
     for (const bool limited : {false, true}) {
       SCOPED_TRACE(::testing::Message() << to_string(o) << (limited ? " limited" : ""));
       NominalPredictor predictor = anpc_test::nominal_predictor();

@@ -466,7 +466,7 @@ TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
 
 TEST(PredictiveController, OptimizerNamesReadBackAsTheirOptimizer) {
   for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton,
-                            Optimizer::GaussNewtonReusedHessian}) {
+                            Optimizer::GaussNewtonReusedHessian, Optimizer::RealTimeIteration}) {
     EXPECT_EQ(optimizer_from_string(to_string(o)), o) << to_string(o);
   }
   EXPECT_EQ(to_string(Optimizer::GaussNewtonReusedHessian), "gauss-newton-reused-hessian");

@@ -60,7 +60,8 @@ TEST(Options, EnumNamesRoundTrip) {
     EXPECT_EQ(recipe::feedforward_kind_from_string(recipe::to_string(k)), k);
   }
   for (auto o :
-       {control::Optimizer::Paper, control::Optimizer::Gradient, control::Optimizer::GaussNewton}) {
+       {control::Optimizer::Paper, control::Optimizer::Gradient, control::Optimizer::GaussNewton,
+        control::Optimizer::GaussNewtonReusedHessian, control::Optimizer::RealTimeIteration}) {
     EXPECT_EQ(control::optimizer_from_string(control::to_string(o)), o);
   }
   for (auto a : {control::ApplyRule::First, control::ApplyRule::Last}) {
