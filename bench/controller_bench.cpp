@@ -5,9 +5,11 @@
 //                               gradient (what one iteration of the optimisers pays at least);
 //   BM_ControllerStep/<opt>/N   the whole step (observe and adapt, feedforward, optimisation), in
 //                               the closed loop on the paper's lemniscate; only the step is timed;
+//   BM_RealTimeIterationFeedback/<setup>/N  the real-time iteration's feedback phase alone;
 //   BM_ClosedLoopLemniscate     the paper's 50 s run, plant and sensor included.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -106,6 +108,50 @@ BENCHMARK_CAPTURE(BM_ControllerStep, paper,
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_one_iteration, Setup{.max_iterations = 1})
     ->Arg(5)
     ->Arg(10);
+// The real-time iteration (prepare() and feedback() in the one call), on the converged lap; the
+// first sample of each lap (1 in 101) is solved to convergence, as after every reset.
+BENCHMARK_CAPTURE(BM_ControllerStep, rti, Setup{.optimizer = Optimizer::RealTimeIteration})
+    ->Arg(5)
+    ->Arg(10);
+
+// The real-time iteration's feedback phase alone, what a robot waits for between the measurement
+// and the torques: prepare() runs outside the timing (wall time by the steady clock, as the
+// benchmark's manual time).
+void BM_RealTimeIterationFeedback(benchmark::State& state, const Setup& setup) {
+  const int horizon = static_cast<int>(state.range(0));
+  std::vector<LapSample> lap = recorded_lap(horizon, setup);
+  Loop loop(horizon, setup);
+  control::PredictiveController& c = loop.controller();
+  control::ControlOutput output;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == lap.size()) k = 0;
+    if (k == 0) loop.restore();
+    LapSample& s = lap[k++];
+    s.input.reference = s.window;
+    (void)c.prepare(s.input);
+    const auto start = std::chrono::steady_clock::now();
+    c.feedback(s.input, output);
+    const auto stop = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(output.tau.data());
+    state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
+  }
+}
+BENCHMARK_CAPTURE(BM_RealTimeIterationFeedback, adapt,
+                  Setup{.optimizer = Optimizer::RealTimeIteration})
+    ->Arg(5)
+    ->Arg(10)
+    ->UseManualTime();
+// Without the identifier's online RLS (`anpc track`'s default), which the feedback phase runs
+// with the estimate.
+BENCHMARK_CAPTURE(BM_RealTimeIterationFeedback, no_adapt,
+                  Setup{.optimizer = Optimizer::RealTimeIteration, .adapt = false})
+    ->Arg(5)
+    ->UseManualTime();
+BENCHMARK_CAPTURE(BM_ControllerStep, rti_no_adapt,
+                  Setup{.optimizer = Optimizer::RealTimeIteration, .adapt = false})
+    ->Arg(5);
+
 // What the parts cost: without the identifier's adaptation (`anpc track`'s default), with the
 // model-inverse feedforward instead of the MLP, and with the physics as the predictor.
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_adapt, Setup{.adapt = false})->Arg(5);
