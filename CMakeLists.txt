@@ -72,6 +72,9 @@ set_target_properties(anpc PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD $
 if(ANPC_BUILD_APPS)
   add_subdirectory(apps)
 endif()
+# The Python module `anpc` (python/), an edge like the tool, whose library it links: built when
+# pybind11 is found.
+option(ANPC_BUILD_PYTHON "Build the Python module when pybind11 is found (needs the tool)" ON)
 option(ANPC_BUILD_EXAMPLES "Build the examples" ON)
 if(ANPC_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -85,6 +88,9 @@ if(ANPC_BUILD_TESTS)
 endif()
 if(ANPC_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ANPC_BUILD_PYTHON AND ANPC_BUILD_APPS)
+  add_subdirectory(python)  # after tests/: its pytest files are tests of the same run
 endif()
 if(ANPC_BUILD_FUZZ)
   add_subdirectory(fuzz)

@@ -10,8 +10,10 @@ add_library(anpc_cli_lib STATIC ${ANPC_CLI_SOURCES})
 target_include_directories(anpc_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anpc_cli_lib PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
                                           CLI11::CLI11 Threads::Threads PRIVATE anpc_options)
+# Position-independent, as the library is, so that the Python module (python/) links it.
 set_target_properties(anpc_cli_lib PROPERTIES UNITY_BUILD ${ANPC_UNITY_BUILD}
-                                              UNITY_BUILD_BATCH_SIZE ${ANPC_UNITY_BATCH_SIZE})
+                                              UNITY_BUILD_BATCH_SIZE ${ANPC_UNITY_BATCH_SIZE}
+                                              POSITION_INDEPENDENT_CODE ON)
 
 add_executable(anpc_cli main.cpp)
 target_link_libraries(anpc_cli PRIVATE anpc_cli_lib anpc_options)

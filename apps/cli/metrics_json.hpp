@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "anpc/sim/closed_loop.hpp"
 #include "io/csv.hpp"
@@ -17,7 +18,11 @@ namespace anpc::cli {
 [[nodiscard]] nlohmann::json loss_to_json(const std::optional<sim::TrackingLoss>& loss);
 [[nodiscard]] std::optional<sim::TrackingLoss> loss_from_json(const nlohmann::json& j,
                                                               const std::string& file);
-/// One row per sample: t, reference, true state, measurement, torques, errors, status.
+/// The columns of trajectory.csv, and one sample's values of them: t, reference, true state,
+/// measurement, torques, errors, status.
+[[nodiscard]] const std::vector<std::string>& trajectory_columns();
+[[nodiscard]] std::vector<double> trajectory_row(const sim::SampleRecord& r);
+/// One row per sample (trajectory_row).
 [[nodiscard]] io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples);
 
 }  // namespace anpc::cli

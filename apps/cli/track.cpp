@@ -72,6 +72,15 @@ TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
   return result;
 }
 
+nlohmann::json track_metrics_json(const TrackResult& result, const sim::Scenario& scenario) {
+  nlohmann::json metrics = metrics_to_json(result.run.metrics, scenario.transient_s);
+  metrics["controller"] = result.controller_json;
+  metrics["scenario"] = scenario.name;
+  metrics["seed"] = scenario.seed;
+  if (result.identifier_check) metrics["identifier_check"] = to_json(*result.identifier_check);
+  return metrics;
+}
+
 std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
   auto options = std::make_shared<TrackOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -107,12 +116,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     const std::filesystem::path out(o.scenario.out);
     io::make_output_dir(out);
     io::write_file_atomically(out / "trajectory.csv", trajectory_csv(result.run.samples).str());
-    nlohmann::json metrics = metrics_to_json(result.run.metrics, s.transient_s);
-    metrics["controller"] = result.controller_json;
-    metrics["scenario"] = s.name;
-    metrics["seed"] = s.seed;
-    if (result.identifier_check) metrics["identifier_check"] = to_json(*result.identifier_check);
-    write_json(out / "metrics.json", metrics);
+    write_json(out / "metrics.json", track_metrics_json(result, s));
     nlohmann::json record = run_record("track", args, s);
     record["controller"] = result.controller_json;
     record["lost"] = loss_to_json(result.run.metrics.lost);

@@ -38,4 +38,10 @@ using recipe::needs_trained_identifier;
 /// numbers agree. Trains what `models` lacks (recipe::train_models).
 [[nodiscard]] TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
                                     const TrainedModels& models = {});
+
+/// The metrics.json of a run of `scenario`: the metrics, the controller, the scenario's name and
+/// seed and the identifier's check (what `anpc track` writes, and anpc.track's metrics in
+/// Python).
+[[nodiscard]] nlohmann::json track_metrics_json(const TrackResult& result,
+                                                const sim::Scenario& scenario);
 }  // namespace anpc::cli

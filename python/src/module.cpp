@@ -1,0 +1,518 @@
+// The Python module `anpc` (python/anpc/__init__.py re-exports it): scenarios read with the
+// tool's checks, anpc.track with the numbers of `anpc track`, and the parts of a closed loop
+// (plant, sensor, reference, controller) for a loop written in Python. Every number comes from
+// the library or the tool's library (apps/); nothing here computes what they compute.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "anpc/recipe/run.hpp"
+#include "anpc/sim/closed_loop.hpp"
+#include "anpc/sim/scenario.hpp"
+#include "cli/common.hpp"
+#include "cli/controller_spec.hpp"
+#include "cli/metrics_json.hpp"
+#include "cli/track.hpp"
+#include "io/controller_yaml.hpp"
+#include "io/error.hpp"
+#include "io/feedforward_json.hpp"
+#include "io/model_json.hpp"
+#include "io/scenario_yaml.hpp"
+#include "io/yaml_reader.hpp"
+
+namespace py = pybind11;
+
+namespace anpc::python {
+namespace {
+
+static_assert(sizeof(Pose) == 3 * sizeof(double), "a (n, 3) array is n poses");
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// ---- JSON <-> Python ------------------------------------------------------------------------
+
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [key, value] : j.items()) d[py::str(key)] = to_python(value);
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& v : j) l.append(to_python(v));
+      return l;
+    }
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::string:
+      return py::str(j.get<std::string>());
+    default:
+      return py::none();
+  }
+}
+
+// `what` names the value in the message of a type the scenario keys cannot hold.
+nlohmann::json from_python(const py::handle& o, const std::string& what) {
+  if (o.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(o)) return o.cast<bool>();
+  if (py::isinstance<py::int_>(o)) return o.cast<std::int64_t>();
+  if (py::isinstance<py::float_>(o)) return o.cast<double>();
+  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+  if (py::isinstance<py::dict>(o)) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [key, value] : o.cast<py::dict>()) {
+      const std::string k = py::str(key);
+      j[k] = from_python(value, what.empty() ? k : what + "." + k);
+    }
+    return j;
+  }
+  if (py::isinstance<py::sequence>(o) || py::isinstance<py::array>(o)) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& v : py::iter(o)) j.push_back(from_python(v, what));
+    return j;
+  }
+  if (py::hasattr(o, "__float__")) return o.cast<double>();  // numpy scalars
+  throw py::type_error("key '" + what + "': expected a number, a string, a bool, a list or a " +
+                       "dict, got " + std::string(py::str(o.get_type())));
+}
+
+// A mapping as the tool's YAML reader sees it, named `source` in messages: the same checks and
+// messages as a scenario file (io::to_yaml writes numbers to the last digit, inf as .inf).
+io::YamlReader yaml_reader(const nlohmann::json& mapping, const std::string& source) {
+  return io::YamlReader(YAML::Load(io::to_yaml(mapping)), source, "");
+}
+
+// ---- Scenario --------------------------------------------------------------------------------
+
+// A scenario with its `controller:` section, as a scenario file holds them.
+struct Scenario {
+  sim::Scenario scenario;
+  recipe::ControllerSpec controller = recipe::tuned_controller();
+};
+
+Scenario scenario_from(const std::string& name_or_path) {
+  return {io::scenario_by_name_or_file(name_or_path), cli::controller_spec_from(name_or_path)};
+}
+
+Scenario scenario_from_dict(const py::dict& d) {
+  const nlohmann::json j = from_python(d, "");
+  const io::YamlReader r = yaml_reader(j, "scenario dict");
+  Scenario s{io::read_scenario(r, "scenario", sim::paper_lemniscate())};
+  if (r.has("controller")) io::read_controller(r.child("controller"), s.controller);
+  return s;
+}
+
+nlohmann::json scenario_json(const Scenario& s) {
+  nlohmann::json j = io::to_json(s.scenario);
+  j["controller"] = io::controller_to_json(s.controller);
+  return j;
+}
+
+// Accepts a Scenario, a built-in name or a file path.
+Scenario as_scenario(const py::object& o) {
+  if (py::isinstance<py::str>(o)) return scenario_from(o.cast<std::string>());
+  return o.cast<Scenario>();
+}
+
+// The controller `controller` (a kind name), `horizon` and `options` (keys of the scenario's
+// `controller:` section) describe over `base`, read as that section is (named `source`).
+recipe::ControllerSpec controller_over(recipe::ControllerSpec base, const py::object& controller,
+                                       const py::object& horizon, const py::dict& options,
+                                       const std::string& source) {
+  nlohmann::json j = from_python(options, "");
+  if (!controller.is_none()) j["kind"] = from_python(controller, "controller");
+  if (!horizon.is_none()) j["horizon"] = from_python(horizon, "horizon");
+  if (!j.empty()) io::read_controller(yaml_reader(j, source), base);
+  return base;
+}
+
+// ---- Models ----------------------------------------------------------------------------------
+
+recipe::TrainedModels models_of(const py::object& identifier, const py::object& feedforward) {
+  recipe::TrainedModels m;
+  if (!identifier.is_none()) m.identifier = identifier.cast<ident::IdentifierModel>();
+  if (!feedforward.is_none()) m.feedforward = feedforward.cast<control::FeedforwardModel>();
+  return m;
+}
+
+py::object optional_object(const auto& value) { return value ? py::cast(*value) : py::none(); }
+
+// ---- track -----------------------------------------------------------------------------------
+
+struct TrackResult {
+  py::dict metrics;
+  py::dict trajectory;
+  py::object identifier, feedforward;
+  Scenario scenario;
+};
+
+py::dict trajectory_arrays(const std::vector<sim::SampleRecord>& samples) {
+  const auto& columns = cli::trajectory_columns();
+  py::array_t<double> table({samples.size(), columns.size()});
+  auto t = table.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const std::vector<double> row = cli::trajectory_row(samples[k]);
+    for (std::size_t c = 0; c < columns.size(); ++c) t(k, c) = row[c];
+  }
+  py::dict d;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    d[py::str(columns[c])] = table[py::make_tuple(py::slice(0, samples.size(), 1), c)];
+  }
+  return d;
+}
+
+TrackResult track(const py::object& scenario_in, const py::object& horizon,
+                  const py::object& controller, const py::object& seed,
+                  const py::object& identifier, const py::object& feedforward,
+                  const py::dict& options) {
+  Scenario scenario = as_scenario(scenario_in);
+  if (!seed.is_none()) {
+    const auto s = seed.cast<std::int64_t>();
+    if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
+    scenario.scenario.seed = static_cast<std::uint64_t>(s);
+  }
+  scenario.controller =
+      controller_over(scenario.controller, controller, horizon, options, "anpc.track");
+  const recipe::TrainedModels given = models_of(identifier, feedforward);
+  std::optional<cli::TrackResult> result;
+  {
+    py::gil_scoped_release release;
+    result = cli::run_track(scenario.scenario, scenario.controller, given);
+  }
+  TrackResult out;
+  out.metrics = to_python(cli::track_metrics_json(*result, scenario.scenario));
+  out.trajectory = trajectory_arrays(result->run.samples);
+  out.identifier = optional_object(result->models.identifier);
+  out.feedforward = optional_object(result->models.feedforward);
+  out.scenario = std::move(scenario);
+  return out;
+}
+
+// ---- The parts of a loop ---------------------------------------------------------------------
+
+Pose pose_of(const py::object& o, const char* what) {
+  const Array a = Array::ensure(o);
+  if (!a || a.size() != 3) throw py::value_error(std::string(what) + ": expected 3 numbers");
+  return {a.data()[0], a.data()[1], a.data()[2]};
+}
+
+Eigen::Vector2d pair_of(const py::object& o, const char* what) {
+  const Array a = Array::ensure(o);
+  if (!a || a.size() != 2) throw py::value_error(std::string(what) + ": expected 2 numbers");
+  return {a.data()[0], a.data()[1]};
+}
+
+py::array_t<double> array_of(const auto& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.mutable_data()[i] = v[i];
+  return a;
+}
+
+// The scenario's reference trajectory, built-in or from arrays.
+struct Trajectory {
+  std::shared_ptr<const trajectory::Trajectory> reference;
+};
+
+// The simulated robot of a scenario (its parameters, disturbance, limits, events, drivetrain).
+class Plant {
+ public:
+  explicit Plant(const Scenario& s)
+      : settings_(sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario))),
+        robot_(settings_.robot) {
+    reset(py::none(), 0.0);
+  }
+  void reset(const py::object& pose, double t_s) {
+    const Pose q = pose.is_none() ? settings_.initial_pose : pose_of(pose, "pose");
+    robot_.reset({q.x(), q.y(), q.z(), 0, 0}, t_s);
+    applied_.setZero();
+  }
+  py::tuple step(const py::object& torques, const std::optional<double>& ts_s) {
+    applied_ = robot_.step(pair_of(torques, "torques"), ts_s.value_or(settings_.sample_time_s));
+    return py::make_tuple(pose(), velocity());
+  }
+  [[nodiscard]] py::array_t<double> pose() const { return array_of(robot_.state().pose()); }
+  [[nodiscard]] py::array_t<double> velocity() const {
+    return array_of(Eigen::Vector2d(robot_.state().v_mps, robot_.state().omega_radps));
+  }
+  [[nodiscard]] py::array_t<double> applied() const { return array_of(applied_); }
+  [[nodiscard]] const plant::Robot& robot() const { return robot_; }
+  [[nodiscard]] const sim::ClosedLoopSettings& settings() const { return settings_; }
+
+ private:
+  sim::ClosedLoopSettings settings_;
+  plant::Robot robot_;
+  Torques applied_{0, 0};
+};
+
+// The scenario's sensor: what a controller is given of the plant.
+class Sensor {
+ public:
+  explicit Sensor(const Scenario& s)
+      : sensor_(sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario)).sensor) {}
+  void reset(const Plant& plant) { sensor_.reset(plant.robot().state()); }
+  py::tuple measure(const Plant& plant, double since_last_s) {
+    const plant::Measurement m = sensor_.measure(plant.robot().state(), since_last_s);
+    return py::make_tuple(array_of(m.pose), m.has_wheel_speeds
+                                                ? py::object(array_of(m.wheel_speeds_radps))
+                                                : py::none());
+  }
+
+ private:
+  plant::PoseSensor sensor_;
+};
+
+// A controller of recipe::build_controller with the networks it runs through, and the output of
+// its last step, which it owns so that a step allocates nothing on the C++ side.
+class Controller {
+ public:
+  Controller(const Scenario& s, const py::object& controller, const py::object& horizon,
+             const py::object& identifier, const py::object& feedforward, const py::dict& options)
+      : spec_(controller_over(s.controller, controller, horizon, options, "anpc.Controller")) {
+    spec_.apply_scenario(s.scenario);
+    models_ = std::make_unique<recipe::TrainedModels>(
+        recipe::train_models(s.scenario, spec_, models_of(identifier, feedforward)));
+    bundle_ = recipe::build_controller(spec_, *models_);
+    const auto reference = cli::load_trajectory(s.scenario);
+    bundle_.controller->reset(sim::initial_pose(s.scenario, *reference));
+  }
+  void reset(const py::object& pose) { bundle_.controller->reset(pose_of(pose, "pose")); }
+  py::tuple step(const py::object& measurement, const Array& window, double t_s,
+                 const py::object& last_applied, const py::object& wheel_speeds) {
+    if (window.ndim() != 2 || window.shape(1) != 3 || window.shape(0) < horizon() + 1) {
+      throw py::value_error("reference_window: expected an array of shape (n, 3) with n >= " +
+                            std::to_string(horizon() + 1) + " (horizon + 1)");
+    }
+    control::ControlInput in;
+    in.t_s = t_s;
+    in.measured_pose = pose_of(measurement, "measurement");
+    if (!wheel_speeds.is_none()) {
+      in.has_wheel_speeds = true;
+      in.wheel_speeds_radps = pair_of(wheel_speeds, "wheel_speeds");
+    }
+    in.reference = std::span<const Pose>(reinterpret_cast<const Pose*>(window.data()),
+                                         static_cast<std::size_t>(window.shape(0)));
+    if (!last_applied.is_none()) in.last_applied = pair_of(last_applied, "last_applied");
+    const Status status = bundle_.controller->step(in, out_);
+    return py::make_tuple(array_of(out_.tau), status);
+  }
+  [[nodiscard]] int horizon() const { return bundle_.controller->horizon(); }
+  [[nodiscard]] std::string name() const { return std::string(bundle_.controller->name()); }
+  [[nodiscard]] const control::ControlOutput& last() const { return out_; }
+
+ private:
+  recipe::ControllerSpec spec_;
+  std::unique_ptr<recipe::TrainedModels> models_;  // the bundle refers to them
+  recipe::ControllerBundle bundle_;
+  control::ControlOutput out_;
+};
+
+}  // namespace
+
+void bind(py::module_& m) {
+  m.doc() =
+      "anpc: the adaptive neural predictive controller of Al-Araji et al. (2011) for a "
+      "differential-drive robot, its simulated plant and its studies. Units: metres, radians, "
+      "seconds, newton metres; torques are (tau_R, tau_L), poses (x, y, theta).";
+  m.attr("__version__") = ANPC_VERSION;
+
+  py::register_exception<io::InputError>(m, "InputError", PyExc_ValueError);
+
+  py::enum_<Status>(m, "Status", "The status of a control step (never an exception).")
+      .value("Ok", Status::Ok, "converged or finished the configured work")
+      .value("MaxIterations", Status::MaxIterations, "stopped on the iteration limit")
+      .value("TimeBudget", Status::TimeBudget, "stopped on the time budget")
+      .value("NonFinite", Status::NonFinite, "a non-finite number appeared; safe fallback")
+      .value("InvalidInput", Status::InvalidInput, "the input was unusable; safe fallback");
+
+  py::class_<Scenario>(m, "Scenario",
+                       "A scenario (docs/scenarios.md) with its controller: section.")
+      .def_static("from_yaml", &scenario_from, py::arg("path"),
+                  "Reads a scenario file, or a built-in name ('lemniscate', 'square'), with the "
+                  "checks and messages of `anpc track --scenario`; a bad key raises ValueError "
+                  "naming the key.")
+      .def_static("from_dict", &scenario_from_dict, py::arg("d"),
+                  "A scenario from a dict of the keys of a scenario file (to_dict's form); keys "
+                  "absent keep the paper's lemniscate case; ValueError names a bad key.")
+      .def(
+          "to_dict", [](const Scenario& s) { return to_python(scenario_json(s)); },
+          "Every key of the resolved scenario and its controller: section; from_dict of it "
+          "gives the same scenario.")
+      .def(
+          "to_yaml",
+          [](const Scenario& s) {
+            return io::scenario_yaml(s.scenario, io::controller_to_json(s.controller));
+          },
+          "The scenario as a scenario file (what `anpc track` writes as scenario.yaml).")
+      .def_property_readonly("name", [](const Scenario& s) { return s.scenario.name; })
+      .def_property_readonly("seed", [](const Scenario& s) { return s.scenario.seed; })
+      .def_property_readonly(
+          "sample_time_s", [](const Scenario& s) { return s.scenario.sample_time_s; }, "Ts [s]")
+      .def("__repr__", [](const Scenario& s) {
+        return "<anpc.Scenario '" + s.scenario.name +
+               "', Ts = " + std::to_string(s.scenario.sample_time_s) + " s>";
+      });
+
+  py::class_<ident::IdentifierModel>(
+      m, "IdentifierModel", "A trained posture identifier (the model.json of `anpc identify`).")
+      .def_static("load", &io::load_model, py::arg("path"), "Reads an identifier model file.")
+      .def(
+          "save",
+          [](const ident::IdentifierModel& model, const std::string& path) {
+            io::save_model(path, model);
+          },
+          py::arg("path"), "Writes the model file `anpc track --model` reads.");
+  py::class_<control::FeedforwardModel>(
+      m, "FeedforwardModel", "A trained neural feedforward (feedforward.json of `anpc track`).")
+      .def_static("load", &io::load_feedforward, py::arg("path"), "Reads a feedforward file.")
+      .def(
+          "save",
+          [](const control::FeedforwardModel& model, const std::string& path) {
+            io::save_feedforward(path, model);
+          },
+          py::arg("path"), "Writes the file `anpc track --feedforward-model` reads.")
+      .def_readonly("sample_time_s", &control::FeedforwardModel::sample_time_s,
+                    "the Ts it was trained at [s]");
+
+  py::class_<TrackResult>(m, "TrackResult", "What anpc.track returns.")
+      .def_readonly("metrics", &TrackResult::metrics,
+                    "the dict `anpc track` writes as metrics.json (errors in m and rad, "
+                    "torques in N m, times in s and us)")
+      .def_readonly("trajectory", &TrackResult::trajectory,
+                    "the columns of trajectory.csv as numpy arrays, one value per sample")
+      .def_readonly("identifier", &TrackResult::identifier,
+                    "the IdentifierModel it ran through, or None")
+      .def_readonly("feedforward", &TrackResult::feedforward,
+                    "the FeedforwardModel it ran with, or None")
+      .def_readonly("scenario", &TrackResult::scenario, "the scenario with the run's controller");
+
+  m.def("track", &track, py::arg("scenario") = "lemniscate", py::arg("horizon") = py::none(),
+        py::arg("controller") = py::none(), py::arg("seed") = py::none(), py::kw_only(),
+        py::arg("identifier") = py::none(), py::arg("feedforward") = py::none(),
+        py::arg("options") = py::dict(),
+        "One closed-loop run, as `anpc track` does it (the GIL released while it runs).\n\n"
+        "scenario: a Scenario, a built-in name or a scenario file's path.\n"
+        "horizon: the prediction horizon N [samples], 1 to 50.\n"
+        "controller: 'anpc', 'kanayama' or 'linear-mpc'.\n"
+        "seed: the seed of the training data and the sensor [integer >= 0].\n"
+        "identifier, feedforward: trained models to run with instead of training them.\n"
+        "options: other keys of the scenario's controller: section (docs/scenarios.md), e.g. "
+        "{'q': 100.0} (weight on the position errors [1/m^2]).\n"
+        "Returns a TrackResult; a bad key or value raises ValueError naming it.");
+
+  py::class_<Trajectory>(m, "Trajectory", "A reference trajectory q_r(t).")
+      .def_static(
+          "of",
+          [](const py::object& s) {
+            return Trajectory{cli::load_trajectory(as_scenario(s).scenario)};
+          },
+          py::arg("scenario"), "The reference of a scenario (a built-in curve or its CSV file).")
+      .def_static(
+          "from_arrays",
+          [](std::vector<double> t_s, std::vector<double> x_m, std::vector<double> y_m,
+             std::vector<double> theta_rad) {
+            return Trajectory{std::make_shared<trajectory::Sampled>(
+                std::move(t_s), std::move(x_m), std::move(y_m), std::move(theta_rad), "arrays")};
+          },
+          py::arg("t_s"), py::arg("x_m"), py::arg("y_m"),
+          py::arg("theta_rad") = std::vector<double>{},
+          "A sampled reference: times [s] increasing, positions [m], headings [rad] (optional: "
+          "from the direction of travel), interpolated as a trajectory CSV file is.")
+      .def(
+          "pose", [](const Trajectory& r, double t_s) { return array_of(r.reference->pose(t_s)); },
+          py::arg("t_s"), "q_r(t) = (x [m], y [m], theta [rad])")
+      .def(
+          "window",
+          [](const Trajectory& r, long first, double ts_s, std::size_t count) {
+            py::array_t<double> a({count, std::size_t{3}});
+            r.reference->sample_window(
+                first, ts_s, std::span<Pose>(reinterpret_cast<Pose*>(a.mutable_data()), count));
+            return a;
+          },
+          py::arg("first"), py::arg("ts_s"), py::arg("count"),
+          "The (count, 3) array q_r((first + i) Ts), i = 0 .. count-1: a controller's "
+          "reference_window at sample `first`.")
+      .def_property_readonly(
+          "lap_s", [](const Trajectory& r) { return r.reference->lap_s(); }, "one lap [s]")
+      .def_property_readonly("name", [](const Trajectory& r) { return r.reference->name(); });
+
+  py::class_<Plant>(m, "Plant",
+                    "The simulated robot of a scenario (eqs. 4, 8, 9 with its disturbance, "
+                    "limits, events and drivetrain), at rest at the scenario's initial pose.")
+      .def(py::init([](const py::object& s) { return Plant(as_scenario(s)); }), py::arg("scenario"))
+      .def("reset", &Plant::reset, py::arg("pose") = py::none(), py::arg("t_s") = 0.0,
+           "At rest at `pose` (x [m], y [m], theta [rad]; default the scenario's) at time t_s.")
+      .def("step", &Plant::step, py::arg("torques"), py::arg("ts_s") = py::none(),
+           "Holds `torques` (tau_R, tau_L) [N m] (saturated to the limits) over ts_s [s] "
+           "(default the scenario's Ts); returns (pose, velocity): (x [m], y [m], theta [rad]) "
+           "and (v [m/s], omega [rad/s]).")
+      .def_property_readonly("pose", &Plant::pose, "(x [m], y [m], theta [rad])")
+      .def_property_readonly("velocity", &Plant::velocity, "(v [m/s], omega [rad/s])")
+      .def_property_readonly("applied_torques", &Plant::applied,
+                             "the torques the last step applied, after saturation [N m]")
+      .def_property_readonly(
+          "time_s", [](const Plant& p) { return p.robot().time_s(); }, "[s]")
+      .def_property_readonly(
+          "sample_time_s", [](const Plant& p) { return p.settings().sample_time_s; }, "Ts [s]");
+
+  py::class_<Sensor>(m, "Sensor", "The scenario's sensor: pose (noise, delay, dropouts), encoders.")
+      .def(py::init([](const py::object& s) { return Sensor(as_scenario(s)); }),
+           py::arg("scenario"))
+      .def("reset", &Sensor::reset, py::arg("plant"), "Starts over from the plant's state.")
+      .def("measure", &Sensor::measure, py::arg("plant"), py::arg("since_last_s"),
+           "(pose, wheel_speeds): the measured pose (x [m], y [m], theta [rad]; non-finite when "
+           "lost) and the encoders' (right, left) mean speeds [rad/s] over the last "
+           "since_last_s [s], or None without encoders.");
+
+  py::class_<Controller>(m, "Controller",
+                         "A controller of a scenario: anpc (the predictive controller) or a "
+                         "baseline, trained as anpc.track trains it unless given its models.")
+      .def(py::init([](const py::object& s, const py::object& controller, const py::object& horizon,
+                       const py::object& identifier, const py::object& feedforward,
+                       const py::dict& options) {
+             return std::make_unique<Controller>(as_scenario(s), controller, horizon, identifier,
+                                                 feedforward, options);
+           }),
+           py::arg("scenario"), py::arg("controller") = py::none(), py::arg("horizon") = py::none(),
+           py::kw_only(), py::arg("identifier") = py::none(), py::arg("feedforward") = py::none(),
+           py::arg("options") = py::dict(),
+           "Arguments as anpc.track's. Reset to the scenario's initial pose.")
+      .def("reset", &Controller::reset, py::arg("pose"), "For a run from `pose` at rest.")
+      .def("step", &Controller::step, py::arg("measurement"), py::arg("reference_window"),
+           py::kw_only(), py::arg("t_s") = 0.0, py::arg("last_applied") = py::none(),
+           py::arg("wheel_speeds") = py::none(),
+           "One control step: measurement (x [m], y [m], theta [rad]), reference_window a "
+           "(horizon + 1, 3) float64 array of q_r(t_k + i Ts) (read in place, not copied), t_s "
+           "the time [s], last_applied the torques applied over the previous sample [N m], "
+           "wheel_speeds the encoders' (right, left) [rad/s] if any. Returns (torques, status): "
+           "(tau_R, tau_L) [N m] to hold over the next sample and an anpc.Status.")
+      .def_property_readonly("horizon", &Controller::horizon,
+                             "future reference samples a step needs beyond the present one")
+      .def_property_readonly("name", &Controller::name)
+      .def_property_readonly(
+          "estimated_pose", [](const Controller& c) { return array_of(c.last().estimated_pose); },
+          "the last step's estimate of the pose")
+      .def_property_readonly(
+          "iterations", [](const Controller& c) { return c.last().iterations; },
+          "the last step's optimiser iterations")
+      .def_property_readonly(
+          "cost", [](const Controller& c) { return c.last().cost; }, "the last step's objective");
+}
+
+}  // namespace anpc::python
+
+PYBIND11_MODULE(_anpc, m) { anpc::python::bind(m); }
