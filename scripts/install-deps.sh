@@ -5,7 +5,8 @@
 # Runs `apt-get update` once, and only when something has to be installed.
 #
 #   scripts/install-deps.sh        everything (`make test`, `make fuzz`, `make bench`, with Ceres
-#                                  and Ipopt for the benchmarks' other solvers)
+#                                  and Ipopt for the benchmarks' other solvers, and pybind11,
+#                                  numpy and pytest for the Python module)
 #   scripts/install-deps.sh tool   only what the command-line tool needs to build and run
 #                                  (`make demo`, `make reproduce`): no test or fuzz tools
 set -euo pipefail
@@ -28,6 +29,8 @@ packages=(
 if [ "$scope" = all ]; then
   # Tests, benchmarks, the report's browser test and the fuzzers.
   packages+=(libgtest-dev googletest libbenchmark-dev chromium clang libclang-rt-14-dev)
+  # The Python module (python/), its tests and the examples' plots.
+  packages+=(python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib)
   # The study's test on a single-node Slurm cluster (tests/slurm).
   packages+=(slurm-wlm munge)
   # The other solvers the benchmarks and tests/peers compare ours with (bench/peers/).

@@ -36,34 +36,35 @@ __all__ = [
 ]
 
 
-def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, identifier=None,
-          feedforward=None, **options):
+def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, model=None,
+          feedforward_model=None, **options):
     """One closed-loop run, as `anpc track` does it; returns a TrackResult.
 
     scenario: a Scenario, a built-in name ('lemniscate', 'square') or a scenario file's path.
     horizon: the prediction horizon N [samples], 1 to 50.
     controller: 'anpc' (default), 'kanayama' or 'linear-mpc'.
     seed: the seed of the identification data and the sensor [integer >= 0].
-    identifier, feedforward: an IdentifierModel / FeedforwardModel to run with instead of
-        training one (e.g. a previous result's).
+    model, feedforward_model: an IdentifierModel / FeedforwardModel to run with instead of
+        training one (a previous result's .identifier and .feedforward, or IdentifierModel.load
+        of a file): `anpc track`'s --model and --feedforward-model.
     options: any other key of the scenario's controller: section (docs/scenarios.md), e.g.
         q=100.0 (weight on the position errors [1/m^2]), r=0.1 (on the torques [1/(N m)^2]).
 
     .metrics is the dict `anpc track` writes as metrics.json, .trajectory the columns of its
     trajectory.csv as numpy arrays. A bad key or value raises ValueError naming it.
     """
-    return _anpc.track(scenario, horizon, controller, seed, identifier=identifier,
-                       feedforward=feedforward, options=options)
+    return _anpc.track(scenario, horizon, controller, seed, model=model,
+                       feedforward_model=feedforward_model, options=options)
 
 
 class PredictiveController(Controller):
     """The adaptive neural predictive controller of a scenario, for a loop of one's own.
 
-    PredictiveController(scenario, horizon=None, identifier=None, feedforward=None, **options):
+    PredictiveController(scenario, horizon=None, model=None, feedforward_model=None, **options):
     the arguments of anpc.track; step(measurement, reference_window, t_s=..., last_applied=...)
     -> (torques [N m], Status).
     """
 
-    def __init__(self, scenario, horizon=None, *, identifier=None, feedforward=None, **options):
-        super().__init__(scenario, "anpc", horizon, identifier=identifier,
-                         feedforward=feedforward, options=options)
+    def __init__(self, scenario, horizon=None, *, model=None, feedforward_model=None, **options):
+        super().__init__(scenario, "anpc", horizon, model=model,
+                         feedforward_model=feedforward_model, options=options)

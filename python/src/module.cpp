@@ -402,14 +402,15 @@ void bind(py::module_& m) {
 
   m.def("track", &track, py::arg("scenario") = "lemniscate", py::arg("horizon") = py::none(),
         py::arg("controller") = py::none(), py::arg("seed") = py::none(), py::kw_only(),
-        py::arg("identifier") = py::none(), py::arg("feedforward") = py::none(),
+        py::arg("model") = py::none(), py::arg("feedforward_model") = py::none(),
         py::arg("options") = py::dict(),
         "One closed-loop run, as `anpc track` does it (the GIL released while it runs).\n\n"
         "scenario: a Scenario, a built-in name or a scenario file's path.\n"
         "horizon: the prediction horizon N [samples], 1 to 50.\n"
         "controller: 'anpc', 'kanayama' or 'linear-mpc'.\n"
         "seed: the seed of the training data and the sensor [integer >= 0].\n"
-        "identifier, feedforward: trained models to run with instead of training them.\n"
+        "model, feedforward_model: an IdentifierModel and a FeedforwardModel to run with instead "
+        "of training them (--model and --feedforward-model of `anpc track`).\n"
         "options: other keys of the scenario's controller: section (docs/scenarios.md), e.g. "
         "{'q': 100.0} (weight on the position errors [1/m^2]).\n"
         "Returns a TrackResult; a bad key or value raises ValueError naming it.");
@@ -488,7 +489,7 @@ void bind(py::module_& m) {
                                                  feedforward, options);
            }),
            py::arg("scenario"), py::arg("controller") = py::none(), py::arg("horizon") = py::none(),
-           py::kw_only(), py::arg("identifier") = py::none(), py::arg("feedforward") = py::none(),
+           py::kw_only(), py::arg("model") = py::none(), py::arg("feedforward_model") = py::none(),
            py::arg("options") = py::dict(),
            "Arguments as anpc.track's. Reset to the scenario's initial pose.")
       .def("reset", &Controller::reset, py::arg("pose"), "For a run from `pose` at rest.")

@@ -1,0 +1,67 @@
+"""A closed loop written in Python over Plant, Sensor, Trajectory and PredictiveController gives
+the trajectory of the library's closed loop (sim::run_closed_loop, which anpc.track runs)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import anpc
+
+
+@pytest.mark.parametrize("case,horizon", [("lemniscate", 5), ("square", 1)])
+def test_python_loop_equals_the_closed_loop(case, horizon):
+    scenario = anpc.Scenario.from_yaml(case)
+    result = anpc.track(scenario, horizon=horizon)
+    controller = anpc.PredictiveController(scenario, horizon=horizon,
+                                           model=result.identifier,
+                                           feedforward_model=result.feedforward)
+    plant, sensor, reference = anpc.Plant(scenario), anpc.Sensor(scenario), anpc.Trajectory.of(scenario)
+    sensor.reset(plant)
+    ts = plant.sample_time_s
+    samples = len(result.trajectory["t"])
+    poses, torques, statuses = [], [], []
+    last = np.zeros(2)
+    for k in range(samples):
+        poses.append(plant.pose)
+        measured, wheel_speeds = sensor.measure(plant, 0.0 if k == 0 else ts)
+        window = reference.window(k, ts, controller.horizon + 1)
+        tau, status = controller.step(measured, window, t_s=k * ts, last_applied=last,
+                                      wheel_speeds=wheel_speeds)
+        statuses.append(status)
+        if k + 1 < samples:
+            plant.step(tau)
+            last = plant.applied_torques
+            torques.append(last)
+    poses, torques = np.array(poses), np.array(torques)
+    run = result.trajectory
+    np.testing.assert_array_equal(poses, np.column_stack([run["x"], run["y"], run["theta"]]))
+    np.testing.assert_array_equal(torques, np.column_stack([run["tau_r"], run["tau_l"]])[:-1])
+    assert [int(s) for s in statuses] == run["status"].astype(int).tolist()
+
+
+def test_plant_runs_straight_under_equal_torques():
+    # Without the disturbance, equal torques tau give v_dot = 2 tau / (M r) (eq. 8): from rest,
+    # x = a t^2 / 2 and the heading does not move.
+    scenario = anpc.Scenario.from_dict({"disturbance": "none", "initial_pose": [0.0, 0.0, 0.0]})
+    plant = anpc.Plant(scenario)
+    tau = 0.01
+    a = 2 * tau / (0.65 * 0.033)
+    for _ in range(4):
+        pose, velocity = plant.step([tau, tau])
+    t = 4 * plant.sample_time_s
+    assert pose[0] == pytest.approx(a * t * t / 2, rel=1e-12)
+    assert pose[1] == 0.0 and pose[2] == 0.0
+    assert velocity[0] == pytest.approx(a * t, rel=1e-12) and velocity[1] == 0.0
+    assert plant.time_s == pytest.approx(t)
+
+
+def test_trajectory_from_arrays_interpolates_its_samples():
+    t = np.linspace(0.0, 10.0, 11)
+    line = anpc.Trajectory.from_arrays(t, 0.1 * t, np.zeros_like(t))
+    assert line.lap_s == 10.0
+    np.testing.assert_allclose(line.pose(2.5), [0.25, 0.0, 0.0], atol=1e-12)
+    window = line.window(1, 0.5, 3)
+    assert window.shape == (3, 3)
+    np.testing.assert_allclose(window[:, 0], [0.05, 0.10, 0.15], atol=1e-12)
+    assert math.isfinite(line.pose(20.0)[0])
