@@ -8,6 +8,9 @@
 #include <pybind11/stl.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -205,10 +208,28 @@ TrackResult track(const py::object& scenario_in, const py::object& horizon,
 
 // ---- The parts of a loop ---------------------------------------------------------------------
 
+Pose pose_of(const Array& a, const char* what) {
+  if (a.size() != 3) throw py::value_error(std::string(what) + ": expected 3 numbers");
+  return {a.data()[0], a.data()[1], a.data()[2]};
+}
+
 Pose pose_of(const py::object& o, const char* what) {
   const Array a = Array::ensure(o);
-  if (!a || a.size() != 3) throw py::value_error(std::string(what) + ": expected 3 numbers");
-  return {a.data()[0], a.data()[1], a.data()[2]};
+  if (!a) throw py::value_error(std::string(what) + ": expected 3 numbers");
+  return pose_of(a, what);
+}
+
+// The Python objects of the statuses, made once: a step returns one of them rather than a new
+// enum instance.
+py::object status_object(Status s) {
+  static const std::array<PyObject*, 5> objects = [] {
+    std::array<PyObject*, 5> o{};
+    for (std::size_t i = 0; i < o.size(); ++i) {
+      o[i] = py::cast(static_cast<Status>(i)).release().ptr();  // kept for the process's life
+    }
+    return o;
+  }();
+  return py::reinterpret_borrow<py::object>(objects[static_cast<std::size_t>(s)]);
 }
 
 Eigen::Vector2d pair_of(const py::object& o, const char* what) {
@@ -291,7 +312,7 @@ class Controller {
     bundle_.controller->reset(sim::initial_pose(s.scenario, *reference));
   }
   void reset(const py::object& pose) { bundle_.controller->reset(pose_of(pose, "pose")); }
-  py::tuple step(const py::object& measurement, const Array& window, double t_s,
+  py::tuple step(const Array& measurement, const Array& window, double t_s,
                  const py::object& last_applied, const py::object& wheel_speeds) {
     if (window.ndim() != 2 || window.shape(1) != 3 || window.shape(0) < horizon() + 1) {
       throw py::value_error("reference_window: expected an array of shape (n, 3) with n >= " +
@@ -308,7 +329,20 @@ class Controller {
                                          static_cast<std::size_t>(window.shape(0)));
     if (!last_applied.is_none()) in.last_applied = pair_of(last_applied, "last_applied");
     const Status status = bundle_.controller->step(in, out_);
-    return py::make_tuple(array_of(out_.tau), status);
+    return py::make_tuple(array_of(out_.tau), status_object(status));
+  }
+  // The mean wall time [s] of `count` C++ steps on these inputs, without Python in between:
+  // what step() adds to it is the binding's cost (docs/python.md).
+  double time_steps(const Array& measurement, const Array& window, double t_s, int count) {
+    control::ControlInput in;
+    in.t_s = t_s;
+    in.measured_pose = pose_of(measurement, "measurement");
+    in.reference = std::span<const Pose>(reinterpret_cast<const Pose*>(window.data()),
+                                         static_cast<std::size_t>(window.shape(0)));
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < count; ++i) bundle_.controller->step(in, out_);
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    return elapsed.count() / std::max(count, 1);
   }
   [[nodiscard]] int horizon() const { return bundle_.controller->horizon(); }
   [[nodiscard]] std::string name() const { return std::string(bundle_.controller->name()); }
@@ -501,6 +535,10 @@ void bind(py::module_& m) {
            "the time [s], last_applied the torques applied over the previous sample [N m], "
            "wheel_speeds the encoders' (right, left) [rad/s] if any. Returns (torques, status): "
            "(tau_R, tau_L) [N m] to hold over the next sample and an anpc.Status.")
+      .def("_time_steps", &Controller::time_steps, py::arg("measurement"),
+           py::arg("reference_window"), py::arg("t_s"), py::arg("count"),
+           "The mean wall time [s] of `count` steps run in C++ on these inputs (for the "
+           "measurement of the binding's overhead in docs/python.md).")
       .def_property_readonly("horizon", &Controller::horizon,
                              "future reference samples a step needs beyond the present one")
       .def_property_readonly("name", &Controller::name)
