@@ -42,6 +42,17 @@ foreach(f ${ANPC_PYTHON_FILES})
   configure_file(${f} ${ANPC_PYTHON_DIR}/${name} COPYONLY)
 endforeach()
 
+# `cmake --install` puts the package in the prefix's site-packages (component python).
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c
+          "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '.'}))"
+  OUTPUT_VARIABLE ANPC_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+cmake_path(NORMAL_PATH ANPC_PYTHON_SITE)
+set(ANPC_PYTHON_INSTALL_DIR ${ANPC_PYTHON_SITE}
+    CACHE STRING "Where `cmake --install` puts the Python package, under the prefix")
+install(TARGETS anpc_python LIBRARY DESTINATION ${ANPC_PYTHON_INSTALL_DIR}/anpc COMPONENT python)
+install(FILES ${ANPC_PYTHON_FILES} DESTINATION ${ANPC_PYTHON_INSTALL_DIR}/anpc COMPONENT python)
+
 # The pytest files, one ctest entry each, when this interpreter has pytest and numpy.
 if(ANPC_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
@@ -59,7 +70,7 @@ if(ANPC_BUILD_TESTS)
     set_tests_properties(
       python_${name}
       PROPERTIES ENVIRONMENT
-                 "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR};ANPC_CLI=$<TARGET_FILE:anpc_cli>"
+                 "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR};ANPC_CLI=$<TARGET_FILE:anpc_cli>;ANPC_BUILD_DIR=${PROJECT_BINARY_DIR};ANPC_PYTHON_INSTALL_DIR=${ANPC_PYTHON_INSTALL_DIR}"
                  TIMEOUT 1800)
   endforeach()
 endif()
