@@ -73,4 +73,18 @@ if(ANPC_BUILD_TESTS)
                  "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR};ANPC_CLI=$<TARGET_FILE:anpc_cli>;ANPC_BUILD_DIR=${PROJECT_BINARY_DIR};ANPC_PYTHON_INSTALL_DIR=${ANPC_PYTHON_INSTALL_DIR}"
                  TIMEOUT 1800)
   endforeach()
+  # The examples, headless, when matplotlib is there.
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import matplotlib"
+                  RESULT_VARIABLE ANPC_MATPLOTLIB_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(NOT ANPC_MATPLOTLIB_MISSING)
+    file(GLOB ANPC_PYTHON_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/python/*.py)
+    foreach(example ${ANPC_PYTHON_EXAMPLES})
+      get_filename_component(name ${example} NAME_WE)
+      add_test(NAME python_example_${name}
+               COMMAND ${Python3_EXECUTABLE} ${example} ${PROJECT_BINARY_DIR}/examples/python)
+      set_tests_properties(python_example_${name}
+                           PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg"
+                                      TIMEOUT 600)
+    endforeach()
+  endif()
 endif()
