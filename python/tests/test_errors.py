@@ -69,7 +69,7 @@ def test_a_lost_measurement_is_a_status(nominal):
     scenario, controller = nominal
     window = anpc.Trajectory.of(scenario).window(0, 0.5, controller.horizon + 1)
     tau, status = controller.step([math.nan, math.nan, math.nan], window, t_s=0.0)
-    assert isinstance(status, anpc.Status)
+    assert status == anpc.Status.InvalidInput
     assert np.all(np.isfinite(tau))
     tau, status = controller.step([0.75, -0.25, math.pi / 2], window, t_s=0.0)
     assert status in (anpc.Status.Ok, anpc.Status.MaxIterations)

@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 const fs::path kRoot = ANPC_SOURCE_DIR;
 
 // The folders and top-level files a reader of the repository reads.
-constexpr std::array kFolders = {"include", "src",     "apps", "tests", "bench", "examples",
-                                 "scripts", "configs", "docs", "cmake", ".ci"};
+constexpr std::array kFolders = {"include",  "src",     "apps",    "python", "tests", "bench",
+                                 "examples", "scripts", "configs", "docs",   "cmake", ".ci"};
 constexpr std::array kTopFiles = {"README.md", "CMakeLists.txt", "Makefile"};
 
 struct TextFile {
