@@ -89,7 +89,9 @@ endif()
 if(ANPC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-if(ANPC_BUILD_PYTHON AND ANPC_BUILD_APPS)
+# Not under the sanitizers: an instrumented extension does not load into an uninstrumented
+# python3 (the ASan runtime must come first).
+if(ANPC_BUILD_PYTHON AND ANPC_BUILD_APPS AND NOT ANPC_SANITIZE)
   add_subdirectory(python)  # after tests/: its pytest files are tests of the same run
 endif()
 if(ANPC_BUILD_FUZZ)

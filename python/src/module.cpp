@@ -28,6 +28,7 @@
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
 #include "io/model_json.hpp"
+#include "io/number_text.hpp"
 #include "io/scenario_yaml.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -94,10 +95,44 @@ nlohmann::json from_python(const py::handle& o, const std::string& what) {
                        "dict, got " + std::string(py::str(o.get_type())));
 }
 
+// JSON as the YAML node a file with the same content parses to: numbers to the last digit
+// (io::number_text), the infinities as .inf, null members left out as io::to_yaml leaves them.
+// Built, not parsed, so that its nodes have no line for a message to quote.
+YAML::Node yaml_node(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      YAML::Node node(YAML::NodeType::Map);
+      for (const auto& [key, value] : j.items()) {
+        if (!value.is_null()) node[key] = yaml_node(value);
+      }
+      return node;
+    }
+    case nlohmann::json::value_t::array: {
+      YAML::Node node(YAML::NodeType::Sequence);
+      for (const auto& v : j) node.push_back(yaml_node(v));
+      return node;
+    }
+    case nlohmann::json::value_t::number_float: {
+      const double v = j.get<double>();
+      if (std::isnan(v)) return YAML::Node(".nan");
+      if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
+      return YAML::Node(io::number_text(v));
+    }
+    case nlohmann::json::value_t::boolean:
+      return YAML::Node(j.get<bool>() ? "true" : "false");
+    case nlohmann::json::value_t::string:
+      return YAML::Node(j.get<std::string>());
+    case nlohmann::json::value_t::null:
+      return YAML::Node(YAML::NodeType::Null);
+    default:  // the integers
+      return YAML::Node(j.dump());
+  }
+}
+
 // A mapping as the tool's YAML reader sees it, named `source` in messages: the same checks and
-// messages as a scenario file (io::to_yaml writes numbers to the last digit, inf as .inf).
+// messages as a scenario file.
 io::YamlReader yaml_reader(const nlohmann::json& mapping, const std::string& source) {
-  return io::YamlReader(YAML::Load(io::to_yaml(mapping)), source, "");
+  return io::YamlReader(yaml_node(mapping), source, "");
 }
 
 // ---- Scenario --------------------------------------------------------------------------------

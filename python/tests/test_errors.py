@@ -10,8 +10,9 @@ import anpc
 
 
 def test_a_bad_scenario_key_names_the_key():
-    with pytest.raises(ValueError, match=r"key 'plant\.masss': unknown key"):
+    with pytest.raises(ValueError, match=r"^scenario dict: key 'plant\.masss': unknown key") as e:
         anpc.Scenario.from_dict({"plant": {"masss": 1.0}})
+    assert "line" not in str(e.value)  # a dict has no lines to point to
     with pytest.raises(ValueError, match=r"key 'sample_time_s'"):
         anpc.Scenario.from_dict({"sample_time_s": -1.0})
     with pytest.raises(anpc.InputError, match=r"key 'controller\.horizon'"):
@@ -27,7 +28,8 @@ def test_a_missing_file_names_the_file(tmp_path):
 
 
 def test_bad_track_arguments_name_the_key():
-    with pytest.raises(ValueError, match=r"anpc.track: key 'horizon': expected an integer in \[1, 50\]"):
+    with pytest.raises(ValueError, match=r"^anpc.track: key 'horizon': expected an integer in "
+                                         r"\[1, 50\], got 0$"):
         anpc.track("lemniscate", horizon=0)
     with pytest.raises(ValueError, match=r"key 'kind': expected one of: anpc, kanayama"):
         anpc.track("lemniscate", controller="pid")
