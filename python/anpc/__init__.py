@@ -18,6 +18,7 @@ from ._anpc import (  # noqa: F401
     TrackResult,
     Trajectory,
     __version__,
+    identification_data,
 )
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     "Status",
     "TrackResult",
     "Trajectory",
+    "identification_data",
     "track",
 ]
 

@@ -2,7 +2,8 @@
 from typing import Any, Optional, Union
 
 from ._anpc import (Controller, FeedforwardModel, IdentifierModel, InputError, Plant, Scenario,
-                    Sensor, Status, TrackResult, Trajectory, __version__)
+                    Sensor, Status, TrackResult, Trajectory, __version__,
+                    identification_data)
 
 def track(scenario: Union[Scenario, str] = "lemniscate", horizon: Optional[int] = None,
           controller: Optional[str] = None, seed: Optional[int] = None, *,

@@ -1,5 +1,5 @@
 # Type stubs of the compiled module (python/src/module.cpp); units as in its docstrings.
-from typing import Optional, Sequence, Tuple, Union
+from typing import Any, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -34,10 +34,18 @@ class Scenario:
     @property
     def sample_time_s(self) -> float: ...
 
+def identification_data(scenario: Union[Scenario, str]) -> dict[str, dict[str, Any]]: ...
+
 class IdentifierModel:
     @staticmethod
     def load(path: str) -> IdentifierModel: ...
     def save(self, path: str) -> None: ...
+    @staticmethod
+    def train(torques: npt.ArrayLike, poses: npt.ArrayLike, sample_time_s: float,
+              validation_torques: npt.ArrayLike, validation_poses: npt.ArrayLike,
+              seed: int = 1) -> IdentifierModel: ...
+    def predict(self, torques: npt.ArrayLike, poses: npt.ArrayLike,
+                sample_time_s: float) -> Tuple[np.ndarray, np.ndarray]: ...
 
 class FeedforwardModel:
     @staticmethod

@@ -190,6 +190,44 @@ recipe::TrainedModels models_of(const py::object& identifier, const py::object& 
 
 py::object optional_object(const auto& value) { return value ? py::cast(*value) : py::none(); }
 
+// ---- Identification ------------------------------------------------------------------------
+
+// A set of identification data as arrays: torques (n, 2) held over each sample, poses (n + 1, 3)
+// measured at its ends.
+py::dict data_arrays(const ident::IdentificationData& d) {
+  py::array_t<double> poses({d.measured.size(), std::size_t{3}});
+  py::array_t<double> torques({d.torque.size(), std::size_t{2}});
+  std::copy_n(d.measured.front().data(), 3 * d.measured.size(), poses.mutable_data());
+  std::copy_n(d.torque.front().data(), 2 * d.torque.size(), torques.mutable_data());
+  py::dict out;
+  out["torques"] = torques;
+  out["poses"] = poses;
+  out["sample_time_s"] = d.sample_time_s;
+  return out;
+}
+
+ident::IdentificationData data_of(const Array& torques, const Array& poses, double ts_s,
+                                  const char* what) {
+  if (torques.ndim() != 2 || torques.shape(1) != 2 || poses.ndim() != 2 || poses.shape(1) != 3 ||
+      poses.shape(0) != torques.shape(0) + 1 || torques.shape(0) < 1) {
+    throw py::value_error(std::string(what) +
+                          ": expected torques of shape (n, 2) and poses of shape (n + 1, 3)");
+  }
+  if (!(ts_s > 0.0) || !std::isfinite(ts_s)) {
+    throw py::value_error(std::string(what) + ": expected a sample time > 0 [s]");
+  }
+  ident::IdentificationData d;
+  d.sample_time_s = ts_s;
+  const auto n = static_cast<std::size_t>(torques.shape(0));
+  d.torque.resize(n);
+  d.measured.resize(n + 1);
+  d.time_s.resize(n + 1);
+  std::copy_n(torques.data(), 2 * n, d.torque.front().data());
+  std::copy_n(poses.data(), 3 * (n + 1), d.measured.front().data());
+  for (std::size_t k = 0; k <= n; ++k) d.time_s[k] = static_cast<double>(k) * ts_s;
+  return d;
+}
+
 // ---- track -----------------------------------------------------------------------------------
 
 struct TrackResult {
@@ -436,8 +474,9 @@ void bind(py::module_& m) {
                "', Ts = " + std::to_string(s.scenario.sample_time_s) + " s>";
       });
 
-  py::class_<ident::IdentifierModel>(
-      m, "IdentifierModel", "A trained posture identifier (the model.json of `anpc identify`).")
+  py::class_<ident::IdentifierModel> identifier_model(
+      m, "IdentifierModel", "A trained posture identifier (the model.json of `anpc identify`).");
+  identifier_model
       .def_static("load", &io::load_model, py::arg("path"), "Reads an identifier model file.")
       .def(
           "save",
@@ -445,6 +484,56 @@ void bind(py::module_& m) {
             io::save_model(path, model);
           },
           py::arg("path"), "Writes the model file `anpc track --model` reads.");
+  m.def(
+      "identification_data",
+      [](const py::object& s) {
+        const recipe::IdentificationSets sets =
+            recipe::identification_sets(as_scenario(s).scenario);
+        py::dict out;
+        out["training"] = data_arrays(sets.training);
+        out["validation"] = data_arrays(sets.validation);
+        return out;
+      },
+      py::arg("scenario"),
+      "The data the recipe trains a scenario's identifier on (recipe::identification_sets): "
+      "{'training': {...}, 'validation': {...}}, each with torques (n, 2) [N m] held over each "
+      "sample, poses (n + 1, 3) measured at its ends (x [m], y [m], theta [rad]) and "
+      "sample_time_s [s].");
+  identifier_model
+      .def_static(
+          "train",
+          [](const Array& torques, const Array& poses, double sample_time_s,
+             const Array& validation_torques, const Array& validation_poses, std::uint64_t seed) {
+            const auto training = data_of(torques, poses, sample_time_s, "training data");
+            const auto validation =
+                data_of(validation_torques, validation_poses, sample_time_s, "validation data");
+            ident::TrainingSettings settings;  // the recipe's (recipe::train_identifier)
+            settings.seed = seed;
+            py::gil_scoped_release release;
+            return ident::train(training, validation, settings).model;
+          },
+          py::arg("torques"), py::arg("poses"), py::arg("sample_time_s"),
+          py::arg("validation_torques"), py::arg("validation_poses"), py::arg("seed") = 1,
+          "Trains the posture identifier as the recipe does (anpc.track's identifier, with the "
+          "scenario's seed) on torques (n, 2) [N m] held over each sample and the poses "
+          "(n + 1, 3) measured at its ends, at sample_time_s [s]; the validation set decides "
+          "when to stop. The GIL is released while it trains.")
+      .def(
+          "predict",
+          [](const ident::IdentifierModel& model, const Array& torques, const Array& poses,
+             double sample_time_s) {
+            const ident::Predictions p =
+                ident::predict(model, data_of(torques, poses, sample_time_s, "data"));
+            py::array_t<double> series({p.series_parallel.size(), std::size_t{3}});
+            py::array_t<double> parallel({p.parallel.size(), std::size_t{3}});
+            std::copy_n(p.series_parallel.front().data(), 3 * p.series_parallel.size(),
+                        series.mutable_data());
+            std::copy_n(p.parallel.front().data(), 3 * p.parallel.size(), parallel.mutable_data());
+            return py::make_tuple(series, parallel);
+          },
+          py::arg("torques"), py::arg("poses"), py::arg("sample_time_s"),
+          "(series_parallel, parallel): the predictions q_m(k+1), k = 0 .. n-1, each (n, 3), "
+          "from the measured pose of each sample and free-running from poses[0].");
   py::class_<control::FeedforwardModel>(
       m, "FeedforwardModel", "A trained neural feedforward (feedforward.json of `anpc track`).")
       .def_static("load", &io::load_feedforward, py::arg("path"), "Reads a feedforward file.")
