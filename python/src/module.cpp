@@ -465,6 +465,8 @@ void bind(py::module_& m) {
             return io::scenario_yaml(s.scenario, io::controller_to_json(s.controller));
           },
           "The scenario as a scenario file (what `anpc track` writes as scenario.yaml).")
+      .def(py::pickle([](const Scenario& s) { return to_python(scenario_json(s)); },
+                      [](const py::object& d) { return scenario_from_dict(d.cast<py::dict>()); }))
       .def_property_readonly("name", [](const Scenario& s) { return s.scenario.name; })
       .def_property_readonly("seed", [](const Scenario& s) { return s.scenario.seed; })
       .def_property_readonly(
@@ -483,7 +485,12 @@ void bind(py::module_& m) {
           [](const ident::IdentifierModel& model, const std::string& path) {
             io::save_model(path, model);
           },
-          py::arg("path"), "Writes the model file `anpc track --model` reads.");
+          py::arg("path"), "Writes the model file `anpc track --model` reads.")
+      .def(py::pickle(  // as its file, for a process pool's workers
+          [](const ident::IdentifierModel& model) { return io::model_to_json(model).dump(); },
+          [](const std::string& text) {
+            return io::model_from_json(nlohmann::json::parse(text), "pickled identifier");
+          }));
   m.def(
       "identification_data",
       [](const py::object& s) {
@@ -543,6 +550,13 @@ void bind(py::module_& m) {
             io::save_feedforward(path, model);
           },
           py::arg("path"), "Writes the file `anpc track --feedforward-model` reads.")
+      .def(py::pickle(
+          [](const control::FeedforwardModel& model) {
+            return io::feedforward_to_json(model).dump();
+          },
+          [](const std::string& text) {
+            return io::feedforward_from_json(nlohmann::json::parse(text), "pickled feedforward");
+          }))
       .def_readonly("sample_time_s", &control::FeedforwardModel::sample_time_s,
                     "the Ts it was trained at [s]");
 
