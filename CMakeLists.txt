@@ -72,6 +72,9 @@ set_target_properties(anpc PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD $
 if(ANPC_BUILD_APPS)
   add_subdirectory(apps)
 endif()
+# The Python module `anpc` (python/), an edge like the tool, whose library it links: built when
+# pybind11 is found.
+option(ANPC_BUILD_PYTHON "Build the Python module when pybind11 is found (needs the tool)" ON)
 option(ANPC_BUILD_EXAMPLES "Build the examples" ON)
 if(ANPC_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -85,6 +88,11 @@ if(ANPC_BUILD_TESTS)
 endif()
 if(ANPC_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+# Not under the sanitizers: an instrumented extension does not load into an uninstrumented
+# python3 (the ASan runtime must come first).
+if(ANPC_BUILD_PYTHON AND ANPC_BUILD_APPS AND NOT ANPC_SANITIZE)
+  add_subdirectory(python)  # after tests/: its pytest files are tests of the same run
 endif()
 if(ANPC_BUILD_FUZZ)
   add_subdirectory(fuzz)
