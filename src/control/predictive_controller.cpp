@@ -440,6 +440,7 @@ struct PredictiveController::GaussNewtonIterate {
   bool last = false;             // this iteration is the last (see gauss_newton_solve)
   bool first_trial = false;      // the line search accepted the full step
   double trial_cost = 0.0;       // J1 at u_trial_
+  bool at_bounds = false;        // the last step held a correction or the bounds cut it
 };
 
 // Levenberg-Marquardt on the residuals. With reuse_hessian_ the first iteration's J^T J (and its
@@ -461,11 +462,9 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
     gauss_newton_solve(it, iterations);
     if (!gauss_newton_line_search(it)) {
       if (it.hessian_at_u) {
-        const bool bounded = std::isfinite(settings_.limits.max_abs_right_Nm) ||
-                             std::isfinite(settings_.limits.max_abs_left_Nm);
         // Against bounds the projected step may climb where a shorter, more gradient-like one
         // descends: more damping, and again from u_ (a new active set with it).
-        if (bounded && damping_ < 1e6) {
+        if (it.at_bounds && damping_ < 1e6) {
           damping_ = std::min(damping_ * 10.0, 1e6);
           it.have_hessian = false;
           continue;
@@ -530,6 +529,11 @@ bool PredictiveController::gauss_newton_line_search(GaussNewtonIterate& it) {
   double alpha = 1.0;
   for (int search = 0; search < searches; ++search, alpha *= 0.5) {
     u_trial_ = u_ + alpha * delta_;
+    if (search == 0) {
+      it.at_bounds = std::find(active_.begin(), active_.end(), 1) != active_.end() ||
+                     (u_trial_.array() < lower_.array()).any() ||
+                     (u_trial_.array() > upper_.array()).any();
+    }
     project(u_trial_);
     // Without reuse the full step is nearly always taken: predict it with the derivatives the
     // next iteration needs, instead of predicting it again once accepted.

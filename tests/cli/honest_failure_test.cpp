@@ -27,14 +27,14 @@ using nlohmann::json;
 
 constexpr const char* kFastController = " --predictor nominal --feedforward model-inverse";
 
-// The paper's lemniscate on a robot whose wheels give at most 0.5 mN m: it cannot follow, and
-// its position error passes the default bound of 1 m at t = 4 s.
+// The paper's lemniscate on a robot whose wheels give at most 0.1 mN m: it cannot follow, and
+// its position error passes the default bound of 1 m at t = 3.5 s.
 constexpr const char* kWeakRobot =
     "name: weak\n"
     "trajectory: lemniscate\n"
     "torque_limits:\n"
-    "  right_Nm: 0.0005\n"
-    "  left_Nm: 0.0005\n";
+    "  right_Nm: 0.0001\n"
+    "  left_Nm: 0.0001\n";
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
