@@ -161,8 +161,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
       std::printf(
           "  online adaptation: the identifier's weights updated on %ld of %d samples (dead zone "
           "%.1f mm)\n",
-          *result.adaptation_updates, m.samples,
-          1e3 * std::max(a.dead_zone_m, a.position_noise_std_m));
+          *result.adaptation_updates, m.samples, 1e3 * a.effective_dead_zone_m());
     }
     const auto paper =
         spec.kind == ControllerKind::Anpc ? paper_mse(s.name, spec.anpc.horizon) : std::nullopt;

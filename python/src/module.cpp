@@ -514,8 +514,7 @@ void bind(py::module_& m) {
             const auto training = data_of(torques, poses, sample_time_s, "training data");
             const auto validation =
                 data_of(validation_torques, validation_poses, sample_time_s, "validation data");
-            ident::TrainingSettings settings;  // the recipe's (recipe::train_identifier)
-            settings.seed = seed;
+            const ident::TrainingSettings settings = recipe::identifier_training_settings(seed);
             py::gil_scoped_release release;
             return ident::train(training, validation, settings).model;
           },

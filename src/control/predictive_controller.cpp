@@ -416,11 +416,13 @@ void PredictiveController::factor_hessian() {
   // The active set: a correction at its bound whose descent direction points beyond it is held
   // there; its row and column of the system become the identity's, so the solve gives it no
   // step and the others the Newton step of the reduced problem.
+  any_held_ = false;
   for (int a = 0; a < nu_; ++a) {
     const bool held =
         (u_[a] <= lower_[a] && gradient_[a] > 0.0) || (u_[a] >= upper_[a] && gradient_[a] < 0.0);
     active_[static_cast<std::size_t>(a)] = held;
     if (!held) continue;
+    any_held_ = true;
     hessian_.row(a).head(a).setZero();
     hessian_.col(a).tail(nu_ - a).setZero();
     hessian_(a, a) = 1.0;
@@ -464,13 +466,11 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
       if (it.hessian_at_u) {
         // Against bounds the projected step may climb where a shorter, more gradient-like one
         // descends: more damping, and again from u_ (a new active set with it).
-        if (it.at_bounds && damping_ < 1e6) {
-          damping_ = std::min(damping_ * 10.0, 1e6);
-          it.have_hessian = false;
-          continue;
-        }
+        const bool retry = it.at_bounds && damping_ < 1e6;
         damping_ = std::min(damping_ * 10.0, 1e6);
-        break;
+        if (!retry) break;
+        it.have_hessian = false;
+        continue;
       }
       it.have_hessian = false;  // a J^T J from an earlier point no longer fits: form it at u_
       continue;
@@ -495,6 +495,12 @@ void PredictiveController::gauss_newton_linearise(GaussNewtonIterate& it) {
   }
   factor_hessian();
   it.hessian_at_u = it.have_hessian = true;
+}
+
+void PredictiveController::linearise() {
+  (void)predict(u_, Derivatives::Full);
+  horizon_gradient(gradient_);  // the active set of the torque bounds needs it
+  factor_hessian();
 }
 
 void PredictiveController::hold_active(Eigen::VectorXd& rhs) const noexcept {
@@ -530,8 +536,7 @@ bool PredictiveController::gauss_newton_line_search(GaussNewtonIterate& it) {
   for (int search = 0; search < searches; ++search, alpha *= 0.5) {
     u_trial_ = u_ + alpha * delta_;
     if (search == 0) {
-      it.at_bounds = std::find(active_.begin(), active_.end(), 1) != active_.end() ||
-                     (u_trial_.array() < lower_.array()).any() ||
+      it.at_bounds = any_held_ || (u_trial_.array() < lower_.array()).any() ||
                      (u_trial_.array() > upper_.array()).any();
     }
     project(u_trial_);
@@ -805,9 +810,7 @@ Status PredictiveController::prepare(const ControlInput& next) noexcept {
     predicted.measured_pose = z_next_.head<3>();
     u_ = plan_;  // a second prepare() for another window shifts the same plan
     set_up_horizon(predicted, z_next_);
-    (void)predict(u_, Derivatives::Full);
-    horizon_gradient(gradient_);  // for the active set of the torque bounds
-    factor_hessian();
+    linearise();
   } else {
     last_applied_ = next.last_applied;  // the first sample is solved in feedback (see there)
   }
@@ -843,9 +846,7 @@ Status PredictiveController::feedback(const ControlInput& input, ControlOutput& 
     // No prepared linearisation (the estimate before this measurement was unusable): linearise
     // at the estimate itself.
     set_up_horizon(seen, estimator_.state());
-    (void)predict(u_, Derivatives::Full);
-    horizon_gradient(gradient_);
-    factor_hessian();
+    linearise();
   }
   z0_ = estimator_.state();
   present_pose_ = z0_.head<3>();

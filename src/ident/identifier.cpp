@@ -150,7 +150,7 @@ void PostureIdentifier::observe(const Pose& measured, const Torques& last_applie
 bool PostureIdentifier::gate_open(const Pose& error) noexcept {
   const double square = error.head<2>().squaredNorm();
   gate_mean_square_ += (square - gate_mean_square_) / adaptation_.gate_window;
-  const double zone = std::max(adaptation_.dead_zone_m, adaptation_.position_noise_std_m);
+  const double zone = adaptation_.effective_dead_zone_m();
   return gate_mean_square_ > zone * zone;
 }
 

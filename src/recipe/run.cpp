@@ -37,12 +37,18 @@ ident::IdentificationData validation_set(const sim::Scenario& scenario) {
   return identification_set(scenario, true);
 }
 
+ident::TrainingSettings identifier_training_settings(std::uint64_t seed) {
+  ident::TrainingSettings settings;
+  settings.seed = seed;
+  return settings;
+}
+
 ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
                                         const IdentificationSets& sets,
                                         const ident::ProgressCallback& progress) {
-  ident::TrainingSettings settings;
-  settings.seed = scenario.seed;
-  return ident::train(sets.training, sets.validation, settings, progress).model;
+  return ident::train(sets.training, sets.validation, identifier_training_settings(scenario.seed),
+                      progress)
+      .model;
 }
 
 ident::IdentifierModel train_identifier(const sim::Scenario& scenario) {

@@ -194,6 +194,8 @@ class PredictiveController final : public Controller {
   /// J^T J + damping from the residual Jacobian of the last full prediction, factored, over the
   /// corrections not held at a bound (active_: at a bound with the gradient pushing beyond it).
   void factor_hessian();
+  /// The full prediction at u_, its gradient and the factored J^T J (with its active set).
+  void linearise();
   /// Zeroes the right-hand side of the factored system at the held corrections (no step there).
   void hold_active(Eigen::VectorXd& rhs) const noexcept;
   int optimise_gradient(std::chrono::steady_clock::time_point start);
@@ -236,6 +238,7 @@ class PredictiveController final : public Controller {
   Eigen::VectorXd u_, u_trial_, gradient_, delta_;
   Eigen::VectorXd lower_, upper_;
   std::vector<char> active_;   // nu: held at its bound in the Gauss-Newton step
+  bool any_held_ = false;      // some entry of active_ is set
   Eigen::VectorXd residuals_;  // nr
   /// The speed and limit rows of each sample as functions of its two poses: their derivatives
   /// with respect to the later pose (first 3 columns) and the earlier one (last 3).

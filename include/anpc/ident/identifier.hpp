@@ -46,7 +46,11 @@ struct AdaptationSettings {
   /// from the scenario's sensor, as it does the estimator's.
   double position_noise_std_m = 0.0;
   double gate_window = 5.0;  ///< samples, >= 1 (1: the present sample alone)
-  void validate() const;     ///< throws std::invalid_argument
+  /// The zone the gate applies: the larger of dead_zone_m and position_noise_std_m [m].
+  [[nodiscard]] double effective_dead_zone_m() const {
+    return dead_zone_m > position_noise_std_m ? dead_zone_m : position_noise_std_m;
+  }
+  void validate() const;  ///< throws std::invalid_argument
 };
 
 class PostureIdentifier final : public control::Predictor {

@@ -36,6 +36,8 @@ struct IdentificationSets {
 [[nodiscard]] ident::IdentificationData validation_set(const sim::Scenario& scenario);
 
 /// The identifier of the recipe: the default form and training, seeded by the scenario's seed.
+/// The recipe's identifier training: ident::TrainingSettings' defaults with `seed`.
+[[nodiscard]] ident::TrainingSettings identifier_training_settings(std::uint64_t seed);
 [[nodiscard]] ident::IdentifierModel train_identifier(const sim::Scenario& scenario,
                                                       const IdentificationSets& sets,
                                                       const ident::ProgressCallback& progress = {});
