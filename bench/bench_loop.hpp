@@ -27,7 +27,9 @@ enum class PredictorKind { Neural, Nominal };
 struct Setup {
   Optimizer optimizer = Optimizer::GaussNewton;
   PredictorKind predictor = PredictorKind::Neural;
-  bool adapt = true;               ///< the identifier's online RLS
+  bool adapt = true;  ///< the identifier's online RLS, behind the recipe's dead zone
+  /// The RLS on every sample (no dead zone): what a step costs while the identifier adapts.
+  bool adapt_every_sample = false;
   bool neural_feedforward = true;  ///< else the model inverse (cost about nil)
   double paper_learning_rate = 1.0;
   int max_iterations = 20;  ///< 1: one Gauss-Newton iteration per step (real-time iteration)
@@ -60,8 +62,10 @@ inline std::unique_ptr<control::Predictor> make_predictor(const Setup& setup, do
   if (setup.predictor == PredictorKind::Nominal) {
     return std::make_unique<control::NominalPredictor>(nominal_settings(ts_s));
   }
-  ident::AdaptationSettings adaptation;
+  // The recipe's adaptation (recipe::tuned_controller), as `anpc track` runs it.
+  ident::AdaptationSettings adaptation = recipe::tuned_controller().adaptation;
   adaptation.enabled = setup.adapt;
+  if (setup.adapt_every_sample) adaptation.dead_zone_m = 0.0;
   return std::make_unique<ident::PostureIdentifier>(bench::trained_identifier(), adaptation);
 }
 

@@ -1,6 +1,7 @@
 // Benchmarks of the predictive controller with the settings of `anpc track` (N + 2 tail samples,
 // Gauss-Newton, 20 iterations at most, the neural feedforward) and, in the step benchmarks, the
-// identifier adapting online (see Setup):
+// identifier adapting online behind the recipe's dead zone (see Setup; the *_adapt_every_sample
+// variants update its weights on every sample):
 //   BM_HorizonGradient/N        one prediction over the horizon with its Jacobian, and the exact
 //                               gradient (what one iteration of the optimisers pays at least);
 //   BM_ControllerStep/<opt>/N   the whole step (observe and adapt, feedforward, optimisation), in
@@ -142,7 +143,7 @@ BENCHMARK_CAPTURE(BM_RealTimeIterationFeedback, adapt,
     ->Arg(5)
     ->Arg(10)
     ->UseManualTime();
-// Without the identifier's online RLS (`anpc track`'s default), which the feedback phase runs
+// Without the identifier's online adaptation (its gate and RLS), which the feedback phase runs
 // with the estimate.
 BENCHMARK_CAPTURE(BM_RealTimeIterationFeedback, no_adapt,
                   Setup{.optimizer = Optimizer::RealTimeIteration, .adapt = false})
@@ -152,7 +153,20 @@ BENCHMARK_CAPTURE(BM_ControllerStep, rti_no_adapt,
                   Setup{.optimizer = Optimizer::RealTimeIteration, .adapt = false})
     ->Arg(5);
 
-// What the parts cost: without the identifier's adaptation (`anpc track`'s default), with the
+// The recursive least squares on every sample (no dead zone), what a step pays while the
+// identifier adapts: the worst case of the default.
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_adapt_every_sample,
+                  Setup{.adapt_every_sample = true})
+    ->Arg(5);
+BENCHMARK_CAPTURE(BM_ControllerStep, rti_adapt_every_sample,
+                  Setup{.optimizer = Optimizer::RealTimeIteration, .adapt_every_sample = true})
+    ->Arg(5);
+BENCHMARK_CAPTURE(BM_RealTimeIterationFeedback, adapt_every_sample,
+                  Setup{.optimizer = Optimizer::RealTimeIteration, .adapt_every_sample = true})
+    ->Arg(5)
+    ->UseManualTime();
+
+// What the parts cost: without the identifier's adaptation, with the
 // model-inverse feedforward instead of the MLP, and with the physics as the predictor.
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_adapt, Setup{.adapt = false})->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_plan_limits, Setup{.plan_limits = false})
