@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -53,11 +54,11 @@ TEST(Kinematics, ChordArcRatiosAreExactToRoundingOnBothSidesOfTheCutOff) {
     EXPECT_LE(relative_error(chord_per_arc(a), std::sin(al) / al), kRounding) << a;
     EXPECT_LE(relative_error(arc_per_chord(a), al / std::sin(al)), kRounding) << a;
   }
-  // The derivative: its exact formula cancels (3 eps / a^2), its series is -a / 3 (a^2 / 10);
-  // the cut-off is where the two meet, 1.1e-8, the worst either side gives.
+  // The derivative: under the cut-off its series is as accurate as the ratios; above it the
+  // exact formula cancels (3 eps / a^2, 2.7e-15 at the cut-off).
   for (const double a : angles()) {
     const long double exact = exact_chord_per_arc_derivative(a);
-    const double tolerance = std::abs(a) < kArcSeriesBelow ? 0.11 * a * a + 1e-16 : 1.5e-8;
+    const double tolerance = std::abs(a) < kArcSeriesBelow ? kRounding : 3.5e-15;
     EXPECT_LE(relative_error(chord_per_arc_derivative(a), exact), tolerance) << a;
   }
 }
@@ -68,7 +69,7 @@ TEST(Kinematics, TheSeriesMeetsTheExactFormulaAtTheCutOff) {
   EXPECT_NEAR(chord_per_arc(below), std::sin(above) / above, 4e-16);
   EXPECT_NEAR(arc_per_chord(below), above / std::sin(above), 4e-16);
   const double d_exact = (above * std::cos(above) - std::sin(above)) / (above * above);
-  EXPECT_NEAR(chord_per_arc_derivative(below), d_exact, 2e-8 * std::abs(d_exact));
+  EXPECT_NEAR(chord_per_arc_derivative(below), d_exact, 4e-15 * std::abs(d_exact));
 }
 
 // A robot on a circle of radius R turning by phi in ts: speed R phi / ts, turn rate phi / ts.
@@ -128,3 +129,31 @@ TEST(Kinematics, TorqueAndAccelerationMapsAreEachOthersInverse) {
 }
 
 }  // namespace
+
+// The recurrence against std::cos and std::sin along a walk of 200 headings with steps of up to
+// 0.6 rad (some beyond the cut-off, where it starts anew and is exact): the error grows by about
+// an ulp a step.
+TEST(Kinematics, AngleSequenceFollowsTheCosineAndSineOfItsAngles) {
+  AngleSequence sequence;
+  double angle = 2.0;
+  sequence.start(angle);
+  EXPECT_EQ(sequence.cos(), std::cos(angle));
+  EXPECT_EQ(sequence.sin(), std::sin(angle));
+  double worst = 0.0;
+  int restarts = 0;
+  for (int i = 1; i <= 200; ++i) {
+    const double step = 0.6 * std::sin(1.7 * i) * std::cos(0.3 * i);
+    angle += step;
+    sequence.advance(angle);
+    if (std::abs(step) >= kArcSeriesBelow) {
+      ++restarts;
+      EXPECT_EQ(sequence.cos(), std::cos(angle)) << i;
+      EXPECT_EQ(sequence.sin(), std::sin(angle)) << i;
+    }
+    worst = std::max({worst, std::abs(sequence.cos() - std::cos(angle)),
+                      std::abs(sequence.sin() - std::sin(angle))});
+  }
+  EXPECT_GT(restarts, 0);
+  EXPECT_LT(worst, 200 * 2.5e-16);
+  EXPECT_GT(worst, 0.0);  // the recurrence ran
+}

@@ -3,19 +3,15 @@
 // two poses and the map between wheel torques and accelerations on the model of eqs. 8-9.
 //
 // An arc of angle dtheta is (dtheta / 2) / sin(dtheta / 2) times its chord; its length over a
-// sample, divided by the sample time, is the mean speed of a robot that moved along it. Near
-// zero the ratio, its inverse and its derivative come from their series, below one cut-off for
-// all three, kArcSeriesBelow = 2.5e-4 rad (of the half angle a). Measured against a long-double
-// reference, 2000 angles in each of 48 log-spaced intervals from 1e-7 to 0.1 rad, the largest
-// relative errors are:
-// - sin(a) / a: the exact formula 1.2e-16 to 1.6e-16 at every angle; the series 1 - a^2 / 6
-//   reaches that at a = 3.1e-4.
-// - a / sin(a): exact 1.7e-16 to 2.2e-16; the series 1 + a^2 / 6 reaches it at 2.6e-4.
-// - d/da sin(a) / a: exact 3 eps / a^2 (it cancels: 6.7e-4 at 1e-6, 1e-8 at 2.6e-4); the
-//   series -a / 3 (error a^2 / 10) reaches it at 2.8e-4.
-// Below 2.5e-4, under the first of these crossings, each series is as accurate as its exact
-// formula or better; above it, the exact formula is.
-// tests/plant/kinematics_test.cpp checks both branches against the exact values.
+// sample, divided by the sample time, is the mean speed of a robot that moved along it. Below
+// kArcSeriesBelow = 0.5 rad of the half angle a (a turn of 1 rad in a sample) the ratio sin(a) / a
+// and its derivative come from their Taylor series to a^14 (resp. a^15), the first term left out
+// under 5e-20 of the sum, and a / sin(a) is its inverse: no sin or cos for any of the three,
+// and the derivative, whose exact formula cancels (3 eps / a^2: 7e-4 at 1e-6 rad), as accurate as
+// the ratio. Measured against a long-double reference on 642 angles from 1e-8 to 1 rad
+// (tests/plant/kinematics_test.cpp, which checks both branches), the largest relative errors
+// under the cut-off are 6.8e-17 for sin(a) / a, 1.7e-16 for a / sin(a) and 2.2e-16 for the
+// derivative; above it the derivative's exact formula reaches 1.3e-15.
 
 #include <Eigen/Core>
 
@@ -25,7 +21,7 @@
 namespace anpc::plant {
 
 /// Half angles [rad] below which the chord/arc ratios come from their series (see above).
-inline constexpr double kArcSeriesBelow = 2.5e-4;
+inline constexpr double kArcSeriesBelow = 0.5;
 
 /// Chord per arc length of an arc of angle 2a: sin(a) / a.
 [[nodiscard]] double chord_per_arc(double a) noexcept;
@@ -33,6 +29,25 @@ inline constexpr double kArcSeriesBelow = 2.5e-4;
 [[nodiscard]] double chord_per_arc_derivative(double a) noexcept;
 /// Arc length per chord of an arc of angle 2a: a / sin(a).
 [[nodiscard]] double arc_per_chord(double a) noexcept;
+
+/// The cosine and sine of a sequence of angles that change little from one to the next (the
+/// mean headings of the samples along a horizon): the first from std::cos and std::sin, each next
+/// by the angle-sum identity from the last and the cosine and sine of the difference d, which
+/// come from the series of chord_per_arc while |d| < kArcSeriesBelow (sin d = d
+/// chord_per_arc(d), cos d = 1 - (d chord_per_arc(d / 2))^2 / 2); a larger step starts anew.
+/// Each step adds about an ulp to both (tests/plant/kinematics_test.cpp).
+class AngleSequence {
+ public:
+  /// The sequence starts at `angle` [rad].
+  void start(double angle) noexcept;
+  /// The next angle [rad] of the sequence.
+  void advance(double angle) noexcept;
+  [[nodiscard]] double cos() const noexcept { return cos_; }
+  [[nodiscard]] double sin() const noexcept { return sin_; }
+
+ private:
+  double angle_ = 0.0, cos_ = 1.0, sin_ = 0.0;
+};
 
 /// Mean velocity (v [m/s], omega [rad/s]) over a sample of ts_s seconds that goes from `from` to
 /// `to` along the arc of constant curvature: the distance along the mean heading stretched from
