@@ -10,6 +10,7 @@ endif()
 if(Ceres_FOUND AND IPOPT_FOUND)
   set(ANPC_HAVE_PEERS ON)
   add_library(anpc_peers STATIC ${PROJECT_SOURCE_DIR}/bench/peers/horizon_problem.cpp
+                                ${PROJECT_SOURCE_DIR}/bench/peers/neural_step.cpp
                                 ${PROJECT_SOURCE_DIR}/bench/peers/peer_solvers.cpp)
   target_include_directories(anpc_peers PUBLIC ${PROJECT_SOURCE_DIR}/bench/peers)
   target_link_libraries(anpc_peers PUBLIC anpc::anpc Ceres::ceres PkgConfig::IPOPT

@@ -1,6 +1,9 @@
 #include "horizon_problem.hpp"
 
 #include <limits>
+#include <stdexcept>
+
+#include "anpc/ident/identifier.hpp"
 
 #include "../../tests/control/predictive_controller_access.hpp"
 
@@ -15,9 +18,41 @@ NominalModel NominalModel::of(const control::NominalPredictor& predictor) {
 
 HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
                                const NominalModel& nominal)
-    : model(nominal) {
+    : HorizonProblem(controller, nominal, std::nullopt) {}
+
+HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
+                               const NeuralModel& neural_model)
+    : HorizonProblem(controller, NominalModel{}, neural_model) {}
+
+namespace {
+
+HorizonProblem through(const control::PredictiveController& controller,
+                       const control::Predictor& predictor) {
+  if (const auto* nominal = dynamic_cast<const control::NominalPredictor*>(&predictor)) {
+    return {controller, NominalModel::of(*nominal)};
+  }
+  if (const auto* identifier = dynamic_cast<const ident::PostureIdentifier*>(&predictor)) {
+    return {controller, NeuralModel::of(identifier->model())};
+  }
+  throw std::invalid_argument(
+      "peers: the horizon problem is templated on the nominal and the neural predictors only");
+}
+
+}  // namespace
+
+HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
+                               const control::Predictor& predictor)
+    : HorizonProblem(through(controller, predictor)) {}
+
+HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
+                               const NominalModel& nominal,
+                               const std::optional<NeuralModel>& neural_model)
+    : model(nominal), neural(neural_model) {
   const control::PredictiveSettings& s = controller.settings();
   horizon = s.horizon;
+  state_size = neural ? neural->state_size() : 5;
+  sample_time_s = s.sample_time_s;
+  z0 = Eigen::VectorXd::Zero(state_size);
   steps = controller.prediction_steps();
   speed_row = Access::speed_rows(controller);
   limit_row = Access::limit_rows(controller);

@@ -1,18 +1,23 @@
 #pragma once
 // The predictive controller's problem of one sample
 // (include/anpc/control/predictive_controller.hpp: J1 of eq. 52 with the tail, rate, speed and
-// limit terms) through the nominal predictor, written once as a template on the scalar so that
-// other solvers can differentiate it automatically (Ceres's Jets): the same residuals, in the same
-// order, as PredictiveController::predict. The data of a sample come from the controller after its
-// set-up (load()); tests/peers/ checks the residuals and their Jacobian against the controller's.
+// limit terms) through the nominal predictor or the neural one (neural_step.hpp), written once as
+// a template on the scalar so that other solvers can differentiate it automatically (Ceres's
+// Jets): the same residuals, in the same order, as PredictiveController::predict. The data of a
+// sample come from the controller after its set-up (load()); tests/peers/ checks the residuals
+// and their Jacobian against the controller's.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/control/predictive_controller.hpp"
+#include "anpc/control/predictor.hpp"
+#include "neural_step.hpp"
 
 namespace anpc::peers {
 
@@ -62,8 +67,15 @@ void nominal_step(const NominalModel& m, const T* z, const T& tau_right, const T
 
 /// One sample's problem: minimise 1/2 |r(u)|^2 over the 2N corrections u within [lower, upper].
 struct HorizonProblem {
-  /// The cost's shape from the controller's settings (allocates once).
+  /// The cost's shape from the controller's settings (allocates once), through the nominal model.
   HorizonProblem(const control::PredictiveController& controller, const NominalModel& model);
+  /// The same through the neural model (whose identifier model must outlive the problem).
+  HorizonProblem(const control::PredictiveController& controller, const NeuralModel& model);
+  /// Through the controller's predictor: a NominalPredictor's model or a PostureIdentifier's
+  /// (NeuralModel::of, which throws for a form it does not support); std::invalid_argument for
+  /// any other predictor.
+  HorizonProblem(const control::PredictiveController& controller,
+                 const control::Predictor& predictor);
   /// The sample's data from the controller after its set-up (PredictiveControllerTestAccess::
   /// prepare, or a step); allocates nothing.
   void load(const control::PredictiveController& controller);
@@ -79,28 +91,52 @@ struct HorizonProblem {
   int steps = 0;            ///< N + tail
   int rows_per_sample = 3;  ///< the pose, then the speed and limit rows that are on
   int residual_count = 0;
-  NominalModel model;
+  NominalModel model;                 ///< the step, unless `neural` is set
+  std::optional<NeuralModel> neural;  ///< the step when set
+  int state_size = 5;                 ///< entries of z
+  double sample_time_s = 0.5;         ///< the controller's, as its speed rows read it
   double sq_q = 0, sq_q_theta = 0, sq_r = 0, sq_r_rate = 0, sq_limit = 0;
   Eigen::Vector2d sq_speed{0, 0};  ///< sqrt(q_v), sqrt(q_omega)
   std::array<bool, 2> speed_row{}, limit_row{};
   Eigen::Vector2d high{0, 0}, low{0, 0};  ///< the speed limits (v, omega)
 
-  Eigen::Matrix<double, 5, 1> z0 = Eigen::Matrix<double, 5, 1>::Zero();
+  Eigen::VectorXd z0;                            // state_size
   std::vector<Torques> tau_ref;                  // N + tail
   std::vector<Pose> reference;                   // N + tail + 1
   std::vector<Eigen::Vector2d> reference_speed;  // N + tail
   double theta_branch = 0.0;
   Torques last_applied = Torques::Zero();
   Eigen::VectorXd lower, upper;  // 2N
+
+ private:
+  HorizonProblem(const control::PredictiveController& controller, const NominalModel& nominal,
+                 const std::optional<NeuralModel>& neural_model);
+  /// residuals() with the model step `step`, the states in buffers of `Capacity` entries.
+  template <int Capacity, typename T, typename Step>
+  bool residuals_through(const T* u, T* r, const Step& step) const;
 };
 
 template <typename T>
 bool HorizonProblem::residuals(const T* u, T* r) const {
+  if (neural) {
+    return residuals_through<NeuralModel::kMaxState>(
+        u, r, [this](const T* z, const T& tau_right, const T& tau_left, T* next) {
+          neural_step(*neural, z, tau_right, tau_left, next);
+        });
+  }
+  return residuals_through<5>(u, r,
+                              [this](const T* z, const T& tau_right, const T& tau_left, T* next) {
+                                nominal_step(model, z, tau_right, tau_left, next);
+                              });
+}
+
+template <int Capacity, typename T, typename Step>
+bool HorizonProblem::residuals_through(const T* u, T* r, const Step& step) const {
   using std::cos;
   using std::sin;
-  const double ts = model.sample_time_s;
-  std::array<T, 5> z, next;
-  for (int k = 0; k < 5; ++k) z[k] = T(z0[k]);
+  const double ts = sample_time_s;
+  std::array<T, Capacity> z, next;
+  for (int k = 0; k < state_size; ++k) z[k] = T(z0[k]);
   for (int i = 0; i < steps; ++i) {
     const auto k = static_cast<std::size_t>(i);
     // Past the horizon (the tail) the corrections are zero.
@@ -109,7 +145,7 @@ bool HorizonProblem::residuals(const T* u, T* r) const {
       tau_right += u[2 * i];
       tau_left += u[2 * i + 1];
     }
-    nominal_step(model, z.data(), tau_right, tau_left, next.data());
+    step(z.data(), tau_right, tau_left, next.data());
     const Pose& ref = reference[k + 1];
     T* row = r + rows_per_sample * i;
     row[0] = sq_q * (ref.x() - next[0]);
@@ -130,7 +166,7 @@ bool HorizonProblem::residuals(const T* u, T* r) const {
       const T excess = speed[j] > high[j] ? speed[j] - high[j] : low[j] - speed[j];
       row[e++] = excess > 0.0 ? T(sq_limit * excess) : T(0.0);
     }
-    z = next;
+    std::copy_n(next.begin(), state_size, z.begin());
   }
   const int effort = rows_per_sample * steps;
   const int rate = effort + 2 * horizon;

@@ -307,11 +307,11 @@ std::unique_ptr<Solver> make_solver(SolverKind kind, const HorizonProblem& probl
 using Access = control::PredictiveControllerTestAccess;
 
 PeerController::PeerController(SolverKind kind, const control::PredictiveSettings& settings,
-                               control::NominalPredictor& predictor,
-                               control::Feedforward& feedforward, Stopping stopping)
+                               control::Predictor& predictor, control::Feedforward& feedforward,
+                               Stopping stopping)
     : kind_(kind),
       inner_(settings, predictor, feedforward),
-      problem_(inner_, NominalModel::of(predictor)),
+      problem_(inner_, predictor),
       solver_(make_solver(kind, problem_, stopping)) {}
 
 Status PeerController::step(const control::ControlInput& input,

@@ -56,13 +56,16 @@ class Solver {
 [[nodiscard]] std::unique_ptr<Solver> make_solver(SolverKind kind, const HorizonProblem& problem,
                                                   Stopping stopping = Stopping::Defaults);
 
-/// PredictiveController with its optimisation done by `kind`, on the nominal predictor (the
-/// residuals are templated on it). The input must be valid (no lost samples).
+/// PredictiveController with its optimisation done by `kind`, on the nominal predictor or the
+/// neural one (a PostureIdentifier of the default form; the residuals are templated on both,
+/// HorizonProblem). The predictor's estimate and online adaptation are ours, as the rest of the
+/// step. The input must be valid (no lost samples).
 class PeerController final : public control::Controller {
  public:
-  /// `predictor` and `feedforward` must outlive the controller.
+  /// `predictor` and `feedforward` must outlive the controller. Throws std::invalid_argument for
+  /// another predictor (HorizonProblem).
   PeerController(SolverKind kind, const control::PredictiveSettings& settings,
-                 control::NominalPredictor& predictor, control::Feedforward& feedforward,
+                 control::Predictor& predictor, control::Feedforward& feedforward,
                  Stopping stopping = Stopping::Defaults);
 
   void reset(const Pose& initial_pose) override { inner_.reset(initial_pose); }
