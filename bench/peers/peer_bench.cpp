@@ -1,9 +1,15 @@
 // BM_PeerStep/<solver>/N: the control step with the optimisation done by another solver on the
 // same problem (peer_solvers.hpp), the nominal predictor and the neural feedforward, replaying
 // the same lap as BM_ControllerStep/gauss_newton_nominal/N: compare the two (docs/performance.md,
-// "Other solvers on the same problem"). Each solver's warm start is its own last solution,
-// shifted by one sample. Counter optimiser_iterations: the solver's iterations per step.
+// "Other solvers on the same problem").
+// BM_PeerStep/<solver>_neural/N: the same on the neural predictor adapting online, replaying the
+// same lap as BM_ControllerStep/gauss_newton/N (the whole step of Setup{}): the estimate and the
+// adaptation are ours, only the solve is the other solver's.
+// Each solver's warm start is its own last solution, shifted by one sample. Counter
+// optimiser_iterations: the solver's iterations per step.
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 #include "../bench_loop.hpp"
 #include "peer_solvers.hpp"
@@ -14,19 +20,33 @@ using namespace anpc;
 using namespace anpc::bench;
 using peers::SolverKind;
 
-void BM_PeerStep(benchmark::State& state, SolverKind kind) {
+void BM_PeerStep(benchmark::State& state, SolverKind kind, PredictorKind predictor_kind) {
   const int horizon = static_cast<int>(state.range(0));
-  const Setup setup{.predictor = PredictorKind::Nominal};
+  const Setup setup{.predictor = predictor_kind};
   std::vector<LapSample> lap = recorded_lap(horizon, setup);
   const double ts = sim::paper_lemniscate().sample_time_s;
-  control::NominalPredictor predictor(nominal_settings(ts));
+  const auto predictor = make_predictor(setup, ts);
+  const auto pristine = make_predictor(setup, ts);
   const auto feedforward = make_feedforward(setup, ts);
-  peers::PeerController peer(kind, Loop::settings(horizon, setup), predictor, *feedforward);
-  time_lap(state, lap, peer, [&] { peer.reset(trajectory::Lemniscate::paper_initial_pose()); });
+  peers::PeerController peer(kind, Loop::settings(horizon, setup), *predictor, *feedforward);
+  // As Loop::restore: at each lap the identifier is put back as trained, then the loop restarts.
+  auto* identifier = dynamic_cast<ident::PostureIdentifier*>(predictor.get());
+  time_lap(state, lap, peer, [&] {
+    if (identifier) *identifier = *dynamic_cast<const ident::PostureIdentifier*>(pristine.get());
+    peer.reset(trajectory::Lemniscate::paper_initial_pose());
+  });
 }
-BENCHMARK_CAPTURE(BM_PeerStep, ceres_documented, SolverKind::CeresDocumented)->Arg(5)->Arg(10);
-BENCHMARK_CAPTURE(BM_PeerStep, ceres_tuned, SolverKind::CeresTuned)->Arg(5)->Arg(10);
-BENCHMARK_CAPTURE(BM_PeerStep, tiny_solver, SolverKind::TinySolver)->Arg(5)->Arg(10);
-BENCHMARK_CAPTURE(BM_PeerStep, ipopt, SolverKind::Ipopt)->Arg(5)->Arg(10);
+// BM_PeerStep/<solver>/N and BM_PeerStep/<solver>_neural/N, N in {5, 10}.
+const bool registered = [] {
+  for (const PredictorKind predictor : {PredictorKind::Nominal, PredictorKind::Neural}) {
+    for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::CeresTuned,
+                                  SolverKind::TinySolver, SolverKind::Ipopt}) {
+      const std::string name = "BM_PeerStep/" + std::string(peers::to_string(kind)) +
+                               (predictor == PredictorKind::Neural ? "_neural" : "");
+      benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, predictor)->Arg(5)->Arg(10);
+    }
+  }
+  return true;
+}();
 
 }  // namespace
