@@ -35,12 +35,12 @@ struct NeuralModel {
   [[nodiscard]] int state_size() const { return static_cast<int>(layout.size); }
 };
 
-/// plant::chord_per_arc for any scalar: sin(a) / a, its series near 0.
+/// plant::chord_per_arc for any scalar: sin(a) / a, its series (the library's) below the cut-off.
 template <typename T>
 T chord_per_arc(const T& a) {
   using std::abs;
   using std::sin;
-  if (abs(a) < plant::kArcSeriesBelow) return 1.0 - a * a / 6.0;
+  if (abs(a) < plant::kArcSeriesBelow) return plant::chord_per_arc_series(a);
   return sin(a) / a;
 }
 

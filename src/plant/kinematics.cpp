@@ -1,58 +1,21 @@
 #include "anpc/plant/kinematics.hpp"
 
-#include <array>
 #include <cmath>
-#include <cstddef>
 
 namespace anpc::plant {
 
-namespace {
-
-// The coefficients of sin(a) / a = sum_k c_k a^(2k), c_k = (-1)^k / (2k+1)!, k = 0..7, and of its
-// derivative, sum_k d_k a^(2k-1) with d_k = 2k c_k, k = 1..8: each a quotient of exact integers
-// (17! < 2^53), so rounded once.
-constexpr std::array<double, 9> series_coefficients(bool derivative) {
-  std::array<double, 9> c{};
-  double factorial = 1.0;
-  for (int k = 0; k <= 8; ++k) {
-    if (k > 0) factorial *= (2.0 * k) * (2.0 * k + 1.0);
-    const double sign = k % 2 == 1 ? -1.0 : 1.0;
-    c[static_cast<std::size_t>(k)] = (derivative ? sign * 2.0 * k : sign) / factorial;
-  }
-  return c;
-}
-constexpr std::array<double, 9> kChord = series_coefficients(false);
-constexpr std::array<double, 9> kChordDerivative = series_coefficients(true);
-
-// The series by Horner's rule in x = a^2, from the smallest term. Below kArcSeriesBelow = 0.5 the
-// first term left out is under 5e-20 of the sum (a^16 / 17!, resp. 18 a^17 / 19!).
-double chord_series(double a) noexcept {
-  const double x = a * a;
-  double sum = kChord[7];
-  for (std::size_t k = 7; k-- > 0;) sum = sum * x + kChord[k];
-  return sum;
-}
-double chord_derivative_series(double a) noexcept {
-  const double x = a * a;
-  double sum = kChordDerivative[8];
-  for (std::size_t k = 8; k-- > 1;) sum = sum * x + kChordDerivative[k];
-  return a * sum;
-}
-
-}  // namespace
-
 double chord_per_arc(double a) noexcept {
-  if (std::abs(a) < kArcSeriesBelow) return chord_series(a);
+  if (std::abs(a) < kArcSeriesBelow) return chord_per_arc_series(a);
   return std::sin(a) / a;
 }
 
 double chord_per_arc_derivative(double a) noexcept {
-  if (std::abs(a) < kArcSeriesBelow) return chord_derivative_series(a);
+  if (std::abs(a) < kArcSeriesBelow) return chord_per_arc_derivative_series(a);
   return (a * std::cos(a) - std::sin(a)) / (a * a);
 }
 
 double arc_per_chord(double a) noexcept {
-  if (std::abs(a) < kArcSeriesBelow) return 1.0 / chord_series(a);
+  if (std::abs(a) < kArcSeriesBelow) return 1.0 / chord_per_arc_series(a);
   return a / std::sin(a);
 }
 
@@ -68,8 +31,8 @@ void AngleSequence::advance(double angle) noexcept {
     start(angle);
     return;
   }
-  const double sin_d = d * chord_series(d);
-  const double half_chord = d * chord_series(0.5 * d);  // 2 sin(d / 2)
+  const double sin_d = d * chord_per_arc_series(d);
+  const double half_chord = d * chord_per_arc_series(0.5 * d);  // 2 sin(d / 2)
   const double cos_d = 1.0 - 0.5 * half_chord * half_chord;
   const double c = cos_ * cos_d - sin_ * sin_d;
   sin_ = sin_ * cos_d + cos_ * sin_d;

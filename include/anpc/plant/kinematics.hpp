@@ -14,6 +14,8 @@
 // derivative; above it the derivative's exact formula reaches 1.3e-15.
 
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 
 #include "anpc/core/types.hpp"
 #include "anpc/plant/robot.hpp"
@@ -22,6 +24,43 @@ namespace anpc::plant {
 
 /// Half angles [rad] below which the chord/arc ratios come from their series (see above).
 inline constexpr double kArcSeriesBelow = 0.5;
+
+namespace detail {
+// The coefficients of sin(a) / a = sum_k c_k a^(2k), c_k = (-1)^k / (2k+1)!, k = 0..7, and of its
+// derivative, sum_k d_k a^(2k-1) with d_k = 2k c_k, k = 1..8: each a quotient of exact integers
+// (17! < 2^53), so rounded once.
+constexpr std::array<double, 9> chord_series_coefficients(bool derivative) {
+  std::array<double, 9> c{};
+  double factorial = 1.0;
+  for (int k = 0; k <= 8; ++k) {
+    if (k > 0) factorial *= (2.0 * k) * (2.0 * k + 1.0);
+    const double sign = k % 2 == 1 ? -1.0 : 1.0;
+    c[static_cast<std::size_t>(k)] = (derivative ? sign * 2.0 * k : sign) / factorial;
+  }
+  return c;
+}
+inline constexpr std::array<double, 9> kChord = chord_series_coefficients(false);
+inline constexpr std::array<double, 9> kChordDerivative = chord_series_coefficients(true);
+}  // namespace detail
+
+/// The series of sin(a) / a by Horner's rule in a^2, from the smallest term, for any scalar (the
+/// benchmarks' automatic differentiation, bench/peers/, uses it too). Below kArcSeriesBelow the
+/// first term left out is under 5e-20 of the sum (a^16 / 17!).
+template <typename T>
+[[nodiscard]] T chord_per_arc_series(const T& a) {
+  const T x = a * a;
+  T sum = T(detail::kChord[7]);
+  for (std::size_t k = 7; k-- > 0;) sum = sum * x + detail::kChord[k];
+  return sum;
+}
+/// The series of d/da sin(a) / a likewise (the first term left out: 18 a^17 / 19!).
+template <typename T>
+[[nodiscard]] T chord_per_arc_derivative_series(const T& a) {
+  const T x = a * a;
+  T sum = T(detail::kChordDerivative[8]);
+  for (std::size_t k = 8; k-- > 1;) sum = sum * x + detail::kChordDerivative[k];
+  return a * sum;
+}
 
 /// Chord per arc length of an arc of angle 2a: sin(a) / a.
 [[nodiscard]] double chord_per_arc(double a) noexcept;
