@@ -52,39 +52,23 @@ void require(bool ok, const std::string& what) {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Speed (v, omega) over one sample from its two poses (see the header) and its derivatives with
-/// respect to the later pose (columns 0-2) and the earlier one (3-5); `cos_mid` and `sin_mid` of
-/// the mean heading 0.5 (from.z() + to.z()).
+/// respect to the later pose (columns 0-2) and the earlier one (3-5).
 struct SampleSpeed {
   Eigen::Vector2d value;
   Eigen::Matrix<double, 2, 6> d_pose;
 };
-SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts, double cos_mid,
-                         double sin_mid) {
+SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts) {
   const double dx = to.x() - from.x();
   const double dy = to.y() - from.y();
-  const double c = cos_mid / ts;
-  const double s = sin_mid / ts;
+  const double mid = 0.5 * (from.z() + to.z());
+  const double c = std::cos(mid) / ts;
+  const double s = std::sin(mid) / ts;
   const double d_mid = 0.5 * (-dx * s + dy * c);  // dv / dtheta of either pose
   SampleSpeed out;
   out.value = {dx * c + dy * s, (to.z() - from.z()) / ts};
   out.d_pose << c, s, d_mid, -c, -s, d_mid,  //
       0, 0, 1.0 / ts, 0, 0, -1.0 / ts;
   return out;
-}
-double mean_heading(const Pose& from, const Pose& to) { return 0.5 * (from.z() + to.z()); }
-SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts) {
-  const double mid = mean_heading(from, to);
-  return sample_speed(from, to, ts, std::cos(mid), std::sin(mid));
-}
-/// The mean heading of sample i of a sequence, its cosine and sine by the recurrence of
-/// plant::AngleSequence (the headings of successive samples differ little).
-void next_mean_heading(plant::AngleSequence& headings, int i, const Pose& from, const Pose& to) {
-  const double mid = mean_heading(from, to);
-  if (i == 0) {
-    headings.start(mid);
-  } else {
-    headings.advance(mid);
-  }
 }
 }  // namespace
 
@@ -222,10 +206,8 @@ void PredictiveController::set_up_horizon(const ControlInput& input, const Eigen
   if (speed_row_[0] || speed_row_[1]) {
     for (int i = 0; i < prediction_steps(); ++i) {
       const auto k = static_cast<std::size_t>(i);
-      next_mean_heading(headings_, i, reference_[k], reference_[k + 1]);
-      reference_speed_[k] = sample_speed(reference_[k], reference_[k + 1], settings_.sample_time_s,
-                                         headings_.cos(), headings_.sin())
-                                .value;
+      reference_speed_[k] =
+          sample_speed(reference_[k], reference_[k + 1], settings_.sample_time_s).value;
     }
   }
   last_applied_ = input.last_applied;
@@ -260,8 +242,7 @@ void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
   if (extra_rows_ == 0) return;
   const double ts = settings_.sample_time_s;
   const auto k = static_cast<std::size_t>(i);
-  next_mean_heading(headings_, i, from, to);
-  const SampleSpeed speed = sample_speed(from, to, ts, headings_.cos(), headings_.sin());
+  const SampleSpeed speed = sample_speed(from, to, ts);
   Eigen::Matrix<double, 4, 6>& d = extra_d_pose_[k];
   int row = rows_per_sample_ * i + 3;
   int e = 0;

@@ -19,27 +19,6 @@ double arc_per_chord(double a) noexcept {
   return a / std::sin(a);
 }
 
-void AngleSequence::start(double angle) noexcept {
-  angle_ = angle;
-  cos_ = std::cos(angle);
-  sin_ = std::sin(angle);
-}
-
-void AngleSequence::advance(double angle) noexcept {
-  const double d = angle - angle_;
-  if (!(std::abs(d) < kArcSeriesBelow)) {
-    start(angle);
-    return;
-  }
-  const double sin_d = d * chord_per_arc_series(d);
-  const double half_chord = d * chord_per_arc_series(0.5 * d);  // 2 sin(d / 2)
-  const double cos_d = 1.0 - 0.5 * half_chord * half_chord;
-  const double c = cos_ * cos_d - sin_ * sin_d;
-  sin_ = sin_ * cos_d + cos_ * sin_d;
-  cos_ = c;
-  angle_ = angle;
-}
-
 Eigen::Vector2d arc_velocity(const Pose& from, const Pose& to, double ts_s) noexcept {
   const double dtheta = wrap_angle(to.z() - from.z());
   const double mid = from.z() + 0.5 * dtheta;

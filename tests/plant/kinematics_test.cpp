@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -129,31 +128,3 @@ TEST(Kinematics, TorqueAndAccelerationMapsAreEachOthersInverse) {
 }
 
 }  // namespace
-
-// The recurrence against std::cos and std::sin along a walk of 200 headings with steps of up to
-// 0.6 rad (some beyond the cut-off, where it starts anew and is exact): the error grows by about
-// an ulp a step.
-TEST(Kinematics, AngleSequenceFollowsTheCosineAndSineOfItsAngles) {
-  AngleSequence sequence;
-  double angle = 2.0;
-  sequence.start(angle);
-  EXPECT_EQ(sequence.cos(), std::cos(angle));
-  EXPECT_EQ(sequence.sin(), std::sin(angle));
-  double worst = 0.0;
-  int restarts = 0;
-  for (int i = 1; i <= 200; ++i) {
-    const double step = 0.6 * std::sin(1.7 * i) * std::cos(0.3 * i);
-    angle += step;
-    sequence.advance(angle);
-    if (std::abs(step) >= kArcSeriesBelow) {
-      ++restarts;
-      EXPECT_EQ(sequence.cos(), std::cos(angle)) << i;
-      EXPECT_EQ(sequence.sin(), std::sin(angle)) << i;
-    }
-    worst = std::max({worst, std::abs(sequence.cos() - std::cos(angle)),
-                      std::abs(sequence.sin() - std::sin(angle))});
-  }
-  EXPECT_GT(restarts, 0);
-  EXPECT_LT(worst, 200 * 2.5e-16);
-  EXPECT_GT(worst, 0.0);  // the recurrence ran
-}

@@ -33,7 +33,6 @@
 #include "anpc/control/motion_limits.hpp"
 #include "anpc/control/predictor.hpp"
 #include "anpc/estimation/state_estimator.hpp"
-#include "anpc/plant/kinematics.hpp"
 #include "anpc/plant/robot.hpp"
 
 namespace anpc::control {
@@ -245,7 +244,6 @@ class PredictiveController final : public Controller {
   /// with respect to the later pose (first 3 columns) and the earlier one (last 3).
   std::vector<Eigen::Matrix<double, 4, 6>> extra_d_pose_;
   std::vector<Eigen::Vector2d> reference_speed_;  // (v_r, omega_r) of each predicted sample
-  plant::AngleSequence headings_;  // the mean headings of the samples, sample by sample
   /// Fills the speed and limit residuals of sample i (poses i and i + 1) and their pose
   /// derivatives.
   void speed_rows(int i, const Pose& from, const Pose& to);

@@ -69,25 +69,6 @@ template <typename T>
 /// Arc length per chord of an arc of angle 2a: a / sin(a).
 [[nodiscard]] double arc_per_chord(double a) noexcept;
 
-/// The cosine and sine of a sequence of angles that change little from one to the next (the
-/// mean headings of the samples along a horizon): the first from std::cos and std::sin, each next
-/// by the angle-sum identity from the last and the cosine and sine of the difference d, which
-/// come from the series of chord_per_arc while |d| < kArcSeriesBelow (sin d = d
-/// chord_per_arc(d), cos d = 1 - (d chord_per_arc(d / 2))^2 / 2); a larger step starts anew.
-/// Each step adds about an ulp to both (tests/plant/kinematics_test.cpp).
-class AngleSequence {
- public:
-  /// The sequence starts at `angle` [rad].
-  void start(double angle) noexcept;
-  /// The next angle [rad] of the sequence.
-  void advance(double angle) noexcept;
-  [[nodiscard]] double cos() const noexcept { return cos_; }
-  [[nodiscard]] double sin() const noexcept { return sin_; }
-
- private:
-  double angle_ = 0.0, cos_ = 1.0, sin_ = 0.0;
-};
-
 /// Mean velocity (v [m/s], omega [rad/s]) over a sample of ts_s seconds that goes from `from` to
 /// `to` along the arc of constant curvature: the distance along the mean heading stretched from
 /// chord to arc, and the turn. The turn is wrapped into (-pi, pi] (no sample turns by more than
