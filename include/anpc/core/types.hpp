@@ -56,6 +56,9 @@ enum class Status {
 
 /// Wraps an angle into (-pi, pi].
 [[nodiscard]] inline double wrap_angle(double a) {
+  // Inside the interval already (nearly every call: errors and increments of one sample)
+  // std::remainder would return a itself, exactly; it costs 2% of a control step.
+  if (a > -std::numbers::pi && a <= std::numbers::pi) return a;
   constexpr double two_pi = 2.0 * std::numbers::pi;
   a = std::remainder(a, two_pi);  // in [-pi, pi]
   return a <= -std::numbers::pi ? a + two_pi : a;
