@@ -5,17 +5,17 @@
 namespace anpc::plant {
 
 double chord_per_arc(double a) noexcept {
-  if (std::abs(a) < kArcSeriesBelow) return 1.0 - a * a / 6.0;
+  if (std::abs(a) < kArcSeriesBelow) return chord_per_arc_series(a);
   return std::sin(a) / a;
 }
 
 double chord_per_arc_derivative(double a) noexcept {
-  if (std::abs(a) < kArcSeriesBelow) return -a / 3.0;
+  if (std::abs(a) < kArcSeriesBelow) return chord_per_arc_derivative_series(a);
   return (a * std::cos(a) - std::sin(a)) / (a * a);
 }
 
 double arc_per_chord(double a) noexcept {
-  if (std::abs(a) < kArcSeriesBelow) return 1.0 + a * a / 6.0;
+  if (std::abs(a) < kArcSeriesBelow) return 1.0 / chord_per_arc_series(a);
   return a / std::sin(a);
 }
 

@@ -3,21 +3,19 @@
 // two poses and the map between wheel torques and accelerations on the model of eqs. 8-9.
 //
 // An arc of angle dtheta is (dtheta / 2) / sin(dtheta / 2) times its chord; its length over a
-// sample, divided by the sample time, is the mean speed of a robot that moved along it. Near
-// zero the ratio, its inverse and its derivative come from their series, below one cut-off for
-// all three, kArcSeriesBelow = 2.5e-4 rad (of the half angle a). Measured against a long-double
-// reference, 2000 angles in each of 48 log-spaced intervals from 1e-7 to 0.1 rad, the largest
-// relative errors are:
-// - sin(a) / a: the exact formula 1.2e-16 to 1.6e-16 at every angle; the series 1 - a^2 / 6
-//   reaches that at a = 3.1e-4.
-// - a / sin(a): exact 1.7e-16 to 2.2e-16; the series 1 + a^2 / 6 reaches it at 2.6e-4.
-// - d/da sin(a) / a: exact 3 eps / a^2 (it cancels: 6.7e-4 at 1e-6, 1e-8 at 2.6e-4); the
-//   series -a / 3 (error a^2 / 10) reaches it at 2.8e-4.
-// Below 2.5e-4, under the first of these crossings, each series is as accurate as its exact
-// formula or better; above it, the exact formula is.
-// tests/plant/kinematics_test.cpp checks both branches against the exact values.
+// sample, divided by the sample time, is the mean speed of a robot that moved along it. Below
+// kArcSeriesBelow = 0.5 rad of the half angle a (a turn of 1 rad in a sample) the ratio sin(a) / a
+// and its derivative come from their Taylor series to a^14 (resp. a^15), the first term left out
+// under 5e-20 of the sum, and a / sin(a) is its inverse: no sin or cos for any of the three,
+// and the derivative, whose exact formula cancels (3 eps / a^2: 7e-4 at 1e-6 rad), as accurate as
+// the ratio. Measured against a long-double reference on 642 angles from 1e-8 to 1 rad
+// (tests/plant/kinematics_test.cpp, which checks both branches), the largest relative errors
+// under the cut-off are 6.8e-17 for sin(a) / a, 1.7e-16 for a / sin(a) and 2.2e-16 for the
+// derivative; above it the derivative's exact formula reaches 1.3e-15.
 
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 
 #include "anpc/core/types.hpp"
 #include "anpc/plant/robot.hpp"
@@ -25,7 +23,44 @@
 namespace anpc::plant {
 
 /// Half angles [rad] below which the chord/arc ratios come from their series (see above).
-inline constexpr double kArcSeriesBelow = 2.5e-4;
+inline constexpr double kArcSeriesBelow = 0.5;
+
+namespace detail {
+// The coefficients of sin(a) / a = sum_k c_k a^(2k), c_k = (-1)^k / (2k+1)!, k = 0..7, and of its
+// derivative, sum_k d_k a^(2k-1) with d_k = 2k c_k, k = 1..8: each a quotient of exact integers
+// (17! < 2^53), so rounded once.
+constexpr std::array<double, 9> chord_series_coefficients(bool derivative) {
+  std::array<double, 9> c{};
+  double factorial = 1.0;
+  for (int k = 0; k <= 8; ++k) {
+    if (k > 0) factorial *= (2.0 * k) * (2.0 * k + 1.0);
+    const double sign = k % 2 == 1 ? -1.0 : 1.0;
+    c[static_cast<std::size_t>(k)] = (derivative ? sign * 2.0 * k : sign) / factorial;
+  }
+  return c;
+}
+inline constexpr std::array<double, 9> kChord = chord_series_coefficients(false);
+inline constexpr std::array<double, 9> kChordDerivative = chord_series_coefficients(true);
+}  // namespace detail
+
+/// The series of sin(a) / a by Horner's rule in a^2, from the smallest term, for any scalar (the
+/// benchmarks' automatic differentiation, bench/peers/, uses it too). Below kArcSeriesBelow the
+/// first term left out is under 5e-20 of the sum (a^16 / 17!).
+template <typename T>
+[[nodiscard]] T chord_per_arc_series(const T& a) {
+  const T x = a * a;
+  T sum = T(detail::kChord[7]);
+  for (std::size_t k = 7; k-- > 0;) sum = sum * x + detail::kChord[k];
+  return sum;
+}
+/// The series of d/da sin(a) / a likewise (the first term left out: 18 a^17 / 19!).
+template <typename T>
+[[nodiscard]] T chord_per_arc_derivative_series(const T& a) {
+  const T x = a * a;
+  T sum = T(detail::kChordDerivative[8]);
+  for (std::size_t k = 8; k-- > 1;) sum = sum * x + detail::kChordDerivative[k];
+  return a * sum;
+}
 
 /// Chord per arc length of an arc of angle 2a: sin(a) / a.
 [[nodiscard]] double chord_per_arc(double a) noexcept;
