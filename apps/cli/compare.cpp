@@ -13,6 +13,7 @@
 #include "cli/track.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
+#include "io/error.hpp"
 #include "io/scenario_yaml.hpp"
 #include "plot/track_figures.hpp"
 
@@ -97,6 +98,117 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
+const std::vector<std::string>& compare_columns() {
+  static const std::vector<std::string> c{"scenario",
+                                          "controller",
+                                          "mse_x",
+                                          "mse_y",
+                                          "mse_theta",
+                                          "rms_after_x",
+                                          "rms_after_y",
+                                          "rms_after_theta",
+                                          "max_after_x",
+                                          "max_after_y",
+                                          "max_after_theta",
+                                          "max_between_samples_m",
+                                          "control_effort",
+                                          "torque_total_variation",
+                                          "velocity_reversals_whole_run",
+                                          "velocity_reversals_after_transient",
+                                          "peak_speed_mps",
+                                          "step_us_median",
+                                          "tracking_lost_at_s"};
+  return c;
+}
+
+Comparison run_compare(const std::vector<std::string>& scenarios,
+                       const std::optional<std::uint64_t>& seed,
+                       const std::function<void(const std::string&)>& progress) {
+  if (scenarios.empty()) throw io::InputError("compare: expected at least one scenario");
+  Comparison c;
+  io::CsvText csv(compare_columns());
+  std::string& md = c.markdown;
+  md = "| scenario | controller | MSE x [m²] | MSE y [m²] | MSE θ [rad²] | RMS after transient "
+       "x, y [m], θ [rad] | max after transient x, y [m], θ [rad] | max between samples [m] | "
+       "effort Σ τ² [N² m²] | torque TV [N m] | reversals, whole run (after transient) | "
+       "peak speed [m/s] | tracking |\n"
+       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  c.runs = nlohmann::json::array();
+  for (const auto& name : scenarios) {
+    sim::Scenario s = io::scenario_by_name_or_file(name);
+    if (seed) s.seed = *seed;
+    c.scenarios.push_back(s);
+  }
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
+    const sim::Scenario& s = c.scenarios[i];
+    // One identifier and one feedforward per scenario, shared by the anpc runs.
+    TrainedModels models;
+    for (const Entry& e : controllers(scenarios[i])) {
+      ControllerSpec spec = e.spec;
+      spec.apply_scenario(s);
+      models = recipe::train_models(s, spec, std::move(models));
+    }
+    std::vector<std::string> labels;
+    std::vector<sim::RunResult> scenario_runs;
+    for (const Entry& e : controllers(scenarios[i])) {
+      if (progress) progress(s.name + " / " + e.label);
+      const TrackResult r = run_track(s, e.spec, models);
+      const sim::Metrics& m = r.run.metrics;
+      CompareRow row{
+          s.name,
+          e.label,
+          {m.mse.x(), m.mse.y(), m.mse.z(), m.rms_after_transient.x(), m.rms_after_transient.y(),
+           m.rms_after_transient.z(), m.max_abs_error_after_transient.x(),
+           m.max_abs_error_after_transient.y(), m.max_abs_error_after_transient.z(),
+           m.max_position_error_between_samples_m, m.control_effort, m.torque_total_variation,
+           static_cast<double>(m.velocity_reversals_whole_run),
+           static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
+           m.compute_us_median, m.lost ? m.lost->t_s : std::numeric_limits<double>::quiet_NaN()}};
+      std::vector<double> numbers{static_cast<double>(i), 0.0};
+      numbers.insert(numbers.end(), row.values.begin(), row.values.end());
+      csv.row(numbers);
+      c.rows.push_back(std::move(row));
+      if (m.lost) c.lost_runs.push_back(s.name + " / " + e.label + ": " + sim::describe(*m.lost));
+      warn_about_run(m, s.name + " / " + e.label);
+      md += "| " + s.name + " | " + e.label + " | " + fixed(m.mse.x(), 3) + " | " +
+            fixed(m.mse.y(), 3) + " | " + fixed(m.mse.z(), 3) + " | " +
+            fixed(m.rms_after_transient.x(), 2) + ", " + fixed(m.rms_after_transient.y(), 2) +
+            ", " + fixed(m.rms_after_transient.z(), 2) + " | " +
+            fixed(m.max_abs_error_after_transient.x(), 2) + ", " +
+            fixed(m.max_abs_error_after_transient.y(), 2) + ", " +
+            fixed(m.max_abs_error_after_transient.z(), 2) + " | " +
+            fixed(m.max_position_error_between_samples_m, 2) + " | " + fixed(m.control_effort, 3) +
+            " | " + fixed(m.torque_total_variation, 3) + " | " +
+            std::to_string(m.velocity_reversals_whole_run) + " (" +
+            std::to_string(m.velocity_reversals_after_transient) + ") | " +
+            fixed(m.peak_speed_mps, 3) + " | " +
+            (m.lost ? "**lost at " + fixed(m.lost->t_s, 4) + " s**" : std::string("ok")) + " |\n";
+      nlohmann::json run = metrics_to_json(m, s.transient_s);
+      run["scenario"] = s.name;
+      run["controller"] = r.controller_json;
+      run["label"] = e.label;
+      c.runs.push_back(run);
+      labels.push_back(e.label);
+      scenario_runs.push_back(r.run);
+    }
+    for (auto& f : overlay_figures(s.name, labels, scenario_runs)) c.figures.push_back(f);
+  }
+  // The CSV names scenarios and controllers in text; CsvText holds numbers, so patch them in.
+  std::string text = csv.str();
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  c.csv += line + "\n";
+  std::size_t row = 0;
+  while (std::getline(lines, line)) {
+    const auto& run = c.runs[row++];
+    const std::size_t second = line.find(',', line.find(',') + 1);
+    c.csv += run["scenario"].get<std::string>() + "," + run["label"].get<std::string>() +
+             line.substr(second) + "\n";
+  }
+  return c;
+}
+
 std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) {
   auto options = std::make_shared<CompareOptions>();
   CLI::App* cmd =
@@ -115,111 +227,29 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
   return [options](const std::vector<std::string>& args) {
     const CompareOptions& o = *options;
     check_output_dir(o.out);
-    io::CsvText csv({"scenario", "controller", "mse_x", "mse_y", "mse_theta", "rms_after_x",
-                     "rms_after_y", "rms_after_theta", "max_after_x", "max_after_y",
-                     "max_after_theta", "max_between_samples_m", "control_effort",
-                     "torque_total_variation", "velocity_reversals_whole_run",
-                     "velocity_reversals_after_transient", "peak_speed_mps", "step_us_median",
-                     "tracking_lost_at_s"});
-    std::string md =
-        "| scenario | controller | MSE x [m²] | MSE y [m²] | MSE θ [rad²] | RMS after transient "
-        "x, y [m], θ [rad] | max after transient x, y [m], θ [rad] | max between samples [m] | "
-        "effort Σ τ² [N² m²] | torque TV [N m] | reversals, whole run (after transient) | "
-        "peak speed [m/s] | tracking |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-    std::vector<std::string> lost_runs;
-    int run_count = 0;
-    nlohmann::json runs = nlohmann::json::array();
-    std::vector<sim::Scenario> resolved;
-    std::vector<plot::Figure> figures;
-    for (const auto& name : o.scenarios) {
-      sim::Scenario s = io::scenario_by_name_or_file(name);
-      if (o.seed) s.seed = *o.seed;
-      resolved.push_back(s);
-    }
-    for (std::size_t i = 0; i < resolved.size(); ++i) {
-      const sim::Scenario& s = resolved[i];
-      // One identifier and one feedforward per scenario, shared by the anpc runs.
-      TrainedModels models;
-      for (const Entry& e : controllers(o.scenarios[i])) {
-        ControllerSpec spec = e.spec;
-        spec.apply_scenario(s);
-        models = recipe::train_models(s, spec, std::move(models));
-      }
-      std::vector<std::string> labels;
-      std::vector<sim::RunResult> scenario_runs;
-      for (const Entry& e : controllers(o.scenarios[i])) {
-        std::cerr << "compare: " << s.name << " / " << e.label << "\n";
-        const TrackResult r = run_track(s, e.spec, models);
-        const sim::Metrics& m = r.run.metrics;
-        csv.row({static_cast<double>(i), 0.0, m.mse.x(), m.mse.y(), m.mse.z(),
-                 m.rms_after_transient.x(), m.rms_after_transient.y(), m.rms_after_transient.z(),
-                 m.max_abs_error_after_transient.x(), m.max_abs_error_after_transient.y(),
-                 m.max_abs_error_after_transient.z(), m.max_position_error_between_samples_m,
-                 m.control_effort, m.torque_total_variation,
-                 static_cast<double>(m.velocity_reversals_whole_run),
-                 static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
-                 m.compute_us_median,
-                 m.lost ? m.lost->t_s : std::numeric_limits<double>::quiet_NaN()});
-        ++run_count;
-        if (m.lost) lost_runs.push_back(s.name + " / " + e.label + ": " + sim::describe(*m.lost));
-        warn_about_run(m, s.name + " / " + e.label);
-        md += "| " + s.name + " | " + e.label + " | " + fixed(m.mse.x(), 3) + " | " +
-              fixed(m.mse.y(), 3) + " | " + fixed(m.mse.z(), 3) + " | " +
-              fixed(m.rms_after_transient.x(), 2) + ", " + fixed(m.rms_after_transient.y(), 2) +
-              ", " + fixed(m.rms_after_transient.z(), 2) + " | " +
-              fixed(m.max_abs_error_after_transient.x(), 2) + ", " +
-              fixed(m.max_abs_error_after_transient.y(), 2) + ", " +
-              fixed(m.max_abs_error_after_transient.z(), 2) + " | " +
-              fixed(m.max_position_error_between_samples_m, 2) + " | " +
-              fixed(m.control_effort, 3) + " | " + fixed(m.torque_total_variation, 3) + " | " +
-              std::to_string(m.velocity_reversals_whole_run) + " (" +
-              std::to_string(m.velocity_reversals_after_transient) + ") | " +
-              fixed(m.peak_speed_mps, 3) + " | " +
-              (m.lost ? "**lost at " + fixed(m.lost->t_s, 4) + " s**" : std::string("ok")) + " |\n";
-        nlohmann::json run = metrics_to_json(m, s.transient_s);
-        run["scenario"] = s.name;
-        run["controller"] = r.controller_json;
-        run["label"] = e.label;
-        runs.push_back(run);
-        labels.push_back(e.label);
-        scenario_runs.push_back(r.run);
-      }
-      for (auto& f : overlay_figures(s.name, labels, scenario_runs)) figures.push_back(f);
-    }
-    // The CSV names scenarios and controllers in text; CsvText holds numbers, so patch them in.
-    std::string text = csv.str();
-    std::string named;
-    std::istringstream lines(text);
-    std::string line;
-    std::getline(lines, line);
-    named += line + "\n";
-    std::size_t row = 0;
-    while (std::getline(lines, line)) {
-      const auto& run = runs[row++];
-      const std::size_t second = line.find(',', line.find(',') + 1);
-      named += run["scenario"].get<std::string>() + "," + run["label"].get<std::string>() +
-               line.substr(second) + "\n";
-    }
+    const Comparison c = run_compare(o.scenarios, o.seed, [](const std::string& run) {
+      std::cerr << "compare: " << run << "\n";
+    });
     const std::filesystem::path out(o.out);
     io::make_output_dir(out);
-    io::write_file_atomically(out / "compare.csv", named);
-    io::write_file_atomically(out / "compare.md", md);
-    nlohmann::json record = run_record("compare", args, resolved.front());
-    record["runs"] = runs;
+    io::write_file_atomically(out / "compare.csv", c.csv);
+    io::write_file_atomically(out / "compare.md", c.markdown);
+    nlohmann::json record = run_record("compare", args, c.scenarios.front());
+    record["runs"] = c.runs;
     write_json(out / "compare.json", record);
     // Each scenario with the controller section the four runs vary the kind and predictor of.
-    for (std::size_t i = 0; i < resolved.size(); ++i) {
-      write_scenario(out / ("scenario-" + std::to_string(i + 1) + ".yaml"), resolved[i],
+    for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
+      write_scenario(out / ("scenario-" + std::to_string(i + 1) + ".yaml"), c.scenarios[i],
                      io::controller_to_json(controller_spec_from(o.scenarios[i])));
     }
-    if (o.plots) plot::render_all(figures, out / "figures");
-    std::cout << md << "\n";
-    if (lost_runs.empty()) {
+    if (o.plots) plot::render_all(c.figures, out / "figures");
+    std::cout << c.markdown << "\n";
+    const std::size_t run_count = c.rows.size();
+    if (c.lost_runs.empty()) {
       std::cout << "every run (" << run_count << ") tracked to its end\n";
     } else {
-      std::cout << lost_runs.size() << " of " << run_count << " runs lost the robot:\n";
-      for (const auto& entry : lost_runs) std::cout << "  " << entry << "\n";
+      std::cout << c.lost_runs.size() << " of " << run_count << " runs lost the robot:\n";
+      for (const auto& entry : c.lost_runs) std::cout << "  " << entry << "\n";
     }
     std::cout << "wrote " << out.string() << "/{compare.csv,compare.md,compare.json}\n";
   };

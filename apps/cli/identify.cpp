@@ -1,11 +1,13 @@
 #include "cli/identify.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/metrics.hpp"
@@ -26,13 +28,8 @@ namespace {
 
 struct IdentifyOptions {
   std::string scenario;
-  std::string form = "increment";
-  std::string optimizer = "lm";
-  std::string coordinates = "arc";
-  int samples = 1000;
-  int validation_samples = 1000;
+  IdentifySettings settings;
   std::optional<std::uint64_t> seed;
-  std::optional<std::string> disturbance;
   std::string out = "out/identify";
 };
 
@@ -46,17 +43,11 @@ void append_number(std::string& s, double v) {
   s.append(buffer, r.ptr);
 }
 
-// One row per sample k: the pose at t(k+1), the torques held over the sample that ended there.
 void append_rows(std::string& csv, const char* set, const ident::IdentificationData& d,
                  const ident::Predictions& p) {
   for (int k = 0; k < d.samples(); ++k) {
-    const auto i = static_cast<std::size_t>(k);
     csv += set;
-    for (double v :
-         {d.time_s[i + 1], d.excitation[i].x(), d.excitation[i].y(), d.torque[i].x(),
-          d.torque[i].y(), d.measured[i + 1].x(), d.measured[i + 1].y(), d.measured[i + 1].z(),
-          p.series_parallel[i].x(), p.series_parallel[i].y(), p.series_parallel[i].z(),
-          p.parallel[i].x(), p.parallel[i].y(), p.parallel[i].z()}) {
+    for (double v : identification_row(d, p, k)) {
       csv += ',';
       append_number(csv, v);
     }
@@ -64,7 +55,7 @@ void append_rows(std::string& csv, const char* set, const ident::IdentificationD
   }
 }
 
-ident::TrainingSettings training_settings(const IdentifyOptions& o, std::uint64_t seed) {
+ident::TrainingSettings training_settings(const IdentifySettings& o, std::uint64_t seed) {
   const auto form = ident::model_form_from_string(o.form);
   if (!form)
     throw io::input_error("--form", "", "expected paper or increment, got '" + o.form + "'");
@@ -77,7 +68,12 @@ ident::TrainingSettings training_settings(const IdentifyOptions& o, std::uint64_
     throw io::input_error("--optimizer", "", "expected lm, adam or gd, got '" + o.optimizer + "'");
   }
   s.form = *form;
-  s.coordinates = *ident::increment_coordinates_from_string(o.coordinates);
+  const auto coordinates = ident::increment_coordinates_from_string(o.coordinates);
+  if (!coordinates) {
+    throw io::input_error("--coordinates", "",
+                          "expected arc or robot_frame, got '" + o.coordinates + "'");
+  }
+  s.coordinates = *coordinates;
   // The paper's form is the paper's network (no direct connection); the increment form uses D.
   s.direct_input_output = *form == ident::ModelForm::Increment;
   s.least_squares_initialisation = o.optimizer != "gd";
@@ -87,6 +83,110 @@ ident::TrainingSettings training_settings(const IdentifyOptions& o, std::uint64_
 
 }  // namespace
 
+std::array<double, 14> identification_row(const ident::IdentificationData& d,
+                                          const ident::Predictions& p, int k) {
+  const auto i = static_cast<std::size_t>(k);
+  return {d.time_s[i + 1],          d.excitation[i].x(),      d.excitation[i].y(),
+          d.torque[i].x(),          d.torque[i].y(),          d.measured[i + 1].x(),
+          d.measured[i + 1].y(),    d.measured[i + 1].z(),    p.series_parallel[i].x(),
+          p.series_parallel[i].y(), p.series_parallel[i].z(), p.parallel[i].x(),
+          p.parallel[i].y(),        p.parallel[i].z()};
+}
+
+const std::vector<std::string>& identification_columns() {
+  static const std::vector<std::string> c{"set",
+                                          "t",
+                                          "tau_r_excitation",
+                                          "tau_l_excitation",
+                                          "tau_r",
+                                          "tau_l",
+                                          "x",
+                                          "y",
+                                          "theta",
+                                          "x_series_parallel",
+                                          "y_series_parallel",
+                                          "theta_series_parallel",
+                                          "x_parallel",
+                                          "y_parallel",
+                                          "theta_parallel"};
+  return c;
+}
+
+Identification run_identify(sim::Scenario s, const IdentifySettings& opt,
+                            const std::function<void(const ident::TrainingProgress&)>& progress) {
+  for (const auto& [name, value] : {std::pair{"--samples", opt.samples},
+                                    std::pair{"--validation-samples", opt.validation_samples}}) {
+    if (value < kMinIdentifySamples || value > kMaxIdentifySamples) {
+      throw io::input_error(name, "",
+                            "expected an integer in [" + std::to_string(kMinIdentifySamples) +
+                                ", " + std::to_string(kMaxIdentifySamples) + "], got " +
+                                std::to_string(value));
+    }
+  }
+  if (opt.disturbance && *opt.disturbance != "none" && *opt.disturbance != "paper") {
+    throw io::input_error("--disturbance", "",
+                          "expected none or paper, got '" + *opt.disturbance + "'");
+  }
+  // The paper adds the disturbance only in the control experiments.
+  s.robot.disturbance = opt.disturbance && *opt.disturbance == "paper" ? plant::Disturbance::paper()
+                                                                       : plant::Disturbance::none();
+  Identification out;
+  out.scenario = s;
+  out.settings = training_settings(opt, s.seed);
+
+  ident::DataSettings data;
+  data.samples = opt.samples;
+  data.sample_time_s = s.sample_time_s;
+  data.seed = s.seed;
+  data.robot = s.robot;
+  data.sensor = s.sensor;
+  // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
+  const estimation::EstimatorSettings estimator = sim::estimator_settings(s);
+  out.training = ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
+  data.samples = opt.validation_samples;
+  data.seed = ident::validation_seed(s.seed);
+  out.validation = ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
+
+  out.result = ident::train(out.training, out.validation, out.settings, progress);
+  out.metrics = ident::evaluate(out.result.model, out.training, out.validation);
+  out.check = ident::check_predictions(out.result.model, out.validation);
+  return out;
+}
+
+std::string identification_csv(const Identification& r) {
+  std::string csv;
+  for (const auto& c : identification_columns()) csv += (csv.empty() ? "" : ",") + c;
+  csv += '\n';
+  append_rows(csv, "training", r.training, ident::predict(r.result.model, r.training));
+  append_rows(csv, "validation", r.validation, ident::predict(r.result.model, r.validation));
+  return csv;
+}
+
+nlohmann::json identify_metrics_json(const Identification& r, const IdentifySettings& opt) {
+  const ident::IdentificationMetrics& m = r.metrics;
+  return {
+      {"check", to_json(r.check)},
+      {"form", opt.form},
+      {"coordinates", std::string(ident::to_string(r.result.model.coordinates))},
+      {"optimizer", std::string(ident::to_string(r.settings.optimizer))},
+      {"window_samples", ident::kPaperWindow},
+      {"train_mse_series_parallel", components(m.train_mse_series_parallel)},
+      {"train_mse_parallel", components(m.train_mse_parallel)},
+      {"validation_mse_series_parallel", components(m.validation_mse_series_parallel)},
+      {"validation_mse_parallel", components(m.validation_mse_parallel)},
+      {"validation_mse_5_steps_ahead", components(m.validation_mse_5_steps_ahead)},
+      {"jacobian_error", components(m.jacobian_error)},
+      {"epochs",
+       {{"series_parallel", r.result.series_parallel_epochs},
+        {"parallel", r.result.parallel_epochs}}},
+      {"training_seconds", r.result.seconds},
+      {"training_samples", r.training.samples()},
+      {"validation_samples", r.validation.samples()},
+      {"seed", r.scenario.seed},
+      {"validation_seed", ident::validation_seed(r.scenario.seed)},
+  };
+}
+
 std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app) {
   auto options = std::make_shared<IdentifyOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -94,62 +194,43 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
       "Learn the posture identifier from PRBS excitation data; writes OUT/model.json, "
       "OUT/identification.csv, OUT/metrics.json and OUT/run.json");
   IdentifyOptions& o = *options;
+  IdentifySettings& i = o.settings;
   cmd->add_option("--scenario", o.scenario,
                   "scenario YAML file or built-in (lemniscate, square): the robot, Ts, seed, "
                   "sensor; its disturbance is not used unless --disturbance says so");
-  cmd->add_option("--form", o.form, "model form: increment (default) or paper")
+  cmd->add_option("--form", i.form, "model form: increment (default) or paper")
       ->check(CLI::IsMember({"paper", "increment"}));
-  cmd->add_option("--coordinates", o.coordinates,
+  cmd->add_option("--coordinates", i.coordinates,
                   "increment form: arc (default) or robot_frame (docs/identification.md)")
       ->check(CLI::IsMember({"arc", "robot_frame"}));
-  cmd->add_option("--optimizer", o.optimizer,
+  cmd->add_option("--optimizer", i.optimizer,
                   "lm (Levenberg-Marquardt, default), adam, or gd (the paper's gradient descent "
                   "at 0.1 and its schedule)")
       ->check(CLI::IsMember({"lm", "adam", "gd"}));
-  cmd->add_option("--samples", o.samples, "training samples (the paper: 125)")
-      ->check(integer_in(10, 1000000))
+  cmd->add_option("--samples", i.samples, "training samples (the paper: 125)")
+      ->check(integer_in(kMinIdentifySamples, kMaxIdentifySamples))
       ->capture_default_str();
-  cmd->add_option("--validation-samples", o.validation_samples, "validation samples")
-      ->check(integer_in(10, 1000000))
+  cmd->add_option("--validation-samples", i.validation_samples, "validation samples")
+      ->check(integer_in(kMinIdentifySamples, kMaxIdentifySamples))
       ->capture_default_str();
   cmd->add_option("--seed", o.seed,
                   "seed of the training data and the weights (overrides the "
                   "scenario); the validation set uses another seed")
       ->check(non_negative_integer());
-  cmd->add_option("--disturbance", o.disturbance, "none (default) or paper")
+  cmd->add_option("--disturbance", i.disturbance, "none (default) or paper")
       ->check(CLI::IsMember({"none", "paper"}));
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
 
   return [options](const std::vector<std::string>& args) {
     const IdentifyOptions& opt = *options;
     check_output_dir(opt.out);
-    sim::Scenario s =
+    sim::Scenario scenario =
         opt.scenario.empty() ? sim::paper_lemniscate() : io::scenario_by_name_or_file(opt.scenario);
-    if (opt.seed) s.seed = *opt.seed;
-    // The paper adds the disturbance only in the control experiments.
-    s.robot.disturbance = opt.disturbance && *opt.disturbance == "paper"
-                              ? plant::Disturbance::paper()
-                              : plant::Disturbance::none();
-    const ident::TrainingSettings settings = training_settings(opt, s.seed);
-
-    ident::DataSettings data;
-    data.samples = opt.samples;
-    data.sample_time_s = s.sample_time_s;
-    data.seed = s.seed;
-    data.robot = s.robot;
-    data.sensor = s.sensor;
-    // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
-    const estimation::EstimatorSettings estimator = sim::estimator_settings(s);
-    const ident::IdentificationData training =
-        ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
-    data.samples = opt.validation_samples;
-    data.seed = ident::validation_seed(s.seed);
-    const ident::IdentificationData validation =
-        ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
+    if (opt.seed) scenario.seed = *opt.seed;
 
     ProgressBar bar(std::cerr, stderr_is_tty());
-    const ident::TrainingResult result =
-        ident::train(training, validation, settings, [&bar](const ident::TrainingProgress& p) {
+    const Identification r =
+        run_identify(scenario, opt.settings, [&bar](const ident::TrainingProgress& p) {
           std::ostringstream detail;
           detail.precision(3);
           detail << "loss " << std::scientific << p.training_loss << "  validation "
@@ -159,53 +240,27 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
               p.epoch, p.epochs, detail.str());
         });
     bar.finish();
-    const ident::IdentificationMetrics m = ident::evaluate(result.model, training, validation);
+    const sim::Scenario& s = r.scenario;
+    const ident::IdentificationMetrics& m = r.metrics;
+    const IdentifySettings& set = opt.settings;
 
-    std::string csv =
-        "set,t,tau_r_excitation,tau_l_excitation,tau_r,tau_l,x,y,theta,x_series_parallel,"
-        "y_series_parallel,theta_series_parallel,x_parallel,y_parallel,theta_parallel\n";
-    append_rows(csv, "training", training, ident::predict(result.model, training));
-    append_rows(csv, "validation", validation, ident::predict(result.model, validation));
-
-    const ident::PredictionCheck check = ident::check_predictions(result.model, validation);
-    const nlohmann::json metrics = {
-        {"check", to_json(check)},
-        {"form", opt.form},
-        {"coordinates", std::string(ident::to_string(result.model.coordinates))},
-        {"optimizer", std::string(ident::to_string(settings.optimizer))},
-        {"window_samples", ident::kPaperWindow},
-        {"train_mse_series_parallel", components(m.train_mse_series_parallel)},
-        {"train_mse_parallel", components(m.train_mse_parallel)},
-        {"validation_mse_series_parallel", components(m.validation_mse_series_parallel)},
-        {"validation_mse_parallel", components(m.validation_mse_parallel)},
-        {"validation_mse_5_steps_ahead", components(m.validation_mse_5_steps_ahead)},
-        {"jacobian_error", components(m.jacobian_error)},
-        {"epochs",
-         {{"series_parallel", result.series_parallel_epochs},
-          {"parallel", result.parallel_epochs}}},
-        {"training_seconds", result.seconds},
-        {"training_samples", training.samples()},
-        {"validation_samples", validation.samples()},
-        {"seed", s.seed},
-        {"validation_seed", ident::validation_seed(s.seed)},
-    };
     nlohmann::json record = run_record("identify", args, s);
-    record["identification"] = {{"form", opt.form},
-                                {"optimizer", opt.optimizer},
-                                {"samples", opt.samples},
-                                {"validation_samples", opt.validation_samples},
-                                {"disturbance", opt.disturbance.value_or("none")}};
+    record["identification"] = {{"form", set.form},
+                                {"optimizer", set.optimizer},
+                                {"samples", set.samples},
+                                {"validation_samples", set.validation_samples},
+                                {"disturbance", set.disturbance.value_or("none")}};
 
     const std::filesystem::path out(opt.out);
     io::make_output_dir(out);
-    io::save_model(out / "model.json", result.model);
-    io::write_file_atomically(out / "identification.csv", csv);
-    write_json(out / "metrics.json", metrics);
+    io::save_model(out / "model.json", r.result.model);
+    io::write_file_atomically(out / "identification.csv", identification_csv(r));
+    write_json(out / "metrics.json", identify_metrics_json(r, set));
     write_json(out / "run.json", record);
     write_scenario(out / "scenario.yaml", s);
     std::cout << "wrote " << (out / "model.json").string() << ", identification.csv, "
-              << "metrics.json, run.json and scenario.yaml (" << opt.form << " form, "
-              << training.samples() << " samples, " << result.seconds << " s)\n"
+              << "metrics.json, run.json and scenario.yaml (" << set.form << " form, "
+              << r.training.samples() << " samples, " << r.result.seconds << " s)\n"
               << "parallel MSE over " << ident::kPaperWindow << " samples: training ("
               << m.train_mse_parallel.transpose() << "), validation ("
               << m.validation_mse_parallel.transpose() << "); jacobian error ("
@@ -213,8 +268,8 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
     std::printf(
         "%d samples ahead on validation data: position error %.2f mm RMS, %.2g of the "
         "distance covered\n",
-        check.steps, 1e3 * check.rms_position_error_m, check.relative_error());
-    if (!check.usable()) warn_poor_identifier(check);
+        r.check.steps, 1e3 * r.check.rms_position_error_m, r.check.relative_error());
+    if (!r.check.usable()) warn_poor_identifier(r.check);
   };
 }
 

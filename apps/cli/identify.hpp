@@ -1,11 +1,62 @@
 #pragma once
 #include <CLI/CLI.hpp>
+#include <array>
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "anpc/ident/data.hpp"
+#include "anpc/ident/metrics.hpp"
+#include "anpc/ident/training.hpp"
+#include "anpc/sim/scenario.hpp"
 
 namespace anpc::cli {
 /// `anpc identify`: learns the posture identifier from excitation data; writes model.json,
 /// identification.csv and metrics.json. Registers the subcommand; the returned function runs it.
 std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app);
+
+/// The bounds of --samples and --validation-samples.
+inline constexpr int kMinIdentifySamples = 10;
+inline constexpr int kMaxIdentifySamples = 1000000;
+
+/// The flags of `anpc identify` other than the scenario, its seed and the output folder.
+struct IdentifySettings {
+  std::string form = "increment";   ///< increment | paper
+  std::string optimizer = "lm";     ///< lm | adam | gd
+  std::string coordinates = "arc";  ///< arc | robot_frame
+  int samples = 1000;
+  int validation_samples = 1000;
+  std::optional<std::string> disturbance;  ///< none (unset) | paper
+};
+
+/// What `anpc identify` computes: the data, the trained identifier and its figures.
+struct Identification {
+  sim::Scenario scenario;  ///< with the disturbance the data was generated with
+  ident::TrainingSettings settings;
+  ident::IdentificationData training, validation;
+  ident::TrainingResult result;
+  ident::IdentificationMetrics metrics;
+  ident::PredictionCheck check;
+};
+
+/// Generates the excitation data of `scenario` (its seed) and trains the identifier as `anpc
+/// identify` does (`anpc.identify` in Python); throws io::InputError on a bad setting.
+[[nodiscard]] Identification run_identify(sim::Scenario scenario, const IdentifySettings& settings,
+                                          const ident::ProgressCallback& progress = {});
+
+/// metrics.json of `anpc identify`.
+[[nodiscard]] nlohmann::json identify_metrics_json(const Identification& r,
+                                                   const IdentifySettings& settings);
+/// identification.csv of `anpc identify`: a text column `set`, then the numbers of
+/// identification_row.
+[[nodiscard]] std::string identification_csv(const Identification& r);
+[[nodiscard]] const std::vector<std::string>& identification_columns();
+/// Row k of a set: the pose at t(k+1), the torques held over the sample that ended there and the
+/// predictions of it (identification_columns()[1..]).
+[[nodiscard]] std::array<double, 14> identification_row(const ident::IdentificationData& d,
+                                                        const ident::Predictions& p, int k);
 }  // namespace anpc::cli

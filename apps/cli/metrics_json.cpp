@@ -1,5 +1,8 @@
 #include "cli/metrics_json.hpp"
 
+#include <utility>
+
+#include "io/csv.hpp"
 #include "io/error.hpp"
 
 namespace anpc::cli {
@@ -63,6 +66,27 @@ std::optional<sim::TrackingLoss> loss_from_json(const nlohmann::json& j, const s
     }
   }
   throw io::input_error(file, "lost.reason", "unknown reason '" + reason + "'");
+}
+
+const std::vector<std::string>& error_columns() {
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> names;
+    for (const char* quantity : {"mse", "rms_after", "max_after"}) {
+      for (auto& name : io::pose_columns(quantity)) names.push_back(std::move(name));
+    }
+    names.emplace_back("max_between_samples_m");
+    return names;
+  }();
+  return c;
+}
+
+std::vector<double> error_values(const sim::Metrics& m) {
+  std::vector<double> v;
+  for (const Pose& p : {m.mse, m.rms_after_transient, m.max_abs_error_after_transient}) {
+    v.insert(v.end(), {p.x(), p.y(), p.z()});
+  }
+  v.push_back(m.max_position_error_between_samples_m);
+  return v;
 }
 
 const std::vector<std::string>& trajectory_columns() {

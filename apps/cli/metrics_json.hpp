@@ -20,6 +20,11 @@ namespace anpc::cli {
                                                               const std::string& file);
 /// The columns of trajectory.csv, and one sample's values of them: t, reference, true state,
 /// measurement, torques, errors, status.
+/// The errors a summary table gives of a run (compare.csv, sweep.csv): MSE, RMS and largest
+/// error after the transient per component, the largest position error between samples.
+[[nodiscard]] const std::vector<std::string>& error_columns();
+[[nodiscard]] std::vector<double> error_values(const sim::Metrics& m);
+
 [[nodiscard]] const std::vector<std::string>& trajectory_columns();
 [[nodiscard]] std::vector<double> trajectory_row(const sim::SampleRecord& r);
 /// One row per sample (trajectory_row).

@@ -340,20 +340,42 @@ std::vector<StudyRow> run_study(const Suite& suite, const Shard& shard, unsigned
   return rows;
 }
 
+const std::vector<std::string>& study_columns() {
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> columns = study_text_columns();
+    for (const auto& name : study_number_columns()) columns.push_back(name);
+    return columns;
+  }();
+  return c;
+}
+
+std::vector<std::string> study_text(const StudyRow& r) {
+  return {r.scenario, r.controller, std::to_string(r.seed), r.lost ? "lost" : "ok"};
+}
+
+std::vector<double> study_values(const StudyRow& r) {
+  return {r.tracking_lost_at_s,
+          r.mse.x(),
+          r.mse.y(),
+          r.mse.z(),
+          r.rms_after.x(),
+          r.rms_after.y(),
+          r.rms_after.z(),
+          r.position_rms_after_m(),
+          r.max_after_position_m,
+          static_cast<double>(r.velocity_reversals),
+          static_cast<double>(r.velocity_reversals_after_transient),
+          r.peak_speed_mps,
+          r.control_effort,
+          static_cast<double>(r.motion_limited_samples),
+          static_cast<double>(r.max_iteration_steps),
+          static_cast<double>(r.samples),
+          r.step_us_median};
+}
+
 std::string study_csv(const std::vector<StudyRow>& rows) {
-  std::vector<std::string> columns = study_text_columns();
-  for (const auto& c : study_number_columns()) columns.push_back(c);
-  io::CsvText csv(columns);
-  for (const auto& r : rows) {
-    csv.row({r.scenario, r.controller, std::to_string(r.seed), r.lost ? "lost" : "ok"},
-            {r.tracking_lost_at_s, r.mse.x(), r.mse.y(), r.mse.z(), r.rms_after.x(),
-             r.rms_after.y(), r.rms_after.z(), r.position_rms_after_m(), r.max_after_position_m,
-             static_cast<double>(r.velocity_reversals),
-             static_cast<double>(r.velocity_reversals_after_transient), r.peak_speed_mps,
-             r.control_effort, static_cast<double>(r.motion_limited_samples),
-             static_cast<double>(r.max_iteration_steps), static_cast<double>(r.samples),
-             r.step_us_median});
-  }
+  io::CsvText csv(study_columns());
+  for (const auto& r : rows) csv.row(study_text(r), study_values(r));
   return csv.str();
 }
 

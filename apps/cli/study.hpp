@@ -88,11 +88,21 @@ struct StudyRow {
   [[nodiscard]] double position_rms_after_m() const;
 };
 
+/// The (variation, seed) groups a study's shards split: one shard per group runs them one each.
+[[nodiscard]] inline int study_groups(const Suite& suite) {
+  return static_cast<int>(suite.variations.size() * suite.seeds.size());
+}
+
 /// The (variation, controller, seed) runs of `shard`, in the order variations, controllers,
 /// seeds; on `threads` threads.
 [[nodiscard]] std::vector<StudyRow> run_study(const Suite& suite, const Shard& shard,
                                               unsigned threads, IdentifierCache& cache,
                                               const BatchProgress& progress);
+
+/// study.csv's header: the text columns (study_text), then the numbers (study_values).
+[[nodiscard]] const std::vector<std::string>& study_columns();
+[[nodiscard]] std::vector<std::string> study_text(const StudyRow& r);
+[[nodiscard]] std::vector<double> study_values(const StudyRow& r);
 
 /// study.csv: one row per run (docs/study.md lists the columns).
 [[nodiscard]] std::string study_csv(const std::vector<StudyRow>& rows);

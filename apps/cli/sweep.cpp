@@ -10,6 +10,7 @@
 
 #include "cli/common.hpp"
 #include "cli/flag_checks.hpp"
+#include "cli/metrics_json.hpp"
 #include "cli/parallel.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_record.hpp"
@@ -33,28 +34,13 @@ constexpr std::array kStatuses{Status::Ok, Status::MaxIterations, Status::TimeBu
 
 const std::vector<std::string>& numeric_columns() {
   static const std::vector<std::string> columns = [] {
-    std::vector<std::string> c{"q",
-                               "r",
-                               "N",
-                               "seed",
-                               "mse_x",
-                               "mse_y",
-                               "mse_theta",
-                               "rms_after_x",
-                               "rms_after_y",
-                               "rms_after_theta",
-                               "max_after_x",
-                               "max_after_y",
-                               "max_after_theta",
-                               "max_between_samples_m",
-                               "velocity_reversals_whole_run",
-                               "velocity_reversals_after_transient",
-                               "peak_speed_mps",
-                               "tracking_lost_at_s",
-                               "tracking_lost_reason",
-                               "control_effort",
-                               "torque_total_variation",
-                               "samples"};
+    std::vector<std::string> c{"q", "r", "N", "seed"};
+    for (const auto& name : error_columns()) c.push_back(name);
+    for (const char* name : {"velocity_reversals_whole_run", "velocity_reversals_after_transient",
+                             "peak_speed_mps", "tracking_lost_at_s", "tracking_lost_reason",
+                             "control_effort", "torque_total_variation", "samples"}) {
+      c.emplace_back(name);
+    }
     for (Status s : kStatuses) c.push_back("status_" + std::string(to_string(s)));
     c.emplace_back("step_us_median");
     return c;
@@ -147,37 +133,36 @@ std::vector<SweepRow> run_sweep(const sim::Scenario& scenario, const ControllerS
   return rows;
 }
 
+std::vector<double> sweep_values(const SweepRow& row) {
+  const sim::Metrics& m = row.metrics;
+  std::vector<double> v{row.q, row.r, static_cast<double>(row.horizon),
+                        static_cast<double>(row.seed)};
+  for (double e : error_values(m)) v.push_back(e);
+  v.insert(v.end(),
+           {static_cast<double>(m.velocity_reversals_whole_run),
+            static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
+            m.lost ? m.lost->t_s : kNaN, m.lost ? static_cast<double>(m.lost->reason) : kNaN,
+            m.control_effort, m.torque_total_variation, static_cast<double>(m.samples)});
+  for (Status s : kStatuses) {
+    v.push_back(static_cast<double>(m.status_counts[static_cast<std::size_t>(s)]));
+  }
+  v.push_back(m.compute_us_median);
+  return v;
+}
+
+const std::vector<std::string>& sweep_columns() { return numeric_columns(); }
+
+SweepGrid complete_grid(SweepGrid grid, const sim::Scenario& scenario, const ControllerSpec& spec) {
+  if (grid.horizon.empty()) grid.horizon = {spec.anpc.horizon};
+  if (grid.seeds.empty()) grid.seeds = {scenario.seed};
+  if (grid.q.empty() || grid.r.empty()) throw io::InputError("sweep: --q and --r need values");
+  return grid;
+}
+
 std::string sweep_csv(const std::vector<SweepRow>& rows) {
   io::CsvText numbers(numeric_columns());
   for (const auto& row : rows) {
-    const sim::Metrics& m = row.metrics;
-    std::vector<double> v{row.q,
-                          row.r,
-                          static_cast<double>(row.horizon),
-                          static_cast<double>(row.seed),
-                          m.mse.x(),
-                          m.mse.y(),
-                          m.mse.z(),
-                          m.rms_after_transient.x(),
-                          m.rms_after_transient.y(),
-                          m.rms_after_transient.z(),
-                          m.max_abs_error_after_transient.x(),
-                          m.max_abs_error_after_transient.y(),
-                          m.max_abs_error_after_transient.z(),
-                          m.max_position_error_between_samples_m,
-                          static_cast<double>(m.velocity_reversals_whole_run),
-                          static_cast<double>(m.velocity_reversals_after_transient),
-                          m.peak_speed_mps,
-                          m.lost ? m.lost->t_s : kNaN,
-                          m.lost ? static_cast<double>(m.lost->reason) : kNaN,
-                          m.control_effort,
-                          m.torque_total_variation,
-                          static_cast<double>(m.samples)};
-    for (Status s : kStatuses) {
-      v.push_back(static_cast<double>(m.status_counts[static_cast<std::size_t>(s)]));
-    }
-    v.push_back(m.compute_us_median);
-    numbers.row(v);
+    numbers.row(sweep_values(row));
   }
   // CsvText holds numbers: the scenario's name goes in front of each line.
   std::istringstream lines(numbers.str());
@@ -274,10 +259,7 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
     const sim::Scenario s = opt.scenario.resolve(sim::paper_lemniscate());
     ControllerSpec spec = controller_spec_from(opt.scenario.scenario);
     opt.controller.apply_to(spec);
-    SweepGrid grid{opt.q, opt.r, opt.horizon, opt.seeds};
-    if (grid.horizon.empty()) grid.horizon = {spec.anpc.horizon};
-    if (grid.seeds.empty()) grid.seeds = {s.seed};
-    if (grid.q.empty() || grid.r.empty()) throw io::InputError("sweep: --q and --r need values");
+    const SweepGrid grid = complete_grid({opt.q, opt.r, opt.horizon, opt.seeds}, s, spec);
 
     IdentifierCache cache;
     ProgressBar bar(std::cerr, stderr_is_tty());

@@ -43,6 +43,15 @@ struct SweepRow {
                                               IdentifierCache& cache,
                                               const BatchProgress& progress);
 
+/// The grid with its defaults: the spec's N and the scenario's seed where it gives none. Throws
+/// io::InputError when Q or R has no value.
+[[nodiscard]] SweepGrid complete_grid(SweepGrid grid, const sim::Scenario& scenario,
+                                      const ControllerSpec& spec);
+
+/// sweep.csv's numeric columns (after the text column `scenario`) and a row's numbers in them.
+[[nodiscard]] const std::vector<std::string>& sweep_columns();
+[[nodiscard]] std::vector<double> sweep_values(const SweepRow& row);
+
 /// sweep.csv: one row per run.
 [[nodiscard]] std::string sweep_csv(const std::vector<SweepRow>& rows);
 /// Reads sweep.csv back (throws io::InputError naming the file and column).
