@@ -5,35 +5,50 @@ radians, seconds, newton metres; poses are (x, y, theta), torques (tau_R, tau_L)
 shows the API by example and how its numbers tie to the command-line tool's.
 """
 
+import os
+
 from . import _anpc
 from ._anpc import (  # noqa: F401
+    CompareResult,
     Controller,
     FeedforwardModel,
     IdentifierModel,
+    IdentifyResult,
     InputError,
     Plant,
     Scenario,
     Sensor,
     Status,
+    StudyResult,
+    SweepResult,
     TrackResult,
     Trajectory,
     __version__,
+    compare,
     identification_data,
 )
 
 __all__ = [
+    "CompareResult",
     "Controller",
     "FeedforwardModel",
     "IdentifierModel",
+    "IdentifyResult",
     "InputError",
     "Plant",
     "PredictiveController",
     "Scenario",
     "Sensor",
     "Status",
+    "StudyResult",
+    "SweepResult",
     "TrackResult",
     "Trajectory",
+    "compare",
     "identification_data",
+    "identify",
+    "study",
+    "sweep",
     "track",
 ]
 
@@ -57,6 +72,85 @@ def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, mo
     """
     return _anpc.track(scenario, horizon, controller, seed, model=model,
                        feedforward_model=feedforward_model, options=options)
+
+
+def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="lm",
+             coordinates="arc", samples=1000, validation_samples=1000, disturbance=None):
+    """Learns the posture identifier from PRBS excitation data, as `anpc identify` does it;
+    returns an IdentifyResult (the GIL released while it trains).
+
+    scenario: a Scenario, a built-in name or a scenario file's path: the robot, Ts, seed and
+        sensor (its disturbance is not used unless `disturbance` says so).
+    seed: the seed of the training data and the weights [integer >= 0] (the validation set uses
+        another seed).
+    form: 'increment' (default) or 'paper'; coordinates: 'arc' (default) or 'robot_frame' (the
+        increment form's); optimizer: 'lm' (Levenberg-Marquardt), 'adam' or 'gd' (the paper's).
+    samples, validation_samples: the sets' lengths [samples], 10 to 1000000.
+    disturbance: None or 'none' (default), or 'paper'.
+
+    .metrics is `anpc identify`'s metrics.json as a dict, .identifier its model.json as an
+    IdentifierModel, .identification its identification.csv's columns per set.
+    """
+    return _anpc._identify(scenario, seed, form, optimizer, coordinates, samples,
+                           validation_samples, disturbance)
+
+
+def sweep(scenario="lemniscate", q=(0.01, 1.0, 100.0), r=(0.001, 0.1, 10.0), horizon=None,
+          seeds=None, **options):
+    """The predictive controller over a grid of Q, R, N and seeds (fig. 10), as `anpc sweep`
+    runs it (the runs on the machine's threads, the GIL released); returns a SweepResult.
+
+    scenario: a Scenario, a built-in name or a scenario file's path.
+    q: weights on the position errors [1/m^2]; r: weights on the feedback torques [1/(N m)^2].
+    horizon: prediction horizons N [samples] (default: the scenario's); seeds: seeds (default:
+        the scenario's). Each a number or a list.
+    options: other keys of the scenario's controller: section (docs/scenarios.md), as `anpc
+        sweep`'s controller flags, e.g. predictor='nominal'.
+
+    .rows and .columns are sweep.csv's (seeds outermost, then N, Q, R).
+    """
+    def as_list(v):
+        return [] if v is None else list(v) if isinstance(v, (list, tuple, range)) else [v]
+
+    return _anpc._sweep(scenario, [float(v) for v in as_list(q)], [float(v) for v in as_list(r)],
+                        as_list(horizon), as_list(seeds), options)
+
+
+def _seeds_text(seeds):
+    if seeds is None:
+        return ""
+    if isinstance(seeds, str):
+        return seeds
+    if isinstance(seeds, int):
+        return str(seeds)
+    return ",".join(str(int(s)) for s in seeds)
+
+
+def _study_shard(suite, seeds, index, count):
+    # Module level, so that an executor's workers find it by name.
+    return _anpc._study_shard(suite, seeds, index, count)
+
+
+def study(suite="configs/suites/robustness.yaml", seeds=None, executor=None):
+    """Every (variation, controller, seed) of a suite file (docs/study.md), as `anpc study` runs
+    it; returns a StudyResult with study.csv's rows and summary.csv's.
+
+    suite: the suite file's path.
+    seeds: instead of the suite's: a list of integers or the text of `--seeds` ('1-5', '1,4,9').
+    executor: None (default) runs the study here, one run after the other; a
+        concurrent.futures.Executor (a ProcessPoolExecutor, a Dask client's get_executor(), ...)
+        gets one task per (variation, seed) group, the shards of `anpc study --shard K/N` with
+        every controller, and their rows are summarised here by the same code as a serial run.
+    """
+    suite, seeds = os.fspath(suite), _seeds_text(seeds)
+    if executor is None:
+        rows = _anpc._study_shard(suite, seeds, 0, 1)
+    else:
+        count = _anpc._study_groups(suite, seeds)
+        futures = [executor.submit(_study_shard, os.path.abspath(suite), seeds, k, count)
+                   for k in range(count)]
+        rows = [row for f in futures for row in f.result()]
+    return _anpc._study_result(suite, seeds, rows)
 
 
 class PredictiveController(Controller):

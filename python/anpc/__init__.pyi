@@ -1,14 +1,32 @@
 # Type stubs of the package (python/anpc/__init__.py); the compiled part is _anpc.pyi.
-from typing import Any, Optional, Union
+import concurrent.futures
+import os
+from typing import Any, Optional, Sequence, Union
 
-from ._anpc import (Controller, FeedforwardModel, IdentifierModel, InputError, Plant, Scenario,
-                    Sensor, Status, TrackResult, Trajectory, __version__,
+from ._anpc import (CompareResult, Controller, FeedforwardModel, IdentifierModel,
+                    IdentifyResult, InputError, Plant, Scenario, Sensor, Status, StudyResult,
+                    SweepResult, TrackResult, Trajectory, __version__, compare,
                     identification_data)
+
+Numbers = Union[float, Sequence[float]]
 
 def track(scenario: Union[Scenario, str] = "lemniscate", horizon: Optional[int] = None,
           controller: Optional[str] = None, seed: Optional[int] = None, *,
           model: Optional[IdentifierModel] = None,
           feedforward_model: Optional[FeedforwardModel] = None, **options: Any) -> TrackResult: ...
+
+def identify(scenario: Union[Scenario, str] = "lemniscate", seed: Optional[int] = None, *,
+             form: str = "increment", optimizer: str = "lm", coordinates: str = "arc",
+             samples: int = 1000, validation_samples: int = 1000,
+             disturbance: Optional[str] = None) -> IdentifyResult: ...
+
+def sweep(scenario: Union[Scenario, str] = "lemniscate", q: Numbers = ...,
+          r: Numbers = ..., horizon: Union[None, int, Sequence[int]] = None,
+          seeds: Union[None, int, Sequence[int]] = None, **options: Any) -> SweepResult: ...
+
+def study(suite: Union[str, os.PathLike] = "configs/suites/robustness.yaml",
+          seeds: Union[None, str, int, Sequence[int]] = None,
+          executor: Optional[concurrent.futures.Executor] = None) -> StudyResult: ...
 
 class PredictiveController(Controller):
     def __init__(self, scenario: Union[Scenario, str], horizon: Optional[int] = None, *,

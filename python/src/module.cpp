@@ -21,8 +21,12 @@
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "cli/common.hpp"
+#include "cli/compare.hpp"
 #include "cli/controller_spec.hpp"
+#include "cli/identify.hpp"
 #include "cli/metrics_json.hpp"
+#include "cli/study.hpp"
+#include "cli/sweep.hpp"
 #include "cli/track.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/error.hpp"
@@ -277,6 +281,265 @@ TrackResult track(const py::object& scenario_in, const py::object& horizon,
   out.feedforward = optional_object(result->models.feedforward);
   out.scenario = std::move(scenario);
   return out;
+}
+
+// ---- Tables: the tool's CSV files as rows and columns ------------------------------------------
+
+// A CSV file of the tool as Python holds it: `rows`, a list of dicts (column -> value), and
+// `columns`, a dict (column -> a list for a text column, a float64 array for a number column).
+struct Table {
+  py::list rows;
+  py::dict columns;
+};
+
+// `names` the columns, the first `text_names` of them text; row i is text[i] then numbers[i].
+Table table_of(const std::vector<std::string>& names, std::size_t text_names,
+               const std::vector<std::vector<py::object>>& text,
+               const std::vector<std::vector<double>>& numbers) {
+  Table t;
+  const std::size_t n = numbers.size();
+  std::vector<py::list> text_columns(text_names);
+  std::vector<py::array_t<double>> number_columns;
+  for (std::size_t c = text_names; c < names.size(); ++c) {
+    number_columns.emplace_back(static_cast<py::ssize_t>(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    py::dict row;
+    for (std::size_t c = 0; c < text_names; ++c) {
+      row[py::str(names[c])] = text[i][c];
+      text_columns[c].append(text[i][c]);
+    }
+    for (std::size_t c = text_names; c < names.size(); ++c) {
+      const double v = numbers[i][c - text_names];
+      row[py::str(names[c])] = v;
+      number_columns[c - text_names].mutable_data()[i] = v;
+    }
+    t.rows.append(row);
+  }
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    t.columns[py::str(names[c])] =
+        c < text_names ? py::object(text_columns[c]) : py::object(number_columns[c - text_names]);
+  }
+  return t;
+}
+
+// The `rows` and `columns` of a result's table, named `file` in their docstrings; `units` says
+// what the numbers are in.
+template <typename Result>
+void bind_table(py::class_<Result>& c, Table Result::*table, const std::string& file,
+                const std::string& units) {
+  c.def_property_readonly(
+       "rows", [table](const Result& r) { return (r.*table).rows; },
+       (file + "'s rows as dicts, column -> value (" + units + ")").c_str())
+      .def_property_readonly(
+          "columns", [table](const Result& r) { return (r.*table).columns; },
+          (file + "'s columns: a list for a text column, a float64 array for a number").c_str());
+}
+
+// ---- identify --------------------------------------------------------------------------------
+
+struct IdentifyResult {
+  py::dict metrics;
+  py::object identifier;
+  py::dict identification;  // "training", "validation": identification.csv's columns
+  Scenario scenario;
+};
+
+py::dict identification_columns(const ident::IdentificationData& d,
+                                const ident::IdentifierModel& model) {
+  const ident::Predictions p = ident::predict(model, d);
+  std::vector<std::vector<double>> numbers;
+  for (int k = 0; k < d.samples(); ++k) {
+    const auto row = cli::identification_row(d, p, k);
+    numbers.emplace_back(row.begin(), row.end());
+  }
+  const auto& all = cli::identification_columns();
+  const std::vector<std::string> names(all.begin() + 1, all.end());  // without `set`
+  return table_of(names, 0, std::vector<std::vector<py::object>>(numbers.size()), numbers).columns;
+}
+
+IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
+                        const cli::IdentifySettings& settings) {
+  Scenario scenario = as_scenario(scenario_in);
+  if (!seed.is_none()) {
+    const auto s = seed.cast<std::int64_t>();
+    if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
+    scenario.scenario.seed = static_cast<std::uint64_t>(s);
+  }
+  std::optional<cli::Identification> r;
+  {
+    py::gil_scoped_release release;
+    r = cli::run_identify(scenario.scenario, settings);
+  }
+  IdentifyResult out;
+  out.metrics = to_python(cli::identify_metrics_json(*r, settings));
+  out.identifier = py::cast(r->result.model);
+  out.identification["training"] = identification_columns(r->training, r->result.model);
+  out.identification["validation"] = identification_columns(r->validation, r->result.model);
+  out.scenario = Scenario{r->scenario, scenario.controller};
+  return out;
+}
+
+// ---- compare and sweep -------------------------------------------------------------------------
+
+struct CompareResult {
+  Table table;
+  py::list runs;
+  std::string csv, markdown;
+};
+
+CompareResult compare(const std::vector<std::string>& scenarios,
+                      const std::optional<std::uint64_t>& seed) {
+  std::optional<cli::Comparison> c;
+  {
+    py::gil_scoped_release release;
+    c = cli::run_compare(scenarios, seed);
+  }
+  std::vector<std::vector<py::object>> text;
+  std::vector<std::vector<double>> numbers;
+  for (const auto& row : c->rows) {
+    text.push_back({py::str(row.scenario), py::str(row.controller)});
+    numbers.push_back(row.values);
+  }
+  return {table_of(cli::compare_columns(), 2, text, numbers), to_python(c->runs), c->csv,
+          c->markdown};
+}
+
+struct SweepResult {
+  Table table;
+  std::string csv;
+  Scenario scenario;
+};
+
+SweepResult sweep(const py::object& scenario_in, const std::vector<double>& q,
+                  const std::vector<double>& r, const std::vector<int>& horizon,
+                  const std::vector<std::uint64_t>& seeds, const py::dict& options) {
+  Scenario scenario = as_scenario(scenario_in);
+  scenario.controller =
+      controller_over(scenario.controller, py::none(), py::none(), options, "anpc.sweep");
+  const cli::SweepGrid grid =
+      cli::complete_grid({q, r, horizon, seeds}, scenario.scenario, scenario.controller);
+  std::vector<cli::SweepRow> rows;
+  {
+    py::gil_scoped_release release;
+    cli::IdentifierCache cache;
+    rows = cli::run_sweep(scenario.scenario, scenario.controller, grid, cache, {});
+  }
+  std::vector<std::string> names{"scenario"};
+  for (const auto& c : cli::sweep_columns()) names.push_back(c);
+  std::vector<std::vector<py::object>> text;
+  std::vector<std::vector<double>> numbers;
+  for (const auto& row : rows) {
+    text.push_back({py::str(row.scenario)});
+    numbers.push_back(cli::sweep_values(row));
+  }
+  return {table_of(names, 1, text, numbers), cli::sweep_csv(rows), std::move(scenario)};
+}
+
+// ---- study -----------------------------------------------------------------------------------
+
+// The suite file with `seeds` ("1-5", "1,4,9"; empty: the suite's) in place of its seeds.
+cli::Suite suite_of(const std::string& path, const std::string& seeds) {
+  cli::Suite suite = cli::load_suite(path);
+  if (!seeds.empty()) suite.seeds = cli::parse_seeds(seeds, "seeds");
+  return suite;
+}
+
+// Shard `index` of `count` of a study (cli::run_study on one thread): the unit a study submits
+// to an executor.
+std::vector<cli::StudyRow> study_shard(const std::string& path, const std::string& seeds, int index,
+                                       int count) {
+  const cli::Suite suite = suite_of(path, seeds);
+  if (count < 1 || index < 0 || index >= count) {
+    throw py::value_error("shard: expected 0 <= index < count");
+  }
+  py::gil_scoped_release release;
+  cli::IdentifierCache cache;
+  return cli::run_study(suite, {index, count}, 1, cache, {});
+}
+
+struct StudyResult {
+  Table table;    // study.csv
+  Table summary;  // summary.csv
+  std::string csv, summary_csv, summary_markdown;
+};
+
+// The rows of every shard, in any order, into what `anpc study` writes (cli::ordered_rows,
+// cli::summarise: `anpc merge`'s path).
+StudyResult study_result(const std::string& path, const std::string& seeds,
+                         std::vector<cli::StudyRow> rows) {
+  const cli::Suite suite = suite_of(path, seeds);
+  rows = cli::ordered_rows(suite, std::move(rows));
+  const std::vector<cli::SummaryRow> summary = cli::summarise(suite, rows);
+  std::vector<std::vector<py::object>> text;
+  std::vector<std::vector<double>> numbers;
+  for (const auto& r : rows) {
+    text.push_back({py::str(r.scenario), py::str(r.controller), py::int_(r.seed),
+                    py::str(r.lost ? "lost" : "ok")});
+    numbers.push_back(cli::study_values(r));
+  }
+  StudyResult out;
+  out.table = table_of(cli::study_columns(), 4, text, numbers);
+  out.csv = cli::study_csv(rows);
+  out.summary_csv = cli::summary_csv(summary);
+  out.summary_markdown = cli::summary_markdown(suite, summary);
+  for (const auto& r : summary) {
+    py::dict d;
+    d["scenario"] = r.scenario;
+    d["controller"] = r.controller;
+    d["runs"] = r.runs;
+    d["lost"] = r.lost;
+    d["median_position_rms_after_m"] = r.median_m;
+    d["p90_position_rms_after_m"] = r.p90_m;
+    d["worst_position_rms_after_m"] = r.worst_m;
+    d["velocity_reversals"] = r.velocity_reversals;
+    d["winner"] = r.winner;
+    out.summary.rows.append(d);
+  }
+  for (const char* key :
+       {"scenario", "controller", "runs", "lost", "median_position_rms_after_m",
+        "p90_position_rms_after_m", "worst_position_rms_after_m", "velocity_reversals", "winner"}) {
+    py::list values;
+    for (const auto& row : out.summary.rows) values.append(row[key]);
+    out.summary.columns[key] = values;
+  }
+  return out;
+}
+
+py::tuple study_row_state(const cli::StudyRow& r) {
+  return py::make_tuple(r.scenario, r.controller, r.seed, r.lost, r.tracking_lost_at_s,
+                        py::make_tuple(r.mse.x(), r.mse.y(), r.mse.z()),
+                        py::make_tuple(r.rms_after.x(), r.rms_after.y(), r.rms_after.z()),
+                        r.max_after_position_m, r.velocity_reversals,
+                        r.velocity_reversals_after_transient, r.peak_speed_mps, r.control_effort,
+                        r.motion_limited_samples, r.max_iteration_steps, r.samples,
+                        r.step_us_median);
+}
+
+cli::StudyRow study_row_from(const py::tuple& t) {
+  if (t.size() != 16) throw py::value_error("pickled study row: expected 16 fields");
+  auto pose = [](const py::handle& h) {
+    const auto p = h.cast<std::array<double, 3>>();
+    return Pose(p[0], p[1], p[2]);
+  };
+  cli::StudyRow r;
+  r.scenario = t[0].cast<std::string>();
+  r.controller = t[1].cast<std::string>();
+  r.seed = t[2].cast<std::uint64_t>();
+  r.lost = t[3].cast<bool>();
+  r.tracking_lost_at_s = t[4].cast<double>();
+  r.mse = pose(t[5]);
+  r.rms_after = pose(t[6]);
+  r.max_after_position_m = t[7].cast<double>();
+  r.velocity_reversals = t[8].cast<int>();
+  r.velocity_reversals_after_transient = t[9].cast<int>();
+  r.peak_speed_mps = t[10].cast<double>();
+  r.control_effort = t[11].cast<double>();
+  r.motion_limited_samples = t[12].cast<int>();
+  r.max_iteration_steps = t[13].cast<int>();
+  r.samples = t[14].cast<int>();
+  r.step_us_median = t[15].cast<double>();
+  return r;
 }
 
 // ---- The parts of a loop ---------------------------------------------------------------------
@@ -687,6 +950,90 @@ void bind(py::module_& m) {
           "the last step's optimiser iterations")
       .def_property_readonly(
           "cost", [](const Controller& c) { return c.last().cost; }, "the last step's objective");
+  // ---- identify, compare, sweep, study ----
+
+  py::class_<IdentifyResult>(m, "IdentifyResult", "What anpc.identify returns.")
+      .def_readonly("metrics", &IdentifyResult::metrics,
+                    "the dict `anpc identify` writes as metrics.json (MSEs in m^2 and rad^2, "
+                    "the check's errors in m, training_seconds in s)")
+      .def_readonly("identifier", &IdentifyResult::identifier,
+                    "the trained IdentifierModel (its model.json)")
+      .def_readonly("identification", &IdentifyResult::identification,
+                    "{'training': {...}, 'validation': {...}}: identification.csv's columns as "
+                    "numpy arrays (t [s], torques [N m], poses and predictions [m, rad])")
+      .def_readonly("scenario", &IdentifyResult::scenario,
+                    "the scenario, with the disturbance the data was generated with");
+  m.def(
+      "_identify",
+      [](const py::object& scenario, const py::object& seed, const std::string& form,
+         const std::string& optimizer, const std::string& coordinates, int samples,
+         int validation_samples, const std::optional<std::string>& disturbance) {
+        return identify(scenario, seed,
+                        {form, optimizer, coordinates, samples, validation_samples, disturbance});
+      },
+      py::arg("scenario"), py::arg("seed"), py::arg("form"), py::arg("optimizer"),
+      py::arg("coordinates"), py::arg("samples"), py::arg("validation_samples"),
+      py::arg("disturbance"), "anpc.identify's compiled part.");
+
+  py::class_<CompareResult> compare_result(m, "CompareResult", "What anpc.compare returns.");
+  bind_table(compare_result, &CompareResult::table, "compare.csv",
+             "errors in m and rad, MSEs in m^2 and rad^2, effort in N^2 m^2, speeds in m/s, "
+             "step_us_median in us, tracking_lost_at_s in s or NaN");
+  compare_result
+      .def_readonly("runs", &CompareResult::runs,
+                    "compare.json's runs: each run's metrics, scenario, label and controller")
+      .def_readonly("csv", &CompareResult::csv, "the text of compare.csv")
+      .def_readonly("markdown", &CompareResult::markdown, "the text of compare.md");
+  m.def("compare", &compare,
+        py::arg("scenarios") = std::vector<std::string>{"lemniscate", "square"},
+        py::arg("seed") = py::none(),
+        "Every controller (anpc with the neural and the nominal predictor, kanayama, "
+        "linear-mpc) on each scenario, as `anpc compare --scenario ... --seed ...` runs them.\n\n"
+        "scenarios: built-in names or scenario files (their controller: sections are the "
+        "base of the four runs).\nseed: overrides the scenarios' seeds [integer >= 0].\n"
+        "Returns a CompareResult; the GIL is released while it runs.");
+
+  py::class_<SweepResult> sweep_result(m, "SweepResult", "What anpc.sweep returns.");
+  bind_table(sweep_result, &SweepResult::table, "sweep.csv",
+             "q [1/m^2], r [1/(N m)^2], N, seed, the errors in m and rad, the MSEs in m^2 and "
+             "rad^2, step_us_median in us");
+  sweep_result.def_readonly("csv", &SweepResult::csv, "the text of sweep.csv")
+      .def_readonly("scenario", &SweepResult::scenario, "the scenario and controller swept");
+  m.def("_sweep", &sweep, py::arg("scenario"), py::arg("q"), py::arg("r"), py::arg("horizon"),
+        py::arg("seeds"), py::arg("options"), "anpc.sweep's compiled part.");
+
+  py::class_<cli::StudyRow>(m, "_StudyRow", "One run of a study (a row of study.csv).")
+      .def_readonly("scenario", &cli::StudyRow::scenario)
+      .def_readonly("controller", &cli::StudyRow::controller)
+      .def_readonly("seed", &cli::StudyRow::seed)
+      .def(py::pickle(&study_row_state, &study_row_from));
+  py::class_<StudyResult> study_result_class(m, "StudyResult", "What anpc.study returns.");
+  bind_table(study_result_class, &StudyResult::table, "study.csv",
+             "one per (variation, controller, seed): errors in m and rad, MSEs in m^2 and "
+             "rad^2, step_us_median in us");
+  study_result_class
+      .def_property_readonly(
+          "summary", [](const StudyResult& r) { return r.summary.rows; },
+          "summary.csv's rows as dicts, one per (variation, controller): runs, lost, the "
+          "median, p90 and worst position RMS after the transient [m] (inf where lost runs "
+          "reach them), velocity_reversals, winner")
+      .def_property_readonly(
+          "summary_columns", [](const StudyResult& r) { return r.summary.columns; },
+          "summary.csv's columns as lists")
+      .def_readonly("csv", &StudyResult::csv, "the text of study.csv")
+      .def_readonly("summary_csv", &StudyResult::summary_csv, "the text of summary.csv")
+      .def_readonly("summary_markdown", &StudyResult::summary_markdown, "the text of summary.md");
+  m.def(
+      "_study_groups",
+      [](const std::string& path, const std::string& seeds) {
+        return cli::study_groups(suite_of(path, seeds));
+      },
+      py::arg("suite"), py::arg("seeds"),
+      "The (variation, seed) groups of a study: the shards anpc.study submits to an executor.");
+  m.def("_study_shard", &study_shard, py::arg("suite"), py::arg("seeds"), py::arg("index"),
+        py::arg("count"), "The runs of shard index/count of a study, on one thread.");
+  m.def("_study_result", &study_result, py::arg("suite"), py::arg("seeds"), py::arg("rows"),
+        "Every shard's runs into a StudyResult (the summary of `anpc study`).");
 }
 
 }  // namespace anpc::python
