@@ -31,6 +31,7 @@ from ._anpc import (  # noqa: F401
 __all__ = [
     "CompareResult",
     "Controller",
+    "Estimator",
     "FeedforwardModel",
     "IdentifierModel",
     "IdentifyResult",
@@ -164,3 +165,17 @@ class PredictiveController(Controller):
     def __init__(self, scenario, horizon=None, *, model=None, feedforward_model=None, **options):
         super().__init__(scenario, "anpc", horizon, model=model,
                          feedforward_model=feedforward_model, options=options)
+
+
+class Estimator(_anpc.Estimator):
+    """The scenario's state estimator on the predictor of its anpc controller, for a loop of
+    one's own: what the controller makes of the measurements before it optimises.
+
+    Estimator(scenario, predictor=None, model=None, **options): predictor 'neural' (through
+    `model`, an IdentifierModel, else the one anpc.track trains) or 'nominal'; options as
+    anpc.track's. update(measurement, last_applied, wheel_speeds=None) -> Status feeds one
+    sample; .pose, .state and .covariance read the estimate.
+    """
+
+    def __init__(self, scenario, predictor=None, *, model=None, **options):
+        super().__init__(scenario, predictor, model=model, options=options)

@@ -3,6 +3,7 @@ import concurrent.futures
 import os
 from typing import Any, Optional, Sequence, Union
 
+from ._anpc import Estimator as _Estimator
 from ._anpc import (CompareResult, Controller, FeedforwardModel, IdentifierModel,
                     IdentifyResult, InputError, Plant, Scenario, Sensor, Status, StudyResult,
                     SweepResult, TrackResult, Trajectory, __version__, compare,
@@ -32,3 +33,7 @@ class PredictiveController(Controller):
     def __init__(self, scenario: Union[Scenario, str], horizon: Optional[int] = None, *,
                  model: Optional[IdentifierModel] = None,
                  feedforward_model: Optional[FeedforwardModel] = None, **options: Any) -> None: ...
+
+class Estimator(_Estimator):
+    def __init__(self, scenario: Union[Scenario, str], predictor: Optional[str] = None, *,
+                 model: Optional[IdentifierModel] = None, **options: Any) -> None: ...

@@ -691,6 +691,49 @@ class Controller {
   control::ControlOutput out_;
 };
 
+// The scenario's state estimator (estimation::StateEstimator) on the predictor of its anpc
+// controller: what the controller makes of the measurements before it optimises.
+class Estimator {
+ public:
+  Estimator(const Scenario& s, const py::object& predictor, const py::object& identifier,
+            py::dict options) {
+    if (!predictor.is_none()) options["predictor"] = predictor;
+    spec_ = controller_over(s.controller, py::str("anpc"), py::none(), options, "anpc.Estimator");
+    spec_.apply_scenario(s.scenario);
+    recipe::ControllerSpec no_feedforward = spec_;  // the estimator needs the predictor only
+    no_feedforward.feedforward = recipe::FeedforwardKind::None;
+    models_ = std::make_unique<recipe::TrainedModels>(
+        recipe::train_models(s.scenario, no_feedforward, models_of(identifier, py::none())));
+    predictor_ = recipe::build_predictor(spec_, *models_);
+    // The sampling time is the controller's, as control::PredictiveController sets it.
+    estimation::EstimatorSettings settings = spec_.anpc.estimator;
+    settings.sample_time_s = spec_.anpc.sample_time_s;
+    estimator_ = std::make_unique<estimation::StateEstimator>(settings, *predictor_);
+    estimator_->reset(sim::initial_pose(s.scenario, *cli::load_trajectory(s.scenario)));
+  }
+  void reset(const py::object& pose) { estimator_->reset(pose_of(pose, "pose")); }
+  py::object update(const Array& measurement, const py::object& last_applied,
+                    const py::object& wheel_speeds) {
+    plant::Measurement m;
+    m.pose = pose_of(measurement, "measurement");
+    if (!wheel_speeds.is_none()) {
+      m.has_wheel_speeds = true;
+      m.wheel_speeds_radps = pair_of(wheel_speeds, "wheel_speeds");
+    }
+    const Torques tau =
+        last_applied.is_none() ? Torques(0, 0) : pair_of(last_applied, "last_applied");
+    return status_object(estimator_->update(m, tau));
+  }
+  [[nodiscard]] const estimation::StateEstimator& get() const { return *estimator_; }
+  [[nodiscard]] const recipe::TrainedModels& models() const { return *models_; }
+
+ private:
+  recipe::ControllerSpec spec_;
+  std::unique_ptr<recipe::TrainedModels> models_;  // the predictor refers to them
+  std::unique_ptr<control::Predictor> predictor_;
+  std::unique_ptr<estimation::StateEstimator> estimator_;
+};
+
 }  // namespace
 
 void bind(py::module_& m) {
@@ -1034,6 +1077,54 @@ void bind(py::module_& m) {
         py::arg("count"), "The runs of shard index/count of a study, on one thread.");
   m.def("_study_result", &study_result, py::arg("suite"), py::arg("seeds"), py::arg("rows"),
         "Every shard's runs into a StudyResult (the summary of `anpc study`).");
+  py::class_<Estimator>(m, "Estimator",
+                        "The scenario's state estimator (the EKF when the sensor is not ideal, "
+                        "else the measured pose; the scenario's estimator: section) on the "
+                        "predictor of its anpc controller, as the controller runs it before it "
+                        "optimises. Reset to the scenario's initial pose.")
+      .def(py::init([](const py::object& s, const py::object& predictor,
+                       const py::object& identifier, const py::dict& options) {
+             return std::make_unique<Estimator>(as_scenario(s), predictor, identifier, options);
+           }),
+           py::arg("scenario"), py::arg("predictor") = py::none(), py::kw_only(),
+           py::arg("model") = py::none(), py::arg("options") = py::dict(),
+           "predictor: 'neural' (the identifier: `model`, else trained as anpc.track trains "
+           "it) or 'nominal' (the physics); default the scenario's. options: keys of the "
+           "controller: section, as anpc.track's.")
+      .def("reset", &Estimator::reset, py::arg("pose"),
+           "Starts over at `pose` (x [m], y [m], theta [rad]) at rest.")
+      .def("update", &Estimator::update, py::arg("measurement"),
+           py::arg("last_applied") = py::none(), py::kw_only(),
+           py::arg("wheel_speeds") = py::none(),
+           "One sample: the measured pose (x [m], y [m], theta [rad]; non-finite when lost), "
+           "the torques applied over the sample that ended (tau_R, tau_L) [N m] (zero at the "
+           "first sample) and the encoders' (right, left) mean speeds [rad/s] if any. Returns "
+           "an anpc.Status: Ok, InvalidInput (the pose was lost: predicted without it) or "
+           "NonFinite (restarted from the measurement).")
+      .def_property_readonly(
+          "pose", [](const Estimator& e) { return array_of(e.get().pose()); },
+          "the estimate of the present pose (x [m], y [m], theta [rad])")
+      .def_property_readonly(
+          "state", [](const Estimator& e) { return array_of(e.get().state()); },
+          "the predictor's present state z(k), the pose first (with the nominal model: x [m], "
+          "y [m], theta [rad], v [m/s], omega [rad/s])")
+      .def_property_readonly(
+          "covariance",
+          [](const Estimator& e) {
+            const Eigen::MatrixXd& p = e.get().covariance();
+            py::array_t<double> a({p.rows(), p.cols()});
+            for (Eigen::Index i = 0; i < p.rows(); ++i)
+              for (Eigen::Index j = 0; j < p.cols(); ++j) a.mutable_at(i, j) = p(i, j);
+            return a;
+          },
+          "the filter's covariance of its (delayed) state; zeros without a filter")
+      .def_property_readonly(
+          "kind",
+          [](const Estimator& e) { return std::string(to_string(e.get().settings().kind)); },
+          "'ekf' or 'none'")
+      .def_property_readonly(
+          "identifier", [](const Estimator& e) { return optional_object(e.models().identifier); },
+          "the IdentifierModel it predicts through, or None");
 }
 
 }  // namespace anpc::python

@@ -65,3 +65,60 @@ def test_trajectory_from_arrays_interpolates_its_samples():
     assert window.shape == (3, 3)
     np.testing.assert_allclose(window[:, 0], [0.05, 0.10, 0.15], atol=1e-12)
     assert math.isfinite(line.pose(20.0)[0])
+
+
+@pytest.mark.parametrize("sensor,predictor,options", [
+    # The EKF on the nominal model, the pose noisy and one sample late, with encoders.
+    ({"noise_std_position_m": 0.005, "noise_std_heading_rad": 0.01, "delay_samples": 1,
+      "encoders": {"counts_per_revolution": 1024}}, "nominal",
+     {"feedforward": "model-inverse"}),
+    # The measured pose itself (an ideal sensor) through the identifier, not adapting.
+    ({}, "neural", {"adapt": False}),
+])
+def test_python_loop_with_the_estimator_equals_the_closed_loop(sensor, predictor, options):
+    d = anpc.Scenario.from_yaml("square").to_dict()
+    d["sensor"] = dict(d["sensor"], **sensor)
+    d["duration_s"] = 20.0
+    scenario = anpc.Scenario.from_dict(d)
+    result = anpc.track(scenario, horizon=2, predictor=predictor, **options)
+    controller = anpc.PredictiveController(scenario, horizon=2, predictor=predictor,
+                                           model=result.identifier,
+                                           feedforward_model=result.feedforward, **options)
+    estimator = anpc.Estimator(scenario, predictor, model=result.identifier, **options)
+    assert estimator.kind == ("ekf" if sensor else "none")
+    plant, sensor_, reference = anpc.Plant(scenario), anpc.Sensor(scenario), anpc.Trajectory.of(scenario)
+    sensor_.reset(plant)
+    ts = plant.sample_time_s
+    samples = len(result.trajectory["t"])
+    estimates, poses, last = [], [], np.zeros(2)
+    for k in range(samples):
+        poses.append(plant.pose)
+        measured, wheel_speeds = sensor_.measure(plant, 0.0 if k == 0 else ts)
+        assert (wheel_speeds is not None) == ("encoders" in sensor)
+        estimator.update(measured, last, wheel_speeds=wheel_speeds)
+        estimates.append(estimator.pose)
+        tau, _ = controller.step(measured, reference.window(k, ts, controller.horizon + 1),
+                                 t_s=k * ts, last_applied=last, wheel_speeds=wheel_speeds)
+        # The controller's own estimate is the estimator's, to the bit.
+        np.testing.assert_array_equal(controller.estimated_pose, estimator.pose)
+        if k + 1 < samples:
+            plant.step(tau)
+            last = plant.applied_torques
+    run = result.trajectory
+    np.testing.assert_array_equal(np.array(poses), np.column_stack([run["x"], run["y"], run["theta"]]))
+    np.testing.assert_array_equal(
+        np.array(estimates),
+        np.column_stack([run["x_estimated"], run["y_estimated"], run["theta_estimated"]]))
+    assert estimator.covariance.shape == (len(estimator.state), len(estimator.state))
+
+
+def test_estimator_predicts_through_a_lost_pose():
+    d = anpc.Scenario.from_yaml("lemniscate").to_dict()
+    d["sensor"] = dict(d["sensor"], noise_std_position_m=0.01)
+    estimator = anpc.Estimator(anpc.Scenario.from_dict(d), "nominal")
+    start = estimator.pose
+    assert estimator.update(start, [0.0, 0.0]) == anpc.Status.Ok
+    assert estimator.update([math.nan] * 3, [0.0, 0.0]) == anpc.Status.InvalidInput
+    assert np.isfinite(estimator.pose).all()
+    with pytest.raises(ValueError, match="predictor"):
+        anpc.Estimator("lemniscate", "oracle")

@@ -94,6 +94,16 @@ TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& 
   return given;
 }
 
+std::unique_ptr<control::Predictor> build_predictor(const ControllerSpec& spec,
+                                                    const TrainedModels& models) {
+  if (spec.predictor == PredictorKind::Neural) {
+    if (!models.identifier) throw std::invalid_argument("the neural predictor needs an identifier");
+    return std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
+  }
+  return std::make_unique<control::NominalPredictor>(
+      control::NominalPredictor::Settings{spec.nominal, spec.anpc.sample_time_s, 2});
+}
+
 ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModels& models) {
   ControllerBundle b;
   switch (spec.kind) {
@@ -108,13 +118,7 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
   }
   // The nominal model is what a user believes the robot is (ControllerSpec::nominal).
   const plant::Parameters& nominal = spec.nominal;
-  if (spec.predictor == PredictorKind::Neural) {
-    if (!models.identifier) throw std::invalid_argument("the neural predictor needs an identifier");
-    b.predictor = std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
-  } else {
-    b.predictor = std::make_unique<control::NominalPredictor>(
-        control::NominalPredictor::Settings{nominal, spec.anpc.sample_time_s, 2});
-  }
+  b.predictor = build_predictor(spec, models);
   switch (spec.feedforward) {
     case FeedforwardKind::Neural: {
       if (!models.feedforward) {

@@ -73,6 +73,12 @@ struct ControllerBundle {
   std::unique_ptr<control::Controller> controller;
 };
 
+/// The predictor of the anpc controller `spec` describes (after spec.apply_scenario): the
+/// identifier of `models`, adapting as spec.adaptation says, or the nominal model; throws
+/// std::invalid_argument when the neural predictor's identifier is missing.
+[[nodiscard]] std::unique_ptr<control::Predictor> build_predictor(const ControllerSpec& spec,
+                                                                  const TrainedModels& models);
+
 /// The controller `spec` describes (after spec.apply_scenario), through `models` where it needs
 /// trained networks; throws std::invalid_argument when a network it needs is missing.
 [[nodiscard]] ControllerBundle build_controller(const ControllerSpec& spec,
