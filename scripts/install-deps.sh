@@ -29,8 +29,10 @@ packages=(
 if [ "$scope" = all ]; then
   # Tests, benchmarks, the report's browser test and the fuzzers.
   packages+=(libgtest-dev googletest libbenchmark-dev chromium clang libclang-rt-14-dev)
-  # The Python module (python/), its tests and the examples' plots.
+  # The Python module (python/), its tests and the examples' plots; pip, setuptools and wheel
+  # for `pip install --no-build-isolation .` (pyproject.toml, setup.py) and its test.
   packages+=(python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib)
+  packages+=(python3-pip python3-setuptools python3-wheel python3-venv)
   # The study's test on a single-node Slurm cluster (tests/slurm).
   packages+=(slurm-wlm munge)
   # The other solvers the benchmarks and tests/peers compare ours with (bench/peers/).

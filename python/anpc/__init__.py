@@ -1,6 +1,7 @@
 """anpc: adaptive neural predictive control of a differential-drive robot (Al-Araji et al. 2011).
 
-The compiled part is anpc._anpc; this package adds keyword options on top of it. Units: metres,
+The compiled part is anpc._anpc; this package adds keyword options on top of it, and hands a
+study's runs to an executor. Units: metres,
 radians, seconds, newton metres; poses are (x, y, theta), torques (tau_R, tau_L). docs/python.md
 shows the API by example and how its numbers tie to the command-line tool's.
 """

@@ -1,6 +1,7 @@
 // The Python module `anpc` (python/anpc/__init__.py re-exports it): scenarios read with the
-// tool's checks, anpc.track with the numbers of `anpc track`, and the parts of a closed loop
-// (plant, sensor, reference, controller) for a loop written in Python. Every number comes from
+// tool's checks, anpc.track, identify, compare, sweep and study with the numbers of the tool's
+// commands, and the parts of a closed loop (plant, sensor, estimator, reference, controller)
+// for a loop written in Python. Every number comes from
 // the library or the tool's library (apps/); nothing here computes what they compute.
 
 #include <pybind11/numpy.h>
