@@ -30,8 +30,8 @@ namespace {
 struct ReproduceOptions {
   std::string out = "out/reproduce";
   std::optional<std::uint64_t> seed;
-  std::vector<double> q{1, 10, 100, 1000};
-  std::vector<double> r{0.01, 0.1, 1, 10};
+  std::vector<double> q = ReproduceGrid{}.q;
+  std::vector<double> r = ReproduceGrid{}.r;
 };
 
 constexpr int kStages = 5;
@@ -143,6 +143,112 @@ nlohmann::json pose3(const Eigen::Vector3d& v) { return pose_json(Pose(v)); }
 
 }  // namespace
 
+Reproduction run_reproduce(const std::optional<std::uint64_t>& seed, const std::vector<double>& q,
+                           const std::vector<double>& r, const ReproduceStages& stages_in) {
+  // Stages without a listener do nothing.
+  ReproduceStages stages = stages_in;
+  if (!stages.begin) stages.begin = [](const std::string&) {};
+  if (!stages.progress) stages.progress = [](int, int, const std::string&) {};
+  if (!stages.end) stages.end = [](const std::string&) {};
+  Reproduction rep;
+  auto& scenarios = rep.scenarios;
+  for (const char* name : {"lemniscate", "square"}) {
+    sim::Scenario s = io::scenario_by_name_or_file(name);
+    if (seed) s.seed = *seed;
+    scenarios[name] = s;
+  }
+  const sim::Scenario& lemniscate = scenarios["lemniscate"];
+
+  // 1. The identifier of the lemniscate's robot, with its figures; shared by every run whose
+  //    robot and seed are the same.
+  stages.begin("identification");
+  IdentifierCache cache;
+  rep.sets = recipe::identification_sets(lemniscate);
+  rep.model =
+      recipe::train_identifier(lemniscate, rep.sets, [&stages](const ident::TrainingProgress& p) {
+        std::ostringstream detail;
+        detail.precision(3);
+        detail << (p.phase == ident::TrainingPhase::SeriesParallel ? "series-parallel" : "parallel")
+               << " loss " << std::scientific << p.training_loss;
+        stages.progress(p.epoch, p.epochs, detail.str());
+      });
+  const ident::IdentifierModel& model = rep.model;
+  rep.id_metrics = ident::evaluate(model, rep.sets.training, rep.sets.validation);
+  const ident::IdentificationMetrics& id_metrics = rep.id_metrics;
+  stages.end("validation MSE parallel (" + [&] {
+    std::ostringstream s;
+    s.precision(2);
+    s << std::scientific << id_metrics.validation_mse_parallel.x() << ", "
+      << id_metrics.validation_mse_parallel.y() << ", " << id_metrics.validation_mse_parallel.z();
+    return s.str();
+  }() + ")");
+
+  // 2. The feedforward: the neural one is trained through the identifier (fig. 6) when the
+  //    controller uses it; the model inverse needs no training.
+  stages.begin("feedforward training");
+  const ControllerSpec base_spec = controller_spec_from("lemniscate");
+  TrainedModels& shared = cache[identifier_key(lemniscate)];
+  shared.identifier = model;
+  if (needs_trained_feedforward(base_spec)) {
+    shared.feedforward = recipe::train_feedforward(
+        lemniscate, model, [&stages](const learning::FeedforwardTrainingProgress& p) {
+          std::ostringstream detail;
+          detail.precision(3);
+          detail << "loss " << std::scientific << p.training_loss << "  validation "
+                 << p.validation_loss;
+          stages.progress(p.epoch, p.epochs, detail.str());
+        });
+    stages.end("neural feedforward trained through the identifier");
+  } else {
+    stages.end("feedforward: " + std::string(to_string(base_spec.feedforward)) +
+               ", nothing to train");
+  }
+
+  // 3. The tracking cases and the sweep, all independent: one batch on every core.
+  std::vector<Job>& jobs = rep.jobs;
+  for (const Case& c : kCases) {
+    Job job{scenarios[c.scenario], controller_spec_from(c.scenario)};
+    job.spec.kind = ControllerKind::Anpc;
+    job.spec.anpc.horizon = c.horizon;
+    jobs.push_back(std::move(job));
+  }
+  rep.grid = SweepGrid{q, r, {5}, {lemniscate.seed}};
+  for (Job& j : sweep_jobs(lemniscate, base_spec, rep.grid)) jobs.push_back(std::move(j));
+  stages.begin("tracking and Q/R sweep");
+  rep.results = run_batch(jobs, cache, [&stages](const std::string& what, int done, int total) {
+    stages.progress(done, total, what);
+  });
+  stages.end(std::to_string(jobs.size()) + " closed-loop runs on " +
+             std::to_string(worker_count()) + " threads");
+  for (std::size_t i = kCases.size(); i < jobs.size(); ++i) {
+    const auto& a = jobs[i].spec.anpc;
+    rep.sweep_rows.push_back({jobs[i].scenario.name, a.q, a.r, a.horizon, jobs[i].scenario.seed,
+                              rep.results[i].run.metrics});
+  }
+  rep.models = shared;
+  return rep;
+}
+
+std::size_t reproduce_cases() { return kCases.size(); }
+
+nlohmann::json reproduce_case_metrics(const Reproduction& rep, std::size_t i) {
+  const sim::Scenario& s = rep.jobs[i].scenario;
+  nlohmann::json metrics = metrics_to_json(rep.results[i].run.metrics, s.transient_s);
+  metrics["controller"] = rep.results[i].controller_json;
+  metrics["scenario"] = s.name;
+  metrics["seed"] = s.seed;
+  return metrics;
+}
+
+nlohmann::json reproduce_identification_json(const Reproduction& rep) {
+  const ident::IdentificationMetrics& m = rep.id_metrics;
+  return {{"train_mse_series_parallel", pose3(m.train_mse_series_parallel)},
+          {"train_mse_parallel", pose3(m.train_mse_parallel)},
+          {"validation_mse_series_parallel", pose3(m.validation_mse_series_parallel)},
+          {"validation_mse_parallel", pose3(m.validation_mse_parallel)},
+          {"window_samples", ident::kPaperWindow}};
+}
+
 std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app) {
   auto options = std::make_shared<ReproduceOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -172,78 +278,23 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     io::make_output_dir(figures_dir);
     Stages stages(stderr_is_tty());
 
-    std::map<std::string, sim::Scenario> scenarios;
-    for (const char* name : {"lemniscate", "square"}) {
-      sim::Scenario s = io::scenario_by_name_or_file(name);
-      if (opt.seed) s.seed = *opt.seed;
-      scenarios[name] = s;
-    }
-    const sim::Scenario& lemniscate = scenarios["lemniscate"];
-
-    // 1. The identifier of the lemniscate's robot, with its figures; shared by every run whose
-    //    robot and seed are the same.
-    stages.begin("identification");
-    IdentifierCache cache;
-    const recipe::IdentificationSets sets = recipe::identification_sets(lemniscate);
-    const ident::IdentifierModel model =
-        recipe::train_identifier(lemniscate, sets, [&stages](const ident::TrainingProgress& p) {
-          std::ostringstream detail;
-          detail.precision(3);
-          detail << (p.phase == ident::TrainingPhase::SeriesParallel ? "series-parallel"
-                                                                     : "parallel")
-                 << " loss " << std::scientific << p.training_loss;
-          stages.progress(p.epoch, p.epochs, detail.str());
-        });
-    const ident::IdentificationMetrics id_metrics =
-        ident::evaluate(model, sets.training, sets.validation);
+    const Reproduction rep =
+        run_reproduce(opt.seed, opt.q, opt.r,
+                      {[&stages](const std::string& name) { stages.begin(name); },
+                       [&stages](int done, int total, const std::string& detail) {
+                         stages.progress(done, total, detail);
+                       },
+                       [&stages](const std::string& detail) { stages.end(detail); }});
+    const sim::Scenario& lemniscate = rep.scenarios.at("lemniscate");
+    const recipe::IdentificationSets& sets = rep.sets;
+    const ident::IdentifierModel& model = rep.model;
+    const ident::IdentificationMetrics& id_metrics = rep.id_metrics;
+    const SweepGrid& grid = rep.grid;
+    const std::vector<Job>& jobs = rep.jobs;
+    const std::vector<TrackResult>& results = rep.results;
+    const std::vector<SweepRow>& sweep_rows = rep.sweep_rows;
     const auto id_curves = plot::identification_curves("validation", sets.validation,
                                                        ident::predict(model, sets.validation));
-    stages.end("validation MSE parallel (" + [&] {
-      std::ostringstream s;
-      s.precision(2);
-      s << std::scientific << id_metrics.validation_mse_parallel.x() << ", "
-        << id_metrics.validation_mse_parallel.y() << ", " << id_metrics.validation_mse_parallel.z();
-      return s.str();
-    }() + ")");
-
-    // 2. The feedforward: the neural one is trained through the identifier (fig. 6) when the
-    //    controller uses it; the model inverse needs no training.
-    stages.begin("feedforward training");
-    const ControllerSpec base_spec = controller_spec_from("lemniscate");
-    TrainedModels& shared = cache[identifier_key(lemniscate)];
-    shared.identifier = model;
-    if (needs_trained_feedforward(base_spec)) {
-      shared.feedforward = recipe::train_feedforward(
-          lemniscate, model, [&stages](const learning::FeedforwardTrainingProgress& p) {
-            std::ostringstream detail;
-            detail.precision(3);
-            detail << "loss " << std::scientific << p.training_loss << "  validation "
-                   << p.validation_loss;
-            stages.progress(p.epoch, p.epochs, detail.str());
-          });
-      stages.end("neural feedforward trained through the identifier");
-    } else {
-      stages.end("feedforward: " + std::string(to_string(base_spec.feedforward)) +
-                 ", nothing to train");
-    }
-
-    // 3. The tracking cases and the sweep, all independent: one batch on every core.
-    std::vector<Job> jobs;
-    for (const Case& c : kCases) {
-      Job job{scenarios[c.scenario], controller_spec_from(c.scenario)};
-      job.spec.kind = ControllerKind::Anpc;
-      job.spec.anpc.horizon = c.horizon;
-      jobs.push_back(std::move(job));
-    }
-    const SweepGrid grid{opt.q, opt.r, {5}, {lemniscate.seed}};
-    for (Job& j : sweep_jobs(lemniscate, base_spec, grid)) jobs.push_back(std::move(j));
-    stages.begin("tracking and Q/R sweep");
-    const std::vector<TrackResult> results =
-        run_batch(jobs, cache, [&stages](const std::string& what, int done, int total) {
-          stages.progress(done, total, what);
-        });
-    stages.end(std::to_string(jobs.size()) + " closed-loop runs on " +
-               std::to_string(worker_count()) + " threads");
 
     // 4. Figures, and each run's files as `track` and `sweep` write them (so `anpc plot` redraws
     //    them).
@@ -259,12 +310,6 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       }
       for (auto& f : overlaid_track_figures(name, horizons, runs)) figures.push_back(std::move(f));
     }
-    std::vector<SweepRow> sweep_rows;
-    for (std::size_t i = kCases.size(); i < jobs.size(); ++i) {
-      const auto& a = jobs[i].spec.anpc;
-      sweep_rows.push_back({jobs[i].scenario.name, a.q, a.r, a.horizon, jobs[i].scenario.seed,
-                            results[i].run.metrics});
-    }
     for (auto& f : sweep_figures(sweep_rows)) {
       f.name = "fig10_" + f.name;
       figures.push_back(std::move(f));
@@ -277,11 +322,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       io::make_output_dir(dir);
       io::write_file_atomically(dir / "trajectory.csv",
                                 trajectory_csv(results[i].run.samples).str());
-      nlohmann::json metrics = metrics_to_json(results[i].run.metrics, s.transient_s);
-      metrics["controller"] = results[i].controller_json;
-      metrics["scenario"] = s.name;
-      metrics["seed"] = s.seed;
-      write_json(dir / "metrics.json", metrics);
+      write_json(dir / "metrics.json", reproduce_case_metrics(rep, i));
       // The record of the same run by `anpc track`.
       const std::vector<std::string> track_args{
           "track",  "--scenario",           c.scenario, "--horizon", std::to_string(c.horizon),
@@ -368,12 +409,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     nlohmann::json results_json = record;
     results_json.erase("controller");
     results_json["cases"] = cases;
-    results_json["identification"] = {
-        {"train_mse_series_parallel", pose3(id_metrics.train_mse_series_parallel)},
-        {"train_mse_parallel", pose3(id_metrics.train_mse_parallel)},
-        {"validation_mse_series_parallel", pose3(id_metrics.validation_mse_series_parallel)},
-        {"validation_mse_parallel", pose3(id_metrics.validation_mse_parallel)},
-        {"window_samples", ident::kPaperWindow}};
+    results_json["identification"] = reproduce_identification_json(rep);
     results_json["sweep"] = {
         {"scenario", lemniscate.name},
         {"grid", {{"q", grid.q}, {"r", grid.r}, {"horizon", grid.horizon}, {"seeds", grid.seeds}}},

@@ -17,6 +17,7 @@ from ._anpc import (  # noqa: F401
     IdentifyResult,
     InputError,
     Plant,
+    ReproduceResult,
     Scenario,
     Sensor,
     Status,
@@ -27,6 +28,7 @@ from ._anpc import (  # noqa: F401
     __version__,
     compare,
     identification_data,
+    reproduce,
 )
 
 __all__ = [
@@ -39,6 +41,7 @@ __all__ = [
     "InputError",
     "Plant",
     "PredictiveController",
+    "ReproduceResult",
     "Scenario",
     "Sensor",
     "Status",
@@ -49,6 +52,7 @@ __all__ = [
     "compare",
     "identification_data",
     "identify",
+    "reproduce",
     "study",
     "sweep",
     "track",

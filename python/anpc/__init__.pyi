@@ -5,9 +5,9 @@ from typing import Any, Optional, Sequence, Union
 
 from ._anpc import Estimator as _Estimator
 from ._anpc import (CompareResult, Controller, FeedforwardModel, IdentifierModel,
-                    IdentifyResult, InputError, Plant, Scenario, Sensor, Status, StudyResult,
-                    SweepResult, TrackResult, Trajectory, __version__, compare,
-                    identification_data)
+                    IdentifyResult, InputError, Plant, ReproduceResult, Scenario, Sensor,
+                    Status, StudyResult, SweepResult, TrackResult, Trajectory, __version__,
+                    compare, identification_data, reproduce)
 
 Numbers = Union[float, Sequence[float]]
 

@@ -26,6 +26,7 @@
 #include "cli/controller_spec.hpp"
 #include "cli/identify.hpp"
 #include "cli/metrics_json.hpp"
+#include "cli/reproduce.hpp"
 #include "cli/study.hpp"
 #include "cli/sweep.hpp"
 #include "cli/track.hpp"
@@ -406,6 +407,19 @@ CompareResult compare(const std::vector<std::string>& scenarios,
           c->markdown};
 }
 
+// sweep.csv's rows.
+Table sweep_table(const std::vector<cli::SweepRow>& rows) {
+  std::vector<std::string> names{"scenario"};
+  for (const auto& c : cli::sweep_columns()) names.push_back(c);
+  std::vector<std::vector<py::object>> text;
+  std::vector<std::vector<double>> numbers;
+  for (const auto& row : rows) {
+    text.push_back({py::str(row.scenario)});
+    numbers.push_back(cli::sweep_values(row));
+  }
+  return table_of(names, 1, text, numbers);
+}
+
 struct SweepResult {
   Table table;
   std::string csv;
@@ -426,15 +440,7 @@ SweepResult sweep(const py::object& scenario_in, const std::vector<double>& q,
     cli::IdentifierCache cache;
     rows = cli::run_sweep(scenario.scenario, scenario.controller, grid, cache, {});
   }
-  std::vector<std::string> names{"scenario"};
-  for (const auto& c : cli::sweep_columns()) names.push_back(c);
-  std::vector<std::vector<py::object>> text;
-  std::vector<std::vector<double>> numbers;
-  for (const auto& row : rows) {
-    text.push_back({py::str(row.scenario)});
-    numbers.push_back(cli::sweep_values(row));
-  }
-  return {table_of(names, 1, text, numbers), cli::sweep_csv(rows), std::move(scenario)};
+  return {sweep_table(rows), cli::sweep_csv(rows), std::move(scenario)};
 }
 
 // ---- study -----------------------------------------------------------------------------------
@@ -541,6 +547,37 @@ cli::StudyRow study_row_from(const py::tuple& t) {
   r.samples = t[14].cast<int>();
   r.step_us_median = t[15].cast<double>();
   return r;
+}
+
+// ---- reproduce -------------------------------------------------------------------------------
+
+struct ReproduceResult {
+  py::list cases;         // runs/CASE/metrics.json of each paper case
+  py::list trajectories;  // runs/CASE/trajectory.csv's columns
+  Table sweep;            // sweep/sweep.csv
+  std::string sweep_csv;
+  py::dict identification;  // results.json's
+  py::object identifier, feedforward;
+};
+
+ReproduceResult reproduce(const std::optional<std::uint64_t>& seed, const std::vector<double>& q,
+                          const std::vector<double>& r) {
+  std::optional<cli::Reproduction> rep;
+  {
+    py::gil_scoped_release release;
+    rep = cli::run_reproduce(seed, q, r);
+  }
+  ReproduceResult out;
+  for (std::size_t i = 0; i < cli::reproduce_cases(); ++i) {
+    out.cases.append(to_python(cli::reproduce_case_metrics(*rep, i)));
+    out.trajectories.append(trajectory_arrays(rep->results[i].run.samples));
+  }
+  out.sweep = sweep_table(rep->sweep_rows);
+  out.sweep_csv = cli::sweep_csv(rep->sweep_rows);
+  out.identification = to_python(cli::reproduce_identification_json(*rep));
+  out.identifier = optional_object(rep->models.identifier);
+  out.feedforward = optional_object(rep->models.feedforward);
+  return out;
 }
 
 // ---- The parts of a loop ---------------------------------------------------------------------
@@ -1126,6 +1163,36 @@ void bind(py::module_& m) {
       .def_property_readonly(
           "identifier", [](const Estimator& e) { return optional_object(e.models().identifier); },
           "the IdentifierModel it predicts through, or None");
+  py::class_<ReproduceResult> reproduce_result(m, "ReproduceResult",
+                                               "What anpc.reproduce returns.");
+  reproduce_result
+      .def_property_readonly(
+          "sweep", [](const ReproduceResult& r) { return r.sweep.rows; },
+          "sweep/sweep.csv's rows as dicts: the Q/R sweep at N = 5 on the lemniscate (q "
+          "[1/m^2], r [1/(N m)^2], the errors in m and rad, the MSEs in m^2 and rad^2, "
+          "step_us_median in us)")
+      .def_property_readonly(
+          "sweep_columns", [](const ReproduceResult& r) { return r.sweep.columns; },
+          "sweep/sweep.csv's columns: a list of names, numpy arrays of numbers")
+      .def_readonly("cases", &ReproduceResult::cases,
+                    "the paper's cases (lemniscate N = 1, 5, square N = 1, 5): each the dict "
+                    "`anpc reproduce` writes as runs/CASE/metrics.json")
+      .def_readonly("trajectories", &ReproduceResult::trajectories,
+                    "each case's runs/CASE/trajectory.csv columns as numpy arrays")
+      .def_readonly("sweep_csv", &ReproduceResult::sweep_csv, "the text of sweep/sweep.csv")
+      .def_readonly("identification", &ReproduceResult::identification,
+                    "results.json's identification: the identifier's MSEs [m^2, rad^2]")
+      .def_readonly("identifier", &ReproduceResult::identifier,
+                    "the IdentifierModel every run shares")
+      .def_readonly("feedforward", &ReproduceResult::feedforward,
+                    "the FeedforwardModel every run shares, or None");
+  m.def("reproduce", &reproduce, py::arg("seed") = py::none(),
+        py::arg("q") = cli::ReproduceGrid{}.q, py::arg("r") = cli::ReproduceGrid{}.r,
+        "The paper's section IV as `anpc reproduce --seed ... --q ... --r ...` computes it "
+        "(without its figures and report): the identifier, the feedforward, the lemniscate and "
+        "the square at N = 1 and N = 5 with the disturbance, and the sweep over q [1/m^2] x r "
+        "[1/(N m)^2] at N = 5. seed overrides the scenarios' [integer >= 0]. Returns a "
+        "ReproduceResult; the GIL is released while it runs (minutes with the full grid).");
 }
 
 }  // namespace anpc::python
