@@ -22,6 +22,35 @@ struct SimulateOptions {
 };
 }  // namespace
 
+Simulation run_simulation(sim::Scenario s, const std::optional<io::TorqueSchedule>& schedule,
+                          bool duration_from_schedule) {
+  const auto reference = load_trajectory(s);
+  double duration = sim::duration(s, *reference);
+  if (schedule && duration_from_schedule) duration = schedule->t_s.back();
+  s.duration_s = duration;
+  const Pose q0 = sim::initial_pose(s, *reference);
+  s.excitation.seed = s.seed;
+
+  plant::Robot robot(s.robot);
+  robot.reset({q0.x(), q0.y(), q0.z(), 0.0, 0.0});
+  excitation::Prbs excitation(s.excitation);
+  const double ts = s.sample_time_s;
+  const auto steps = static_cast<long>(std::llround(duration / ts));
+  Simulation out;
+  out.rows.reserve(static_cast<std::size_t>(steps) + 1);
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * ts;
+    const PlantState state = robot.state();
+    const Torques command = schedule ? schedule->at(t) : excitation.value_at(t);
+    // The last row shows the torque that would be applied next; it is not integrated.
+    const Torques applied = k < steps ? robot.step(command, ts) : s.robot.limits.clamp(command);
+    out.rows.push_back({t, state.x_m, state.y_m, state.theta_rad, state.v_mps, state.omega_radps,
+                        applied.x(), applied.y()});
+  }
+  out.scenario = std::move(s);
+  return out;
+}
+
 std::function<void(const std::vector<std::string>&)> add_simulate(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* cmd =
@@ -46,29 +75,12 @@ std::function<void(const std::vector<std::string>&)> add_simulate(CLI::App& app)
     std::optional<io::TorqueSchedule> schedule;
     if (!o.torques.empty()) schedule = io::read_torque_file(o.torques);
 
-    const auto reference = load_trajectory(s);
-    double duration = sim::duration(s, *reference);
-    if (schedule && !o.scenario.duration_s) duration = schedule->t_s.back();
-    s.duration_s = duration;
-    const Pose q0 = sim::initial_pose(s, *reference);
-    s.excitation.seed = s.seed;
-
-    plant::Robot robot(s.robot);
-    robot.reset({q0.x(), q0.y(), q0.z(), 0.0, 0.0});
-    excitation::Prbs excitation(s.excitation);
-    const double ts = s.sample_time_s;
-    const auto steps = static_cast<long>(std::llround(duration / ts));
-
-    io::CsvText csv({"t", "x", "y", "theta", "v", "omega", "tau_r", "tau_l"});
-    for (long k = 0; k <= steps; ++k) {
-      const double t = static_cast<double>(k) * ts;
-      const PlantState state = robot.state();
-      const Torques command = schedule ? schedule->at(t) : excitation.value_at(t);
-      // The last row shows the torque that would be applied next; it is not integrated.
-      const Torques applied = k < steps ? robot.step(command, ts) : s.robot.limits.clamp(command);
-      csv.row({t, state.x_m, state.y_m, state.theta_rad, state.v_mps, state.omega_radps,
-               applied.x(), applied.y()});
-    }
+    const Simulation run = run_simulation(s, schedule, !o.scenario.duration_s.has_value());
+    io::CsvText csv({kSimulationColumns.begin(), kSimulationColumns.end()});
+    for (const auto& row : run.rows) csv.row({row.begin(), row.end()});
+    s = run.scenario;
+    const double duration = *s.duration_s;
+    const auto steps = static_cast<long>(run.rows.size()) - 1;
 
     const std::filesystem::path out(o.scenario.out);
     io::make_output_dir(out);

@@ -20,6 +20,7 @@ from ._anpc import (  # noqa: F401
     ReproduceResult,
     Scenario,
     Sensor,
+    SimulateResult,
     Status,
     StudyResult,
     SweepResult,
@@ -44,6 +45,7 @@ __all__ = [
     "ReproduceResult",
     "Scenario",
     "Sensor",
+    "SimulateResult",
     "Status",
     "StudyResult",
     "SweepResult",
@@ -53,6 +55,7 @@ __all__ = [
     "identification_data",
     "identify",
     "reproduce",
+    "simulate",
     "study",
     "sweep",
     "track",
@@ -78,6 +81,23 @@ def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, mo
     """
     return _anpc.track(scenario, horizon, controller, seed, model=model,
                        feedforward_model=feedforward_model, options=options)
+
+
+def simulate(scenario="lemniscate", seed=None, *, torques=None, duration_s=None):
+    """Runs the scenario's robot open loop, as `anpc simulate` does; returns a SimulateResult
+    (the GIL released while it runs).
+
+    scenario: a Scenario, a built-in name or a scenario file's path: the robot, its initial pose,
+        Ts, the PRBS and the run's length.
+    seed: the PRBS's seed [integer >= 0] (default: the scenario's).
+    torques: None for the scenario's PRBS (`--prbs`); else the torques held from each time on,
+        an (n, 3) array of t [s], tau_r, tau_l [N m] or the path of a CSV file with those columns
+        (`--torques FILE`).
+    duration_s: the run's length [s] (default: the scenario's, or the torques' last time).
+
+    .trajectory is simulation.csv's columns as float64 arrays.
+    """
+    return _anpc._simulate(scenario, seed, torques, duration_s)
 
 
 def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="lm",

@@ -3,10 +3,12 @@ import concurrent.futures
 import os
 from typing import Any, Optional, Sequence, Union
 
+import numpy as np
+
 from ._anpc import Estimator as _Estimator
 from ._anpc import (CompareResult, Controller, FeedforwardModel, IdentifierModel,
                     IdentifyResult, InputError, Plant, ReproduceResult, Scenario, Sensor,
-                    Status, StudyResult, SweepResult, TrackResult, Trajectory, __version__,
+                    SimulateResult, Status, StudyResult, SweepResult, TrackResult, Trajectory, __version__,
                     compare, identification_data, reproduce)
 
 Numbers = Union[float, Sequence[float]]
@@ -15,6 +17,10 @@ def track(scenario: Union[Scenario, str] = "lemniscate", horizon: Optional[int] 
           controller: Optional[str] = None, seed: Optional[int] = None, *,
           model: Optional[IdentifierModel] = None,
           feedforward_model: Optional[FeedforwardModel] = None, **options: Any) -> TrackResult: ...
+
+def simulate(scenario: Union[Scenario, str] = "lemniscate", seed: Optional[int] = None, *,
+             torques: Union[None, str, os.PathLike, np.ndarray] = None,
+             duration_s: Optional[float] = None) -> SimulateResult: ...
 
 def identify(scenario: Union[Scenario, str] = "lemniscate", seed: Optional[int] = None, *,
              form: str = "increment", optimizer: str = "lm", coordinates: str = "arc",

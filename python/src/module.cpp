@@ -27,6 +27,7 @@
 #include "cli/identify.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/reproduce.hpp"
+#include "cli/simulate.hpp"
 #include "cli/study.hpp"
 #include "cli/sweep.hpp"
 #include "cli/track.hpp"
@@ -173,6 +174,14 @@ Scenario as_scenario(const py::object& o) {
   return o.cast<Scenario>();
 }
 
+// The scenario's seed from a `seed=` keyword (None: the scenario's own), checked as the tool's.
+void set_seed(Scenario& scenario, const py::object& seed) {
+  if (seed.is_none()) return;
+  const auto s = seed.cast<std::int64_t>();
+  if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
+  scenario.scenario.seed = static_cast<std::uint64_t>(s);
+}
+
 // The controller `controller` (a kind name), `horizon` and `options` (keys of the scenario's
 // `controller:` section) describe over `base`, read as that section is (named `source`).
 recipe::ControllerSpec controller_over(recipe::ControllerSpec base, const py::object& controller,
@@ -263,11 +272,7 @@ TrackResult track(const py::object& scenario_in, const py::object& horizon,
                   const py::object& identifier, const py::object& feedforward,
                   const py::dict& options) {
   Scenario scenario = as_scenario(scenario_in);
-  if (!seed.is_none()) {
-    const auto s = seed.cast<std::int64_t>();
-    if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
-    scenario.scenario.seed = static_cast<std::uint64_t>(s);
-  }
+  set_seed(scenario, seed);
   scenario.controller =
       controller_over(scenario.controller, controller, horizon, options, "anpc.track");
   const recipe::TrainedModels given = models_of(identifier, feedforward);
@@ -338,6 +343,72 @@ void bind_table(py::class_<Result>& c, Table Result::*table, const std::string& 
           (file + "'s columns: a list for a text column, a float64 array for a number").c_str());
 }
 
+// ---- simulate --------------------------------------------------------------------------------
+
+struct SimulateResult {
+  py::dict trajectory;  // simulation.csv's columns
+  Scenario scenario;
+};
+
+// Torques held from each time on, from an (n, 3) array of t [s], tau_r, tau_l [N m], with the
+// checks read_torque_file makes of a file's rows.
+io::TorqueSchedule torque_schedule(
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+  if (a.ndim() != 2 || a.shape(1) != 3 || a.shape(0) < 1) {
+    throw py::value_error("torques: expected an array of shape (n, 3): t [s], tau_r, tau_l [N m]");
+  }
+  io::TorqueSchedule schedule;
+  const auto v = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    for (py::ssize_t j = 0; j < 3; ++j) {
+      if (!std::isfinite(v(i, j))) {
+        throw py::value_error("torques: row " + std::to_string(i) + ", column " +
+                              std::to_string(j) + ": expected a finite number");
+      }
+    }
+    if (i > 0 && !(v(i, 0) > v(i - 1, 0))) {
+      throw py::value_error("torques: row " + std::to_string(i) + ": t must increase");
+    }
+    schedule.t_s.push_back(v(i, 0));
+    schedule.torque.emplace_back(v(i, 1), v(i, 2));
+  }
+  return schedule;
+}
+
+SimulateResult simulate(const py::object& scenario_in, const py::object& seed,
+                        const py::object& torques, const std::optional<double>& duration_s) {
+  Scenario scenario = as_scenario(scenario_in);
+  set_seed(scenario, seed);
+  if (duration_s) {
+    if (!(std::isfinite(*duration_s) && *duration_s > 0.0)) {
+      throw py::value_error("duration_s: expected a positive number of seconds");
+    }
+    scenario.scenario.duration_s = *duration_s;
+  }
+  std::optional<io::TorqueSchedule> schedule;
+  if (py::isinstance<py::str>(torques)) {
+    schedule = io::read_torque_file(torques.cast<std::string>());
+  } else if (!torques.is_none()) {
+    schedule = torque_schedule(
+        torques.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
+  }
+  std::optional<cli::Simulation> run;
+  {
+    py::gil_scoped_release release;
+    run = cli::run_simulation(scenario.scenario, schedule, !duration_s.has_value());
+  }
+  SimulateResult out;
+  const auto n = static_cast<py::ssize_t>(run->rows.size());
+  for (std::size_t c = 0; c < cli::kSimulationColumns.size(); ++c) {
+    py::array_t<double> column(n);
+    double* d = column.mutable_data();
+    for (py::ssize_t i = 0; i < n; ++i) d[i] = run->rows[static_cast<std::size_t>(i)][c];
+    out.trajectory[py::str(cli::kSimulationColumns[c])] = column;
+  }
+  out.scenario = Scenario{run->scenario, scenario.controller};
+  return out;
+}
+
 // ---- identify --------------------------------------------------------------------------------
 
 struct IdentifyResult {
@@ -363,11 +434,7 @@ py::dict identification_columns(const ident::IdentificationData& d,
 IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
                         const cli::IdentifySettings& settings) {
   Scenario scenario = as_scenario(scenario_in);
-  if (!seed.is_none()) {
-    const auto s = seed.cast<std::int64_t>();
-    if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
-    scenario.scenario.seed = static_cast<std::uint64_t>(s);
-  }
+  set_seed(scenario, seed);
   std::optional<cli::Identification> r;
   {
     py::gil_scoped_release release;
@@ -1055,6 +1122,15 @@ void bind(py::module_& m) {
       py::arg("scenario"), py::arg("seed"), py::arg("form"), py::arg("optimizer"),
       py::arg("coordinates"), py::arg("samples"), py::arg("validation_samples"),
       py::arg("disturbance"), "anpc.identify's compiled part.");
+
+  py::class_<SimulateResult>(m, "SimulateResult", "What anpc.simulate returns.")
+      .def_readonly("trajectory", &SimulateResult::trajectory,
+                    "simulation.csv's columns as float64 arrays: t [s], x, y [m], theta [rad], "
+                    "v [m/s], omega [rad/s], tau_r, tau_l [N m] (the torques applied)")
+      .def_readonly("scenario", &SimulateResult::scenario,
+                    "the scenario as run: its duration and the excitation's seed set");
+  m.def("_simulate", &simulate, py::arg("scenario"), py::arg("seed"), py::arg("torques"),
+        py::arg("duration_s"), "anpc.simulate's compiled part.");
 
   py::class_<CompareResult> compare_result(m, "CompareResult", "What anpc.compare returns.");
   bind_table(compare_result, &CompareResult::table, "compare.csv",
