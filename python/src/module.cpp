@@ -1,6 +1,7 @@
 // The Python module `anpc` (python/anpc/__init__.py re-exports it): scenarios read with the
-// tool's checks, anpc.track with the numbers of `anpc track`, and the parts of a closed loop
-// (plant, sensor, reference, controller) for a loop written in Python. Every number comes from
+// tool's checks, anpc.track, identify, compare, sweep and study with the numbers of the tool's
+// commands, and the parts of a closed loop (plant, sensor, estimator, reference, controller)
+// for a loop written in Python. Every number comes from
 // the library or the tool's library (apps/); nothing here computes what they compute.
 
 #include <pybind11/numpy.h>
@@ -21,8 +22,14 @@
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "cli/common.hpp"
+#include "cli/compare.hpp"
 #include "cli/controller_spec.hpp"
+#include "cli/identify.hpp"
 #include "cli/metrics_json.hpp"
+#include "cli/reproduce.hpp"
+#include "cli/simulate.hpp"
+#include "cli/study.hpp"
+#include "cli/sweep.hpp"
 #include "cli/track.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/error.hpp"
@@ -167,6 +174,14 @@ Scenario as_scenario(const py::object& o) {
   return o.cast<Scenario>();
 }
 
+// The scenario's seed from a `seed=` keyword (None: the scenario's own), checked as the tool's.
+void set_seed(Scenario& scenario, const py::object& seed) {
+  if (seed.is_none()) return;
+  const auto s = seed.cast<std::int64_t>();
+  if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
+  scenario.scenario.seed = static_cast<std::uint64_t>(s);
+}
+
 // The controller `controller` (a kind name), `horizon` and `options` (keys of the scenario's
 // `controller:` section) describe over `base`, read as that section is (named `source`).
 recipe::ControllerSpec controller_over(recipe::ControllerSpec base, const py::object& controller,
@@ -257,11 +272,7 @@ TrackResult track(const py::object& scenario_in, const py::object& horizon,
                   const py::object& identifier, const py::object& feedforward,
                   const py::dict& options) {
   Scenario scenario = as_scenario(scenario_in);
-  if (!seed.is_none()) {
-    const auto s = seed.cast<std::int64_t>();
-    if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
-    scenario.scenario.seed = static_cast<std::uint64_t>(s);
-  }
+  set_seed(scenario, seed);
   scenario.controller =
       controller_over(scenario.controller, controller, horizon, options, "anpc.track");
   const recipe::TrainedModels given = models_of(identifier, feedforward);
@@ -276,6 +287,363 @@ TrackResult track(const py::object& scenario_in, const py::object& horizon,
   out.identifier = optional_object(result->models.identifier);
   out.feedforward = optional_object(result->models.feedforward);
   out.scenario = std::move(scenario);
+  return out;
+}
+
+// ---- Tables: the tool's CSV files as rows and columns ------------------------------------------
+
+// A CSV file of the tool as Python holds it: `rows`, a list of dicts (column -> value), and
+// `columns`, a dict (column -> a list for a text column, a float64 array for a number column).
+struct Table {
+  py::list rows;
+  py::dict columns;
+};
+
+// `names` the columns, the first `text_names` of them text; row i is text[i] then numbers[i].
+Table table_of(const std::vector<std::string>& names, std::size_t text_names,
+               const std::vector<std::vector<py::object>>& text,
+               const std::vector<std::vector<double>>& numbers) {
+  Table t;
+  const std::size_t n = numbers.size();
+  std::vector<py::list> text_columns(text_names);
+  std::vector<py::array_t<double>> number_columns;
+  for (std::size_t c = text_names; c < names.size(); ++c) {
+    number_columns.emplace_back(static_cast<py::ssize_t>(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    py::dict row;
+    for (std::size_t c = 0; c < text_names; ++c) {
+      row[py::str(names[c])] = text[i][c];
+      text_columns[c].append(text[i][c]);
+    }
+    for (std::size_t c = text_names; c < names.size(); ++c) {
+      const double v = numbers[i][c - text_names];
+      row[py::str(names[c])] = v;
+      number_columns[c - text_names].mutable_data()[i] = v;
+    }
+    t.rows.append(row);
+  }
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    t.columns[py::str(names[c])] =
+        c < text_names ? py::object(text_columns[c]) : py::object(number_columns[c - text_names]);
+  }
+  return t;
+}
+
+// The `rows` and `columns` of a result's table, named `file` in their docstrings; `units` says
+// what the numbers are in.
+template <typename Result>
+void bind_table(py::class_<Result>& c, Table Result::*table, const std::string& file,
+                const std::string& units) {
+  c.def_property_readonly(
+       "rows", [table](const Result& r) { return (r.*table).rows; },
+       (file + "'s rows as dicts, column -> value (" + units + ")").c_str())
+      .def_property_readonly(
+          "columns", [table](const Result& r) { return (r.*table).columns; },
+          (file + "'s columns: a list for a text column, a float64 array for a number").c_str());
+}
+
+// ---- simulate --------------------------------------------------------------------------------
+
+struct SimulateResult {
+  py::dict trajectory;  // simulation.csv's columns
+  Scenario scenario;
+};
+
+// Torques held from each time on, from an (n, 3) array of t [s], tau_r, tau_l [N m], with the
+// checks read_torque_file makes of a file's rows.
+io::TorqueSchedule torque_schedule(
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+  if (a.ndim() != 2 || a.shape(1) != 3 || a.shape(0) < 1) {
+    throw py::value_error("torques: expected an array of shape (n, 3): t [s], tau_r, tau_l [N m]");
+  }
+  io::TorqueSchedule schedule;
+  const auto v = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    for (py::ssize_t j = 0; j < 3; ++j) {
+      if (!std::isfinite(v(i, j))) {
+        throw py::value_error("torques: row " + std::to_string(i) + ", column " +
+                              std::to_string(j) + ": expected a finite number");
+      }
+    }
+    if (i > 0 && !(v(i, 0) > v(i - 1, 0))) {
+      throw py::value_error("torques: row " + std::to_string(i) + ": t must increase");
+    }
+    schedule.t_s.push_back(v(i, 0));
+    schedule.torque.emplace_back(v(i, 1), v(i, 2));
+  }
+  return schedule;
+}
+
+SimulateResult simulate(const py::object& scenario_in, const py::object& seed,
+                        const py::object& torques, const std::optional<double>& duration_s) {
+  Scenario scenario = as_scenario(scenario_in);
+  set_seed(scenario, seed);
+  if (duration_s) {
+    if (!(std::isfinite(*duration_s) && *duration_s > 0.0)) {
+      throw py::value_error("duration_s: expected a positive number of seconds");
+    }
+    scenario.scenario.duration_s = *duration_s;
+  }
+  std::optional<io::TorqueSchedule> schedule;
+  if (py::isinstance<py::str>(torques)) {
+    schedule = io::read_torque_file(torques.cast<std::string>());
+  } else if (!torques.is_none()) {
+    schedule = torque_schedule(
+        torques.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
+  }
+  std::optional<cli::Simulation> run;
+  {
+    py::gil_scoped_release release;
+    run = cli::run_simulation(scenario.scenario, schedule, !duration_s.has_value());
+  }
+  SimulateResult out;
+  const auto n = static_cast<py::ssize_t>(run->rows.size());
+  for (std::size_t c = 0; c < cli::kSimulationColumns.size(); ++c) {
+    py::array_t<double> column(n);
+    double* d = column.mutable_data();
+    for (py::ssize_t i = 0; i < n; ++i) d[i] = run->rows[static_cast<std::size_t>(i)][c];
+    out.trajectory[py::str(cli::kSimulationColumns[c])] = column;
+  }
+  out.scenario = Scenario{run->scenario, scenario.controller};
+  return out;
+}
+
+// ---- identify --------------------------------------------------------------------------------
+
+struct IdentifyResult {
+  py::dict metrics;
+  py::object identifier;
+  py::dict identification;  // "training", "validation": identification.csv's columns
+  Scenario scenario;
+};
+
+py::dict identification_columns(const ident::IdentificationData& d,
+                                const ident::IdentifierModel& model) {
+  const ident::Predictions p = ident::predict(model, d);
+  std::vector<std::vector<double>> numbers;
+  for (int k = 0; k < d.samples(); ++k) {
+    const auto row = cli::identification_row(d, p, k);
+    numbers.emplace_back(row.begin(), row.end());
+  }
+  const auto& all = cli::identification_columns();
+  const std::vector<std::string> names(all.begin() + 1, all.end());  // without `set`
+  return table_of(names, 0, std::vector<std::vector<py::object>>(numbers.size()), numbers).columns;
+}
+
+IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
+                        const cli::IdentifySettings& settings) {
+  Scenario scenario = as_scenario(scenario_in);
+  set_seed(scenario, seed);
+  std::optional<cli::Identification> r;
+  {
+    py::gil_scoped_release release;
+    r = cli::run_identify(scenario.scenario, settings);
+  }
+  IdentifyResult out;
+  out.metrics = to_python(cli::identify_metrics_json(*r, settings));
+  out.identifier = py::cast(r->result.model);
+  out.identification["training"] = identification_columns(r->training, r->result.model);
+  out.identification["validation"] = identification_columns(r->validation, r->result.model);
+  out.scenario = Scenario{r->scenario, scenario.controller};
+  return out;
+}
+
+// ---- compare and sweep -------------------------------------------------------------------------
+
+struct CompareResult {
+  Table table;
+  py::list runs;
+  std::string csv, markdown;
+};
+
+CompareResult compare(const std::vector<std::string>& scenarios,
+                      const std::optional<std::uint64_t>& seed) {
+  std::optional<cli::Comparison> c;
+  {
+    py::gil_scoped_release release;
+    c = cli::run_compare(scenarios, seed);
+  }
+  std::vector<std::vector<py::object>> text;
+  std::vector<std::vector<double>> numbers;
+  for (const auto& row : c->rows) {
+    text.push_back({py::str(row.scenario), py::str(row.controller)});
+    numbers.push_back(row.values);
+  }
+  return {table_of(cli::compare_columns(), 2, text, numbers), to_python(c->runs), c->csv,
+          c->markdown};
+}
+
+// sweep.csv's rows.
+Table sweep_table(const std::vector<cli::SweepRow>& rows) {
+  std::vector<std::string> names{"scenario"};
+  for (const auto& c : cli::sweep_columns()) names.push_back(c);
+  std::vector<std::vector<py::object>> text;
+  std::vector<std::vector<double>> numbers;
+  for (const auto& row : rows) {
+    text.push_back({py::str(row.scenario)});
+    numbers.push_back(cli::sweep_values(row));
+  }
+  return table_of(names, 1, text, numbers);
+}
+
+struct SweepResult {
+  Table table;
+  std::string csv;
+  Scenario scenario;
+};
+
+SweepResult sweep(const py::object& scenario_in, const std::vector<double>& q,
+                  const std::vector<double>& r, const std::vector<int>& horizon,
+                  const std::vector<std::uint64_t>& seeds, const py::dict& options) {
+  Scenario scenario = as_scenario(scenario_in);
+  scenario.controller =
+      controller_over(scenario.controller, py::none(), py::none(), options, "anpc.sweep");
+  const cli::SweepGrid grid =
+      cli::complete_grid({q, r, horizon, seeds}, scenario.scenario, scenario.controller);
+  std::vector<cli::SweepRow> rows;
+  {
+    py::gil_scoped_release release;
+    cli::IdentifierCache cache;
+    rows = cli::run_sweep(scenario.scenario, scenario.controller, grid, cache, {});
+  }
+  return {sweep_table(rows), cli::sweep_csv(rows), std::move(scenario)};
+}
+
+// ---- study -----------------------------------------------------------------------------------
+
+// The suite file with `seeds` ("1-5", "1,4,9"; empty: the suite's) in place of its seeds.
+cli::Suite suite_of(const std::string& path, const std::string& seeds) {
+  cli::Suite suite = cli::load_suite(path);
+  if (!seeds.empty()) suite.seeds = cli::parse_seeds(seeds, "seeds");
+  return suite;
+}
+
+// Shard `index` of `count` of a study (cli::run_study on one thread): the unit a study submits
+// to an executor.
+std::vector<cli::StudyRow> study_shard(const std::string& path, const std::string& seeds, int index,
+                                       int count) {
+  const cli::Suite suite = suite_of(path, seeds);
+  if (count < 1 || index < 0 || index >= count) {
+    throw py::value_error("shard: expected 0 <= index < count");
+  }
+  py::gil_scoped_release release;
+  cli::IdentifierCache cache;
+  return cli::run_study(suite, {index, count}, 1, cache, {});
+}
+
+struct StudyResult {
+  Table table;    // study.csv
+  Table summary;  // summary.csv
+  std::string csv, summary_csv, summary_markdown;
+};
+
+// The rows of every shard, in any order, into what `anpc study` writes (cli::ordered_rows,
+// cli::summarise: `anpc merge`'s path).
+StudyResult study_result(const std::string& path, const std::string& seeds,
+                         std::vector<cli::StudyRow> rows) {
+  const cli::Suite suite = suite_of(path, seeds);
+  rows = cli::ordered_rows(suite, std::move(rows));
+  const std::vector<cli::SummaryRow> summary = cli::summarise(suite, rows);
+  std::vector<std::vector<py::object>> text;
+  std::vector<std::vector<double>> numbers;
+  for (const auto& r : rows) {
+    text.push_back({py::str(r.scenario), py::str(r.controller), py::int_(r.seed),
+                    py::str(r.lost ? "lost" : "ok")});
+    numbers.push_back(cli::study_values(r));
+  }
+  StudyResult out;
+  out.table = table_of(cli::study_columns(), 4, text, numbers);
+  out.csv = cli::study_csv(rows);
+  out.summary_csv = cli::summary_csv(summary);
+  out.summary_markdown = cli::summary_markdown(suite, summary);
+  for (const auto& r : summary) {
+    py::dict d;
+    d["scenario"] = r.scenario;
+    d["controller"] = r.controller;
+    d["runs"] = r.runs;
+    d["lost"] = r.lost;
+    d["median_position_rms_after_m"] = r.median_m;
+    d["p90_position_rms_after_m"] = r.p90_m;
+    d["worst_position_rms_after_m"] = r.worst_m;
+    d["velocity_reversals"] = r.velocity_reversals;
+    d["winner"] = r.winner;
+    out.summary.rows.append(d);
+  }
+  for (const char* key :
+       {"scenario", "controller", "runs", "lost", "median_position_rms_after_m",
+        "p90_position_rms_after_m", "worst_position_rms_after_m", "velocity_reversals", "winner"}) {
+    py::list values;
+    for (const auto& row : out.summary.rows) values.append(row[key]);
+    out.summary.columns[key] = values;
+  }
+  return out;
+}
+
+py::tuple study_row_state(const cli::StudyRow& r) {
+  return py::make_tuple(r.scenario, r.controller, r.seed, r.lost, r.tracking_lost_at_s,
+                        py::make_tuple(r.mse.x(), r.mse.y(), r.mse.z()),
+                        py::make_tuple(r.rms_after.x(), r.rms_after.y(), r.rms_after.z()),
+                        r.max_after_position_m, r.velocity_reversals,
+                        r.velocity_reversals_after_transient, r.peak_speed_mps, r.control_effort,
+                        r.motion_limited_samples, r.max_iteration_steps, r.samples,
+                        r.step_us_median);
+}
+
+cli::StudyRow study_row_from(const py::tuple& t) {
+  if (t.size() != 16) throw py::value_error("pickled study row: expected 16 fields");
+  auto pose = [](const py::handle& h) {
+    const auto p = h.cast<std::array<double, 3>>();
+    return Pose(p[0], p[1], p[2]);
+  };
+  cli::StudyRow r;
+  r.scenario = t[0].cast<std::string>();
+  r.controller = t[1].cast<std::string>();
+  r.seed = t[2].cast<std::uint64_t>();
+  r.lost = t[3].cast<bool>();
+  r.tracking_lost_at_s = t[4].cast<double>();
+  r.mse = pose(t[5]);
+  r.rms_after = pose(t[6]);
+  r.max_after_position_m = t[7].cast<double>();
+  r.velocity_reversals = t[8].cast<int>();
+  r.velocity_reversals_after_transient = t[9].cast<int>();
+  r.peak_speed_mps = t[10].cast<double>();
+  r.control_effort = t[11].cast<double>();
+  r.motion_limited_samples = t[12].cast<int>();
+  r.max_iteration_steps = t[13].cast<int>();
+  r.samples = t[14].cast<int>();
+  r.step_us_median = t[15].cast<double>();
+  return r;
+}
+
+// ---- reproduce -------------------------------------------------------------------------------
+
+struct ReproduceResult {
+  py::list cases;         // runs/CASE/metrics.json of each paper case
+  py::list trajectories;  // runs/CASE/trajectory.csv's columns
+  Table sweep;            // sweep/sweep.csv
+  std::string sweep_csv;
+  py::dict identification;  // results.json's
+  py::object identifier, feedforward;
+};
+
+ReproduceResult reproduce(const std::optional<std::uint64_t>& seed, const std::vector<double>& q,
+                          const std::vector<double>& r) {
+  std::optional<cli::Reproduction> rep;
+  {
+    py::gil_scoped_release release;
+    rep = cli::run_reproduce(seed, q, r);
+  }
+  ReproduceResult out;
+  for (std::size_t i = 0; i < cli::reproduce_cases(); ++i) {
+    out.cases.append(to_python(cli::reproduce_case_metrics(*rep, i)));
+    out.trajectories.append(trajectory_arrays(rep->results[i].run.samples));
+  }
+  out.sweep = sweep_table(rep->sweep_rows);
+  out.sweep_csv = cli::sweep_csv(rep->sweep_rows);
+  out.identification = to_python(cli::reproduce_identification_json(*rep));
+  out.identifier = optional_object(rep->models.identifier);
+  out.feedforward = optional_object(rep->models.feedforward);
   return out;
 }
 
@@ -426,6 +794,49 @@ class Controller {
   std::unique_ptr<recipe::TrainedModels> models_;  // the bundle refers to them
   recipe::ControllerBundle bundle_;
   control::ControlOutput out_;
+};
+
+// The scenario's state estimator (estimation::StateEstimator) on the predictor of its anpc
+// controller: what the controller makes of the measurements before it optimises.
+class Estimator {
+ public:
+  Estimator(const Scenario& s, const py::object& predictor, const py::object& identifier,
+            py::dict options) {
+    if (!predictor.is_none()) options["predictor"] = predictor;
+    spec_ = controller_over(s.controller, py::str("anpc"), py::none(), options, "anpc.Estimator");
+    spec_.apply_scenario(s.scenario);
+    recipe::ControllerSpec no_feedforward = spec_;  // the estimator needs the predictor only
+    no_feedforward.feedforward = recipe::FeedforwardKind::None;
+    models_ = std::make_unique<recipe::TrainedModels>(
+        recipe::train_models(s.scenario, no_feedforward, models_of(identifier, py::none())));
+    predictor_ = recipe::build_predictor(spec_, *models_);
+    // The sampling time is the controller's, as control::PredictiveController sets it.
+    estimation::EstimatorSettings settings = spec_.anpc.estimator;
+    settings.sample_time_s = spec_.anpc.sample_time_s;
+    estimator_ = std::make_unique<estimation::StateEstimator>(settings, *predictor_);
+    estimator_->reset(sim::initial_pose(s.scenario, *cli::load_trajectory(s.scenario)));
+  }
+  void reset(const py::object& pose) { estimator_->reset(pose_of(pose, "pose")); }
+  py::object update(const Array& measurement, const py::object& last_applied,
+                    const py::object& wheel_speeds) {
+    plant::Measurement m;
+    m.pose = pose_of(measurement, "measurement");
+    if (!wheel_speeds.is_none()) {
+      m.has_wheel_speeds = true;
+      m.wheel_speeds_radps = pair_of(wheel_speeds, "wheel_speeds");
+    }
+    const Torques tau =
+        last_applied.is_none() ? Torques(0, 0) : pair_of(last_applied, "last_applied");
+    return status_object(estimator_->update(m, tau));
+  }
+  [[nodiscard]] const estimation::StateEstimator& get() const { return *estimator_; }
+  [[nodiscard]] const recipe::TrainedModels& models() const { return *models_; }
+
+ private:
+  recipe::ControllerSpec spec_;
+  std::unique_ptr<recipe::TrainedModels> models_;  // the predictor refers to them
+  std::unique_ptr<control::Predictor> predictor_;
+  std::unique_ptr<estimation::StateEstimator> estimator_;
 };
 
 }  // namespace
@@ -687,6 +1098,177 @@ void bind(py::module_& m) {
           "the last step's optimiser iterations")
       .def_property_readonly(
           "cost", [](const Controller& c) { return c.last().cost; }, "the last step's objective");
+  // ---- identify, compare, sweep, study ----
+
+  py::class_<IdentifyResult>(m, "IdentifyResult", "What anpc.identify returns.")
+      .def_readonly("metrics", &IdentifyResult::metrics,
+                    "the dict `anpc identify` writes as metrics.json (MSEs in m^2 and rad^2, "
+                    "the check's errors in m, training_seconds in s)")
+      .def_readonly("identifier", &IdentifyResult::identifier,
+                    "the trained IdentifierModel (its model.json)")
+      .def_readonly("identification", &IdentifyResult::identification,
+                    "{'training': {...}, 'validation': {...}}: identification.csv's columns as "
+                    "numpy arrays (t [s], torques [N m], poses and predictions [m, rad])")
+      .def_readonly("scenario", &IdentifyResult::scenario,
+                    "the scenario, with the disturbance the data was generated with");
+  m.def(
+      "_identify",
+      [](const py::object& scenario, const py::object& seed, const std::string& form,
+         const std::string& optimizer, const std::string& coordinates, int samples,
+         int validation_samples, const std::optional<std::string>& disturbance) {
+        return identify(scenario, seed,
+                        {form, optimizer, coordinates, samples, validation_samples, disturbance});
+      },
+      py::arg("scenario"), py::arg("seed"), py::arg("form"), py::arg("optimizer"),
+      py::arg("coordinates"), py::arg("samples"), py::arg("validation_samples"),
+      py::arg("disturbance"), "anpc.identify's compiled part.");
+
+  py::class_<SimulateResult>(m, "SimulateResult", "What anpc.simulate returns.")
+      .def_readonly("trajectory", &SimulateResult::trajectory,
+                    "simulation.csv's columns as float64 arrays: t [s], x, y [m], theta [rad], "
+                    "v [m/s], omega [rad/s], tau_r, tau_l [N m] (the torques applied)")
+      .def_readonly("scenario", &SimulateResult::scenario,
+                    "the scenario as run: its duration and the excitation's seed set");
+  m.def("_simulate", &simulate, py::arg("scenario"), py::arg("seed"), py::arg("torques"),
+        py::arg("duration_s"), "anpc.simulate's compiled part.");
+
+  py::class_<CompareResult> compare_result(m, "CompareResult", "What anpc.compare returns.");
+  bind_table(compare_result, &CompareResult::table, "compare.csv",
+             "errors in m and rad, MSEs in m^2 and rad^2, effort in N^2 m^2, speeds in m/s, "
+             "step_us_median in us, tracking_lost_at_s in s or NaN");
+  compare_result
+      .def_readonly("runs", &CompareResult::runs,
+                    "compare.json's runs: each run's metrics, scenario, label and controller")
+      .def_readonly("csv", &CompareResult::csv, "the text of compare.csv")
+      .def_readonly("markdown", &CompareResult::markdown, "the text of compare.md");
+  m.def("compare", &compare,
+        py::arg("scenarios") = std::vector<std::string>{"lemniscate", "square"},
+        py::arg("seed") = py::none(),
+        "Every controller (anpc with the neural and the nominal predictor, kanayama, "
+        "linear-mpc) on each scenario, as `anpc compare --scenario ... --seed ...` runs them.\n\n"
+        "scenarios: built-in names or scenario files (their controller: sections are the "
+        "base of the four runs).\nseed: overrides the scenarios' seeds [integer >= 0].\n"
+        "Returns a CompareResult; the GIL is released while it runs.");
+
+  py::class_<SweepResult> sweep_result(m, "SweepResult", "What anpc.sweep returns.");
+  bind_table(sweep_result, &SweepResult::table, "sweep.csv",
+             "q [1/m^2], r [1/(N m)^2], N, seed, the errors in m and rad, the MSEs in m^2 and "
+             "rad^2, step_us_median in us");
+  sweep_result.def_readonly("csv", &SweepResult::csv, "the text of sweep.csv")
+      .def_readonly("scenario", &SweepResult::scenario, "the scenario and controller swept");
+  m.def("_sweep", &sweep, py::arg("scenario"), py::arg("q"), py::arg("r"), py::arg("horizon"),
+        py::arg("seeds"), py::arg("options"), "anpc.sweep's compiled part.");
+
+  py::class_<cli::StudyRow>(m, "_StudyRow", "One run of a study (a row of study.csv).")
+      .def_readonly("scenario", &cli::StudyRow::scenario)
+      .def_readonly("controller", &cli::StudyRow::controller)
+      .def_readonly("seed", &cli::StudyRow::seed)
+      .def(py::pickle(&study_row_state, &study_row_from));
+  py::class_<StudyResult> study_result_class(m, "StudyResult", "What anpc.study returns.");
+  bind_table(study_result_class, &StudyResult::table, "study.csv",
+             "one per (variation, controller, seed): errors in m and rad, MSEs in m^2 and "
+             "rad^2, step_us_median in us");
+  study_result_class
+      .def_property_readonly(
+          "summary", [](const StudyResult& r) { return r.summary.rows; },
+          "summary.csv's rows as dicts, one per (variation, controller): runs, lost, the "
+          "median, p90 and worst position RMS after the transient [m] (inf where lost runs "
+          "reach them), velocity_reversals, winner")
+      .def_property_readonly(
+          "summary_columns", [](const StudyResult& r) { return r.summary.columns; },
+          "summary.csv's columns as lists")
+      .def_readonly("csv", &StudyResult::csv, "the text of study.csv")
+      .def_readonly("summary_csv", &StudyResult::summary_csv, "the text of summary.csv")
+      .def_readonly("summary_markdown", &StudyResult::summary_markdown, "the text of summary.md");
+  m.def(
+      "_study_groups",
+      [](const std::string& path, const std::string& seeds) {
+        return cli::study_groups(suite_of(path, seeds));
+      },
+      py::arg("suite"), py::arg("seeds"),
+      "The (variation, seed) groups of a study: the shards anpc.study submits to an executor.");
+  m.def("_study_shard", &study_shard, py::arg("suite"), py::arg("seeds"), py::arg("index"),
+        py::arg("count"), "The runs of shard index/count of a study, on one thread.");
+  m.def("_study_result", &study_result, py::arg("suite"), py::arg("seeds"), py::arg("rows"),
+        "Every shard's runs into a StudyResult (the summary of `anpc study`).");
+  py::class_<Estimator>(m, "Estimator",
+                        "The scenario's state estimator (the EKF when the sensor is not ideal, "
+                        "else the measured pose; the scenario's estimator: section) on the "
+                        "predictor of its anpc controller, as the controller runs it before it "
+                        "optimises. Reset to the scenario's initial pose.")
+      .def(py::init([](const py::object& s, const py::object& predictor,
+                       const py::object& identifier, const py::dict& options) {
+             return std::make_unique<Estimator>(as_scenario(s), predictor, identifier, options);
+           }),
+           py::arg("scenario"), py::arg("predictor") = py::none(), py::kw_only(),
+           py::arg("model") = py::none(), py::arg("options") = py::dict(),
+           "predictor: 'neural' (the identifier: `model`, else trained as anpc.track trains "
+           "it) or 'nominal' (the physics); default the scenario's. options: keys of the "
+           "controller: section, as anpc.track's.")
+      .def("reset", &Estimator::reset, py::arg("pose"),
+           "Starts over at `pose` (x [m], y [m], theta [rad]) at rest.")
+      .def("update", &Estimator::update, py::arg("measurement"),
+           py::arg("last_applied") = py::none(), py::kw_only(),
+           py::arg("wheel_speeds") = py::none(),
+           "One sample: the measured pose (x [m], y [m], theta [rad]; non-finite when lost), "
+           "the torques applied over the sample that ended (tau_R, tau_L) [N m] (zero at the "
+           "first sample) and the encoders' (right, left) mean speeds [rad/s] if any. Returns "
+           "an anpc.Status: Ok, InvalidInput (the pose was lost: predicted without it) or "
+           "NonFinite (restarted from the measurement).")
+      .def_property_readonly(
+          "pose", [](const Estimator& e) { return array_of(e.get().pose()); },
+          "the estimate of the present pose (x [m], y [m], theta [rad])")
+      .def_property_readonly(
+          "state", [](const Estimator& e) { return array_of(e.get().state()); },
+          "the predictor's present state z(k), the pose first (with the nominal model: x [m], "
+          "y [m], theta [rad], v [m/s], omega [rad/s])")
+      .def_property_readonly(
+          "covariance",
+          [](const Estimator& e) {
+            const Eigen::MatrixXd& p = e.get().covariance();
+            py::array_t<double> a({p.rows(), p.cols()});
+            for (Eigen::Index i = 0; i < p.rows(); ++i)
+              for (Eigen::Index j = 0; j < p.cols(); ++j) a.mutable_at(i, j) = p(i, j);
+            return a;
+          },
+          "the filter's covariance of its (delayed) state; zeros without a filter")
+      .def_property_readonly(
+          "kind",
+          [](const Estimator& e) { return std::string(to_string(e.get().settings().kind)); },
+          "'ekf' or 'none'")
+      .def_property_readonly(
+          "identifier", [](const Estimator& e) { return optional_object(e.models().identifier); },
+          "the IdentifierModel it predicts through, or None");
+  py::class_<ReproduceResult> reproduce_result(m, "ReproduceResult",
+                                               "What anpc.reproduce returns.");
+  reproduce_result
+      .def_property_readonly(
+          "sweep", [](const ReproduceResult& r) { return r.sweep.rows; },
+          "sweep/sweep.csv's rows as dicts: the Q/R sweep at N = 5 on the lemniscate (q "
+          "[1/m^2], r [1/(N m)^2], the errors in m and rad, the MSEs in m^2 and rad^2, "
+          "step_us_median in us)")
+      .def_property_readonly(
+          "sweep_columns", [](const ReproduceResult& r) { return r.sweep.columns; },
+          "sweep/sweep.csv's columns: a list of names, numpy arrays of numbers")
+      .def_readonly("cases", &ReproduceResult::cases,
+                    "the paper's cases (lemniscate N = 1, 5, square N = 1, 5): each the dict "
+                    "`anpc reproduce` writes as runs/CASE/metrics.json")
+      .def_readonly("trajectories", &ReproduceResult::trajectories,
+                    "each case's runs/CASE/trajectory.csv columns as numpy arrays")
+      .def_readonly("sweep_csv", &ReproduceResult::sweep_csv, "the text of sweep/sweep.csv")
+      .def_readonly("identification", &ReproduceResult::identification,
+                    "results.json's identification: the identifier's MSEs [m^2, rad^2]")
+      .def_readonly("identifier", &ReproduceResult::identifier,
+                    "the IdentifierModel every run shares")
+      .def_readonly("feedforward", &ReproduceResult::feedforward,
+                    "the FeedforwardModel every run shares, or None");
+  m.def("reproduce", &reproduce, py::arg("seed") = py::none(),
+        py::arg("q") = cli::ReproduceGrid{}.q, py::arg("r") = cli::ReproduceGrid{}.r,
+        "The paper's section IV as `anpc reproduce --seed ... --q ... --r ...` computes it "
+        "(without its figures and report): the identifier, the feedforward, the lemniscate and "
+        "the square at N = 1 and N = 5 with the disturbance, and the sweep over q [1/m^2] x r "
+        "[1/(N m)^2] at N = 5. seed overrides the scenarios' [integer >= 0]. Returns a "
+        "ReproduceResult; the GIL is released while it runs (minutes with the full grid).");
 }
 
 }  // namespace anpc::python
