@@ -66,6 +66,8 @@ inline std::unique_ptr<control::Predictor> make_predictor(const Setup& setup, do
   ident::AdaptationSettings adaptation = recipe::tuned_controller().adaptation;
   adaptation.enabled = setup.adapt;
   if (setup.adapt_every_sample) adaptation.dead_zone_m = 0.0;
+  // The gate's noise floor, as recipe::ControllerSpec::apply_scenario sets it from the sensor.
+  adaptation.position_noise_std_m = sensor_for(setup).noise_std_position_m;
   return std::make_unique<ident::PostureIdentifier>(bench::trained_identifier(), adaptation);
 }
 

@@ -183,6 +183,9 @@ BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal,
 // The step with its state estimator, the EKF on the predictor's state behind a noisy pose:
 // compare with gauss_newton_no_adapt/5 and gauss_newton_nominal/5 (docs/robustness.md).
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_ekf, Setup{.adapt = false, .ekf = true})->Arg(5);
+// The default step behind the EKF (adapting behind its gate, whose floor is the sensor's noise):
+// what BM_PeerStep/<solver>_neural_estimator/5 compares with.
+BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_estimator, Setup{.ekf = true})->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_nominal_ekf,
                   Setup{.predictor = PredictorKind::Nominal, .ekf = true})
     ->Arg(5);

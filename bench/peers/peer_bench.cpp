@@ -5,6 +5,8 @@
 // BM_PeerStep/<solver>_neural/N: the same on the neural predictor adapting online, replaying the
 // same lap as BM_ControllerStep/gauss_newton/N (the whole step of Setup{}): the estimate and the
 // adaptation are ours, only the solve is the other solver's.
+// BM_PeerStep/<solver>_neural_estimator/5: the same behind the EKF and a noisy pose (Setup's
+// ekf), beside BM_ControllerStep/gauss_newton_estimator/5.
 // Each solver's warm start is its own last solution, shifted by one sample. Counter
 // optimiser_iterations: the solver's iterations per step.
 #include <benchmark/benchmark.h>
@@ -20,9 +22,8 @@ using namespace anpc;
 using namespace anpc::bench;
 using peers::SolverKind;
 
-void BM_PeerStep(benchmark::State& state, SolverKind kind, PredictorKind predictor_kind) {
+void BM_PeerStep(benchmark::State& state, SolverKind kind, const Setup& setup) {
   const int horizon = static_cast<int>(state.range(0));
-  const Setup setup{.predictor = predictor_kind};
   std::vector<LapSample> lap = recorded_lap(horizon, setup);
   const double ts = sim::paper_lemniscate().sample_time_s;
   const auto predictor = make_predictor(setup, ts);
@@ -36,15 +37,22 @@ void BM_PeerStep(benchmark::State& state, SolverKind kind, PredictorKind predict
     peer.reset(trajectory::Lemniscate::paper_initial_pose());
   });
 }
-// BM_PeerStep/<solver>/N and BM_PeerStep/<solver>_neural/N, N in {5, 10}.
+// BM_PeerStep/<solver>/N and BM_PeerStep/<solver>_neural/N, N in {5, 10}; two behind the EKF.
 const bool registered = [] {
   for (const PredictorKind predictor : {PredictorKind::Nominal, PredictorKind::Neural}) {
     for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::CeresTuned,
                                   SolverKind::TinySolver, SolverKind::Ipopt}) {
       const std::string name = "BM_PeerStep/" + std::string(peers::to_string(kind)) +
                                (predictor == PredictorKind::Neural ? "_neural" : "");
-      benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, predictor)->Arg(5)->Arg(10);
+      benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, Setup{.predictor = predictor})
+          ->Arg(5)
+          ->Arg(10);
     }
+  }
+  for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::TinySolver}) {
+    const std::string name =
+        "BM_PeerStep/" + std::string(peers::to_string(kind)) + "_neural_estimator";
+    benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, Setup{.ekf = true})->Arg(5);
   }
   return true;
 }();
