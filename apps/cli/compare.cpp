@@ -99,25 +99,16 @@ std::string fixed(double v, int digits) {
 }  // namespace
 
 const std::vector<std::string>& compare_columns() {
-  static const std::vector<std::string> c{"scenario",
-                                          "controller",
-                                          "mse_x",
-                                          "mse_y",
-                                          "mse_theta",
-                                          "rms_after_x",
-                                          "rms_after_y",
-                                          "rms_after_theta",
-                                          "max_after_x",
-                                          "max_after_y",
-                                          "max_after_theta",
-                                          "max_between_samples_m",
-                                          "control_effort",
-                                          "torque_total_variation",
-                                          "velocity_reversals_whole_run",
-                                          "velocity_reversals_after_transient",
-                                          "peak_speed_mps",
-                                          "step_us_median",
-                                          "tracking_lost_at_s"};
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> names{"scenario", "controller"};
+    for (const auto& name : error_columns()) names.push_back(name);
+    for (const char* name : {"control_effort", "torque_total_variation",
+                             "velocity_reversals_whole_run", "velocity_reversals_after_transient",
+                             "peak_speed_mps", "step_us_median", "tracking_lost_at_s"}) {
+      names.emplace_back(name);
+    }
+    return names;
+  }();
   return c;
 }
 
@@ -154,19 +145,14 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
       if (progress) progress(s.name + " / " + e.label);
       const TrackResult r = run_track(s, e.spec, models);
       const sim::Metrics& m = r.run.metrics;
-      CompareRow row{
-          s.name,
-          e.label,
-          {m.mse.x(), m.mse.y(), m.mse.z(), m.rms_after_transient.x(), m.rms_after_transient.y(),
-           m.rms_after_transient.z(), m.max_abs_error_after_transient.x(),
-           m.max_abs_error_after_transient.y(), m.max_abs_error_after_transient.z(),
-           m.max_position_error_between_samples_m, m.control_effort, m.torque_total_variation,
+      CompareRow row{s.name, e.label, error_values(m)};
+      row.values.insert(
+          row.values.end(),
+          {m.control_effort, m.torque_total_variation,
            static_cast<double>(m.velocity_reversals_whole_run),
            static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
-           m.compute_us_median, m.lost ? m.lost->t_s : std::numeric_limits<double>::quiet_NaN()}};
-      std::vector<double> numbers{static_cast<double>(i), 0.0};
-      numbers.insert(numbers.end(), row.values.begin(), row.values.end());
-      csv.row(numbers);
+           m.compute_us_median, m.lost ? m.lost->t_s : std::numeric_limits<double>::quiet_NaN()});
+      csv.row({row.scenario, row.controller}, row.values);
       c.rows.push_back(std::move(row));
       if (m.lost) c.lost_runs.push_back(s.name + " / " + e.label + ": " + sim::describe(*m.lost));
       warn_about_run(m, s.name + " / " + e.label);
@@ -193,19 +179,7 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
     }
     for (auto& f : overlay_figures(s.name, labels, scenario_runs)) c.figures.push_back(f);
   }
-  // The CSV names scenarios and controllers in text; CsvText holds numbers, so patch them in.
-  std::string text = csv.str();
-  std::istringstream lines(text);
-  std::string line;
-  std::getline(lines, line);
-  c.csv += line + "\n";
-  std::size_t row = 0;
-  while (std::getline(lines, line)) {
-    const auto& run = c.runs[row++];
-    const std::size_t second = line.find(',', line.find(',') + 1);
-    c.csv += run["scenario"].get<std::string>() + "," + run["label"].get<std::string>() +
-             line.substr(second) + "\n";
-  }
+  c.csv = csv.str();
   return c;
 }
 

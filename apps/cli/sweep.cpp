@@ -25,9 +25,6 @@ namespace anpc::cli {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}  // namespace
-
-namespace {
 
 constexpr std::array kStatuses{Status::Ok, Status::MaxIterations, Status::TimeBudget,
                                Status::NonFinite, Status::InvalidInput};
