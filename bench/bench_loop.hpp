@@ -5,6 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -200,6 +201,36 @@ void time_lap(benchmark::State& state, std::vector<LapSample>& lap, control::Con
     controller.step(s.input, output);
     iterations += output.iterations;
     benchmark::DoNotOptimize(output.tau.data());
+  }
+  state.counters["optimiser_iterations"] =
+      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+
+/// As time_lap, but only the steps that continue a plan are timed: the lap's first, solved from
+/// zero corrections after restore() (to convergence, by every optimiser), runs outside the
+/// timing. What a robot's loop pays per sample once it runs; manual time (wall, steady clock).
+template <typename Restore>
+void time_lap_continuing(benchmark::State& state, std::vector<LapSample>& lap,
+                         control::Controller& controller, Restore restore) {
+  control::ControlOutput output;
+  double iterations = 0.0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == lap.size()) k = 0;
+    if (k == 0) {
+      restore();
+      LapSample& first = lap[k++];
+      first.input.reference = first.window;
+      controller.step(first.input, output);
+    }
+    LapSample& s = lap[k++];
+    s.input.reference = s.window;
+    const auto start = std::chrono::steady_clock::now();
+    controller.step(s.input, output);
+    const auto stop = std::chrono::steady_clock::now();
+    iterations += output.iterations;
+    benchmark::DoNotOptimize(output.tau.data());
+    state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
   }
   state.counters["optimiser_iterations"] =
       benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);

@@ -115,6 +115,24 @@ BENCHMARK_CAPTURE(BM_ControllerStep, rti, Setup{.optimizer = Optimizer::RealTime
     ->Arg(5)
     ->Arg(10);
 
+// The step on the samples that continue a plan, the lap's first (solved to convergence from
+// zero after the reset, 1 sample in 101 in BM_ControllerStep) outside the timing.
+void BM_ControllerStepContinuing(benchmark::State& state, const Setup& setup) {
+  const int horizon = static_cast<int>(state.range(0));
+  std::vector<LapSample> lap = recorded_lap(horizon, setup);
+  Loop loop(horizon, setup);
+  time_lap_continuing(state, lap, loop.controller(), [&] { loop.restore(); });
+}
+BENCHMARK_CAPTURE(BM_ControllerStepContinuing, gauss_newton, Setup{})
+    ->Arg(5)
+    ->Arg(10)
+    ->UseManualTime();
+BENCHMARK_CAPTURE(BM_ControllerStepContinuing, rti,
+                  Setup{.optimizer = Optimizer::RealTimeIteration})
+    ->Arg(5)
+    ->Arg(10)
+    ->UseManualTime();
+
 // The real-time iteration's feedback phase alone, what a robot waits for between the measurement
 // and the torques: prepare() runs outside the timing (wall time by the steady clock, as the
 // benchmark's manual time).
