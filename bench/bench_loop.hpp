@@ -43,6 +43,9 @@ struct Setup {
   /// The plan keeps to the speed limits too (the default motion_limit_weight, two rows per
   /// sample); false: only the applied torque (weight 0).
   bool plan_limits = true;
+  /// Samples judged past the horizon; negative: the recipe's (2). 0 measures the step without
+  /// the tail's directions (docs/performance.md, "Why the step targets are not met").
+  int tail_steps = -1;
 };
 
 inline plant::SensorSettings sensor_for(const Setup& setup) {
@@ -100,6 +103,7 @@ class Loop {
     s.paper_learning_rate = setup.paper_learning_rate;
     s.max_iterations = setup.max_iterations;
     if (!setup.plan_limits) s.motion_limit_weight = 0.0;
+    if (setup.tail_steps >= 0) s.tail_steps = setup.tail_steps;
     if (!setup.speed_terms) {
       s.q_v = 0.0;
       s.motion = control::MotionLimits::none();

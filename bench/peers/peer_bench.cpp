@@ -54,6 +54,12 @@ const bool registered = [] {
         "BM_PeerStep/" + std::string(peers::to_string(kind)) + "_neural_estimator";
     benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, Setup{.ekf = true})->Arg(5);
   }
+  // Without the tail samples, beside BM_ControllerStep/gauss_newton_no_tail/5.
+  for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::TinySolver}) {
+    const std::string name =
+        "BM_PeerStep/" + std::string(peers::to_string(kind)) + "_neural_no_tail";
+    benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, Setup{.tail_steps = 0})->Arg(5);
+  }
   return true;
 }();
 
