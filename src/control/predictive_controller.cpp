@@ -8,7 +8,6 @@
 #include <string>
 #include <string_view>
 
-#include "anpc/core/sin_cos.hpp"
 #include "anpc/plant/kinematics.hpp"
 #include "small_cholesky.hpp"
 
@@ -62,9 +61,8 @@ SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts) {
   const double dx = to.x() - from.x();
   const double dy = to.y() - from.y();
   const double mid = 0.5 * (from.z() + to.z());
-  const SinCos sc = sin_cos(mid);
-  const double c = sc.cos / ts;
-  const double s = sc.sin / ts;
+  const double c = std::cos(mid) / ts;
+  const double s = std::sin(mid) / ts;
   const double d_mid = 0.5 * (-dx * s + dy * c);  // dv / dtheta of either pose
   SampleSpeed out;
   out.value = {dx * c + dy * s, (to.z() - from.z()) / ts};

@@ -4,7 +4,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "anpc/core/sin_cos.hpp"
 #include "anpc/plant/kinematics.hpp"
 
 namespace anpc::ident {
@@ -14,8 +13,7 @@ namespace {
 // The rotation R(phi) of the plane through its cosine and sine, computed once per composition
 // (a step and its Jacobians use R(phi) up to five times).
 struct Rotation {
-  explicit Rotation(double phi) : Rotation(sin_cos(phi)) {}
-  explicit Rotation(SinCos sc) : c(sc.cos), s(sc.sin) {}
+  explicit Rotation(double phi) : c(std::cos(phi)), s(std::sin(phi)) {}
   /// R(phi) (a, b).
   [[nodiscard]] Eigen::Vector2d apply(double a, double b) const {
     return {c * a - s * b, s * a + c * b};
