@@ -5,6 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cassert>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -216,6 +217,7 @@ void time_lap(benchmark::State& state, std::vector<LapSample>& lap, control::Con
 template <typename Restore>
 void time_lap_continuing(benchmark::State& state, std::vector<LapSample>& lap,
                          control::Controller& controller, Restore restore) {
+  assert(lap.size() >= 2);  // the cold start and at least one timed step
   control::ControlOutput output;
   double iterations = 0.0;
   std::size_t k = 0;

@@ -184,8 +184,9 @@ BENCHMARK_CAPTURE(BM_RealTimeIterationFeedback, adapt_every_sample,
     ->Arg(5)
     ->UseManualTime();
 
-// Without the two tail samples (tail_steps 0): what a terminal cost in their place would save
-// in the step's work (it changes the cost, so the closed loop; docs/performance.md).
+// Without the two tail samples (tail_steps 0): at most what a terminal cost in their place would
+// save in the step's work (it adds rows of its own and changes the closed loop;
+// docs/performance.md).
 BENCHMARK_CAPTURE(BM_ControllerStep, gauss_newton_no_tail, Setup{.tail_steps = 0})->Arg(5);
 BENCHMARK_CAPTURE(BM_ControllerStep, rti_no_tail,
                   Setup{.optimizer = Optimizer::RealTimeIteration, .tail_steps = 0})
