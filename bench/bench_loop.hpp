@@ -83,6 +83,14 @@ inline std::unique_ptr<control::Feedforward> make_feedforward(const Setup& setup
   return std::make_unique<control::ModelInverseFeedforward>(plant::Parameters{}, ts_s);
 }
 
+/// Puts an identifier predictor back as `pristine` holds it (its weights before any online
+/// adaptation); any other predictor does not adapt and is left as it is.
+inline void restore_identifier(control::Predictor& live, const control::Predictor& pristine) {
+  if (auto* identifier = dynamic_cast<ident::PostureIdentifier*>(&live)) {
+    *identifier = dynamic_cast<const ident::PostureIdentifier&>(pristine);
+  }
+}
+
 // The closed loop of the paper's lemniscate, one sample at a time; laps of 50 s repeat.
 class Loop {
  public:
@@ -129,9 +137,7 @@ class Loop {
 
   /// Restarts the lap and puts the predictor back as it was before any adaptation.
   void restore() {
-    if (auto* identifier = dynamic_cast<ident::PostureIdentifier*>(predictor_.get())) {
-      *identifier = *dynamic_cast<const ident::PostureIdentifier*>(pristine_.get());
-    }
+    restore_identifier(*predictor_, *pristine_);
     restart();
   }
   control::PredictiveController& controller() { return controller_; }
@@ -189,6 +195,12 @@ inline std::vector<LapSample> recorded_lap(int horizon, const Setup& setup) {
   return lap;
 }
 
+/// One step on a recorded sample (its window as the reference, as the loop gave it).
+inline void step_on(LapSample& s, control::Controller& controller, control::ControlOutput& output) {
+  s.input.reference = s.window;
+  controller.step(s.input, output);
+}
+
 /// Times controller.step over the lap's inputs, without the plant, so that the CPU time is the
 /// step's alone; restore() puts the controller back as at the lap's start, at each lap, so
 /// every lap is the recorded one. Counter optimiser_iterations: per step.
@@ -201,9 +213,7 @@ void time_lap(benchmark::State& state, std::vector<LapSample>& lap, control::Con
   for (auto _ : state) {
     if (k == lap.size()) k = 0;
     if (k == 0) restore();
-    LapSample& s = lap[k++];
-    s.input.reference = s.window;
-    controller.step(s.input, output);
+    step_on(lap[k++], controller, output);
     iterations += output.iterations;
     benchmark::DoNotOptimize(output.tau.data());
   }
@@ -225,14 +235,11 @@ void time_lap_continuing(benchmark::State& state, std::vector<LapSample>& lap,
     if (k == lap.size()) k = 0;
     if (k == 0) {
       restore();
-      LapSample& first = lap[k++];
-      first.input.reference = first.window;
-      controller.step(first.input, output);
+      step_on(lap[k++], controller, output);
     }
     LapSample& s = lap[k++];
-    s.input.reference = s.window;
     const auto start = std::chrono::steady_clock::now();
-    controller.step(s.input, output);
+    step_on(s, controller, output);
     const auto stop = std::chrono::steady_clock::now();
     iterations += output.iterations;
     benchmark::DoNotOptimize(output.tau.data());

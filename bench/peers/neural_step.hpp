@@ -35,15 +35,6 @@ struct NeuralModel {
   [[nodiscard]] int state_size() const { return static_cast<int>(layout.size); }
 };
 
-/// plant::chord_per_arc for any scalar: sin(a) / a, its series (the library's) below the cut-off.
-template <typename T>
-T chord_per_arc(const T& a) {
-  using std::abs;
-  using std::sin;
-  if (abs(a) < plant::kArcSeriesBelow) return plant::chord_per_arc_series(a);
-  return sin(a) / a;
-}
-
 /// ident::IdentifierStep::step for any scalar: z and z_next (m.state_size() entries each, not
 /// aliased) in the layout of ident::StateLayout, under the torques (tau_right, tau_left).
 template <typename T>
@@ -92,7 +83,7 @@ void neural_step(const NeuralModel& m, const T* z, const T& tau_right, const T& 
   // length * sinc(dtheta / 2).
   const T half = 0.5 * o[2];
   const T phi = z[2] + half;
-  const T u = o[0] * chord_per_arc(half);
+  const T u = o[0] * plant::chord_per_arc_of(half);
   const T c = cos(phi), s = sin(phi);
   z_next[0] = z[0] + (c * u - s * o[1]);
   z_next[1] = z[1] + (s * u + c * o[1]);

@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <utility>
 
 #include "../bench_loop.hpp"
 #include "peer_solvers.hpp"
@@ -31,13 +32,12 @@ void BM_PeerStep(benchmark::State& state, SolverKind kind, const Setup& setup) {
   const auto feedforward = make_feedforward(setup, ts);
   peers::PeerController peer(kind, Loop::settings(horizon, setup), *predictor, *feedforward);
   // As Loop::restore: at each lap the identifier is put back as trained, then the loop restarts.
-  auto* identifier = dynamic_cast<ident::PostureIdentifier*>(predictor.get());
   time_lap(state, lap, peer, [&] {
-    if (identifier) *identifier = *dynamic_cast<const ident::PostureIdentifier*>(pristine.get());
+    restore_identifier(*predictor, *pristine);
     peer.reset(trajectory::Lemniscate::paper_initial_pose());
   });
 }
-// BM_PeerStep/<solver>/N and BM_PeerStep/<solver>_neural/N, N in {5, 10}; two behind the EKF.
+// BM_PeerStep/<solver>/N and BM_PeerStep/<solver>_neural/N, N in {5, 10}; two more variants.
 const bool registered = [] {
   for (const PredictorKind predictor : {PredictorKind::Nominal, PredictorKind::Neural}) {
     for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::CeresTuned,
@@ -49,16 +49,14 @@ const bool registered = [] {
           ->Arg(10);
     }
   }
-  for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::TinySolver}) {
-    const std::string name =
-        "BM_PeerStep/" + std::string(peers::to_string(kind)) + "_neural_estimator";
-    benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, Setup{.ekf = true})->Arg(5);
-  }
-  // Without the tail samples, beside BM_ControllerStep/gauss_newton_no_tail/5.
-  for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::TinySolver}) {
-    const std::string name =
-        "BM_PeerStep/" + std::string(peers::to_string(kind)) + "_neural_no_tail";
-    benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, Setup{.tail_steps = 0})->Arg(5);
+  // Behind the EKF, and without the tail samples (beside BM_ControllerStep/gauss_newton_no_tail/5).
+  const std::pair<const char*, Setup> variants[] = {{"_neural_estimator", Setup{.ekf = true}},
+                                                    {"_neural_no_tail", Setup{.tail_steps = 0}}};
+  for (const auto& [suffix, setup] : variants) {
+    for (const SolverKind kind : {SolverKind::CeresDocumented, SolverKind::TinySolver}) {
+      const std::string name = "BM_PeerStep/" + std::string(peers::to_string(kind)) + suffix;
+      benchmark::RegisterBenchmark(name.c_str(), BM_PeerStep, kind, setup)->Arg(5);
+    }
   }
   return true;
 }();

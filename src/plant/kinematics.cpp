@@ -4,10 +4,7 @@
 
 namespace anpc::plant {
 
-double chord_per_arc(double a) noexcept {
-  if (std::abs(a) < kArcSeriesBelow) return chord_per_arc_series(a);
-  return std::sin(a) / a;
-}
+double chord_per_arc(double a) noexcept { return chord_per_arc_of(a); }
 
 double chord_per_arc_derivative(double a) noexcept {
   if (std::abs(a) < kArcSeriesBelow) return chord_per_arc_derivative_series(a);

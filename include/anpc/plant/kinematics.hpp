@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include "anpc/core/types.hpp"
@@ -62,6 +63,16 @@ template <typename T>
   return a * sum;
 }
 
+/// Chord per arc length of an arc of angle 2a, sin(a) / a, for any scalar: its series below
+/// kArcSeriesBelow, the formula above. chord_per_arc is this for double; bench/peers/
+/// differentiates it with Ceres's Jets.
+template <typename T>
+[[nodiscard]] T chord_per_arc_of(const T& a) {
+  using std::abs;
+  using std::sin;
+  if (abs(a) < kArcSeriesBelow) return chord_per_arc_series(a);
+  return sin(a) / a;
+}
 /// Chord per arc length of an arc of angle 2a: sin(a) / a.
 [[nodiscard]] double chord_per_arc(double a) noexcept;
 /// d/da of sin(a) / a: (a cos(a) - sin(a)) / a^2.
