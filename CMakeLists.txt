@@ -24,6 +24,8 @@ option(ANPC_UNITY_BUILD "Compile the library and the tool in batches (unity buil
 set(ANPC_UNITY_BATCH_SIZE 8)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# The physics-engine plant (include/anpc/plant/mujoco_plant.hpp): Debian's libmujoco-dev.
+find_package(mujoco 2.2 REQUIRED)
 
 # Warnings and sanitizers go on every target of ours through this interface library.
 add_library(anpc_options INTERFACE)
@@ -64,7 +66,8 @@ add_library(anpc ${ANPC_SOURCES})
 add_library(anpc::anpc ALIAS anpc)
 target_include_directories(anpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                        $<INSTALL_INTERFACE:include>)
-target_link_libraries(anpc PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:anpc_options>)
+target_link_libraries(anpc PUBLIC Eigen3::Eigen mujoco::mujoco
+                           PRIVATE $<BUILD_INTERFACE:anpc_options>)
 target_compile_definitions(anpc PUBLIC ANPC_VERSION="${PROJECT_VERSION}")
 set_target_properties(anpc PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD ${ANPC_UNITY_BUILD}
                                       UNITY_BUILD_BATCH_SIZE ${ANPC_UNITY_BATCH_SIZE})

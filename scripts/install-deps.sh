@@ -20,11 +20,13 @@ case "$scope" in
     ;;
 esac
 
-# The tool: compiler, its libraries, and gnuplot for the figures.
+# The tool: compiler, its libraries, gnuplot for the figures, MuJoCo for the physics-engine plant
+# (its CMake package names the qhull headers) and OSMesa for rendering its frames offscreen.
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfccp-dev
   gnuplot-nox
+  libmujoco-dev libqhull-dev libosmesa6-dev
 )
 if [ "$scope" = all ]; then
   # Tests, benchmarks, the report's browser test and the fuzzers.

@@ -35,6 +35,9 @@ void ScenarioOptions::add_to(CLI::App& app, const std::string& default_out, bool
                  "state estimator of every controller: auto (the EKF when the sensor is not "
                  "ideal), none or ekf (overrides the scenario)")
       ->check(CLI::IsMember({"auto", "none", "ekf"}));
+  app.add_option("--robot", robot,
+                 "drive this MJCF robot file in MuJoCo (docs/mujoco.md; overrides the "
+                 "scenario's plant)");
   app.add_option("--out", out, "output folder")->capture_default_str();
 }
 
@@ -66,6 +69,13 @@ sim::Scenario ScenarioOptions::resolve(const sim::Scenario& fallback) const {
       throw io::input_error(
           "--trajectory", "",
           "expected lemniscate, square, circle, line or a CSV file, got '" + *trajectory + "'");
+    }
+  }
+  if (robot) {
+    try {
+      sim::use_mujoco_robot(s, io::read_mujoco_robot(*robot, "--robot"));
+    } catch (const std::invalid_argument& e) {
+      throw io::input_error("--robot", "", e.what());
     }
   }
   if (seed) s.seed = *seed;
@@ -126,6 +136,12 @@ std::vector<std::string> arguments_of(int argc, char** argv) {
 }
 
 void warn_about_run(const sim::Metrics& m, const std::string& what) {
+  if (m.wheel_slip_samples > 0) {
+    std::fprintf(stderr,
+                 "warning: %s: the wheels slipped in %d of %d samples (peak slip speed %.3g m/s): "
+                 "the torques exceed what the tyres carry (lower the torque limits)\n",
+                 what.c_str(), m.wheel_slip_samples, m.samples, m.peak_slip_speed_mps);
+  }
   if (m.max_iterations_fraction() > 0.2) {
     std::fprintf(stderr,
                  "warning: %s: %d of %d steps stopped on the optimiser's iteration limit: the "

@@ -22,10 +22,11 @@ struct ScenarioOptions {
   std::optional<std::string> disturbance;  ///< none | paper
   std::optional<std::string> trajectory;   ///< name or CSV file
   std::optional<std::string> estimator;    ///< auto | none | ekf
+  std::optional<std::string> robot;        ///< an MJCF robot file to drive in MuJoCo
   std::string out;
 
-  /// Adds --scenario, --seed, --duration, --ts, --disturbance, --out (and --trajectory when
-  /// `with_trajectory`).
+  /// Adds --scenario, --seed, --duration, --ts, --disturbance, --estimator, --robot, --out (and
+  /// --trajectory when `with_trajectory`).
   void add_to(CLI::App& app, const std::string& default_out, bool with_trajectory);
   /// The scenario file (or built-in) with the flags applied; throws io::InputError.
   [[nodiscard]] sim::Scenario resolve(const sim::Scenario& fallback) const;

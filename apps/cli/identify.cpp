@@ -12,6 +12,7 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/metrics.hpp"
 #include "anpc/ident/training.hpp"
+#include "anpc/recipe/run.hpp"
 #include "cli/common.hpp"
 #include "cli/flag_checks.hpp"
 #include "cli/progress.hpp"
@@ -134,12 +135,7 @@ Identification run_identify(sim::Scenario s, const IdentifySettings& opt,
   out.scenario = s;
   out.settings = training_settings(opt, s.seed);
 
-  ident::DataSettings data;
-  data.samples = opt.samples;
-  data.sample_time_s = s.sample_time_s;
-  data.seed = s.seed;
-  data.robot = s.robot;
-  data.sensor = s.sensor;
+  ident::DataSettings data = recipe::identification_data_settings(s, opt.samples);
   // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
   const estimation::EstimatorSettings estimator = sim::estimator_settings(s);
   out.training = ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);

@@ -33,6 +33,8 @@ nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s) {
       {"peak_angular_speed_radps", m.peak_angular_speed_radps},
       {"reference_peak_speed_mps", m.reference_peak_speed_mps},
       {"motion_limited_samples", m.motion_limited_samples},
+      {"wheel_slip_samples", m.wheel_slip_samples},
+      {"peak_slip_speed_mps", m.peak_slip_speed_mps},
       {"max_iterations_fraction", m.max_iterations_fraction()},
       {"tracking_lost_at_s", m.lost ? nlohmann::json(m.lost->t_s) : nlohmann::json(nullptr)},
       {"tracking_lost_reason", m.lost ? nlohmann::json(std::string(sim::to_string(m.lost->reason)))
@@ -58,8 +60,9 @@ std::optional<sim::TrackingLoss> loss_from_json(const nlohmann::json& j, const s
   loss.position_error_m = j.value("position_error_m", 0.0);
   loss.bound_m = j.value("bound_m", 0.0);
   const std::string reason = j.value("reason", std::string());
-  for (auto r : {sim::LossReason::PositionError, sim::LossReason::NonFiniteEstimate,
-                 sim::LossReason::NonFiniteState}) {
+  for (auto r :
+       {sim::LossReason::PositionError, sim::LossReason::NonFiniteEstimate,
+        sim::LossReason::NonFiniteState, sim::LossReason::Flipped, sim::LossReason::LeftFloor}) {
     if (reason == sim::to_string(r)) {
       loss.reason = r;
       return loss;
@@ -120,6 +123,7 @@ const std::vector<std::string>& trajectory_columns() {
                                                  "iterations",
                                                  "status",
                                                  "motion_limited",
+                                                 "slip_speed",
                                                  "compute_us"});
   return columns;
 }
@@ -155,6 +159,7 @@ std::vector<double> trajectory_row(const sim::SampleRecord& r) {
           static_cast<double>(r.iterations),
           static_cast<double>(static_cast<int>(r.status)),
           r.motion_limited ? 1.0 : 0.0,
+          r.slip_speed_mps,
           r.compute_us};
 }
 

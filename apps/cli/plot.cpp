@@ -71,7 +71,8 @@ std::vector<sim::SampleRecord> read_trajectory_csv(const std::filesystem::path& 
   const io::Table t = io::Table::read(path);
   // Columns an older trajectory.csv lacks: their defaults are below.
   const std::set<std::string> optional{"v_r",         "omega_r",     "motion_limited",
-                                       "x_estimated", "y_estimated", "theta_estimated"};
+                                       "x_estimated", "y_estimated", "theta_estimated",
+                                       "slip_speed"};
   // Every column trajectory_csv writes (its header, from a table without rows).
   std::map<std::string, std::vector<double>> c;
   std::istringstream header(trajectory_csv({}).str());
@@ -122,6 +123,7 @@ std::vector<sim::SampleRecord> read_trajectory_csv(const std::filesystem::path& 
       r.motion_limited = limited == 1;
     }
     r.compute_us = c["compute_us"][i];
+    if (c.count("slip_speed") > 0) r.slip_speed_mps = c["slip_speed"][i];
     r.max_position_error_between_m = c["max_position_error_between"][i];
   }
   return samples;

@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "anpc/excitation/prbs.hpp"
-#include "anpc/plant/robot.hpp"
+#include "anpc/plant/plants.hpp"
 #include "cli/common.hpp"
 #include "cli/run_record.hpp"
 #include "io/csv.hpp"
@@ -31,7 +31,8 @@ Simulation run_simulation(sim::Scenario s, const std::optional<io::TorqueSchedul
   const Pose q0 = sim::initial_pose(s, *reference);
   s.excitation.seed = s.seed;
 
-  plant::Robot robot(s.robot);
+  const std::unique_ptr<plant::Plant> plant = plant::make_plant(s.robot, s.engine);
+  plant::Plant& robot = *plant;
   robot.reset({q0.x(), q0.y(), q0.z(), 0.0, 0.0});
   excitation::Prbs excitation(s.excitation);
   const double ts = s.sample_time_s;
@@ -43,7 +44,8 @@ Simulation run_simulation(sim::Scenario s, const std::optional<io::TorqueSchedul
     const PlantState state = robot.state();
     const Torques command = schedule ? schedule->at(t) : excitation.value_at(t);
     // The last row shows the torque that would be applied next; it is not integrated.
-    const Torques applied = k < steps ? robot.step(command, ts) : s.robot.limits.clamp(command);
+    const Torques applied =
+        k < steps ? robot.step(command, ts) : robot.torque_limits().clamp(command);
     out.rows.push_back({t, state.x_m, state.y_m, state.theta_rad, state.v_mps, state.omega_radps,
                         applied.x(), applied.y()});
   }

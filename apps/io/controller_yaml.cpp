@@ -22,7 +22,9 @@ void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
   if (r.has("nominal_model")) {
     const YamlReader n = r.child("nominal_model");
     n.allow_only(option_keys(recipe::nominal_model_options()));
-    read_options(n, recipe::nominal_model_options(), spec.nominal);
+    plant::Parameters given = spec.nominal_model.value_or(plant::Parameters{});
+    read_options(n, recipe::nominal_model_options(), given);
+    spec.nominal_model = given;
   }
 }
 
@@ -30,10 +32,9 @@ nlohmann::json controller_to_json(const recipe::ControllerSpec& spec) {
   nlohmann::json j = options_to_json(recipe::controller_options(), spec);
   j["kanayama"] = options_to_json(recipe::kanayama_options(), spec.kanayama);
   j["linear_mpc"] = options_to_json(recipe::linear_mpc_options(), spec.linear_mpc);
-  // Written when it is not the catalogue robot, so that the record of a run on the catalogue
-  // stays as it was.
-  if (spec.nominal != plant::Parameters{}) {
-    j["nominal_model"] = options_to_json(recipe::nominal_model_options(), spec.nominal);
+  // Written when the scenario gave it: otherwise the scenario's own nominal model applies.
+  if (spec.nominal_model) {
+    j["nominal_model"] = options_to_json(recipe::nominal_model_options(), *spec.nominal_model);
   }
   return j;
 }

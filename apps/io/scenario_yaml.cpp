@@ -3,9 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "io/yaml_reader.hpp"
@@ -17,13 +20,14 @@ namespace {
 const std::vector<ScenarioSection> kSections{
     {"disturbance term", {"kind", "amplitude", "frequency_radps", "phase_rad", "start_s"}},
     {"top level",
-     {"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m", "seed",
-      "trajectory", "initial_pose", "plant", "disturbance", "torque_limits", "sensor", "events",
-      "excitation", "estimator", "controller"}},
+     {"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m",
+      "slip_threshold_mps", "seed", "trajectory", "initial_pose", "plant", "disturbance",
+      "torque_limits", "sensor", "events", "excitation", "estimator", "controller"}},
     {"plant",
-     {"mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m", "panels_per_sample",
-      "viscous_friction_Nms", "coulomb_friction_Nm", "actuator_time_constant_s",
-      "wheel_radius_right_m", "wheel_radius_left_m", "rk4_steps_per_panel"}},
+     {"engine", "model", "body", "right_joint", "left_joint", "mass_kg", "inertia_kgm2",
+      "axle_length_m", "wheel_radius_m", "panels_per_sample", "viscous_friction_Nms",
+      "coulomb_friction_Nm", "actuator_time_constant_s", "wheel_radius_right_m",
+      "wheel_radius_left_m", "rk4_steps_per_panel"}},
     {"torque_limits", {"right_Nm", "left_Nm"}},
     {"sensor",
      {"noise_std_position_m", "noise_std_heading_rad", "delay_samples", "dropout_probability",
@@ -78,6 +82,87 @@ void read_drivetrain(const YamlReader& p, plant::Robot::Settings& robot) {
   if (auto n = p.integer("rk4_steps_per_panel", 1, 10000)) {
     robot.rk4_steps_per_panel = static_cast<int>(*n);
   }
+}
+
+// The keys of the catalogue robot alone: a MuJoCo robot's come from its file.
+constexpr std::array kCatalogueKeys{"mass_kg",
+                                    "inertia_kgm2",
+                                    "axle_length_m",
+                                    "wheel_radius_m",
+                                    "panels_per_sample",
+                                    "viscous_friction_Nms",
+                                    "coulomb_friction_Nm",
+                                    "actuator_time_constant_s",
+                                    "wheel_radius_right_m",
+                                    "wheel_radius_left_m",
+                                    "rk4_steps_per_panel"};
+
+}  // namespace
+
+// A whole text file; `what` names where its path came from.
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw input_error(what, "", "'" + path + "' is a folder, expected an MJCF robot file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(what, "", "cannot read the robot file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+plant::MujocoSettings read_mujoco_robot(const std::string& path, const std::string& what) {
+  plant::MujocoSettings m;
+  m.model_file = std::filesystem::path(path).lexically_normal().string();
+  m.model_xml = read_text_file(m.model_file, what);
+  return m;
+}
+
+namespace {
+
+// The robot file of a MuJoCo plant, relative to the scenario file, read whole.
+plant::MujocoSettings read_mujoco(const YamlReader& p) {
+  for (const char* key : kCatalogueKeys) {
+    if (p.has(key)) {
+      throw p.error(key, "is a key of the catalogue robot; a MuJoCo robot's physics is its file's");
+    }
+  }
+  const auto model = p.string("model");
+  if (!model || model->empty()) throw p.error("model", "expected the path of an MJCF robot file");
+  const std::filesystem::path path(*model);
+  const std::filesystem::path resolved =
+      path.is_absolute() ? path : std::filesystem::path(p.file()).parent_path() / path;
+  plant::MujocoSettings m = read_mujoco_robot(resolved.string(), p.file() + ": plant.model");
+  m.body = p.string("body").value_or(m.body);
+  m.right_joint = p.string("right_joint").value_or(m.right_joint);
+  m.left_joint = p.string("left_joint").value_or(m.left_joint);
+  return m;
+}
+
+void read_plant(const YamlReader& r, sim::Scenario& s) {
+  const YamlReader p = r.child("plant");
+  p.allow_only(keys_of("plant"));
+  const std::string engine_name = p.string("engine").value_or("catalogue");
+  const auto engine = plant::engine_from_string(engine_name);
+  if (!engine) throw p.error("engine", "expected catalogue or mujoco, got '" + engine_name + "'");
+  if (*engine == plant::Engine::Mujoco) {
+    try {
+      sim::use_mujoco_robot(s, read_mujoco(p));
+    } catch (const std::invalid_argument& e) {
+      throw input_error(p.file(), "plant.model", e.what());
+    }
+    return;
+  }
+  for (const char* key : {"model", "body", "right_joint", "left_joint"}) {
+    if (p.has(key)) throw p.error(key, "is a key of a MuJoCo robot (engine: mujoco)");
+  }
+  s.engine = {};
+  read_parameters(p, s.robot.parameters);
+  if (auto n = p.integer("panels_per_sample", 1, 10000)) {
+    s.robot.panels_per_sample = static_cast<int>(*n);
+  }
+  read_drivetrain(p, s.robot);
 }
 
 plant::DisturbanceTerm read_term(const YamlReader& r) {
@@ -227,15 +312,8 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
     if (s.trajectory.kind != previous && !r.has("initial_pose")) s.initial_pose.reset();
   }
   if (auto q = r.numbers("initial_pose", 3)) s.initial_pose = Pose((*q)[0], (*q)[1], (*q)[2]);
-  if (r.has("plant")) {
-    const YamlReader p = r.child("plant");
-    p.allow_only(keys_of("plant"));
-    read_parameters(p, s.robot.parameters);
-    if (auto n = p.integer("panels_per_sample", 1, 10000)) {
-      s.robot.panels_per_sample = static_cast<int>(*n);
-    }
-    read_drivetrain(p, s.robot);
-  }
+  s.slip_threshold_mps = r.number_or("slip_threshold_mps", s.slip_threshold_mps, 1e-6, 1e3);
+  if (r.has("plant")) read_plant(r, s);
   if (r.has("disturbance")) s.robot.disturbance = read_disturbance(r);
   if (r.has("torque_limits")) {
     const YamlReader l = r.child("torque_limits");
@@ -470,10 +548,21 @@ nlohmann::json to_json(const sim::Scenario& s) {
       s.initial_pose
           ? nlohmann::json({s.initial_pose->x(), s.initial_pose->y(), s.initial_pose->z()})
           : nlohmann::json(nullptr);
-  j["plant"] = to_json(s.robot.parameters);
-  j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
+  j["slip_threshold_mps"] = s.slip_threshold_mps;
+  if (s.engine.engine == plant::Engine::Mujoco) {
+    const plant::MujocoSettings& m = s.engine.mujoco;
+    j["plant"] = {{"engine", "mujoco"},
+                  {"model", std::filesystem::absolute(m.model_file).lexically_normal().string()},
+                  {"body", m.body},
+                  {"right_joint", m.right_joint},
+                  {"left_joint", m.left_joint}};
+  } else {
+    j["plant"] = to_json(s.robot.parameters);
+    j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
+  }
   // The drivetrain when there is one, so that a record of the catalogue plant stays as it was.
-  if (const plant::Drivetrain& d = s.robot.drivetrain; !d.ideal()) {
+  if (const plant::Drivetrain& d = s.robot.drivetrain;
+      !d.ideal() && s.engine.engine == plant::Engine::Catalogue) {
     nlohmann::json& p = j["plant"];
     p["viscous_friction_Nms"] = {d.right.viscous_Nms, d.left.viscous_Nms};
     p["coulomb_friction_Nm"] = {d.right.coulomb_Nm, d.left.coulomb_Nm};

@@ -33,6 +33,11 @@ struct ScenarioSection {
 };
 [[nodiscard]] const std::vector<ScenarioSection>& scenario_sections();
 
+/// The MJCF robot file at `path`, read whole (the library's MuJoCo plant parses it); throws
+/// InputError, naming `what` (where the path came from), when it is a folder or cannot be read.
+[[nodiscard]] plant::MujocoSettings read_mujoco_robot(const std::string& path,
+                                                      const std::string& what);
+
 /// A built-in scenario by name ("lemniscate", "square"), or a file path.
 [[nodiscard]] sim::Scenario scenario_by_name_or_file(const std::string& name_or_path);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -78,6 +79,26 @@ void ExcitationSettings::validate() const {
   }
 }
 
+ExcitationSettings ExcitationSettings::for_robot(const plant::Parameters& nominal,
+                                                 const plant::TorqueLimits& limits) const {
+  ExcitationSettings e = *this;
+  const plant::Parameters catalogue;
+  if (nominal != catalogue) {
+    e.sum_amplitude_Nm *= catalogue.linear_gain() / nominal.linear_gain();
+    e.difference_amplitude_Nm *= catalogue.angular_gain() / nominal.angular_gain();
+  }
+  // A wheel's PRBS torque is at most (sum + difference) / 2.
+  constexpr double kShareOfLimit = 0.6;
+  const double limit = std::min(limits.max_abs_right_Nm, limits.max_abs_left_Nm);
+  const double peak = 0.5 * (e.sum_amplitude_Nm + e.difference_amplitude_Nm);
+  if (peak > kShareOfLimit * limit) {
+    const double scale = kShareOfLimit * limit / peak;
+    e.sum_amplitude_Nm *= scale;
+    e.difference_amplitude_Nm *= scale;
+  }
+  return e;
+}
+
 void DataSettings::validate() const {
   require(samples >= 2, "samples must be >= 2, got " + std::to_string(samples));
   require(std::isfinite(sample_time_s) && sample_time_s > 0.0, "sample_time_s must be > 0");
@@ -103,13 +124,15 @@ IdentificationData IdentificationData::head(int n) const {
   d.torque.assign(torque.begin(), torque.begin() + static_cast<long>(m));
   d.excitation.assign(excitation.begin(), excitation.begin() + static_cast<long>(m));
   d.robot = robot;
+  d.engine = engine;
   return d;
 }
 
 IdentificationData generate_data(const DataSettings& settings) {
   settings.validate();
   const ExcitationSettings& e = settings.excitation;
-  plant::Robot robot(settings.robot);
+  const std::unique_ptr<plant::Plant> plant = plant::make_plant(settings.robot, settings.engine);
+  plant::Plant& robot = *plant;
   const Pose& q0 = settings.initial_pose;
   robot.reset({q0.x(), q0.y(), q0.z(), 0.0, 0.0}, 0.0);
 
@@ -145,6 +168,7 @@ IdentificationData generate_data(const DataSettings& settings) {
   IdentificationData d;
   d.sample_time_s = settings.sample_time_s;
   d.robot = settings.robot;
+  d.engine = settings.engine;
   d.time_s.reserve(n + 1);
   d.state.reserve(n + 1);
   d.measured.reserve(n + 1);

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "anpc/ident/identifier.hpp"
-#include "anpc/plant/robot.hpp"
+#include "anpc/plant/plants.hpp"
 
 namespace anpc::ident {
 
@@ -94,7 +95,12 @@ PredictionCheck check_predictions(const IdentifierModel& model,
 
 Eigen::Matrix<double, 3, 2> plant_torque_jacobian(const IdentificationData& data, int k,
                                                   double step_Nm) {
-  plant::Robot robot(data.robot);
+  const std::unique_ptr<plant::Plant> plant = plant::make_plant(data.robot, data.engine);
+  return plant_torque_jacobian(data, k, *plant, step_Nm);
+}
+
+Eigen::Matrix<double, 3, 2> plant_torque_jacobian(const IdentificationData& data, int k,
+                                                  plant::Plant& robot, double step_Nm) {
   Eigen::Matrix<double, 3, 2> j;
   for (int c = 0; c < 2; ++c) {
     Torques plus = data.torque[at(k)], minus = data.torque[at(k)];
@@ -116,11 +122,12 @@ Eigen::Vector3d jacobian_error(const IdentifierModel& model, const Identificatio
   Eigen::VectorXd z(id.state_size()), z_next(id.state_size());
   Eigen::MatrixXd d_state(id.state_size(), id.state_size()), d_tau(id.state_size(), 2);
   Eigen::Vector3d error = Eigen::Vector3d::Zero(), reference = Eigen::Vector3d::Zero();
+  const std::unique_ptr<plant::Plant> robot = plant::make_plant(data.robot, data.engine);
   id.reset(data.measured[0]);
   for (int k = 0; k < n; ++k) {
     id.current_state(z);
     id.step(z, data.torque[at(k)], z_next, &d_state, &d_tau);
-    const Eigen::Matrix<double, 3, 2> plant = plant_torque_jacobian(data, k);
+    const Eigen::Matrix<double, 3, 2> plant = plant_torque_jacobian(data, k, *robot);
     error += (d_tau.topRows<3>() - plant).rowwise().squaredNorm();
     reference += plant.rowwise().squaredNorm();
     id.observe(data.measured[at(k + 1)], data.torque[at(k)]);

@@ -218,6 +218,25 @@ void Robot::reset(const PlantState& state, double t_s) {
       detail::wheel_speeds(current_, settings_.drivetrain, state.v_mps, state.omega_radps);
 }
 
+Eigen::Vector2d Robot::wheel_speeds_radps() const {
+  if (!settings_.drivetrain.ideal()) return wheel_speeds_radps_;
+  return detail::wheel_speeds(current_, settings_.drivetrain, state_.v_mps, state_.omega_radps);
+}
+
+std::string_view to_string(PlantFault fault) {
+  switch (fault) {
+    case PlantFault::None:
+      return "none";
+    case PlantFault::NonFinite:
+      return "non_finite";
+    case PlantFault::Flipped:
+      return "flipped";
+    case PlantFault::LeftFloor:
+      return "left_floor";
+  }
+  return "unknown";
+}
+
 const Parameters& Robot::parameters_at(double t_s) const {
   return detail::parameters_at(settings_, t_s);
 }

@@ -49,6 +49,7 @@ std::optional<FeedforwardKind> feedforward_kind_from_string(std::string_view s) 
 }
 
 void ControllerSpec::apply_scenario(const sim::Scenario& s) {
+  nominal = nominal_model.value_or(sim::nominal_model(s));
   anpc.motion = kanayama.motion = linear_mpc.motion = motion;
   anpc.sample_time_s = s.sample_time_s;
   anpc.limits = s.robot.limits;

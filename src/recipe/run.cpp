@@ -12,16 +12,24 @@
 
 namespace anpc::recipe {
 
-namespace {
-ident::IdentificationData identification_set(const sim::Scenario& scenario, bool validation) {
+ident::DataSettings identification_data_settings(const sim::Scenario& scenario, int samples) {
   ident::DataSettings data;
-  data.samples = 1000;
+  data.samples = samples;
   data.sample_time_s = scenario.sample_time_s;
   data.seed = scenario.seed;
   data.robot = scenario.robot;
+  data.engine = scenario.engine;
+  data.nominal = sim::nominal_model(scenario);
+  data.excitation = data.excitation.for_robot(data.nominal, scenario.robot.limits);
+  data.sensor = scenario.sensor;
+  return data;
+}
+
+namespace {
+ident::IdentificationData identification_set(const sim::Scenario& scenario, bool validation) {
+  ident::DataSettings data = identification_data_settings(scenario, 1000);
   data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
   data.robot.events.clear();
-  data.sensor = scenario.sensor;
   if (validation) data.seed = ident::validation_seed(scenario.seed);
   // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
   return ident::condition_for_learning(ident::generate_data(data), data.sensor,

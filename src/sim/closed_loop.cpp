@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "anpc/plant/kinematics.hpp"
@@ -25,6 +26,9 @@ void ClosedLoopSettings::validate() const {
   if (!(lost_position_error_m > 0.0)) {
     throw std::invalid_argument("lost_position_error_m must be positive (or infinite)");
   }
+  if (!(slip_threshold_mps > 0.0) || !std::isfinite(slip_threshold_mps)) {
+    throw std::invalid_argument("slip_threshold_mps must be finite and positive");
+  }
   sensor.validate();
 }
 
@@ -36,6 +40,10 @@ std::string_view to_string(LossReason reason) {
       return "non_finite_estimate";
     case LossReason::NonFiniteState:
       return "non_finite_state";
+    case LossReason::Flipped:
+      return "flipped";
+    case LossReason::LeftFloor:
+      return "left_floor";
   }
   return "unknown";
 }
@@ -55,6 +63,10 @@ std::string describe(const TrackingLoss& loss) {
       return "the controller's state estimate stopped being finite" + at;
     case LossReason::NonFiniteState:
       return "the robot's state stopped being finite" + at;
+    case LossReason::Flipped:
+      return "the robot tipped over (its chassis tilted past 60 degrees)" + at;
+    case LossReason::LeftFloor:
+      return "the robot left the floor (its chassis rose more than a wheel radius)" + at;
   }
   return "lost" + at;
 }
@@ -63,11 +75,18 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
                           const trajectory::Trajectory& reference,
                           control::Controller& controller) {
   settings.validate();
-  plant::Robot robot(settings.robot);
+  const std::unique_ptr<plant::Plant> plant = plant::make_plant(settings.robot, settings.engine);
+  return run_closed_loop(settings, reference, controller, *plant);
+}
+
+RunResult run_closed_loop(const ClosedLoopSettings& settings,
+                          const trajectory::Trajectory& reference, control::Controller& controller,
+                          plant::Plant& robot) {
+  settings.validate();
   plant::PoseSensor sensor(settings.sensor);
   const double ts = settings.sample_time_s;
   const auto steps = static_cast<int>(std::llround(settings.duration_s / ts));
-  const int panels = settings.robot.panels_per_sample;
+  const int panels = std::max(1, robot.substeps_per_sample());
 
   robot.reset(
       {settings.initial_pose.x(), settings.initial_pose.y(), settings.initial_pose.z(), 0, 0});
@@ -119,8 +138,13 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     // Lost: the run stops at this sample, which is recorded with the torques it would apply.
     const double position_error = rec.error.head<2>().norm();
     std::optional<LossReason> loss;
-    if (!s.pose().allFinite() || !std::isfinite(s.v_mps) || !std::isfinite(s.omega_radps)) {
+    if (!s.pose().allFinite() || !std::isfinite(s.v_mps) || !std::isfinite(s.omega_radps) ||
+        robot.fault() == plant::PlantFault::NonFinite) {
       loss = LossReason::NonFiniteState;
+    } else if (robot.fault() == plant::PlantFault::Flipped) {
+      loss = LossReason::Flipped;
+    } else if (robot.fault() == plant::PlantFault::LeftFloor) {
+      loss = LossReason::LeftFloor;
     } else if (!output.estimated_pose.allFinite()) {
       loss = LossReason::NonFiniteEstimate;
     } else if (position_error > settings.lost_position_error_m) {
@@ -138,19 +162,22 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
         worst = std::max(worst, std::hypot(r.x() - substeps[j].x(), r.y() - substeps[j].y()));
       }
       rec.max_position_error_between_m = worst;
+      rec.slip_speed_mps = robot.last_peak_slip_mps();
       last_applied = rec.tau;
     } else {
-      rec.tau = settings.robot.limits.clamp(output.tau.allFinite() ? output.tau : Torques::Zero());
+      rec.tau = robot.torque_limits().clamp(output.tau.allFinite() ? output.tau : Torques::Zero());
     }
     result.samples.push_back(rec);
     if (loss) break;
   }
-  result.metrics = compute_metrics(result.samples, settings.transient_s);
+  result.metrics =
+      compute_metrics(result.samples, settings.transient_s, settings.slip_threshold_mps);
   result.metrics.lost = lost;
   return result;
 }
 
-Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transient_s) {
+Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transient_s,
+                        double slip_threshold_mps) {
   Metrics m;
   m.samples = static_cast<int>(samples.size());
   if (samples.empty()) return m;
@@ -182,6 +209,8 @@ Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transie
     m.peak_angular_speed_radps =
         std::max(m.peak_angular_speed_radps, std::abs(r.state.omega_radps));
     if (r.motion_limited) ++m.motion_limited_samples;
+    if (r.slip_speed_mps > slip_threshold_mps) ++m.wheel_slip_samples;
+    m.peak_slip_speed_mps = std::max(m.peak_slip_speed_mps, r.slip_speed_mps);
     if (k > 0) {
       const Pose& a = samples[k - 1].reference;
       const Pose& b = r.reference;

@@ -1,6 +1,7 @@
 #include "anpc/sim/scenario.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 namespace anpc::sim {
 
@@ -80,9 +81,21 @@ double duration(const Scenario& s, const trajectory::Trajectory& reference) {
   return s.duration_s ? *s.duration_s : reference.lap_s();
 }
 
+void use_mujoco_robot(Scenario& s, plant::MujocoSettings robot) {
+  const plant::MujocoRobotDescription d = plant::describe_mujoco_robot(robot);
+  s.engine.engine = plant::Engine::Mujoco;
+  s.engine.mujoco = std::move(robot);
+  s.robot.parameters = d.parameters;
+  s.robot.limits = s.robot.limits.tightest(d.limits);
+}
+
+plant::Parameters nominal_model(const Scenario& s) {
+  return s.engine.engine == plant::Engine::Mujoco ? s.robot.parameters : plant::Parameters{};
+}
+
 estimation::EstimatorSettings estimator_settings(const Scenario& s) {
   const estimation::EstimatorSettings from_sensor =
-      estimation::EstimatorSettings::from_sensor(s.sensor, s.sample_time_s, plant::Parameters{});
+      estimation::EstimatorSettings::from_sensor(s.sensor, s.sample_time_s, nominal_model(s));
   estimation::EstimatorSettings e = s.estimator;
   e.kind = s.estimator_kind.value_or(from_sensor.kind);
   e.sample_time_s = from_sensor.sample_time_s;
@@ -103,7 +116,9 @@ ClosedLoopSettings closed_loop_settings(const Scenario& s,
   c.initial_pose = initial_pose(s, reference);
   c.transient_s = s.transient_s;
   c.lost_position_error_m = s.lost_position_error_m;
+  c.slip_threshold_mps = s.slip_threshold_mps;
   c.robot = s.robot;
+  c.engine = s.engine;
   c.sensor = s.sensor;
   c.sensor.seed = s.seed * 0x9E3779B97F4A7C15ull + 1;  // a stream of its own, fixed by the seed
   return c;

@@ -97,7 +97,8 @@ const anpc::plot::Series& series_titled(const anpc::plot::Figure& f, const std::
 TEST(TrajectoryCsv, WritesTheReferenceVelocityAfterOmegaAndMotionLimitedAfterStatus) {
   const std::string header = header_of(anpc::cli::trajectory_csv({}).str());
   EXPECT_NE(header.find(",v,omega,v_r,omega_r,tau_r,"), std::string::npos) << header;
-  EXPECT_NE(header.find(",iterations,status,motion_limited,compute_us"), std::string::npos)
+  EXPECT_NE(header.find(",iterations,status,motion_limited,slip_speed,compute_us"),
+            std::string::npos)
       << header;
   EXPECT_EQ(header.rfind("t,x_r,y_r,theta_r,x,y,theta,", 0), 0u) << header;
 }
@@ -183,8 +184,9 @@ TEST(TrajectoryCsv, AFileWithoutARequiredColumnFailsNamingFileAndColumn) {
 TEST(TrajectoryCsv, AMotionLimitedOtherThanZeroOrOneFails) {
   TempDir dir;
   std::string csv = anpc::cli::trajectory_csv(distinct_samples(1)).str();
-  // The one row's motion_limited (0) and compute_us are its last two fields.
-  const std::size_t last = csv.rfind(',', csv.size() - 2);
+  // The one row's motion_limited (0), slip_speed and compute_us are its last three fields.
+  const std::size_t slip = csv.rfind(',', csv.size() - 2);
+  const std::size_t last = csv.rfind(',', slip - 1);
   const std::size_t before = csv.rfind(',', last - 1);
   ASSERT_EQ(csv.substr(before, last - before), ",0");
   csv.replace(before, last - before, ",2");

@@ -15,6 +15,7 @@
 
 #include "anpc/core/types.hpp"
 #include "anpc/estimation/state_estimator.hpp"
+#include "anpc/plant/plants.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
 #include "anpc/training/training.hpp"
@@ -37,6 +38,14 @@ struct ExcitationSettings {
   double max_turn_rate_radps = 0.4;   ///< |omega_desired| limit [rad/s]
   double turn_rate_gain_per_s = 0.6;  ///< commanded omega_dot = gain (omega_desired - omega)
   void validate() const;              ///< throws std::invalid_argument
+
+  /// These settings for a robot whose model is `nominal` and whose wheels take at most `limits`:
+  /// the PRBS amplitudes keep the accelerations they give the catalogue robot (46.6 m/s^2 and
+  /// 4.42 rad/s^2 per N m), and shrink so that a wheel's excitation torque stays within 60 % of
+  /// its limit (the waypoint feedback takes the rest). The catalogue robot without limits gets
+  /// the settings as they are.
+  [[nodiscard]] ExcitationSettings for_robot(const plant::Parameters& nominal,
+                                             const plant::TorqueLimits& limits) const;
 };
 
 struct DataSettings {
@@ -45,6 +54,7 @@ struct DataSettings {
   std::uint64_t seed = 1;      ///< PRBS, waypoints and sensor noise
   Pose initial_pose{0.75, 0.0, 0.0};
   plant::Robot::Settings robot;  ///< disturbance-free by default (the paper adds it only later)
+  plant::EngineSettings engine;  ///< the catalogue robot of `robot`, or a robot file in MuJoCo
   plant::SensorSettings sensor;  ///< noise-free by default; its seed is derived from `seed`
   ExcitationSettings excitation;
   /// What the waypoint feedback and its state estimator believe the robot is: the catalogue's,
@@ -65,6 +75,7 @@ struct IdentificationData {
   std::vector<Torques> torque;      ///< applied torques (tau_R, tau_L) [N m], samples
   std::vector<Torques> excitation;  ///< the PRBS part of `torque` (tau_R, tau_L), samples
   plant::Robot::Settings robot;     ///< the plant that made the data (for finite differences)
+  plant::EngineSettings engine;     ///< with its engine
 
   [[nodiscard]] int samples() const { return static_cast<int>(torque.size()); }
   /// The first n samples (n + 1 poses) as a set of their own.

@@ -58,6 +58,10 @@ struct PredictionCheck {
 /// differences on the simulator.
 [[nodiscard]] Eigen::Matrix<double, 3, 2> plant_torque_jacobian(const IdentificationData& data,
                                                                 int k, double step_Nm = 1e-5);
+/// The same on `plant`, a plant of the data's robot and engine (it is reset twice).
+[[nodiscard]] Eigen::Matrix<double, 3, 2> plant_torque_jacobian(const IdentificationData& data,
+                                                                int k, plant::Plant& plant,
+                                                                double step_Nm = 1e-5);
 
 /// For each output row of dq(k+1)/dtau(k): RMS over the states of the set of (identifier row -
 /// plant row), divided by the RMS of the plant row (the identifier from its series-parallel

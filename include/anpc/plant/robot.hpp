@@ -32,6 +32,8 @@
 
 #include "anpc/core/types.hpp"
 #include "anpc/plant/disturbance.hpp"
+#include "anpc/plant/limits.hpp"
+#include "anpc/plant/plant.hpp"
 
 namespace anpc::plant {
 
@@ -51,19 +53,6 @@ struct Parameters {
   /// Throws std::invalid_argument naming the parameter when one is not finite and positive.
   void validate() const;
   friend bool operator==(const Parameters&, const Parameters&) = default;
-};
-
-/// Symmetric saturation of each wheel's torque [N m]; infinite means no limit.
-struct TorqueLimits {
-  double max_abs_right_Nm = std::numeric_limits<double>::infinity();
-  double max_abs_left_Nm = std::numeric_limits<double>::infinity();
-
-  [[nodiscard]] bool active() const {
-    return max_abs_right_Nm < std::numeric_limits<double>::infinity() ||
-           max_abs_left_Nm < std::numeric_limits<double>::infinity();
-  }
-  [[nodiscard]] Torques clamp(const Torques& tau) const;
-  void validate() const;
 };
 
 /// One wheel's friction, a torque opposing its rotation phi_dot: b phi_dot (viscous) plus
@@ -116,8 +105,8 @@ struct ParameterEvent {
                                             const Torques& tau, int panels,
                                             std::span<Pose> panel_poses = {});
 
-/// The robot with its disturbance, actuator limits, parameter events and drivetrain.
-class Robot {
+/// The catalogue robot with its disturbance, actuator limits, parameter events and drivetrain.
+class Robot final : public Plant {
  public:
   struct Settings {
     Parameters parameters;
@@ -143,7 +132,7 @@ class Robot {
   /// Throws std::invalid_argument on bad settings.
   explicit Robot(Settings settings);
 
-  void reset(const PlantState& state, double t_s = 0.0);
+  void reset(const PlantState& state, double t_s = 0.0) override;
 
   /// Applies `tau_command` (saturated to the limits) over [t, t + ts] and returns the saturated
   /// command, the torques actually applied (under a motor lag, what the motors were told; their
@@ -152,10 +141,17 @@ class Robot {
   /// panels_per_sample poses for all; the last is then the pose at the end of the sample). Event
   /// times and step disturbances inside a sample split a panel, which only makes the integration
   /// finer. Allocation-free.
-  Torques step(const Torques& tau_command, double ts_s, std::span<Pose> substep_poses = {});
+  /// (Plant::step asks for poses at equal fractions of the sample: pass panels_per_sample
+  /// poses, or a count that divides it, for those.)
+  Torques step(const Torques& tau_command, double ts_s,
+               std::span<Pose> substep_poses = {}) override;
 
-  [[nodiscard]] const PlantState& state() const { return state_; }
-  [[nodiscard]] double time_s() const { return time_s_; }
+  [[nodiscard]] const PlantState& state() const override { return state_; }
+  /// Under a drivetrain, its wheel speeds; else those of (v, omega) rolling without slip.
+  [[nodiscard]] Eigen::Vector2d wheel_speeds_radps() const override;
+  [[nodiscard]] double time_s() const override { return time_s_; }
+  [[nodiscard]] TorqueLimits torque_limits() const override { return settings_.limits; }
+  [[nodiscard]] int substeps_per_sample() const override { return settings_.panels_per_sample; }
   /// Parameters in force at the present time.
   [[nodiscard]] const Parameters& parameters() const { return current_; }
   [[nodiscard]] const Settings& settings() const { return settings_; }

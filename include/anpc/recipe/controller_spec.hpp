@@ -44,14 +44,17 @@ struct ControllerSpec {
   control::PredictiveSettings anpc;
   control::KanayamaSettings kanayama;
   control::LinearMpcSettings linear_mpc;
+  /// What the user says the robot is (the scenario's `controller.nominal_model`); unset: the
+  /// scenario's nominal model (sim::nominal_model: the catalogue robot, or a MuJoCo robot file's
+  /// figures). Never the simulated plant's parameters, its drivetrain or its events.
+  std::optional<plant::Parameters> nominal_model;
   /// What the model-based parts believe the robot is (the nominal predictor, the model-inverse
-  /// feedforward, the baselines and every state estimator): the catalogue robot, the paper's
-  /// plant::Parameters{}, unless the scenario's `controller.nominal_model` says otherwise. Never
-  /// the simulated plant's parameters, its drivetrain or its events.
+  /// feedforward, the baselines and every state estimator): nominal_model, else the scenario's;
+  /// set by apply_scenario.
   plant::Parameters nominal;
 
-  /// Gives the sampling time, torque limits and estimator of the scenario, and `motion` and
-  /// `nominal`, to every controller's settings.
+  /// Resolves `nominal` and gives the sampling time, torque limits and estimator of the
+  /// scenario, and `motion` and `nominal`, to every controller's settings.
   void apply_scenario(const sim::Scenario& s);
 };
 

@@ -28,6 +28,13 @@ namespace anpc::recipe {
 /// events (the paper adds the disturbance only in control), 1000 samples of the default PRBS at
 /// the scenario's Ts, measured by the scenario's sensor and conditioned for learning
 /// (ident::condition_for_learning); training and validation seeds from the scenario's.
+/// What the identification data of `scenario` are made on: its sample time, seed, robot (with
+/// its disturbance and events as they are), engine and sensor, and the excitation for its robot
+/// (ident::ExcitationSettings::for_robot of the scenario's nominal model and torque limits), with
+/// its waypoint feedback on the nominal model.
+[[nodiscard]] ident::DataSettings identification_data_settings(const sim::Scenario& scenario,
+                                                               int samples);
+
 struct IdentificationSets {
   ident::IdentificationData training, validation;
 };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "anpc/control/controller.hpp"
+#include "anpc/plant/plants.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
 #include "anpc/trajectory/trajectory.hpp"
@@ -22,7 +23,10 @@ struct ClosedLoopSettings {
   double transient_s = 10.0;   ///< metrics "after the transient" count samples with t >= this
   /// The run stops as lost when the position error passes this [m] (infinity: never).
   double lost_position_error_m = 1.0;
+  /// A sample slipped when a wheel's contact point moved faster than this over the ground [m/s].
+  double slip_threshold_mps = 0.01;
   plant::Robot::Settings robot;
+  plant::EngineSettings engine;  ///< the catalogue robot of `robot`, or a robot file in MuJoCo
   plant::SensorSettings sensor;
   void validate() const;  ///< throws std::invalid_argument
 };
@@ -50,6 +54,8 @@ struct SampleRecord {
   /// Largest position error against the reference on the plant's internal steps within
   /// [t, t + Ts] (0 on the last sample).
   double max_position_error_between_m = 0.0;
+  /// The largest wheel slip speed within [t, t + Ts] (plant::Plant::last_peak_slip_mps).
+  double slip_speed_mps = 0.0;
 };
 
 /// Why a run stopped before its end.
@@ -57,6 +63,8 @@ enum class LossReason {
   PositionError,      ///< the position error passed ClosedLoopSettings::lost_position_error_m
   NonFiniteEstimate,  ///< the controller's state estimate stopped being finite
   NonFiniteState,     ///< the plant's state stopped being finite
+  Flipped,            ///< the robot tipped over (plant::PlantFault::Flipped)
+  LeftFloor,          ///< the robot left the floor (plant::PlantFault::LeftFloor)
 };
 [[nodiscard]] std::string_view to_string(LossReason reason);
 
@@ -88,7 +96,11 @@ struct Metrics {
   double peak_angular_speed_radps = 0.0;  ///< max |omega| at the samples, whole run
   double reference_peak_speed_mps = 0.0;  ///< the reference's fastest sample (chord / Ts)
   int motion_limited_samples = 0;         ///< samples whose torques the speed limits changed
-  std::array<int, 5> status_counts{};     ///< indexed by Status
+  /// Samples in which a wheel slipped (its slip speed passed the plant's threshold,
+  /// ClosedLoopSettings::slip_threshold_mps), and the largest slip speed, whole run.
+  int wheel_slip_samples = 0;
+  double peak_slip_speed_mps = 0.0;
+  std::array<int, 5> status_counts{};  ///< indexed by Status
   double compute_us_median = 0.0, compute_us_p99 = 0.0, compute_us_max = 0.0;
   int samples = 0;
   /// Set when the run stopped early, having lost the robot (run_closed_loop).
@@ -112,8 +124,15 @@ struct RunResult {
 [[nodiscard]] RunResult run_closed_loop(const ClosedLoopSettings& settings,
                                         const trajectory::Trajectory& reference,
                                         control::Controller& controller);
+/// The same on `plant` (any plant::Plant; settings.robot and settings.engine are not used), reset
+/// to the initial pose at rest first. A plant fault (plant::Plant::fault) loses the robot.
+[[nodiscard]] RunResult run_closed_loop(const ClosedLoopSettings& settings,
+                                        const trajectory::Trajectory& reference,
+                                        control::Controller& controller, plant::Plant& plant);
 
-/// The metrics of a run's samples.
-[[nodiscard]] Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transient_s);
+/// The metrics of a run's samples; a sample slipped when its slip speed passes
+/// `slip_threshold_mps`.
+[[nodiscard]] Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transient_s,
+                                      double slip_threshold_mps = 0.01);
 
 }  // namespace anpc::sim

@@ -43,6 +43,11 @@ struct Scenario {
   /// The plant: parameters, disturbance, limits, events, drivetrain, accuracy. Only the plant
   /// has these; the controllers' model is recipe::ControllerSpec::nominal.
   plant::Robot::Settings robot;
+  /// The catalogue robot of `robot` (the default), or a robot file in MuJoCo (use_mujoco_robot),
+  /// which then takes `robot`'s disturbance, limits and events.
+  plant::EngineSettings engine;
+  /// A sample slipped when a wheel's contact point moved faster than this over the ground [m/s].
+  double slip_threshold_mps = 0.01;
   plant::SensorSettings sensor;  ///< its seed is derived from `seed`
   excitation::PrbsSettings excitation;
   /// Every controller's state estimator: its kind (unset: the EKF when the sensor's pose is not
@@ -52,9 +57,21 @@ struct Scenario {
   estimation::EstimatorSettings estimator;
 };
 
+/// Makes `s` drive the robot file of `robot` in MuJoCo: its engine, its robot's parameters the
+/// file's whole-robot figures (what events change, and the nominal model), and its torque limits
+/// the tighter of its own and the file's actuator ranges. Throws std::invalid_argument for a bad
+/// robot file (plant::describe_mujoco_robot).
+void use_mujoco_robot(Scenario& s, plant::MujocoSettings robot);
+
+/// What the model-based parts believe the robot is unless the controller says otherwise: the
+/// catalogue robot (plant::Parameters{}, never a catalogue plant's own parameters, which differ
+/// from it by design), or a MuJoCo robot file's whole-robot figures, which leave out the wheels'
+/// inertia, the caster, the contacts and an offset centre of mass.
+[[nodiscard]] plant::Parameters nominal_model(const Scenario& s);
+
 /// The estimator a scenario's controllers use, resolved: the kind, the sensor's noise and delay,
-/// the sample time and the catalogue robot (plant::Parameters{}, never the plant's parameters;
-/// recipe::ControllerSpec::apply_scenario gives it the controller's nominal model instead).
+/// the sample time and nominal_model(s) (recipe::ControllerSpec::apply_scenario gives it the
+/// controller's nominal model instead).
 [[nodiscard]] estimation::EstimatorSettings estimator_settings(const Scenario& s);
 
 /// The paper's two cases (docs/paper-notes.md sec. 2 and sec. 8): the lemniscate for 50 s from
