@@ -10,3 +10,5 @@ if(ANPC_HAVE_PEERS)
   target_link_libraries(anpc_bench PRIVATE anpc_peers)
 endif()
 set_target_properties(anpc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The MuJoCo benchmarks read configs/robots/paper.xml.
+target_compile_definitions(anpc_bench PRIVATE ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

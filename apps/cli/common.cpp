@@ -35,9 +35,7 @@ void ScenarioOptions::add_to(CLI::App& app, const std::string& default_out, bool
                  "state estimator of every controller: auto (the EKF when the sensor is not "
                  "ideal), none or ekf (overrides the scenario)")
       ->check(CLI::IsMember({"auto", "none", "ekf"}));
-  app.add_option("--robot", robot,
-                 "drive this MJCF robot file in MuJoCo (docs/mujoco.md; overrides the "
-                 "scenario's plant)");
+  add_robot_option(app, robot);
   app.add_option("--out", out, "output folder")->capture_default_str();
 }
 
@@ -71,13 +69,7 @@ sim::Scenario ScenarioOptions::resolve(const sim::Scenario& fallback) const {
           "expected lemniscate, square, circle, line or a CSV file, got '" + *trajectory + "'");
     }
   }
-  if (robot) {
-    try {
-      sim::use_mujoco_robot(s, io::read_mujoco_robot(*robot, "--robot"));
-    } catch (const std::invalid_argument& e) {
-      throw io::input_error("--robot", "", e.what());
-    }
-  }
+  if (robot) use_robot_file(s, *robot);
   if (seed) s.seed = *seed;
   if (estimator) {
     s.estimator_kind =
@@ -90,6 +82,20 @@ sim::Scenario ScenarioOptions::resolve(const sim::Scenario& fallback) const {
         *disturbance == "paper" ? plant::Disturbance::paper() : plant::Disturbance::none();
   }
   return s;
+}
+
+void use_robot_file(sim::Scenario& s, const std::string& path) {
+  try {
+    sim::use_mujoco_robot(s, io::read_mujoco_robot(path, "--robot"));
+  } catch (const std::invalid_argument& e) {
+    throw io::input_error("--robot", "", e.what());
+  }
+}
+
+void add_robot_option(CLI::App& app, std::optional<std::string>& robot) {
+  app.add_option("--robot", robot,
+                 "drive this MJCF robot file in MuJoCo (docs/mujoco.md; overrides the "
+                 "scenario's plant)");
 }
 
 void check_output_dir(const std::filesystem::path& dir, const std::string& flag) {

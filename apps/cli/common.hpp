@@ -32,6 +32,12 @@ struct ScenarioOptions {
   [[nodiscard]] sim::Scenario resolve(const sim::Scenario& fallback) const;
 };
 
+/// Makes `s` drive the MJCF robot file at `path` in MuJoCo (--robot); throws io::InputError
+/// naming the flag and the file.
+void use_robot_file(sim::Scenario& s, const std::string& path);
+/// Adds --robot FILE.xml to a command.
+void add_robot_option(CLI::App& app, std::optional<std::string>& robot);
+
 /// Checks, before any work, that a command can write into the folder `dir` (named `flag` in the
 /// message, e.g. "--out"): it is a folder or can be made one, and a file can be written in it.
 /// Leaves nothing behind; throws io::InputError, e.g. "--out x.csv: is a file, not a folder".

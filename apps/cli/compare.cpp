@@ -23,6 +23,7 @@ namespace {
 
 struct CompareOptions {
   std::vector<std::string> scenarios{"lemniscate", "square"};
+  std::optional<std::string> robot;
   std::optional<std::uint64_t> seed;
   std::string out = "out/compare";
   bool plots = true;
@@ -114,7 +115,8 @@ const std::vector<std::string>& compare_columns() {
 
 Comparison run_compare(const std::vector<std::string>& scenarios,
                        const std::optional<std::uint64_t>& seed,
-                       const std::function<void(const std::string&)>& progress) {
+                       const std::function<void(const std::string&)>& progress,
+                       const std::optional<std::string>& robot) {
   if (scenarios.empty()) throw io::InputError("compare: expected at least one scenario");
   Comparison c;
   io::CsvText csv(compare_columns());
@@ -127,6 +129,7 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
   c.runs = nlohmann::json::array();
   for (const auto& name : scenarios) {
     sim::Scenario s = io::scenario_by_name_or_file(name);
+    if (robot) use_robot_file(s, *robot);
     if (seed) s.seed = *seed;
     c.scenarios.push_back(s);
   }
@@ -194,6 +197,7 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
                   "scenario files or built-in names (default: lemniscate square)");
   cmd->add_option("--seed", options->seed, "seed of every random draw (overrides the scenarios)")
       ->check(non_negative_integer());
+  add_robot_option(*cmd, options->robot);
   cmd->add_option("--out", options->out, "output folder")->capture_default_str();
   cmd->add_flag("--plots,!--no-plots", options->plots,
                 "draw overlaid paths and errors into OUT/figures (gnuplot; default on)");
@@ -201,9 +205,9 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
   return [options](const std::vector<std::string>& args) {
     const CompareOptions& o = *options;
     check_output_dir(o.out);
-    const Comparison c = run_compare(o.scenarios, o.seed, [](const std::string& run) {
-      std::cerr << "compare: " << run << "\n";
-    });
+    const Comparison c = run_compare(
+        o.scenarios, o.seed,
+        [](const std::string& run) { std::cerr << "compare: " << run << "\n"; }, o.robot);
     const std::filesystem::path out(o.out);
     io::make_output_dir(out);
     io::write_file_atomically(out / "compare.csv", c.csv);

@@ -29,6 +29,7 @@ namespace {
 
 struct IdentifyOptions {
   std::string scenario;
+  std::optional<std::string> robot;
   IdentifySettings settings;
   std::optional<std::uint64_t> seed;
   std::string out = "out/identify";
@@ -194,6 +195,7 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
   cmd->add_option("--scenario", o.scenario,
                   "scenario YAML file or built-in (lemniscate, square): the robot, Ts, seed, "
                   "sensor; its disturbance is not used unless --disturbance says so");
+  add_robot_option(*cmd, o.robot);
   cmd->add_option("--form", i.form, "model form: increment (default) or paper")
       ->check(CLI::IsMember({"paper", "increment"}));
   cmd->add_option("--coordinates", i.coordinates,
@@ -222,6 +224,7 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
     check_output_dir(opt.out);
     sim::Scenario scenario =
         opt.scenario.empty() ? sim::paper_lemniscate() : io::scenario_by_name_or_file(opt.scenario);
+    if (opt.robot) use_robot_file(scenario, *opt.robot);
     if (opt.seed) scenario.seed = *opt.seed;
 
     ProgressBar bar(std::cerr, stderr_is_tty());

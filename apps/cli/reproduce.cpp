@@ -30,6 +30,7 @@ namespace {
 struct ReproduceOptions {
   std::string out = "out/reproduce";
   std::optional<std::uint64_t> seed;
+  std::optional<std::string> robot;
   std::vector<double> q = ReproduceGrid{}.q;
   std::vector<double> r = ReproduceGrid{}.r;
 };
@@ -144,7 +145,8 @@ nlohmann::json pose3(const Eigen::Vector3d& v) { return pose_json(Pose(v)); }
 }  // namespace
 
 Reproduction run_reproduce(const std::optional<std::uint64_t>& seed, const std::vector<double>& q,
-                           const std::vector<double>& r, const ReproduceStages& stages_in) {
+                           const std::vector<double>& r, const ReproduceStages& stages_in,
+                           const std::optional<std::string>& robot) {
   // Stages without a listener do nothing.
   ReproduceStages stages = stages_in;
   if (!stages.begin) stages.begin = [](const std::string&) {};
@@ -154,6 +156,7 @@ Reproduction run_reproduce(const std::optional<std::uint64_t>& seed, const std::
   auto& scenarios = rep.scenarios;
   for (const char* name : {"lemniscate", "square"}) {
     sim::Scenario s = io::scenario_by_name_or_file(name);
+    if (robot) use_robot_file(s, *robot);
     if (seed) s.seed = *seed;
     scenarios[name] = s;
   }
@@ -260,6 +263,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of every random draw (default: the scenarios', 1)")
       ->check(non_negative_integer());
+  add_robot_option(*cmd, o.robot);
   cmd->add_option("--q", o.q, "the sweep's weights Q [1/m^2], comma-separated")
       ->delimiter(',')
       ->check(positive())
@@ -284,7 +288,8 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
                        [&stages](int done, int total, const std::string& detail) {
                          stages.progress(done, total, detail);
                        },
-                       [&stages](const std::string& detail) { stages.end(detail); }});
+                       [&stages](const std::string& detail) { stages.end(detail); }},
+                      opt.robot);
     const sim::Scenario& lemniscate = rep.scenarios.at("lemniscate");
     const recipe::IdentificationSets& sets = rep.sets;
     const ident::IdentifierModel& model = rep.model;

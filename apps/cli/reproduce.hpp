@@ -50,10 +50,12 @@ struct Reproduction {
   std::vector<SweepRow> sweep_rows;
 };
 
-/// The paper's cases and the Q/R sweep (`seed` overrides the scenarios'); throws io::InputError.
+/// The paper's cases and the Q/R sweep (`seed` overrides the scenarios'), on the MJCF robot file
+/// `robot` in MuJoCo when given; throws io::InputError.
 [[nodiscard]] Reproduction run_reproduce(const std::optional<std::uint64_t>& seed,
                                          const std::vector<double>& q, const std::vector<double>& r,
-                                         const ReproduceStages& stages = {});
+                                         const ReproduceStages& stages = {},
+                                         const std::optional<std::string>& robot = std::nullopt);
 /// How many of Reproduction::jobs are the paper's cases.
 [[nodiscard]] std::size_t reproduce_cases();
 /// runs/CASE/metrics.json of case i.

@@ -142,12 +142,19 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     const auto& m = result.run.metrics;
     std::cout << "tracked " << s.name << " with " << to_string(spec.kind);
     if (spec.kind == ControllerKind::Anpc) {
-      std::cout << " (N = " << spec.anpc.horizon << ", " << to_string(spec.predictor)
+      std::cout << " (N = " << result.spec.anpc.horizon << ", " << to_string(spec.predictor)
                 << " predictor, " << control::to_string(spec.anpc.optimizer) << ")";
     }
     std::cout << ", " << m.samples << " samples";
     if (m.lost) std::cout << " (LOST at t = " << fixed_text(m.lost->t_s) << " s)";
     std::cout << "\n";
+    if (spec.kind == ControllerKind::Anpc && result.spec.anpc.horizon > spec.anpc.horizon) {
+      std::printf(
+          "  horizon lengthened from %d to %d samples: the robot needs %.2g s at its torque "
+          "limits to turn by 45 degrees (--horizon-to-limits false keeps N)\n",
+          spec.anpc.horizon, result.spec.anpc.horizon,
+          recipe::settling_time_at_limits(result.spec.nominal, s.robot.limits, result.spec.motion));
+    }
     if (result.identifier_check) {
       const ident::PredictionCheck& c = *result.identifier_check;
       std::printf(
@@ -163,8 +170,9 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
           "%.1f mm)\n",
           *result.adaptation_updates, m.samples, 1e3 * a.effective_dead_zone_m());
     }
-    const auto paper =
-        spec.kind == ControllerKind::Anpc ? paper_mse(s.name, spec.anpc.horizon) : std::nullopt;
+    const auto paper = spec.kind == ControllerKind::Anpc
+                           ? paper_mse(s.name, result.spec.anpc.horizon)
+                           : std::nullopt;
     auto row = [](const char* label, const Pose& p) {
       std::printf("  %-34s %10.5f %10.5f %10.5f\n", label, p.x(), p.y(), p.z());
     };

@@ -1,6 +1,9 @@
 #include "anpc/recipe/controller_spec.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <utility>
 
 namespace anpc::recipe {
@@ -65,6 +68,30 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
   adaptation.position_noise_std_m = estimator.pose_std_position_m;
   kanayama.estimator = estimator;
   linear_mpc.estimator = estimator;
+  if (horizon_to_limits) {
+    anpc.horizon = std::max(
+        anpc.horizon, horizon_covering_limits(nominal, s.robot.limits, motion, s.sample_time_s));
+  }
+}
+
+double settling_time_at_limits(const plant::Parameters& nominal, const plant::TorqueLimits& limits,
+                               const control::MotionLimits& motion) {
+  if (!limits.active()) return 0.0;
+  // The sum and the difference of the two torques both reach the sum of the two limits.
+  const double torque_Nm = limits.max_abs_right_Nm + limits.max_abs_left_Nm;
+  const double alpha_radps2 = nominal.angular_gain() * torque_Nm;
+  const double a_mps2 = nominal.linear_gain() * torque_Nm;
+  const double turn_s = 2.0 * std::sqrt(0.25 * std::numbers::pi / alpha_radps2);
+  const double speed_s =
+      std::isfinite(motion.max_speed_mps) ? 2.0 * motion.max_speed_mps / a_mps2 : 0.0;
+  return std::max(turn_s, speed_s);
+}
+
+int horizon_covering_limits(const plant::Parameters& nominal, const plant::TorqueLimits& limits,
+                            const control::MotionLimits& motion, double ts_s) {
+  constexpr int kMaxHorizon = 50;  // the option's range (recipe/options.cpp)
+  const double samples = std::ceil(settling_time_at_limits(nominal, limits, motion) / ts_s - 1e-9);
+  return static_cast<int>(std::clamp(samples, 0.0, static_cast<double>(kMaxHorizon)));
 }
 
 namespace {
@@ -103,6 +130,7 @@ ControllerSpec tuned_controller() {
   // disturbance leaves the trained identifier (docs/study.md, "Gating the adaptation").
   spec.adaptation.enabled = true;
   spec.adaptation.dead_zone_m = 0.003;
+  spec.horizon_to_limits = true;
   return spec;
 }
 

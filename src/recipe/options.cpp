@@ -98,6 +98,10 @@ const std::array kControllerOptions{
         [](C& s, std::string_view n) { s.feedforward = *feedforward_kind_from_string(n); }),
     integer<C>("horizon", "--horizon,-N", "prediction horizon N of the anpc controller", 1, 50,
                [](C& s) -> int& { return s.anpc.horizon; }),
+    boolean<C>("horizon_to_limits", "--horizon-to-limits",
+               "lengthen the horizon to the time the robot needs at its torque limits to turn "
+               "by 45 degrees (true/false; docs/control.md)",
+               [](C& s) -> bool& { return s.horizon_to_limits; }),
     integer<C>("tail_steps", "--tail", "samples judged past the horizon with tau' = 0", 0, 50,
                [](C& s) -> int& { return s.anpc.tail_steps; }),
     choice<C>(

@@ -28,13 +28,16 @@ using nlohmann::json;
 constexpr const char* kFastController = " --predictor nominal --feedforward model-inverse";
 
 // The paper's lemniscate on a robot whose wheels give at most 0.1 mN m: it cannot follow, and
-// its position error passes the default bound of 1 m at t = 3.5 s.
+// its position error passes the default bound of 1 m at t = 3.5 s. (Its horizon is the 5 samples
+// given: lengthened to its torque limits, the horizon keeps it within the bound.)
 constexpr const char* kWeakRobot =
     "name: weak\n"
     "trajectory: lemniscate\n"
     "torque_limits:\n"
     "  right_Nm: 0.0001\n"
-    "  left_Nm: 0.0001\n";
+    "  left_Nm: 0.0001\n"
+    "controller:\n"
+    "  horizon_to_limits: false\n";
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -229,7 +232,7 @@ TEST(HonestFailure, CompareMarksTheLostRowsAndCountsThem) {
   TempDir dir;
   // compare runs anpc with the neural predictor too; with the model-inverse feedforward only
   // its identifier trains, not a feedforward network.
-  dir.write("weak.yaml", std::string(kWeakRobot) + "controller:\n  feedforward: model-inverse\n");
+  dir.write("weak.yaml", std::string(kWeakRobot) + "  feedforward: model-inverse\n");
   const auto out = dir / "compare";
   const auto r = run_cli(
       "compare --scenario " + quoted(dir / "weak.yaml") + " --no-plots --out " + quoted(out), dir);

@@ -42,6 +42,10 @@ struct ControllerSpec {
   /// to the three controllers' settings.
   control::MotionLimits motion;
   control::PredictiveSettings anpc;
+  /// Lengthen anpc's horizon to horizon_covering_limits() when that is longer (on in
+  /// tuned_controller()): a robot whose torques are limited needs longer to correct an error, and
+  /// a horizon shorter than that sees no way to.
+  bool horizon_to_limits = false;
   control::KanayamaSettings kanayama;
   control::LinearMpcSettings linear_mpc;
   /// What the user says the robot is (the scenario's `controller.nominal_model`); unset: the
@@ -54,9 +58,21 @@ struct ControllerSpec {
   plant::Parameters nominal;
 
   /// Resolves `nominal` and gives the sampling time, torque limits and estimator of the
-  /// scenario, and `motion` and `nominal`, to every controller's settings.
+  /// scenario, and `motion` and `nominal`, to every controller's settings; with
+  /// horizon_to_limits, lengthens anpc's horizon to cover the limits.
   void apply_scenario(const sim::Scenario& s);
 };
+
+/// The time a robot of model `nominal` needs at its torque limits, from rest, to turn by 45
+/// degrees (full torque difference, then full reverse: 2 sqrt((pi/4) / alpha_max)) or to reach
+/// the speed limit and stop again (2 v_max / a_max), whichever is longer; 0 without limits.
+[[nodiscard]] double settling_time_at_limits(const plant::Parameters& nominal,
+                                             const plant::TorqueLimits& limits,
+                                             const control::MotionLimits& motion);
+/// The horizon [samples of ts_s] that covers settling_time_at_limits, at most 50.
+[[nodiscard]] int horizon_covering_limits(const plant::Parameters& nominal,
+                                          const plant::TorqueLimits& limits,
+                                          const control::MotionLimits& motion, double ts_s);
 
 /// The tuned controller, `anpc track`'s default: from the sweep of docs/control.md, smooth (no
 /// reversals, no ripple between samples) on both of the paper's cases at N = 1 and N = 5 and
