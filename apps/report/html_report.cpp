@@ -96,7 +96,7 @@ figcaption { font-size: 0.9em; color: #555; }
 .notes { font-size: 0.9em; color: #444; }
 .warning { border: 2px solid #c0392b; background: #fdecea; color: #7b1f16; padding: 0.5em 1em;
            margin: 0.5em 0; font-weight: 600; }
-</style>
+{{style}}</style>
 </head>
 <body>
 <h1>{{title}}</h1>
@@ -269,12 +269,45 @@ std::string warnings_html(const std::vector<ResultRow>& rows) {
   return s;
 }
 
-std::string figures_html(const std::vector<Figure>& figures) {
+// Only in a page with a strip of pictures, so that a page without one stays as it was.
+constexpr const char* kStripStyle =
+    ".strip { display: grid; grid-template-columns: repeat(4, minmax(0, 1fr)); gap: 0.5em;\n"
+    "         max-width: 900px; }\n"
+    ".strip figure { margin: 0; } .strip img { height: auto; }\n"
+    ".strip figcaption { text-align: center; }\n";
+
+std::string strip_html(const FrameStrip& strip) {
+  const std::string id = escape(strip.id);
+  std::string s = "<figure id=\"frames-" + id + "\" class=\"frames\"><div class=\"strip\">\n";
+  for (std::size_t k = 0; k < strip.frames.size(); ++k) {
+    const Frame& f = strip.frames[k];
+    char index[24];
+    std::snprintf(index, sizeof index, "%02zu", k);
+    const std::string time = "t = " + number(f.t_s, "%.1f") + " s";
+    s += "<figure id=\"frame-" + id + "-" + index + "\"><img alt=\"the run at " + time +
+         "\" width=\"" + std::to_string(f.width_px) + "\" height=\"" + std::to_string(f.height_px) +
+         "\" src=\"data:image/png;base64," + base64(f.png) + "\"><figcaption>" + time +
+         "</figcaption></figure>\n";
+  }
+  return s + "</div><figcaption>" + escape(strip.caption) + "</figcaption></figure>\n";
+}
+
+std::string figures_html(const std::vector<Figure>& figures,
+                         const std::vector<FrameStrip>& strips) {
   std::string s;
+  for (const auto& strip : strips) {
+    const bool follows_one = std::any_of(figures.begin(), figures.end(), [&](const Figure& f) {
+      return f.name == strip.after_figure;
+    });
+    if (!follows_one) s += strip_html(strip);
+  }
   for (const auto& f : figures) {
     s += "<figure id=\"fig-" + escape(f.name) + "\"><img alt=\"" + escape(f.caption) +
          "\" src=\"data:image/svg+xml;base64," + base64(read_file(f.svg)) + "\"><figcaption>" +
          escape(f.caption) + "</figcaption></figure>\n";
+    for (const auto& strip : strips) {
+      if (strip.after_figure == f.name) s += strip_html(strip);
+    }
   }
   return s;
 }
@@ -469,7 +502,8 @@ std::string render_html(const Document& d) {
                       {"table", table_html(d.results) + tables_html(d.tables)},
                       {"notes", escape(d.notes)},
                       {"animations", animations},
-                      {"figures", figures_html(d.figures)},
+                      {"figures", figures_html(d.figures, d.frame_strips)},
+                      {"style", d.frame_strips.empty() ? "" : kStripStyle},
                       {"data", blob},
                       {"script", kScript}});
 }

@@ -4,7 +4,8 @@
 // beside the paper's, every figure, and an animation of each tracking run: the robot as an
 // oriented body with two wheels moving along its path over the reference, with play/pause and a
 // time slider. Stable element ids per run: anim-ID (the svg), robot-ID (the robot's group, whose
-// transform attribute moves), slider-ID, play-ID, time-ID; figures: fig-NAME.
+// transform attribute moves), slider-ID, play-ID, time-ID; figures: fig-NAME. A strip of pictures
+// (e.g. the robot in MuJoCo): frames-ID, each picture frame-ID-K (K = 00, 01, ...).
 
 #include <cstdint>
 #include <filesystem>
@@ -31,6 +32,22 @@ struct Animation {
   std::vector<sim::SampleRecord> samples;
   double axle_length_m = 0.105;   ///< distance between the wheels
   double wheel_radius_m = 0.033;  ///< for the wheels' size and their marks
+};
+
+/// A picture of a run at one time, e.g. the robot in MuJoCo (report/mujoco_frames.hpp).
+struct Frame {
+  double t_s = 0.0;
+  std::string png;  ///< the PNG file's bytes, inlined as a data: URI
+  int width_px = 0;
+  int height_px = 0;
+};
+
+/// Pictures side by side, each captioned with its time, shown after a figure.
+struct FrameStrip {
+  std::string id;  ///< the element id is frames-ID
+  std::string caption;
+  std::string after_figure;  ///< the figure (its name) it follows; first of the figures if none
+  std::vector<Frame> frames;
 };
 
 /// One row of the results table (and of results.json).
@@ -60,6 +77,7 @@ struct Document {
   std::vector<ResultRow> results;  ///< the table beside the paper's, when not empty
   std::vector<Table> tables;       ///< after it
   std::vector<Figure> figures;
+  std::vector<FrameStrip> frame_strips;  ///< among the figures
   std::vector<Animation> animations;
   std::string notes;  ///< plain text under the table (may be empty)
 };
