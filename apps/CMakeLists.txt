@@ -2,6 +2,16 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# The report's pictures of a MuJoCo robot (report/mujoco_frames.cpp): libpng encodes them, OSMesa
+# gives MuJoCo's renderer an OpenGL context without a display. Without OSMesa the tool builds
+# and a MuJoCo run's report says it has no pictures.
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+if(NOT OSMESA_FOUND)
+  message(WARNING "OSMesa (libosmesa6-dev) not found: reports of MuJoCo runs will have no "
+                  "pictures of the robot")
+endif()
 
 # Everything the command does, as a library so that tests can call it in-process.
 file(GLOB_RECURSE ANPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -10,6 +20,18 @@ add_library(anpc_cli_lib STATIC ${ANPC_CLI_SOURCES})
 target_include_directories(anpc_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anpc_cli_lib PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
                                           CLI11::CLI11 Threads::Threads PRIVATE anpc_options)
+target_link_libraries(anpc_cli_lib PRIVATE PNG::PNG)
+if(OSMESA_FOUND)
+  target_link_libraries(anpc_cli_lib PRIVATE PkgConfig::OSMESA)
+  set(ANPC_HAVE_OSMESA 1)
+else()
+  set(ANPC_HAVE_OSMESA 0)
+endif()
+# OpenGL's and libpng's C headers, with their macros and setjmp, stay out of the other files'
+# unity batches.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/report/mujoco_frames.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+                                       COMPILE_DEFINITIONS ANPC_HAVE_OSMESA=${ANPC_HAVE_OSMESA})
 # Position-independent, as the library is, so that the Python module (python/) links it.
 set_target_properties(anpc_cli_lib PROPERTIES UNITY_BUILD ${ANPC_UNITY_BUILD}
                                               UNITY_BUILD_BATCH_SIZE ${ANPC_UNITY_BATCH_SIZE}

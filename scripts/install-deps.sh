@@ -21,12 +21,13 @@ case "$scope" in
 esac
 
 # The tool: compiler, its libraries, gnuplot for the figures, MuJoCo for the physics-engine plant
-# (its CMake package names the qhull headers) and OSMesa for rendering its frames offscreen.
+# (its CMake package names the qhull headers), OSMesa for rendering its frames offscreen and
+# libpng for writing them.
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfccp-dev
   gnuplot-nox
-  libmujoco-dev libqhull-dev libosmesa6-dev
+  libmujoco-dev libqhull-dev libosmesa6-dev libpng-dev
 )
 if [ "$scope" = all ]; then
   # Tests, benchmarks, the report's browser test and the fuzzers.
