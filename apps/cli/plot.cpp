@@ -1,5 +1,6 @@
 #include "cli/plot.hpp"
 
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <set>
@@ -147,7 +148,14 @@ std::function<void(const std::vector<std::string>&)> add_plot(CLI::App& app) {
     std::vector<std::string> written;
     if (command == "track") {
       const auto samples = read_trajectory_csv(dir / "trajectory.csv");
-      written = write_track_outputs(dir, samples, record, options->report);
+      // A MuJoCo run's pictures need its robot file again; without it, the figures still.
+      plant::EngineSettings engine;
+      try {
+        engine = engine_of_record(record);
+      } catch (const io::InputError& e) {
+        std::fprintf(stderr, "warning: no MuJoCo frames: %s\n", e.what());
+      }
+      written = write_track_outputs(dir, samples, record, options->report, engine);
     } else if (command == "identify") {
       written = plot::render_all(plot::identification_figures(read_identification_csv(
                                      dir / "identification.csv", "validation")),

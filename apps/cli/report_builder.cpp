@@ -1,11 +1,16 @@
 #include "cli/report_builder.hpp"
 
+#include <cstdio>
+
 #include "cli/metrics_json.hpp"
 
 #include "cli/paper_figures.hpp"
 #include "cli/parallel.hpp"
 #include "io/csv.hpp"
+#include "io/error.hpp"
+#include "io/scenario_yaml.hpp"
 #include "plot/track_figures.hpp"
+#include "report/mujoco_frames.hpp"
 
 namespace anpc::cli {
 
@@ -114,15 +119,78 @@ std::vector<std::string> render_parallel(const std::vector<plot::Figure>& figure
   return names;
 }
 
+namespace {
+// The pictures an earlier drawing left in the folder, which the new report would not show.
+void remove_mujoco_frames(const std::filesystem::path& figures_dir) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> old;
+  for (const auto& entry : std::filesystem::directory_iterator(figures_dir, ec)) {
+    const std::string file = entry.path().filename().string();
+    if (file.starts_with("mujoco_frame_") && file.ends_with(".png")) old.push_back(entry.path());
+  }
+  for (const auto& path : old) std::filesystem::remove(path, ec);
+}
+}  // namespace
+
+std::optional<report::FrameStrip> write_mujoco_frames(const std::filesystem::path& figures_dir,
+                                                      const std::vector<sim::SampleRecord>& samples,
+                                                      const plant::MujocoSettings& robot_file) {
+  namespace fs = std::filesystem;
+  remove_mujoco_frames(figures_dir);
+  std::vector<report::Frame> frames;
+  try {
+    frames = report::render_mujoco_frames(robot_file, samples);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "warning: no MuJoCo frames: %s\n", e.what());
+    return std::nullopt;
+  }
+  if (frames.empty()) return std::nullopt;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    char file[48];
+    std::snprintf(file, sizeof file, "mujoco_frame_%02zu.png", k);
+    io::write_file_atomically(figures_dir / file, frames[k].png);
+  }
+  report::FrameStrip strip;
+  strip.id = "mujoco";
+  strip.caption = "The robot of " + fs::path(robot_file.model_file).filename().string() +
+                  " in MuJoCo at evenly spaced times, placed at the run's pose and drawn by "
+                  "MuJoCo's renderer (figures/mujoco_frame_*.png): grey the reference path, blue "
+                  "the path so far, green the reference point then; +x to the right, +y up";
+  strip.after_figure = "path";
+  strip.frames = std::move(frames);
+  return strip;
+}
+
+plant::EngineSettings engine_of_record(const nlohmann::json& record) {
+  const nlohmann::json plant =
+      record.value("scenario", nlohmann::json::object()).value("plant", nlohmann::json::object());
+  plant::EngineSettings engine;
+  if (plant.value("engine", std::string("catalogue")) != "mujoco") return engine;
+  engine.engine = plant::Engine::Mujoco;
+  engine.mujoco =
+      io::read_mujoco_robot(plant.value("model", std::string()), "run.json: plant.model");
+  engine.mujoco.body = plant.value("body", engine.mujoco.body);
+  engine.mujoco.right_joint = plant.value("right_joint", engine.mujoco.right_joint);
+  engine.mujoco.left_joint = plant.value("left_joint", engine.mujoco.left_joint);
+  return engine;
+}
+
 std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
                                              const std::vector<sim::SampleRecord>& samples,
-                                             const nlohmann::json& record, bool with_report) {
+                                             const nlohmann::json& record, bool with_report,
+                                             const plant::EngineSettings& engine) {
   const nlohmann::json scenario = record.value("scenario", nlohmann::json::object());
   const nlohmann::json controller = record.value("controller", nlohmann::json::object());
   const std::string name = scenario.value("name", std::string("run"));
   const std::string kind = controller.value("kind", std::string("anpc"));
   const auto figures = plot::track_figures(samples, name + ", " + kind);
   const auto names = render_parallel(figures, dir / "figures");
+  std::optional<report::FrameStrip> frames;
+  if (engine.engine == plant::Engine::Mujoco) {
+    frames = write_mujoco_frames(dir / "figures", samples, engine.mujoco);
+  } else {
+    remove_mujoco_frames(dir / "figures");
+  }
   if (!with_report) return names;
 
   const int horizon = controller.value("horizon", 0);
@@ -142,6 +210,7 @@ std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
   for (const auto& f : figures)
     doc.figures.push_back({f.name, f.title, dir / "figures" / (f.name + ".svg")});
   const std::string id = name + (horizon ? "-n" + std::to_string(horizon) : "");
+  if (frames) doc.frame_strips.push_back(std::move(*frames));
   doc.animations.push_back(animation_of(id, doc.title, samples, scenario));
   io::write_file_atomically(dir / "report.html", report::render_html(doc));
   return names;

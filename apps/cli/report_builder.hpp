@@ -4,10 +4,12 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "anpc/plant/mujoco_plant.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "plot/gnuplot.hpp"
 #include "report/html_report.hpp"
@@ -34,10 +36,25 @@ namespace anpc::cli {
 std::vector<std::string> render_parallel(const std::vector<plot::Figure>& figures,
                                          const std::filesystem::path& dir);
 
-/// A track run's figures into DIR/figures and, when `with_report`, DIR/report.html; what
-/// `anpc plot` does for a track folder. Returns the figure names.
+/// Pictures of the robot of `robot_file` in MuJoCo at evenly spaced times of the run
+/// (report/mujoco_frames.hpp) into FIGURES_DIR/mujoco_frame_KK.png, and their strip for the
+/// report, shown after the path figure. When they cannot be drawn (no OSMesa, no OpenGL), one
+/// line "warning: no MuJoCo frames: WHY" on stderr and none: a run does not fail for its
+/// pictures. Either way no picture of an earlier drawing stays in the folder.
+std::optional<report::FrameStrip> write_mujoco_frames(const std::filesystem::path& figures_dir,
+                                                      const std::vector<sim::SampleRecord>& samples,
+                                                      const plant::MujocoSettings& robot_file);
+
+/// The plant a run record (run.json) names, with its robot file read again when it is MuJoCo's;
+/// throws io::InputError when that file cannot be read.
+[[nodiscard]] plant::EngineSettings engine_of_record(const nlohmann::json& record);
+
+/// A track run's figures into DIR/figures (with pictures of the robot when `engine` is MuJoCo)
+/// and, when `with_report`, DIR/report.html; what `anpc plot` does for a track folder. Returns
+/// the names of the figures (not the pictures).
 std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
                                              const std::vector<sim::SampleRecord>& samples,
-                                             const nlohmann::json& record, bool with_report);
+                                             const nlohmann::json& record, bool with_report,
+                                             const plant::EngineSettings& engine);
 
 }  // namespace anpc::cli

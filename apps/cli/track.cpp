@@ -137,7 +137,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     write_json(out / "run.json", record);
     write_scenario(out / "scenario.yaml", s, io::controller_to_json(result.spec));
     const bool report = o.plots && o.report;
-    if (o.plots) write_track_outputs(out, result.run.samples, record, report);
+    if (o.plots) write_track_outputs(out, result.run.samples, record, report, s.engine);
 
     const auto& m = result.run.metrics;
     std::cout << "tracked " << s.name << " with " << to_string(spec.kind);
