@@ -35,6 +35,12 @@ foreach(src ${ANPC_TEST_SOURCES})
                                                TIMEOUT 1800)
 endforeach()
 
+# The test of the report's pictures decodes them with libpng, as the tool encodes them.
+if(TARGET test_report_mujoco_frames_test)
+  find_package(PNG REQUIRED)
+  target_link_libraries(test_report_mujoco_frames_test PRIVATE PNG::PNG)
+endif()
+
 # GCC 12 reports -Wmaybe-uninitialized inside <regex> when it inlines std::function at -O1 (the
 # sanitizer build), a false positive in the standard library's own code (GCC bug 105562).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
