@@ -4,6 +4,32 @@ find_package(GTest REQUIRED)
 add_library(anpc_test_support INTERFACE)
 target_include_directories(anpc_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
+# One precompiled header for every test file: GoogleTest, Eigen, nlohmann/json and the standard
+# library are parsed once, not once in each of the test files, whose compiling is most of a
+# build from scratch (twice in CI: the Release and the sanitizer build).
+set(ANPC_TEST_DEFINITIONS ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                          ANPC_EXAMPLES_DIR="${PROJECT_BINARY_DIR}/examples")
+if(TARGET anpc_cli)
+  list(APPEND ANPC_TEST_DEFINITIONS ANPC_CLI="$<TARGET_FILE:anpc_cli>")
+endif()
+add_library(anpc_test_pch STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/pch.cpp)
+target_link_libraries(anpc_test_pch PRIVATE anpc::anpc anpc_test_support anpc_options GTest::gtest)
+if(TARGET anpc_cli_lib)
+  target_link_libraries(anpc_test_pch PRIVATE anpc_cli_lib)
+endif()
+target_compile_definitions(anpc_test_pch PRIVATE ${ANPC_TEST_DEFINITIONS})
+# GCC 12 reports -Wstringop-overflow and -Warray-bounds falsely on std::string concatenation once
+# <string> comes from the precompiled header (the GCC bug 105329 that -Wno-restrict answers in
+# the top-level CMakeLists.txt). The tests that reuse the header are compiled with its options.
+set(ANPC_TEST_OPTIONS "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set(ANPC_TEST_OPTIONS -Wno-stringop-overflow -Wno-array-bounds)
+endif()
+target_compile_options(anpc_test_pch PRIVATE ${ANPC_TEST_OPTIONS})
+target_precompile_headers(anpc_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense>
+                          <nlohmann/json.hpp> <algorithm> <cmath> <filesystem> <map> <memory>
+                          <sstream> <string> <vector>)
+
 # One executable per test file: tests/<part>/<name>_test.cpp -> test_<part>_<name>.
 file(GLOB_RECURSE ANPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # tests/peers needs the other solvers (cmake/AnpcPeers.cmake), built when they are found.
@@ -23,9 +49,9 @@ foreach(src ${ANPC_TEST_SOURCES})
   if(name MATCHES "^peers_")
     target_link_libraries(test_${name} PRIVATE anpc_peers)
   endif()
-  target_compile_definitions(test_${name} PRIVATE ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                  ANPC_CLI="$<TARGET_FILE:anpc_cli>"
-                                                  ANPC_EXAMPLES_DIR="${PROJECT_BINARY_DIR}/examples")
+  target_compile_definitions(test_${name} PRIVATE ${ANPC_TEST_DEFINITIONS})
+  target_compile_options(test_${name} PRIVATE ${ANPC_TEST_OPTIONS})
+  target_precompile_headers(test_${name} REUSE_FROM anpc_test_pch)
   # One ctest entry per executable, not per test case: the suites that train a network in
   # SetUpTestSuite (the feedforward, the identifier, track) then train it once, not once per
   # case. Per case, that training was most of the suite's time (about 11 s a case in Release,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -101,9 +102,20 @@ constexpr std::array kCatalogueKeys{"mass_kg",
 
 // A whole text file; `what` names where its path came from.
 std::string read_text_file(const std::string& path, const std::string& what) {
+  // A robot file is a few kilobytes; a device or a huge file is a mistake, not a robot.
+  constexpr std::uintmax_t kMaxBytes = 64u << 20;
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw input_error(what, "", "'" + path + "' is a folder, expected an MJCF robot file");
+  }
+  if (!std::filesystem::exists(path, ec)) {
+    throw input_error(what, "", "cannot read the robot file '" + path + "': no such file");
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw input_error(what, "", "'" + path + "' is not a regular file, expected an MJCF robot file");
+  }
+  if (std::filesystem::file_size(path, ec) > kMaxBytes) {
+    throw input_error(what, "", "the robot file '" + path + "' is larger than 64 MiB");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw input_error(what, "", "cannot read the robot file '" + path + "'");
