@@ -39,11 +39,11 @@ cli: configure-tool
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# AddressSanitizer and UBSan build of everything, tests run under it; file by file (no unity
-# build), so that each file is also checked to compile on its own includes.
+# AddressSanitizer and UBSan build of everything, tests run under it; in unity batches as the
+# Release build (test_headers_compile_alone checks that every public header compiles alone).
 test-asan:
 	@$(MAKE) --no-print-directory test BUILD=build-asan BUILD_TYPE=RelWithDebInfo \
-	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_UNITY_BUILD=OFF -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF"
+	  CMAKE_FLAGS="-DANPC_SANITIZE=ON -DANPC_BUILD_BENCH=OFF -DANPC_BUILD_EXAMPLES=OFF"
 
 # libFuzzer on the readers of user files (scenario, CSV trajectory, both model files), each for
 # FUZZ_SECONDS under ASan and UBSan: clang++ in its own build folder (fuzz/README.md).

@@ -30,11 +30,26 @@ target_precompile_headers(anpc_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense>
                           <nlohmann/json.hpp> <algorithm> <cmath> <filesystem> <map> <memory>
                           <sstream> <string> <vector>)
 
+# What every test runs with; under the sanitizers, the leaks of libraries not ours suppressed.
+set(ANPC_TEST_ENVIRONMENT "ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+if(ANPC_SANITIZE)
+  list(APPEND ANPC_TEST_ENVIRONMENT
+       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan.supp")
+endif()
+
 # One executable per test file: tests/<part>/<name>_test.cpp -> test_<part>_<name>.
 file(GLOB_RECURSE ANPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # tests/peers needs the other solvers (cmake/AnpcPeers.cmake), built when they are found.
 if(NOT ANPC_HAVE_PEERS)
   list(FILTER ANPC_TEST_SOURCES EXCLUDE REGEX "/peers/[^/]*_test\\.cpp$")
+endif()
+# Under the sanitizers, the end-to-end tests that train networks for many whole runs (a study, a
+# sweep, every scenario twice, two MuJoCo runs) and the other solvers' comparison repeat what the
+# unit and the other CLI tests cover, at five to ten times their Release time (the round trip
+# 291 s, the peers 125 s): they run in the Release build only.
+if(ANPC_SANITIZE)
+  list(FILTER ANPC_TEST_SOURCES EXCLUDE REGEX
+       "/(cli/(scenario_round_trip|sweep|batch|mujoco)|peers/solvers)_test\\.cpp$")
 endif()
 foreach(src ${ANPC_TEST_SOURCES})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
@@ -57,8 +72,7 @@ foreach(src ${ANPC_TEST_SOURCES})
   # case. Per case, that training was most of the suite's time (about 11 s a case in Release,
   # several times more under the sanitizers).
   add_test(NAME test_${name} COMMAND test_${name})
-  set_tests_properties(test_${name} PROPERTIES ENVIRONMENT "ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                                               TIMEOUT 1800)
+  set_tests_properties(test_${name} PROPERTIES ENVIRONMENT "${ANPC_TEST_ENVIRONMENT}" TIMEOUT 1800)
 endforeach()
 
 # The test of the report's pictures decodes them with libpng, as the tool encodes them.
@@ -73,6 +87,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/docs/standalone_test.cpp
                               PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
+
+# Every public header compiles on its own includes (the library is compiled in unity batches,
+# which would hide a missing include).
+add_test(NAME test_headers_compile_alone
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-headers.sh ${CMAKE_CXX_COMPILER}
+                 "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>")
+set_tests_properties(test_headers_compile_alone PROPERTIES TIMEOUT 600)
 
 # The study on a single-node Slurm cluster the test starts and stops (needs root; 77 = skipped).
 if(TARGET anpc_cli)

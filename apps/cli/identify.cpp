@@ -265,9 +265,10 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
               << m.validation_mse_parallel.transpose() << "); jacobian error ("
               << m.jacobian_error.transpose() << ")\n";
     std::printf(
-        "%d samples ahead on validation data: position error %.2f mm RMS, %.2g of the "
+        "%d sample%s ahead on validation data: position error %.2f mm RMS, %.2g of the "
         "distance covered\n",
-        r.check.steps, 1e3 * r.check.rms_position_error_m, r.check.relative_error());
+        r.check.steps, r.check.steps == 1 ? "" : "s", 1e3 * r.check.rms_position_error_m,
+        r.check.relative_error());
     if (!r.check.usable()) warn_poor_identifier(r.check);
   };
 }

@@ -55,11 +55,11 @@ nlohmann::json to_json(const ident::PredictionCheck& c) {
 
 void warn_poor_identifier(const ident::PredictionCheck& c) {
   std::fprintf(stderr,
-               "warning: the identifier predicts %d samples ahead with a position error of %.3g "
+               "warning: the identifier predicts %d sample%s ahead with a position error of %.3g "
                "mm RMS on validation data, %.2g of the distance the robot covers (above %.2g): "
                "too poor to control with; train it on more or cleaner data, or use "
                "--predictor nominal\n",
-               c.steps, 1e3 * c.rms_position_error_m, c.relative_error(),
+               c.steps, c.steps == 1 ? "" : "s", 1e3 * c.rms_position_error_m, c.relative_error(),
                ident::PredictionCheck::kUsable);
 }
 
@@ -158,9 +158,9 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     if (result.identifier_check) {
       const ident::PredictionCheck& c = *result.identifier_check;
       std::printf(
-          "  identifier, %d samples ahead on validation data: position error %.2f mm RMS, "
+          "  identifier, %d sample%s ahead on validation data: position error %.2f mm RMS, "
           "%.2g of the distance covered\n",
-          c.steps, 1e3 * c.rms_position_error_m, c.relative_error());
+          c.steps, c.steps == 1 ? "" : "s", 1e3 * c.rms_position_error_m, c.relative_error());
       if (!c.usable()) warn_poor_identifier(c);
     }
     if (result.adaptation_updates) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace anpc::io {
 
@@ -87,12 +88,22 @@ void YamlReader::allow_only(std::initializer_list<const char*> allowed) const {
 
 void YamlReader::allow_only(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) throw error("", "expected a mapping");
+  // yaml-cpp keeps a key given twice and finds the first: the second would be ignored silently.
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
   for (const auto& item : node_) {
     if (!item.first.IsScalar()) {
       throw input_error(file_, path_,
                         "expected names as keys, got a list or mapping" + line_of(item.first));
     }
     const std::string key = item.first.as<std::string>();
+    for (const auto& [earlier, mark] : seen) {
+      if (earlier == key) {
+        throw input_error(file_, key_path(key),
+                          "given twice (lines " + std::to_string(mark.line + 1) + " and " +
+                              std::to_string(item.first.Mark().line + 1) + ")");
+      }
+    }
+    seen.emplace_back(key, item.first.Mark());
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;

@@ -59,11 +59,13 @@
   sliding wheel pushed the robot off the floor. Tyre margin 1.122e-05 m = the tyres' equilibrium penetration, fitted so
   that at qpos0 (z = r, no penetration) the contact already carries the weight: no settling, no normal-force ramp
   at t = 0 (during which the nearly inertia-free wheels would spin up), and the lever arm is exactly r.
-  Wheel hinges: no damping, no armature (none is needed for stability with Euler at 1 ms).
+  Wheel hinges: no damping, no armature (none is needed for stability with Euler at 2 ms).
 
-  TIMESTEP / INTEGRATOR: 0.001 s, semi-implicit Euler (MuJoCo's default). Over 500 s of PRBS excitation it stays
-  within 2e-5 m of RK4 at 2 ms (itself within 1e-8 of 0.5 ms over 2 s), and within 1e-3 of 0.5 ms in x at 0.5 s of a
-  straight acceleration, at half RK4's cost (paper.xml: 2.96 against 5.58 s for `anpc simulate --prbs --duration 500`).
+  TIMESTEP / INTEGRATOR: 0.002 s, semi-implicit Euler (MuJoCo's default). Its position bias, a t dt / 2, is 2e-3 of
+  the distance of a straight acceleration; on paper.xml over 200 s of PRBS excitation it stays within 0.26 mm of
+  Euler at 1 ms, and the lemniscate tracks as at 1 ms (1.16 / 1.90 mm after the transient), at half the cost
+  (`anpc simulate --prbs --duration 200`: 1.15 against 2.28 s). The contacts' time constant, 5 ms, is more than
+  two steps.
 
   TORQUE LIMIT (ctrlrange): the smallest per-wheel torque at which a tyre contact point slides faster than 5 mm/s
   for more than 10 ms, torque held from rest for 2 s (bisection), measured in this file:
@@ -73,7 +75,7 @@
 -->
 <mujoco model="anpc-heavy-wheels">
   <compiler angle="radian" inertiafromgeom="false"/>  <!-- every inertia below is explicit -->
-  <option timestep="0.001" integrator="Euler" cone="elliptic" impratio="1"/>
+  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="1"/>
   <default>
     <geom solref="0.005 1" solimp="0.95 0.99 0.001" contype="2" conaffinity="1"/>  <!-- robot geoms collide with the floor only -->
     <default class="ground"><geom contype="1" conaffinity="2" friction="0 0 0" condim="1" rgba="0.6 0.6 0.55 1"/></default>

@@ -106,3 +106,22 @@ TEST(BadInput, AReferenceWithFewerThanTwoRowsSaysHowManyItHas) {
 }
 
 }  // namespace
+
+namespace {
+// A key given twice in a scenario, its controller section or a study's suite is refused, naming
+// the key and both lines: yaml-cpp would keep the first and drop the second silently.
+TEST(BadInput, AKeyGivenTwiceNamesTheKeyAndBothLines) {
+  TempDir dir;
+  const auto scenario = dir / "twice.yaml";
+  dir.write("twice.yaml", "name: twice\nseed: 1\ntrajectory: lemniscate\nseed: 2\n");
+  expect_refused(dir, "track --scenario " + quoted(scenario), scenario,
+                 "key 'seed': given twice (lines 2 and 4)");
+  dir.write("twice.yaml", "controller:\n  q: 1\n  r: 0.1\n  q: 10\n");
+  expect_refused(dir, "track --scenario " + quoted(scenario), scenario,
+                 "key 'controller.q': given twice (lines 2 and 4)");
+  const auto suite = dir / "suite.yaml";
+  dir.write("suite.yaml", "seeds: [1]\nseeds: [2]\nvariations: [{name: a}]\n");
+  expect_refused(dir, "study --suite " + quoted(suite), suite,
+                 "key 'seeds': given twice (lines 1 and 2)");
+}
+}  // namespace
