@@ -112,7 +112,8 @@ std::string read_text_file(const std::string& path, const std::string& what) {
     throw input_error(what, "", "cannot read the robot file '" + path + "': no such file");
   }
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw input_error(what, "", "'" + path + "' is not a regular file, expected an MJCF robot file");
+    throw input_error(what, "",
+                      "'" + path + "' is not a regular file, expected an MJCF robot file");
   }
   if (std::filesystem::file_size(path, ec) > kMaxBytes) {
     throw input_error(what, "", "the robot file '" + path + "' is larger than 64 MiB");

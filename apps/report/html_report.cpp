@@ -269,7 +269,7 @@ std::string warnings_html(const std::vector<ResultRow>& rows) {
   return s;
 }
 
-// Only in a page with a strip of pictures, so that a page without one stays as it was.
+// Only in a page with a strip of pictures: a page without one has none of its rules.
 constexpr const char* kStripStyle =
     ".strip { display: grid; grid-template-columns: repeat(4, minmax(0, 1fr)); gap: 0.5em;\n"
     "         max-width: 900px; }\n"

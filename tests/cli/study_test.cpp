@@ -322,7 +322,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadSuite{"scenario_key", "seeds: [1]\nvariations: [{name: a, scenario: {sensr: {}}}]\n",
                  ": key 'variations[0].scenario.sensr': unknown key; expected one of: name, "
                  "sample_time_s, duration_s, transient_s, lost_position_error_m, "
-                 "slip_threshold_mps, seed, trajectory, initial_pose, plant, disturbance, torque_limits, sensor, events, excitation, "
+                 "slip_threshold_mps, seed, trajectory, initial_pose, plant, disturbance, "
+                 "torque_limits, sensor, events, excitation, "
                  "estimator, controller (line 2)"},
         BadSuite{"controller_in_variation",
                  "seeds: [1]\nvariations: [{name: a, scenario: {controller: {q: 1}}}]\n",
