@@ -185,6 +185,12 @@ Layout layout_of(const mjModel* m, const MujocoSettings& s) {
   return l;
 }
 
+// The heading (yaw about +z) of a unit quaternion (w, x, y, z).
+double yaw_of(const double* quat) {
+  return std::atan2(2.0 * (quat[0] * quat[3] + quat[1] * quat[2]),
+                    1.0 - 2.0 * (quat[2] * quat[2] + quat[3] * quat[3]));
+}
+
 // Rotation matrix (row-major) of a unit quaternion (w, x, y, z).
 std::array<double, 9> rotation(const double* q) {
   std::array<double, 9> r{};
@@ -322,8 +328,7 @@ void MujocoPlant::settle() {
   s.height0_m = d->qpos[l.free_qpos + 2];
   // Its orientation with the heading taken out: the tilt alone.
   const double* q = d->qpos + l.free_qpos + 3;
-  const double heading =
-      std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+  const double heading = yaw_of(q);
   const double unturn[4] = {std::cos(0.5 * heading), 0.0, 0.0, -std::sin(0.5 * heading)};
   mju_mulQuat(s.quat0.data(), unturn, q);
   mju_normalize4(s.quat0.data());
@@ -445,8 +450,7 @@ Torques MujocoPlant::step(const Torques& tau_command, double ts_s, std::span<Pos
     // The disturbance (d_v, d_omega) as a force along the heading and a yaw torque, at the
     // middle of the MuJoCo step.
     const Eigen::Vector2d dist = robot_.disturbance.value(t + 0.5 * h);
-    const double heading =
-        std::atan2(2.0 * (q[3] * q[6] + q[4] * q[5]), 1.0 - 2.0 * (q[5] * q[5] + q[6] * q[6]));
+    const double heading = yaw_of(q + 3);
     force[0] = s.mass_kg * dist.x() * std::cos(heading);
     force[1] = s.mass_kg * dist.x() * std::sin(heading);
     force[5] = s.yaw_inertia_kgm2 * dist.y();
@@ -462,8 +466,7 @@ Torques MujocoPlant::step(const Torques& tau_command, double ts_s, std::span<Pos
     }
     while (next_pose < poses &&
            static_cast<std::size_t>(i + 1) * poses >= (next_pose + 1) * steps) {
-      const double yaw =
-          std::atan2(2.0 * (q[3] * q[6] + q[4] * q[5]), 1.0 - 2.0 * (q[5] * q[5] + q[6] * q[6]));
+      const double yaw = yaw_of(q + 3);
       substep_poses[next_pose++] =
           Pose(q[0], q[1], state_.theta_rad + wrap_angle(yaw - state_.theta_rad));
     }
