@@ -65,6 +65,19 @@ void PostureIdentifier::reset(const Pose& initial) {
   status_ = Status::Ok;
   gate_mean_square_ = 0.0;
   adaptation_updates_ = 0;
+  observed_ = 0;
+  for (Eigen::VectorXd& phase : phase_states_) phase = z_;
+  for (Torques& tau : torque_ring_) tau.setZero();  // at rest before the start
+}
+
+void PostureIdentifier::set_control_phases(int phases) {
+  if (phases < 1 || phases > 1000) {
+    throw std::invalid_argument("identifier: control phases must be in [1, 1000]");
+  }
+  phases_ = phases;
+  phase_states_.assign(phases > 1 ? static_cast<std::size_t>(phases) : 0, z_);
+  torque_ring_.assign(phases > 1 ? static_cast<std::size_t>(phases) : 0, Torques::Zero());
+  reset(z_.segment<3>(StateLayout::kPose));
 }
 
 void PostureIdentifier::current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept { z = z_; }
@@ -109,6 +122,38 @@ bool PostureIdentifier::mean_velocity(const Eigen::Ref<const Eigen::VectorXd>& z
 }
 
 void PostureIdentifier::observe(const Pose& measured, const Torques& last_applied) noexcept {
+  if (phases_ == 1) {
+    observe_step(measured, last_applied, true);
+    return;
+  }
+  if (!last_applied.allFinite()) {
+    status_ = Status::InvalidInput;
+    return;
+  }
+  const auto phase = static_cast<std::size_t>(observed_ % phases_);
+  torque_ring_[phase] = last_applied;
+  Torques mean = Torques::Zero();
+  Torques low = last_applied, high = last_applied;
+  for (const Torques& tau : torque_ring_) {
+    mean += tau;
+    low = low.cwiseMin(tau);
+    high = high.cwiseMax(tau);
+  }
+  mean /= static_cast<double>(phases_);
+  // The model learnt torques held over its step. A step whose torques varied more than a tenth
+  // of the torque's training scale is not such a pattern (its mean misses how early the torque
+  // came): the model steps through it, and does not learn from it.
+  constexpr double kHeldSpread = 0.1;
+  const Eigen::Vector2d spread =
+      (high - low).cwiseQuotient(model().scaling.input_scale.head<2>());
+  z_ = phase_states_[phase];
+  observe_step(measured, mean, phase == 0 && spread.maxCoeff() <= kHeldSpread);
+  phase_states_[phase] = z_;
+  ++observed_;
+}
+
+void PostureIdentifier::observe_step(const Pose& measured, const Torques& last_applied,
+                                     bool may_adapt) noexcept {
   if (!measured.allFinite() || !last_applied.allFinite()) {
     status_ = Status::InvalidInput;
     if (!last_applied.allFinite()) return;
@@ -127,7 +172,7 @@ void PostureIdentifier::observe(const Pose& measured, const Torques& last_applie
   if (status_ == Status::Ok) {
     const Pose error = pose_error(measured, last_prediction_);
     last_error_ = error.squaredNorm();
-    if (adaptation_.enabled && gate_open(error)) {
+    if (adaptation_.enabled && may_adapt && gate_open(error)) {
       ++adaptation_updates_;
       if (adaptation_.method == AdaptationSettings::Method::Gradient) {
         adapt(target);

@@ -200,3 +200,75 @@ TEST(Online, TheDeadZoneSettingsAreChecked) {
 }
 
 }  // namespace
+
+namespace {
+// The poses of data.measured at the model's step, and in between (m samples of one step) the
+// same robot's poses at the control rate: a straight-line blend is enough, the phases of the
+// identifier only ever see the poses m samples apart.
+Pose between(const IdentificationData& data, int j, int phase, int m) {
+  const Pose& a = data.measured[static_cast<std::size_t>(j)];
+  const Pose& b = data.measured[static_cast<std::size_t>(j + 1)];
+  return a + (b - a) * (static_cast<double>(phase) / m);
+}
+}  // namespace
+
+// With m control phases and the torque held over each model step, the phase that observes at
+// the model's steps is the single-rate identifier; the present state is always the newest.
+TEST(Online, ThePhaseAtTheModelsStepIsTheSingleRateIdentifier) {
+  const IdentificationData data = anpc_test::small_data(60, 3);
+  const IdentifierModel model = anpc_test::random_model(ModelForm::Increment,
+                                                        IncrementCoordinates::Arc, 5);
+  constexpr int kPhases = 4;
+  PostureIdentifier single(model), phased(model);
+  phased.set_control_phases(kPhases);
+  EXPECT_EQ(phased.control_phases(), kPhases);
+  single.reset(data.measured[0]);
+  phased.reset(data.measured[0]);
+  const int n = single.state_size();
+  Eigen::VectorXd a(n), b(n);
+  for (int j = 0; j + 1 < data.samples(); ++j) {
+    const Torques& tau = data.torque[static_cast<std::size_t>(j)];
+    // The first sample of the step (phase 1) up to the one that ends it (phase 0, k = m (j + 1)).
+    for (int p = 1; p <= kPhases; ++p) phased.observe(between(data, j, p, kPhases), tau);
+    single.observe(data.measured[static_cast<std::size_t>(j + 1)], tau);
+    single.current_state(a);
+    phased.current_state(b);
+    ASSERT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12) << "step " << j;
+  }
+  // Between the model's steps the present state is the newest phase's: its pose the newest
+  // measurement.
+  phased.observe({0.5, 0.25, 0.125}, data.torque[0]);
+  phased.current_state(b);
+  EXPECT_EQ(b.head<3>(), Pose(0.5, 0.25, 0.125));
+}
+
+// A step whose torques varied within it is no pattern the model learnt: it adapts only on the
+// steps whose torques were held.
+TEST(Online, PhasesAdaptOnlyOnStepsWithHeldTorques) {
+  AdaptationSettings adapt;
+  adapt.enabled = true;
+  const IdentificationData data = mass_doubling_data();
+  for (const bool held : {true, false}) {
+    PostureIdentifier id(trained_model(), adapt);
+    id.set_control_phases(2);
+    id.reset(data.measured[0]);
+    for (int j = 0; j + 1 < data.samples(); ++j) {
+      const Torques& tau = data.torque[static_cast<std::size_t>(j)];
+      // The same mean over the step; unheld, half of it early and half late.
+      const Torques wobble = held ? Torques::Zero() : Torques(tau.cwiseAbs() + Torques(0.05, 0.05));
+      id.observe(between(data, j, 1, 2), tau + wobble);
+      id.observe(data.measured[static_cast<std::size_t>(j + 1)], tau - wobble);
+    }
+    if (held) {
+      EXPECT_GT(id.adaptation_updates(), 0);
+    } else {
+      EXPECT_EQ(id.adaptation_updates(), 0);
+    }
+  }
+}
+
+TEST(Online, ControlPhasesAreChecked) {
+  PostureIdentifier id(anpc_test::random_model(ModelForm::Increment, IncrementCoordinates::Arc, 4));
+  EXPECT_THROW(id.set_control_phases(0), std::invalid_argument);
+  EXPECT_THROW(id.set_control_phases(1001), std::invalid_argument);
+}

@@ -13,6 +13,7 @@
 // and exception-free after construction.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "anpc/control/predictor.hpp"
 #include "anpc/ident/model.hpp"
@@ -91,6 +92,18 @@ class PostureIdentifier final : public control::Predictor {
                                     : std::pair{0, 0};
   }
 
+  /// Control samples per model step, m >= 1 (1: the controller samples at the model's step).
+  /// With m > 1 the controller samples m times per model step (Ts = step / m) and observe()
+  /// keeps m series-parallel states, one per phase of the control sample within the step: at
+  /// sample k, phase k mod m is stepped over one model step from its pose m samples back with
+  /// the mean of the m torques applied since, then corrected by the measurement; it is the
+  /// present state, whose increment and torque entries cover the last model step as the model
+  /// expects. Adaptation learns on phase 0 only (once per model step, the gate's window counted
+  /// in model steps), and only from steps whose torques were held: each wheel's spread over the
+  /// step within a tenth of the model's torque input scale (the patterns it was trained on). Allocates: call it before the run (it resets the phases).
+  void set_control_phases(int phases);
+  [[nodiscard]] int control_phases() const { return phases_; }
+
   [[nodiscard]] const StateLayout& layout() const { return step_.layout(); }
   /// First index of o(k-1) in z (increment form; -1 in the paper form).
   [[nodiscard]] int increment_offset() const { return static_cast<int>(layout().increment); }
@@ -112,6 +125,9 @@ class PostureIdentifier final : public control::Predictor {
   [[nodiscard]] long adaptation_updates() const { return adaptation_updates_; }
 
  private:
+  // The series-parallel update of z_ from the measurement after `tau` over one model step;
+  // adapts (when on) only if `may_adapt`.
+  void observe_step(const Pose& measured, const Torques& tau, bool may_adapt) noexcept;
   // Updates the gate's statistic with the last one-step error; whether to adapt on it.
   bool gate_open(const Pose& error) noexcept;
   void adapt(const Eigen::Vector3d& target_raw) noexcept;
@@ -125,6 +141,11 @@ class PostureIdentifier final : public control::Predictor {
   Status status_ = Status::Ok;
   double gate_mean_square_ = 0.0;  // the smoothed |(e_x, e_y)|^2 [m^2]
   long adaptation_updates_ = 0;
+  // The control phases (set_control_phases): each phase's state and the last m torques.
+  int phases_ = 1;
+  long observed_ = 0;  // observe calls since reset
+  std::vector<Eigen::VectorXd> phase_states_;
+  std::vector<Torques> torque_ring_;
 
   // Workspace of observe and the adaptation.
   Eigen::VectorXd z_next_, gradient_, d_input_, d_context_, zero_context_, d_output_;
