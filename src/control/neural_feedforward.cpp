@@ -78,6 +78,14 @@ void NeuralFeedforwardSettings::validate() const {
   if (!(std::isfinite(theta_weight) && theta_weight >= 0.0)) {
     throw std::invalid_argument("neural feedforward: theta_weight must be finite and >= 0");
   }
+  if (stride < 1 || stride > 1000) {
+    throw std::invalid_argument("neural feedforward: stride must be in [1, 1000]");
+  }
+  if (adapt && stride > 1) {
+    throw std::invalid_argument(
+        "neural feedforward: online adaptation needs the control rate equal to the model's step "
+        "(stride 1)");
+  }
 }
 
 // ---- The run-time controller ---------------------------------------------------------------
@@ -103,13 +111,13 @@ NeuralFeedforward::NeuralFeedforward(FeedforwardModel model, const Predictor* pr
   z_ = Eigen::VectorXd::Zero(nz);
   z_next_ = z_;
   d_next_d_tau_ = Eigen::MatrixXd::Zero(nz, 2);
+  records_.assign(static_cast<std::size_t>(settings_.stride), Record{});
 }
 
 void NeuralFeedforward::reset(const Pose& initial) {
-  have_previous_ = have_pending_ = have_adaptable_ = false;
-  previous_reference_ = initial;
-  previous_measured_ = initial;
-  previous_tau_ref_.setZero();
+  have_pending_ = have_adaptable_ = false;
+  for (Record& r : records_) r = Record{false, initial, initial, Torques::Zero()};
+  calls_ = 0;
   status_ = Status::Ok;
   adaptation_steps_ = 0;
   cached_samples_ = 0;
@@ -164,16 +172,17 @@ void NeuralFeedforward::present_sample(const ControlInput& input, Torques& tau) 
   }
   const bool measured = settings_.present == PresentState::Measured;
   const Pose present = measured ? input.measured_pose : ref[0];
+  const Record& last = record();
   Pose previous;
-  if (have_previous_) {
-    previous = measured ? previous_measured_ : previous_reference_;
+  if (last.valid) {
+    previous = measured ? last.measured : last.reference;
   } else if (measured) {
     previous = present;  // at rest after a reset
   } else {
     // One sample back along the reference's present increment: steady motion.
     previous = ref[0] - (ref[1] - ref[0]);
   }
-  const Torques tau_prev = measured ? input.last_applied : previous_tau_ref_;
+  const Torques tau_prev = measured ? input.last_applied : last.tau_ref;
   feedforward_input(model_.inputs, previous, present, ref[1], ref[2], tau_prev, x_raw_);
   if (evaluate(tau)) {
     pending_input_ = x_;
@@ -269,13 +278,15 @@ void NeuralFeedforward::adapt(const ControlInput& input, const Torques& applied)
     }
   }
   have_adaptable_ = false;
-  if (!finite) return;  // keep the previous sample's record
+  Record& slot = record();
+  ++calls_;
+  if (!finite) return;  // keep the slot's older record
 
-  // The record of sample k for the next call.
-  previous_reference_ = input.reference[0];
-  previous_measured_ = input.measured_pose;
-  previous_tau_ref_ = pending_tau_ref_.allFinite() ? pending_tau_ref_ : Torques::Zero();
-  have_previous_ = true;
+  // The record of sample k for the call m on.
+  slot.reference = input.reference[0];
+  slot.measured = input.measured_pose;
+  slot.tau_ref = pending_tau_ref_.allFinite() ? pending_tau_ref_ : Torques::Zero();
+  slot.valid = true;
   if (settings_.adapt && predictor_ && have_pending_) {
     predictor_->current_state(z_);
     predictor_->step(z_, applied, z_next_, nullptr, &d_next_d_tau_);

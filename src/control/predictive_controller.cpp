@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "anpc/control/nominal_predictor.hpp"
 #include "anpc/plant/kinematics.hpp"
 #include "small_cholesky.hpp"
 
@@ -76,11 +78,28 @@ void PredictiveSettings::validate() const {
   require(horizon >= 1 && horizon <= 50, "horizon must be in [1, 50]");
   require(tail_steps >= 0 && tail_steps <= 50, "tail_steps must be in [0, 50]");
   require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s must be positive");
+  require(std::isfinite(prediction_step_s) && prediction_step_s >= 0,
+          "prediction_step_s must be finite and >= 0");
+  if (prediction_step_s > 0) {
+    const double ratio = prediction_step_s / sample_time_s;
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "prediction_step_s (%g s) must be a whole multiple of sample_time_s (%g s), at "
+                  "most 1000 of it",
+                  prediction_step_s, sample_time_s);
+    require(ratio >= 1 - 1e-9 && ratio <= 1000 && std::abs(ratio - std::round(ratio)) < 1e-6,
+            what);
+    require(std::round(ratio) == 1 || optimizer != Optimizer::RealTimeIteration,
+            "the real-time iteration needs prediction_step_s equal to sample_time_s");
+
+  }
   require(std::isfinite(q) && q >= 0, "q must be finite and >= 0");
   require(std::isfinite(q_theta) && q_theta >= 0, "q_theta must be finite and >= 0");
   require(std::isfinite(r) && r >= 0, "r must be finite and >= 0");
   require(std::isfinite(r_rate) && r_rate >= 0, "r_rate must be finite and >= 0");
   require(q + q_theta > 0, "q and q_theta cannot both be 0");
+  require(std::isfinite(weight_step_s) && weight_step_s >= 0,
+          "weight_step_s must be finite and >= 0");
   require(std::isfinite(q_v) && q_v >= 0, "q_v must be finite and >= 0");
   require(std::isfinite(q_omega) && q_omega >= 0, "q_omega must be finite and >= 0");
   require(std::isfinite(motion_limit_weight) && motion_limit_weight >= 0,
@@ -99,13 +118,23 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
     : settings_(settings),
       predictor_(predictor),
       feedforward_(feedforward),
+      stride_([&] {
+        settings_.validate();
+        const double step = settings_.prediction_step_s;
+        return step > 0 ? static_cast<int>(std::lround(step / settings_.sample_time_s)) : 1;
+      }()),
+      step_s_(stride_ == 1 ? settings_.sample_time_s : settings_.prediction_step_s),
+
+      sample_predictor_(stride_ > 1 && settings_.estimator.kind != estimation::EstimatorKind::None
+                            ? std::make_unique<NominalPredictor>(NominalPredictor::Settings{
+                                  settings_.estimator.nominal, settings_.sample_time_s, 2})
+                            : nullptr),
       estimator_(
           [&] {
             settings_.estimator.sample_time_s = settings_.sample_time_s;
             return settings_.estimator;
           }(),
-          predictor) {
-  settings_.validate();
+          sample_predictor_ ? *sample_predictor_ : predictor) {
   const int n = settings_.horizon;
   const int p = prediction_steps();
   nz_ = predictor_.state_size();
@@ -124,17 +153,22 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
   extra_rows_ = speed_row_[0] + speed_row_[1] + limit_row_[0] + limit_row_[1];
   rows_per_sample_ = 3 + extra_rows_;
   nr_ = rows_per_sample_ * p + 2 * nu_;  // pose errors (and speeds, limits), effort, rate
-  sq_q_ = std::sqrt(settings_.q);
-  sq_q_v_ = std::sqrt(settings_.q_v);
-  sq_q_omega_ = std::sqrt(settings_.q_omega);
-  sq_limit_ = std::sqrt(settings_.motion_limit_weight);
+  // The weights per step from those per weight_step_s (exactly 1 at Delta = weight_step_s).
+  const double per_step = settings_.weight_step_s > 0 ? step_s_ / settings_.weight_step_s : 1.0;
+  sq_q_ = std::sqrt(settings_.q * per_step);
+  sq_q_v_ = std::sqrt(settings_.q_v * per_step);
+  sq_q_omega_ = std::sqrt(settings_.q_omega * per_step);
+  sq_limit_ = std::sqrt(settings_.motion_limit_weight * per_step);
   extra_d_pose_.assign(static_cast<std::size_t>(p), Eigen::Matrix<double, 4, 6>::Zero());
   reference_speed_.assign(static_cast<std::size_t>(p), Eigen::Vector2d::Zero());
-  sq_q_theta_ = std::sqrt(settings_.q_theta);
-  sq_r_ = std::sqrt(settings_.r);
-  sq_r_rate_ = std::sqrt(settings_.r_rate);
+  sq_q_theta_ = std::sqrt(settings_.q_theta * per_step);
+  r_step_ = settings_.r * per_step;
+  sq_r_ = std::sqrt(r_step_);
+  sq_r_rate_ = std::sqrt(settings_.r_rate / per_step);
 
   z0_.setZero(nz_);
+  present_.setZero(nz_);
+  coarse_window_.assign(static_cast<std::size_t>(p) + 2, Pose::Zero());
   states_.setZero(nz_, p + 1);
   b_.assign(static_cast<std::size_t>(p), Eigen::MatrixXd::Zero(nz_, 2));
   sensitivity_.setZero(nz_, nu_);
@@ -174,6 +208,10 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
 
 void PredictiveController::reset(const Pose& initial_pose) {
   estimator_.reset(initial_pose);
+  if (sample_predictor_) {
+    predictor_.reset(initial_pose);
+    predictor_.current_state(present_);
+  }
   feedforward_.reset(initial_pose);
   u_.setZero();
   last_applied_.setZero();
@@ -195,19 +233,55 @@ bool PredictiveController::over_budget(std::chrono::steady_clock::time_point sta
   return std::chrono::duration<double, std::micro>(elapsed).count() >= settings_.time_budget_us;
 }
 
+const Eigen::VectorXd& PredictiveController::present_state() const {
+  return sample_predictor_ ? present_ : estimator_.state();
+}
+
+ControlInput PredictiveController::coarse(const ControlInput& input) const noexcept {
+  if (stride_ == 1) return input;
+  ControlInput out = input;
+  out.reference = coarse_window_;
+  return out;
+}
+
+void PredictiveController::shift_plan(bool hold) noexcept {
+  const int n = settings_.horizon;
+  if (stride_ == 1) {
+    for (int i = 0; i + 1 < n; ++i) u_.segment<2>(2 * i) = u_.segment<2>(2 * i + 2);
+    if (!hold) return;
+    for (int i = 0; i + 1 < prediction_steps(); ++i) {
+      tau_ref_[static_cast<std::size_t>(i)] = tau_ref_[static_cast<std::size_t>(i) + 1];
+    }
+    u_.segment<2>(2 * (n - 1)).setZero();
+    return;
+  }
+  const double f = 1.0 / stride_;
+  for (int i = 0; i + 1 < n; ++i) {
+    u_.segment<2>(2 * i) += f * (u_.segment<2>(2 * i + 2) - u_.segment<2>(2 * i));
+  }
+  if (!hold) return;
+  for (int i = 0; i + 1 < prediction_steps(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    tau_ref_[k] += f * (tau_ref_[k + 1] - tau_ref_[k]);
+  }
+}
+
 void PredictiveController::set_up_horizon(const ControlInput& input, const Eigen::VectorXd& z0) {
   const int n = settings_.horizon;
   z0_ = z0;
-  feedforward_.reference_torques(input, tau_ref_);
+  for (std::size_t i = 0; i < coarse_window_.size(); ++i) {
+    coarse_window_[i] = input.reference[i * static_cast<std::size_t>(stride_)];
+  }
+  feedforward_.reference_torques(coarse(input), tau_ref_);
   for (int i = 0; i <= prediction_steps(); ++i) {
-    reference_[static_cast<std::size_t>(i)] = input.reference[i];
+    reference_[static_cast<std::size_t>(i)] = coarse_window_[static_cast<std::size_t>(i)];
   }
   // The reference's speeds, which the speed rows of every prediction compare with.
   if (speed_row_[0] || speed_row_[1]) {
     for (int i = 0; i < prediction_steps(); ++i) {
       const auto k = static_cast<std::size_t>(i);
       reference_speed_[k] =
-          sample_speed(reference_[k], reference_[k + 1], settings_.sample_time_s).value;
+          sample_speed(reference_[k], reference_[k + 1], step_s_).value;
     }
   }
   last_applied_ = input.last_applied;
@@ -228,9 +302,9 @@ void PredictiveController::set_up_horizon(const ControlInput& input, const Eigen
     lower_[2 * i + 1] = -settings_.limits.max_abs_left_Nm - ref.y();
     upper_[2 * i + 1] = settings_.limits.max_abs_left_Nm - ref.y();
   }
-  // Warm start: the last solution shifted by one sample.
+  // Warm start: the last solution moved on by one sample.
   if (settings_.warm_start && have_previous_) {
-    for (int i = 0; i + 1 < n; ++i) u_.segment<2>(2 * i) = u_.segment<2>(2 * i + 2);
+    shift_plan(false);
   } else {
     u_.setZero();
   }
@@ -240,7 +314,7 @@ void PredictiveController::set_up_horizon(const ControlInput& input, const Eigen
 
 void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
   if (extra_rows_ == 0) return;
-  const double ts = settings_.sample_time_s;
+  const double ts = step_s_;
   const auto k = static_cast<std::size_t>(i);
   const SampleSpeed speed = sample_speed(from, to, ts);
   Eigen::Matrix<double, 4, 6>& d = extra_d_pose_[k];
@@ -392,7 +466,7 @@ void PredictiveController::paper_gradient(const Eigen::VectorXd& u,
                                          sq_q_theta_ * residuals_[row + 2]);
     const Eigen::Matrix<double, 3, 2> jac = b_[static_cast<std::size_t>(i)].topRows<3>();
     gradient.segment<2>(2 * i) =
-        -jac.transpose() * weighted_error + settings_.r * u.segment<2>(2 * i);
+        -jac.transpose() * weighted_error + r_step_ * u.segment<2>(2 * i);
   }
 }
 
@@ -645,20 +719,16 @@ int PredictiveController::optimise_paper(std::chrono::steady_clock::time_point s
   return iterations;
 }
 
-void PredictiveController::hold_last_plan(ControlOutput& output, bool shift_plan) noexcept {
-  const int n = settings_.horizon;
+void PredictiveController::hold_last_plan(ControlOutput& output, bool shift) noexcept {
   const int steps = prediction_steps();
   ++missed_samples_;
-  if (!have_previous_ || missed_samples_ >= steps || settings_.apply != ApplyRule::First) return;
+  if (!have_previous_ || missed_samples_ >= steps * stride_ ||
+      settings_.apply != ApplyRule::First) {
+    return;
+  }
   // Shift the plan by one sample: element 0 is now the sample that starts (prepare() has shifted
   // it and set tau_ref for this sample's window already).
-  if (shift_plan) {
-    for (int i = 0; i + 1 < steps; ++i) {
-      tau_ref_[static_cast<std::size_t>(i)] = tau_ref_[static_cast<std::size_t>(i) + 1];
-    }
-    for (int i = 0; i + 1 < n; ++i) u_.segment<2>(2 * i) = u_.segment<2>(2 * i + 2);
-    u_.segment<2>(2 * (n - 1)).setZero();
-  }
+  if (shift) shift_plan(true);
   const Torques tau_ref = tau_ref_[0];
   const Torques tau_feedback = u_.segment<2>(0);
   const Torques tau = settings_.limits.clamp(tau_ref + tau_feedback);
@@ -677,8 +747,11 @@ Eigen::Vector2d PredictiveController::present_velocity() const {
   Eigen::Vector2d mean;
   if (!predictor_.mean_velocity(z0_, last_applied_, mean, nullptr)) {
     mean = sample_speed(previous_pose_, z0_.head<3>(), settings_.sample_time_s).value;
+    return mean + 0.5 * settings_.sample_time_s *
+                      plant::accelerations_for_torques(settings_.estimator.nominal, last_applied_);
   }
-  return mean + 0.5 * settings_.sample_time_s *
+  // The predictor's mean is over its own step.
+  return mean + 0.5 * step_s_ *
                     plant::accelerations_for_torques(settings_.estimator.nominal, last_applied_);
 }
 
@@ -709,6 +782,11 @@ bool PredictiveController::estimate_present_state(const ControlInput& input, Con
   // The estimate of the present state. Without a filter, a lost pose leaves none: the predictor
   // coasts on its model so that the next measurement meets the right sample.
   const Status estimate = estimator_.update(input.measurement(), input.last_applied);
+  if (sample_predictor_) {
+    // The predictor at its step learns the filtered pose at every sample (its phases).
+    predictor_.observe(estimator_.pose(), input.last_applied);
+    predictor_.current_state(present_);
+  }
   const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
   const bool estimate_ok = filtered
                                ? estimate != Status::NonFinite && estimator_.state().allFinite()
@@ -717,7 +795,7 @@ bool PredictiveController::estimate_present_state(const ControlInput& input, Con
       !std::isfinite(input.t_s)) {
     // No optimisation on garbage: the last plan's next sample is applied open loop, for as many
     // samples as the plan reaches; then zero torque. The speed limits see the present estimate.
-    if (estimator_.state().allFinite()) z0_ = estimator_.state();
+    if (present_state().allFinite()) z0_ = present_state();
     if (input.last_applied.allFinite()) last_applied_ = input.last_applied;
     pose_gap_ = true;
     hold_last_plan(output, shift_plan);
@@ -740,7 +818,7 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
   ControlInput estimated = input;
   estimated.measured_pose = estimator_.pose();
-  set_up_horizon(filtered ? estimated : input, estimator_.state());
+  set_up_horizon(filtered ? estimated : input, present_state());
   int iterations = 0;
   switch (settings_.optimizer) {
     case Optimizer::GaussNewton:
@@ -787,7 +865,7 @@ Status PredictiveController::finish_step(const ControlInput& seen, int iteration
   output.estimated_pose = estimator_.pose();
   output.cost = diagnostics_.final_cost;
   output.status = status;
-  feedforward_.adapt(seen, output.tau);
+  feedforward_.adapt(coarse(seen), output.tau);
   return status;
 }
 

@@ -245,4 +245,33 @@ TEST(ControllerAllocationNominal, UnusableInputsAllocateNothing) {
   EXPECT_EQ(allocations, 0);
 }
 
+// At a control rate m times the prediction step's (the identifier's phases, the reference read
+// every m samples, the warm start moved on by 1/m of a step), with no estimator and with the EKF
+// on the nominal robot at the sample time behind a delay of 2 samples, fusing the encoders.
+TEST_F(ControllerAllocation, APredictionStepOfSeveralSamplesAllocatesNothing) {
+  for (const bool ekf : {false, true}) {
+    SCOPED_TRACE(ekf ? "ekf" : "none");
+    ident::AdaptationSettings adaptation;
+    adaptation.enabled = true;
+    ident::PostureIdentifier predictor(*model_, adaptation);  // its step: 0.5 s
+    predictor.set_control_phases(5);
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveSettings s = settings_for(Optimizer::GaussNewton);
+    s.sample_time_s = 0.1;
+    s.prediction_step_s = 0.5;
+    if (ekf) {
+      s.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
+      s.estimator.delay_samples = 2;
+      s.estimator.pose_std_position_m = 0.001;
+      s.estimator.pose_std_heading_rad = 0.002;
+      s.estimator.wheel_speed_std_radps = 0.05;
+    }
+    PredictiveController c(s, predictor, ff);
+    ASSERT_EQ(c.stride(), 5);
+    const Counts counts = count_closed_loop(c, 5000, 5, ekf ? 2 : 0);
+    EXPECT_EQ(counts.allocations, 0);
+    EXPECT_EQ(counts.bad_status, 0);
+  }
+}
+
 }  // namespace

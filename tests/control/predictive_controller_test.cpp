@@ -148,6 +148,29 @@ TEST(PredictiveController, ResidualJacobianAndHorizonGradientMatchFiniteDifferen
       }
 }
 
+PredictiveSettings speed_settings(int horizon, int tail);
+
+// At a prediction step of m samples (the speeds over Delta, the reference read every m samples)
+// the derivatives still match, with the tail, the speed rows and the limit rows.
+TEST(PredictiveController, CoarsePredictionStepDerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(23);
+  for (const int horizon : {1, 2, 5})
+    for (const int tail : {0, 2}) {
+      SCOPED_TRACE(::testing::Message() << "N " << horizon << " tail " << tail);
+      NominalPredictor predictor = anpc_test::nominal_predictor();  // its step: 0.5 s
+      ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+      PredictiveSettings s = speed_settings(horizon, tail);
+      s.sample_time_s = 0.1;
+      s.prediction_step_s = 0.5;
+      PredictiveController c(s, predictor, ff);
+      ASSERT_EQ(c.stride(), 5);
+      MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
+      for (int trial = 0; trial < 3; ++trial) {
+        check_horizon_derivatives(c, random_corrections(horizon, rng));
+      }
+    }
+}
+
 TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
   std::mt19937 rng(22);
   for (const auto form : {ident::ModelForm::Increment, ident::ModelForm::Paper}) {

@@ -18,8 +18,11 @@ namespace anpc_test {
 
 /// The controller settings of `anpc track` for a scenario (recipe::tuned_controller with the
 /// scenario's sampling time and limits).
-inline anpc::control::PredictiveSettings track_settings(const anpc::sim::Scenario& s) {
+inline anpc::control::PredictiveSettings track_settings(
+    const anpc::sim::Scenario& s,
+    anpc::recipe::PredictorKind predictor = anpc::recipe::PredictorKind::Nominal) {
   anpc::recipe::ControllerSpec spec = anpc::recipe::tuned_controller();
+  spec.predictor = predictor;  // the nominal predictor predicts at the sample time
   spec.apply_scenario(s);
   return spec.anpc;
 }

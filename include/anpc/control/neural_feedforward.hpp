@@ -90,6 +90,10 @@ struct NeuralFeedforwardSettings {
   double adaptation_gain = 0.1;  ///< NLMS gain, in [0, 1]
   double max_step = 0.05;        ///< norm limit of one weight change (scaled weights)
   double theta_weight = 1.0;     ///< weight of e_theta^2 against ex^2 + ey^2 [m^2/rad^2]
+  /// Calls per model step, m >= 1: the controller calls m times per step of the model (its
+  /// window read every m samples, PredictiveSettings::prediction_step_s), so the previous
+  /// sample the model's inputs need is the call m back. Adaptation needs m = 1.
+  int stride = 1;
   void validate() const;         ///< throws std::invalid_argument naming the setting
 };
 
@@ -134,11 +138,17 @@ class NeuralFeedforward final : public Feedforward {
   Status status_ = Status::Ok;
   long adaptation_steps_ = 0;
 
-  // What the previous sample left (set by adapt).
-  bool have_previous_ = false;
-  Pose previous_reference_ = Pose::Zero();
-  Pose previous_measured_ = Pose::Zero();
-  Torques previous_tau_ref_ = Torques::Zero();
+  // What each of the last m calls left (set by adapt), at slot call % m: the one m calls back
+  // is the previous sample of the model's step.
+  struct Record {
+    bool valid = false;
+    Pose reference = Pose::Zero();
+    Pose measured = Pose::Zero();
+    Torques tau_ref = Torques::Zero();
+  };
+  std::vector<Record> records_;
+  long calls_ = 0;  // adapt calls since reset
+  [[nodiscard]] Record& record() { return records_[static_cast<std::size_t>(calls_ % settings_.stride)]; }
   // The pass that produced tau_ref(k) in the last reference_torques, and the one of k-1 with
   // the identifier's torque Jacobian there (for adaptation).
   bool have_pending_ = false, have_adaptable_ = false;

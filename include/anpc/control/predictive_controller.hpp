@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -66,6 +67,19 @@ struct PredictiveSettings {
   /// (0 is the paper's cost); docs/control.md measures it.
   int tail_steps = 0;
   double sample_time_s = 0.5;
+  /// The predictor's step Delta [s], a whole multiple m of sample_time_s (0: sample_time_s).
+  /// With m > 1 the horizon is N steps of Delta, the reference is read every m samples, and the
+  /// plan is re-solved every sample: its first step's torques are applied over one sample, and
+  /// the warm start is the last plan moved on by 1/m of a step (linear between its steps). The
+  /// predictor must give the present state at every sample (ident::PostureIdentifier::
+  /// set_control_phases, a predictor at Delta); the EKF then runs on the nominal robot at the
+  /// sample time and the predictor observes its pose. Not with RealTimeIteration.
+  double prediction_step_s = 0.0;
+  /// The step the weights below are given for [s] (0: whatever the prediction step is). At a
+  /// prediction step Delta the weights on errors, effort, speeds and limits count Delta /
+  /// weight_step_s of theirs per step and the rate weight weight_step_s / Delta, so that the cost
+  /// is the same time integral at every step (a rate is a difference over Delta).
+  double weight_step_s = 0.0;
   double q = 1.0;        ///< weight on ex^2 + ey^2 [1/m^2]
   double q_theta = 1.0;  ///< weight on etheta^2 [1/rad^2]
   double r = 1e-3;       ///< weight on |tau'|^2 [1/(N m)^2]
@@ -130,9 +144,13 @@ class PredictiveController final : public Controller {
   /// or prepare() was not called since the last sample, it prepares first (it is then step()).
   /// With another optimiser it is step(). Allocation-free, exception-free.
   Status feedback(const ControlInput& input, ControlOutput& output) noexcept;
-  /// The reference window must reach t + (N + tail + 1) Ts (the feedforward looks one sample
-  /// further than the prediction).
-  [[nodiscard]] int horizon() const override { return prediction_steps() + 1; }
+  /// The reference window must reach t + (N + tail + 1) Delta (the feedforward looks one step
+  /// further than the prediction): (N + tail + 1) m samples.
+  [[nodiscard]] int horizon() const override { return (prediction_steps() + 1) * stride_; }
+  /// m, the control samples per prediction step.
+  [[nodiscard]] int stride() const { return stride_; }
+  /// Delta, the prediction step [s].
+  [[nodiscard]] double prediction_step_s() const { return step_s_; }
   /// Samples predicted: N + tail_steps.
   [[nodiscard]] int prediction_steps() const { return settings_.horizon + settings_.tail_steps; }
   [[nodiscard]] std::string_view name() const override { return "anpc"; }
@@ -178,6 +196,9 @@ class PredictiveController final : public Controller {
   /// the factor failed).
   int real_time_iteration();
   void project(Eigen::VectorXd& u) const;
+  /// Moves the plan (u_ and, with `reference_too`, tau_ref_) on by one sample: one step at
+  /// m = 1, 1/m of a step between its steps otherwise; the last step is held (u_: zero at m = 1).
+  void shift_plan(bool reference_too) noexcept;
   bool over_budget(std::chrono::steady_clock::time_point start) const;
   /// Levenberg-Marquardt on the residuals: Optimizer::GaussNewton, and GaussNewtonReusedHessian
   /// when reuse_hessian_.
@@ -202,7 +223,7 @@ class PredictiveController final : public Controller {
   int optimise_paper(std::chrono::steady_clock::time_point start);
   /// On an unusable input: the last plan's next sample, or zero once the plan is used up. The
   /// plan is shifted by one sample first unless prepare() already did.
-  void hold_last_plan(ControlOutput& output, bool shift_plan = true) noexcept;
+  void hold_last_plan(ControlOutput& output, bool shift = true) noexcept;
   /// The velocity (v, omega) at the present sample, from the estimate.
   [[nodiscard]] Eigen::Vector2d present_velocity() const;
   /// Passes output.tau through control::limit_motion (the hard speed limits).
@@ -211,7 +232,17 @@ class PredictiveController final : public Controller {
   PredictiveSettings settings_;
   Predictor& predictor_;
   Feedforward& feedforward_;
+  int stride_ = 1;       // m
+  double step_s_ = 0.0;  // Delta
+  /// The EKF's model at m > 1: the nominal robot at the sample time.
+  std::unique_ptr<Predictor> sample_predictor_;
   estimation::StateEstimator estimator_;
+  Eigen::VectorXd present_;  // at m > 1 with the EKF: the predictor's state after its pose
+  /// The present state the horizon starts from: the estimator's, or present_.
+  [[nodiscard]] const Eigen::VectorXd& present_state() const;
+  std::vector<Pose> coarse_window_;  // the reference every m samples: N + tail + 2 poses
+  /// `input` with the reference every m samples (coarse_window_, filled by set_up_horizon).
+  [[nodiscard]] ControlInput coarse(const ControlInput& input) const noexcept;
   int nz_;                           // predictor state size
   int nu_;                           // 2N
   int nr_;                           // residual count
@@ -220,6 +251,7 @@ class PredictiveController final : public Controller {
   std::array<bool, 2> speed_row_{};  // (v, omega): a row for the speed error
   std::array<bool, 2> limit_row_{};  // (v, omega): a row for the excess over the limits
   double sq_q_, sq_q_theta_, sq_r_, sq_r_rate_, sq_q_v_, sq_q_omega_, sq_limit_;
+  double r_step_;  // r per prediction step
 
   // Workspace, allocated once.
   Eigen::VectorXd z0_;
