@@ -150,7 +150,13 @@ std::vector<double> sweep_values(const SweepRow& row) {
 const std::vector<std::string>& sweep_columns() { return numeric_columns(); }
 
 SweepGrid complete_grid(SweepGrid grid, const sim::Scenario& scenario, const ControllerSpec& spec) {
-  if (grid.horizon.empty()) grid.horizon = {spec.anpc.horizon};
+  if (grid.horizon.empty()) {
+    // The spec's horizon, in steps: a horizon in seconds (0 steps) resolved for the scenario.
+    ControllerSpec resolved = spec;
+    resolved.horizon_to_limits = false;
+    resolved.apply_scenario(scenario);
+    grid.horizon = {resolved.anpc.horizon};
+  }
   if (grid.seeds.empty()) grid.seeds = {scenario.seed};
   if (grid.q.empty() || grid.r.empty()) throw io::InputError("sweep: --q and --r need values");
   return grid;

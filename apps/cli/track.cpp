@@ -79,6 +79,7 @@ nlohmann::json track_metrics_json(const TrackResult& result, const sim::Scenario
   metrics["scenario"] = scenario.name;
   metrics["seed"] = scenario.seed;
   if (result.identifier_check) metrics["identifier_check"] = to_json(*result.identifier_check);
+  metrics["warnings"] = result.warnings;
   metrics["adaptation_updates"] = result.adaptation_updates
                                       ? nlohmann::json(*result.adaptation_updates)
                                       : nlohmann::json(nullptr);
@@ -115,6 +116,14 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     if (!o.controller.feedforward_model.empty()) {
       given.feedforward = io::load_feedforward(o.controller.feedforward_model);
     }
+    {
+      // Before the run, which may take a while.
+      ControllerSpec resolved = spec;
+      resolved.apply_scenario(s);
+      for (const std::string& w : recipe::start_warnings(s, resolved, *load_trajectory(s))) {
+        std::cerr << "warning: " << w << "\n";
+      }
+    }
     const TrackResult result = run_track(s, spec, given);
 
     const std::filesystem::path out(o.scenario.out);
@@ -148,11 +157,15 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     std::cout << ", " << m.samples << " samples";
     if (m.lost) std::cout << " (LOST at t = " << fixed_text(m.lost->t_s) << " s)";
     std::cout << "\n";
-    if (spec.kind == ControllerKind::Anpc && result.spec.anpc.horizon > spec.anpc.horizon) {
+    ControllerSpec unlengthened = spec;
+    unlengthened.horizon_to_limits = false;
+    unlengthened.apply_scenario(s);
+    if (spec.kind == ControllerKind::Anpc &&
+        result.spec.anpc.horizon > unlengthened.anpc.horizon) {
       std::printf(
-          "  horizon lengthened from %d to %d samples: the robot needs %.2g s at its torque "
+          "  horizon lengthened from %d to %d steps: the robot needs %.2g s at its torque "
           "limits to turn by 45 degrees (--horizon-to-limits false keeps N)\n",
-          spec.anpc.horizon, result.spec.anpc.horizon,
+          unlengthened.anpc.horizon, result.spec.anpc.horizon,
           recipe::settling_time_at_limits(result.spec.nominal, s.robot.limits, result.spec.motion));
     }
     if (result.identifier_check) {

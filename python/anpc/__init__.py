@@ -7,6 +7,7 @@ shows the API by example and how its numbers tie to the command-line tool's.
 """
 
 import os
+import warnings
 
 from . import _anpc
 from ._anpc import (  # noqa: F401
@@ -67,7 +68,7 @@ def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, mo
     """One closed-loop run, as `anpc track` does it; returns a TrackResult.
 
     scenario: a Scenario, a built-in name ('lemniscate', 'square') or a scenario file's path.
-    horizon: the prediction horizon N [samples], 1 to 50.
+    horizon: the prediction horizon N [prediction steps], 1 to 50; None: horizon_s (2.5 s).
     controller: 'anpc' (default), 'kanayama' or 'linear-mpc'.
     seed: the seed of the identification data and the sensor [integer >= 0].
     model, feedforward_model: an IdentifierModel / FeedforwardModel to run with instead of
@@ -77,10 +78,15 @@ def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, mo
         q=100.0 (weight on the position errors [1/m^2]), r=0.1 (on the torques [1/(N m)^2]).
 
     .metrics is the dict `anpc track` writes as metrics.json, .trajectory the columns of its
-    trajectory.csv as numpy arrays. A bad key or value raises ValueError naming it.
+    trajectory.csv as numpy arrays. A bad key or value raises ValueError naming it. What the
+    tool warns of at the start (a horizon shorter than the robot's settling time, a reference
+    faster than the speed limits) is in .metrics['warnings'] and raised as a UserWarning.
     """
-    return _anpc.track(scenario, horizon, controller, seed, model=model,
-                       feedforward_model=feedforward_model, options=options)
+    result = _anpc.track(scenario, horizon, controller, seed, model=model,
+                         feedforward_model=feedforward_model, options=options)
+    for line in result.metrics.get("warnings", []):
+        warnings.warn(line, UserWarning, stacklevel=2)
+    return result
 
 
 def simulate(scenario="lemniscate", seed=None, *, torques=None, duration_s=None):

@@ -85,7 +85,10 @@ def test_sweep_takes_controller_options(short_cases, cli_run):
                   "--predictor", "nominal", "--feedforward", "model-inverse", "--no-plots")
     result = anpc.sweep(scenario, q=10, r=0.1, predictor="nominal", feedforward="model-inverse")
     assert_table_equals_file(result, out / "sweep.csv")
-    assert result.rows[0]["N"] == anpc.Scenario.from_yaml(scenario).to_dict()["controller"]["horizon"]
+    # The scenario's horizon, in time (horizon 0): horizon_s over the sample time.
+    d = anpc.Scenario.from_yaml(scenario).to_dict()
+    assert d["controller"]["horizon"] == 0
+    assert result.rows[0]["N"] == round(d["controller"]["horizon_s"] / d["sample_time_s"])
     assert not math.isnan(result.rows[0]["mse_x"])
     with pytest.raises(ValueError, match="predictor"):
         anpc.sweep(scenario, q=10, r=0.1, predictor="oracle")

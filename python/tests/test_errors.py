@@ -16,7 +16,7 @@ def test_a_bad_scenario_key_names_the_key():
     with pytest.raises(ValueError, match=r"key 'sample_time_s'"):
         anpc.Scenario.from_dict({"sample_time_s": -1.0})
     with pytest.raises(anpc.InputError, match=r"key 'controller\.horizon'"):
-        anpc.Scenario.from_dict({"controller": {"horizon": 0}})
+        anpc.Scenario.from_dict({"controller": {"horizon": 51}})
     with pytest.raises(TypeError, match=r"key 'seed'"):
         anpc.Scenario.from_dict({"seed": object()})
 
@@ -29,8 +29,8 @@ def test_a_missing_file_names_the_file(tmp_path):
 
 def test_bad_track_arguments_name_the_key():
     with pytest.raises(ValueError, match=r"^anpc.track: key 'horizon': expected an integer in "
-                                         r"\[1, 50\], got 0$"):
-        anpc.track("lemniscate", horizon=0)
+                                         r"\[0, 50\], got 51$"):
+        anpc.track("lemniscate", horizon=51)
     with pytest.raises(ValueError, match=r"key 'kind': expected one of: anpc, kanayama"):
         anpc.track("lemniscate", controller="pid")
     with pytest.raises(ValueError, match=r"key 'qq': unknown key"):

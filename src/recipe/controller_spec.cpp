@@ -68,10 +68,27 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
   adaptation.position_noise_std_m = estimator.pose_std_position_m;
   kanayama.estimator = estimator;
   linear_mpc.estimator = estimator;
-  if (horizon_to_limits) {
-    anpc.horizon = std::max(
-        anpc.horizon, horizon_covering_limits(nominal, s.robot.limits, motion, s.sample_time_s));
+  // The time settings on the prediction step.
+  if (anpc.prediction_step_s <= 0) {
+    anpc.prediction_step_s = auto_prediction_step(s.sample_time_s, predictor);
   }
+  const double step_s = anpc.prediction_step_s;
+  constexpr int kMaxHorizon = 50;  // PredictiveSettings::validate's
+  if (anpc.horizon == 0) {
+    anpc.horizon = static_cast<int>(
+        std::clamp(std::lround(horizon_s / step_s), 1L, static_cast<long>(kMaxHorizon)));
+  }
+  anpc.tail_steps =
+      static_cast<int>(std::clamp(std::lround(tail_s / step_s), 0L, static_cast<long>(kMaxHorizon)));
+  if (horizon_to_limits) {
+    anpc.horizon =
+        std::max(anpc.horizon, horizon_covering_limits(nominal, s.robot.limits, motion, step_s));
+  }
+}
+
+double auto_prediction_step(double ts_s, PredictorKind predictor) {
+  if (predictor == PredictorKind::Nominal || ts_s >= kAutoPredictionStep_s) return ts_s;
+  return ts_s * static_cast<double>(std::max(1L, std::lround(kAutoPredictionStep_s / ts_s)));
 }
 
 double settling_time_at_limits(const plant::Parameters& nominal, const plant::TorqueLimits& limits,
@@ -97,15 +114,19 @@ int horizon_covering_limits(const plant::Parameters& nominal, const plant::Torqu
 namespace {
 // The anpc controller at N = 5 with the cost of eq. 52 and the terms it adds.
 struct Cost {
-  int tail_steps;
+  double tail_s;
   double q, q_theta, r, r_rate, q_v;
   control::Optimizer optimizer;
 };
 ControllerSpec anpc_with(const Cost& c) {
   ControllerSpec spec;
   control::PredictiveSettings& a = spec.anpc;
-  a.horizon = 5;
-  a.tail_steps = c.tail_steps;
+  // 2.5 s: the paper's N = 5 at its Ts = 0.5 s.
+  a.horizon = 0;
+  spec.horizon_s = 2.5;
+  // The weights are the paper's sample's, 0.5 s: a time integral at any other step.
+  a.weight_step_s = 0.5;
+  spec.tail_s = c.tail_s;
   a.q = c.q;
   a.q_theta = c.q_theta;
   a.r = c.r;
@@ -119,7 +140,7 @@ ControllerSpec anpc_with(const Cost& c) {
 }  // namespace
 
 ControllerSpec tuned_controller() {
-  ControllerSpec spec = anpc_with({.tail_steps = 2,
+  ControllerSpec spec = anpc_with({.tail_s = 1.0,
                                    .q = 100.0,
                                    .q_theta = 1.0,
                                    .r = 0.1,
@@ -136,7 +157,7 @@ ControllerSpec tuned_controller() {
 
 ControllerSpec paper_controller() {
   // Q on the three pose errors and R on the torques (eq. 52), the paper's best of fig. 10.
-  ControllerSpec spec = anpc_with({.tail_steps = 0,
+  ControllerSpec spec = anpc_with({.tail_s = 0.0,
                                    .q = 0.01,
                                    .q_theta = 0.01,
                                    .r = 1.0,

@@ -96,14 +96,26 @@ const std::array kControllerOptions{
         "anpc's feedforward: neural (trained through the identifier), model-inverse or none",
         kFeedforwards, [](const C& s) { return to_string(s.feedforward); },
         [](C& s, std::string_view n) { s.feedforward = *feedforward_kind_from_string(n); }),
-    integer<C>("horizon", "--horizon,-N", "prediction horizon N of the anpc controller", 1, 50,
+    integer<C>("horizon", "--horizon,-N",
+               "prediction horizon N of the anpc controller [steps]; 0: horizon_s", 0, 50,
                [](C& s) -> int& { return s.anpc.horizon; }),
+    number<C>("horizon_s", "--horizon-s",
+              "the anpc horizon in time when horizon is 0 [s]: N = horizon_s / prediction step",
+              0.0, kBig, [](C& s) -> double& { return s.horizon_s; }, true),
+    number<C>("prediction_step_s", "--prediction-step",
+              "the step anpc predicts and its networks learn at, a whole multiple of the sample "
+              "time [s]; 0: the multiple nearest 0.2 s (the sample time above it)",
+              0.0, kBig, [](C& s) -> double& { return s.anpc.prediction_step_s; }),
     boolean<C>("horizon_to_limits", "--horizon-to-limits",
                "lengthen the horizon to the time the robot needs at its torque limits to turn "
                "by 45 degrees (true/false; docs/control.md)",
                [](C& s) -> bool& { return s.horizon_to_limits; }),
-    integer<C>("tail_steps", "--tail", "samples judged past the horizon with tau' = 0", 0, 50,
-               [](C& s) -> int& { return s.anpc.tail_steps; }),
+    number<C>("weight_step_s", "--weight-step",
+              "the step anpc's weights are given for [s]: at another prediction step they are "
+              "scaled so that the cost is the same time integral; 0: per prediction step",
+              0.0, kBig, [](C& s) -> double& { return s.anpc.weight_step_s; }),
+    number<C>("tail_s", "--tail", "time judged past the horizon with tau' = 0 [s]", 0.0, kBig,
+              [](C& s) -> double& { return s.tail_s; }),
     choice<C>(
         "optimizer", "--optimizer",
         "anpc's optimiser: paper, gradient, gauss-newton, gauss-newton-reused-hessian or rti "

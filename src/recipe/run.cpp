@@ -1,6 +1,8 @@
 #include "anpc/recipe/run.hpp"
 
 #include <cmath>
+#include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +13,14 @@
 #include "anpc/ident/identifier.hpp"
 
 namespace anpc::recipe {
+
+namespace {
+std::string number_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+}  // namespace
 
 ident::DataSettings identification_data_settings(const sim::Scenario& scenario, int samples) {
   ident::DataSettings data;
@@ -25,9 +35,24 @@ ident::DataSettings identification_data_settings(const sim::Scenario& scenario, 
   return data;
 }
 
+sim::Scenario at_prediction_step(const sim::Scenario& scenario, const ControllerSpec& spec) {
+  ControllerSpec resolved = spec;
+  resolved.apply_scenario(scenario);
+  const double step_s = resolved.anpc.prediction_step_s;
+  sim::Scenario out = scenario;
+  if (step_s == scenario.sample_time_s) return out;
+  // The sensor's delay is a time: the same time in the step's samples (rounded; the data are
+  // conditioned onto one time line anyway).
+  out.sensor.delay_samples = static_cast<int>(
+      std::lround(scenario.sensor.delay_samples * scenario.sample_time_s / step_s));
+  out.sample_time_s = step_s;
+  return out;
+}
+
 namespace {
 ident::IdentificationData identification_set(const sim::Scenario& scenario, bool validation) {
-  ident::DataSettings data = identification_data_settings(scenario, 1000);
+  const int samples = static_cast<int>(std::lround(kIdentificationDuration_s / scenario.sample_time_s));
+  ident::DataSettings data = identification_data_settings(scenario, samples);
   data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
   data.robot.events.clear();
   if (validation) data.seed = ident::validation_seed(scenario.seed);
@@ -81,14 +106,28 @@ bool needs_trained_feedforward(const ControllerSpec& spec) {
   return spec.kind == ControllerKind::Anpc && spec.feedforward == FeedforwardKind::Neural;
 }
 
-TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& spec,
+namespace {
+// A model of another step than the controller predicts at is refused, naming both.
+void require_step(const char* what, double model_step_s, double step_s) {
+  if (std::abs(model_step_s - step_s) <= 1e-9 * step_s) return;
+  throw std::invalid_argument(std::string("the ") + what + " model was trained at a step of " +
+                              number_text(model_step_s) + " s; the controller predicts at " +
+                              number_text(step_s) +
+                              " s (set prediction_step_s to the model's, or train anew)");
+}
+}  // namespace
+
+TrainedModels train_models(const sim::Scenario& scenario_in, const ControllerSpec& spec,
                            TrainedModels given) {
-  if (needs_trained_feedforward(spec) && given.feedforward &&
-      std::abs(given.feedforward->sample_time_s - scenario.sample_time_s) > 1e-12) {
-    throw std::invalid_argument("the feedforward model was trained at Ts = " +
-                                std::to_string(given.feedforward->sample_time_s) +
-                                " s, the scenario samples at " +
-                                std::to_string(scenario.sample_time_s) + " s");
+  // The networks learn at the step the controller predicts with.
+  const sim::Scenario scenario = at_prediction_step(scenario_in, spec);
+  const double step_s = scenario.sample_time_s;
+  if (needs_trained_feedforward(spec) && given.feedforward) {
+    require_step("feedforward", given.feedforward->sample_time_s, step_s);
+  }
+  if (spec.kind == ControllerKind::Anpc && spec.predictor == PredictorKind::Neural &&
+      given.identifier) {
+    require_step("identifier", given.identifier->sample_time_s, step_s);
   }
   // The neural predictor runs through the identifier; a feedforward still to train is trained
   // through it.
@@ -104,12 +143,22 @@ TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& 
 
 std::unique_ptr<control::Predictor> build_predictor(const ControllerSpec& spec,
                                                     const TrainedModels& models) {
+  const control::PredictiveSettings& a = spec.anpc;
+  const double step_s = a.prediction_step_s > 0 ? a.prediction_step_s : a.sample_time_s;
   if (spec.predictor == PredictorKind::Neural) {
     if (!models.identifier) throw std::invalid_argument("the neural predictor needs an identifier");
-    return std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
+    require_step("identifier", models.identifier->sample_time_s, step_s);
+    auto identifier = std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
+    identifier->set_control_phases(static_cast<int>(std::lround(step_s / a.sample_time_s)));
+    return identifier;
+  }
+  if (std::abs(step_s - a.sample_time_s) > 1e-9 * step_s) {
+    throw std::invalid_argument("the nominal predictor predicts at the sample time (" +
+                                number_text(a.sample_time_s) + " s), not at a step of " +
+                                number_text(step_s) + " s");
   }
   return std::make_unique<control::NominalPredictor>(
-      control::NominalPredictor::Settings{spec.nominal, spec.anpc.sample_time_s, 2});
+      control::NominalPredictor::Settings{spec.nominal, a.sample_time_s, 2});
 }
 
 ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModels& models) {
@@ -134,6 +183,11 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
       }
       control::NeuralFeedforwardSettings ff;
       ff.adapt = spec.adapt_feedforward;
+      const control::PredictiveSettings& a = spec.anpc;
+      if (a.prediction_step_s > 0) {
+        require_step("feedforward", models.feedforward->sample_time_s, a.prediction_step_s);
+        ff.stride = static_cast<int>(std::lround(a.prediction_step_s / a.sample_time_s));
+      }
       // It adapts through the predictor's torque Jacobian: the neural predictor's when there is
       // one (the bundle keeps it alive beside it).
       control::Predictor* through =
@@ -144,7 +198,9 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
     }
     case FeedforwardKind::ModelInverse:
       b.feedforward =
-          std::make_unique<control::ModelInverseFeedforward>(nominal, spec.anpc.sample_time_s);
+          std::make_unique<control::ModelInverseFeedforward>(
+              nominal, spec.anpc.prediction_step_s > 0 ? spec.anpc.prediction_step_s
+                                                       : spec.anpc.sample_time_s);
       break;
     case FeedforwardKind::None:
       b.feedforward = std::make_unique<control::ZeroFeedforward>();
@@ -155,16 +211,68 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
   return b;
 }
 
+std::vector<std::string> start_warnings(const sim::Scenario& scenario, const ControllerSpec& spec,
+                                        const trajectory::Trajectory& reference) {
+  std::vector<std::string> out;
+  char line[400];
+  if (spec.kind == ControllerKind::Anpc) {
+    const control::PredictiveSettings& a = spec.anpc;
+    const double step_s = a.prediction_step_s > 0 ? a.prediction_step_s : a.sample_time_s;
+    const double horizon_s = a.horizon * step_s;
+    const double settling_s = std::max(
+        kShortestHorizon_s, settling_time_at_limits(spec.nominal, scenario.robot.limits, spec.motion));
+    if (horizon_s < settling_s - 1e-9) {
+      std::snprintf(line, sizeof line,
+                    "the horizon is %.3g s (%d steps of %.3g s), shorter than the robot's settling "
+                    "time, %.3g s: set horizon_s (--horizon-s) to at least that, or horizon "
+                    "(-N) to %d steps",
+                    horizon_s, a.horizon, step_s, settling_s,
+                    static_cast<int>(std::ceil(settling_s / step_s - 1e-9)));
+      out.emplace_back(line);
+    }
+  }
+  // The reference's peak speeds over the window, on the sample grid.
+  const double ts = scenario.sample_time_s;
+  const int window = std::max(1, static_cast<int>(std::lround(kReferenceSpeedWindow_s / ts)));
+  const double duration_s = scenario.duration_s.value_or(reference.lap_s());
+  const double span_s = window * ts;
+  double peak_v = 0.0, peak_omega = 0.0;
+  for (int k = 0; (k + window) * ts <= duration_s + 1e-9; ++k) {
+    const Pose from = reference.pose(k * ts), to = reference.pose((k + window) * ts);
+    peak_v = std::max(peak_v, (to.head<2>() - from.head<2>()).norm() / span_s);
+    peak_omega = std::max(peak_omega, std::abs(to.z() - from.z()) / span_s);
+  }
+  // A peak above its limit: the figures, and the setting.
+  const auto above_limit = [&](double peak, double limit, const char* what, const char* unit,
+                               const char* key, const char* flag) {
+    if (!(peak > limit * (1 + 1e-9))) return;
+    std::snprintf(line, sizeof line,
+                  "the reference %s %.3g %s (over %.3g s), above the limit of %.3g %s: the robot "
+                  "cannot follow it; raise %s (%s) or slow the reference",
+                  what, peak, unit, span_s, limit, unit, key, flag);
+    out.emplace_back(line);
+  };
+  const control::MotionLimits& m = spec.motion;
+  above_limit(peak_v, m.max_speed_mps, "reaches", "m/s", "max_speed_mps", "--max-speed");
+  above_limit(peak_omega, m.max_angular_speed_radps, "turns at", "rad/s",
+              "max_angular_speed_radps", "--max-angular-speed");
+  return out;
+}
+
 Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
         const ControllerSpec& spec_in, const TrainedModels& given) {
   Run result;
   result.spec = spec_in;
   result.spec.apply_scenario(scenario);
+  // Settings the controller would refuse are refused before the networks are trained for it.
+  if (result.spec.kind == ControllerKind::Anpc) result.spec.anpc.validate();
+  result.warnings = start_warnings(scenario, result.spec, reference);
   result.models = train_models(scenario, result.spec, given);
   ControllerBundle bundle = build_controller(result.spec, result.models);
   if (needs_trained_identifier(result.spec) && result.models.identifier) {
     result.identifier_check = ident::check_predictions(
-        *result.models.identifier, validation_set(scenario), result.spec.anpc.horizon);
+        *result.models.identifier, validation_set(at_prediction_step(scenario, result.spec)),
+        result.spec.anpc.horizon);
   }
   result.run = sim::run_closed_loop(sim::closed_loop_settings(scenario, reference), reference,
                                     *bundle.controller);

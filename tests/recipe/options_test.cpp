@@ -96,15 +96,15 @@ TEST(Options, ControllerSectionReadsBack) {
 }
 
 TEST(Options, OutOfRangeValueNamesTheKeyAndTheRange) {
-  const YAML::Node node = YAML::Load("horizon: 0\n");
+  const YAML::Node node = YAML::Load("horizon: 51\n");
   recipe::ControllerSpec spec;
   try {
     io::read_controller(io::YamlReader(node, "f.yaml", "controller"), spec);
-    FAIL() << "accepted horizon 0";
+    FAIL() << "accepted horizon 51";
   } catch (const io::InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("controller.horizon"), std::string::npos) << what;
-    EXPECT_NE(what.find("[1, 50]"), std::string::npos) << what;
+    EXPECT_NE(what.find("[0, 50]"), std::string::npos) << what;
   }
 }
 

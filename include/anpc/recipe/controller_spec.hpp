@@ -41,7 +41,13 @@ struct ControllerSpec {
   /// The speed limits of every controller (they are the robot's); apply_scenario() hands them
   /// to the three controllers' settings.
   control::MotionLimits motion;
+  /// anpc's settings. Its horizon 0 means horizon_s; its prediction_step_s 0 means the auto
+  /// step (auto_prediction_step); apply_scenario resolves both, and tail_s, for the scenario.
   control::PredictiveSettings anpc;
+  /// The horizon [s] when anpc.horizon is 0: N = horizon_s / Delta steps, rounded, in [1, 50].
+  double horizon_s = 2.5;
+  /// The samples judged past the horizon with tau' = 0, in seconds: tail_s / Delta steps.
+  double tail_s = 0.0;
   /// Lengthen anpc's horizon to horizon_covering_limits() when that is longer (on in
   /// tuned_controller()): a robot whose torques are limited needs longer to correct an error, and
   /// a horizon shorter than that sees no way to.
@@ -63,13 +69,19 @@ struct ControllerSpec {
   void apply_scenario(const sim::Scenario& s);
 };
 
+/// The prediction step the recipe picks for sample time `ts_s` when none is set: the whole
+/// multiple of ts_s nearest kAutoPredictionStep_s, at least ts_s (so ts_s itself at and above
+/// it); the nominal predictor, whose state is physical, at every rate (docs/control.md).
+inline constexpr double kAutoPredictionStep_s = 0.2;
+[[nodiscard]] double auto_prediction_step(double ts_s, PredictorKind predictor);
+
 /// The time a robot of model `nominal` needs at its torque limits, from rest, to turn by 45
 /// degrees (full torque difference, then full reverse: 2 sqrt((pi/4) / alpha_max)) or to reach
 /// the speed limit and stop again (2 v_max / a_max), whichever is longer; 0 without limits.
 [[nodiscard]] double settling_time_at_limits(const plant::Parameters& nominal,
                                              const plant::TorqueLimits& limits,
                                              const control::MotionLimits& motion);
-/// The horizon [samples of ts_s] that covers settling_time_at_limits, at most 50.
+/// The horizon [steps of ts_s] that covers settling_time_at_limits, at most 50.
 [[nodiscard]] int horizon_covering_limits(const plant::Parameters& nominal,
                                           const plant::TorqueLimits& limits,
                                           const control::MotionLimits& motion, double ts_s);

@@ -7,6 +7,8 @@
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "anpc/control/controller.hpp"
 #include "anpc/control/feedforward.hpp"
@@ -24,9 +26,18 @@
 
 namespace anpc::recipe {
 
+/// The length of the identification data [s]: 1000 samples at the paper's Ts = 0.5 s.
+inline constexpr double kIdentificationDuration_s = 500.0;
+
+/// `scenario` at the step `spec`'s controller predicts with (its prediction_step_s, resolved by
+/// ControllerSpec::apply_scenario): the sample time the identifier and the feedforward learn at,
+/// the sensor's delay the same time in its samples.
+[[nodiscard]] sim::Scenario at_prediction_step(const sim::Scenario& scenario,
+                                               const ControllerSpec& spec);
+
 /// The data the identifier is trained on: the scenario's robot without its disturbance and
-/// events (the paper adds the disturbance only in control), 1000 samples of the default PRBS at
-/// the scenario's Ts, measured by the scenario's sensor and conditioned for learning
+/// events (the paper adds the disturbance only in control), kIdentificationDuration_s of the
+/// default PRBS at the scenario's Ts, measured by the scenario's sensor and conditioned for learning
 /// (ident::condition_for_learning); training and validation seeds from the scenario's.
 /// What the identification data of `scenario` are made on: its sample time, seed, robot (with
 /// its disturbance and events as they are), engine and sensor, and the excitation for its robot
@@ -68,8 +79,9 @@ struct TrainedModels {
 [[nodiscard]] bool needs_trained_feedforward(const ControllerSpec& spec);
 
 /// `given`, with what `spec` needs and `given` lacks trained by the recipe (the identifier first,
-/// the feedforward through it). Throws std::invalid_argument when a given feedforward was
-/// trained at another sampling time than the scenario's.
+/// the feedforward through it), at the step the controller predicts with (at_prediction_step).
+/// Throws std::invalid_argument, naming both steps, when a given identifier or feedforward was
+/// trained at another step.
 [[nodiscard]] TrainedModels train_models(const sim::Scenario& scenario, const ControllerSpec& spec,
                                          TrainedModels given = {});
 
@@ -91,7 +103,26 @@ struct ControllerBundle {
 [[nodiscard]] ControllerBundle build_controller(const ControllerSpec& spec,
                                                 const TrainedModels& models);
 
+/// The shortest horizon the recipe takes for a robot without torque limits [s]: at Ts = 0.1 s the
+/// tuned controller tracks the lemniscate to 0.2 / 0.4 mm with 0.5 s, to 1.2 / 3.2 mm with 0.25
+/// s and loses it by 20 cm with 0.05 s (docs/control.md, "Any control rate").
+inline constexpr double kShortestHorizon_s = 0.5;
+/// The window the reference's speeds are judged over [s] (a corner of the square turns within a
+/// sample: its speed over one sample of 10 ms is no speed a robot is asked to keep).
+inline constexpr double kReferenceSpeedWindow_s = 0.5;
+
+/// What the start of a run of `spec` (resolved: ControllerSpec::apply_scenario) on `scenario`
+/// along `reference` should tell its user, one line each with the figures and the setting to
+/// change: an anpc horizon shorter than the robot's settling time (settling_time_at_limits, at
+/// least kShortestHorizon_s), and a reference faster than the speed limits (its peak speeds over
+/// kReferenceSpeedWindow_s).
+[[nodiscard]] std::vector<std::string> start_warnings(const sim::Scenario& scenario,
+                                                      const ControllerSpec& spec,
+                                                      const trajectory::Trajectory& reference);
+
 struct Run {
+  /// start_warnings of the run.
+  std::vector<std::string> warnings;
   sim::RunResult run;
   ControllerSpec spec;   ///< with the scenario applied
   TrainedModels models;  ///< the networks it ran with

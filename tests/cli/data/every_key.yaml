@@ -51,7 +51,7 @@ controller:
   predictor: nominal
   feedforward: model-inverse
   horizon: 4
-  tail_steps: 1
+  tail_s: 0.5
   optimizer: gradient
   q: 50
   q_theta: 2
