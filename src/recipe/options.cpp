@@ -190,9 +190,10 @@ const std::array kControllerOptions{
               "and the sensor's position noise [m] (default 0.003; 0 and an ideal sensor: "
               "always adapt)",
               0.0, kBig, [](C& s) -> double& { return s.adaptation.dead_zone_m; }),
-    number<C>("adapt_gate_window", "--adapt-gate-window",
-              "samples the gate's error ratio is smoothed over (>= 1)", 1.0, 1e6,
-              [](C& s) -> double& { return s.adaptation.gate_window; }),
+    number<C>("adapt_gate_window_s", "--adapt-gate-window",
+              "the time the gate's one-step error is smoothed over [s] (at least one "
+              "prediction step)",
+              0.0, kBig, [](C& s) -> double& { return s.adapt_gate_window_s; }),
     boolean<C>("adapt_feedforward", "--adapt-feedforward",
                "online adaptation of the neural feedforward (true/false; default false)",
                [](C& s) -> bool& { return s.adapt_feedforward; }),

@@ -48,6 +48,8 @@ struct ControllerSpec {
   double horizon_s = 2.5;
   /// The samples judged past the horizon with tau' = 0, in seconds: tail_s / Delta steps.
   double tail_s = 0.0;
+  /// The adaptation gate's window [s]: adaptation.gate_window = this / Delta steps, at least 1.
+  double adapt_gate_window_s = 2.5;
   /// Lengthen anpc's horizon to horizon_covering_limits() when that is longer (on in
   /// tuned_controller()): a robot whose torques are limited needs longer to correct an error, and
   /// a horizon shorter than that sees no way to.
