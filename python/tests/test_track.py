@@ -47,3 +47,16 @@ def test_track_reuses_given_models():
     again = anpc.track("square", horizon=1, model=first.identifier,
                        feedforward_model=first.feedforward)
     assert without_timings(again.metrics) == without_timings(first.metrics)
+
+
+def test_a_horizon_shorter_than_the_settling_time_warns():
+    # Five steps of 0.05 s: 0.25 s, under the 0.5 s the recipe takes at least (docs/control.md).
+    s = anpc.Scenario.from_dict({"sample_time_s": 0.05, "duration_s": 12})
+    with pytest.warns(UserWarning, match=r"the horizon is 0\.25 s \(5 steps of 0\.05 s\)"):
+        result = anpc.track(s, horizon=5, prediction_step_s=0.05)
+    assert len(result.metrics["warnings"]) == 1
+    # The defaults at that rate: a horizon of 2.5 s on steps of 0.2 s, and no warning.
+    default = anpc.track(s)
+    assert default.metrics["warnings"] == []
+    assert default.metrics["controller"]["prediction_step_s"] == pytest.approx(0.2)
+    assert default.metrics["controller"]["horizon"] == 13
