@@ -68,7 +68,8 @@ def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, mo
     """One closed-loop run, as `anpc track` does it; returns a TrackResult.
 
     scenario: a Scenario, a built-in name ('lemniscate', 'square') or a scenario file's path.
-    horizon: the prediction horizon N [prediction steps], 1 to 50; None: horizon_s (2.5 s).
+    horizon: the prediction horizon N [prediction steps], 0 to 50 (0: horizon_s, 2.5 s by
+        default); None: the scenario's.
     controller: 'anpc' (default), 'kanayama' or 'linear-mpc'.
     seed: the seed of the identification data and the sensor [integer >= 0].
     model, feedforward_model: an IdentifierModel / FeedforwardModel to run with instead of

@@ -46,7 +46,8 @@ struct AdaptationSettings {
   /// the noise are not the model's to learn. recipe::ControllerSpec::apply_scenario copies it
   /// from the scenario's sensor, as it does the estimator's.
   double position_noise_std_m = 0.0;
-  double gate_window = 5.0;  ///< samples, >= 1 (1: the present sample alone)
+  /// Model steps (samples at one control phase), >= 1 (1: the present step alone).
+  double gate_window = 5.0;
   /// The zone the gate applies: the larger of dead_zone_m and position_noise_std_m [m].
   [[nodiscard]] double effective_dead_zone_m() const {
     return dead_zone_m > position_noise_std_m ? dead_zone_m : position_noise_std_m;
