@@ -27,6 +27,7 @@ Simulation run_simulation(sim::Scenario s, const std::optional<io::TorqueSchedul
   const auto reference = load_trajectory(s);
   double duration = sim::duration(s, *reference);
   if (schedule && duration_from_schedule) duration = schedule->t_s.back();
+  sim::require_sample_count(duration, s.sample_time_s);
   s.duration_s = duration;
   const Pose q0 = sim::initial_pose(s, *reference);
   s.excitation.seed = s.seed;

@@ -118,9 +118,11 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     }
     {
       // Before the run, which may take a while.
+      const auto reference = load_trajectory(s);
+      sim::require_sample_count(sim::duration(s, *reference), s.sample_time_s);
       ControllerSpec resolved = spec;
       resolved.apply_scenario(s);
-      for (const std::string& w : recipe::start_warnings(s, resolved, *load_trajectory(s))) {
+      for (const std::string& w : recipe::start_warnings(s, resolved, *reference)) {
         std::cerr << "warning: " << w << "\n";
       }
     }

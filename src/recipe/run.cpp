@@ -51,7 +51,18 @@ sim::Scenario at_prediction_step(const sim::Scenario& scenario, const Controller
 
 namespace {
 ident::IdentificationData identification_set(const sim::Scenario& scenario, bool validation) {
-  const int samples = static_cast<int>(std::lround(kIdentificationDuration_s / scenario.sample_time_s));
+  const double step_s = scenario.sample_time_s;
+  const int samples = static_cast<int>(std::lround(kIdentificationDuration_s / step_s));
+  if (samples < kFewestIdentificationSamples) {
+    throw std::invalid_argument(
+        "a prediction step of " + number_text(step_s) + " s leaves " + std::to_string(samples) +
+        (samples == 1 ? " sample" : " samples") + " in the " +
+        number_text(kIdentificationDuration_s) +
+        " s of identification data; the networks need " +
+        std::to_string(kFewestIdentificationSamples) + " (a step of at most " +
+        number_text(kIdentificationDuration_s / kFewestIdentificationSamples) +
+        " s): lower the sample time or prediction_step_s");
+  }
   ident::DataSettings data = identification_data_settings(scenario, samples);
   data.robot.disturbance = plant::Disturbance::none();  // the paper adds it only in control
   data.robot.events.clear();
@@ -215,6 +226,17 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
                                         const trajectory::Trajectory& reference) {
   std::vector<std::string> out;
   char line[400];
+  // A start the closed loop counts as lost at once.
+  const Pose start = sim::initial_pose(scenario, reference);
+  const double start_error_m = (start.head<2>() - reference.pose(0.0).head<2>()).norm();
+  if (start_error_m >= scenario.lost_position_error_m) {
+    std::snprintf(line, sizeof line,
+                  "the robot starts %.3g m from the reference, at or beyond the bound of %.3g m "
+                  "at which a run is lost: it is lost at its first sample; move initial_pose or "
+                  "raise lost_position_error_m",
+                  start_error_m, scenario.lost_position_error_m);
+    out.emplace_back(line);
+  }
   if (spec.kind == ControllerKind::Anpc) {
     const control::PredictiveSettings& a = spec.anpc;
     const double step_s = a.prediction_step_s > 0 ? a.prediction_step_s : a.sample_time_s;
@@ -237,7 +259,7 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
   const double duration_s = scenario.duration_s.value_or(reference.lap_s());
   const double span_s = window * ts;
   double peak_v = 0.0, peak_omega = 0.0;
-  for (int k = 0; (k + window) * ts <= duration_s + 1e-9; ++k) {
+  for (int k = 0; (k + window) * ts <= duration_s + 1e-9 && k < sim::kMostSamples; ++k) {
     const Pose from = reference.pose(k * ts), to = reference.pose((k + window) * ts);
     peak_v = std::max(peak_v, (to.head<2>() - from.head<2>()).norm() / span_s);
     peak_omega = std::max(peak_omega, std::abs(to.z() - from.z()) / span_s);
@@ -263,6 +285,7 @@ Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
         const ControllerSpec& spec_in, const TrainedModels& given) {
   Run result;
   result.spec = spec_in;
+  sim::require_sample_count(sim::duration(scenario, reference), scenario.sample_time_s);
   result.spec.apply_scenario(scenario);
   // Settings the controller would refuse are refused before the networks are trained for it.
   if (result.spec.kind == ControllerKind::Anpc) result.spec.anpc.validate();

@@ -1,5 +1,6 @@
 #include "anpc/sim/scenario.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 #include <utility>
 
@@ -108,11 +109,23 @@ estimation::EstimatorSettings estimator_settings(const Scenario& s) {
   return e;
 }
 
+void require_sample_count(double duration_s, double sample_time_s) {
+  const double samples = duration_s / sample_time_s;
+  if (samples <= kMostSamples) return;
+  char what[240];
+  std::snprintf(what, sizeof what,
+                "a run of %g s at a sample time of %g s is %.3g samples, more than the %.0f a run "
+                "may have: shorten duration_s or lengthen sample_time_s",
+                duration_s, sample_time_s, samples, kMostSamples);
+  throw std::invalid_argument(what);
+}
+
 ClosedLoopSettings closed_loop_settings(const Scenario& s,
                                         const trajectory::Trajectory& reference) {
   ClosedLoopSettings c;
   c.sample_time_s = s.sample_time_s;
   c.duration_s = duration(s, reference);
+  require_sample_count(c.duration_s, c.sample_time_s);
   c.initial_pose = initial_pose(s, reference);
   c.transient_s = s.transient_s;
   c.lost_position_error_m = s.lost_position_error_m;

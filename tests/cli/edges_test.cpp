@@ -88,6 +88,19 @@ INSTANTIATE_TEST_SUITE_P(
                               "--horizon: expected an integer in [0, 50], got -1" + kHelp},
                       Refused{"fractional_horizon", "track --horizon 2.5 --out {D}/x",
                               "--horizon: expected an integer in [0, 50], got 2.5" + kHelp},
+                      Refused{"sample_time_too_long_to_identify", "track --ts 1000 --out {D}/x",
+                              "a prediction step of 1000 s leaves 1 sample in the 500 s of "
+                              "identification data; the networks need 200 (a step of at most 2.5 "
+                              "s): lower the sample time or prediction_step_s"},
+                      Refused{"too_many_samples", "track --duration 1e9 --out {D}/x",
+                              "a run of 1e+09 s at a sample time of 0.5 s is 2e+09 samples, more "
+                              "than the 1000000 a run may have: shorten duration_s or lengthen "
+                              "sample_time_s"},
+                      Refused{"too_many_samples_simulated",
+                              "simulate --prbs --ts 1e-5 --out {D}/x",
+                              "a run of 50 s at a sample time of 1e-05 s is 5e+06 samples, more "
+                              "than the 1000000 a run may have: shorten duration_s or lengthen "
+                              "sample_time_s"},
                       Refused{"horizon_s_zero", "track --horizon-s 0 --out {D}/x",
                               "--horizon-s: expected a number > 0, got 0" + kHelp},
                       Refused{"prediction_step_not_a_multiple",

@@ -201,6 +201,20 @@ TEST(ControlRate, TheStartWarnsOfAShortHorizonAndOfAReferenceTooFast) {
   }
 }
 
+TEST(ControlRate, TheStartWarnsOfAStartBeyondTheLostBound) {
+  sim::Scenario s = scenario_named("lemniscate", 0.1);
+  const auto reference = sim::make_trajectory(s.trajectory);
+  recipe::ControllerSpec spec = recipe::tuned_controller();
+  spec.apply_scenario(s);
+  s.initial_pose = reference->pose(0.0) + Pose(0.9, 0.6, 0.0);  // 1.08 m off, the bound 1 m
+  const auto w = recipe::start_warnings(s, spec, *reference);
+  ASSERT_EQ(w.size(), 1U);
+  EXPECT_NE(w[0].find("1.08 m from the reference"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("lost_position_error_m"), std::string::npos) << w[0];
+  s.lost_position_error_m = 2.0;
+  EXPECT_TRUE(recipe::start_warnings(s, spec, *reference).empty());
+}
+
 TEST(ControlRate, AModelOfAnotherStepIsRefusedNamingBoth) {
   const sim::Scenario coarse = scenario_named("lemniscate", 0.5);
   const recipe::ControllerSpec spec = recipe::tuned_controller();

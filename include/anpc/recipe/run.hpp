@@ -28,6 +28,9 @@ namespace anpc::recipe {
 
 /// The length of the identification data [s]: 1000 samples at the paper's Ts = 0.5 s.
 inline constexpr double kIdentificationDuration_s = 500.0;
+/// The fewest samples the networks are trained on: a prediction step of at most 2.5 s (a
+/// longer one is refused, naming the step).
+inline constexpr int kFewestIdentificationSamples = 200;
 
 /// `scenario` at the step `spec`'s controller predicts with (its prediction_step_s, resolved by
 /// ControllerSpec::apply_scenario): the sample time the identifier and the feedforward learn at,
@@ -113,7 +116,8 @@ inline constexpr double kReferenceSpeedWindow_s = 0.5;
 
 /// What the start of a run of `spec` (resolved: ControllerSpec::apply_scenario) on `scenario`
 /// along `reference` should tell its user, one line each with the figures and the setting to
-/// change: an anpc horizon shorter than the robot's settling time (settling_time_at_limits, at
+/// change: a start at or beyond the bound at which a run is lost, an anpc horizon shorter than
+/// the robot's settling time (settling_time_at_limits, at
 /// least kShortestHorizon_s), and a reference faster than the speed limits (its peak speeds over
 /// kReferenceSpeedWindow_s).
 [[nodiscard]] std::vector<std::string> start_warnings(const sim::Scenario& scenario,

@@ -91,6 +91,13 @@ void use_mujoco_robot(Scenario& s, plant::MujocoSettings robot);
 /// The run length: the scenario's, else one lap of the reference.
 [[nodiscard]] double duration(const Scenario& s, const trajectory::Trajectory& reference);
 
+/// The most samples a run may have: 100 Hz for 2.8 hours, about 0.4 GB of records and a
+/// trajectory.csv of about 0.3 GB.
+inline constexpr double kMostSamples = 1e6;
+/// Throws std::invalid_argument, with the figures, when `duration_s` at `sample_time_s` is more
+/// than kMostSamples samples.
+void require_sample_count(double duration_s, double sample_time_s);
+
 /// Closed-loop settings from a scenario; the sensor seed is derived from the scenario's seed.
 [[nodiscard]] ClosedLoopSettings closed_loop_settings(const Scenario& s,
                                                       const trajectory::Trajectory& reference);
