@@ -855,6 +855,15 @@ Status PredictiveController::finish_step(const ControlInput& seen, int iteration
   const int applied = settings_.apply == ApplyRule::First ? 0 : n - 1;
   output.tau_ref = tau_ref_[0].allFinite() ? tau_ref_[0] : Torques::Zero();
   output.tau_feedback = u_.segment<2>(2 * applied);
+  if (stride_ > 1 && prediction_steps() > 1 && tau_ref_[1].allFinite()) {
+    // The feedforward's step torques are a smooth torque's means over each step, which belong
+    // to the steps' middles; the sample that starts is the first 1/m of step 0. Its feedforward
+    // is the line through the first two means at the sample's middle, tau_ref(0) - (tau_ref(1)
+    // - tau_ref(0)) (1 - 1/m) / 2: held, it would reach the robot (Delta - Ts) / 2 late. Only
+    // the feedforward, which no measurement feeds back into (the plan's corrections moved so
+    // make a loop with the rate weight that grows: docs/control.md).
+    output.tau_ref -= (0.5 * (1.0 - 1.0 / stride_)) * (tau_ref_[1] - output.tau_ref);
+  }
   output.tau = settings_.limits.clamp(output.tau_ref + output.tau_feedback);
   limit_motion(output);
   if (!output.tau.allFinite()) {

@@ -171,6 +171,28 @@ TEST(PredictiveController, CoarsePredictionStepDerivativesMatchFiniteDifferences
     }
 }
 
+// At m samples per prediction step the feedforward applied over the sample is the line through
+// the first two steps' torques at the sample's middle; at m = 1 it is the first step's.
+TEST(PredictiveController, TheFeedforwardOfASampleIsAtItsMiddleWithinTheStep) {
+  for (const int m : {1, 5}) {
+    SCOPED_TRACE(::testing::Message() << "m " << m);
+    NominalPredictor predictor = anpc_test::nominal_predictor();  // its step: 0.5 s
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveSettings s = settings_with(3, 1);
+    s.sample_time_s = 0.5 / m;
+    s.prediction_step_s = 0.5;
+    PredictiveController c(s, predictor, ff);
+    MidRun run(c, 7.0, {0.01, -0.02, 0.1}, {0.01, 0.04}, 0.0, true);
+    ControlOutput out;
+    const Status status = c.step(run.input, out);
+    ASSERT_TRUE(status == Status::Ok || status == Status::MaxIterations) << to_string(status);
+    const std::vector<Torques>& tau_ref = Access::reference_torques(c);
+    const Torques expected = tau_ref[0] - 0.5 * (1.0 - 1.0 / m) * (tau_ref[1] - tau_ref[0]);
+    EXPECT_GT((tau_ref[1] - tau_ref[0]).norm(), 1e-4);  // a feedforward that changes
+    EXPECT_MATRIX_NEAR(out.tau_ref, expected, 1e-15);
+  }
+}
+
 TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
   std::mt19937 rng(22);
   for (const auto form : {ident::ModelForm::Increment, ident::ModelForm::Paper}) {

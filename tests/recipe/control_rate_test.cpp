@@ -32,11 +32,11 @@ struct Row {
 };
 constexpr Row kTable[] = {
     {"lemniscate", 0.5, 1.13, 1.88},  {"lemniscate", 0.2, 0.51, 0.71},
-    {"lemniscate", 0.1, 0.81, 0.77},  {"lemniscate", 0.05, 1.02, 0.86},
-    {"lemniscate", 0.02, 1.14, 0.92}, {"lemniscate", 0.01, 1.18, 0.95},
+    {"lemniscate", 0.1, 0.61, 0.72},  {"lemniscate", 0.05, 0.68, 0.74},
+    {"lemniscate", 0.02, 0.73, 0.75}, {"lemniscate", 0.01, 0.74, 0.76},
     {"square", 0.5, 2.37, 2.79},      {"square", 0.2, 1.33, 1.50},
-    {"square", 0.1, 1.47, 1.49},      {"square", 0.05, 1.60, 1.52},
-    {"square", 0.02, 1.68, 1.55},     {"square", 0.01, 1.71, 1.56},
+    {"square", 0.1, 1.47, 1.49},      {"square", 0.05, 1.59, 1.51},
+    {"square", 0.02, 1.67, 1.54},     {"square", 0.01, 1.70, 1.55},
 };
 constexpr double kBound = 1.3;
 

@@ -73,7 +73,9 @@ struct PredictiveSettings {
   /// the warm start is the last plan moved on by 1/m of a step (linear between its steps). The
   /// predictor must give the present state at every sample (ident::PostureIdentifier::
   /// set_control_phases, a predictor at Delta); the EKF then runs on the nominal robot at the
-  /// sample time and the predictor observes its pose. Not with RealTimeIteration.
+  /// sample time and the predictor observes its pose. The feedforward applied over a sample is
+  /// the line through its first two steps' torques at the sample's middle (a held step's torque
+  /// would come (Delta - Ts) / 2 late). Not with RealTimeIteration.
   double prediction_step_s = 0.0;
   /// The step the weights below are given for [s] (0: whatever the prediction step is). At a
   /// prediction step Delta the weights on errors, effort, speeds and limits count Delta /
