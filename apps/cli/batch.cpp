@@ -8,8 +8,8 @@
 
 namespace anpc::cli {
 
-std::string identifier_key(const sim::Scenario& scenario) {
-  const nlohmann::json j = io::to_json(scenario);
+std::string identifier_key(const sim::Scenario& scenario, const ControllerSpec& spec) {
+  const nlohmann::json j = io::to_json(recipe::at_prediction_step(scenario, spec));
   nlohmann::json key;
   for (const char* k : {"plant", "sensor", "estimator", "sample_time_s", "seed", "torque_limits"}) {
     if (j.contains(k)) key[k] = j[k];
@@ -36,7 +36,7 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
            (needs_trained_feedforward(spec) && !have.feedforward);
   };
   for (const Job& job : jobs) {
-    const std::string key = identifier_key(job.scenario);
+    const std::string key = identifier_key(job.scenario, job.spec);
     if (!needs(job.spec, cached_models(cache, key))) continue;
     auto& chosen = to_train[key];
     if (!chosen ||
@@ -66,8 +66,8 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
   if (progress) progress("closed-loop runs", 0, total);
   parallel_for(jobs.size(), threads, [&](std::size_t i) {
     const Job& job = jobs[i];
-    results[i] =
-        run_track(job.scenario, job.spec, cached_models(cache, identifier_key(job.scenario)));
+    results[i] = run_track(job.scenario, job.spec,
+                           cached_models(cache, identifier_key(job.scenario, job.spec)));
     const std::lock_guard lock(mutex);
     if (progress) progress("closed-loop runs", ++done, total);
   });

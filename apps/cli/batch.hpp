@@ -23,9 +23,10 @@ struct Job {
 /// Progress of a stage: `done` of `total` items. Called from one thread at a time.
 using BatchProgress = std::function<void(const std::string& stage, int done, int total)>;
 
-/// Equal for scenarios whose default identifier and feedforward are the same (robot, sensor, Ts,
-/// seed).
-[[nodiscard]] std::string identifier_key(const sim::Scenario& scenario);
+/// Equal for runs whose identifier and feedforward are the same: the robot, sensor, seed and the
+/// step they learn at (recipe::at_prediction_step of `spec`), so that two sample times with one
+/// prediction step share them and two prediction steps at one sample time do not.
+[[nodiscard]] std::string identifier_key(const sim::Scenario& scenario, const ControllerSpec& spec);
 
 /// The trained networks by identifier_key.
 using IdentifierCache = std::map<std::string, TrainedModels>;

@@ -190,7 +190,7 @@ Reproduction run_reproduce(const std::optional<std::uint64_t>& seed, const std::
   //    controller uses it; the model inverse needs no training.
   stages.begin("feedforward training");
   const ControllerSpec base_spec = controller_spec_from("lemniscate");
-  TrainedModels& shared = cache[identifier_key(lemniscate)];
+  TrainedModels& shared = cache[identifier_key(lemniscate, base_spec)];
   shared.identifier = model;
   if (needs_trained_feedforward(base_spec)) {
     shared.feedforward = recipe::train_feedforward(

@@ -50,18 +50,28 @@ TEST(Batch, TrainFeedforwardWithProgressIsTheRecipesFeedforward) {
   EXPECT_EQ(model.scaling.output_scale, reference.scaling.output_scale);
 }
 
-TEST(Batch, IdentifierKeyDependsOnTheRobotAndSeedOnly) {
+TEST(Batch, IdentifierKeyDependsOnTheRobotSeedAndPredictionStepOnly) {
+  const recipe::ControllerSpec spec = recipe::tuned_controller();
   sim::Scenario a = sim::paper_lemniscate(), b = sim::paper_square();
   a.seed = b.seed = 1;
-  EXPECT_EQ(cli::identifier_key(a), cli::identifier_key(b));
+  EXPECT_EQ(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
   b.seed = 2;
-  EXPECT_NE(cli::identifier_key(a), cli::identifier_key(b));
+  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
   b = a;
   b.robot.parameters.mass_kg *= 2;
-  EXPECT_NE(cli::identifier_key(a), cli::identifier_key(b));
+  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
   b = a;
   b.robot.drivetrain.right.coulomb_Nm = 1e-3;  // an identifier learns the plant as it is
-  EXPECT_NE(cli::identifier_key(a), cli::identifier_key(b));
+  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
+  // Two sample times on one prediction step (0.2 s) share the networks; two prediction steps at
+  // one sample time do not.
+  a.sample_time_s = 0.1;
+  b = a;
+  b.sample_time_s = 0.02;
+  EXPECT_EQ(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
+  recipe::ControllerSpec coarse = spec;
+  coarse.anpc.prediction_step_s = 0.5;
+  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(a, coarse));
 }
 
 TEST(Parallel, EveryIndexRunsOnceOnAnyThreadCount) {

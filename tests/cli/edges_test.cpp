@@ -1,8 +1,8 @@
 // The edges a new user meets first, end to end: a numeric flag out of range or not a number, an
 // unknown command, an output folder that cannot be written (each one line on stderr, exit 2,
 // nothing written), a scenario file's run lasting one lap of its own trajectory, and the report
-// `track` writes beside its figures. The runs use the nominal predictor and the model-inverse
-// feedforward: no network to train.
+// `track` writes beside its figures, and a model file of another prediction step. The runs but
+// the last use the nominal predictor and the model-inverse feedforward: no network to train.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -96,8 +96,7 @@ INSTANTIATE_TEST_SUITE_P(
                               "a run of 1e+09 s at a sample time of 0.5 s is 2e+09 samples, more "
                               "than the 1000000 a run may have: shorten duration_s or lengthen "
                               "sample_time_s"},
-                      Refused{"too_many_samples_simulated",
-                              "simulate --prbs --ts 1e-5 --out {D}/x",
+                      Refused{"too_many_samples_simulated", "simulate --prbs --ts 1e-5 --out {D}/x",
                               "a run of 50 s at a sample time of 1e-05 s is 5e+06 samples, more "
                               "than the 1000000 a run may have: shorten duration_s or lengthen "
                               "sample_time_s"},
@@ -238,4 +237,33 @@ TEST(Edges, TrackWritesItsReportUnlessTold) {
   EXPECT_NE(r.out.find(",run.json,scenario.yaml}"), std::string::npos) << r.out;
 }
 
+}  // namespace
+
+namespace {
+// A model file learnt at another step than the controller predicts at: exit 2, one line naming
+// both steps, nothing written; with the prediction step set to the model's, it runs.
+TEST(ControlRate, AModelFileOfAnotherStepIsRefused) {
+  TempDir dir;
+  const auto trained = run_cli("track --duration 10 --no-plots --out " + quoted(dir / "half"), dir);
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const std::string model = quoted(dir / "half" / "identifier.json");
+  const auto refused = run_cli(
+      "track --ts 0.02 --duration 5 --no-plots --model " + model + " --out " + quoted(dir / "b"),
+      dir);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.err,
+            "anpc: the identifier model was trained at a step of 0.5 s; the controller predicts "
+            "at 0.2 s (set prediction_step_s to the model's, or train anew)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "b"));
+  const auto used =
+      run_cli("track --ts 0.02 --duration 5 --no-plots --prediction-step 0.5 --model " + model +
+                  " --feedforward-model " + quoted(dir / "half" / "feedforward.json") + " --out " +
+                  quoted(dir / "c"),
+              dir);
+  EXPECT_EQ(used.exit_code, 0) << used.err;
+  const nlohmann::json metrics =
+      nlohmann::json::parse(anpc_test::read_text(dir / "c" / "metrics.json"));
+  EXPECT_EQ(metrics["controller"]["prediction_step_s"], 0.5);
+  EXPECT_EQ(metrics["controller"]["horizon"], 5);
+}
 }  // namespace
