@@ -162,8 +162,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     ControllerSpec unlengthened = spec;
     unlengthened.horizon_to_limits = false;
     unlengthened.apply_scenario(s);
-    if (spec.kind == ControllerKind::Anpc &&
-        result.spec.anpc.horizon > unlengthened.anpc.horizon) {
+    if (spec.kind == ControllerKind::Anpc && result.spec.anpc.horizon > unlengthened.anpc.horizon) {
       std::printf(
           "  horizon lengthened from %d to %d steps: the robot needs %.2g s at its torque "
           "limits to turn by 45 degrees (--horizon-to-limits false keeps N)\n",

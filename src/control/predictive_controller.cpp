@@ -87,11 +87,9 @@ void PredictiveSettings::validate() const {
                   "prediction_step_s (%g s) must be a whole multiple of sample_time_s (%g s), at "
                   "most 1000 of it",
                   prediction_step_s, sample_time_s);
-    require(ratio >= 1 - 1e-9 && ratio <= 1000 && std::abs(ratio - std::round(ratio)) < 1e-6,
-            what);
+    require(ratio >= 1 - 1e-9 && ratio <= 1000 && std::abs(ratio - std::round(ratio)) < 1e-6, what);
     require(std::round(ratio) == 1 || optimizer != Optimizer::RealTimeIteration,
             "the real-time iteration needs prediction_step_s equal to sample_time_s");
-
   }
   require(std::isfinite(q) && q >= 0, "q must be finite and >= 0");
   require(std::isfinite(q_theta) && q_theta >= 0, "q_theta must be finite and >= 0");
@@ -280,8 +278,7 @@ void PredictiveController::set_up_horizon(const ControlInput& input, const Eigen
   if (speed_row_[0] || speed_row_[1]) {
     for (int i = 0; i < prediction_steps(); ++i) {
       const auto k = static_cast<std::size_t>(i);
-      reference_speed_[k] =
-          sample_speed(reference_[k], reference_[k + 1], step_s_).value;
+      reference_speed_[k] = sample_speed(reference_[k], reference_[k + 1], step_s_).value;
     }
   }
   last_applied_ = input.last_applied;
@@ -465,8 +462,7 @@ void PredictiveController::paper_gradient(const Eigen::VectorXd& u,
     const Eigen::Vector3d weighted_error(sq_q_ * residuals_[row], sq_q_ * residuals_[row + 1],
                                          sq_q_theta_ * residuals_[row + 2]);
     const Eigen::Matrix<double, 3, 2> jac = b_[static_cast<std::size_t>(i)].topRows<3>();
-    gradient.segment<2>(2 * i) =
-        -jac.transpose() * weighted_error + r_step_ * u.segment<2>(2 * i);
+    gradient.segment<2>(2 * i) = -jac.transpose() * weighted_error + r_step_ * u.segment<2>(2 * i);
   }
 }
 

@@ -144,8 +144,7 @@ void PostureIdentifier::observe(const Pose& measured, const Torques& last_applie
   // of the torque's training scale is not such a pattern (its mean misses how early the torque
   // came): the model steps through it, and does not learn from it.
   constexpr double kHeldSpread = 0.1;
-  const Eigen::Vector2d spread =
-      (high - low).cwiseQuotient(model().scaling.input_scale.head<2>());
+  const Eigen::Vector2d spread = (high - low).cwiseQuotient(model().scaling.input_scale.head<2>());
   z_ = phase_states_[phase];
   observe_step(measured, mean, phase == 0 && spread.maxCoeff() <= kHeldSpread);
   phase_states_[phase] = z_;

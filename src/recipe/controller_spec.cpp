@@ -78,8 +78,8 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
     anpc.horizon = static_cast<int>(
         std::clamp(std::lround(horizon_s / step_s), 1L, static_cast<long>(kMaxHorizon)));
   }
-  anpc.tail_steps =
-      static_cast<int>(std::clamp(std::lround(tail_s / step_s), 0L, static_cast<long>(kMaxHorizon)));
+  anpc.tail_steps = static_cast<int>(
+      std::clamp(std::lround(tail_s / step_s), 0L, static_cast<long>(kMaxHorizon)));
   // The identifier adapts once per prediction step (ident::PostureIdentifier's phases).
   adaptation.gate_window = std::max(1.0, adapt_gate_window_s / step_s);
   if (horizon_to_limits) {

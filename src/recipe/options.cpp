@@ -99,9 +99,10 @@ const std::array kControllerOptions{
     integer<C>("horizon", "--horizon,-N",
                "prediction horizon N of the anpc controller [steps]; 0: horizon_s", 0, 50,
                [](C& s) -> int& { return s.anpc.horizon; }),
-    number<C>("horizon_s", "--horizon-s",
-              "the anpc horizon in time when horizon is 0 [s]: N = horizon_s / prediction step",
-              0.0, kBig, [](C& s) -> double& { return s.horizon_s; }, true),
+    number<C>(
+        "horizon_s", "--horizon-s",
+        "the anpc horizon in time when horizon is 0 [s]: N = horizon_s / prediction step", 0.0,
+        kBig, [](C& s) -> double& { return s.horizon_s; }, true),
     number<C>("prediction_step_s", "--prediction-step",
               "the step anpc predicts and its networks learn at, a whole multiple of the sample "
               "time [s]; 0: the multiple nearest 0.2 s (the sample time above it)",

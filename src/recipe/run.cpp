@@ -1,7 +1,7 @@
 #include "anpc/recipe/run.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -57,8 +57,7 @@ ident::IdentificationData identification_set(const sim::Scenario& scenario, bool
     throw std::invalid_argument(
         "a prediction step of " + number_text(step_s) + " s leaves " + std::to_string(samples) +
         (samples == 1 ? " sample" : " samples") + " in the " +
-        number_text(kIdentificationDuration_s) +
-        " s of identification data; the networks need " +
+        number_text(kIdentificationDuration_s) + " s of identification data; the networks need " +
         std::to_string(kFewestIdentificationSamples) + " (a step of at most " +
         number_text(kIdentificationDuration_s / kFewestIdentificationSamples) +
         " s): lower the sample time or prediction_step_s");
@@ -159,7 +158,8 @@ std::unique_ptr<control::Predictor> build_predictor(const ControllerSpec& spec,
   if (spec.predictor == PredictorKind::Neural) {
     if (!models.identifier) throw std::invalid_argument("the neural predictor needs an identifier");
     require_step("identifier", models.identifier->sample_time_s, step_s);
-    auto identifier = std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
+    auto identifier =
+        std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
     identifier->set_control_phases(static_cast<int>(std::lround(step_s / a.sample_time_s)));
     return identifier;
   }
@@ -208,10 +208,9 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
       break;
     }
     case FeedforwardKind::ModelInverse:
-      b.feedforward =
-          std::make_unique<control::ModelInverseFeedforward>(
-              nominal, spec.anpc.prediction_step_s > 0 ? spec.anpc.prediction_step_s
-                                                       : spec.anpc.sample_time_s);
+      b.feedforward = std::make_unique<control::ModelInverseFeedforward>(
+          nominal,
+          spec.anpc.prediction_step_s > 0 ? spec.anpc.prediction_step_s : spec.anpc.sample_time_s);
       break;
     case FeedforwardKind::None:
       b.feedforward = std::make_unique<control::ZeroFeedforward>();
@@ -241,8 +240,9 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
     const control::PredictiveSettings& a = spec.anpc;
     const double step_s = a.prediction_step_s > 0 ? a.prediction_step_s : a.sample_time_s;
     const double horizon_s = a.horizon * step_s;
-    const double settling_s = std::max(
-        kShortestHorizon_s, settling_time_at_limits(spec.nominal, scenario.robot.limits, spec.motion));
+    const double settling_s =
+        std::max(kShortestHorizon_s,
+                 settling_time_at_limits(spec.nominal, scenario.robot.limits, spec.motion));
     if (horizon_s < settling_s - 1e-9) {
       std::snprintf(line, sizeof line,
                     "the horizon is %.3g s (%d steps of %.3g s), shorter than the robot's settling "
@@ -276,8 +276,8 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
   };
   const control::MotionLimits& m = spec.motion;
   above_limit(peak_v, m.max_speed_mps, "reaches", "m/s", "max_speed_mps", "--max-speed");
-  above_limit(peak_omega, m.max_angular_speed_radps, "turns at", "rad/s",
-              "max_angular_speed_radps", "--max-angular-speed");
+  above_limit(peak_omega, m.max_angular_speed_radps, "turns at", "rad/s", "max_angular_speed_radps",
+              "--max-angular-speed");
   return out;
 }
 

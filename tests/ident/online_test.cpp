@@ -216,8 +216,8 @@ Pose between(const IdentificationData& data, int j, int phase, int m) {
 // the model's steps is the single-rate identifier; the present state is always the newest.
 TEST(Online, ThePhaseAtTheModelsStepIsTheSingleRateIdentifier) {
   const IdentificationData data = anpc_test::small_data(60, 3);
-  const IdentifierModel model = anpc_test::random_model(ModelForm::Increment,
-                                                        IncrementCoordinates::Arc, 5);
+  const IdentifierModel model =
+      anpc_test::random_model(ModelForm::Increment, IncrementCoordinates::Arc, 5);
   constexpr int kPhases = 4;
   PostureIdentifier single(model), phased(model);
   phased.set_control_phases(kPhases);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../control/predictive_controller_access.hpp"
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/control/predictive_controller.hpp"
@@ -17,7 +18,6 @@
 #include "anpc/recipe/run.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "anpc/trajectory/trajectory.hpp"
-#include "../control/predictive_controller_access.hpp"
 
 namespace {
 using namespace anpc;

@@ -94,7 +94,7 @@ struct NeuralFeedforwardSettings {
   /// window read every m samples, PredictiveSettings::prediction_step_s), so the previous
   /// sample the model's inputs need is the call m back. Adaptation needs m = 1.
   int stride = 1;
-  void validate() const;         ///< throws std::invalid_argument naming the setting
+  void validate() const;  ///< throws std::invalid_argument naming the setting
 };
 
 class NeuralFeedforward final : public Feedforward {
@@ -148,7 +148,9 @@ class NeuralFeedforward final : public Feedforward {
   };
   std::vector<Record> records_;
   long calls_ = 0;  // adapt calls since reset
-  [[nodiscard]] Record& record() { return records_[static_cast<std::size_t>(calls_ % settings_.stride)]; }
+  [[nodiscard]] Record& record() {
+    return records_[static_cast<std::size_t>(calls_ % settings_.stride)];
+  }
   // The pass that produced tau_ref(k) in the last reference_torques, and the one of k-1 with
   // the identifier's torque Jacobian there (for adaptation).
   bool have_pending_ = false, have_adaptable_ = false;

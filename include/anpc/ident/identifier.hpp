@@ -101,7 +101,8 @@ class PostureIdentifier final : public control::Predictor {
   /// present state, whose increment and torque entries cover the last model step as the model
   /// expects. Adaptation learns on phase 0 only (once per model step, the gate's window counted
   /// in model steps), and only from steps whose torques were held: each wheel's spread over the
-  /// step within a tenth of the model's torque input scale (the patterns it was trained on). Allocates: call it before the run (it resets the phases).
+  /// step within a tenth of the model's torque input scale (the patterns it was trained on).
+  /// Allocates: call it before the run (it resets the phases).
   void set_control_phases(int phases);
   [[nodiscard]] int control_phases() const { return phases_; }
 

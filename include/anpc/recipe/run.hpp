@@ -40,8 +40,8 @@ inline constexpr int kFewestIdentificationSamples = 200;
 
 /// The data the identifier is trained on: the scenario's robot without its disturbance and
 /// events (the paper adds the disturbance only in control), kIdentificationDuration_s of the
-/// default PRBS at the scenario's Ts, measured by the scenario's sensor and conditioned for learning
-/// (ident::condition_for_learning); training and validation seeds from the scenario's.
+/// default PRBS at the scenario's Ts, measured by the scenario's sensor and conditioned for
+/// learning (ident::condition_for_learning); training and validation seeds from the scenario's.
 /// What the identification data of `scenario` are made on: its sample time, seed, robot (with
 /// its disturbance and events as they are), engine and sensor, and the excitation for its robot
 /// (ident::ExcitationSettings::for_robot of the scenario's nominal model and torque limits), with
