@@ -764,9 +764,10 @@ void PredictiveController::limit_motion(ControlOutput& output) const noexcept {
 }
 
 namespace {
-/// The window reaches t + (N + tail + 1) Ts and every pose in it is finite.
-bool window_usable(const ControlInput& input, int prediction_steps) {
-  return input.reference.size() >= static_cast<std::size_t>(prediction_steps) + 2 &&
+/// The window reaches t + (N + tail + 1) Delta (`horizon` samples past the present) and every
+/// pose in it is finite.
+bool window_usable(const ControlInput& input, int horizon) {
+  return input.reference.size() >= static_cast<std::size_t>(horizon) + 1 &&
          std::all_of(input.reference.begin(), input.reference.end(),
                      [](const Pose& p) { return p.allFinite(); });
 }
@@ -774,7 +775,7 @@ bool window_usable(const ControlInput& input, int prediction_steps) {
 
 bool PredictiveController::estimate_present_state(const ControlInput& input, ControlOutput& output,
                                                   bool shift_plan) noexcept {
-  const bool reference_ok = window_usable(input, prediction_steps());
+  const bool reference_ok = window_usable(input, horizon());
   // The estimate of the present state. Without a filter, a lost pose leaves none: the predictor
   // coasts on its model so that the next measurement meets the right sample.
   const Status estimate = estimator_.update(input.measurement(), input.last_applied);
@@ -881,7 +882,7 @@ Status PredictiveController::prepare(const ControlInput& next) noexcept {
   prepared_ = false;
   if (settings_.optimizer != Optimizer::RealTimeIteration) return Status::Ok;
   const Eigen::VectorXd& present = estimator_.state();
-  if (!window_usable(next, prediction_steps()) || !next.last_applied.allFinite() ||
+  if (!window_usable(next, horizon()) || !next.last_applied.allFinite() ||
       !std::isfinite(next.t_s) || !present.allFinite()) {
     return Status::InvalidInput;
   }

@@ -193,6 +193,31 @@ TEST(PredictiveController, TheFeedforwardOfASampleIsAtItsMiddleWithinTheStep) {
   }
 }
 
+// The window must reach the last prediction step's reference, m samples per step: one pose
+// short is an unusable input, not a read past its end.
+TEST(PredictiveController, AWindowShortOfTheCoarseHorizonIsUnusable) {
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  PredictiveSettings s = settings_with(3, 1);
+  s.sample_time_s = 0.1;
+  s.prediction_step_s = 0.5;
+  PredictiveController c(s, predictor, ff);
+  EXPECT_EQ(c.horizon(), (3 + 1 + 1) * 5);
+  const trajectory::Lemniscate reference;
+  c.reset(reference.pose(0.0));
+  for (const int extra : {0, 1}) {
+    std::vector<Pose> window(static_cast<std::size_t>(c.horizon() + extra));
+    reference.sample(0.0, 0.1, window);
+    ControlInput input;
+    input.measured_pose = reference.pose(0.0);
+    input.reference = window;
+    ControlOutput out;
+    const Status status = c.step(input, out);
+    EXPECT_EQ(status == Status::InvalidInput, extra == 0) << "extra " << extra;
+    EXPECT_TRUE(out.tau.allFinite());
+  }
+}
+
 TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
   std::mt19937 rng(22);
   for (const auto form : {ident::ModelForm::Increment, ident::ModelForm::Paper}) {
