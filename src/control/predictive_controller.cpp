@@ -118,10 +118,9 @@ PredictiveController::PredictiveController(PredictiveSettings settings, Predicto
       feedforward_(feedforward),
       stride_([&] {
         settings_.validate();
-        const double step = settings_.prediction_step_s;
-        return step > 0 ? static_cast<int>(std::lround(step / settings_.sample_time_s)) : 1;
+        return settings_.stride();
       }()),
-      step_s_(stride_ == 1 ? settings_.sample_time_s : settings_.prediction_step_s),
+      step_s_(settings_.step_s()),
 
       sample_predictor_(stride_ > 1 && settings_.estimator.kind != estimation::EstimatorKind::None
                             ? std::make_unique<NominalPredictor>(NominalPredictor::Settings{

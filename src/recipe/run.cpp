@@ -154,13 +154,13 @@ TrainedModels train_models(const sim::Scenario& scenario_in, const ControllerSpe
 std::unique_ptr<control::Predictor> build_predictor(const ControllerSpec& spec,
                                                     const TrainedModels& models) {
   const control::PredictiveSettings& a = spec.anpc;
-  const double step_s = a.prediction_step_s > 0 ? a.prediction_step_s : a.sample_time_s;
+  const double step_s = a.step_s();
   if (spec.predictor == PredictorKind::Neural) {
     if (!models.identifier) throw std::invalid_argument("the neural predictor needs an identifier");
     require_step("identifier", models.identifier->sample_time_s, step_s);
     auto identifier =
         std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
-    identifier->set_control_phases(static_cast<int>(std::lround(step_s / a.sample_time_s)));
+    identifier->set_control_phases(a.stride());
     return identifier;
   }
   if (std::abs(step_s - a.sample_time_s) > 1e-9 * step_s) {
@@ -197,7 +197,7 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
       const control::PredictiveSettings& a = spec.anpc;
       if (a.prediction_step_s > 0) {
         require_step("feedforward", models.feedforward->sample_time_s, a.prediction_step_s);
-        ff.stride = static_cast<int>(std::lround(a.prediction_step_s / a.sample_time_s));
+        ff.stride = a.stride();
       }
       // It adapts through the predictor's torque Jacobian: the neural predictor's when there is
       // one (the bundle keeps it alive beside it).
@@ -208,9 +208,8 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
       break;
     }
     case FeedforwardKind::ModelInverse:
-      b.feedforward = std::make_unique<control::ModelInverseFeedforward>(
-          nominal,
-          spec.anpc.prediction_step_s > 0 ? spec.anpc.prediction_step_s : spec.anpc.sample_time_s);
+      b.feedforward =
+          std::make_unique<control::ModelInverseFeedforward>(nominal, spec.anpc.step_s());
       break;
     case FeedforwardKind::None:
       b.feedforward = std::make_unique<control::ZeroFeedforward>();
@@ -238,7 +237,7 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
   }
   if (spec.kind == ControllerKind::Anpc) {
     const control::PredictiveSettings& a = spec.anpc;
-    const double step_s = a.prediction_step_s > 0 ? a.prediction_step_s : a.sample_time_s;
+    const double step_s = a.step_s();
     const double horizon_s = a.horizon * step_s;
     const double settling_s =
         std::max(kShortestHorizon_s,

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -108,6 +109,13 @@ struct PredictiveSettings {
   /// Ekf: a Kalman filter on the predictor); its `sample_time_s` is this controller's.
   estimation::EstimatorSettings estimator;
   void validate() const;  ///< throws std::invalid_argument naming the setting
+  /// m, the control samples per prediction step (1 when prediction_step_s is 0).
+  [[nodiscard]] int stride() const {
+    return prediction_step_s > 0 ? static_cast<int>(std::lround(prediction_step_s / sample_time_s))
+                                 : 1;
+  }
+  /// Delta, the prediction step: the sample time at m = 1, else prediction_step_s.
+  [[nodiscard]] double step_s() const { return stride() == 1 ? sample_time_s : prediction_step_s; }
 };
 
 /// What the last step found, beyond ControlOutput.
