@@ -23,6 +23,7 @@ option(ANPC_BUILD_FUZZ "Build the libFuzzer targets of the file readers (clang++
 option(ANPC_UNITY_BUILD "Compile the library and the tool in batches (unity build)" ON)
 set(ANPC_UNITY_BATCH_SIZE 8)
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)  # Find modules of our own (FindLibcsv)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # The physics-engine plant (include/anpc/plant/mujoco_plant.hpp): Debian's libmujoco-dev.
 find_package(mujoco 2.2 REQUIRED)

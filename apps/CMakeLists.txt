@@ -2,6 +2,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Libcsv REQUIRED)
 # The report's pictures of a MuJoCo robot (report/mujoco_frames.cpp): libpng encodes them, OSMesa
 # gives MuJoCo's renderer an OpenGL context without a display. Without OSMesa the tool builds
 # and a MuJoCo run's report says it has no pictures.
@@ -20,7 +21,7 @@ add_library(anpc_cli_lib STATIC ${ANPC_CLI_SOURCES})
 target_include_directories(anpc_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anpc_cli_lib PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
                                           CLI11::CLI11 Threads::Threads PRIVATE anpc_options)
-target_link_libraries(anpc_cli_lib PRIVATE PNG::PNG)
+target_link_libraries(anpc_cli_lib PRIVATE PNG::PNG Libcsv::csv)
 if(OSMESA_FOUND)
   target_link_libraries(anpc_cli_lib PRIVATE PkgConfig::OSMESA)
   set(ANPC_HAVE_OSMESA 1)

@@ -3,6 +3,7 @@
 # (fuzz/README.md, `make fuzz`).
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Libcsv REQUIRED)
 
 # The readers and what they need, not the whole command-line tool: a shorter build.
 file(GLOB ANPC_FUZZ_READERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/io/*.cpp)
@@ -10,7 +11,7 @@ add_library(anpc_fuzz_readers STATIC ${ANPC_FUZZ_READERS}
                                      ${PROJECT_SOURCE_DIR}/apps/cli/controller_spec.cpp)
 target_include_directories(anpc_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(anpc_fuzz_readers PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
-                                               PRIVATE anpc_options)
+                                               PRIVATE anpc_options Libcsv::csv)
 target_compile_options(anpc_fuzz_readers PRIVATE -O1)
 
 file(GLOB ANPC_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)

@@ -25,7 +25,7 @@ esac
 # libpng for writing them.
 packages=(
   cmake g++ make pkg-config
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfccp-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcsv-dev
   gnuplot-nox
   libmujoco-dev libqhull-dev libosmesa6-dev libpng-dev
 )

@@ -1,20 +1,12 @@
 #include "io/csv.hpp"
 
-// fast-cpp-csv-parser reads in this thread: otherwise it starts a thread per block of a file,
-// for files of a few kilobytes. It trips GCC's string-operation warnings inside its own code
-// (a warning clang does not have).
-#define CSV_IO_NO_THREAD
-#pragma GCC diagnostic push
-#if !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wstringop-truncation"
-#endif
-#include <libfccp/csv.h>
-#pragma GCC diagnostic pop
+#include <csv.h>
 #include <unistd.h>
 
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include "io/error.hpp"
@@ -23,51 +15,145 @@ namespace anpc::io {
 
 namespace {
 
-// Reads the named columns of a CSV file as doubles; the first `required` of them must exist.
-template <unsigned N, typename... Names>
-std::vector<std::vector<double>> read_columns(const std::string& path, unsigned required,
-                                              std::vector<bool>& present, Names... names) {
-  if (!std::filesystem::is_regular_file(path)) throw input_error(path, "", "cannot read the file");
-  std::vector<std::vector<double>> columns(N);
-  try {
-    ::io::CSVReader<N, ::io::trim_chars<' ', '\t'>, ::io::no_quote_escape<','>,
-                    ::io::throw_on_overflow, ::io::no_comment>
-        reader(path);
-    reader.read_header(::io::ignore_missing_column | ::io::ignore_extra_column, names...);
-    const char* column_names[] = {names...};
-    present.assign(N, false);
-    for (unsigned c = 0; c < N; ++c) {
-      present[c] = reader.has_column(column_names[c]);
-      if (c < required && !present[c]) {
-        throw input_error(path, "",
-                          std::string("missing column '") + column_names[c] +
-                              "' in the header (expected t,... as documented)");
-      }
-    }
-    // Read every field as text and convert it ourselves, so that NaN and infinities are caught
-    // with the line they are on.
-    std::array<char*, N> fields{};
-    auto read_row = [&](auto&... f) { return reader.read_row(f...); };
-    while (std::apply(read_row, fields)) {
-      for (unsigned c = 0; c < N; ++c) {
-        if (!present[c]) continue;
-        const char* text = fields[c];
-        double value = 0.0;
-        const char* end = text + std::char_traits<char>::length(text);
-        const auto [ptr, ec] = std::from_chars(text, end, value);
-        if (ec != std::errc() || ptr != end || !std::isfinite(value)) {
-          throw input_error(path, "",
-                            "line " + std::to_string(reader.get_file_line()) + ", column '" +
-                                column_names[c] + "': expected a finite number, got '" + text +
-                                "'");
-        }
-        columns[c].push_back(value);
-      }
-    }
-  } catch (const ::io::error::base& e) {
-    throw input_error(path, "", std::string("not a valid CSV file: ") + e.what());
+// What libcsv's callbacks fill while a file is parsed: the header's names, then the wanted
+// columns as doubles. The first error stops the filling; the reader throws it after the parse.
+struct ColumnReader {
+  ColumnReader(const std::string& file, const char* documented, std::vector<std::string> names,
+               unsigned required_columns)
+      : path(file),
+        layout(documented),
+        wanted(std::move(names)),
+        required(required_columns),
+        columns(wanted.size()) {}
+
+  const std::string& path;
+  const char* layout;  // the documented columns, for messages ("t,x,y[,theta]")
+  std::vector<std::string> wanted;
+  unsigned required;
+
+  std::size_t line = 0;  // the line being parsed, from 1
+  std::size_t records = 0;
+  std::size_t field = 0;  // the field of the record being parsed
+  std::vector<std::string> header;
+  std::vector<int> wanted_at;  // for each of the header's fields, its wanted column or -1
+  std::vector<bool> present;
+  std::vector<std::vector<double>> columns;
+  std::optional<InputError> error;
+
+  void fail(const std::string& expectation) {
+    if (!error) error = input_error(path, "", expectation);
   }
-  return columns;
+
+  void on_field(const char* text, std::size_t size) {
+    if (error) return;
+    const std::size_t f = field++;
+    if (records == 0) {
+      header.emplace_back(text, size);
+      return;
+    }
+    if (f >= header.size()) {
+      fail("line " + std::to_string(line) + ": expected " + std::to_string(header.size()) +
+           " fields as in the header, got more");
+      return;
+    }
+    const int c = wanted_at[f];
+    if (c < 0) return;
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(text, text + size, value);
+    if (ec != std::errc() || end != text + size || !std::isfinite(value)) {
+      fail("line " + std::to_string(line) + ", column '" + wanted[static_cast<std::size_t>(c)] +
+           "': expected a finite number, got '" + std::string(text, size) + "'");
+      return;
+    }
+    columns[static_cast<std::size_t>(c)].push_back(value);
+  }
+
+  void on_record_end() {
+    if (error) return;
+    if (records == 0) {
+      resolve_header();
+    } else if (field < header.size()) {
+      fail("line " + std::to_string(line) + ": expected " + std::to_string(header.size()) +
+           " fields as in the header, got " + std::to_string(field));
+    }
+    ++records;
+    field = 0;
+  }
+
+  void resolve_header() {
+    wanted_at.assign(header.size(), -1);
+    present.assign(wanted.size(), false);
+    for (std::size_t f = 0; f < header.size(); ++f) {
+      for (std::size_t c = 0; c < wanted.size(); ++c) {
+        if (header[f] != wanted[c]) continue;
+        if (present[c]) {
+          fail("column '" + wanted[c] + "' named twice in the header");
+          return;
+        }
+        present[c] = true;
+        wanted_at[f] = static_cast<int>(c);
+      }
+    }
+    for (std::size_t c = 0; c < required; ++c) {
+      if (!present[c]) {
+        fail("missing column '" + wanted[c] + "' in the header (expected " + layout +
+             " as documented)");
+        return;
+      }
+    }
+  }
+};
+
+extern "C" void on_csv_field(void* text, std::size_t size, void* reader) {
+  static_cast<ColumnReader*>(reader)->on_field(static_cast<const char*>(text), size);
+}
+
+extern "C" void on_csv_record(int /*terminator*/, void* reader) {
+  static_cast<ColumnReader*>(reader)->on_record_end();
+}
+
+// Reads the named columns of a CSV file (RFC 4180, through libcsv) as doubles; the first
+// `required` of them must be in the header, the others are optional (`present` says which were)
+// and any other column is ignored. Blank lines are skipped; spaces and tabs around a field are
+// trimmed. `layout` names the documented columns for the messages.
+std::vector<std::vector<double>> read_columns(const std::string& path, const char* layout,
+                                              std::vector<std::string> names, unsigned required,
+                                              std::vector<bool>& present) {
+  if (!std::filesystem::is_regular_file(path)) throw input_error(path, "", "cannot read the file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(path, "", "cannot read the file");
+  ColumnReader reader(path, layout, std::move(names), required);
+  csv_parser parser;
+  if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI) != 0) {
+    throw input_error(path, "", "cannot start the CSV parser");
+  }
+  // Fed a line at a time, so that a message can name the line it is on.
+  std::string text;
+  bool parsed = true;
+  while (parsed && !reader.error && std::getline(in, text)) {
+    ++reader.line;
+    text += '\n';
+    parsed = csv_parse(&parser, text.data(), text.size(), on_csv_field, on_csv_record, &reader) ==
+             text.size();
+  }
+  if (parsed && !reader.error) {
+    parsed = csv_fini(&parser, on_csv_field, on_csv_record, &reader) == 0;
+  }
+  const std::string parse_error = parsed ? "" : csv_strerror(csv_error(&parser));
+  csv_free(&parser);
+  if (!parsed) {
+    throw input_error(
+        path, "",
+        "line " + std::to_string(reader.line) + ": not a valid CSV file (" + parse_error + ")");
+  }
+  if (reader.error) throw *reader.error;
+  if (reader.records == 0) {
+    throw input_error(
+        path, "",
+        std::string("expected a header naming the columns (") + layout + "), got an empty file");
+  }
+  present = reader.present;
+  return std::move(reader.columns);
 }
 
 // At least `rows` data rows, with strictly increasing times. `columns` names them for the
@@ -99,7 +185,7 @@ Torques TorqueSchedule::at(double t) const {
 
 TorqueSchedule read_torque_file(const std::string& path) {
   std::vector<bool> present;
-  auto c = read_columns<3>(path, 3, present, "t", "tau_r", "tau_l");
+  auto c = read_columns(path, "t,tau_r,tau_l", {"t", "tau_r", "tau_l"}, 3, present);
   require_rows(path, c[0], 1, "t,tau_r,tau_l");
   TorqueSchedule s;
   s.t_s = c[0];
@@ -109,7 +195,7 @@ TorqueSchedule read_torque_file(const std::string& path) {
 
 trajectory::Sampled read_trajectory_file(const std::string& path) {
   std::vector<bool> present;
-  auto c = read_columns<4>(path, 3, present, "t", "x", "y", "theta");
+  auto c = read_columns(path, "t,x,y[,theta]", {"t", "x", "y", "theta"}, 3, present);
   require_rows(path, c[0], 2, "t,x,y[,theta]");
   return trajectory::Sampled(c[0], c[1], c[2], present[3] ? c[3] : std::vector<double>{},
                              std::filesystem::path(path).stem().string());

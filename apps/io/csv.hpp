@@ -1,5 +1,5 @@
 #pragma once
-// CSV input (fast-cpp-csv-parser) and output, and files written atomically.
+// CSV input (libcsv) and output, and files written atomically.
 
 #include <filesystem>
 #include <string>

@@ -8,6 +8,7 @@
 
 #include "anpc_test/cli_runner.hpp"
 #include "cli/controller_spec.hpp"
+#include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
 #include "io/model_json.hpp"
@@ -116,4 +117,46 @@ TEST(Readers, AScenarioStringThatIsNotUtf8IsRefused) {
   }
 }
 
+}  // namespace
+
+namespace {
+using anpc::io::read_torque_file;
+using anpc::io::read_trajectory_file;
+
+// The CSV readers (libcsv underneath): RFC 4180 text, blank lines skipped, fields trimmed, the
+// line of every refusal counted in the file as written.
+TEST(Readers, ACsvTrajectoryReadsQuotedTrimmedFieldsAndSkipsBlankLines) {
+  TempDir dir;
+  const auto file = dir / "lap.csv";
+  dir.write("lap.csv", "t, x ,\"y\",note\r\n0,0,0,start\r\n\r\n1, 1 ,\"2\",\"a, b\"\r\n");
+  const anpc::trajectory::Sampled lap = read_trajectory_file(file.string());
+  EXPECT_DOUBLE_EQ(lap.lap_s(), 1.0);
+  EXPECT_DOUBLE_EQ(lap.pose(1.0).x(), 1.0);
+  EXPECT_DOUBLE_EQ(lap.pose(1.0).y(), 2.0);
+}
+
+TEST(Readers, ACsvRefusalNamesTheLineAsWritten) {
+  TempDir dir;
+  const auto file = dir / "torques.csv";
+  const auto refused = [&](const std::string& text, const std::string& expected) {
+    dir.write("torques.csv", text);
+    expect_refusal(file, expected, [&] { (void)read_torque_file(file.string()); });
+  };
+  refused("t,tau_r,tau_l\n0,0,0\n\n1,nan,0\n", "line 4, column 'tau_r': expected a finite number");
+  refused("t,tau_r\n0,0\n", "missing column 'tau_l' in the header (expected t,tau_r,tau_l");
+  refused("t,tau_r,tau_l,t\n0,0,0,0\n", "column 't' named twice in the header");
+  refused("t,tau_r,tau_l\n0,0\n", "line 2: expected 3 fields as in the header, got 2");
+  refused("t,tau_r,tau_l\n0,0,0,0\n", "line 2: expected 3 fields as in the header, got more");
+  refused("t,tau_r,tau_l\n0,\"0\"1,0\n", "line 2: not a valid CSV file");
+  refused("", "expected a header naming the columns (t,tau_r,tau_l), got an empty file");
+  refused("t,tau_r,tau_l\n1,0,0\n1,0,0\n", "line 3: expected strictly increasing t");
+}
+
+TEST(Readers, ACsvFieldWithALineBreakIsQuotedOnOneLine) {
+  TempDir dir;
+  const auto file = dir / "lap.csv";
+  dir.write("lap.csv", "t,x,y\n0,0,\"1\n2\"\n1,1,1\n");
+  expect_refusal(file, "line 3, column 'y': expected a finite number, got '1\\n2'",
+                 [&] { (void)read_trajectory_file(file.string()); });
+}
 }  // namespace
