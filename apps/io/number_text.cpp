@@ -17,6 +17,11 @@ std::string number_text(double v) {
   const auto e = s.find('e');
   if (e == std::string::npos) return s;
   const bool negative = s[e + 1] == '-';
+  // %g writes a number as short as 10 with an exponent when one digit is exact; up to six
+  // characters, a whole number reads better written out.
+  char whole[32];
+  const int whole_size = std::snprintf(whole, sizeof whole, "%.0f", v);
+  if (!negative && whole_size <= 6 && std::strtod(whole, nullptr) == v) return whole;
   const auto digits = s.find_first_not_of('0', e + 2);
   return s.substr(0, e) + (negative ? "e-" : "e") + s.substr(digits);
 }
