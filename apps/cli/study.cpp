@@ -304,6 +304,14 @@ Suite load_suite(const std::string& path) {
     }
     sim::Scenario s = scenario_over(v, name, own_base);
     s.name = name;
+    // A study ranks the RMS after the transient, which a shorter run does not have.
+    const double run_s = sim::duration(s, *load_trajectory(s));
+    if (run_s < s.transient_s - 1e-9) {
+      throw v.error("scenario", "expected runs at least as long as the transient of " +
+                                    io::number_text(s.transient_s) +
+                                    " s, after which the study ranks them, got runs of " +
+                                    io::number_text(run_s) + " s (set duration_s or transient_s)");
+    }
     suite.variations.push_back({name, std::move(s)});
   }
   require_unique(suite.variations, r, "variations");
@@ -660,6 +668,8 @@ void write_study(const std::filesystem::path& out, const Suite& suite,
                  const std::vector<StudyRow>& rows, nlohmann::json record, bool partial,
                  const Outputs& o,
                  const std::function<void(const std::filesystem::path&)>& write_scenarios) {
+  clear_outputs(out, {"study.csv", "run.json", "scenarios/*.yaml", "summary.csv", "summary.md",
+                      "report.html", kFigureSvgs, kFigurePngs});
   io::make_output_dir(out);
   io::write_file_atomically(out / "study.csv", study_csv(rows));
   int lost = 0;

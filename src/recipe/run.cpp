@@ -235,6 +235,16 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
                   start_error_m, scenario.lost_position_error_m);
     out.emplace_back(line);
   }
+  // The metrics after the transient would have no sample.
+  const double run_s = sim::duration(scenario, reference);
+  if (run_s < scenario.transient_s - 1e-9) {
+    std::snprintf(line, sizeof line,
+                  "the run lasts %.3g s, less than the transient of %.3g s: the metrics after "
+                  "the transient have no sample (nan); lower transient_s (--transient) or lengthen "
+                  "duration_s (--duration)",
+                  run_s, scenario.transient_s);
+    out.emplace_back(line);
+  }
   if (spec.kind == ControllerKind::Anpc) {
     const control::PredictiveSettings& a = spec.anpc;
     const double step_s = a.step_s();

@@ -125,3 +125,19 @@ TEST(BadInput, AKeyGivenTwiceNamesTheKeyAndBothLines) {
                  "key 'seeds': given twice (lines 1 and 2)");
 }
 }  // namespace
+
+namespace {
+// A study ranks the RMS after the transient: a variation whose runs end before it has nothing to
+// rank and is refused before any run.
+TEST(BadInput, AStudyVariationShorterThanItsTransientIsRefused) {
+  TempDir dir;
+  const auto suite = dir / "suite.yaml";
+  dir.write("suite.yaml",
+            "seeds: [1]\ncontrollers: [kanayama]\nvariations:\n  - name: short\n"
+            "    scenario: {duration_s: 4}\n");
+  expect_refused(dir, "study --suite " + quoted(suite), suite,
+                 "key 'variations[0].scenario': expected runs at least as long as the transient "
+                 "of 10 s, after which the study ranks them, got runs of 4 s (set duration_s or "
+                 "transient_s)");
+}
+}  // namespace

@@ -247,9 +247,9 @@ TEST(ControlRate, AModelFileOfAnotherStepIsRefused) {
   const auto trained = run_cli("track --duration 10 --no-plots --out " + quoted(dir / "half"), dir);
   ASSERT_EQ(trained.exit_code, 0) << trained.err;
   const std::string model = quoted(dir / "half" / "identifier.json");
-  const auto refused = run_cli(
-      "track --ts 0.02 --duration 5 --no-plots --model " + model + " --out " + quoted(dir / "b"),
-      dir);
+  const auto refused = run_cli("track --ts 0.02 --duration 5 --transient 2 --no-plots --model " +
+                                   model + " --out " + quoted(dir / "b"),
+                               dir);
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_EQ(refused.err,
             "anpc: the identifier model was trained at a step of 0.5 s; the controller predicts "

@@ -215,6 +215,20 @@ TEST(ControlRate, TheStartWarnsOfAStartBeyondTheLostBound) {
   EXPECT_TRUE(recipe::start_warnings(s, spec, *reference).empty());
 }
 
+TEST(ControlRate, TheStartWarnsOfARunShorterThanItsTransient) {
+  sim::Scenario s = scenario_named("lemniscate", 0.5);
+  const auto reference = sim::make_trajectory(s.trajectory);
+  recipe::ControllerSpec spec = recipe::tuned_controller();
+  spec.apply_scenario(s);
+  s.duration_s = 4.0;  // the transient is 10 s
+  const auto w = recipe::start_warnings(s, spec, *reference);
+  ASSERT_EQ(w.size(), 1U);
+  EXPECT_NE(w[0].find("lasts 4 s, less than the transient of 10 s"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("--transient"), std::string::npos) << w[0];
+  s.duration_s = 10.0;  // its last sample is after the transient
+  EXPECT_TRUE(recipe::start_warnings(s, spec, *reference).empty());
+}
+
 TEST(ControlRate, AModelOfAnotherStepIsRefusedNamingBoth) {
   const sim::Scenario coarse = scenario_named("lemniscate", 0.5);
   const recipe::ControllerSpec spec = recipe::tuned_controller();
