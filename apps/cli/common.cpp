@@ -130,6 +130,32 @@ void check_output_dir(const std::filesystem::path& dir, const std::string& flag)
     throw problem(std::string("cannot write in the folder (") + std::strerror(error) + ")");
 }
 
+void clear_outputs(const std::filesystem::path& dir,
+                   std::initializer_list<std::string_view> outputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const std::string_view output : outputs) {
+    const fs::path pattern(output);
+    const std::string name = pattern.filename().string();
+    const std::size_t star = name.find('*');
+    if (star == std::string::npos) {
+      if (fs::is_regular_file(dir / pattern, ec)) fs::remove(dir / pattern, ec);
+      continue;
+    }
+    const std::string prefix = name.substr(0, star);
+    const std::string suffix = name.substr(star + 1);
+    std::vector<fs::path> matches;
+    for (const auto& entry : fs::directory_iterator(dir / pattern.parent_path(), ec)) {
+      const std::string file = entry.path().filename().string();
+      if (entry.is_regular_file(ec) && file.size() >= prefix.size() + suffix.size() &&
+          file.starts_with(prefix) && file.ends_with(suffix)) {
+        matches.push_back(entry.path());
+      }
+    }
+    for (const auto& path : matches) fs::remove(path, ec);
+  }
+}
+
 std::unique_ptr<trajectory::Trajectory> load_trajectory(const sim::Scenario& s) {
   if (s.trajectory.kind == sim::TrajectorySpec::Kind::File) {
     return std::make_unique<trajectory::Sampled>(io::read_trajectory_file(s.trajectory.file));

@@ -4,10 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
@@ -42,6 +44,17 @@ void add_robot_option(CLI::App& app, std::optional<std::string>& robot);
 /// message, e.g. "--out"): it is a folder or can be made one, and a file can be written in it.
 /// Leaves nothing behind; throws io::InputError, e.g. "--out x.csv: is a file, not a folder".
 void check_output_dir(const std::filesystem::path& dir, const std::string& flag = "--out");
+
+/// A run owns its output folder: before writing, a command removes what an earlier run of it left
+/// in `dir` that this run may not rewrite (a report or figures after --no-plots, a model the run
+/// does not need, a scenario file of a longer list), so that every file of its kind there is
+/// this run's. Each of `outputs` is a path in `dir`; a `*` in its last part matches any text
+/// (`figures/*.svg`). Files the command never writes (the user's, another command's) are kept.
+void clear_outputs(const std::filesystem::path& dir,
+                   std::initializer_list<std::string_view> outputs);
+/// The figures of a run in OUT/figures (gnuplot's SVG and PNG, MuJoCo's frames), for clear_outputs.
+inline constexpr std::string_view kFigureSvgs = "figures/*.svg";
+inline constexpr std::string_view kFigurePngs = "figures/*.png";
 
 /// The reference trajectory of a scenario (loading a CSV file when it names one).
 [[nodiscard]] std::unique_ptr<trajectory::Trajectory> load_trajectory(const sim::Scenario& s);

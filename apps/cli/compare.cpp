@@ -209,6 +209,8 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
         o.scenarios, o.seed,
         [](const std::string& run) { std::cerr << "compare: " << run << "\n"; }, o.robot);
     const std::filesystem::path out(o.out);
+    clear_outputs(out, {"compare.csv", "compare.md", "compare.json", "scenario-*.yaml", kFigureSvgs,
+                        kFigurePngs});
     io::make_output_dir(out);
     io::write_file_atomically(out / "compare.csv", c.csv);
     io::write_file_atomically(out / "compare.md", c.markdown);

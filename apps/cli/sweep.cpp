@@ -273,6 +273,7 @@ std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
     bar.finish();
 
     const std::filesystem::path out(opt.scenario.out);
+    clear_outputs(out, {"sweep.csv", "run.json", "scenario.yaml", kFigureSvgs, kFigurePngs});
     io::make_output_dir(out);
     io::write_file_atomically(out / "sweep.csv", sweep_csv(rows));
     nlohmann::json record = run_record("sweep", args, s);

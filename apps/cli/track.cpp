@@ -129,6 +129,9 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     const TrackResult result = run_track(s, spec, given);
 
     const std::filesystem::path out(o.scenario.out);
+    clear_outputs(out,
+                  {"trajectory.csv", "metrics.json", "run.json", "scenario.yaml", "identifier.json",
+                   "feedforward.json", "report.html", kFigureSvgs, kFigurePngs});
     io::make_output_dir(out);
     io::write_file_atomically(out / "trajectory.csv", trajectory_csv(result.run.samples).str());
     write_json(out / "metrics.json", track_metrics_json(result, s));
