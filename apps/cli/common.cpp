@@ -22,9 +22,9 @@ void ScenarioOptions::add_to(CLI::App& app, const std::string& default_out, bool
   app.add_option("--seed", seed, "seed of every random draw (overrides the scenario)")
       ->check(non_negative_integer());
   app.add_option("--duration", duration_s, "run length [s] (overrides the scenario)")
-      ->check(non_negative());
+      ->check(number_in(io::kDurationRange.min, io::kDurationRange.max));
   app.add_option("--ts", sample_time_s, "sampling time [s] (overrides the scenario)")
-      ->check(positive());
+      ->check(number_in(io::kSampleTimeRange.min, io::kSampleTimeRange.max));
   app.add_option("--disturbance", disturbance, "none or paper (overrides the scenario)")
       ->check(CLI::IsMember({"none", "paper"}));
   if (with_trajectory) {

@@ -96,7 +96,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
   options->controller.add_to(*cmd, {}, true);
   cmd->add_option("--transient", options->transient_s,
                   "metrics after the transient start here [s] (overrides the scenario)")
-      ->check(non_negative());
+      ->check(number_in(io::kTransientRange.min, io::kTransientRange.max));
   cmd->add_flag("--plots,!--no-plots", options->plots,
                 "draw the figures into OUT/figures (gnuplot; default on); --no-plots also skips "
                 "the report, which embeds them");

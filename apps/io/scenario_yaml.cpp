@@ -309,10 +309,12 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
   // `controller` is read by the commands that use it (cli::controller_spec_from).
   sim::Scenario s = base;
   s.name = r.string("name").value_or(name);
-  s.sample_time_s = r.number_or("sample_time_s", s.sample_time_s, 1e-4, 100.0);
+  s.sample_time_s =
+      r.number_or("sample_time_s", s.sample_time_s, kSampleTimeRange.min, kSampleTimeRange.max);
   // Without duration_s, one lap of the file's own trajectory (sim::duration), not the base's.
-  s.duration_s = r.number("duration_s", 0.0, 1e6);
-  s.transient_s = r.number_or("transient_s", s.transient_s, 0.0, 1e6);
+  s.duration_s = r.number("duration_s", kDurationRange.min, kDurationRange.max);
+  s.transient_s =
+      r.number_or("transient_s", s.transient_s, kTransientRange.min, kTransientRange.max);
   s.lost_position_error_m = r.number_or("lost_position_error_m", s.lost_position_error_m, 1e-6,
                                         std::numeric_limits<double>::infinity());
   if (auto seed = r.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) {

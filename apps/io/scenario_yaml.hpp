@@ -11,6 +11,16 @@
 
 namespace anpc::io {
 
+/// The range of a scenario key that a flag sets too (--ts, --duration, --transient): the file and
+/// the flag check against the same one, so that the scenario.yaml a run writes reads back.
+struct NumberRange {
+  double min;
+  double max;
+};
+inline constexpr NumberRange kSampleTimeRange{1e-4, 100.0};
+inline constexpr NumberRange kDurationRange{0.0, 1e6};
+inline constexpr NumberRange kTransientRange{0.0, 1e6};
+
 /// Reads a scenario file; unknown keys, wrong types and out-of-range values throw InputError
 /// naming the file, the key and what was expected. Keys absent from the file keep the defaults
 /// of `base` (by default the paper's lemniscate case), except the run's length: without

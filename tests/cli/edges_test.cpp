@@ -77,27 +77,34 @@ const std::string kCommands =
 INSTANTIATE_TEST_SUITE_P(
     NumericFlags, RefusedInput,
     ::testing::Values(Refused{"negative_ts", "track --ts -0.5 --out {D}/x",
-                              "--ts: expected a number > 0, got -0.5" + kHelp},
+                              "--ts: expected a number in [0.0001, 100], got -0.5" + kHelp},
                       Refused{"word_for_ts", "simulate --prbs --ts fast --out {D}/x",
-                              "--ts: expected a number > 0, got 'fast'" + kHelp},
+                              "--ts: expected a number in [0.0001, 100], got 'fast'" + kHelp},
                       Refused{"infinite_ts", "track --ts inf --out {D}/x",
-                              "--ts: expected a number > 0, got inf" + kHelp},
+                              "--ts: expected a number in [0.0001, 100], got inf" + kHelp},
                       Refused{"negative_duration", "track --duration -3 --out {D}/x",
-                              "--duration: expected a number >= 0, got -3" + kHelp},
+                              "--duration: expected a number in [0, 1e6], got -3" + kHelp},
                       Refused{"horizon_negative", "track -N -1 --out {D}/x",
                               "--horizon: expected an integer in [0, 50], got -1" + kHelp},
                       Refused{"fractional_horizon", "track --horizon 2.5 --out {D}/x",
                               "--horizon: expected an integer in [0, 50], got 2.5" + kHelp},
-                      Refused{"sample_time_too_long_to_identify", "track --ts 1000 --out {D}/x",
-                              "a prediction step of 1000 s leaves 1 sample in the 500 s of "
+                      Refused{"sample_time_beyond_the_file_range", "track --ts 1000 --out {D}/x",
+                              "--ts: expected a number in [0.0001, 100], got 1000" + kHelp},
+                      Refused{"sample_time_below_the_file_range", "track --ts 5e-5 --out {D}/x",
+                              "--ts: expected a number in [0.0001, 100], got 5e-5" + kHelp},
+                      Refused{"duration_beyond_the_file_range", "track --duration 1e9 --out {D}/x",
+                              "--duration: expected a number in [0, 1e6], got 1e9" + kHelp},
+                      Refused{"sample_time_too_long_to_identify", "track --ts 50 --out {D}/x",
+                              "a prediction step of 50 s leaves 10 samples in the 500 s of "
                               "identification data; the networks need 200 (a step of at most 2.5 "
                               "s): lower the sample time or prediction_step_s"},
-                      Refused{"too_many_samples", "track --duration 1e9 --out {D}/x",
-                              "a run of 1e+09 s at a sample time of 0.5 s is 2e+09 samples, more "
+                      Refused{"too_many_samples", "track --duration 1e6 --out {D}/x",
+                              "a run of 1e+06 s at a sample time of 0.5 s is 2e+06 samples, more "
                               "than the 1000000 a run may have: shorten duration_s or lengthen "
                               "sample_time_s"},
-                      Refused{"too_many_samples_simulated", "simulate --prbs --ts 1e-5 --out {D}/x",
-                              "a run of 50 s at a sample time of 1e-05 s is 5e+06 samples, more "
+                      Refused{"too_many_samples_simulated",
+                              "simulate --prbs --ts 1e-4 --duration 200 --out {D}/x",
+                              "a run of 200 s at a sample time of 0.0001 s is 2e+06 samples, more "
                               "than the 1000000 a run may have: shorten duration_s or lengthen "
                               "sample_time_s"},
                       Refused{"horizon_s_zero", "track --horizon-s 0 --out {D}/x",

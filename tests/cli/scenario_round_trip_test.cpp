@@ -55,4 +55,11 @@ TEST(ScenarioRoundTrip, FlagsOverTheFileAreRecorded) {
       "--max-speed inf --predictor nominal");
 }
 
+TEST(ScenarioRoundTrip, FlagsAtTheEndsOfTheirRanges) {
+  // A flag and its scenario key share one range: what the flag accepts, the file reads back.
+  expect_round_trip(
+      "--ts 1e-4 --duration 0.02 --transient 0 --predictor nominal --feedforward model-inverse");
+  expect_round_trip("--duration 2 --transient 1e6 --controller kanayama");
+}
+
 }  // namespace
