@@ -28,6 +28,14 @@ if(OSMESA_FOUND)
 else()
   set(ANPC_HAVE_OSMESA 0)
 endif()
+# The built-in files (configs/): found beside an installed tool, else in the source tree.
+include(GNUInstallDirs)
+set_source_files_properties(
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/builtin_files.cpp
+  PROPERTIES COMPILE_DEFINITIONS
+             "ANPC_SOURCE_CONFIG_DIR=\"${PROJECT_SOURCE_DIR}/configs\";ANPC_INSTALL_DATA_SUBDIR=\"${CMAKE_INSTALL_DATADIR}/anpc/configs\"")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/anpc/configs)
+
 # OpenGL's and libpng's C headers, with their macros and setjmp, stay out of the other files'
 # unity batches.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/report/mujoco_frames.cpp

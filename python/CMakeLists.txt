@@ -73,6 +73,12 @@ if(ANPC_BUILD_TESTS)
                  "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ANPC_SOURCE_DIR=${PROJECT_SOURCE_DIR};ANPC_CLI=$<TARGET_FILE:anpc_cli>;ANPC_BUILD_DIR=${PROJECT_BINARY_DIR};ANPC_PYTHON_INSTALL_DIR=${ANPC_PYTHON_INSTALL_DIR}"
                  TIMEOUT 1800)
   endforeach()
+  # The README's output blocks (the demo, reproduce, the Python snippet) are the tool's output.
+  add_test(NAME test_readme_blocks
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/readme_blocks.py --check
+                   --tool $<TARGET_FILE:anpc_cli> --pythonpath ${PROJECT_BINARY_DIR}/python
+                   --python ${Python3_EXECUTABLE})
+  set_tests_properties(test_readme_blocks PROPERTIES TIMEOUT 600)
   # The examples, headless, when matplotlib is there.
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import matplotlib"
                   RESULT_VARIABLE ANPC_MATPLOTLIB_MISSING OUTPUT_QUIET ERROR_QUIET)

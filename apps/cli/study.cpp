@@ -21,6 +21,7 @@
 #include "cli/parallel.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_record.hpp"
+#include "io/builtin_files.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
@@ -52,12 +53,15 @@ std::string checked_name(const io::YamlReader& r) {
   return *name;
 }
 
-// A built-in scenario name, or a file relative to the suite file.
+// A file relative to the suite file when there is one, else the name as given (a built-in
+// scenario, io::scenario_by_name_or_file).
 std::string relative_to(const io::YamlReader& suite, const std::string& name_or_path) {
   if (name_or_path == "lemniscate" || name_or_path == "square") return name_or_path;
   const std::filesystem::path p(name_or_path);
   if (p.is_absolute()) return p.string();
-  return (std::filesystem::path(suite.file()).parent_path() / p).string();
+  const std::filesystem::path beside = std::filesystem::path(suite.file()).parent_path() / p;
+  std::error_code ec;
+  return std::filesystem::exists(beside, ec) ? beside.string() : name_or_path;
 }
 
 // The scenario of `r`'s `scenario` key over `base`: a mapping of scenario keys, or a file.
@@ -73,7 +77,9 @@ sim::Scenario scenario_over(const io::YamlReader& r, const std::string& name,
     throw r.error("scenario", "expected a mapping of scenario keys or a file");
   }
   const io::YamlReader keys =
-      m.is_scalar() ? io::YamlReader::load_file(relative_to(r, m.scalar())) : m;
+      m.is_scalar() ? io::YamlReader::load_file(
+                          io::builtin_or_file(relative_to(r, m.scalar()), "scenario", "").string())
+                    : m;
   // A controller section here would be read by nobody: the suite's controllers are the study's.
   if (keys.is_map() && keys.has("controller")) {
     throw keys.error("controller", "a study's controllers are its `controllers:` list");
@@ -254,7 +260,8 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
-Suite load_suite(const std::string& path) {
+Suite load_suite(const std::string& name_or_path) {
+  const std::string path = io::builtin_or_file(name_or_path, "--suite", "suites").string();
   const io::YamlReader r = io::YamlReader::load_file(path);
   r.allow_only({"name", "base", "scenario", "seeds", "controllers", "variations"});
   Suite suite;
@@ -738,7 +745,7 @@ void add_output_flags(CLI::App& cmd, Outputs& o) {
 }
 
 struct StudyOptions {
-  std::string suite = "configs/suites/robustness.yaml";
+  std::string suite = "robustness";
   std::string out = "out/study";
   std::string seeds;
   std::string shard;
@@ -762,7 +769,9 @@ std::function<void(const std::vector<std::string>&)> add_study(CLI::App& app) {
       "Run every (variation, controller, seed) of a suite file (docs/study.md); writes "
       "OUT/study.csv (one row per run), OUT/summary.csv and .md, the figures, OUT/report.html "
       "and OUT/run.json");
-  cmd->add_option("--suite", o.suite, "the suite file (YAML)")->capture_default_str();
+  cmd->add_option("--suite", o.suite,
+                  "the suite file (YAML), or a built-in suite's name (configs/suites/)")
+      ->capture_default_str();
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
   cmd->add_option("--seeds", o.seeds, "seeds instead of the suite's, e.g. 1-10 or 1,4,9");
   cmd->add_option("--shard", o.shard,

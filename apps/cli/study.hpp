@@ -48,9 +48,10 @@ struct Suite {
 /// anpc-nominal (the nominal predictor), kanayama and linear-mpc.
 [[nodiscard]] std::vector<StudyController> builtin_study_controllers(const ControllerSpec& base);
 
-/// Reads a suite file; every error (an unknown key, a duplicate name, a bad scenario key) throws
-/// io::InputError naming the file and the key.
-[[nodiscard]] Suite load_suite(const std::string& path);
+/// Reads a suite file, given by path or by the name of a built-in suite ("robustness" is
+/// configs/suites/robustness.yaml of the tool's install); every error (an unknown key, a duplicate
+/// name, a bad scenario key) throws io::InputError naming the file and the key.
+[[nodiscard]] Suite load_suite(const std::string& name_or_path);
 
 /// Seeds as a list "1,2,7" or ranges "1-5" (and both: "1-3,9"); throws io::InputError naming
 /// `what` otherwise.

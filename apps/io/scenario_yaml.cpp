@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/builtin_files.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace anpc::io {
@@ -417,10 +418,15 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
 
 const std::vector<ScenarioSection>& scenario_sections() { return kSections; }
 
+std::optional<std::string> scenario_file(const std::string& name_or_path) {
+  if (name_or_path == "lemniscate" || name_or_path == "square") return std::nullopt;
+  return builtin_or_file(name_or_path, "--scenario", "", {"lemniscate", "square"}).string();
+}
+
 sim::Scenario scenario_by_name_or_file(const std::string& name_or_path) {
   if (name_or_path == "lemniscate") return sim::paper_lemniscate();
   if (name_or_path == "square") return sim::paper_square();
-  return load_scenario(name_or_path);
+  return load_scenario(*scenario_file(name_or_path));
 }
 
 namespace {

@@ -3,6 +3,7 @@
 // Every key is documented in docs/scenarios.md.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,8 +49,14 @@ struct ScenarioSection {
 [[nodiscard]] plant::MujocoSettings read_mujoco_robot(const std::string& path,
                                                       const std::string& what);
 
-/// A built-in scenario by name ("lemniscate", "square"), or a file path.
+/// A scenario by name or path: the code's built-ins "lemniscate" and "square", a file, or a
+/// built-in file by name ("mujoco/lemniscate" is configs/mujoco/lemniscate.yaml of the tool's
+/// install, io::builtin_or_file). A folder, or a name that is none of these, throws InputError
+/// listing the built-in names.
 [[nodiscard]] sim::Scenario scenario_by_name_or_file(const std::string& name_or_path);
+/// The file of a scenario given by name or path, as scenario_by_name_or_file finds it; none for
+/// the code's built-ins.
+[[nodiscard]] std::optional<std::string> scenario_file(const std::string& name_or_path);
 
 /// The resolved scenario as JSON (what run.json records; infinite limits are doubles, which a
 /// JSON file writes as null).

@@ -164,7 +164,7 @@ def _study_shard(suite, seeds, index, count):
     return _anpc._study_shard(suite, seeds, index, count)
 
 
-def study(suite="configs/suites/robustness.yaml", seeds=None, executor=None):
+def study(suite="robustness", seeds=None, executor=None):
     """Every (variation, controller, seed) of a suite file (docs/study.md), as `anpc study` runs
     it; returns a StudyResult with study.csv's rows and summary.csv's.
 

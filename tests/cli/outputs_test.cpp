@@ -108,3 +108,45 @@ TEST(Outputs, AStudyOfOtherVariationsLeavesNoEarlierScenarioOrSummary) {
 }
 
 }  // namespace
+
+namespace {
+// The files of configs/ are found by name from any folder, as the code's built-ins are; a folder
+// or an unknown name says which it is and lists the names.
+TEST(BuiltinFiles, AScenarioAndASuiteAreFoundByNameFromAnyFolder) {
+  TempDir dir;
+  const std::string from = dir.path().string();
+  const auto scenario = anpc_test::run_program(
+      ANPC_CLI,
+      std::string("track --scenario robustness/square-delay-1 --duration 12 --controller "
+                  "kanayama --no-plots --out run"),
+      dir, from);
+  ASSERT_EQ(scenario.exit_code, 0) << scenario.err;
+  EXPECT_NE(read_text(dir / "run" / "scenario.yaml").find("delay_samples: 1"), std::string::npos);
+
+  const auto suite = anpc_test::run_program(ANPC_CLI, "study --help", dir, from);
+  EXPECT_NE(suite.out.find("--suite TEXT=robustness"), std::string::npos) << suite.out;
+  const auto unknown = anpc_test::run_program(ANPC_CLI, "study --suite nosuch --out s", dir, from);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(unknown.err,
+            "anpc: --suite nosuch: no such file, and not a built-in name (adaptation, mujoco, "
+            "robustness)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "s"));
+
+  std::filesystem::create_directories(dir / "folder");
+  const auto folder =
+      anpc_test::run_program(ANPC_CLI, "track --scenario folder --out f", dir, from);
+  EXPECT_EQ(folder.exit_code, 2);
+  EXPECT_EQ(folder.err,
+            "anpc: --scenario folder: is a folder; expected a YAML file or a built-in name\n");
+  const auto circle =
+      anpc_test::run_program(ANPC_CLI, "track --scenario circle --out f", dir, from);
+  EXPECT_EQ(circle.exit_code, 2);
+  EXPECT_EQ(circle.err.rfind(
+                "anpc: --scenario circle: no such file, and not a built-in name (lemniscate, "
+                "square, mismatch, mujoco/lemniscate, mujoco/square, robustness/",
+                0),
+            0u)
+      << circle.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "f"));
+}
+}  // namespace

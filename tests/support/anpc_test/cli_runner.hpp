@@ -84,13 +84,14 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-/// Runs `PROGRAM ARGS` (ARGS already shell-quoted as needed) from the source directory.
+/// Runs `PROGRAM ARGS` (ARGS already shell-quoted as needed) from the folder `from` (by default
+/// the source directory).
 inline CliResult run_program(const std::string& program, const std::string& args,
-                             const TempDir& scratch) {
+                             const TempDir& scratch, const std::string& from = ANPC_SOURCE_DIR) {
   const auto out = scratch / ".stdout";
   const auto err = scratch / ".stderr";
-  const std::string command = std::string("cd '") + ANPC_SOURCE_DIR + "' && '" + program + "' " +
-                              args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string command = "cd '" + from + "' && '" + program + "' " + args + " >'" +
+                              out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(command.c_str());
   CliResult r;
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
