@@ -61,6 +61,12 @@ YamlReader YamlReader::load_file(const std::string& path) {
     YAML::Node root = YAML::Load(buffer.str());
     if (!root.IsMap()) throw input_error(path, "", "expected a YAML mapping at the top level");
     return YamlReader(root, path, "");
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own message for this is "bad file".
+    throw input_error(path, "",
+                      "not valid YAML at line " + std::to_string(e.mark.line + 1) +
+                          ": nested too deep for the reader (yaml-cpp stops at a depth of " +
+                          std::to_string(e.depth()) + ")");
   } catch (const YAML::Exception& e) {
     throw input_error(path, "",
                       "not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);

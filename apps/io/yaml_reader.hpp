@@ -2,6 +2,7 @@
 // Strict reading of YAML with yaml-cpp: every key is known, every value typed and range-checked,
 // and every error names the file, the key (as a dotted path), the line and what was expected.
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>

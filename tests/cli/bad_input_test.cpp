@@ -141,3 +141,15 @@ TEST(BadInput, AStudyVariationShorterThanItsTransientIsRefused) {
                  "transient_s)");
 }
 }  // namespace
+
+namespace {
+// yaml-cpp refuses nesting beyond its recursion limit with the message "bad file".
+TEST(BadInput, YamlNestedTooDeepSaysSo) {
+  TempDir dir;
+  const auto scenario = dir / "deep.yaml";
+  dir.write("deep.yaml", "seed: " + std::string(100000, '[') + std::string(100000, ']') + "\n");
+  expect_refused(dir, "track --scenario " + quoted(scenario), scenario,
+                 "not valid YAML at line 1: nested too deep for the reader (yaml-cpp stops at a "
+                 "depth of");
+}
+}  // namespace
