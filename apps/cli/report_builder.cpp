@@ -1,5 +1,6 @@
 #include "cli/report_builder.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "cli/metrics_json.hpp"
@@ -27,6 +28,34 @@ std::string compact(const nlohmann::json& j) {
     }
   }
   return text;
+}
+
+// The leaves of a JSON object as "key\tvalue" lines, keys as dotted paths (kanayama.k_x,
+// linear[0].kind) and lists of numbers on one line: the report draws them as a table.
+void settings_rows(const nlohmann::json& j, const std::string& path, std::string& out) {
+  const bool numbers = j.is_array() && std::all_of(j.begin(), j.end(), [](const auto& e) {
+                         return e.is_number() || e.is_null();
+                       });
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) {
+      settings_rows(value, path.empty() ? key : path + "." + key, out);
+    }
+  } else if (j.is_array() && !numbers) {
+    if (j.empty()) out += path + "\tnone\n";
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      settings_rows(j[i], path + "[" + std::to_string(i) + "]", out);
+    }
+  } else {
+    out += path + "\t" + (j.is_string() ? j.get<std::string>() : compact(j)) + "\n";
+  }
+}
+
+std::string settings_table(const nlohmann::json& j) {
+  if (j.is_null()) return "–";
+  if (!j.is_object() && !j.is_array()) return j.is_string() ? j.get<std::string>() : compact(j);
+  std::string out;
+  settings_rows(j, "", out);
+  return out.empty() ? "none" : out;
 }
 }  // namespace
 
@@ -58,9 +87,9 @@ std::vector<std::pair<std::string, std::string>> report_setup(const nlohmann::js
                        "Ts = " + compact(s.value("sample_time_s", nlohmann::json())) + " s, run " +
                            compact(s.value("duration_s", nlohmann::json())) + " s, transient " +
                            compact(s.value("transient_s", nlohmann::json())) + " s");
-    setup.emplace_back("trajectory", compact(s.value("trajectory", nlohmann::json())));
-    setup.emplace_back("disturbance", compact(s.value("disturbance", nlohmann::json())));
-    setup.emplace_back("sensor", compact(s.value("sensor", nlohmann::json())));
+    setup.emplace_back("trajectory", settings_table(s.value("trajectory", nlohmann::json())));
+    setup.emplace_back("disturbance", settings_table(s.value("disturbance", nlohmann::json())));
+    setup.emplace_back("sensor", settings_table(s.value("sensor", nlohmann::json())));
   }
   if (record.contains("controller")) {
     const auto& c = record["controller"];
@@ -68,14 +97,14 @@ std::vector<std::pair<std::string, std::string>> report_setup(const nlohmann::js
     if (c.value("predictor", std::string()) == "neural" || feedforward == "neural") {
       setup.emplace_back("networks",
                          "posture identifier (recurrent network, increment form, "
-                         "docs/identification.md) trained on 1000 PRBS samples of the robot "
-                         "without the disturbance; feedforward: " +
+                         "docs/identification.md) trained on PRBS data of the robot without the "
+                         "disturbance; feedforward: " +
                              (feedforward == "neural"
                                   ? std::string("MLP of eqs. 23-33 (8-11-2) trained through the "
                                                 "identifier (docs/feedforward.md)")
                                   : feedforward));
     }
-    setup.emplace_back("controller", compact(c));
+    setup.emplace_back("controller", settings_table(c));
   }
   return setup;
 }

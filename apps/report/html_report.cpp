@@ -83,6 +83,7 @@ th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
 th { background: #f2f2f2; } td.text, th.text { text-align: left; }
 dl.setup { display: grid; grid-template-columns: max-content minmax(0, 1fr); gap: 0.2em 1.2em; }
 dl.setup dt { font-weight: 600; } dl.setup dd { margin: 0; overflow-wrap: anywhere; }
+table.settings { margin: 0; font-size: 0.9em; } table.settings td { padding: 0.05em 0.8em 0.05em 0; }
 figure { margin: 1.5em 0; } figure img { width: 100%; max-width: 900px; border: 1px solid #ddd; }
 figcaption { font-size: 0.9em; color: #555; }
 .animation { border: 1px solid #ccc; padding: 0.5em 1em; margin: 1.5em 0; }
@@ -193,10 +194,29 @@ constexpr const char* kScript = R"JS(
 })();
 )JS";
 
+// A value of "key\tvalue" lines is a table of settings; any other value is text.
+std::string setup_value_html(const std::string& value) {
+  if (value.find('\t') == std::string::npos) return escape(value);
+  std::string s = "<table class=\"settings\">";
+  std::size_t start = 0;
+  while (start < value.size()) {
+    std::size_t end = value.find('\n', start);
+    if (end == std::string::npos) end = value.size();
+    const std::string line = value.substr(start, end - start);
+    const std::size_t tab = line.find('\t');
+    if (tab != std::string::npos) {
+      s += "<tr><td class=\"text\">" + escape(line.substr(0, tab)) + "</td><td class=\"text\">" +
+           escape(line.substr(tab + 1)) + "</td></tr>";
+    }
+    start = end + 1;
+  }
+  return s + "</table>";
+}
+
 std::string setup_html(const Document& d) {
   std::string s;
   for (const auto& [label, value] : d.setup) {
-    s += "<dt>" + escape(label) + "</dt><dd>" + escape(value) + "</dd>\n";
+    s += "<dt>" + escape(label) + "</dt><dd>" + setup_value_html(value) + "</dd>\n";
   }
   return s;
 }

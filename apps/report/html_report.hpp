@@ -73,7 +73,8 @@ struct Table {
 
 struct Document {
   std::string title;
-  std::vector<std::pair<std::string, std::string>> setup;  ///< label, value (plain text)
+  /// label, value: plain text, or "key\tvalue" lines drawn as a table of settings
+  std::vector<std::pair<std::string, std::string>> setup;
   std::vector<ResultRow> results;  ///< the table beside the paper's, when not empty
   std::vector<Table> tables;       ///< after it
   std::vector<Figure> figures;

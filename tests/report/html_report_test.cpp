@@ -7,6 +7,7 @@
 #include <string>
 
 #include "anpc/sim/closed_loop.hpp"
+#include "cli/report_builder.hpp"
 #include "report/html_report.hpp"
 
 namespace {
@@ -156,4 +157,40 @@ TEST(HtmlReport, ResultJsonRecordsWhenTheRobotWasLost) {
   EXPECT_NE(page.find("\"tracking_lost_at_s\":null"), std::string::npos);
 }
 
+}  // namespace
+
+namespace {
+// The setup's settings (the controller, the trajectory, the sensor) are a table of keys and
+// values, not the record's JSON.
+TEST(HtmlReport, TheSetupShowsSettingsAsATable) {
+  const nlohmann::json record = {
+      {"version", "1"},
+      {"command", "track"},
+      {"seed", 1},
+      {"scenario",
+       {{"name", "lemniscate"},
+        {"sample_time_s", 0.5},
+        {"trajectory", {{"kind", "lemniscate"}, {"period_s", 50}}},
+        {"disturbance", {{"linear", {{{"kind", "sine"}, {"amplitude", 0.01}}}}}},
+        {"sensor", {{"noise_std_position_m", 0.0}}}}},
+      {"controller", {{"kind", "anpc"}, {"q", 100}, {"kanayama", {{"k_x", 10}}}}}};
+  Document d;
+  d.title = "setup";
+  d.setup = anpc::cli::report_setup(record);
+  const std::string page = render_html(d);
+  const std::size_t from = page.find("<dl class=\"setup\">");
+  const std::string setup = page.substr(from, page.find("</dl>", from) - from);
+  EXPECT_EQ(setup.find('{'), std::string::npos) << setup;
+  EXPECT_NE(setup.find("<td class=\"text\">q</td><td class=\"text\">100</td>"), std::string::npos)
+      << setup;
+  EXPECT_NE(setup.find("<td class=\"text\">kanayama.k_x</td><td class=\"text\">10</td>"),
+            std::string::npos)
+      << setup;
+  EXPECT_NE(setup.find("<td class=\"text\">linear[0].kind</td><td class=\"text\">sine</td>"),
+            std::string::npos)
+      << setup;
+  EXPECT_NE(setup.find("<td class=\"text\">period_s</td><td class=\"text\">50</td>"),
+            std::string::npos)
+      << setup;
+}
 }  // namespace
