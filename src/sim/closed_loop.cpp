@@ -48,6 +48,36 @@ std::string_view to_string(LossReason reason) {
   return "unknown";
 }
 
+namespace {
+// "; in the 5 s before it, ..." with each cause of at least kLossCauseShare of the samples.
+std::string loss_causes(const TrackingLoss& loss) {
+  if (loss.window_samples <= 0) return "";
+  const auto share = [&](int n) { return n / static_cast<double>(loss.window_samples); };
+  std::string causes;
+  const auto add = [&](int n, const char* what, const char* setting) {
+    if (share(n) < kLossCauseShare) return;
+    char part[256];
+    std::snprintf(part, sizeof part, "%s%s on %.0f %% of the samples (%s)",
+                  causes.empty() ? "" : ", ", what, 100.0 * share(n), setting);
+    causes += part;
+  };
+  add(loss.torque_limited, "the torques were at their limits", "torque_limits");
+  add(loss.speed_limited, "the speed limits changed the torques",
+      "controller.max_speed_mps, max_angular_speed_radps");
+  add(loss.iteration_limited, "the optimiser stopped at its iteration limit",
+      "controller.max_iterations");
+  add(loss.slipping, "a wheel slipped", "the torque range or the floor's friction");
+  char window[64];
+  std::snprintf(window, sizeof window, "; in the %.3g s before it, ", kLossWindow_s);
+  if (causes.empty()) {
+    return std::string(window) +
+           "no torque, speed or iteration limit was active and no wheel "
+           "slipped";
+  }
+  return window + causes;
+}
+}  // namespace
+
 std::string describe(const TrackingLoss& loss) {
   const auto number = [](double v) {
     char buffer[32];
@@ -58,7 +88,7 @@ std::string describe(const TrackingLoss& loss) {
   switch (loss.reason) {
     case LossReason::PositionError:
       return "the position error " + number(loss.position_error_m) + " m passed the bound of " +
-             number(loss.bound_m) + " m" + at;
+             number(loss.bound_m) + " m" + at + loss_causes(loss);
     case LossReason::NonFiniteEstimate:
       return "the controller's state estimate stopped being finite" + at;
     case LossReason::NonFiniteState:
@@ -78,6 +108,26 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
   const std::unique_ptr<plant::Plant> plant = plant::make_plant(settings.robot, settings.engine);
   return run_closed_loop(settings, reference, controller, *plant);
 }
+
+namespace {
+// The causes of a loss the samples of the kLossWindow_s before it show (TrackingLoss).
+void count_loss_causes(const std::vector<SampleRecord>& samples, const plant::TorqueLimits& limits,
+                       double slip_threshold_mps, TrackingLoss& loss) {
+  const auto at_limit = [](double tau, double limit) {
+    return std::isfinite(limit) && std::abs(tau) >= limit * (1.0 - 1e-6);
+  };
+  for (auto it = samples.rbegin(); it != samples.rend(); ++it) {
+    const SampleRecord& r = *it;
+    if (r.t_s < loss.t_s - kLossWindow_s - 1e-9) break;
+    ++loss.window_samples;
+    if (at_limit(r.tau.x(), limits.max_abs_right_Nm) || at_limit(r.tau.y(), limits.max_abs_left_Nm))
+      ++loss.torque_limited;
+    if (r.motion_limited) ++loss.speed_limited;
+    if (r.status == Status::MaxIterations) ++loss.iteration_limited;
+    if (r.slip_speed_mps > slip_threshold_mps) ++loss.slipping;
+  }
+}
+}  // namespace
 
 RunResult run_closed_loop(const ClosedLoopSettings& settings,
                           const trajectory::Trajectory& reference, control::Controller& controller,
@@ -152,6 +202,7 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
     }
     if (loss) {
       lost = TrackingLoss{t, *loss, position_error, settings.lost_position_error_m};
+      count_loss_causes(result.samples, robot.torque_limits(), settings.slip_threshold_mps, *lost);
     }
 
     if (k < steps && !loss) {

@@ -73,6 +73,9 @@ TEST(HonestFailure, ATrackThatLosesTheRobotExitsWith3AndItsOutputsStopThere) {
   EXPECT_FALSE(r.signaled);
   EXPECT_EQ(lines_starting_with(r.err, "anpc: tracking lost: the position error"), 1) << r.err;
   EXPECT_NE(r.err.find("passed the bound of 1 m"), std::string::npos) << r.err;
+  // The cause it can see, with the setting to change.
+  EXPECT_NE(r.err.find("the torques were at their limits on "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(torque_limits)"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("LOST at t = "), std::string::npos) << r.out;
 
   // Everything was written, up to the sample where the robot was lost.

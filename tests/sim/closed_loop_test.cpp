@@ -109,7 +109,10 @@ TEST(ClosedLoop, ARunStopsWhereThePositionErrorPassesTheBound) {
   ASSERT_EQ(r.samples.size(), 22U);  // t = 0 .. 10.5 s, and no further
   EXPECT_EQ(r.samples.back().t_s, 10.5);
   EXPECT_EQ(r.metrics.samples, 22);
-  EXPECT_EQ(sim::describe(loss), "the position error 1.05 m passed the bound of 1 m at t = 10.5 s");
+  EXPECT_EQ(loss.window_samples, 10);  // t = 5.5 .. 10 s, the samples before it within 5 s
+  EXPECT_EQ(sim::describe(loss),
+            "the position error 1.05 m passed the bound of 1 m at t = 10.5 s; in the 5 s before "
+            "it, no torque, speed or iteration limit was active and no wheel slipped");
   // The bound is a setting; without one the run goes to its end.
   sim::ClosedLoopSettings relaxed = settings;
   relaxed.lost_position_error_m = 2.5;
@@ -120,6 +123,48 @@ TEST(ClosedLoop, ARunStopsWhereThePositionErrorPassesTheBound) {
   EXPECT_EQ(whole.samples.size(), 61U);
   relaxed.lost_position_error_m = 0.0;
   EXPECT_THROW((void)sim::run_closed_loop(relaxed, line, idle), std::invalid_argument);
+}
+
+// A controller that drives backwards as hard as it can, on its iteration limit, with its torques
+// changed by the speed limits: a loss names each cause and the setting to change.
+class Reverser final : public control::Controller {
+ public:
+  void reset(const Pose&) override {}
+  Status step(const control::ControlInput& input,
+              control::ControlOutput& output) noexcept override {
+    output = {};
+    output.estimated_pose = input.measured_pose;
+    output.tau = Torques(-1.0, -1.0);
+    output.motion_limited = true;
+    output.status = Status::MaxIterations;
+    return output.status;
+  }
+  [[nodiscard]] int horizon() const override { return 1; }
+  [[nodiscard]] std::string_view name() const override { return "reverser"; }
+};
+
+TEST(ClosedLoop, ALossNamesTheLimitsActiveBeforeItAndTheirSettings) {
+  const trajectory::Line line;
+  Reverser reverser;
+  sim::ClosedLoopSettings settings = line_settings();
+  settings.robot.limits.max_abs_right_Nm = 0.01;
+  settings.robot.limits.max_abs_left_Nm = 0.01;
+  const sim::RunResult r = sim::run_closed_loop(settings, line, reverser);
+  ASSERT_TRUE(r.metrics.lost.has_value());
+  const sim::TrackingLoss& loss = *r.metrics.lost;
+  EXPECT_GT(loss.window_samples, 0);
+  EXPECT_EQ(loss.torque_limited, loss.window_samples);
+  EXPECT_EQ(loss.speed_limited, loss.window_samples);
+  EXPECT_EQ(loss.iteration_limited, loss.window_samples);
+  EXPECT_EQ(loss.slipping, 0);
+  const std::string text = sim::describe(loss);
+  EXPECT_NE(text.find("; in the 5 s before it, the torques were at their limits on 100 % of the "
+                      "samples (torque_limits), the speed limits changed the torques on 100 % of "
+                      "the samples (controller.max_speed_mps, max_angular_speed_radps), the "
+                      "optimiser stopped at its iteration limit on 100 % of the samples "
+                      "(controller.max_iterations)"),
+            std::string::npos)
+      << text;
 }
 
 TEST(ClosedLoop, ARunStopsWhereTheEstimateStopsBeingFinite) {

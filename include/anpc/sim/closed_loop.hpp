@@ -74,9 +74,23 @@ struct TrackingLoss {
   LossReason reason = LossReason::PositionError;
   double position_error_m = 0.0;  ///< |(e_x, e_y)| at that sample
   double bound_m = 0.0;           ///< the bound it passed (for PositionError)
+  /// What the samples of the kLossWindow_s before the loss show, the causes a run can see: how
+  /// many there were, and of them those with a wheel's torque at the plant's limit, those whose
+  /// torques the speed limits changed, those whose step stopped on the iteration limit and those
+  /// in which a wheel slipped.
+  int window_samples = 0;
+  int torque_limited = 0;
+  int speed_limited = 0;
+  int iteration_limited = 0;
+  int slipping = 0;
 };
+/// The time before a loss whose samples TrackingLoss counts the causes over [s].
+inline constexpr double kLossWindow_s = 5.0;
+/// The share of those samples from which describe() names a cause.
+inline constexpr double kLossCauseShare = 0.2;
 /// One line that says what happened, e.g. "the position error 1.23 m passed the bound of 1 m
-/// at t = 12.5 s".
+/// at t = 12.5 s", and the causes the samples before it show with the setting to change ("; in
+/// the 5 s before it, the torques were at their limits on 85 % of the samples (torque_limits)").
 [[nodiscard]] std::string describe(const TrackingLoss& loss);
 
 struct Metrics {
