@@ -526,8 +526,10 @@ std::string summary_markdown(const Suite& suite, const std::vector<SummaryRow>& 
   md << "# Study " << suite.name << "\n\n"
      << "Position RMS after the transient, |(e_x, e_y)| in mm, over " << suite.seeds.size()
      << " seeds; a lost run ranks last (\"lost\"). The winner of each scenario (**bold**) has "
-        "the fewest lost runs, then the smallest median, then the smallest 90th percentile.\n\n"
-     << "| scenario | controller | runs | lost | median | p90 | worst | reversals |\n"
+        "the fewest lost runs, then the smallest median, then the smallest 90th percentile. "
+        "Reversals: the velocity reversals of the runs from their start, summed over the "
+        "seeds.\n\n"
+     << "| scenario | controller | runs | lost | median | p90 | worst | reversals, whole runs |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : rows) {
     const std::string b = r.winner ? "**" : "";
@@ -607,7 +609,8 @@ report::Table summary_table(const std::vector<SummaryRow>& summary) {
   report::Table t{
       "summary",
       "Position RMS after the transient [mm], per scenario and controller",
-      {"scenario", "controller", "runs", "lost", "median", "p90", "worst", "velocity reversals"},
+      {"scenario", "controller", "runs", "lost", "median", "p90", "worst",
+       "velocity reversals, whole runs"},
       {},
       {}};
   for (const auto& r : summary) {

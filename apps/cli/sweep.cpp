@@ -1,9 +1,11 @@
 #include "cli/sweep.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -73,13 +75,25 @@ plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
                  against_q ? "MSE of the position against Q (fig. 10)"
                            : "MSE of the position against R (fig. 10)",
                  against_q ? "log10 Q [Q in 1/m^2]" : "log10 R [R in 1/(N m)^2]",
-                 "log10 MSE e_x + e_y [MSE in m^2]",
+                 "log10 (MSE e_x + MSE e_y) [MSE in m^2]",
                  {}};
+  // Curves of one N that differ by less than a line's width lie on top of each other: then a lower
+  // panel draws each one's difference from their mean at each weight.
+  std::map<std::pair<int, double>, std::pair<double, int>> mean_over_curves;  // (N, x)
+  for (const auto& [key, curve] : curves) {
+    for (const auto& [x, point] : curve) {
+      auto& m = mean_over_curves[{key.first, x}];
+      m.first += point.first / point.second;
+      ++m.second;
+    }
+  }
+  std::vector<plot::Series> differences;
   for (const auto& [key, curve] : curves) {
     std::ostringstream title;
     title << (against_q ? "R = " : "Q = ") << key.second;
     if (several_horizons) title << ", N = " << key.first;
     plot::Series s{title.str(), {}, {}, "linespoints", ""};
+    plot::Series d{"", {}, {}, "linespoints", "", 1, static_cast<int>(f.series.size()) + 1};
     for (const auto& [x, point] : curve) {
       if (x <= 0) continue;  // no place on a log axis
       const double mean = point.first / point.second;
@@ -87,8 +101,39 @@ plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
       // Log scales: the grid spans decades, and a diverged run's MSE dwarfs the others.
       s.x.push_back(std::log10(x));
       s.y.push_back(std::log10(mean));
+      const auto& m = mean_over_curves.at({key.first, x});
+      if (m.second > 1) {
+        d.x.push_back(std::log10(x));
+        d.y.push_back(100.0 * (mean / (m.first / m.second) - 1.0));
+      }
     }
     f.series.push_back(std::move(s));
+    if (!d.x.empty()) differences.push_back(std::move(d));
+  }
+  // Only when the curves of an N are within 2 % of the panel's height of each other everywhere.
+  double y_lo = INFINITY, y_hi = -INFINITY;
+  for (const auto& s : f.series) {
+    for (double y : s.y) {
+      y_lo = std::min(y_lo, y);
+      y_hi = std::max(y_hi, y);
+    }
+  }
+  std::map<std::pair<int, double>, std::pair<double, double>> spread;  // (N, x) -> (lo, hi)
+  for (std::size_t i = 0; i < f.series.size(); ++i) {
+    const int n = std::next(curves.begin(), static_cast<std::ptrdiff_t>(i))->first.first;
+    for (std::size_t k = 0; k < f.series[i].x.size(); ++k) {
+      auto [it, fresh] = spread.try_emplace({n, f.series[i].x[k]}, INFINITY, -INFINITY);
+      it->second.first = std::min(it->second.first, f.series[i].y[k]);
+      it->second.second = std::max(it->second.second, f.series[i].y[k]);
+    }
+  }
+  bool overlapping = y_hi > y_lo;
+  for (const auto& [at, range] : spread) {
+    overlapping = overlapping && range.second - range.first <= 0.02 * (y_hi - y_lo);
+  }
+  if (overlapping && !differences.empty()) {
+    f.lower_panel_y_labels = {"difference from the curves' mean [%]"};
+    for (auto& d : differences) f.series.push_back(std::move(d));
   }
   return f;
 }

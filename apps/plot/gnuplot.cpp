@@ -44,9 +44,13 @@ std::string plot_command(const Figure& f, int panel, int last_panel) {
     first = false;
     s += "$d" + std::to_string(i) + " using 1:2 with " + series.style + " lw 2";
     // The figure's i-th colour, as in a one-panel plot, so that no two panels share one.
-    if (last_panel > 0) s += " lc " + std::to_string(i + 1);
+    if (series.colour > 0) {
+      s += " lc " + std::to_string(series.colour);
+    } else if (last_panel > 0) {
+      s += " lc " + std::to_string(i + 1);
+    }
     if (!series.dash.empty()) s += " dt " + series.dash;
-    s += " title " + quoted(series.title);
+    s += series.title.empty() ? std::string(" notitle") : " title " + quoted(series.title);
   }
   if (first) s += "NaN notitle";  // a panel without series stays in the layout, empty
   return s + "\n";
@@ -157,6 +161,11 @@ std::string script(const Figure& f, const std::string& terminal, const std::stri
            "\n";
       s += "set xlabel " + quoted(bottom_panel ? f.x_label : std::string()) + "\n";
       s += bottom_panel ? "set format x\n" : "set format x \"\"\n";
+      // A panel whose curves all have no title has no key (an empty box otherwise).
+      const bool titled = std::any_of(f.series.begin(), f.series.end(), [&](const Series& x) {
+        return std::clamp(x.panel, 0, last_panel) == p && !x.title.empty();
+      });
+      s += titled ? "set key\n" : "unset key\n";
       s += plot_command(f, p, last_panel);
     }
     s += "unset multiplot\n";

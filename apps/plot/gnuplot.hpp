@@ -9,11 +9,14 @@
 namespace anpc::plot {
 
 struct Series {
-  std::string title;
+  std::string title;  ///< in the key; none when empty
   std::vector<double> x, y;
   std::string style = "lines";  ///< a gnuplot style: lines, points, linespoints, steps
   std::string dash;             ///< empty for solid, else a gnuplot dash type such as "2"
   int panel = 0;                ///< 0 the figure's top panel, k its k-th lower panel
+  /// 0: the figure's colour for this series' place in the list; k > 0: the colour of the k-th
+  /// series (a lower panel's curve of the same thing as a top one's).
+  int colour = 0;
 };
 
 struct Figure {

@@ -287,7 +287,13 @@ variations: [{name: weak}]
   EXPECT_EQ(rows[0].at("status"), "lost");
   EXPECT_NE(rows[0].at("tracking_lost_at_s"), "nan");
   EXPECT_EQ(cells(dir / "o" / "summary.csv")[0].at("lost"), "1");
-  EXPECT_NE(read_text(dir / "o" / "summary.md").find("| lost |"), std::string::npos);
+  const std::string md = read_text(dir / "o" / "summary.md");
+  EXPECT_NE(md.find("| lost |"), std::string::npos);
+  // The reversals' window is said.
+  EXPECT_NE(md.find("| reversals, whole runs |"), std::string::npos) << md;
+  EXPECT_NE(md.find("the velocity reversals of the runs from their start, summed over the seeds"),
+            std::string::npos)
+      << md;
 }
 
 struct BadSuite {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "anpc_test/cli_runner.hpp"
+#include "cli/sweep.hpp"
 #include "io/table.hpp"
 
 namespace {
@@ -117,4 +118,46 @@ TEST(Sweep, BadInputExitsWithCode2AndWritesNothing) {
   }
 }
 
+}  // namespace
+
+namespace {
+anpc::cli::SweepRow sweep_row(double q, double r, double mse) {
+  anpc::cli::SweepRow row;
+  row.scenario = "lemniscate";
+  row.q = q;
+  row.r = r;
+  row.horizon = 5;
+  row.seed = 1;
+  row.metrics.mse = anpc::Pose(mse / 2, mse / 2, 0.0);
+  return row;
+}
+
+// Fig. 10's curves of R that the MSE hardly separates lie on top of each other: a lower panel
+// draws each one's difference from their mean. Curves apart need none.
+TEST(Sweep, CurvesOnTopOfEachOtherGetAPanelOfTheirDifferences) {
+  std::vector<anpc::cli::SweepRow> rows;
+  for (const double q : {1.0, 10.0, 100.0}) {
+    rows.push_back(sweep_row(q, 0.1, 1e-2 / q));
+    rows.push_back(sweep_row(q, 10.0, 1.01e-2 / q));
+  }
+  const auto figures = anpc::cli::sweep_figures(rows);
+  const auto by_name = [&](const std::string& name) {
+    for (const auto& f : figures)
+      if (f.name == name) return f;
+    ADD_FAILURE() << name;
+    return anpc::plot::Figure{};
+  };
+  const anpc::plot::Figure against_q = by_name("sweep_mse_vs_q");
+  EXPECT_EQ(against_q.y_label, "log10 (MSE e_x + MSE e_y) [MSE in m^2]");
+  ASSERT_EQ(against_q.lower_panel_y_labels.size(), 1U);
+  ASSERT_EQ(against_q.series.size(), 4U);
+  const anpc::plot::Series& r10 = against_q.series[3];
+  EXPECT_EQ(r10.panel, 1);
+  EXPECT_EQ(r10.title, "");
+  EXPECT_EQ(r10.colour, 2);  // the colour of R = 10's curve above
+  ASSERT_EQ(r10.y.size(), 3U);
+  EXPECT_NEAR(r10.y[0], 100.0 * (1.01 / 1.005 - 1.0), 1e-9);
+  // Against R the curves of Q are decades apart.
+  EXPECT_TRUE(by_name("sweep_mse_vs_r").lower_panel_y_labels.empty());
+}
 }  // namespace
