@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -167,7 +168,21 @@ std::vector<std::string> arguments_of(int argc, char** argv) {
   return std::vector<std::string>(argv + 1, argv + argc);
 }
 
-void warn_about_run(const sim::Metrics& m, const std::string& what) {
+bool speed_limit_exceeded(const sim::Metrics& m, const control::MotionLimits& motion) {
+  return std::isfinite(motion.max_speed_mps) &&
+         m.peak_speed_mps > motion.max_speed_mps * (1.0 + kSpeedLimitTolerance);
+}
+
+void warn_about_run(const sim::Metrics& m, const std::string& what,
+                    const control::MotionLimits* motion) {
+  if (motion != nullptr && speed_limit_exceeded(m, *motion)) {
+    std::fprintf(stderr,
+                 "warning: %s: the robot reached %.3g m/s, %.0f %% above the speed limit of "
+                 "%.3g m/s: the limits hold the speed predicted from the nominal model and the "
+                 "pose estimate, which this robot outran (docs/control.md, \"Speed limits\")\n",
+                 what.c_str(), m.peak_speed_mps,
+                 100.0 * (m.peak_speed_mps / motion->max_speed_mps - 1.0), motion->max_speed_mps);
+  }
   if (m.wheel_slip_samples > 0) {
     std::fprintf(stderr,
                  "warning: %s: the wheels slipped in %d of %d samples (peak slip speed %.3g m/s): "

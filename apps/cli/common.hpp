@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "anpc/control/motion_limits.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
 
@@ -66,9 +67,16 @@ class RunLost : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Warnings on stderr about a run whose numbers need a caveat: more than a fifth of the steps on
-/// the optimiser's iteration limit. `what` names the run.
-void warn_about_run(const sim::Metrics& m, const std::string& what);
+/// Warnings on stderr about a run whose numbers need a caveat: wheel slip, more than a fifth of
+/// the steps on the optimiser's iteration limit, and (given the controller's `motion` limits) a
+/// peak speed more than kSpeedLimitTolerance above the speed limit, which the limits hold only
+/// through the controller's nominal model (docs/control.md). `what` names the run.
+void warn_about_run(const sim::Metrics& m, const std::string& what,
+                    const control::MotionLimits* motion = nullptr);
+/// How far above its speed limit a run's peak speed goes before warn_about_run says so.
+inline constexpr double kSpeedLimitTolerance = 0.01;
+/// The run's peak speed is more than kSpeedLimitTolerance above the limit of `motion`.
+[[nodiscard]] bool speed_limit_exceeded(const sim::Metrics& m, const control::MotionLimits& motion);
 
 /// The reversals and peak speed as one phrase, e.g. "velocity reversals 0 over the run (0 after
 /// 10 s), peak speed 0.50 m/s (1.9x the reference's)".

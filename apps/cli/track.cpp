@@ -80,6 +80,8 @@ nlohmann::json track_metrics_json(const TrackResult& result, const sim::Scenario
   metrics["seed"] = scenario.seed;
   if (result.identifier_check) metrics["identifier_check"] = to_json(*result.identifier_check);
   metrics["warnings"] = result.warnings;
+  metrics["max_speed_mps"] = result.spec.motion.max_speed_mps;
+  metrics["speed_limit_exceeded"] = speed_limit_exceeded(result.run.metrics, result.spec.motion);
   metrics["adaptation_updates"] = result.adaptation_updates
                                       ? nlohmann::json(*result.adaptation_updates)
                                       : nlohmann::json(nullptr);
@@ -220,7 +222,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
                       ? ",feedforward.json"
                       : "")
               << (o.plots ? ",figures/" : "") << (report ? ",report.html" : "") << "}\n";
-    warn_about_run(m, s.name);
+    warn_about_run(m, s.name, &result.spec.motion);
     if (m.lost) {
       throw RunLost("tracking lost: " + sim::describe(*m.lost) + "; the outputs in " +
                     out.string() + " stop there");

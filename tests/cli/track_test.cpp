@@ -279,3 +279,30 @@ TEST(TrackInput, ARealSensorScenarioRunsBehindTheEkf) {
 }
 
 }  // namespace
+
+namespace {
+// The speed limits hold within 1 % on the catalogue robot for anpc; on one with a motor lag they
+// are soft, and the run says so (docs/control.md, "Speed limits").
+TEST(TrackInput, APeakSpeedAboveTheLimitIsAWarningAndInTheMetrics) {
+  TempDir dir;
+  dir.write("lag.yaml", "plant: {actuator_time_constant_s: 0.05}\n");
+  const auto lagged =
+      run_cli("track --scenario '" + (dir / "lag.yaml").string() +
+                  "' --controller linear-mpc --no-plots --out '" + (dir / "lag").string() + "'",
+              dir);
+  ASSERT_EQ(lagged.exit_code, 0) << lagged.err;
+  EXPECT_NE(lagged.err.find("% above the speed limit of 0.5 m/s"), std::string::npos) << lagged.err;
+  const json m = read_json(dir / "lag" / "metrics.json");
+  EXPECT_TRUE(m["speed_limit_exceeded"].get<bool>());
+  EXPECT_GT(m["peak_speed_mps"].get<double>(), 0.505);
+  EXPECT_EQ(m["max_speed_mps"].get<double>(), 0.5);
+
+  const auto catalogue =
+      run_cli("track --predictor nominal --feedforward model-inverse --no-plots --out '" +
+                  (dir / "catalogue").string() + "'",
+              dir);
+  ASSERT_EQ(catalogue.exit_code, 0) << catalogue.err;
+  EXPECT_EQ(catalogue.err.find("above the speed limit"), std::string::npos) << catalogue.err;
+  EXPECT_FALSE(read_json(dir / "catalogue" / "metrics.json")["speed_limit_exceeded"].get<bool>());
+}
+}  // namespace
