@@ -32,6 +32,7 @@ struct IdentifyOptions {
   std::optional<std::string> robot;
   IdentifySettings settings;
   std::optional<std::uint64_t> seed;
+  std::string log;
   std::string out = "out/identify";
 };
 
@@ -150,6 +151,56 @@ Identification run_identify(sim::Scenario s, const IdentifySettings& opt,
   return out;
 }
 
+namespace {
+// Rows [first, last] of a log as a data set: torque k held from row k to row k + 1.
+ident::IdentificationData log_rows(const io::PoseLog& log, std::size_t first, std::size_t last,
+                                   const sim::Scenario& s) {
+  ident::IdentificationData d;
+  d.sample_time_s = log.sample_time_s;
+  d.robot = s.robot;
+  d.engine = s.engine;
+  for (std::size_t i = first; i <= last; ++i) {
+    d.time_s.push_back(log.t_s[i]);
+    d.measured.push_back(log.pose[i]);
+    if (!log.wheel_speeds.empty()) d.wheel_speeds.push_back(log.wheel_speeds[i]);
+    if (i < last) {
+      d.torque.push_back(log.torque[i]);
+      d.excitation.push_back(log.torque[i]);
+    }
+  }
+  return d;
+}
+}  // namespace
+
+Identification run_identify_log(
+    sim::Scenario s, const IdentifySettings& opt, const io::PoseLog& log, const std::string& file,
+    const std::function<void(const ident::TrainingProgress&)>& progress) {
+  const int samples = static_cast<int>(log.t_s.size()) - 1;
+  const int validation = static_cast<int>(std::floor(kLogValidationShare * samples));
+  const int training = samples - validation;
+  if (training < recipe::kFewestIdentificationSamples || validation < kFewestLogValidationSamples) {
+    throw io::input_error(
+        file, "",
+        "expected at least " +
+            std::to_string(recipe::kFewestIdentificationSamples + kFewestLogValidationSamples + 1) +
+            " rows to train on (" + std::to_string(recipe::kFewestIdentificationSamples) +
+            " training samples, then a quarter of the log for validation), got " +
+            std::to_string(samples + 1));
+  }
+  s.sample_time_s = log.sample_time_s;
+  s.duration_s = log.t_s.back() - log.t_s.front();
+  Identification out;
+  out.scenario = s;
+  out.settings = training_settings(opt, s.seed);
+  out.training = log_rows(log, 0, static_cast<std::size_t>(training), s);
+  out.validation =
+      log_rows(log, static_cast<std::size_t>(training), static_cast<std::size_t>(samples), s);
+  out.result = ident::train(out.training, out.validation, out.settings, progress);
+  out.metrics = ident::evaluate(out.result.model, out.training, out.validation);
+  out.check = ident::check_predictions(out.result.model, out.validation);
+  return out;
+}
+
 std::string identification_csv(const Identification& r) {
   std::string csv;
   for (const auto& c : identification_columns()) csv += (csv.empty() ? "" : ",") + c;
@@ -217,6 +268,10 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
       ->check(non_negative_integer());
   cmd->add_option("--disturbance", i.disturbance, "none (default) or paper")
       ->check(CLI::IsMember({"none", "paper"}));
+  cmd->add_option("--log", o.log,
+                  "learn from a log of the robot instead (CSV: t,tau_r,tau_l,x,y,theta, optional "
+                  "wheel_speed_r,wheel_speed_l; a trajectory.csv of track reads as one; "
+                  "docs/identification.md)");
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
 
   return [options](const std::vector<std::string>& args) {
@@ -226,29 +281,34 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
         opt.scenario.empty() ? sim::paper_lemniscate() : io::scenario_by_name_or_file(opt.scenario);
     if (opt.robot) use_robot_file(scenario, *opt.robot);
     if (opt.seed) scenario.seed = *opt.seed;
+    std::optional<io::PoseLog> log;
+    if (!opt.log.empty()) log = io::read_log_file(opt.log);
 
     ProgressBar bar(std::cerr, stderr_is_tty());
+    const auto on_progress = [&bar](const ident::TrainingProgress& p) {
+      std::ostringstream detail;
+      detail.precision(3);
+      detail << "loss " << std::scientific << p.training_loss << "  validation "
+             << p.validation_loss;
+      bar.update(p.phase == ident::TrainingPhase::SeriesParallel ? "series-parallel" : "parallel",
+                 p.epoch, p.epochs, detail.str());
+    };
     const Identification r =
-        run_identify(scenario, opt.settings, [&bar](const ident::TrainingProgress& p) {
-          std::ostringstream detail;
-          detail.precision(3);
-          detail << "loss " << std::scientific << p.training_loss << "  validation "
-                 << p.validation_loss;
-          bar.update(
-              p.phase == ident::TrainingPhase::SeriesParallel ? "series-parallel" : "parallel",
-              p.epoch, p.epochs, detail.str());
-        });
+        log ? run_identify_log(scenario, opt.settings, *log, opt.log, on_progress)
+            : run_identify(scenario, opt.settings, on_progress);
     bar.finish();
     const sim::Scenario& s = r.scenario;
     const ident::IdentificationMetrics& m = r.metrics;
     const IdentifySettings& set = opt.settings;
 
     nlohmann::json record = run_record("identify", args, s);
-    record["identification"] = {{"form", set.form},
-                                {"optimizer", set.optimizer},
-                                {"samples", set.samples},
-                                {"validation_samples", set.validation_samples},
-                                {"disturbance", set.disturbance.value_or("none")}};
+    record["identification"] = {
+        {"form", set.form},
+        {"optimizer", set.optimizer},
+        {"samples", log ? r.training.samples() : set.samples},
+        {"validation_samples", log ? r.validation.samples() : set.validation_samples},
+        {"disturbance", set.disturbance.value_or("none")}};
+    if (log) record["identification"]["log"] = opt.log;
 
     const std::filesystem::path out(opt.out);
     io::make_output_dir(out);

@@ -13,6 +13,7 @@
 #include "anpc/ident/metrics.hpp"
 #include "anpc/ident/training.hpp"
 #include "anpc/sim/scenario.hpp"
+#include "io/csv.hpp"
 
 namespace anpc::cli {
 /// `anpc identify`: learns the posture identifier from excitation data; writes model.json,
@@ -47,6 +48,20 @@ struct Identification {
 /// identify` does (`anpc.identify` in Python); throws io::InputError on a bad setting.
 [[nodiscard]] Identification run_identify(sim::Scenario scenario, const IdentifySettings& settings,
                                           const ident::ProgressCallback& progress = {});
+
+/// The share of a log's samples kept for validation (its end), and the fewest validation
+/// samples a log must leave.
+inline constexpr double kLogValidationShare = 0.25;
+inline constexpr int kFewestLogValidationSamples = 50;
+
+/// The identifier learnt from a log of a robot's run (`anpc identify --log`): the first 3/4 of
+/// its samples train, the last 1/4 validate; the model's sample time is the log's. The scenario
+/// gives the nominal robot; the log's pose is taken as measured (no sensor is applied). Throws
+/// io::InputError naming `file` when the log has too few samples.
+[[nodiscard]] Identification run_identify_log(sim::Scenario scenario,
+                                              const IdentifySettings& settings,
+                                              const io::PoseLog& log, const std::string& file,
+                                              const ident::ProgressCallback& progress = {});
 
 /// metrics.json of `anpc identify`.
 [[nodiscard]] nlohmann::json identify_metrics_json(const Identification& r,

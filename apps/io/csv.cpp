@@ -6,10 +6,12 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <random>
 
 #include "io/error.hpp"
+#include "io/number_text.hpp"
 
 namespace anpc::io {
 
@@ -170,7 +172,7 @@ void require_rows(const std::string& path, const std::vector<double>& t, std::si
     if (!(t[i] > t[i - 1])) {
       throw input_error(path, "",
                         "line " + std::to_string(i + 2) + ": expected strictly increasing t, got " +
-                            std::to_string(t[i]) + " after " + std::to_string(t[i - 1]));
+                            number_text(t[i]) + " after " + number_text(t[i - 1]));
     }
   }
 }
@@ -199,6 +201,51 @@ trajectory::Sampled read_trajectory_file(const std::string& path) {
   require_rows(path, c[0], 2, "t,x,y[,theta]");
   return trajectory::Sampled(c[0], c[1], c[2], present[3] ? c[3] : std::vector<double>{},
                              std::filesystem::path(path).stem().string());
+}
+
+PoseLog read_log_file(const std::string& path) {
+  std::vector<bool> present;
+  const char* layout = "t,tau_r,tau_l,x,y,theta[,wheel_speed_r,wheel_speed_l]";
+  auto c = read_columns(path, layout,
+                        {"t", "tau_r", "tau_l", "x", "y", "theta", "wheel_speed_r", "wheel_speed_l",
+                         "x_measured", "y_measured", "theta_measured"},
+                        6, present);
+  require_rows(path, c[0], 2, layout);
+  if (present[6] != present[7]) {
+    throw input_error(path, "",
+                      "expected both wheel_speed_r and wheel_speed_l, or neither, got one");
+  }
+  PoseLog log;
+  log.t_s = c[0];
+  const std::size_t n = log.t_s.size();
+  log.sample_time_s = (log.t_s.back() - log.t_s.front()) / static_cast<double>(n - 1);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double dt = log.t_s[i] - log.t_s[i - 1];
+    if (std::abs(dt - log.sample_time_s) > kLogSampleTimeTolerance * log.sample_time_s) {
+      throw input_error(path, "",
+                        "line " + std::to_string(i + 2) + ": expected rows " +
+                            number_text(log.sample_time_s) +
+                            " s apart (their mean) within 1 %, got " + number_text(dt) +
+                            " s: resample the log to a constant sample time");
+    }
+  }
+  const bool measured = present[8] && present[9] && present[10];
+  const auto& x = measured ? c[8] : c[3];
+  const auto& y = measured ? c[9] : c[4];
+  const auto& theta = measured ? c[10] : c[5];
+  for (std::size_t i = 0; i < n; ++i) {
+    log.torque.emplace_back(c[1][i], c[2][i]);
+    double heading = theta[i];
+    if (i > 0) {
+      // Continuous: the branch nearest the previous heading.
+      const double previous = log.pose.back().z();
+      heading +=
+          2.0 * std::numbers::pi * std::round((previous - heading) / (2.0 * std::numbers::pi));
+    }
+    log.pose.emplace_back(x[i], y[i], heading);
+    if (present[6]) log.wheel_speeds.emplace_back(c[6][i], c[7][i]);
+  }
+  return log;
 }
 
 void make_output_dir(const std::filesystem::path& dir) {

@@ -26,6 +26,27 @@ struct TorqueSchedule {
 /// Reads `t,x,y` and optional `theta` into a sampled trajectory. Same checks as above.
 [[nodiscard]] trajectory::Sampled read_trajectory_file(const std::string& path);
 
+/// A log of a robot's run (`anpc identify --log`, docs/identification.md): at each row's time t,
+/// the pose as measured and the torques then applied and held until the next row.
+struct PoseLog {
+  double sample_time_s = 0.0;  ///< the rows' mean spacing
+  std::vector<double> t_s;
+  std::vector<Torques> torque;  ///< (tau_r, tau_l) [N m]
+  std::vector<Pose> pose;       ///< (x, y, theta), theta made continuous
+  /// (right, left) wheel speeds [rad/s], when the log has them; else empty.
+  std::vector<Eigen::Vector2d> wheel_speeds;
+};
+
+/// The spacing of a log's rows may depart from their mean by this share at most.
+inline constexpr double kLogSampleTimeTolerance = 0.01;
+
+/// Reads a log: columns `t,tau_r,tau_l,x,y,theta`, optional `wheel_speed_r,wheel_speed_l`; a
+/// trajectory.csv of `anpc track` reads as one, its pose from `x_measured,y_measured,
+/// theta_measured` (what the sensor gave) when it has them. Throws InputError naming the file
+/// and the line on a missing column, a value that is not a finite number, a time that does not
+/// increase, or a row spacing more than kLogSampleTimeTolerance from the mean.
+[[nodiscard]] PoseLog read_log_file(const std::string& path);
+
 /// Writes `content` to `path` through a temporary file in the same folder and a rename, so that
 /// a reader never sees a half-written file. Throws InputError when the folder is not writable.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);

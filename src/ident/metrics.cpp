@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "anpc/ident/identifier.hpp"
@@ -143,7 +144,9 @@ IdentificationMetrics evaluate(const IdentifierModel& model, const Identificatio
   m.validation_mse_series_parallel = mse_series_parallel(model, validation);
   m.validation_mse_parallel = mse_parallel(model, validation);
   m.validation_mse_5_steps_ahead = mse_steps_ahead(model, validation, 5);
-  m.jacobian_error = jacobian_error(model, validation);
+  m.jacobian_error = validation.state.empty()
+                         ? Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())
+                         : jacobian_error(model, validation);
   return m;
 }
 

@@ -2,6 +2,9 @@
 // the targets of docs/identification.md, "Measured figures"), and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -85,4 +88,76 @@ TEST(Identify, BadInputExitsWithCode2AndWritesNothing) {
   }
 }
 
+}  // namespace
+
+namespace {
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+double position_rms_after(const std::filesystem::path& metrics) {
+  const json m = read_json(metrics);
+  return std::hypot(m["rms_after_transient"]["x"].get<double>(),
+                    m["rms_after_transient"]["y"].get<double>());
+}
+
+// A log of the robot under another controller (track's own trajectory.csv of a Kanayama run)
+// trains an identifier that tracks the lemniscate within 1.5x the recipe's own identification.
+TEST(IdentifyLog, ATrackRunsTrajectoryTrainsAModelThatTracks) {
+  TempDir dir;
+  const auto kanayama = run_cli(
+      "track --controller kanayama --duration 300 --no-plots --out " + quoted(dir / "kan"), dir);
+  ASSERT_EQ(kanayama.exit_code, 0) << kanayama.err;
+  const auto learnt = run_cli(
+      "identify --log " + quoted(dir / "kan" / "trajectory.csv") + " --out " + quoted(dir / "id"),
+      dir);
+  ASSERT_EQ(learnt.exit_code, 0) << learnt.err;
+  const json m = read_json(dir / "id" / "metrics.json");
+  EXPECT_TRUE(m["jacobian_error"]["x"].is_null());  // no plant to differentiate
+  const json record = read_json(dir / "id" / "run.json");
+  EXPECT_EQ(record["identification"]["samples"], 450);
+  EXPECT_EQ(record["identification"]["validation_samples"], 150);
+
+  const auto with_log = run_cli("track --model " + quoted(dir / "id" / "model.json") +
+                                    " --no-plots --out " + quoted(dir / "log"),
+                                dir);
+  ASSERT_EQ(with_log.exit_code, 0) << with_log.err;
+  const auto recipe = run_cli("track --no-plots --out " + quoted(dir / "recipe"), dir);
+  ASSERT_EQ(recipe.exit_code, 0) << recipe.err;
+  EXPECT_LE(position_rms_after(dir / "log" / "metrics.json"),
+            1.5 * position_rms_after(dir / "recipe" / "metrics.json"));
+}
+
+// A bad log: one line naming the file and what is wrong, exit 2, nothing written.
+TEST(IdentifyLog, ABadLogIsOneLineAndExit2) {
+  TempDir dir;
+  std::string rows;  // 200 rows, too few to train on
+  for (int k = 0; k < 200; ++k) {
+    rows += std::to_string(0.5 * k) + ",0.01,0.01," + std::to_string(0.01 * k) + ",0,0\n";
+  }
+  const std::string header = "t,tau_r,tau_l,x,y,theta\n";
+  const struct {
+    std::string name, text, expected;
+  } cases[] = {
+      {"missing", "t,tau_r,x,y,theta\n0,0,0,0,0\n", "missing column 'tau_l' in the header"},
+      {"nan", header + "0,0,0,0,0,0\n0.5,nan,0,0,0,0\n",
+       "line 3, column 'tau_r': expected a finite number, got 'nan'"},
+      {"time", header + "0,0,0,0,0,0\n0,0,0,0,0,0\n",
+       "line 3: expected strictly increasing t, got 0 after 0"},
+      {"spacing", header + "0,0,0,0,0,0\n0.5,0,0,0,0,0\n1.1,0,0,0,0,0\n",
+       "line 3: expected rows 0.55 s apart (their mean) within 1 %, got 0.5 s"},
+      {"few", header + rows,
+       "expected at least 251 rows to train on (200 training samples, then a quarter of the log "
+       "for validation), got 200"},
+      {"one_wheel", "t,tau_r,tau_l,x,y,theta,wheel_speed_r\n0,0,0,0,0,0,1\n0.5,0,0,0,0,0,1\n",
+       "expected both wheel_speed_r and wheel_speed_l, or neither, got one"},
+  };
+  for (const auto& c : cases) {
+    const auto file = dir / (c.name + ".csv");
+    dir.write(c.name + ".csv", c.text);
+    const auto r = run_cli("identify --log " + quoted(file) + " --out " + quoted(dir / "out"), dir);
+    EXPECT_EQ(r.exit_code, 2) << c.name << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("anpc: " + file.string() + ": " + c.expected, 0), 0U) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out")) << c.name;
+  }
+}
 }  // namespace

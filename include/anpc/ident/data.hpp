@@ -67,7 +67,7 @@ struct DataSettings {
 struct IdentificationData {
   double sample_time_s = 0.5;
   std::vector<double> time_s;     ///< samples + 1
-  std::vector<PlantState> state;  ///< true plant states, samples + 1
+  std::vector<PlantState> state;  ///< true plant states, samples + 1; empty for a robot's log
   std::vector<Pose> measured;     ///< measured poses (theta continuous), samples + 1
   /// The encoders' (right, left) mean wheel speeds over the sample before each pose [rad/s],
   /// samples + 1 when the sensor has encoders, else empty.

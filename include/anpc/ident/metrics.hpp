@@ -73,6 +73,7 @@ struct IdentificationMetrics {
   Eigen::Vector3d train_mse_series_parallel, train_mse_parallel;
   Eigen::Vector3d validation_mse_series_parallel, validation_mse_parallel;
   Eigen::Vector3d validation_mse_5_steps_ahead;
+  /// NaN when the data have no plant states to differentiate (data learnt from a log).
   Eigen::Vector3d jacobian_error;
 };
 [[nodiscard]] IdentificationMetrics evaluate(const IdentifierModel& model,
