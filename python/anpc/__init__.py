@@ -108,9 +108,10 @@ def simulate(scenario="lemniscate", seed=None, *, torques=None, duration_s=None)
 
 
 def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="lm",
-             coordinates="arc", samples=1000, validation_samples=1000, disturbance=None):
-    """Learns the posture identifier from PRBS excitation data, as `anpc identify` does it;
-    returns an IdentifyResult (the GIL released while it trains).
+             coordinates="arc", samples=1000, validation_samples=1000, disturbance=None,
+             log=None):
+    """Learns the posture identifier from PRBS excitation data, or from a robot's log, as `anpc
+    identify` does it; returns an IdentifyResult (the GIL released while it trains).
 
     scenario: a Scenario, a built-in name or a scenario file's path: the robot, Ts, seed and
         sensor (its disturbance is not used unless `disturbance` says so).
@@ -120,12 +121,16 @@ def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="l
         increment form's); optimizer: 'lm' (Levenberg-Marquardt), 'adam' or 'gd' (the paper's).
     samples, validation_samples: the sets' lengths [samples], 10 to 1000000.
     disturbance: None or 'none' (default), or 'paper'.
+    log: a CSV log's path (t,tau_r,tau_l,x,y,theta, optional wheel_speed_r,wheel_speed_l; a
+        trajectory.csv of `anpc track` reads as one), as `anpc identify --log`: its first three
+        quarters train, the last validates; samples and validation_samples are not used.
 
     .metrics is `anpc identify`'s metrics.json as a dict, .identifier its model.json as an
     IdentifierModel, .identification its identification.csv's columns per set.
     """
     return _anpc._identify(scenario, seed, form, optimizer, coordinates, samples,
-                           validation_samples, disturbance)
+                           validation_samples, disturbance,
+                           None if log is None else os.fspath(log))
 
 
 def sweep(scenario="lemniscate", q=(0.01, 1.0, 100.0), r=(0.001, 0.1, 10.0), horizon=None,

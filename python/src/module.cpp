@@ -432,13 +432,17 @@ py::dict identification_columns(const ident::IdentificationData& d,
 }
 
 IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
-                        const cli::IdentifySettings& settings) {
+                        const cli::IdentifySettings& settings,
+                        const std::optional<std::string>& log_file) {
   Scenario scenario = as_scenario(scenario_in);
   set_seed(scenario, seed);
   std::optional<cli::Identification> r;
+  std::optional<io::PoseLog> log;
+  if (log_file) log = io::read_log_file(*log_file);
   {
     py::gil_scoped_release release;
-    r = cli::run_identify(scenario.scenario, settings);
+    r = log ? cli::run_identify_log(scenario.scenario, settings, *log, *log_file)
+            : cli::run_identify(scenario.scenario, settings);
   }
   IdentifyResult out;
   out.metrics = to_python(cli::identify_metrics_json(*r, settings));
@@ -1115,13 +1119,15 @@ void bind(py::module_& m) {
       "_identify",
       [](const py::object& scenario, const py::object& seed, const std::string& form,
          const std::string& optimizer, const std::string& coordinates, int samples,
-         int validation_samples, const std::optional<std::string>& disturbance) {
+         int validation_samples, const std::optional<std::string>& disturbance,
+         const std::optional<std::string>& log) {
         return identify(scenario, seed,
-                        {form, optimizer, coordinates, samples, validation_samples, disturbance});
+                        {form, optimizer, coordinates, samples, validation_samples, disturbance},
+                        log);
       },
       py::arg("scenario"), py::arg("seed"), py::arg("form"), py::arg("optimizer"),
       py::arg("coordinates"), py::arg("samples"), py::arg("validation_samples"),
-      py::arg("disturbance"), "anpc.identify's compiled part.");
+      py::arg("disturbance"), py::arg("log"), "anpc.identify's compiled part.");
 
   py::class_<SimulateResult>(m, "SimulateResult", "What anpc.simulate returns.")
       .def_readonly("trajectory", &SimulateResult::trajectory,
