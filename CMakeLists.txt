@@ -80,6 +80,9 @@ endif()
 # pybind11 is found.
 option(ANPC_BUILD_PYTHON "Build the Python module when pybind11 is found (needs the tool)" ON)
 option(ANPC_BUILD_EXAMPLES "Build the examples" ON)
+if(ANPC_BUILD_TESTS)
+  enable_testing()  # before examples/, which registers one as a test
+endif()
 if(ANPC_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
@@ -87,7 +90,6 @@ if(ANPC_BUILD_TESTS OR ANPC_BUILD_BENCH)
   include(cmake/AnpcPeers.cmake)  # other solvers on the controller's problem, when found
 endif()
 if(ANPC_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(ANPC_BUILD_BENCH)

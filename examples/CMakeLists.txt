@@ -7,3 +7,10 @@ foreach(src ${ANPC_EXAMPLE_SOURCES})
   set_target_properties(example_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                    ${PROJECT_BINARY_DIR}/examples)
 endforeach()
+
+# The plant of one's own, end to end (identification on it, the recipe's run, three controllers):
+# a test, so that the plant interface it implements keeps working for a user's plant.
+if(ANPC_BUILD_TESTS)
+  add_test(NAME example_own_plant COMMAND example_own_plant)
+  set_tests_properties(example_own_plant PROPERTIES TIMEOUT 300)
+endif()

@@ -14,7 +14,15 @@
 namespace anpc::plant {
 
 std::string_view to_string(Engine engine) {
-  return engine == Engine::Mujoco ? "mujoco" : "catalogue";
+  switch (engine) {
+    case Engine::Mujoco:
+      return "mujoco";
+    case Engine::Custom:
+      return "custom";
+    case Engine::Catalogue:
+      break;
+  }
+  return "catalogue";
 }
 
 std::optional<Engine> engine_from_string(std::string_view s) {

@@ -7,10 +7,12 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
 
+#include "anpc/plant/plants.hpp"
 #include "anpc_test/eigen_assert.hpp"
 #include "torque_sequence.hpp"
 
@@ -402,4 +404,30 @@ TEST(Robot, ResetRestoresStateAndTime) {
   EXPECT_MATRIX_NEAR(as_vector(robot.state()), as_vector(s), 0.0);
 }
 
+}  // namespace
+
+namespace {
+// A plant of the user's own: make_plant hands the robot settings to its factory, and refuses a
+// missing factory or one that makes nothing.
+TEST(MakePlant, ACustomEngineMakesThePlantOfItsFactory) {
+  anpc::plant::Robot::Settings settings;
+  settings.parameters.mass_kg = 2.0;
+  anpc::plant::EngineSettings engine;
+  engine.engine = anpc::plant::Engine::Custom;
+  EXPECT_THROW((void)anpc::plant::make_plant(settings, engine), std::invalid_argument);
+  double seen_mass = 0.0;
+  engine.custom = std::make_shared<const anpc::plant::PlantFactory>(
+      [&seen_mass](const anpc::plant::Robot::Settings& s) -> std::unique_ptr<anpc::plant::Plant> {
+        seen_mass = s.parameters.mass_kg;
+        return std::make_unique<anpc::plant::Robot>(s);
+      });
+  const auto plant = anpc::plant::make_plant(settings, engine);
+  ASSERT_NE(plant, nullptr);
+  EXPECT_EQ(seen_mass, 2.0);
+  EXPECT_EQ(anpc::plant::to_string(engine.engine), "custom");
+  EXPECT_FALSE(anpc::plant::engine_from_string("custom").has_value());  // a file cannot name code
+  engine.custom = std::make_shared<const anpc::plant::PlantFactory>(
+      [](const anpc::plant::Robot::Settings&) { return std::unique_ptr<anpc::plant::Plant>(); });
+  EXPECT_THROW((void)anpc::plant::make_plant(settings, engine), std::invalid_argument);
+}
 }  // namespace

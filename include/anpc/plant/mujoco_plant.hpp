@@ -18,6 +18,7 @@
 // and MuJoCo parses it from memory. A robot file must therefore be one self-contained file
 // (no <include>, no meshes or textures from files).
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,11 +32,19 @@ struct mjData_;
 
 namespace anpc::plant {
 
-/// Which robot a run drives.
-enum class Engine { Catalogue, Mujoco };
-/// "catalogue", "mujoco".
+/// Which robot a run drives: the catalogue robot (eqs. 8-9), a MuJoCo robot file, or a plant of
+/// the user's own (a robot, their simulator: EngineSettings::custom).
+enum class Engine { Catalogue, Mujoco, Custom };
+/// "catalogue", "mujoco", "custom".
 [[nodiscard]] std::string_view to_string(Engine engine);
+/// Catalogue or Mujoco ("custom" names code, which a file cannot give).
 [[nodiscard]] std::optional<Engine> engine_from_string(std::string_view s);
+
+/// Makes a plant of the user's own for the scenario's robot settings (its parameters are the
+/// nominal model the controllers know; its disturbance, torque limits and events are the user's
+/// to apply or not). Every plant of a run comes from it: the identification data, the closed
+/// loop, the identifier's Jacobian check.
+using PlantFactory = std::function<std::unique_ptr<Plant>(const Robot::Settings&)>;
 
 struct MujocoSettings {
   std::string model_xml;                    ///< the MJCF text of the robot file
@@ -67,6 +76,8 @@ struct MujocoRobotDescription {
 struct EngineSettings {
   Engine engine = Engine::Catalogue;
   MujocoSettings mujoco;
+  /// For Engine::Custom (shared, so that settings copy; equal when it is the same factory).
+  std::shared_ptr<const PlantFactory> custom;
   friend bool operator==(const EngineSettings&, const EngineSettings&) = default;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The plant a scenario drives: the catalogue robot or the robot file in MuJoCo.
+// The plant a scenario drives: the catalogue robot, the robot file in MuJoCo, or the user's own.
 
 #include <memory>
 
@@ -9,8 +9,9 @@
 
 namespace anpc::plant {
 
-/// The catalogue robot of `robot`, or, for Engine::Mujoco, the robot file with `robot`'s
-/// disturbance, torque limits and events (MujocoPlant). Throws std::invalid_argument.
+/// The catalogue robot of `robot`; for Engine::Mujoco, the robot file with `robot`'s
+/// disturbance, torque limits and events (MujocoPlant); for Engine::Custom, what the engine's
+/// factory makes of `robot`. Throws std::invalid_argument.
 [[nodiscard]] std::unique_ptr<Plant> make_plant(const Robot::Settings& robot,
                                                 const EngineSettings& engine);
 
