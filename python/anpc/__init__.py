@@ -63,6 +63,49 @@ __all__ = [
 ]
 
 
+class _Values:
+    """A read-only view of a mapping of a scenario's values as attributes (nested mappings as
+    views too); the mapping itself is .to_dict()."""
+
+    __slots__ = ("_values", "_path")
+
+    def __init__(self, values, path):
+        object.__setattr__(self, "_values", values)
+        object.__setattr__(self, "_path", path)
+
+    def __getattr__(self, name):
+        return _value_at(self._values, name, self._path)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"{self._path}: the values are read-only; change a copy of "
+                             "to_dict() and build with Scenario.from_dict")
+
+    def __dir__(self):
+        return list(self._values)
+
+    def __repr__(self):
+        return f"<{self._path}: {self._values!r}>"
+
+    def to_dict(self):
+        return dict(self._values)
+
+
+def _value_at(values, name, path):
+    if name.startswith("__") or name not in values:
+        raise AttributeError(f"{path} has no value '{name}'; it has: {', '.join(values)}")
+    value = values[name]
+    return _Values(value, f"{path}.{name}") if isinstance(value, dict) else value
+
+
+def _scenario_value(self, name):
+    """A scenario's value as an attribute: scenario.sample_time_s, scenario.plant.mass_kg,
+    scenario.controller.q (to_dict()'s keys)."""
+    return _value_at(self.to_dict(), name, "scenario")
+
+
+Scenario.__getattr__ = _scenario_value
+
+
 def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, model=None,
           feedforward_model=None, **options):
     """One closed-loop run, as `anpc track` does it; returns a TrackResult.

@@ -25,7 +25,8 @@ def simulate(scenario: Union[Scenario, str] = "lemniscate", seed: Optional[int] 
 def identify(scenario: Union[Scenario, str] = "lemniscate", seed: Optional[int] = None, *,
              form: str = "increment", optimizer: str = "lm", coordinates: str = "arc",
              samples: int = 1000, validation_samples: int = 1000,
-             disturbance: Optional[str] = None) -> IdentifyResult: ...
+             disturbance: Optional[str] = None,
+             log: Union[None, str, os.PathLike[str]] = None) -> IdentifyResult: ...
 
 def sweep(scenario: Union[Scenario, str] = "lemniscate", q: Numbers = ...,
           r: Numbers = ..., horizon: Union[None, int, Sequence[int]] = None,

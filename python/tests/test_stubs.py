@@ -28,7 +28,8 @@ def public(cls):
     for klass in cls.__mro__[:-1]:
         if klass.__module__.startswith("pybind11") or klass.__name__ == "pybind11_object":
             continue
-        own |= {n for n in vars(klass) if not n.startswith("__") or n in ("__init__", "__int__")}
+        own |= {n for n in vars(klass)
+                if not n.startswith("__") or n in ("__init__", "__int__", "__getattr__")}
     return own
 
 
