@@ -729,16 +729,42 @@ class Plant {
 class Sensor {
  public:
   explicit Sensor(const Scenario& s)
-      : sensor_(sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario)).sensor) {}
-  void reset(const Plant& plant) { sensor_.reset(plant.robot().state()); }
-  py::tuple measure(const Plant& plant, double since_last_s) {
-    const plant::Measurement m = sensor_.measure(plant.robot().state(), since_last_s);
+      : settings_(sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario)).sensor),
+        sensor_(settings_) {}
+  void reset(const py::object& state, const py::object& wheel_angles) {
+    sensor_.reset(state_of(state, wheel_angles, "Sensor.reset"));
+  }
+  py::tuple measure(const py::object& state, double since_last_s, const py::object& wheel_angles) {
+    const plant::Measurement m =
+        sensor_.measure(state_of(state, wheel_angles, "Sensor.measure"), since_last_s);
     return py::make_tuple(array_of(m.pose), m.has_wheel_speeds
                                                 ? py::object(array_of(m.wheel_speeds_radps))
                                                 : py::none());
   }
 
  private:
+  // An anpc.Plant's true state, or any plant's pose (x, y, theta) with, for the encoders, its
+  // wheels' angles (right, left) [rad].
+  PlantState state_of(const py::object& state, const py::object& wheel_angles,
+                      const char* what) const {
+    if (py::isinstance<Plant>(state)) return state.cast<const Plant&>().robot().state();
+    const Pose p = pose_of(state, what);
+    PlantState s;
+    s.x_m = p.x();
+    s.y_m = p.y();
+    s.theta_rad = p.z();
+    if (!wheel_angles.is_none()) {
+      const Eigen::Vector2d w = pair_of(wheel_angles, "wheel_angles");
+      s.wheel_angle_right_rad = w.x();
+      s.wheel_angle_left_rad = w.y();
+    } else if (settings_.encoders.enabled) {
+      throw py::value_error(std::string(what) +
+                            ": the sensor has encoders: give wheel_angles (right, left) [rad]");
+    }
+    return s;
+  }
+
+  plant::SensorSettings settings_;
   plant::PoseSensor sensor_;
 };
 
@@ -1049,6 +1075,13 @@ void bind(py::module_& m) {
            "and (v [m/s], omega [rad/s]).")
       .def_property_readonly("pose", &Plant::pose, "(x [m], y [m], theta [rad])")
       .def_property_readonly("velocity", &Plant::velocity, "(v [m/s], omega [rad/s])")
+      .def_property_readonly(
+          "wheel_angles",
+          [](const Plant& p) {
+            const PlantState& s = p.robot().state();
+            return array_of(Eigen::Vector2d(s.wheel_angle_right_rad, s.wheel_angle_left_rad));
+          },
+          "(right, left) wheel rotation since the run began [rad], what an encoder counts")
       .def_property_readonly("applied_torques", &Plant::applied,
                              "the torques the last step applied, after saturation [N m]")
       .def_property_readonly(
@@ -1059,11 +1092,15 @@ void bind(py::module_& m) {
   py::class_<Sensor>(m, "Sensor", "The scenario's sensor: pose (noise, delay, dropouts), encoders.")
       .def(py::init([](const py::object& s) { return Sensor(as_scenario(s)); }),
            py::arg("scenario"))
-      .def("reset", &Sensor::reset, py::arg("plant"), "Starts over from the plant's state.")
-      .def("measure", &Sensor::measure, py::arg("plant"), py::arg("since_last_s"),
+      .def("reset", &Sensor::reset, py::arg("state"), py::kw_only(),
+           py::arg("wheel_angles") = py::none(),
+           "Starts over from a state: an anpc.Plant, or a pose with wheel_angles, as measure.")
+      .def("measure", &Sensor::measure, py::arg("state"), py::arg("since_last_s"), py::kw_only(),
+           py::arg("wheel_angles") = py::none(),
            "(pose, wheel_speeds): the measured pose (x [m], y [m], theta [rad]; non-finite when "
            "lost) and the encoders' (right, left) mean speeds [rad/s] over the last "
-           "since_last_s [s], or None without encoders.");
+           "since_last_s [s], or None without encoders. state: an anpc.Plant, or any plant's "
+           "true pose (x, y, theta) with wheel_angles (right, left) [rad] for the encoders.");
 
   py::class_<Controller>(m, "Controller",
                          "A controller of a scenario: anpc (the predictive controller) or a "

@@ -122,3 +122,25 @@ def test_estimator_predicts_through_a_lost_pose():
     assert np.isfinite(estimator.pose).all()
     with pytest.raises(ValueError, match="predictor"):
         anpc.Estimator("lemniscate", "oracle")
+
+
+def test_the_sensor_measures_any_plants_state_as_an_anpc_plant():
+    # A pose and wheel angles from outside give what the sensor gives of an anpc.Plant, draw for
+    # draw: noise, delay and encoders apply to any plant.
+    d = anpc.Scenario.from_yaml("lemniscate").to_dict()
+    d["sensor"] = {"noise_std_position_m": 0.01, "delay_samples": 1,
+                   "encoders": {"noise_std_radps": 0.05}}
+    scenario = anpc.Scenario.from_dict(d)
+    plant = anpc.Plant(scenario)
+    of_plant, of_state = anpc.Sensor(scenario), anpc.Sensor(scenario)
+    of_plant.reset(plant)
+    of_state.reset(plant.pose, wheel_angles=plant.wheel_angles)
+    for k in range(20):
+        a = of_plant.measure(plant, 0.0 if k == 0 else plant.sample_time_s)
+        b = of_state.measure(plant.pose, 0.0 if k == 0 else plant.sample_time_s,
+                             wheel_angles=plant.wheel_angles)
+        np.testing.assert_array_equal(a[0], b[0])
+        np.testing.assert_array_equal(a[1], b[1])
+        plant.step([0.02, 0.03])
+    with pytest.raises(ValueError, match="the sensor has encoders: give wheel_angles"):
+        of_state.measure(plant.pose, plant.sample_time_s)
