@@ -606,13 +606,12 @@ plot::HeatMap study_heat_map(const Suite& suite, const std::vector<SummaryRow>& 
 }
 
 report::Table summary_table(const std::vector<SummaryRow>& summary) {
-  report::Table t{
-      "summary",
-      "Position RMS after the transient [mm], per scenario and controller",
-      {"scenario", "controller", "runs", "lost", "median", "p90", "worst",
-       "velocity reversals, whole runs"},
-      {},
-      {}};
+  report::Table t{"summary",
+                  "Position RMS after the transient [mm], per scenario and controller",
+                  {"scenario", "controller", "runs", "lost", "median", "p90", "worst",
+                   "velocity reversals, whole runs"},
+                  {},
+                  {}};
   for (const auto& r : summary) {
     t.rows.push_back({r.scenario, r.controller, std::to_string(r.runs), std::to_string(r.lost),
                       millimetres(r.median_m), millimetres(r.p90_m), millimetres(r.worst_m),

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -88,6 +87,7 @@ plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
     }
   }
   std::vector<plot::Series> differences;
+  std::map<std::pair<int, double>, std::pair<double, double>> spread;  // (N, x) -> (lo, hi) of y
   for (const auto& [key, curve] : curves) {
     std::ostringstream title;
     title << (against_q ? "R = " : "Q = ") << key.second;
@@ -101,6 +101,9 @@ plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
       // Log scales: the grid spans decades, and a diverged run's MSE dwarfs the others.
       s.x.push_back(std::log10(x));
       s.y.push_back(std::log10(mean));
+      auto [at, fresh] = spread.try_emplace({key.first, s.x.back()}, INFINITY, -INFINITY);
+      at->second = {std::min(at->second.first, s.y.back()),
+                    std::max(at->second.second, s.y.back())};
       const auto& m = mean_over_curves.at({key.first, x});
       if (m.second > 1) {
         d.x.push_back(std::log10(x));
@@ -112,20 +115,9 @@ plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
   }
   // Only when the curves of an N are within 2 % of the panel's height of each other everywhere.
   double y_lo = INFINITY, y_hi = -INFINITY;
-  for (const auto& s : f.series) {
-    for (double y : s.y) {
-      y_lo = std::min(y_lo, y);
-      y_hi = std::max(y_hi, y);
-    }
-  }
-  std::map<std::pair<int, double>, std::pair<double, double>> spread;  // (N, x) -> (lo, hi)
-  for (std::size_t i = 0; i < f.series.size(); ++i) {
-    const int n = std::next(curves.begin(), static_cast<std::ptrdiff_t>(i))->first.first;
-    for (std::size_t k = 0; k < f.series[i].x.size(); ++k) {
-      auto [it, fresh] = spread.try_emplace({n, f.series[i].x[k]}, INFINITY, -INFINITY);
-      it->second.first = std::min(it->second.first, f.series[i].y[k]);
-      it->second.second = std::max(it->second.second, f.series[i].y[k]);
-    }
+  for (const auto& [at, range] : spread) {
+    y_lo = std::min(y_lo, range.first);
+    y_hi = std::max(y_hi, range.second);
   }
   bool overlapping = y_hi > y_lo;
   for (const auto& [at, range] : spread) {

@@ -1,7 +1,5 @@
 #include "io/builtin_files.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <system_error>
 

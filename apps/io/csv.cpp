@@ -6,7 +6,6 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <numbers>
 #include <optional>
 #include <random>
 
@@ -235,13 +234,9 @@ PoseLog read_log_file(const std::string& path) {
   const auto& theta = measured ? c[10] : c[5];
   for (std::size_t i = 0; i < n; ++i) {
     log.torque.emplace_back(c[1][i], c[2][i]);
-    double heading = theta[i];
-    if (i > 0) {
-      // Continuous: the branch nearest the previous heading.
-      const double previous = log.pose.back().z();
-      heading +=
-          2.0 * std::numbers::pi * std::round((previous - heading) / (2.0 * std::numbers::pi));
-    }
+    // Continuous: the branch nearest the previous heading.
+    const double heading =
+        i == 0 ? theta[i] : log.pose.back().z() + wrap_angle(theta[i] - log.pose.back().z());
     log.pose.emplace_back(x[i], y[i], heading);
     if (present[6]) log.wheel_speeds.emplace_back(c[6][i], c[7][i]);
   }
