@@ -116,14 +116,17 @@ IdentificationData IdentificationData::head(int n) const {
   IdentificationData d;
   d.sample_time_s = sample_time_s;
   d.time_s.assign(time_s.begin(), time_s.begin() + static_cast<long>(m + 1));
-  // Data learnt from a log have no true states.
+  // Data learnt from a log or arrays have no true states.
   if (!state.empty()) d.state.assign(state.begin(), state.begin() + static_cast<long>(m + 1));
   d.measured.assign(measured.begin(), measured.begin() + static_cast<long>(m + 1));
   if (!wheel_speeds.empty()) {
     d.wheel_speeds.assign(wheel_speeds.begin(), wheel_speeds.begin() + static_cast<long>(m + 1));
   }
   d.torque.assign(torque.begin(), torque.begin() + static_cast<long>(m));
-  d.excitation.assign(excitation.begin(), excitation.begin() + static_cast<long>(m));
+  // Data from outside (a log, arrays) have no excitation apart from the torques.
+  if (!excitation.empty()) {
+    d.excitation.assign(excitation.begin(), excitation.begin() + static_cast<long>(m));
+  }
   d.robot = robot;
   d.engine = engine;
   return d;

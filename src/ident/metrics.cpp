@@ -124,6 +124,7 @@ Eigen::Vector3d jacobian_error(const IdentifierModel& model, const Identificatio
   Eigen::MatrixXd d_state(id.state_size(), id.state_size()), d_tau(id.state_size(), 2);
   Eigen::Vector3d error = Eigen::Vector3d::Zero(), reference = Eigen::Vector3d::Zero();
   const std::unique_ptr<plant::Plant> robot = plant::make_plant(data.robot, data.engine);
+  if (!robot->resets_in_motion()) return Eigen::Vector3d::Constant(std::nan(""));
   id.reset(data.measured[0]);
   for (int k = 0; k < n; ++k) {
     id.current_state(z);

@@ -227,6 +227,30 @@ RunResult run_closed_loop(const ClosedLoopSettings& settings,
   return result;
 }
 
+Metrics metrics_of_record(std::vector<SampleRecord>& samples, const ClosedLoopSettings& settings,
+                          const plant::TorqueLimits& limits) {
+  std::optional<TrackingLoss> lost;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    SampleRecord& r = samples[k];
+    r.error = pose_error(r.reference, r.state.pose());
+    const double position_error = r.error.head<2>().norm();
+    if (!(position_error <= settings.lost_position_error_m)) {  // NaN too
+      lost = TrackingLoss{
+          r.t_s,
+          r.state.pose().allFinite() ? LossReason::PositionError : LossReason::NonFiniteState,
+          position_error, settings.lost_position_error_m};
+      const SampleRecord at_loss = r;
+      samples.resize(k);
+      count_loss_causes(samples, limits, settings.slip_threshold_mps, *lost);
+      samples.push_back(at_loss);
+      break;
+    }
+  }
+  Metrics m = compute_metrics(samples, settings.transient_s, settings.slip_threshold_mps);
+  m.lost = lost;
+  return m;
+}
+
 Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transient_s,
                         double slip_threshold_mps) {
   Metrics m;

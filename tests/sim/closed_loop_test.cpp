@@ -143,13 +143,18 @@ class Reverser final : public control::Controller {
   [[nodiscard]] std::string_view name() const override { return "reverser"; }
 };
 
-TEST(ClosedLoop, ALossNamesTheLimitsActiveBeforeItAndTheirSettings) {
-  const trajectory::Line line;
-  Reverser reverser;
+// The line at torque limits of 0.01 N m.
+sim::ClosedLoopSettings limited_line_settings() {
   sim::ClosedLoopSettings settings = line_settings();
   settings.robot.limits.max_abs_right_Nm = 0.01;
   settings.robot.limits.max_abs_left_Nm = 0.01;
-  const sim::RunResult r = sim::run_closed_loop(settings, line, reverser);
+  return settings;
+}
+
+TEST(ClosedLoop, ALossNamesTheLimitsActiveBeforeItAndTheirSettings) {
+  const trajectory::Line line;
+  Reverser reverser;
+  const sim::RunResult r = sim::run_closed_loop(limited_line_settings(), line, reverser);
   ASSERT_TRUE(r.metrics.lost.has_value());
   const sim::TrackingLoss& loss = *r.metrics.lost;
   EXPECT_GT(loss.window_samples, 0);
@@ -165,6 +170,41 @@ TEST(ClosedLoop, ALossNamesTheLimitsActiveBeforeItAndTheirSettings) {
                       "(controller.max_iterations)"),
             std::string::npos)
       << text;
+}
+
+// A run recorded elsewhere gets the closed loop's metrics and loss from its samples alone.
+TEST(ClosedLoop, ARecordedRunGetsTheClosedLoopsMetricsAndLoss) {
+  const trajectory::Line line;
+  Reverser reverser;
+  const sim::ClosedLoopSettings settings = limited_line_settings();
+  const sim::RunResult r = sim::run_closed_loop(settings, line, reverser);
+  // The samples as a log has them: no errors, and past the loss the run went on.
+  std::vector<sim::SampleRecord> log = r.samples;
+  for (sim::SampleRecord& s : log) s.error = Pose::Zero();
+  for (int k = 1; k <= 5; ++k) {
+    sim::SampleRecord more = log.back();
+    more.t_s += settings.sample_time_s;
+    log.push_back(more);
+  }
+  const sim::Metrics m = sim::metrics_of_record(log, settings, settings.robot.limits);
+  ASSERT_EQ(log.size(), r.samples.size());  // cut at the loss
+  EXPECT_EQ(m.samples, r.metrics.samples);
+  EXPECT_EQ(m.mse, r.metrics.mse);
+  EXPECT_EQ(m.control_effort, r.metrics.control_effort);
+  ASSERT_TRUE(m.lost.has_value());
+  EXPECT_EQ(sim::describe(*m.lost), sim::describe(*r.metrics.lost));
+  // A run that stays within the bound is not lost, keeps every sample and has the metrics after
+  // the transient.
+  sim::ClosedLoopSettings relaxed = settings;
+  relaxed.lost_position_error_m = std::numeric_limits<double>::infinity();
+  const sim::RunResult run = sim::run_closed_loop(relaxed, line, reverser);
+  std::vector<sim::SampleRecord> whole = run.samples;
+  const sim::Metrics w = sim::metrics_of_record(whole, relaxed, settings.robot.limits);
+  EXPECT_FALSE(w.lost.has_value());
+  EXPECT_EQ(whole.size(), run.samples.size());
+  ASSERT_TRUE(w.rms_after_transient.allFinite());
+  EXPECT_EQ(w.rms_after_transient, run.metrics.rms_after_transient);
+  EXPECT_EQ(w.max_abs_error_after_transient, run.metrics.max_abs_error_after_transient);
 }
 
 TEST(ClosedLoop, ARunStopsWhereTheEstimateStopsBeingFinite) {

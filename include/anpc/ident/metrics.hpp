@@ -65,7 +65,7 @@ struct PredictionCheck {
 
 /// For each output row of dq(k+1)/dtau(k): RMS over the states of the set of (identifier row -
 /// plant row), divided by the RMS of the plant row (the identifier from its series-parallel
-/// state at each sample).
+/// state at each sample). NaN on a plant that resets only at rest (Plant::resets_in_motion).
 [[nodiscard]] Eigen::Vector3d jacobian_error(const IdentifierModel& model,
                                              const IdentificationData& data);
 
@@ -73,7 +73,8 @@ struct IdentificationMetrics {
   Eigen::Vector3d train_mse_series_parallel, train_mse_parallel;
   Eigen::Vector3d validation_mse_series_parallel, validation_mse_parallel;
   Eigen::Vector3d validation_mse_5_steps_ahead;
-  /// NaN when the data have no plant states to differentiate (data learnt from a log).
+  /// NaN when the data have no plant states to differentiate (data learnt from a log), or their
+  /// plant resets only at rest.
   Eigen::Vector3d jacobian_error;
 };
 [[nodiscard]] IdentificationMetrics evaluate(const IdentifierModel& model,

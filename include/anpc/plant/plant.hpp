@@ -56,6 +56,10 @@ class Plant {
   /// How many poses within a sample step() can give (at equal fractions of it): the run checks
   /// the position error between samples on them.
   [[nodiscard]] virtual int substeps_per_sample() const = 0;
+  /// Whether reset() takes a state in motion (velocities other than zero) at any time. The
+  /// identifier's Jacobian check resets the plant at each sample of its data; it is not measured
+  /// on a plant that starts only at rest.
+  [[nodiscard]] virtual bool resets_in_motion() const { return true; }
   /// A physical failure seen in the last sample, or None.
   [[nodiscard]] virtual PlantFault fault() const { return PlantFault::None; }
 };

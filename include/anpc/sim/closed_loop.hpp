@@ -149,4 +149,14 @@ struct RunResult {
 [[nodiscard]] Metrics compute_metrics(const std::vector<SampleRecord>& samples, double transient_s,
                                       double slip_threshold_mps = 0.01);
 
+/// The metrics of a run recorded elsewhere (a robot's log, a loop of one's own) with the closed
+/// loop's loss test: each sample's error from its reference and true pose; the run is lost at the
+/// first sample whose position error passes settings.lost_position_error_m, and the samples
+/// after it are dropped, with the causes the samples before it show (TrackingLoss, `limits`
+/// being the torque limits the run had); the metrics as compute_metrics with settings'
+/// transient and slip threshold.
+[[nodiscard]] Metrics metrics_of_record(std::vector<SampleRecord>& samples,
+                                        const ClosedLoopSettings& settings,
+                                        const plant::TorqueLimits& limits);
+
 }  // namespace anpc::sim
