@@ -116,7 +116,7 @@ const std::vector<std::string>& compare_columns() {
 Comparison run_compare(const std::vector<std::string>& scenarios,
                        const std::optional<std::uint64_t>& seed,
                        const std::function<void(const std::string&)>& progress,
-                       const std::optional<std::string>& robot) {
+                       const std::function<void(sim::Scenario&)>& adjust) {
   if (scenarios.empty()) throw io::InputError("compare: expected at least one scenario");
   Comparison c;
   io::CsvText csv(compare_columns());
@@ -129,7 +129,7 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
   c.runs = nlohmann::json::array();
   for (const auto& name : scenarios) {
     sim::Scenario s = io::scenario_by_name_or_file(name);
-    if (robot) use_robot_file(s, *robot);
+    if (adjust) adjust(s);
     if (seed) s.seed = *seed;
     c.scenarios.push_back(s);
   }
@@ -207,7 +207,10 @@ std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app) 
     check_output_dir(o.out);
     const Comparison c = run_compare(
         o.scenarios, o.seed,
-        [](const std::string& run) { std::cerr << "compare: " << run << "\n"; }, o.robot);
+        [](const std::string& run) { std::cerr << "compare: " << run << "\n"; },
+        [&o](sim::Scenario& s) {
+          if (o.robot) use_robot_file(s, *o.robot);
+        });
     const std::filesystem::path out(o.out);
     clear_outputs(out, {"compare.csv", "compare.md", "compare.json", "scenario-*.yaml", kFigureSvgs,
                         kFigurePngs});

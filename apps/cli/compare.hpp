@@ -35,11 +35,11 @@ struct Comparison {
 /// compare.csv's header.
 [[nodiscard]] const std::vector<std::string>& compare_columns();
 
-/// Every controller on each scenario (built-in names or files), `seed` overriding theirs, on the
-/// MJCF robot file `robot` when given; tells `progress` "scenario / controller" before each run.
-/// Throws io::InputError.
+/// Every controller on each scenario (built-in names or files), `seed` overriding theirs, each
+/// scenario passed through `adjust` after it is read (the CLI's --robot, Python's plant); tells
+/// `progress` "scenario / controller" before each run. Throws io::InputError.
 [[nodiscard]] Comparison run_compare(const std::vector<std::string>& scenarios,
                                      const std::optional<std::uint64_t>& seed,
                                      const std::function<void(const std::string&)>& progress = {},
-                                     const std::optional<std::string>& robot = std::nullopt);
+                                     const std::function<void(sim::Scenario&)>& adjust = {});
 }  // namespace anpc::cli

@@ -133,18 +133,27 @@ Identification run_identify(sim::Scenario s, const IdentifySettings& opt,
   // The paper adds the disturbance only in the control experiments.
   s.robot.disturbance = opt.disturbance && *opt.disturbance == "paper" ? plant::Disturbance::paper()
                                                                        : plant::Disturbance::none();
-  Identification out;
-  out.scenario = s;
-  out.settings = training_settings(opt, s.seed);
-
   ident::DataSettings data = recipe::identification_data_settings(s, opt.samples);
   // Learnt from what the sensor gives, on one time line and smoothed (docs/robustness.md).
   const estimation::EstimatorSettings estimator = sim::estimator_settings(s);
-  out.training = ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
+  ident::IdentificationData training =
+      ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
   data.samples = opt.validation_samples;
   data.seed = ident::validation_seed(s.seed);
-  out.validation = ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
+  ident::IdentificationData validation =
+      ident::condition_for_learning(ident::generate_data(data), s.sensor, estimator);
+  return run_identify_data(std::move(s), opt, std::move(training), std::move(validation), progress);
+}
 
+Identification run_identify_data(sim::Scenario s, const IdentifySettings& opt,
+                                 ident::IdentificationData training,
+                                 ident::IdentificationData validation,
+                                 const ident::ProgressCallback& progress) {
+  Identification out;
+  out.settings = training_settings(opt, s.seed);
+  out.scenario = std::move(s);
+  out.training = std::move(training);
+  out.validation = std::move(validation);
   out.result = ident::train(out.training, out.validation, out.settings, progress);
   out.metrics = ident::evaluate(out.result.model, out.training, out.validation);
   out.check = ident::check_predictions(out.result.model, out.validation);
@@ -189,16 +198,11 @@ Identification run_identify_log(
   }
   s.sample_time_s = log.sample_time_s;
   s.duration_s = log.t_s.back() - log.t_s.front();
-  Identification out;
-  out.scenario = s;
-  out.settings = training_settings(opt, s.seed);
-  out.training = log_rows(log, 0, static_cast<std::size_t>(training), s);
-  out.validation =
+  ident::IdentificationData train_rows = log_rows(log, 0, static_cast<std::size_t>(training), s);
+  ident::IdentificationData validation_rows =
       log_rows(log, static_cast<std::size_t>(training), static_cast<std::size_t>(samples), s);
-  out.result = ident::train(out.training, out.validation, out.settings, progress);
-  out.metrics = ident::evaluate(out.result.model, out.training, out.validation);
-  out.check = ident::check_predictions(out.result.model, out.validation);
-  return out;
+  return run_identify_data(std::move(s), opt, std::move(train_rows), std::move(validation_rows),
+                           progress);
 }
 
 std::string identification_csv(const Identification& r) {
@@ -232,6 +236,8 @@ nlohmann::json identify_metrics_json(const Identification& r, const IdentifySett
       {"validation_samples", r.validation.samples()},
       {"seed", r.scenario.seed},
       {"validation_seed", ident::validation_seed(r.scenario.seed)},
+      {"warnings", r.check.usable() ? nlohmann::json::array()
+                                    : nlohmann::json::array({poor_identifier_warning(r.check)})},
   };
 }
 

@@ -49,6 +49,15 @@ struct Identification {
 [[nodiscard]] Identification run_identify(sim::Scenario scenario, const IdentifySettings& settings,
                                           const ident::ProgressCallback& progress = {});
 
+/// The identifier trained on `training` (with `validation` deciding when to stop), with its
+/// figures and check: what run_identify and run_identify_log do after they have their data.
+/// The scenario gives the seed and the records; the data's sample time is the model's.
+[[nodiscard]] Identification run_identify_data(sim::Scenario scenario,
+                                               const IdentifySettings& settings,
+                                               ident::IdentificationData training,
+                                               ident::IdentificationData validation,
+                                               const ident::ProgressCallback& progress = {});
+
 /// The share of a log's samples kept for validation (its end), and the fewest validation
 /// samples a log must leave.
 inline constexpr double kLogValidationShare = 0.25;

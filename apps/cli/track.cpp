@@ -53,14 +53,20 @@ nlohmann::json to_json(const ident::PredictionCheck& c) {
           {"usable", c.usable()}};
 }
 
+std::string poor_identifier_warning(const ident::PredictionCheck& c) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "the identifier predicts %d sample%s ahead with a position error of %.3g mm RMS "
+                "on validation data, %.2g of the distance the robot covers (above %.2g): too "
+                "poor to control with; train it on more or cleaner data, or use --predictor "
+                "nominal",
+                c.steps, c.steps == 1 ? "" : "s", 1e3 * c.rms_position_error_m, c.relative_error(),
+                ident::PredictionCheck::kUsable);
+  return text;
+}
+
 void warn_poor_identifier(const ident::PredictionCheck& c) {
-  std::fprintf(stderr,
-               "warning: the identifier predicts %d sample%s ahead with a position error of %.3g "
-               "mm RMS on validation data, %.2g of the distance the robot covers (above %.2g): "
-               "too poor to control with; train it on more or cleaner data, or use "
-               "--predictor nominal\n",
-               c.steps, c.steps == 1 ? "" : "s", 1e3 * c.rms_position_error_m, c.relative_error(),
-               ident::PredictionCheck::kUsable);
+  std::fprintf(stderr, "warning: %s\n", poor_identifier_warning(c).c_str());
 }
 
 TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
@@ -86,6 +92,32 @@ nlohmann::json track_metrics_json(const TrackResult& result, const sim::Scenario
                                       ? nlohmann::json(*result.adaptation_updates)
                                       : nlohmann::json(nullptr);
   return metrics;
+}
+
+void write_track_folder(const std::filesystem::path& out, const TrackResult& result,
+                        const sim::Scenario& s, nlohmann::json record, bool plots, bool report,
+                        const std::string& model_file, const std::string& feedforward_file) {
+  clear_outputs(out,
+                {"trajectory.csv", "metrics.json", "run.json", "scenario.yaml", "identifier.json",
+                 "feedforward.json", "report.html", kFigureSvgs, kFigurePngs});
+  io::make_output_dir(out);
+  io::write_file_atomically(out / "trajectory.csv", trajectory_csv(result.run.samples).str());
+  write_json(out / "metrics.json", track_metrics_json(result, s));
+  record["controller"] = result.controller_json;
+  record["lost"] = loss_to_json(result.run.metrics.lost);
+  // The networks it ran with, reusable with --model and --feedforward-model.
+  auto source = [](const std::string& file) { return file.empty() ? "trained" : file; };
+  if (result.models.identifier && needs_trained_identifier(result.spec)) {
+    io::save_model(out / "identifier.json", *result.models.identifier);
+    record["identifier"] = source(model_file);
+  }
+  if (result.models.feedforward && needs_trained_feedforward(result.spec)) {
+    io::save_feedforward(out / "feedforward.json", *result.models.feedforward);
+    record["feedforward"] = source(feedforward_file);
+  }
+  write_json(out / "run.json", record);
+  write_scenario(out / "scenario.yaml", s, io::controller_to_json(result.spec));
+  if (plots) write_track_outputs(out, result.run.samples, record, report && plots, s.engine);
 }
 
 std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
@@ -131,29 +163,9 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     const TrackResult result = run_track(s, spec, given);
 
     const std::filesystem::path out(o.scenario.out);
-    clear_outputs(out,
-                  {"trajectory.csv", "metrics.json", "run.json", "scenario.yaml", "identifier.json",
-                   "feedforward.json", "report.html", kFigureSvgs, kFigurePngs});
-    io::make_output_dir(out);
-    io::write_file_atomically(out / "trajectory.csv", trajectory_csv(result.run.samples).str());
-    write_json(out / "metrics.json", track_metrics_json(result, s));
-    nlohmann::json record = run_record("track", args, s);
-    record["controller"] = result.controller_json;
-    record["lost"] = loss_to_json(result.run.metrics.lost);
-    // The networks it ran with, reusable with --model and --feedforward-model.
-    auto source = [](const std::string& file) { return file.empty() ? "trained" : file; };
-    if (result.models.identifier && needs_trained_identifier(result.spec)) {
-      io::save_model(out / "identifier.json", *result.models.identifier);
-      record["identifier"] = source(o.controller.model);
-    }
-    if (result.models.feedforward && needs_trained_feedforward(result.spec)) {
-      io::save_feedforward(out / "feedforward.json", *result.models.feedforward);
-      record["feedforward"] = source(o.controller.feedforward_model);
-    }
-    write_json(out / "run.json", record);
-    write_scenario(out / "scenario.yaml", s, io::controller_to_json(result.spec));
     const bool report = o.plots && o.report;
-    if (o.plots) write_track_outputs(out, result.run.samples, record, report, s.engine);
+    write_track_folder(out, result, s, run_record("track", args, s), o.plots, report,
+                       o.controller.model, o.controller.feedforward_model);
 
     const auto& m = result.run.metrics;
     std::cout << "tracked " << s.name << " with " << to_string(spec.kind);

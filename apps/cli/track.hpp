@@ -1,5 +1,6 @@
 #pragma once
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,8 +27,10 @@ struct TrackResult : recipe::Run {
   nlohmann::json controller_json;
 };
 
-/// The check's figures for metrics.json, and its warning on stderr.
+/// The check's figures for metrics.json; the warning of a check that is not usable, and that
+/// warning on stderr.
 [[nodiscard]] nlohmann::json to_json(const ident::PredictionCheck& c);
+[[nodiscard]] std::string poor_identifier_warning(const ident::PredictionCheck& c);
 void warn_poor_identifier(const ident::PredictionCheck& c);
 
 using recipe::needs_trained_feedforward;
@@ -44,4 +47,13 @@ using recipe::needs_trained_identifier;
 /// Python).
 [[nodiscard]] nlohmann::json track_metrics_json(const TrackResult& result,
                                                 const sim::Scenario& scenario);
+/// Writes a run's folder as `anpc track` does (trajectory.csv, metrics.json, run.json from
+/// `record` with the run's controller, loss and networks, scenario.yaml, the networks it trained,
+/// and with `plots` the figures, with `report` report.html), after removing what an earlier run
+/// left there (clear_outputs). `model_file` and `feedforward_file` name the networks given as
+/// files (empty: trained).
+void write_track_folder(const std::filesystem::path& out, const TrackResult& result,
+                        const sim::Scenario& scenario, nlohmann::json record, bool plots,
+                        bool report, const std::string& model_file = {},
+                        const std::string& feedforward_file = {});
 }  // namespace anpc::cli

@@ -159,6 +159,11 @@ void read_plant(const YamlReader& r, sim::Scenario& s) {
   p.allow_only(keys_of("plant"));
   const std::string engine_name = p.string("engine").value_or("catalogue");
   const auto engine = plant::engine_from_string(engine_name);
+  if (engine_name == "custom") {
+    throw p.error("engine",
+                  "custom is a plant of one's own code (EngineSettings::custom in C++, plant= in "
+                  "Python), which a file cannot give: run it from that code");
+  }
   if (!engine) throw p.error("engine", "expected catalogue or mujoco, got '" + engine_name + "'");
   if (*engine == plant::Engine::Mujoco) {
     try {
@@ -580,6 +585,8 @@ nlohmann::json to_json(const sim::Scenario& s) {
   } else {
     j["plant"] = to_json(s.robot.parameters);
     j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
+    // A plant of one's own is named, so that its record is not read as the catalogue robot's.
+    if (s.engine.engine == plant::Engine::Custom) j["plant"]["engine"] = "custom";
   }
   // The drivetrain when there is one, so that a record of the catalogue plant stays as it was.
   if (const plant::Drivetrain& d = s.robot.drivetrain;
