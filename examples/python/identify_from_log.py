@@ -37,7 +37,7 @@ def main():
     split = 3 * len(table) // 4
     train, valid = table[: split + 1], table[split:]
     model = anpc.IdentifierModel.train(train[:-1, 1:3], train[:, 3:6], ts, valid[:-1, 1:3],
-                                       valid[:, 3:6])
+                                       valid[:, 3:6]).identifier
     series_parallel, _ = model.predict(valid[:-1, 1:3], valid[:, 3:6], ts)
     error = series_parallel[:, :2] - valid[1:, 3:5]
     print(f"trained on {split} samples of {log} (Ts = {ts:g} s); one sample ahead on the other "

@@ -18,6 +18,7 @@ from ._anpc import (  # noqa: F401
     IdentifyResult,
     InputError,
     Plant,
+    PlantSettings,
     ReproduceResult,
     Scenario,
     Sensor,
@@ -30,6 +31,7 @@ from ._anpc import (  # noqa: F401
     __version__,
     compare,
     identification_data,
+    metrics,
     reproduce,
 )
 
@@ -42,6 +44,7 @@ __all__ = [
     "IdentifyResult",
     "InputError",
     "Plant",
+    "PlantSettings",
     "PredictiveController",
     "ReproduceResult",
     "Scenario",
@@ -55,6 +58,7 @@ __all__ = [
     "compare",
     "identification_data",
     "identify",
+    "metrics",
     "reproduce",
     "simulate",
     "study",
@@ -107,7 +111,7 @@ Scenario.__getattr__ = _scenario_value
 
 
 def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, model=None,
-          feedforward_model=None, **options):
+          feedforward_model=None, plant=None, **options):
     """One closed-loop run, as `anpc track` does it; returns a TrackResult.
 
     scenario: a Scenario, a built-in name ('lemniscate', 'square') or a scenario file's path.
@@ -118,6 +122,10 @@ def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, mo
     model, feedforward_model: an IdentifierModel / FeedforwardModel to run with instead of
         training one (a previous result's .identifier and .feedforward, or IdentifierModel.load
         of a file): `anpc track`'s --model and --feedforward-model.
+    plant: a plant of one's own in place of the scenario's (docs/python.md, "A plant of your
+        own"): an object with reset(pose), apply(torques, duration_s) and state(), or a callable
+        that makes one from an anpc.PlantSettings. The networks are trained on it, and the
+        scenario's torque limits and sensor apply to it.
     options: any other key of the scenario's controller: section (docs/scenarios.md), e.g.
         q=100.0 (weight on the position errors [1/m^2]), r=0.1 (on the torques [1/(N m)^2]).
 
@@ -127,13 +135,12 @@ def track(scenario="lemniscate", horizon=None, controller=None, seed=None, *, mo
     faster than the speed limits) is in .metrics['warnings'] and raised as a UserWarning.
     """
     result = _anpc.track(scenario, horizon, controller, seed, model=model,
-                         feedforward_model=feedforward_model, options=options)
-    for line in result.metrics.get("warnings", []):
-        warnings.warn(line, UserWarning, stacklevel=2)
+                         feedforward_model=feedforward_model, options=options, plant=plant)
+    _warn(result.metrics, stacklevel=3)
     return result
 
 
-def simulate(scenario="lemniscate", seed=None, *, torques=None, duration_s=None):
+def simulate(scenario="lemniscate", seed=None, *, torques=None, duration_s=None, plant=None):
     """Runs the scenario's robot open loop, as `anpc simulate` does; returns a SimulateResult
     (the GIL released while it runs).
 
@@ -144,15 +151,16 @@ def simulate(scenario="lemniscate", seed=None, *, torques=None, duration_s=None)
         an (n, 3) array of t [s], tau_r, tau_l [N m] or the path of a CSV file with those columns
         (`--torques FILE`).
     duration_s: the run's length [s] (default: the scenario's, or the torques' last time).
+    plant: a plant of one's own in place of the scenario's, as anpc.track's.
 
     .trajectory is simulation.csv's columns as float64 arrays.
     """
-    return _anpc._simulate(scenario, seed, torques, duration_s)
+    return _anpc._simulate(scenario, seed, torques, duration_s, plant)
 
 
 def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="lm",
              coordinates="arc", samples=1000, validation_samples=1000, disturbance=None,
-             log=None):
+             log=None, plant=None):
     """Learns the posture identifier from PRBS excitation data, or from a robot's log, as `anpc
     identify` does it; returns an IdentifyResult (the GIL released while it trains).
 
@@ -167,13 +175,35 @@ def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="l
     log: a CSV log's path (t,tau_r,tau_l,x,y,theta, optional wheel_speed_r,wheel_speed_l; a
         trajectory.csv of `anpc track` reads as one), as `anpc identify --log`: its first three
         quarters train, the last validates; samples and validation_samples are not used.
+    plant: a plant of one's own to excite and learn, as anpc.track's.
 
     .metrics is `anpc identify`'s metrics.json as a dict, .identifier its model.json as an
     IdentifierModel, .identification its identification.csv's columns per set.
     """
-    return _anpc._identify(scenario, seed, form, optimizer, coordinates, samples,
-                           validation_samples, disturbance,
-                           None if log is None else os.fspath(log))
+    result = _anpc._identify(scenario, seed, form, optimizer, coordinates, samples,
+                             validation_samples, disturbance,
+                             None if log is None else os.fspath(log), plant)
+    _warn(result.metrics, stacklevel=3)
+    return result
+
+
+def _warn(metrics, stacklevel):
+    """metrics["warnings"] (what the tool prints as warnings) as UserWarnings."""
+    for line in metrics.get("warnings", []):
+        warnings.warn(line, UserWarning, stacklevel=stacklevel)
+
+
+_compiled_train = IdentifierModel.train
+
+
+def _train_identifier(*args, **kwargs):
+    result = _compiled_train(*args, **kwargs)
+    _warn(result.metrics, stacklevel=3)
+    return result
+
+
+_train_identifier.__doc__ = _compiled_train.__doc__
+IdentifierModel.train = staticmethod(_train_identifier)
 
 
 def sweep(scenario="lemniscate", q=(0.01, 1.0, 100.0), r=(0.001, 0.1, 10.0), horizon=None,
@@ -207,12 +237,12 @@ def _seeds_text(seeds):
     return ",".join(str(int(s)) for s in seeds)
 
 
-def _study_shard(suite, seeds, index, count):
+def _study_shard(suite, seeds, index, count, plant=None):
     # Module level, so that an executor's workers find it by name.
-    return _anpc._study_shard(suite, seeds, index, count)
+    return _anpc._study_shard(suite, seeds, index, count, plant)
 
 
-def study(suite="robustness", seeds=None, executor=None):
+def study(suite="robustness", seeds=None, executor=None, *, plant=None):
     """Every (variation, controller, seed) of a suite file (docs/study.md), as `anpc study` runs
     it; returns a StudyResult with study.csv's rows and summary.csv's.
 
@@ -222,13 +252,17 @@ def study(suite="robustness", seeds=None, executor=None):
         concurrent.futures.Executor (a ProcessPoolExecutor, a Dask client's get_executor(), ...)
         gets one task per (variation, seed) group, the shards of `anpc study --shard K/N` with
         every controller, and their rows are summarised here by the same code as a serial run.
+    plant: a factory of a plant of one's own (docs/python.md, "A plant of your own"), called
+        with each run's anpc.PlantSettings (the variation's parameters, disturbance, limits and
+        events): every variation drives what it makes. With an executor it goes to the workers,
+        so it must pickle there (a module-level function or class).
     """
     suite, seeds = os.fspath(suite), _seeds_text(seeds)
     if executor is None:
-        rows = _anpc._study_shard(suite, seeds, 0, 1)
+        rows = _anpc._study_shard(suite, seeds, 0, 1, plant)
     else:
         count = _anpc._study_groups(suite, seeds)
-        futures = [executor.submit(_study_shard, os.path.abspath(suite), seeds, k, count)
+        futures = [executor.submit(_study_shard, os.path.abspath(suite), seeds, k, count, plant)
                    for k in range(count)]
         rows = [row for f in futures for row in f.result()]
     return _anpc._study_result(suite, seeds, rows)
@@ -237,14 +271,15 @@ def study(suite="robustness", seeds=None, executor=None):
 class PredictiveController(Controller):
     """The adaptive neural predictive controller of a scenario, for a loop of one's own.
 
-    PredictiveController(scenario, horizon=None, model=None, feedforward_model=None, **options):
-    the arguments of anpc.track; step(measurement, reference_window, t_s=..., last_applied=...)
+    PredictiveController(scenario, horizon=None, model=None, feedforward_model=None, plant=None,
+    **options): the arguments of anpc.track; step(measurement, reference_window, t_s=..., last_applied=...)
     -> (torques [N m], Status).
     """
 
-    def __init__(self, scenario, horizon=None, *, model=None, feedforward_model=None, **options):
+    def __init__(self, scenario, horizon=None, *, model=None, feedforward_model=None, plant=None,
+                 **options):
         super().__init__(scenario, "anpc", horizon, model=model,
-                         feedforward_model=feedforward_model, options=options)
+                         feedforward_model=feedforward_model, options=options, plant=plant)
 
 
 class Estimator(_anpc.Estimator):

@@ -18,6 +18,7 @@
 #include <string>
 #include <utility>
 
+#include "anpc/plant/kinematics.hpp"
 #include "anpc/recipe/run.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
@@ -27,6 +28,7 @@
 #include "cli/identify.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/reproduce.hpp"
+#include "cli/run_record.hpp"
 #include "cli/simulate.hpp"
 #include "cli/study.hpp"
 #include "cli/sweep.hpp"
@@ -38,6 +40,7 @@
 #include "io/number_text.hpp"
 #include "io/scenario_yaml.hpp"
 #include "io/yaml_reader.hpp"
+#include "python_plant.hpp"
 
 namespace py = pybind11;
 
@@ -182,6 +185,12 @@ void set_seed(Scenario& scenario, const py::object& seed) {
   scenario.scenario.seed = static_cast<std::uint64_t>(s);
 }
 
+// The scenario driving `plant` (an object of the plant protocol or a factory of one,
+// python_plant.hpp) in place of its own; None keeps its own.
+void use_plant(Scenario& scenario, const py::object& plant) {
+  if (!plant.is_none()) scenario.scenario.engine = python_engine(plant);
+}
+
 // The controller `controller` (a kind name), `horizon` and `options` (keys of the scenario's
 // `controller:` section) describe over `base`, read as that section is (named `source`).
 recipe::ControllerSpec controller_over(recipe::ControllerSpec base, const py::object& controller,
@@ -239,6 +248,7 @@ ident::IdentificationData data_of(const Array& torques, const Array& poses, doub
   d.time_s.resize(n + 1);
   std::copy_n(torques.data(), 2 * n, d.torque.front().data());
   std::copy_n(poses.data(), 3 * (n + 1), d.measured.front().data());
+  d.excitation = d.torque;  // as a log's: no PRBS apart from the torques
   for (std::size_t k = 0; k <= n; ++k) d.time_s[k] = static_cast<double>(k) * ts_s;
   return d;
 }
@@ -250,7 +260,18 @@ struct TrackResult {
   py::dict trajectory;
   py::object identifier, feedforward;
   Scenario scenario;
+  std::shared_ptr<const cli::TrackResult> run;  // for save()
 };
+
+// The run's folder as `anpc track --out FOLDER` writes it.
+void save_track(const TrackResult& r, const py::object& folder_in, bool plots, bool report) {
+  const auto folder = py::module_::import("os").attr("fspath")(folder_in).cast<std::string>();
+  cli::check_output_dir(folder, "folder");
+  const nlohmann::json record =
+      cli::run_record("track", {"python", "anpc.track"}, r.scenario.scenario);
+  py::gil_scoped_release release;
+  cli::write_track_folder(folder, *r.run, r.scenario.scenario, record, plots, report);
+}
 
 py::dict trajectory_arrays(const std::vector<sim::SampleRecord>& samples) {
   const auto& columns = cli::trajectory_columns();
@@ -270,9 +291,10 @@ py::dict trajectory_arrays(const std::vector<sim::SampleRecord>& samples) {
 TrackResult track(const py::object& scenario_in, const py::object& horizon,
                   const py::object& controller, const py::object& seed,
                   const py::object& identifier, const py::object& feedforward,
-                  const py::dict& options) {
+                  const py::dict& options, const py::object& plant) {
   Scenario scenario = as_scenario(scenario_in);
   set_seed(scenario, seed);
+  use_plant(scenario, plant);
   scenario.controller =
       controller_over(scenario.controller, controller, horizon, options, "anpc.track");
   const recipe::TrainedModels given = models_of(identifier, feedforward);
@@ -287,7 +309,102 @@ TrackResult track(const py::object& scenario_in, const py::object& horizon,
   out.identifier = optional_object(result->models.identifier);
   out.feedforward = optional_object(result->models.feedforward);
   out.scenario = std::move(scenario);
+  out.run = std::make_shared<const cli::TrackResult>(std::move(*result));
   return out;
+}
+
+// ---- metrics ---------------------------------------------------------------------------------
+
+// The metrics of a run's columns (trajectory.csv's names): those of a run of `anpc track`, with
+// its loss test, from the scenario's transient, loss bound, slip threshold and torque limits.
+py::dict metrics(const py::dict& trajectory, const py::object& scenario_in) {
+  const Scenario scenario = as_scenario(scenario_in);
+  const sim::Scenario& s = scenario.scenario;
+  std::vector<Array> kept;  // the columns as float64 arrays, alive while the records are built
+  const auto get = [&](const char* name, bool required) -> const double* {
+    if (!trajectory.contains(name)) {
+      if (!required) return nullptr;
+      throw py::value_error(std::string("trajectory: expected a column '") + name +
+                            "' (t, x_r, y_r, theta_r, x, y, theta, tau_r, tau_l are needed)");
+    }
+    Array a = Array::ensure(trajectory[name]);
+    if (!a || a.ndim() != 1) {
+      throw py::value_error(std::string("trajectory['") + name + "']: expected a 1-d array");
+    }
+    if (!kept.empty() && a.shape(0) != kept.front().shape(0)) {
+      throw py::value_error(std::string("trajectory['") + name + "']: expected " +
+                            std::to_string(kept.front().shape(0)) + " values (as 't'), got " +
+                            std::to_string(a.shape(0)));
+    }
+    kept.push_back(std::move(a));
+    return kept.back().data();  // numpy's buffer: it stays where it is when `kept` grows
+  };
+  const double* time = get("t", true);
+  const auto n = static_cast<std::size_t>(kept.front().shape(0));
+  const double *xr = get("x_r", true), *yr = get("y_r", true), *thr = get("theta_r", true),
+               *x = get("x", true), *y = get("y", true), *th = get("theta", true),
+               *tr = get("tau_r", true), *tl = get("tau_l", true), *v = get("v", false),
+               *w = get("omega", false), *vr = get("v_r", false), *wr = get("omega_r", false),
+               *status = get("status", false), *us = get("compute_us", false),
+               *between = get("max_position_error_between", false),
+               *slip = get("slip_speed", false), *limited = get("motion_limited", false),
+               *iterations = get("iterations", false);
+  if (n < 2) throw py::value_error("trajectory: expected at least 2 samples");
+  std::vector<sim::SampleRecord> samples(n);
+  const auto pose = [&](std::size_t k) { return Pose(x[k], y[k], th[k]); };
+  // A velocity not recorded: the mean of the arc velocities of the samples either side.
+  const auto velocity = [&](std::size_t k, const auto& at) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(k + 1, n - 1);
+    if (a == k || b == k) return plant::arc_velocity(at(a), at(b), time[b] - time[a]);
+    return Eigen::Vector2d(0.5 * (plant::arc_velocity(at(a), at(k), time[k] - time[a]) +
+                                  plant::arc_velocity(at(k), at(b), time[b] - time[k])));
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    sim::SampleRecord& r = samples[k];
+    r.t_s = time[k];
+    if (k > 0 && !(time[k] > time[k - 1])) {
+      throw py::value_error("trajectory['t']: expected increasing times; sample " +
+                            std::to_string(k) + " is not after the one before");
+    }
+    r.reference = Pose(xr[k], yr[k], thr[k]);
+    r.state.x_m = x[k];
+    r.state.y_m = y[k];
+    r.state.theta_rad = th[k];
+    r.tau = Torques(tr[k], tl[k]);
+    const Eigen::Vector2d vel = v && w ? Eigen::Vector2d(v[k], w[k]) : velocity(k, pose);
+    r.state.v_mps = vel.x();
+    r.state.omega_radps = vel.y();
+    r.reference_velocity =
+        vr && wr ? Eigen::Vector2d(vr[k], wr[k])
+                 : velocity(k, [&](std::size_t i) { return Pose(xr[i], yr[i], thr[i]); });
+    if (status) {
+      const double code = status[k];
+      if (!(code >= 0 && code <= static_cast<double>(Status::InvalidInput)) ||
+          code != std::floor(code)) {
+        throw py::value_error("trajectory['status'][" + std::to_string(k) +
+                              "]: expected a status code 0 to 4, got " + io::number_text(code));
+      }
+      r.status = static_cast<Status>(static_cast<int>(code));
+    }
+    if (us) r.compute_us = us[k];
+    if (between) r.max_position_error_between_m = between[k];
+    if (slip) r.slip_speed_mps = slip[k];
+    if (limited) r.motion_limited = limited[k] != 0.0;
+    if (iterations) r.iterations = static_cast<int>(iterations[k]);
+  }
+  sim::ClosedLoopSettings settings;
+  settings.transient_s = s.transient_s;
+  settings.lost_position_error_m = s.lost_position_error_m;
+  settings.slip_threshold_mps = s.slip_threshold_mps;
+  const sim::Metrics m = sim::metrics_of_record(samples, settings, s.robot.limits);
+  nlohmann::json j = cli::metrics_to_json(m, s.transient_s);
+  // What the columns did not record is unknown, not zero.
+  if (us == nullptr) j["compute_time_us"] = nullptr;
+  if (between == nullptr) j["max_position_error_between_samples"] = nullptr;
+  if (slip == nullptr) j["peak_slip_speed_mps"] = j["wheel_slip_samples"] = nullptr;
+  if (limited == nullptr) j["motion_limited_samples"] = nullptr;
+  if (status == nullptr) j["status_counts"] = j["max_iterations_fraction"] = nullptr;
+  return to_python(j);
 }
 
 // ---- Tables: the tool's CSV files as rows and columns ------------------------------------------
@@ -376,9 +493,11 @@ io::TorqueSchedule torque_schedule(
 }
 
 SimulateResult simulate(const py::object& scenario_in, const py::object& seed,
-                        const py::object& torques, const std::optional<double>& duration_s) {
+                        const py::object& torques, const std::optional<double>& duration_s,
+                        const py::object& plant) {
   Scenario scenario = as_scenario(scenario_in);
   set_seed(scenario, seed);
+  use_plant(scenario, plant);
   if (duration_s) {
     if (!(std::isfinite(*duration_s) && *duration_s > 0.0)) {
       throw py::value_error("duration_s: expected a positive number of seconds");
@@ -431,11 +550,23 @@ py::dict identification_columns(const ident::IdentificationData& d,
   return table_of(names, 0, std::vector<std::vector<py::object>>(numbers.size()), numbers).columns;
 }
 
+IdentifyResult identify_result(const cli::Identification& r, const cli::IdentifySettings& settings,
+                               const recipe::ControllerSpec& controller) {
+  IdentifyResult out;
+  out.metrics = to_python(cli::identify_metrics_json(r, settings));
+  out.identifier = py::cast(r.result.model);
+  out.identification["training"] = identification_columns(r.training, r.result.model);
+  out.identification["validation"] = identification_columns(r.validation, r.result.model);
+  out.scenario = Scenario{r.scenario, controller};
+  return out;
+}
+
 IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
                         const cli::IdentifySettings& settings,
-                        const std::optional<std::string>& log_file) {
+                        const std::optional<std::string>& log_file, const py::object& plant) {
   Scenario scenario = as_scenario(scenario_in);
   set_seed(scenario, seed);
+  use_plant(scenario, plant);
   std::optional<cli::Identification> r;
   std::optional<io::PoseLog> log;
   if (log_file) log = io::read_log_file(*log_file);
@@ -444,13 +575,29 @@ IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
     r = log ? cli::run_identify_log(scenario.scenario, settings, *log, *log_file)
             : cli::run_identify(scenario.scenario, settings);
   }
-  IdentifyResult out;
-  out.metrics = to_python(cli::identify_metrics_json(*r, settings));
-  out.identifier = py::cast(r->result.model);
-  out.identification["training"] = identification_columns(r->training, r->result.model);
-  out.identification["validation"] = identification_columns(r->validation, r->result.model);
-  out.scenario = Scenario{r->scenario, scenario.controller};
-  return out;
+  return identify_result(*r, settings, scenario.controller);
+}
+
+// An IdentifierModel trained on arrays with the settings of `anpc identify` (`settings`'s set
+// lengths are the arrays'), the scenario giving the seed.
+IdentifyResult train_identifier(const Array& torques, const Array& poses, double sample_time_s,
+                                const Array& validation_torques, const Array& validation_poses,
+                                std::uint64_t seed, cli::IdentifySettings settings) {
+  ident::IdentificationData training = data_of(torques, poses, sample_time_s, "training data");
+  ident::IdentificationData validation =
+      data_of(validation_torques, validation_poses, sample_time_s, "validation data");
+  settings.samples = training.samples();
+  settings.validation_samples = validation.samples();
+  Scenario scenario;
+  scenario.scenario.seed = seed;
+  scenario.scenario.sample_time_s = sample_time_s;
+  std::optional<cli::Identification> r;
+  {
+    py::gil_scoped_release release;
+    r = cli::run_identify_data(scenario.scenario, settings, std::move(training),
+                               std::move(validation));
+  }
+  return identify_result(*r, settings, scenario.controller);
 }
 
 // ---- compare and sweep -------------------------------------------------------------------------
@@ -462,11 +609,15 @@ struct CompareResult {
 };
 
 CompareResult compare(const std::vector<std::string>& scenarios,
-                      const std::optional<std::uint64_t>& seed) {
+                      const std::optional<std::uint64_t>& seed, const py::object& plant) {
+  std::optional<plant::EngineSettings> engine;
+  if (!plant.is_none()) engine = python_engine(plant);
   std::optional<cli::Comparison> c;
   {
     py::gil_scoped_release release;
-    c = cli::run_compare(scenarios, seed);
+    c = cli::run_compare(scenarios, seed, {}, [&](sim::Scenario& s) {
+      if (engine) s.engine = *engine;
+    });
   }
   std::vector<std::vector<py::object>> text;
   std::vector<std::vector<double>> numbers;
@@ -526,8 +677,12 @@ cli::Suite suite_of(const std::string& path, const std::string& seeds) {
 // Shard `index` of `count` of a study (cli::run_study on one thread): the unit a study submits
 // to an executor.
 std::vector<cli::StudyRow> study_shard(const std::string& path, const std::string& seeds, int index,
-                                       int count) {
-  const cli::Suite suite = suite_of(path, seeds);
+                                       int count, const py::object& plant) {
+  cli::Suite suite = suite_of(path, seeds);
+  if (!plant.is_none()) {
+    const plant::EngineSettings engine = python_engine(plant);
+    for (cli::StudyVariation& v : suite.variations) v.scenario.engine = engine;
+  }
   if (count < 1 || index < 0 || index >= count) {
     throw py::value_error("shard: expected 0 <= index < count");
   }
@@ -694,35 +849,81 @@ struct Trajectory {
   std::shared_ptr<const trajectory::Trajectory> reference;
 };
 
-// The simulated robot of a scenario (its parameters, disturbance, limits, events, drivetrain).
+// The catalogue robot (its parameters, disturbance, limits, events, drivetrain) of a scenario or
+// of the robot settings a plant factory is given. It has the plant protocol's reset, apply and
+// state (python_plant.hpp), so that a Python plant can be made of it.
 class Plant {
  public:
-  explicit Plant(const Scenario& s)
-      : settings_(sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario))),
-        robot_(settings_.robot) {
-    reset(py::none(), 0.0);
+  explicit Plant(const Scenario& s) {
+    const sim::ClosedLoopSettings c =
+        sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario));
+    robot_.emplace(c.robot);
+    sample_time_s_ = c.sample_time_s;
+    initial_pose_ = c.initial_pose;
+    start();
   }
-  void reset(const py::object& pose, double t_s) {
-    const Pose q = pose.is_none() ? settings_.initial_pose : pose_of(pose, "pose");
-    robot_.reset({q.x(), q.y(), q.z(), 0, 0}, t_s);
+  explicit Plant(const plant::Robot::Settings& settings) {
+    robot_.emplace(settings);
+    start();
+  }
+  void reset(const py::object& pose, double t_s, const py::object& velocity) {
+    const Pose q = pose.is_none() ? initial_pose_ : pose_of(pose, "pose");
+    const Eigen::Vector2d v =
+        velocity.is_none() ? Eigen::Vector2d::Zero() : pair_of(velocity, "velocity (v, omega)");
+    robot_->reset({q.x(), q.y(), q.z(), v.x(), v.y()}, t_s);
     applied_.setZero();
+    std::fill(substep_poses_.begin(), substep_poses_.end(), q);
   }
   py::tuple step(const py::object& torques, const std::optional<double>& ts_s) {
-    applied_ = robot_.step(pair_of(torques, "torques"), ts_s.value_or(settings_.sample_time_s));
+    if (!ts_s && !sample_time_s_) {
+      throw py::value_error("ts_s: a plant made of PlantSettings has no Ts of its own; give it");
+    }
+    apply(torques, ts_s ? *ts_s : *sample_time_s_);
     return py::make_tuple(pose(), velocity());
   }
-  [[nodiscard]] py::array_t<double> pose() const { return array_of(robot_.state().pose()); }
+  py::array_t<double> apply(const py::object& torques, double duration_s) {
+    if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
+      throw py::value_error("duration_s: expected a time > 0 [s]");
+    }
+    applied_ = robot_->step(pair_of(torques, "torques"), duration_s, substep_poses_);
+    return applied();
+  }
+  // The protocol's state(): all the catalogue robot knows.
+  [[nodiscard]] py::dict state() const {
+    py::dict d;
+    d["pose"] = pose();
+    d["velocity"] = velocity();
+    d["wheel_speeds"] = array_of(robot_->wheel_speeds_radps());
+    d["wheel_angles"] = wheel_angles();
+    py::array_t<double> poses({substep_poses_.size(), std::size_t{3}});
+    std::copy_n(substep_poses_.front().data(), 3 * substep_poses_.size(), poses.mutable_data());
+    d["substep_poses"] = poses;
+    return d;
+  }
+  [[nodiscard]] py::array_t<double> pose() const { return array_of(robot_->state().pose()); }
   [[nodiscard]] py::array_t<double> velocity() const {
-    return array_of(Eigen::Vector2d(robot_.state().v_mps, robot_.state().omega_radps));
+    return array_of(Eigen::Vector2d(robot_->state().v_mps, robot_->state().omega_radps));
+  }
+  [[nodiscard]] py::array_t<double> wheel_angles() const {
+    const PlantState& s = robot_->state();
+    return array_of(Eigen::Vector2d(s.wheel_angle_right_rad, s.wheel_angle_left_rad));
   }
   [[nodiscard]] py::array_t<double> applied() const { return array_of(applied_); }
-  [[nodiscard]] const plant::Robot& robot() const { return robot_; }
-  [[nodiscard]] const sim::ClosedLoopSettings& settings() const { return settings_; }
+  [[nodiscard]] const plant::Robot& robot() const { return *robot_; }
+  [[nodiscard]] std::optional<double> sample_time_s() const { return sample_time_s_; }
+  [[nodiscard]] int substeps() const { return robot_->substeps_per_sample(); }
 
  private:
-  sim::ClosedLoopSettings settings_;
-  plant::Robot robot_;
+  void start() {
+    substep_poses_.resize(static_cast<std::size_t>(robot_->substeps_per_sample()));
+    reset(py::none(), 0.0, py::none());
+  }
+
+  std::optional<plant::Robot> robot_;
+  std::optional<double> sample_time_s_;
+  Pose initial_pose_ = Pose::Zero();
   Torques applied_{0, 0};
+  std::vector<Pose> substep_poses_;  // of the last step, at the ends of its panels
 };
 
 // The scenario's sensor: what a controller is given of the plant.
@@ -748,6 +949,15 @@ class Sensor {
   PlantState state_of(const py::object& state, const py::object& wheel_angles,
                       const char* what) const {
     if (py::isinstance<Plant>(state)) return state.cast<const Plant&>().robot().state();
+    if (py::isinstance<py::dict>(state)) {  // a plant protocol's state()
+      const auto d = state.cast<py::dict>();
+      if (!d.contains("pose")) {
+        throw py::value_error(std::string(what) + ": a state dict needs 'pose' (x, y, theta)");
+      }
+      return state_of(d["pose"],
+                      d.contains("wheel_angles") ? py::object(d["wheel_angles"]) : wheel_angles,
+                      what);
+    }
     const Pose p = pose_of(state, what);
     PlantState s;
     s.x_m = p.x();
@@ -934,16 +1144,23 @@ void bind(py::module_& m) {
           }));
   m.def(
       "identification_data",
-      [](const py::object& s) {
-        const recipe::IdentificationSets sets =
-            recipe::identification_sets(as_scenario(s).scenario);
+      [](const py::object& s, const py::object& plant) {
+        Scenario scenario = as_scenario(s);
+        use_plant(scenario, plant);
+        std::optional<recipe::IdentificationSets> sets;
+        {
+          py::gil_scoped_release release;
+          sets = recipe::identification_sets(scenario.scenario);
+        }
         py::dict out;
-        out["training"] = data_arrays(sets.training);
-        out["validation"] = data_arrays(sets.validation);
+        out["training"] = data_arrays(sets->training);
+        out["validation"] = data_arrays(sets->validation);
         return out;
       },
-      py::arg("scenario"),
-      "The data the recipe trains a scenario's identifier on (recipe::identification_sets): "
+      py::arg("scenario"), py::kw_only(), py::arg("plant") = py::none(),
+      "The data the recipe trains a scenario's identifier on (recipe::identification_sets): the "
+      "excitation (PRBS and waypoint feedback, from the scenario's seed) driving the scenario's "
+      "plant, or `plant` (docs/python.md), measured by its sensor: "
       "{'training': {...}, 'validation': {...}}, each with torques (n, 2) [N m] held over each "
       "sample, poses (n + 1, 3) measured at its ends (x [m], y [m], theta [rad]) and "
       "sample_time_s [s].");
@@ -951,20 +1168,40 @@ void bind(py::module_& m) {
       .def_static(
           "train",
           [](const Array& torques, const Array& poses, double sample_time_s,
-             const Array& validation_torques, const Array& validation_poses, std::uint64_t seed) {
-            const auto training = data_of(torques, poses, sample_time_s, "training data");
-            const auto validation =
-                data_of(validation_torques, validation_poses, sample_time_s, "validation data");
-            const ident::TrainingSettings settings = recipe::identifier_training_settings(seed);
-            py::gil_scoped_release release;
-            return ident::train(training, validation, settings).model;
+             const Array& validation_torques, const Array& validation_poses, std::uint64_t seed,
+             const std::string& form, const std::string& optimizer,
+             const std::string& coordinates) {
+            return train_identifier(torques, poses, sample_time_s, validation_torques,
+                                    validation_poses, seed,
+                                    {form, optimizer, coordinates, 0, 0, std::nullopt});
           },
           py::arg("torques"), py::arg("poses"), py::arg("sample_time_s"),
           py::arg("validation_torques"), py::arg("validation_poses"), py::arg("seed") = 1,
-          "Trains the posture identifier as the recipe does (anpc.track's identifier, with the "
-          "scenario's seed) on torques (n, 2) [N m] held over each sample and the poses "
-          "(n + 1, 3) measured at its ends, at sample_time_s [s]; the validation set decides "
-          "when to stop. The GIL is released while it trains.")
+          py::kw_only(), py::arg("form") = "increment", py::arg("optimizer") = "lm",
+          py::arg("coordinates") = "arc",
+          "Trains the posture identifier on torques (n, 2) [N m] held over each sample and the "
+          "poses (n + 1, 3) measured at its ends, at sample_time_s [s], as `anpc identify` "
+          "trains it (the defaults are the recipe's: anpc.track's identifier, with the "
+          "scenario's seed); the validation set decides when to stop. form, optimizer and "
+          "coordinates as anpc.identify's. Returns an IdentifyResult: .identifier the model, "
+          ".metrics the report of `anpc identify` (MSEs, the identifier check and its warning, "
+          "epochs; the Jacobian check is NaN: arrays have no plant to differentiate). The GIL "
+          "is released while it trains.")
+      .def(
+          "check",
+          [](const ident::IdentifierModel& model, const Array& torques, const Array& poses,
+             double sample_time_s) {
+            const ident::PredictionCheck c =
+                ident::check_predictions(model, data_of(torques, poses, sample_time_s, "data"));
+            nlohmann::json j = cli::to_json(c);
+            j["warning"] = c.usable() ? nlohmann::json(nullptr)
+                                      : nlohmann::json(cli::poor_identifier_warning(c));
+            return to_python(j);
+          },
+          py::arg("torques"), py::arg("poses"), py::arg("sample_time_s"),
+          "The identifier check of `anpc identify` on any data: the position error predicting "
+          "free-running over the check's steps from each sample, against the distance covered, "
+          "and whether it is usable to control with (with the warning when it is not).")
       .def(
           "predict",
           [](const ident::IdentifierModel& model, const Array& torques, const Array& poses,
@@ -997,6 +1234,18 @@ void bind(py::module_& m) {
           [](const std::string& text) {
             return io::feedforward_from_json(nlohmann::json::parse(text), "pickled feedforward");
           }))
+      .def_static(
+          "train",
+          [](const ident::IdentifierModel& identifier, std::uint64_t seed) {
+            sim::Scenario scenario;
+            scenario.seed = seed;
+            py::gil_scoped_release release;
+            return recipe::train_feedforward(scenario, identifier);
+          },
+          py::arg("identifier"), py::arg("seed") = 1,
+          "The neural feedforward trained through `identifier` (its inverse over the "
+          "identifier's sample time) as the recipe trains anpc.track's, seeded by `seed`. The "
+          "GIL is released while it trains.")
       .def_readonly("sample_time_s", &control::FeedforwardModel::sample_time_s,
                     "the Ts it was trained at [s]");
 
@@ -1010,12 +1259,18 @@ void bind(py::module_& m) {
                     "the IdentifierModel it ran through, or None")
       .def_readonly("feedforward", &TrackResult::feedforward,
                     "the FeedforwardModel it ran with, or None")
-      .def_readonly("scenario", &TrackResult::scenario, "the scenario with the run's controller");
+      .def_readonly("scenario", &TrackResult::scenario, "the scenario with the run's controller")
+      .def("save", &save_track, py::arg("folder"), py::kw_only(), py::arg("plots") = true,
+           py::arg("report") = true,
+           "Writes the run's folder as `anpc track --out FOLDER` does: trajectory.csv, "
+           "metrics.json, run.json, scenario.yaml, the networks it trained, and with `plots` "
+           "the figures (gnuplot) and with `report` report.html; what an earlier run left there "
+           "is removed first.");
 
   m.def("track", &track, py::arg("scenario") = "lemniscate", py::arg("horizon") = py::none(),
         py::arg("controller") = py::none(), py::arg("seed") = py::none(), py::kw_only(),
         py::arg("model") = py::none(), py::arg("feedforward_model") = py::none(),
-        py::arg("options") = py::dict(),
+        py::arg("options") = py::dict(), py::arg("plant") = py::none(),
         "One closed-loop run, as `anpc track` does it (the GIL released while it runs).\n\n"
         "scenario: a Scenario, a built-in name or a scenario file's path.\n"
         "horizon: the prediction horizon N [samples], 1 to 50.\n"
@@ -1025,7 +1280,19 @@ void bind(py::module_& m) {
         "of training them (--model and --feedforward-model of `anpc track`).\n"
         "options: other keys of the scenario's controller: section (docs/scenarios.md), e.g. "
         "{'q': 100.0} (weight on the position errors [1/m^2]).\n"
+        "plant: a plant of one's own (docs/python.md) in place of the scenario's.\n"
         "Returns a TrackResult; a bad key or value raises ValueError naming it.");
+
+  m.def("metrics", &metrics, py::arg("trajectory"), py::arg("scenario") = "lemniscate",
+        "The metrics of any run (a robot's log, a loop of one's own) as `anpc track` computes "
+        "them, with its loss test: the dict metrics.json holds.\n\n"
+        "trajectory: a dict of 1-d arrays named as trajectory.csv's columns (a TrackResult's "
+        ".trajectory is one): t [s], the reference x_r, y_r, theta_r and the true pose x, y, "
+        "theta [m, rad], the torques applied tau_r, tau_l [N m]; optionally v, omega (else from "
+        "the poses), v_r, omega_r, status, compute_us, max_position_error_between, slip_speed, "
+        "motion_limited, iterations.\n"
+        "scenario: gives the transient, the loss bound, the slip threshold and the torque "
+        "limits.");
 
   py::class_<Trajectory>(m, "Trajectory", "A reference trajectory q_r(t).")
       .def_static(
@@ -1063,31 +1330,122 @@ void bind(py::module_& m) {
           "lap_s", [](const Trajectory& r) { return r.reference->lap_s(); }, "one lap [s]")
       .def_property_readonly("name", [](const Trajectory& r) { return r.reference->name(); });
 
+  py::class_<plant::Robot::Settings>(
+      m, "PlantSettings",
+      "The robot settings a plant factory is given for each plant of a run (the scenario's; the "
+      "identification data's have no disturbance and no events): anpc.Plant(settings) is the "
+      "catalogue robot of them.")
+      .def(py::init([](const py::object& s) {
+             const Scenario scenario = as_scenario(s);
+             return sim::closed_loop_settings(scenario.scenario,
+                                              *cli::load_trajectory(scenario.scenario))
+                 .robot;
+           }),
+           py::arg("scenario"), "A scenario's robot settings, as its closed loop has them.")
+      .def_property_readonly("mass_kg",
+                             [](const plant::Robot::Settings& s) { return s.parameters.mass_kg; })
+      .def_property_readonly(
+          "inertia_kgm2", [](const plant::Robot::Settings& s) { return s.parameters.inertia_kgm2; })
+      .def_property_readonly(
+          "axle_length_m",
+          [](const plant::Robot::Settings& s) { return s.parameters.axle_length_m; },
+          "L, between the wheels [m]")
+      .def_property_readonly(
+          "wheel_radius_m",
+          [](const plant::Robot::Settings& s) { return s.parameters.wheel_radius_m; }, "r [m]")
+      .def_property_readonly(
+          "torque_limits",
+          [](const plant::Robot::Settings& s) {
+            return py::make_tuple(s.limits.max_abs_right_Nm, s.limits.max_abs_left_Nm);
+          },
+          "the largest |torque| (right, left) [N m] (inf: none); apply() gets torques within them")
+      .def(
+          "disturbance",
+          [](const plant::Robot::Settings& s, double t_s) {
+            return array_of(s.disturbance.value(t_s));
+          },
+          py::arg("t_s"),
+          "(d_v [m/s^2], d_omega [rad/s^2]) at t_s [s]: what the scenario adds to the robot's "
+          "accelerations (zeros when it has none)")
+      .def_property_readonly(
+          "events",
+          [](const plant::Robot::Settings& s) {
+            py::list l;
+            for (const auto& e : s.events) {
+              l.append(py::make_tuple(e.time_s, e.parameters.mass_kg, e.parameters.inertia_kgm2,
+                                      e.parameters.axle_length_m, e.parameters.wheel_radius_m));
+            }
+            return l;
+          },
+          "the parameter changes: (time_s, mass_kg, inertia_kgm2, axle_length_m, wheel_radius_m)")
+      .def("__repr__", [](const plant::Robot::Settings& s) {
+        return "<anpc.PlantSettings mass " + io::number_text(s.parameters.mass_kg) + " kg, " +
+               std::to_string(s.events.size()) + " events" +
+               (s.disturbance.empty() ? "" : ", disturbed") + ">";
+      });
+
   py::class_<Plant>(m, "Plant",
                     "The simulated robot of a scenario (eqs. 4, 8, 9 with its disturbance, "
-                    "limits, events and drivetrain), at rest at the scenario's initial pose.")
-      .def(py::init([](const py::object& s) { return Plant(as_scenario(s)); }), py::arg("scenario"))
+                    "limits, events and drivetrain), at rest at the scenario's initial pose; or "
+                    "of a PlantSettings. It has the plant protocol's reset, apply, state and "
+                    "substeps (docs/python.md).")
+      .def(py::init([](const py::object& s) {
+             if (py::isinstance<plant::Robot::Settings>(s)) {
+               return Plant(s.cast<const plant::Robot::Settings&>());
+             }
+             return Plant(as_scenario(s));
+           }),
+           py::arg("scenario"))
       .def("reset", &Plant::reset, py::arg("pose") = py::none(), py::arg("t_s") = 0.0,
-           "At rest at `pose` (x [m], y [m], theta [rad]; default the scenario's) at time t_s.")
+           py::arg("velocity") = py::none(),
+           "At `pose` (x [m], y [m], theta [rad]; default the scenario's) at time t_s, at rest "
+           "or at `velocity` (v [m/s], omega [rad/s]).")
       .def("step", &Plant::step, py::arg("torques"), py::arg("ts_s") = py::none(),
            "Holds `torques` (tau_R, tau_L) [N m] (saturated to the limits) over ts_s [s] "
            "(default the scenario's Ts); returns (pose, velocity): (x [m], y [m], theta [rad]) "
            "and (v [m/s], omega [rad/s]).")
+      .def("apply", &Plant::apply, py::arg("torques"), py::arg("duration_s"),
+           "Holds `torques` (tau_R, tau_L) [N m] over duration_s [s]; returns the torques "
+           "applied, after saturation.")
+      .def("state", &Plant::state,
+           "The protocol's state: {'pose', 'velocity', 'wheel_speeds', 'wheel_angles', "
+           "'substep_poses'} (the poses at the ends of the last step's substeps).")
+      .def_property_readonly("substeps", &Plant::substeps,
+                             "the poses a step gives within it (its integration panels)")
       .def_property_readonly("pose", &Plant::pose, "(x [m], y [m], theta [rad])")
       .def_property_readonly("velocity", &Plant::velocity, "(v [m/s], omega [rad/s])")
       .def_property_readonly(
-          "wheel_angles",
-          [](const Plant& p) {
-            const PlantState& s = p.robot().state();
-            return array_of(Eigen::Vector2d(s.wheel_angle_right_rad, s.wheel_angle_left_rad));
-          },
+          "wheel_angles", &Plant::wheel_angles,
           "(right, left) wheel rotation since the run began [rad], what an encoder counts")
       .def_property_readonly("applied_torques", &Plant::applied,
                              "the torques the last step applied, after saturation [N m]")
       .def_property_readonly(
           "time_s", [](const Plant& p) { return p.robot().time_s(); }, "[s]")
-      .def_property_readonly(
-          "sample_time_s", [](const Plant& p) { return p.settings().sample_time_s; }, "Ts [s]");
+      .def_property_readonly("sample_time_s", &Plant::sample_time_s,
+                             "Ts [s] (None for a plant of PlantSettings)");
+
+  m.def(
+      "_time_plant",
+      [](const py::object& plant, const py::object& scenario, int samples) {
+        const Scenario s = as_scenario(scenario);
+        const plant::EngineSettings engine = python_engine(plant);
+        std::unique_ptr<plant::Plant> p = plant::make_plant(s.scenario.robot, engine);
+        std::vector<Pose> substeps(static_cast<std::size_t>(p->substeps_per_sample()));
+        const double ts = s.scenario.sample_time_s;
+        py::gil_scoped_release release;  // as in a run
+        p->reset({});
+        const auto start = std::chrono::steady_clock::now();
+        for (int k = 0; k < samples; ++k) {
+          (void)p->step(Torques(0.01, 0.02), ts, substeps);
+          (void)p->state();
+        }
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+        return elapsed.count() / std::max(samples, 1);
+      },
+      py::arg("plant"), py::arg("scenario"), py::arg("samples"),
+      "The mean wall time [s] of a sample of `plant` (a protocol object or factory) driven from "
+      "C++ as a run drives it, the GIL released: what it adds to the plant's own apply() and "
+      "state() is the protocol's cost (docs/python.md).");
 
   py::class_<Sensor>(m, "Sensor", "The scenario's sensor: pose (noise, delay, dropouts), encoders.")
       .def(py::init([](const py::object& s) { return Sensor(as_scenario(s)); }),
@@ -1099,22 +1457,26 @@ void bind(py::module_& m) {
            py::arg("wheel_angles") = py::none(),
            "(pose, wheel_speeds): the measured pose (x [m], y [m], theta [rad]; non-finite when "
            "lost) and the encoders' (right, left) mean speeds [rad/s] over the last "
-           "since_last_s [s], or None without encoders. state: an anpc.Plant, or any plant's "
-           "true pose (x, y, theta) with wheel_angles (right, left) [rad] for the encoders.");
+           "since_last_s [s], or None without encoders. state: an anpc.Plant, a plant "
+           "protocol's state() dict, or any plant's true pose (x, y, theta) with wheel_angles "
+           "(right, left) [rad] for the encoders.");
 
   py::class_<Controller>(m, "Controller",
                          "A controller of a scenario: anpc (the predictive controller) or a "
                          "baseline, trained as anpc.track trains it unless given its models.")
       .def(py::init([](const py::object& s, const py::object& controller, const py::object& horizon,
                        const py::object& identifier, const py::object& feedforward,
-                       const py::dict& options) {
-             return std::make_unique<Controller>(as_scenario(s), controller, horizon, identifier,
+                       const py::dict& options, const py::object& plant) {
+             Scenario scenario = as_scenario(s);
+             use_plant(scenario, plant);
+             return std::make_unique<Controller>(scenario, controller, horizon, identifier,
                                                  feedforward, options);
            }),
            py::arg("scenario"), py::arg("controller") = py::none(), py::arg("horizon") = py::none(),
            py::kw_only(), py::arg("model") = py::none(), py::arg("feedforward_model") = py::none(),
-           py::arg("options") = py::dict(),
-           "Arguments as anpc.track's. Reset to the scenario's initial pose.")
+           py::arg("options") = py::dict(), py::arg("plant") = py::none(),
+           "Arguments as anpc.track's (`plant`: the plant the networks are trained on). Reset to "
+           "the scenario's initial pose.")
       .def("reset", &Controller::reset, py::arg("pose"), "For a run from `pose` at rest.")
       .def("step", &Controller::step, py::arg("measurement"), py::arg("reference_window"),
            py::kw_only(), py::arg("t_s") = 0.0, py::arg("last_applied") = py::none(),
@@ -1157,14 +1519,15 @@ void bind(py::module_& m) {
       [](const py::object& scenario, const py::object& seed, const std::string& form,
          const std::string& optimizer, const std::string& coordinates, int samples,
          int validation_samples, const std::optional<std::string>& disturbance,
-         const std::optional<std::string>& log) {
+         const std::optional<std::string>& log, const py::object& plant) {
         return identify(scenario, seed,
                         {form, optimizer, coordinates, samples, validation_samples, disturbance},
-                        log);
+                        log, plant);
       },
       py::arg("scenario"), py::arg("seed"), py::arg("form"), py::arg("optimizer"),
       py::arg("coordinates"), py::arg("samples"), py::arg("validation_samples"),
-      py::arg("disturbance"), py::arg("log"), "anpc.identify's compiled part.");
+      py::arg("disturbance"), py::arg("log"), py::arg("plant") = py::none(),
+      "anpc.identify's compiled part.");
 
   py::class_<SimulateResult>(m, "SimulateResult", "What anpc.simulate returns.")
       .def_readonly("trajectory", &SimulateResult::trajectory,
@@ -1173,7 +1536,7 @@ void bind(py::module_& m) {
       .def_readonly("scenario", &SimulateResult::scenario,
                     "the scenario as run: its duration and the excitation's seed set");
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("seed"), py::arg("torques"),
-        py::arg("duration_s"), "anpc.simulate's compiled part.");
+        py::arg("duration_s"), py::arg("plant") = py::none(), "anpc.simulate's compiled part.");
 
   py::class_<CompareResult> compare_result(m, "CompareResult", "What anpc.compare returns.");
   bind_table(compare_result, &CompareResult::table, "compare.csv",
@@ -1186,11 +1549,12 @@ void bind(py::module_& m) {
       .def_readonly("markdown", &CompareResult::markdown, "the text of compare.md");
   m.def("compare", &compare,
         py::arg("scenarios") = std::vector<std::string>{"lemniscate", "square"},
-        py::arg("seed") = py::none(),
+        py::arg("seed") = py::none(), py::kw_only(), py::arg("plant") = py::none(),
         "Every controller (anpc with the neural and the nominal predictor, kanayama, "
         "linear-mpc) on each scenario, as `anpc compare --scenario ... --seed ...` runs them.\n\n"
         "scenarios: built-in names or scenario files (their controller: sections are the "
         "base of the four runs).\nseed: overrides the scenarios' seeds [integer >= 0].\n"
+        "plant: a plant of one's own (docs/python.md) in place of every scenario's.\n"
         "Returns a CompareResult; the GIL is released while it runs.");
 
   py::class_<SweepResult> sweep_result(m, "SweepResult", "What anpc.sweep returns.");
@@ -1231,7 +1595,9 @@ void bind(py::module_& m) {
       py::arg("suite"), py::arg("seeds"),
       "The (variation, seed) groups of a study: the shards anpc.study submits to an executor.");
   m.def("_study_shard", &study_shard, py::arg("suite"), py::arg("seeds"), py::arg("index"),
-        py::arg("count"), "The runs of shard index/count of a study, on one thread.");
+        py::arg("count"), py::arg("plant") = py::none(),
+        "The runs of shard index/count of a study, on one thread (`plant`: a factory of the "
+        "plant of every variation, or None).");
   m.def("_study_result", &study_result, py::arg("suite"), py::arg("seeds"), py::arg("rows"),
         "Every shard's runs into a StudyResult (the summary of `anpc study`).");
   py::class_<Estimator>(m, "Estimator",

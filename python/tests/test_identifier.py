@@ -24,8 +24,9 @@ def test_training_from_arrays_gives_tracks_identifier(data, tmp_path):
     train, valid = data["training"], data["validation"]
     assert train["torques"].shape[1] == 2
     assert train["poses"].shape == (train["torques"].shape[0] + 1, 3)
-    model = anpc.IdentifierModel.train(train["torques"], train["poses"], train["sample_time_s"],
-                                       valid["torques"], valid["poses"], seed=1)
+    result = anpc.IdentifierModel.train(train["torques"], train["poses"], train["sample_time_s"],
+                                        valid["torques"], valid["poses"], seed=1)
+    model = result.identifier
     tracked = anpc.track("lemniscate", horizon=1).identifier
     model.save(str(tmp_path / "arrays.json"))
     tracked.save(str(tmp_path / "track.json"))

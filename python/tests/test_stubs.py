@@ -10,9 +10,13 @@ PACKAGE = pathlib.Path(anpc.__file__).parent
 
 
 def stub_names(path):
-    """{name: set of member names (None for a function or a constant)} of a .pyi file."""
+    """{name: set of member names (None for a function or a constant)} of a .pyi file, without
+    its protocols."""
     names = {}
     for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.ClassDef) and any(getattr(b, "id", "") == "Protocol"
+                                                  for b in node.bases):
+            continue  # a type of the stubs only: what the module accepts
         if isinstance(node, ast.ClassDef):
             names[node.name] = {n.name if isinstance(n, ast.FunctionDef) else n.target.id
                                 for n in node.body if isinstance(n, (ast.FunctionDef, ast.AnnAssign))}
