@@ -88,6 +88,8 @@ def main():
     for name, controller, options in (("anpc", "anpc", {}),
                                       ("anpc-nominal", "anpc", {"predictor": "nominal"}),
                                       ("linear-mpc", "linear-mpc", {})):
+        if anpc_run is not None:  # the networks learnt on this plant already
+            options.update(model=anpc_run.identifier, feedforward_model=anpc_run.feedforward)
         r = anpc.track(scenario, controller=controller, plant=SlippingRobot, **options)
         m = r.metrics
         rms = m["rms_after_transient"]
