@@ -95,6 +95,18 @@ add_test(NAME test_headers_compile_alone
                  "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>")
 set_tests_properties(test_headers_compile_alone PROPERTIES TIMEOUT 600)
 
+# The layering: no include goes up or sideways between the library's parts, the library
+# includes nothing of the tool, and the tool's io/, plot/, report/ and cli/ keep their order
+# (scripts/check_layers.py; its self-test makes sure an upward include fails).
+# Any python3 runs it (the standard library only); python/CMakeLists.txt picks the module's own.
+find_program(ANPC_SCRIPT_PYTHON NAMES python3)
+if(ANPC_SCRIPT_PYTHON)
+  add_test(NAME test_layers COMMAND ${ANPC_SCRIPT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+                                    ${PROJECT_SOURCE_DIR})
+  add_test(NAME test_layers_self_test
+           COMMAND ${ANPC_SCRIPT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
+endif()
+
 # The study on a single-node Slurm cluster the test starts and stops (needs root; 77 = skipped).
 if(TARGET anpc_cli)
   add_test(NAME test_slurm_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_study_test.sh
