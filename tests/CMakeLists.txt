@@ -44,12 +44,12 @@ if(NOT ANPC_HAVE_PEERS)
   list(FILTER ANPC_TEST_SOURCES EXCLUDE REGEX "/peers/[^/]*_test\\.cpp$")
 endif()
 # Under the sanitizers, the end-to-end tests that train networks for many whole runs (a study, a
-# sweep, every scenario twice, two MuJoCo runs) and the other solvers' comparison repeat what the
-# unit and the other CLI tests cover, at five to ten times their Release time (the round trip
-# 291 s, the peers 125 s): they run in the Release build only.
+# sweep, every scenario twice, two MuJoCo runs, the headline figures) and the other solvers'
+# comparison repeat what the unit and the other CLI tests cover, at five to ten times their
+# Release time (the round trip 291 s, the peers 125 s): they run in the Release build only.
 if(ANPC_SANITIZE)
   list(FILTER ANPC_TEST_SOURCES EXCLUDE REGEX
-       "/(cli/(scenario_round_trip|sweep|batch|mujoco)|peers/solvers)_test\\.cpp$")
+       "/(cli/(scenario_round_trip|sweep|batch|mujoco)|recipe/headline|peers/solvers)_test\\.cpp$")
 endif()
 foreach(src ${ANPC_TEST_SOURCES})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
