@@ -588,7 +588,8 @@ nlohmann::json to_json(const sim::Scenario& s) {
     // A plant of one's own is named, so that its record is not read as the catalogue robot's.
     if (s.engine.engine == plant::Engine::Custom) j["plant"]["engine"] = "custom";
   }
-  // The drivetrain when there is one, so that a record of the catalogue plant stays as it was.
+  // The drivetrain only when there is one, so that a record of the catalogue plant without a
+  // drivetrain has no drivetrain keys.
   if (const plant::Drivetrain& d = s.robot.drivetrain;
       !d.ideal() && s.engine.engine == plant::Engine::Catalogue) {
     nlohmann::json& p = j["plant"];

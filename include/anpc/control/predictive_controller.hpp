@@ -92,7 +92,7 @@ struct PredictiveSettings {
   double q_v = 0.0;
   double q_omega = 0.0;  ///< weight on (omega_r - omega)^2 of each sample [s^2/rad^2]
   /// Speed limits, hard on the applied torques by limit_motion() on the catalogue robot
-  /// (estimator.nominal); MotionLimits::none() for the paper's controller as it was.
+  /// (estimator.nominal); MotionLimits::none() leaves them out, as the paper's controller does.
   MotionLimits motion;
   /// w_limit on each predicted sample's speed beyond the limits [s^2/m^2]: the plan keeps to them
   /// too, not only the applied torque (0: only the applied torque; docs/control.md measures both).
