@@ -1,18 +1,21 @@
 #!/usr/bin/env python3
 """The README's output blocks against the tool's output: the demo's table, the reproduce table
-and the Python snippet's printed number.
+and the Python snippet's printed number; and its tables of the paper's cases against the runs of
+`anpc reproduce` (results.json).
 
-Each block follows a marker line `<!-- output: NAME -->` in README.md. `--check` (what
-tests/docs runs) runs the commands and fails, naming the first line that differs, when a block is
-not what the tool prints now; wall times (stage times, the step median, the run's length) and
-the thread count are compared as patterns, every number of a result to its last digit. `--write`
-puts the tool's output into the README.
+Each block follows a marker line `<!-- output: NAME -->` in README.md, each table a marker line
+`<!-- table: NAME -->` right below it. `--check` (what tests/docs runs) runs the commands and
+fails, naming the first line that differs, when a block or a table's row is not what the tool
+gives now; wall times (stage times, the step median, the run's length) and the thread count are
+compared as patterns, every number of a result to its last digit (a table's to the digits it
+shows). `--write` puts the tool's output into the README.
 
 Usage: scripts/readme_blocks.py --check|--write --tool build/anpc --pythonpath build/python
        [--python /usr/bin/python3]
 """
 
 import argparse
+import json
 import os
 import re
 import subprocess
@@ -58,7 +61,7 @@ def demo(tool, scratch, _, __):
 
 
 def reproduce(tool, scratch, _, __):
-    out = scratch / "reproduce"
+    out = scratch / "reproduce"  # its results.json gives the tables
     text = run([tool, "reproduce", "--out", out], ROOT).replace(str(out), "out/reproduce")
     # Off a terminal each stage prints its start and its progress too; the README shows the
     # line a terminal keeps, the stage's last.
@@ -75,6 +78,65 @@ def python_snippet(tool, scratch, pythonpath, python):
 
 
 RUNS = {"demo": demo, "reproduce": reproduce, "python": python_snippet}
+
+
+def cases(scratch):
+    """(scenario, N) -> the case of `anpc reproduce`'s results.json (with the paper's MSE) and
+    its run's metrics.json (runs/SCENARIO-nN/)."""
+    out = scratch / "reproduce"
+    results = json.loads((out / "results.json").read_text())
+    found = {}
+    for c in results["cases"]:
+        run = out / "runs" / f"{c['scenario']}-n{c['horizon']}" / "metrics.json"
+        found[c["scenario"], c["horizon"]] = {**json.loads(run.read_text()), **c}
+    return found
+
+
+def paper_mse_rows(scratch):
+    """'Results against the paper': the MSE per case, ours beside the paper's, N = 1 and 5."""
+    c = cases(scratch)
+
+    def ours(m):
+        return "(" + ", ".join(f"{m[k]:.5f}" for k in ("x", "y", "theta")) + ")"
+
+    def paper(m):  # the paper's figures, to the 0.0001 it gives
+        return "(" + ", ".join(f"{m[k]:.4f}" for k in ("x", "y", "theta")) + ")"
+
+    return [f"| {name} | {ours(c[name, 1]['mse'])} | {paper(c[name, 1]['paper_mse'])} | "
+            f"{ours(c[name, 5]['mse'])} | {paper(c[name, 5]['paper_mse'])} |"
+            for name in ("lemniscate", "square")]
+
+
+def paper_after_rows(scratch):
+    """'Results against the paper': after the transient, per case."""
+    rows = []
+    for (name, n), m in sorted(cases(scratch).items()):
+        rms = m["rms_after_transient"]
+        rows.append(f"| {name} | {n} | {1e3 * rms['x']:.2f}, {1e3 * rms['y']:.2f}, "
+                    f"{rms['theta']:.3f} | {1e3 * m['max_position_error_between_samples']:.1f} / "
+                    f"{1e3 * m['max_position_error_at_samples_after_transient']:.1f} | "
+                    f"{m['velocity_reversals_whole_run']} | {m['peak_speed_mps']:.3f} |")
+    return rows
+
+
+TABLES = {"paper-mse": paper_mse_rows, "paper-after": paper_after_rows}
+
+
+def tables(readme):
+    """NAME -> (first, end) lines of the body rows of the table above `<!-- table: NAME -->`."""
+    lines = readme.split("\n")
+    found = {}
+    for i, line in enumerate(lines):
+        m = re.fullmatch(r"<!-- table: ([\w-]+) -->", line.strip())
+        if m:
+            start = i
+            while start > 0 and lines[start - 1].startswith("|"):
+                start -= 1
+            found[m.group(1)] = (start + 2, i)  # below the header and its rule
+    missing = set(TABLES) - set(found)
+    if missing:
+        sys.exit(f"readme_blocks: README.md has no table marker for {sorted(missing)}")
+    return found
 
 
 class Block:
@@ -141,11 +203,27 @@ def main():
     readme = read_readme()
     found = blocks(readme)
     failures = []
+    table_lines = tables(readme)
     with tempfile.TemporaryDirectory() as scratch:
         outputs = {name: RUNS[name](tool, Path(scratch), a.pythonpath.resolve(), a.python)
                    for name in RUNS}
+        rows = {name: TABLES[name](Path(scratch)) for name in TABLES}
     lines = readme.split("\n")
-    for name in sorted(found, key=lambda n: -found[n].start):
+    # From the end of the file up, so that a rewritten part leaves the lines above in place.
+    parts = [(found[n].start, "block", n) for n in found] + \
+        [(table_lines[n][0], "table", n) for n in table_lines]
+    for _, kind, name in sorted(parts, reverse=True):
+        if kind == "table":
+            first, end = table_lines[name]
+            want, got = lines[first:end], rows[name]
+            if want != got:
+                k = next((k for k, (w, g) in enumerate(zip(want, got)) if w != g),
+                         min(len(want), len(got)))
+                failures.append(f"table {name}: row {k + 1} differs from the runs:\n"
+                                f"  README: {want[k] if k < len(want) else '(none)'}\n"
+                                f"  runs:   {got[k] if k < len(got) else '(none)'}")
+                lines[first:end] = got
+            continue
         block, output = found[name], outputs[name]
         if name == "python":
             want, got = printed_value(block.code), output.strip()
@@ -177,7 +255,8 @@ def main():
         print("readme_blocks: run scripts/readme_blocks.py --write to take the tool's output",
               file=sys.stderr)
         return 1
-    print(f"readme_blocks: {len(found)} blocks match the tool's output")
+    print(f"readme_blocks: {len(found)} blocks and {len(table_lines)} tables match the tool's "
+          "output")
     return 0
 
 
