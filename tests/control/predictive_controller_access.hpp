@@ -17,12 +17,14 @@ struct PredictiveControllerTestAccess {
   /// Estimates the present state from the input's measurement and sets up tau_ref and the
   /// reference for the horizon: the first part of step().
   static void prepare(Controller& c, const ControlInput& input) {
-    (void)c.estimator_.update(input.measurement(), input.last_applied);
+    ControlOutput unused;
+    c.diagnostics_ = {};
+    (void)c.estimate_present_state(input, unused, true);
     ControlInput estimated = input;
     estimated.measured_pose = c.estimator_.pose();
     c.set_up_horizon(
         c.settings_.estimator.kind == estimation::EstimatorKind::None ? input : estimated,
-        c.estimator_.state());
+        c.present_state());
   }
   /// Predicts the horizon for corrections u and returns J1; with `with_jacobian`, also the
   /// residual Jacobian and the one-step torque Jacobians along the prediction.
@@ -80,26 +82,10 @@ struct PredictiveControllerTestAccess {
     c.diagnostics_ = {};
     c.diagnostics_.final_cost = cost;
     output = ControlOutput{};
-    Status status = u.allFinite() && std::isfinite(cost) ? Status::Ok : Status::NonFinite;
-    if (status != Status::Ok) c.u_.setZero();
-    const int applied = c.settings_.apply == ApplyRule::First ? 0 : c.settings_.horizon - 1;
-    output.tau_ref = c.tau_ref_[0].allFinite() ? c.tau_ref_[0] : Torques::Zero();
-    output.tau_feedback = c.u_.segment<2>(2 * applied);
-    output.tau = c.settings_.limits.clamp(output.tau_ref + output.tau_feedback);
-    c.limit_motion(output);
-    if (!output.tau.allFinite()) {
-      output.tau.setZero();
-      status = Status::NonFinite;
-    }
-    output.iterations = iterations;
-    output.estimated_pose = c.estimator_.pose();
-    output.cost = cost;
-    output.status = status;
     const bool filtered = c.settings_.estimator.kind != estimation::EstimatorKind::None;
     ControlInput estimated = input;
     estimated.measured_pose = c.estimator_.pose();
-    c.feedforward_.adapt(filtered ? estimated : input, output.tau);
-    return status;
+    return c.finish_step(filtered ? estimated : input, iterations, output);
   }
 };
 
