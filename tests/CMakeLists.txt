@@ -49,7 +49,7 @@ endif()
 # Release time (the round trip 291 s, the peers 125 s): they run in the Release build only.
 if(ANPC_SANITIZE)
   list(FILTER ANPC_TEST_SOURCES EXCLUDE REGEX
-       "/(cli/(scenario_round_trip|sweep|batch|mujoco)|recipe/headline|peers/solvers)_test\\.cpp$")
+       "/(cli/(scenario_round_trip|sweep|batch|mujoco)|recipe/(headline|change_detector)|peers/solvers)_test\\.cpp$")
 endif()
 foreach(src ${ANPC_TEST_SOURCES})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})

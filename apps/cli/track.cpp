@@ -91,6 +91,8 @@ nlohmann::json track_metrics_json(const TrackResult& result, const sim::Scenario
   metrics["adaptation_updates"] = result.adaptation_updates
                                       ? nlohmann::json(*result.adaptation_updates)
                                       : nlohmann::json(nullptr);
+  metrics["adaptation_changes_detected"] =
+      result.changes_detected ? nlohmann::json(*result.changes_detected) : nlohmann::json(nullptr);
   return metrics;
 }
 

@@ -215,6 +215,8 @@ void PredictiveController::reset(const Pose& initial_pose) {
   have_previous_ = false;
   pose_gap_ = false;
   missed_samples_ = 0;
+  hold_adaptation_ = true;  // no step has driven the first sample: nothing in it to learn
+  reached_reference_ = false;
   prepared_ = false;
   plan_.setZero();
   diagnostics_ = {};
@@ -777,6 +779,7 @@ bool PredictiveController::estimate_present_state(const ControlInput& input, Con
   const bool reference_ok = window_usable(input, horizon());
   // The estimate of the present state. Without a filter, a lost pose leaves none: the predictor
   // coasts on its model so that the next measurement meets the right sample.
+  predictor_.hold_adaptation(hold_adaptation_);
   const Status estimate = estimator_.update(input.measurement(), input.last_applied);
   if (sample_predictor_) {
     // The predictor at its step learns the filtered pose at every sample (its phases).
@@ -870,6 +873,20 @@ Status PredictiveController::finish_step(const ControlInput& seen, int iteration
   output.estimated_pose = estimator_.pose();
   output.cost = diagnostics_.final_cost;
   output.status = status;
+  const auto at_limit = [](double tau, double limit) {
+    return std::isfinite(limit) && std::abs(tau) >= limit * (1.0 - 1e-9);
+  };
+  // The start's transient lasts until the robot first comes within adapt_hold_error_m of the
+  // reference; a large error later is the plant's change, which the model has to learn.
+  if ((seen.reference[0].head<2>() - output.estimated_pose.head<2>()).norm() <=
+      settings_.adapt_hold_error_m) {
+    reached_reference_ = true;
+  }
+  hold_adaptation_ =
+      (settings_.adapt_hold_at_limits &&
+       (output.motion_limited || at_limit(output.tau.x(), settings_.limits.max_abs_right_Nm) ||
+        at_limit(output.tau.y(), settings_.limits.max_abs_left_Nm))) ||
+      !reached_reference_;
   feedforward_.adapt(coarse(seen), output.tau);
   return status;
 }

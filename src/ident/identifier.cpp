@@ -26,6 +26,11 @@ void AdaptationSettings::validate() const {
     throw std::invalid_argument(
         "adaptation: dead_zone_m and position_noise_std_m must be finite and >= 0");
   }
+  if (!(std::isfinite(change_after_steps) && change_after_steps >= 0.0) ||
+      !(std::isfinite(change_covariance) && change_covariance > 0.0)) {
+    throw std::invalid_argument(
+        "adaptation: change_after_steps must be finite and >= 0, change_covariance > 0");
+  }
   if (!(std::isfinite(gate_window) && gate_window >= 1.0)) {
     throw std::invalid_argument("adaptation: gate_window must be finite and >= 1");
   }
@@ -64,6 +69,9 @@ void PostureIdentifier::reset(const Pose& initial) {
   last_error_ = 0.0;
   status_ = Status::Ok;
   gate_mean_square_ = 0.0;
+  gate_open_steps_ = 0;
+  changes_detected_ = 0;
+  measured_steps_ = kMeasuredBeforeLearning;
   adaptation_updates_ = 0;
   observed_ = 0;
   for (Eigen::VectorXd& phase : phase_states_) phase = z_;
@@ -160,8 +168,14 @@ void PostureIdentifier::observe_step(const Pose& measured, const Torques& last_a
     // is compared with the prediction for its own sample.
     step(z_, last_applied, z_next_, nullptr, nullptr);
     if (z_next_.allFinite()) z_ = z_next_;
+    measured_steps_ = 0;
     return;
   }
+  // The steps after a lost sample start from a state the model predicted (its pose, and the
+  // increment and context it carries into the next step): the model steps through them and
+  // learns nothing from them.
+  may_adapt = may_adapt && measured_steps_ >= kMeasuredBeforeLearning && !held_;
+  ++measured_steps_;
   step(z_, last_applied, z_next_, nullptr, nullptr);
   const IdentifierModel& m = model();
   const Pose pose = z_.segment<3>(StateLayout::kPose);
@@ -171,7 +185,9 @@ void PostureIdentifier::observe_step(const Pose& measured, const Torques& last_a
   if (status_ == Status::Ok) {
     const Pose error = pose_error(measured, last_prediction_);
     last_error_ = error.squaredNorm();
-    if (adaptation_.enabled && may_adapt && gate_open(error)) {
+    const bool open = adaptation_.enabled && may_adapt && gate_open(error);
+    if (adaptation_.enabled && may_adapt) detect_change(open);
+    if (open) {
       ++adaptation_updates_;
       if (adaptation_.method == AdaptationSettings::Method::Gradient) {
         adapt(target);
@@ -199,6 +215,21 @@ bool PostureIdentifier::gate_open(const Pose& error) noexcept {
 }
 
 double PostureIdentifier::gate_error_m() const { return std::sqrt(gate_mean_square_); }
+
+void PostureIdentifier::detect_change(bool gate_open) noexcept {
+  if (!gate_open) {
+    gate_open_steps_ = 0;  // re-armed
+    return;
+  }
+  ++gate_open_steps_;
+  if (adaptation_.change_after_steps > 0.0 &&
+      static_cast<double>(gate_open_steps_) == std::ceil(adaptation_.change_after_steps) &&
+      adaptation_.method == AdaptationSettings::Method::RecursiveLeastSquares) {
+    covariance_.setIdentity();
+    covariance_ *= adaptation_.change_covariance;
+    ++changes_detected_;
+  }
+}
 
 // One series-parallel gradient step on 1/2 |O(k) - O*(k)|^2 (scaled), the context held.
 void PostureIdentifier::adapt(const Eigen::Vector3d& target_raw) noexcept {

@@ -82,6 +82,8 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
       std::clamp(std::lround(tail_s / step_s), 0L, static_cast<long>(kMaxHorizon)));
   // The identifier adapts once per prediction step (ident::PostureIdentifier's phases).
   adaptation.gate_window = std::max(1.0, adapt_gate_window_s / step_s);
+  adaptation.change_after_steps =
+      adapt_change_after_s > 0.0 ? std::max(1.0, adapt_change_after_s / step_s) : 0.0;
   if (horizon_to_limits) {
     anpc.horizon =
         std::max(anpc.horizon, horizon_covering_limits(nominal, s.robot.limits, motion, step_s));
@@ -153,6 +155,11 @@ ControllerSpec tuned_controller() {
   // disturbance leaves the trained identifier (docs/study.md, "Gating the adaptation").
   spec.adaptation.enabled = true;
   spec.adaptation.dead_zone_m = 0.003;
+  // Nothing learnt at the torque or speed limits, nor over the start's transient until the robot
+  // first comes within 5 cm of the reference: there the one-step errors are the limits' and the
+  // transient's (docs/study.md, "What the adaptation learns from").
+  spec.anpc.adapt_hold_at_limits = true;
+  spec.anpc.adapt_hold_error_m = 0.05;
   spec.horizon_to_limits = true;
   return spec;
 }

@@ -195,6 +195,23 @@ const std::array kControllerOptions{
               "the time the gate's one-step error is smoothed over [s] (at least one "
               "prediction step)",
               0.0, kBig, [](C& s) -> double& { return s.adapt_gate_window_s; }),
+    number<C>("adapt_change_after_s", "--adapt-change-after",
+              "a change is detected when the gate has been open this long [s]: the recursive "
+              "least squares' covariance is then set to adapt_change_covariance, to relearn "
+              "quickly (0: no detection)",
+              0.0, kBig, [](C& s) -> double& { return s.adapt_change_after_s; }),
+    number<C>("adapt_change_covariance", "--adapt-change-p",
+              "the recursive least squares' covariance after a detected change", 1e-12, 1e6,
+              [](C& s) -> double& { return s.adaptation.change_covariance; }),
+    boolean<C>("adapt_hold_at_limits", "--adapt-hold-at-limits",
+               "no adaptation from a sample whose torques were at the torque limits or changed "
+               "by the speed limits (true/false)",
+               [](C& s) -> bool& { return s.anpc.adapt_hold_at_limits; }),
+    number<C>("adapt_hold_error_m", "--adapt-hold-error",
+              "no adaptation over the start's transient, until the robot first comes within this "
+              "of the reference [m] (.inf: no such hold)",
+              0.0, std::numeric_limits<double>::infinity(),
+              [](C& s) -> double& { return s.anpc.adapt_hold_error_m; }),
     boolean<C>("adapt_feedforward", "--adapt-feedforward",
                "online adaptation of the neural feedforward (true/false; default false)",
                [](C& s) -> bool& { return s.adapt_feedforward; }),

@@ -312,6 +312,7 @@ Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
           dynamic_cast<const ident::PostureIdentifier*>(bundle.predictor.get());
       identifier && identifier->adaptation().enabled) {
     result.adaptation_updates = identifier->adaptation_updates();
+    result.changes_detected = identifier->changes_detected();
   }
   return result;
 }

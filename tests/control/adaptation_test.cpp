@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -154,3 +155,46 @@ TEST_F(Adaptation, FasterForgettingWinsClearly) {
 }
 
 }  // namespace
+
+// The controller holds its identifier's adaptation over a sample its torques left at the limits
+// or that began too far off the reference (PredictiveSettings::adapt_hold_*).
+TEST_F(Adaptation, TheControllerHoldsItAtTheLimitsAndFarOffTheReference) {
+  ident::AdaptationSettings open;
+  open.enabled = true;  // no zone: every sample it is not held on updates
+  const auto updates = [&](const auto& change) {
+    sim::Scenario s = mass_change_scenario(20.0);
+    ident::PostureIdentifier identifier(*model_, open);
+    ModelInverseFeedforward ff(s.robot.parameters, s.sample_time_s);
+    PredictiveSettings settings = anpc_test::track_settings(s);
+    change(s, settings);
+    PredictiveController controller(settings, identifier, ff);
+    const auto reference = sim::make_trajectory(s.trajectory);
+    (void)sim::run_closed_loop(sim::closed_loop_settings(s, *reference), *reference, controller);
+    return identifier.adaptation_updates();
+  };
+  const long free = updates([](sim::Scenario&, PredictiveSettings& p) {
+    p.adapt_hold_at_limits = false;
+    p.adapt_hold_error_m = std::numeric_limits<double>::infinity();
+  });
+  EXPECT_EQ(free, 40);  // every sample of the 20 s run but the first, which no step drove
+  // Held everywhere: the robot never comes within 0 m of the reference.
+  EXPECT_EQ(updates([](sim::Scenario&, PredictiveSettings& p) { p.adapt_hold_error_m = 0.0; }), 0);
+  // The lemniscate starts 0.25 m off: held until the robot first comes within 5 cm.
+  const long off_start = updates([](sim::Scenario&, PredictiveSettings& p) {
+    p.adapt_hold_at_limits = false;
+    p.adapt_hold_error_m = 0.05;
+  });
+  EXPECT_GT(off_start, 0);
+  EXPECT_LT(off_start, free);
+  // Torques at their limits on every sample: held at the limits, not without.
+  const auto weak = [](bool hold) {
+    return [hold](sim::Scenario& s, PredictiveSettings& p) {
+      s.robot.limits = {1e-4, 1e-4};
+      p.limits = s.robot.limits;
+      p.adapt_hold_at_limits = hold;
+      p.adapt_hold_error_m = std::numeric_limits<double>::infinity();
+    };
+  };
+  EXPECT_EQ(updates(weak(true)), 0);
+  EXPECT_GT(updates(weak(false)), 0);  // until the run is lost, a few seconds in
+}

@@ -187,6 +187,73 @@ TEST(Online, TheDeadZoneHoldsTheWeightsUntilThePlantChanges) {
   EXPECT_EQ(open.adaptation_updates(), data.samples());
 }
 
+// What the adaptation does not learn from: the two steps after a lost sample (they start from
+// the model's own prediction) and every sample while the controller holds it.
+TEST(Online, NoLearningAfterALostSampleOrWhileHeld) {
+  const IdentifierModel model = trained_model();
+  const IdentificationData data = mass_doubling_data();
+  AdaptationSettings adapt;
+  adapt.enabled = true;  // no zone: every usable sample updates
+  const Pose lost = Pose::Constant(std::nan(""));
+
+  PostureIdentifier id(model, adapt);
+  id.reset(data.measured[0]);
+  for (int k = 0; k < 10; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const bool dropped = k == 3 || k == 6 || k == 7;
+    id.observe(dropped ? lost : data.measured[i + 1], data.torque[i]);
+  }
+  // Of ten samples, three were lost (3, 6, 7), and the two after each loss start from a state
+  // the model predicted (4, 5; 8, 9): 0, 1 and 2 update.
+  EXPECT_EQ(id.adaptation_updates(), 3);
+
+  PostureIdentifier held(model, adapt);
+  PostureIdentifier fixed(model);
+  held.reset(data.measured[0]);
+  fixed.reset(data.measured[0]);
+  for (int k = 0; k < 50; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    held.hold_adaptation(k < 40);
+    held.observe(data.measured[i + 1], data.torque[i]);
+    fixed.observe(data.measured[i + 1], data.torque[i]);
+    if (k < 40) ASSERT_EQ(held.last_prediction(), fixed.last_prediction()) << k;
+  }
+  EXPECT_EQ(held.adaptation_updates(), 10);  // the 10 samples after the hold
+}
+
+// The change detector: it fires once the gate has been open for change_after_steps in a row,
+// and not while the plant stays as trained.
+TEST(Online, TheChangeDetectorFiresOnAMassStepAndNotBefore) {
+  const IdentifierModel model = trained_model();
+  const IdentificationData data = mass_doubling_data();
+  PostureIdentifier fixed(model);
+  const std::vector<double> e_fixed = one_step_errors(fixed, data);
+  constexpr int kChange = 200;
+  const double before = std::sqrt(
+      *std::max_element(e_fixed.begin(), e_fixed.begin() + kChange));  // the worst, unchanged
+
+  AdaptationSettings adapt;
+  adapt.enabled = true;
+  adapt.dead_zone_m = 2.0 * before;
+  adapt.initial_covariance = 1e-3;
+  adapt.change_after_steps = 4.0;
+  PostureIdentifier detecting(model, adapt);
+  detecting.reset(data.measured[0]);
+  for (int k = 0; k < data.samples(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    detecting.observe(data.measured[i + 1], data.torque[i]);
+    if (k < kChange) ASSERT_EQ(detecting.changes_detected(), 0) << k;
+  }
+  EXPECT_GE(detecting.changes_detected(), 1);
+  // It relearns faster than the same small trust without the detector.
+  adapt.change_after_steps = 0.0;
+  PostureIdentifier slow(model, adapt);
+  const std::vector<double> e_detecting = one_step_errors(detecting, data);
+  const std::vector<double> e_slow = one_step_errors(slow, data);
+  EXPECT_EQ(slow.changes_detected(), 0);
+  EXPECT_LT(mean(e_detecting, kChange, kChange + 100), mean(e_slow, kChange, kChange + 100));
+}
+
 TEST(Online, TheDeadZoneSettingsAreChecked) {
   for (const auto& [zone, noise, window] :
        {std::tuple{-1e-3, 0.0, 5.0}, std::tuple{0.0, std::nan(""), 5.0},

@@ -25,6 +25,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -97,6 +98,13 @@ struct PredictiveSettings {
   /// w_limit on each predicted sample's speed beyond the limits [s^2/m^2]: the plan keeps to them
   /// too, not only the applied torque (0: only the applied torque; docs/control.md measures both).
   double motion_limit_weight = 1e4;
+  /// The predictor's adaptation is held (Predictor::hold_adaptation) over a sample whose
+  /// torques were at the torque limits or changed by the speed limits (with
+  /// adapt_hold_at_limits), and over the start's transient, until the robot first comes within
+  /// adapt_hold_error_m of the reference: what the model learns there is the limits' and the
+  /// transient's, not the plant's.
+  bool adapt_hold_at_limits = false;
+  double adapt_hold_error_m = std::numeric_limits<double>::infinity();
   Optimizer optimizer = Optimizer::GaussNewton;
   ApplyRule apply = ApplyRule::First;
   int max_iterations = 20;           ///< not read by RealTimeIteration (one step per sample)
@@ -297,7 +305,9 @@ class PredictiveController final : public Controller {
   double damping_ = 1e-6;             // Levenberg-Marquardt
   bool reuse_hessian_ = false;        // GaussNewtonReusedHessian and the predictor has an adjoint
   bool have_previous_ = false;
-  int missed_samples_ = 0;  // consecutive unusable inputs
+  int missed_samples_ = 0;          // consecutive unusable inputs
+  bool hold_adaptation_ = true;     // over the sample the last step's torques drive (reset: true)
+  bool reached_reference_ = false;  // within adapt_hold_error_m of it once since reset
   // The real-time iteration: prepared for this window (N + tail + 2 poses), time and torques.
   bool prepared_ = false;
   std::vector<Pose> prepared_window_;

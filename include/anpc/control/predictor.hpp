@@ -28,6 +28,10 @@ class Predictor {
   /// the model with `last_applied` instead, so that the next measurement is compared with the
   /// right sample. Allocation-free and exception-free.
   virtual void observe(const Pose& measured, const Torques& last_applied) noexcept = 0;
+  /// While held, observe() learns nothing from its samples (the model steps on as without
+  /// adaptation): the controller holds it over samples it knows are no fit to learn from (at the
+  /// torque or speed limits, far off the reference). A model that does not adapt ignores it.
+  virtual void hold_adaptation(bool /*hold*/) noexcept {}
 
   /// The present state z(k) (size state_size()).
   virtual void current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept = 0;

@@ -32,10 +32,11 @@ struct AdaptationSettings {
   enum class Method { Gradient, RecursiveLeastSquares };
   bool enabled = false;  ///< adapt the weights online
   Method method = Method::RecursiveLeastSquares;
-  double learning_rate = 0.02;        ///< Gradient: step on the scaled one-step loss
-  double gradient_clip = 1.0;         ///< Gradient: norm limit of each step's gradient
-  double forgetting = 0.98;           ///< RLS: weight of the past per sample, in (0, 1]
-  double initial_covariance = 0.1;    ///< RLS: P(0) = this * I (trust in the offline weights)
+  double learning_rate = 0.02;  ///< Gradient: step on the scaled one-step loss
+  double gradient_clip = 1.0;   ///< Gradient: norm limit of each step's gradient
+  double forgetting = 0.98;     ///< RLS: weight of the past per sample, in (0, 1]
+  /// RLS: P(0) = this * I, the trust in the offline weights (small: a sample moves them little).
+  double initial_covariance = 0.1;
   double max_covariance_trace = 1e3;  ///< RLS: no forgetting above this (no wind-up)
   /// The gate, a dead zone (docs/study.md, "Gating the adaptation"): the one-step position
   /// error |(e_x, e_y)| of each sample, its mean square smoothed over gate_window samples; the
@@ -48,6 +49,12 @@ struct AdaptationSettings {
   double position_noise_std_m = 0.0;
   /// Model steps (samples at one control phase), >= 1 (1: the present step alone).
   double gate_window = 5.0;
+  /// Change detection (RLS; docs/study.md, "Relearning after a change"): when the gate has been
+  /// open for this many model steps in a row, the model no longer fits the plant, and the
+  /// covariance is set to change_covariance * I, so that the weights relearn quickly; it forgets
+  /// slowly from there. The detector re-arms when the gate closes. 0: no detection.
+  double change_after_steps = 0.0;
+  double change_covariance = 0.1;  ///< RLS: P after a detected change
   /// The zone the gate applies: the larger of dead_zone_m and position_noise_std_m [m].
   [[nodiscard]] double effective_dead_zone_m() const {
     return dead_zone_m > position_noise_std_m ? dead_zone_m : position_noise_std_m;
@@ -63,6 +70,7 @@ class PostureIdentifier final : public control::Predictor {
   [[nodiscard]] int state_size() const override { return static_cast<int>(layout().size); }
   void reset(const Pose& initial) override;
   void observe(const Pose& measured, const Torques& last_applied) noexcept override;
+  void hold_adaptation(bool hold) noexcept override { held_ = hold; }
   void current_state(Eigen::Ref<Eigen::VectorXd> z) const noexcept override;
   void step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
             Eigen::Ref<Eigen::VectorXd> z_next, Eigen::MatrixXd* d_next_d_state,
@@ -125,6 +133,8 @@ class PostureIdentifier final : public control::Predictor {
   /// since reset whose observe updated the weights.
   [[nodiscard]] double gate_error_m() const;
   [[nodiscard]] long adaptation_updates() const { return adaptation_updates_; }
+  /// How many times the change detector fired since reset (AdaptationSettings::change_after_steps).
+  [[nodiscard]] long changes_detected() const { return changes_detected_; }
 
  private:
   // The series-parallel update of z_ from the measurement after `tau` over one model step;
@@ -132,6 +142,8 @@ class PostureIdentifier final : public control::Predictor {
   void observe_step(const Pose& measured, const Torques& tau, bool may_adapt) noexcept;
   // Updates the gate's statistic with the last one-step error; whether to adapt on it.
   bool gate_open(const Pose& error) noexcept;
+  // The change detector on the gate's state this step (AdaptationSettings::change_after_steps).
+  void detect_change(bool gate_open) noexcept;
   void adapt(const Eigen::Vector3d& target_raw) noexcept;
   void adapt_recursive_least_squares(const Eigen::Vector3d& target_raw) noexcept;
 
@@ -142,6 +154,16 @@ class PostureIdentifier final : public control::Predictor {
   double last_error_ = 0.0;
   Status status_ = Status::Ok;
   double gate_mean_square_ = 0.0;  // the smoothed |(e_x, e_y)|^2 [m^2]
+  long gate_open_steps_ = 0;       // model steps in a row with the gate open
+  long changes_detected_ = 0;
+  // The measured steps in a row since the last lost sample: after one, the state a step starts
+  // from is the model's own prediction (its pose, then the increment and the context it carries
+  // on), and a step from it is not the plant's to learn. Two measured steps clear both; under
+  // 30 % dropout one leaves the adaptation 1.7x worse than the offline weights, two level
+  // (docs/study.md, "What the adaptation learns from").
+  static constexpr long kMeasuredBeforeLearning = 2;
+  long measured_steps_ = kMeasuredBeforeLearning;
+  bool held_ = false;  // hold_adaptation
   long adaptation_updates_ = 0;
   // The control phases (set_control_phases): each phase's state and the last m torques.
   int phases_ = 1;

@@ -50,6 +50,9 @@ struct ControllerSpec {
   double tail_s = 0.0;
   /// The adaptation gate's window [s]: adaptation.gate_window = this / Delta steps, at least 1.
   double adapt_gate_window_s = 2.5;
+  /// The change detector's time [s]: adaptation.change_after_steps = this / Delta steps (0: no
+  /// detection).
+  double adapt_change_after_s = 0.0;
   /// Lengthen anpc's horizon to horizon_covering_limits() when that is longer (on in
   /// tuned_controller()): a robot whose torques are limited needs longer to correct an error, and
   /// a horizon shorter than that sees no way to.

@@ -136,6 +136,8 @@ struct Run {
   /// The samples whose measurement updated the identifier's weights (its online adaptation
   /// behind the dead zone, ident::AdaptationSettings), when it ran through an adapting one.
   std::optional<long> adaptation_updates;
+  /// The changes its change detector saw (ident::AdaptationSettings::change_after_steps).
+  std::optional<long> changes_detected;
 };
 
 /// One closed-loop run of `scenario` against `reference` with the controller of `spec`, training

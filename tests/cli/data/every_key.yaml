@@ -74,6 +74,10 @@ controller:
   adapt_initial_covariance: 0.2
   adapt_dead_zone_m: 0.004
   adapt_gate_window_s: 1.5
+  adapt_hold_at_limits: false
+  adapt_hold_error_m: 0.2
+  adapt_change_after_s: 3
+  adapt_change_covariance: 0.05
   adapt_feedforward: false
   kanayama: {k_x_per_s: 0.6, k_y_per_m2: 30, k_theta_per_m: 7, velocity_loop_gain: 0.9}
   nominal_model: {mass_kg: 0.66, inertia_kgm2: 0.35, axle_length_m: 0.104, wheel_radius_m: 0.0332}
