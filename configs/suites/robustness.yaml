@@ -23,9 +23,17 @@ variations:
   # robot in most seeds (docs/control.md's start table has the single runs).
   - name: torque-limit-0.02
     scenario: {torque_limits: {right_Nm: 0.02, left_Nm: 0.02}}
+  - name: torque-limit-0.03
+    scenario: {torque_limits: {right_Nm: 0.03, left_Nm: 0.03}}
+  # Three poses in ten lost.
+  - name: dropout-30pct
+    scenario: {sensor: {dropout_probability: 0.3}}
   # A payload: the mass doubles at 20 s.
   - name: payload-step
     scenario: {events: [{time_s: 20, mass_kg: 1.3}]}
+  # A heavier payload: the mass triples at 15 s.
+  - name: payload-x3
+    scenario: {events: [{time_s: 15, mass_kg: 1.95}]}
   # A robot that differs from the catalogue the controllers know (configs/mismatch.yaml says
   # why these values): each alone, then all together.
   - name: friction
@@ -39,3 +47,6 @@ variations:
   # A start 0.5 m in front of the reference's first pose, 45 degrees off its heading.
   - name: initial-offset
     scenario: ../start/lemniscate-ahead-plus45.yaml
+  # A start 1 m behind the reference's first pose, facing away (no loss bound).
+  - name: start-far-backwards
+    scenario: ../start/lemniscate-far-backwards.yaml
