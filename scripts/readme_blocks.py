@@ -189,6 +189,14 @@ def printed_value(code):
     sys.exit("readme_blocks: the Python snippet has no print line")
 
 
+def difference(what, how, want, got, source):
+    """The message for the first line where the README's `want` and `got` differ."""
+    k = next((k for k, (w, g) in enumerate(zip(want, got)) if w != g), min(len(want), len(got)))
+    return (f"{what} {k + 1} {how}:\n"
+            f"  README: {want[k] if k < len(want) else '(none)'}\n"
+            f"  {source + ':':<7} {got[k] if k < len(got) else '(none)'}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     mode = parser.add_mutually_exclusive_group(required=True)
@@ -217,11 +225,8 @@ def main():
             first, end = table_lines[name]
             want, got = lines[first:end], rows[name]
             if want != got:
-                k = next((k for k, (w, g) in enumerate(zip(want, got)) if w != g),
-                         min(len(want), len(got)))
-                failures.append(f"table {name}: row {k + 1} differs from the runs:\n"
-                                f"  README: {want[k] if k < len(want) else '(none)'}\n"
-                                f"  runs:   {got[k] if k < len(got) else '(none)'}")
+                failures.append(difference(f"table {name}: row", "differs from the runs", want,
+                                           got, "runs"))
                 lines[first:end] = got
             continue
         block, output = found[name], outputs[name]
@@ -239,11 +244,8 @@ def main():
         got_lines = output.rstrip("\n").split("\n")
         got = [masked(x) for x in got_lines]
         if want != got:
-            k = next((k for k, (w, g) in enumerate(zip(want, got)) if w != g),
-                     min(len(want), len(got)))
-            failures.append(f"{name}: line {k + 1} of the block differs from the tool's output:\n"
-                            f"  README: {want[k] if k < len(want) else '(none)'}\n"
-                            f"  tool:   {got[k] if k < len(got) else '(none)'}")
+            failures.append(difference(f"{name}: line", "of the block differs from the tool's "
+                                       "output", want, got, "tool"))
             lines[block.start:block.end] = got_lines
     if a.write:
         (ROOT / "README.md").write_text("\n".join(lines))
