@@ -77,8 +77,16 @@ void read_numbers(const py::handle& o, double* out, std::size_t n, const std::st
   }
   const auto size = static_cast<std::size_t>(PySequence_Fast_GET_SIZE(fast.ptr()));
   if (size != n) {
-    throw py::value_error(what + ": expected " + std::to_string(n) + " numbers, got " +
-                          std::to_string(size));
+    // Nested sequences (substep poses as a list of triples): as the array numpy makes of them.
+    using Cast = py::array_t<double, py::array::c_style | py::array::forcecast>;
+    const Cast a = Cast::ensure(o);
+    if (!a) PyErr_Clear();
+    if (!a || static_cast<std::size_t>(a.size()) != n) {
+      throw py::value_error(what + ": expected " + std::to_string(n) + " numbers, got " +
+                            std::to_string(a ? static_cast<std::size_t>(a.size()) : size));
+    }
+    std::copy_n(a.data(), n, out);
+    return;
   }
   PyObject** items = PySequence_Fast_ITEMS(fast.ptr());
   for (std::size_t i = 0; i < n; ++i) {

@@ -183,6 +183,14 @@ def test_a_plants_errors_reach_the_caller():
     with pytest.raises(ValueError, match="unknown key 'velocty'; expected pose, velocity"):
         anpc.simulate(plant=Misspelt())
 
+    class ListOfPoses(Unicycle):  # substep poses as a list of triples
+        substeps = 2
+
+        def state(self):
+            return {"pose": self.pose, "substep_poses": [tuple(self.pose), list(self.pose)]}
+
+    assert anpc.simulate(plant=ListOfPoses()).trajectory["x"].size > 0
+
     class NoSubsteps(Unicycle):
         substeps = 4
 
