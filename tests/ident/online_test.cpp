@@ -216,7 +216,9 @@ TEST(Online, NoLearningAfterALostSampleOrWhileHeld) {
     held.hold_adaptation(k < 40);
     held.observe(data.measured[i + 1], data.torque[i]);
     fixed.observe(data.measured[i + 1], data.torque[i]);
-    if (k < 40) ASSERT_EQ(held.last_prediction(), fixed.last_prediction()) << k;
+    if (k < 40) {
+      ASSERT_EQ(held.last_prediction(), fixed.last_prediction()) << k;
+    }
   }
   EXPECT_EQ(held.adaptation_updates(), 10);  // the 10 samples after the hold
 }
@@ -242,7 +244,9 @@ TEST(Online, TheChangeDetectorFiresOnAMassStepAndNotBefore) {
   for (int k = 0; k < data.samples(); ++k) {
     const auto i = static_cast<std::size_t>(k);
     detecting.observe(data.measured[i + 1], data.torque[i]);
-    if (k < kChange) ASSERT_EQ(detecting.changes_detected(), 0) << k;
+    if (k < kChange) {
+      ASSERT_EQ(detecting.changes_detected(), 0) << k;
+    }
   }
   EXPECT_GE(detecting.changes_detected(), 1);
   // It relearns faster than the same small trust without the detector.
