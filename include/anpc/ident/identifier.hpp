@@ -50,7 +50,7 @@ struct AdaptationSettings {
   /// Model steps (samples at one control phase), >= 1 (1: the present step alone).
   double gate_window = 5.0;
   /// Change detection (RLS; docs/study.md, "Relearning after a change"): when the gate has been
-  /// open for this many model steps in a row, the model no longer fits the plant, and the
+  /// open for this many model steps in a row, the model does not fit the plant, and the
   /// covariance is set to change_covariance * I, so that the weights relearn quickly; it forgets
   /// slowly from there. The detector re-arms when the gate closes. 0: no detection.
   double change_after_steps = 0.0;
