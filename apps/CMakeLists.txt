@@ -14,20 +14,28 @@ if(NOT OSMESA_FOUND)
                   "pictures of the robot")
 endif()
 
-# Everything the command does, as a library so that tests can call it in-process.
-file(GLOB_RECURSE ANPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM ANPC_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(anpc_cli_lib STATIC ${ANPC_CLI_SOURCES})
-target_include_directories(anpc_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(anpc_cli_lib PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
-                                          CLI11::CLI11 Threads::Threads PRIVATE anpc_options)
-target_link_libraries(anpc_cli_lib PRIVATE PNG::PNG Libcsv::csv)
+# The tool's core, as a library that tests and the Python module call in-process: the files
+# (io/), the figures (plot/), the reports (report/) and the runs and their writers (tool/). It
+# does not know the command line: no CLI11.
+file(GLOB_RECURSE ANPC_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/tool/*.cpp)
+add_library(anpc_tool STATIC ${ANPC_TOOL_SOURCES})
+target_include_directories(anpc_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(anpc_tool PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
+                                       Threads::Threads PRIVATE anpc_options)
+target_link_libraries(anpc_tool PRIVATE PNG::PNG Libcsv::csv)
 if(OSMESA_FOUND)
-  target_link_libraries(anpc_cli_lib PRIVATE PkgConfig::OSMESA)
+  target_link_libraries(anpc_tool PRIVATE PkgConfig::OSMESA)
   set(ANPC_HAVE_OSMESA 1)
 else()
   set(ANPC_HAVE_OSMESA 0)
 endif()
+# The command line over it: each command's flags (cli/).
+file(GLOB ANPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_library(anpc_cli_lib STATIC ${ANPC_CLI_SOURCES})
+target_link_libraries(anpc_cli_lib PUBLIC anpc_tool CLI11::CLI11 PRIVATE anpc_options)
+
 # The built-in files (configs/): found beside an installed tool, else in the source tree.
 include(GNUInstallDirs)
 set_source_files_properties(
@@ -41,10 +49,12 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DAT
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/report/mujoco_frames.cpp
                             PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
                                        COMPILE_DEFINITIONS ANPC_HAVE_OSMESA=${ANPC_HAVE_OSMESA})
-# Position-independent, as the library is, so that the Python module (python/) links it.
-set_target_properties(anpc_cli_lib PROPERTIES UNITY_BUILD ${ANPC_UNITY_BUILD}
-                                              UNITY_BUILD_BATCH_SIZE ${ANPC_UNITY_BATCH_SIZE}
-                                              POSITION_INDEPENDENT_CODE ON)
+# Position-independent, as the library is, so that the Python module (python/) links the core.
+foreach(target anpc_tool anpc_cli_lib)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ${ANPC_UNITY_BUILD}
+                                             UNITY_BUILD_BATCH_SIZE ${ANPC_UNITY_BATCH_SIZE}
+                                             POSITION_INDEPENDENT_CODE ON)
+endforeach()
 
 add_executable(anpc_cli main.cpp)
 target_link_libraries(anpc_cli PRIVATE anpc_cli_lib anpc_options)

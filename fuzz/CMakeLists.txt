@@ -8,7 +8,7 @@ find_package(Libcsv REQUIRED)
 # The readers and what they need, not the whole command-line tool: a shorter build.
 file(GLOB ANPC_FUZZ_READERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/io/*.cpp)
 add_library(anpc_fuzz_readers STATIC ${ANPC_FUZZ_READERS}
-                                     ${PROJECT_SOURCE_DIR}/apps/cli/controller_spec.cpp)
+                                     ${PROJECT_SOURCE_DIR}/apps/tool/controller_spec.cpp)
 target_include_directories(anpc_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(anpc_fuzz_readers PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
                                                PRIVATE anpc_options Libcsv::csv)

@@ -1,8 +1,8 @@
-// The scenario loader: io::load_scenario, the `controller:` section (cli::controller_spec_from)
+// The scenario loader: io::load_scenario, the `controller:` section (tool::controller_spec_from)
 // and the resolved scenario as run.json records it.
-#include "cli/controller_spec.hpp"
 #include "fuzz_input.hpp"
 #include "io/scenario_yaml.hpp"
+#include "tool/controller_spec.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   anpc_fuzz::read_input(
@@ -10,6 +10,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       [](const std::string& file) {
         (void)anpc::io::to_json(anpc::io::load_scenario(file)).dump();
       },
-      [](const std::string& file) { (void)anpc::cli::controller_spec_from(file); });
+      [](const std::string& file) { (void)anpc::tool::controller_spec_from(file); });
   return 0;
 }

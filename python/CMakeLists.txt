@@ -32,7 +32,7 @@ endif()
 set(ANPC_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/anpc)
 file(GLOB ANPC_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(anpc_python MODULE ${ANPC_PYTHON_SOURCES})
-target_link_libraries(anpc_python PRIVATE anpc_cli_lib anpc_options)
+target_link_libraries(anpc_python PRIVATE anpc_tool anpc_options)
 set_target_properties(anpc_python PROPERTIES OUTPUT_NAME _anpc LIBRARY_OUTPUT_DIRECTORY
                                                                ${ANPC_PYTHON_DIR})
 # The package's Python files, copied next to the extension (configure_file re-copies on change).

@@ -15,7 +15,7 @@ import tempfile
 
 from robustness import track
 
-# The paper's MSE (x, y, theta) by case (its table; apps/cli/paper_figures.hpp).
+# The paper's MSE (x, y, theta) by case (its table; apps/tool/paper_figures.hpp).
 PAPER = {("lemniscate", 1): (0.0021, 0.0028, 0.0577), ("lemniscate", 5): (0.0012, 0.0017, 0.0387),
          ("square", 1): (0.0013, 0.0020, 0.0367), ("square", 5): (0.0007, 0.0018, 0.027)}
 

@@ -6,18 +6,13 @@
 #include <iostream>
 #include <map>
 
-#include "cli/common.hpp"
-#include "cli/compare.hpp"
-#include "cli/identify.hpp"
-#include "cli/plot.hpp"
-#include "cli/reproduce.hpp"
-#include "cli/simulate.hpp"
-#include "cli/study.hpp"
-#include "cli/sweep.hpp"
-#include "cli/track.hpp"
+#include "cli/scenario_options.hpp"
 #include "io/error.hpp"
+#include "tool/common.hpp"
 
 namespace anpc::cli {
+
+using tool::RunLost;
 
 namespace {
 // When no command was parsed: the first word that is not an option is an unknown command, or,
@@ -47,7 +42,7 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("anpc ") + ANPC_VERSION);
   app.require_subcommand(1);
   // In the order of a session: simulate the robot, identify it, track, then compare and sweep.
-  std::map<std::string, std::function<void(const std::vector<std::string>&)>> commands;
+  std::map<std::string, Command> commands;
   commands["simulate"] = add_simulate(app);
   commands["identify"] = add_identify(app);
   commands["track"] = add_track(app);

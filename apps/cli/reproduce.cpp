@@ -1,32 +1,29 @@
-#include "cli/reproduce.hpp"
-
+#include "tool/reproduce.hpp"
 #include <chrono>
-#include <cstdio>
 #include <iostream>
-#include <map>
+#include <memory>
 #include <sstream>
-
-#include "anpc/ident/metrics.hpp"
-#include "cli/batch.hpp"
-#include "cli/common.hpp"
+#include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
-#include "cli/metrics_json.hpp"
-#include "cli/parallel.hpp"
-#include "cli/progress.hpp"
-#include "cli/report_builder.hpp"
-#include "cli/run_record.hpp"
-#include "cli/sweep.hpp"
+#include "cli/scenario_options.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/scenario_yaml.hpp"
 #include "plot/identification_figures.hpp"
 #include "plot/track_figures.hpp"
+#include "tool/batch.hpp"
+#include "tool/common.hpp"
+#include "tool/metrics_json.hpp"
+#include "tool/progress.hpp"
+#include "tool/report_builder.hpp"
+#include "tool/run_record.hpp"
 
 namespace anpc::cli {
 
-namespace {
+using namespace anpc::tool;
 
+namespace {
 struct ReproduceOptions {
   std::string out = "out/reproduce";
   std::optional<std::uint64_t> seed;
@@ -36,59 +33,6 @@ struct ReproduceOptions {
 };
 
 constexpr int kStages = 5;
-
-// The paper's tracking cases (section IV): each scenario at N = 1 and N = 5.
-struct Case {
-  std::string scenario;
-  int horizon;
-  [[nodiscard]] std::string id() const { return scenario + "-n" + std::to_string(horizon); }
-};
-const std::vector<Case> kCases{{"lemniscate", 1}, {"lemniscate", 5}, {"square", 1}, {"square", 5}};
-
-// The paper's number of a track_figures figure ("fig11a"), or "" for a figure the paper has not.
-std::string paper_number(const std::string& scenario, const std::string& figure) {
-  const bool lemniscate = scenario == "lemniscate";
-  const std::map<std::string, std::string> numbers{
-      {"path", lemniscate ? "fig11a" : "fig14a"},
-      {"orientation", lemniscate ? "fig11b" : "fig14b"},
-      {"wheel_torques", lemniscate ? "fig12a" : "fig15a"},
-      {"linear_angular_torques", lemniscate ? "fig12b" : "fig15b"},
-      {"errors", lemniscate ? "fig13" : "fig16"}};
-  const auto it = numbers.find(figure);
-  return it == numbers.end() ? "" : it->second;
-}
-
-// The figures of one scenario with the runs at each N overlaid (the desired curves once).
-std::vector<plot::Figure> overlaid_track_figures(const std::string& scenario,
-                                                 const std::vector<int>& horizons,
-                                                 const std::vector<const sim::RunResult*>& runs) {
-  std::vector<plot::Figure> merged;
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    const auto figures = plot::track_figures(runs[r]->samples, scenario);
-    for (std::size_t f = 0; f < figures.size(); ++f) {
-      if (r == 0) {
-        const std::string number = paper_number(scenario, figures[f].name);
-        merged.push_back(figures[f]);
-        merged[f].name = (number.empty() ? "" : number + "_") + scenario + "_" + figures[f].name;
-        merged[f].title =
-            scenario +
-            " at N = 1 and N = 5: " + figures[f].title.substr(figures[f].title.find(": ") + 2) +
-            (number.empty() ? std::string()
-                            : " (" + number.substr(0, 3) + ". " + number.substr(3) + ")");
-        merged[f].series.clear();
-      }
-      for (const auto& s : figures[f].series) {
-        const bool desired = s.title.rfind("desired", 0) == 0;
-        if (desired && r > 0) continue;
-        plot::Series copy = s;
-        if (!desired) copy.title = "N = " + std::to_string(horizons[r]) + ": " + s.title;
-        copy.dash = desired ? "2" : (r == 0 ? "" : "4");
-        merged[f].series.push_back(std::move(copy));
-      }
-    }
-  }
-  return merged;
-}
 
 std::string seconds_text(double s) {
   std::ostringstream o;
@@ -139,118 +83,7 @@ class Stages {
   std::chrono::steady_clock::time_point start_;
   nlohmann::json timings_ = nlohmann::json::array();
 };
-
-nlohmann::json pose3(const Eigen::Vector3d& v) { return pose_json(Pose(v)); }
-
 }  // namespace
-
-Reproduction run_reproduce(const std::optional<std::uint64_t>& seed, const std::vector<double>& q,
-                           const std::vector<double>& r, const ReproduceStages& stages_in,
-                           const std::optional<std::string>& robot) {
-  // Stages without a listener do nothing.
-  ReproduceStages stages = stages_in;
-  if (!stages.begin) stages.begin = [](const std::string&) {};
-  if (!stages.progress) stages.progress = [](int, int, const std::string&) {};
-  if (!stages.end) stages.end = [](const std::string&) {};
-  Reproduction rep;
-  auto& scenarios = rep.scenarios;
-  for (const char* name : {"lemniscate", "square"}) {
-    sim::Scenario s = io::scenario_by_name_or_file(name);
-    if (robot) use_robot_file(s, *robot);
-    if (seed) s.seed = *seed;
-    scenarios[name] = s;
-  }
-  const sim::Scenario& lemniscate = scenarios["lemniscate"];
-
-  // 1. The identifier of the lemniscate's robot, with its figures; shared by every run whose
-  //    robot and seed are the same.
-  stages.begin("identification");
-  IdentifierCache cache;
-  rep.sets = recipe::identification_sets(lemniscate);
-  rep.model =
-      recipe::train_identifier(lemniscate, rep.sets, [&stages](const ident::TrainingProgress& p) {
-        std::ostringstream detail;
-        detail.precision(3);
-        detail << (p.phase == ident::TrainingPhase::SeriesParallel ? "series-parallel" : "parallel")
-               << " loss " << std::scientific << p.training_loss;
-        stages.progress(p.epoch, p.epochs, detail.str());
-      });
-  const ident::IdentifierModel& model = rep.model;
-  rep.id_metrics = ident::evaluate(model, rep.sets.training, rep.sets.validation);
-  const ident::IdentificationMetrics& id_metrics = rep.id_metrics;
-  stages.end("validation MSE parallel (" + [&] {
-    std::ostringstream s;
-    s.precision(2);
-    s << std::scientific << id_metrics.validation_mse_parallel.x() << ", "
-      << id_metrics.validation_mse_parallel.y() << ", " << id_metrics.validation_mse_parallel.z();
-    return s.str();
-  }() + ")");
-
-  // 2. The feedforward: the neural one is trained through the identifier (fig. 6) when the
-  //    controller uses it; the model inverse needs no training.
-  stages.begin("feedforward training");
-  const ControllerSpec base_spec = controller_spec_from("lemniscate");
-  TrainedModels& shared = cache[identifier_key(lemniscate, base_spec)];
-  shared.identifier = model;
-  if (needs_trained_feedforward(base_spec)) {
-    shared.feedforward = recipe::train_feedforward(
-        lemniscate, model, [&stages](const learning::FeedforwardTrainingProgress& p) {
-          std::ostringstream detail;
-          detail.precision(3);
-          detail << "loss " << std::scientific << p.training_loss << "  validation "
-                 << p.validation_loss;
-          stages.progress(p.epoch, p.epochs, detail.str());
-        });
-    stages.end("neural feedforward trained through the identifier");
-  } else {
-    stages.end("feedforward: " + std::string(to_string(base_spec.feedforward)) +
-               ", nothing to train");
-  }
-
-  // 3. The tracking cases and the sweep, all independent: one batch on every core.
-  std::vector<Job>& jobs = rep.jobs;
-  for (const Case& c : kCases) {
-    Job job{scenarios[c.scenario], controller_spec_from(c.scenario)};
-    job.spec.kind = ControllerKind::Anpc;
-    job.spec.anpc.horizon = c.horizon;
-    jobs.push_back(std::move(job));
-  }
-  rep.grid = SweepGrid{q, r, {5}, {lemniscate.seed}};
-  for (Job& j : sweep_jobs(lemniscate, base_spec, rep.grid)) jobs.push_back(std::move(j));
-  stages.begin("tracking and Q/R sweep");
-  rep.results = run_batch(jobs, cache, [&stages](const std::string& what, int done, int total) {
-    stages.progress(done, total, what);
-  });
-  stages.end(std::to_string(jobs.size()) + " closed-loop runs on " +
-             std::to_string(worker_count()) + " threads");
-  for (std::size_t i = kCases.size(); i < jobs.size(); ++i) {
-    const auto& a = jobs[i].spec.anpc;
-    rep.sweep_rows.push_back({jobs[i].scenario.name, a.q, a.r, a.horizon, jobs[i].scenario.seed,
-                              rep.results[i].run.metrics});
-  }
-  rep.models = shared;
-  return rep;
-}
-
-std::size_t reproduce_cases() { return kCases.size(); }
-
-nlohmann::json reproduce_case_metrics(const Reproduction& rep, std::size_t i) {
-  const sim::Scenario& s = rep.jobs[i].scenario;
-  nlohmann::json metrics = metrics_to_json(rep.results[i].run.metrics, s.transient_s);
-  metrics["controller"] = rep.results[i].controller_json;
-  metrics["scenario"] = s.name;
-  metrics["seed"] = s.seed;
-  return metrics;
-}
-
-nlohmann::json reproduce_identification_json(const Reproduction& rep) {
-  const ident::IdentificationMetrics& m = rep.id_metrics;
-  return {{"train_mse_series_parallel", pose3(m.train_mse_series_parallel)},
-          {"train_mse_parallel", pose3(m.train_mse_parallel)},
-          {"validation_mse_series_parallel", pose3(m.validation_mse_series_parallel)},
-          {"validation_mse_parallel", pose3(m.validation_mse_parallel)},
-          {"window_samples", ident::kPaperWindow}};
-}
 
 std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app) {
   auto options = std::make_shared<ReproduceOptions>();
@@ -308,9 +141,9 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     for (const char* name : {"lemniscate", "square"}) {
       std::vector<int> horizons;
       std::vector<const sim::RunResult*> runs;
-      for (std::size_t i = 0; i < kCases.size(); ++i) {
-        if (kCases[i].scenario != name) continue;
-        horizons.push_back(kCases[i].horizon);
+      for (std::size_t i = 0; i < reproduce_case_list().size(); ++i) {
+        if (reproduce_case_list()[i].scenario != name) continue;
+        horizons.push_back(reproduce_case_list()[i].horizon);
         runs.push_back(&results[i].run);
       }
       for (auto& f : overlaid_track_figures(name, horizons, runs)) figures.push_back(std::move(f));
@@ -320,8 +153,8 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       figures.push_back(std::move(f));
     }
     render_parallel(figures, figures_dir);
-    for (std::size_t i = 0; i < kCases.size(); ++i) {
-      const Case& c = kCases[i];
+    for (std::size_t i = 0; i < reproduce_case_list().size(); ++i) {
+      const ReproduceCase& c = reproduce_case_list()[i];
       const sim::Scenario& s = jobs[i].scenario;
       const std::filesystem::path dir = out / "runs" / c.id();
       io::make_output_dir(dir);
@@ -374,14 +207,16 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
       return std::string(text);
     }());
     nlohmann::json cases = nlohmann::json::array();
-    for (std::size_t i = 0; i < kCases.size(); ++i) {
+    for (std::size_t i = 0; i < reproduce_case_list().size(); ++i) {
       const sim::Scenario& s = jobs[i].scenario;
-      doc.results.push_back(result_row(kCases[i].scenario, kCases[i].horizon, s.seed, s.transient_s,
+      doc.results.push_back(result_row(reproduce_case_list()[i].scenario,
+                                       reproduce_case_list()[i].horizon, s.seed, s.transient_s,
                                        results[i].run.metrics, results[i].controller_json));
       cases.push_back(report::result_json(doc.results.back()));
-      doc.animations.push_back(animation_of(
-          kCases[i].id(), kCases[i].scenario + " at N = " + std::to_string(kCases[i].horizon),
-          results[i].run.samples, io::to_json(s)));
+      doc.animations.push_back(animation_of(reproduce_case_list()[i].id(),
+                                            reproduce_case_list()[i].scenario + " at N = " +
+                                                std::to_string(reproduce_case_list()[i].horizon),
+                                            results[i].run.samples, io::to_json(s)));
     }
     const auto best = std::min_element(sweep_rows.begin(), sweep_rows.end(), [](auto& a, auto& b) {
       return a.metrics.mse.x() + a.metrics.mse.y() < b.metrics.mse.x() + b.metrics.mse.y();

@@ -1,51 +1,25 @@
-#include "cli/sweep.hpp"
-
-#include <algorithm>
-#include <array>
-#include <cmath>
+#include "tool/sweep.hpp"
 #include <cstdio>
 #include <iostream>
-#include <limits>
-#include <map>
-#include <sstream>
-
-#include "cli/common.hpp"
+#include <memory>
+#include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
-#include "cli/metrics_json.hpp"
-#include "cli/parallel.hpp"
-#include "cli/progress.hpp"
-#include "cli/run_record.hpp"
+#include "cli/scenario_options.hpp"
 #include "cli/track_options.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
-#include "io/error.hpp"
-#include "io/table.hpp"
 #include "plot/track_figures.hpp"
+#include "tool/common.hpp"
+#include "tool/controller_spec.hpp"
+#include "tool/parallel.hpp"
+#include "tool/progress.hpp"
+#include "tool/run_record.hpp"
 
 namespace anpc::cli {
 
+using namespace anpc::tool;
+
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-constexpr std::array kStatuses{Status::Ok, Status::MaxIterations, Status::TimeBudget,
-                               Status::NonFinite, Status::InvalidInput};
-
-const std::vector<std::string>& numeric_columns() {
-  static const std::vector<std::string> columns = [] {
-    std::vector<std::string> c{"q", "r", "N", "seed"};
-    for (const auto& name : error_columns()) c.push_back(name);
-    for (const char* name : {"velocity_reversals_whole_run", "velocity_reversals_after_transient",
-                             "peak_speed_mps", "tracking_lost_at_s", "tracking_lost_reason",
-                             "control_effort", "torque_total_variation", "samples"}) {
-      c.emplace_back(name);
-    }
-    for (Status s : kStatuses) c.push_back("status_" + std::string(to_string(s)));
-    c.emplace_back("step_us_median");
-    return c;
-  }();
-  return columns;
-}
-
 struct SweepOptions {
   ScenarioOptions scenario;
   ControllerOptions controller;  // the flags other than Q, R and N
@@ -55,215 +29,7 @@ struct SweepOptions {
   std::vector<std::uint64_t> seeds;
   bool plots = true;
 };
-
-// The mean position MSE (e_x + e_y) over the seeds, per (N, the other weight) and weight.
-using Curve = std::map<double, std::pair<double, int>>;
-
-plot::Figure mse_figure(const std::vector<SweepRow>& rows, bool against_q) {
-  std::map<std::pair<int, double>, Curve> curves;  // (N, the other weight) -> x -> (sum, count)
-  for (const auto& row : rows) {
-    const double x = against_q ? row.q : row.r;
-    const double other = against_q ? row.r : row.q;
-    auto& point = curves[{row.horizon, other}][x];
-    point.first += row.metrics.mse.x() + row.metrics.mse.y();
-    ++point.second;
-  }
-  const bool several_horizons =
-      curves.size() > 1 && curves.begin()->first.first != std::prev(curves.end())->first.first;
-  plot::Figure f{against_q ? "sweep_mse_vs_q" : "sweep_mse_vs_r",
-                 against_q ? "MSE of the position against Q (fig. 10)"
-                           : "MSE of the position against R (fig. 10)",
-                 against_q ? "log10 Q [Q in 1/m^2]" : "log10 R [R in 1/(N m)^2]",
-                 "log10 (MSE e_x + MSE e_y) [MSE in m^2]",
-                 {}};
-  // Curves of one N that differ by less than a line's width lie on top of each other: then a lower
-  // panel draws each one's difference from their mean at each weight.
-  std::map<std::pair<int, double>, std::pair<double, int>> mean_over_curves;  // (N, x)
-  for (const auto& [key, curve] : curves) {
-    for (const auto& [x, point] : curve) {
-      auto& m = mean_over_curves[{key.first, x}];
-      m.first += point.first / point.second;
-      ++m.second;
-    }
-  }
-  std::vector<plot::Series> differences;
-  std::map<std::pair<int, double>, std::pair<double, double>> spread;  // (N, x) -> (lo, hi) of y
-  for (const auto& [key, curve] : curves) {
-    std::ostringstream title;
-    title << (against_q ? "R = " : "Q = ") << key.second;
-    if (several_horizons) title << ", N = " << key.first;
-    plot::Series s{title.str(), {}, {}, "linespoints", ""};
-    plot::Series d{"", {}, {}, "linespoints", "", 1, static_cast<int>(f.series.size()) + 1};
-    for (const auto& [x, point] : curve) {
-      if (x <= 0) continue;  // no place on a log axis
-      const double mean = point.first / point.second;
-      if (!(mean > 0) || !std::isfinite(mean)) continue;
-      // Log scales: the grid spans decades, and a diverged run's MSE dwarfs the others.
-      s.x.push_back(std::log10(x));
-      s.y.push_back(std::log10(mean));
-      auto [at, fresh] = spread.try_emplace({key.first, s.x.back()}, INFINITY, -INFINITY);
-      at->second = {std::min(at->second.first, s.y.back()),
-                    std::max(at->second.second, s.y.back())};
-      const auto& m = mean_over_curves.at({key.first, x});
-      if (m.second > 1) {
-        d.x.push_back(std::log10(x));
-        d.y.push_back(100.0 * (mean / (m.first / m.second) - 1.0));
-      }
-    }
-    f.series.push_back(std::move(s));
-    if (!d.x.empty()) differences.push_back(std::move(d));
-  }
-  // Only when the curves of an N are within 2 % of the panel's height of each other everywhere.
-  double y_lo = INFINITY, y_hi = -INFINITY;
-  for (const auto& [at, range] : spread) {
-    y_lo = std::min(y_lo, range.first);
-    y_hi = std::max(y_hi, range.second);
-  }
-  bool overlapping = y_hi > y_lo;
-  for (const auto& [at, range] : spread) {
-    overlapping = overlapping && range.second - range.first <= 0.02 * (y_hi - y_lo);
-  }
-  if (overlapping && !differences.empty()) {
-    f.lower_panel_y_labels = {"difference from the curves' mean [%]"};
-    for (auto& d : differences) f.series.push_back(std::move(d));
-  }
-  return f;
-}
-
 }  // namespace
-
-std::vector<Job> sweep_jobs(const sim::Scenario& scenario, const ControllerSpec& spec,
-                            const SweepGrid& grid) {
-  std::vector<Job> jobs;
-  for (std::uint64_t seed : grid.seeds) {
-    for (int n : grid.horizon) {
-      for (double q : grid.q) {
-        for (double r : grid.r) {
-          Job job{scenario, spec};
-          job.scenario.seed = seed;
-          job.spec.kind = ControllerKind::Anpc;
-          job.spec.anpc.horizon = n;
-          job.spec.anpc.q = q;
-          job.spec.anpc.r = r;
-          jobs.push_back(std::move(job));
-        }
-      }
-    }
-  }
-  return jobs;
-}
-
-std::vector<SweepRow> run_sweep(const sim::Scenario& scenario, const ControllerSpec& spec,
-                                const SweepGrid& grid, IdentifierCache& cache,
-                                const BatchProgress& progress) {
-  const std::vector<Job> jobs = sweep_jobs(scenario, spec, grid);
-  const std::vector<TrackResult> results = run_batch(jobs, cache, progress);
-  std::vector<SweepRow> rows;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    const auto& a = jobs[i].spec.anpc;
-    rows.push_back({jobs[i].scenario.name, a.q, a.r, a.horizon, jobs[i].scenario.seed,
-                    results[i].run.metrics});
-  }
-  return rows;
-}
-
-std::vector<double> sweep_values(const SweepRow& row) {
-  const sim::Metrics& m = row.metrics;
-  std::vector<double> v{row.q, row.r, static_cast<double>(row.horizon),
-                        static_cast<double>(row.seed)};
-  for (double e : error_values(m)) v.push_back(e);
-  v.insert(v.end(),
-           {static_cast<double>(m.velocity_reversals_whole_run),
-            static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
-            m.lost ? m.lost->t_s : kNaN, m.lost ? static_cast<double>(m.lost->reason) : kNaN,
-            m.control_effort, m.torque_total_variation, static_cast<double>(m.samples)});
-  for (Status s : kStatuses) {
-    v.push_back(static_cast<double>(m.status_counts[static_cast<std::size_t>(s)]));
-  }
-  v.push_back(m.compute_us_median);
-  return v;
-}
-
-const std::vector<std::string>& sweep_columns() { return numeric_columns(); }
-
-SweepGrid complete_grid(SweepGrid grid, const sim::Scenario& scenario, const ControllerSpec& spec) {
-  if (grid.horizon.empty()) {
-    // The spec's horizon, in steps: a horizon in seconds (0 steps) resolved for the scenario.
-    ControllerSpec resolved = spec;
-    resolved.horizon_to_limits = false;
-    resolved.apply_scenario(scenario);
-    grid.horizon = {resolved.anpc.horizon};
-  }
-  if (grid.seeds.empty()) grid.seeds = {scenario.seed};
-  if (grid.q.empty() || grid.r.empty()) throw io::InputError("sweep: --q and --r need values");
-  return grid;
-}
-
-std::string sweep_csv(const std::vector<SweepRow>& rows) {
-  io::CsvText numbers(numeric_columns());
-  for (const auto& row : rows) {
-    numbers.row(sweep_values(row));
-  }
-  // CsvText holds numbers: the scenario's name goes in front of each line.
-  std::istringstream lines(numbers.str());
-  std::string line, out;
-  std::getline(lines, line);
-  out += "scenario," + line + "\n";
-  for (const auto& row : rows) {
-    std::getline(lines, line);
-    out += row.scenario + "," + line + "\n";
-  }
-  return out;
-}
-
-std::vector<SweepRow> read_sweep_csv(const std::filesystem::path& path) {
-  const io::Table t = io::Table::read(path);
-  std::map<std::string, std::vector<double>> c;
-  for (const auto& name : numeric_columns()) c[name] = t.numbers(name);
-  const auto names = t.text("scenario");
-  std::vector<SweepRow> rows(t.rows());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    SweepRow& row = rows[i];
-    row.scenario = names[i];
-    row.q = c["q"][i];
-    row.r = c["r"][i];
-    row.horizon = static_cast<int>(c["N"][i]);
-    row.seed = static_cast<std::uint64_t>(c["seed"][i]);
-    sim::Metrics& m = row.metrics;
-    m.mse = Pose(c["mse_x"][i], c["mse_y"][i], c["mse_theta"][i]);
-    m.rms_after_transient = Pose(c["rms_after_x"][i], c["rms_after_y"][i], c["rms_after_theta"][i]);
-    m.max_abs_error_after_transient =
-        Pose(c["max_after_x"][i], c["max_after_y"][i], c["max_after_theta"][i]);
-    m.max_position_error_between_samples_m = c["max_between_samples_m"][i];
-    m.velocity_reversals_whole_run = static_cast<int>(c["velocity_reversals_whole_run"][i]);
-    m.velocity_reversals_after_transient =
-        static_cast<int>(c["velocity_reversals_after_transient"][i]);
-    m.peak_speed_mps = c["peak_speed_mps"][i];
-    const double lost_at = c["tracking_lost_at_s"][i];
-    const double reason = c["tracking_lost_reason"][i];
-    if (std::isfinite(lost_at)) {
-      if (!(reason >= 0 && reason <= static_cast<double>(sim::LossReason::NonFiniteState))) {
-        throw io::input_error(path.string(), "",
-                              "line " + std::to_string(i + 2) + ": unknown tracking_lost_reason");
-      }
-      m.lost = sim::TrackingLoss{lost_at, static_cast<sim::LossReason>(static_cast<int>(reason)),
-                                 kNaN, kNaN};
-    }
-    m.control_effort = c["control_effort"][i];
-    m.torque_total_variation = c["torque_total_variation"][i];
-    m.samples = static_cast<int>(c["samples"][i]);
-    for (Status s : kStatuses) {
-      m.status_counts[static_cast<std::size_t>(s)] =
-          static_cast<int>(c["status_" + std::string(to_string(s))][i]);
-    }
-    m.compute_us_median = c["step_us_median"][i];
-  }
-  return rows;
-}
-
-std::vector<plot::Figure> sweep_figures(const std::vector<SweepRow>& rows) {
-  return {mse_figure(rows, true), mse_figure(rows, false)};
-}
 
 std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app) {
   auto options = std::make_shared<SweepOptions>();

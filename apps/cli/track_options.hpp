@@ -6,13 +6,13 @@
 #include <initializer_list>
 #include <string>
 
-#include "cli/controller_spec.hpp"
+#include "anpc/recipe/controller_spec.hpp"
 #include "cli/option_flags.hpp"
 
 namespace anpc::cli {
 
 struct ControllerOptions {
-  OptionFlags<ControllerSpec> flags;
+  OptionFlags<recipe::ControllerSpec> flags;
   std::string model;              ///< identifier model file (model.json of anpc identify)
   std::string feedforward_model;  ///< feedforward model file (feedforward.json of anpc track)
 
@@ -20,7 +20,7 @@ struct ControllerOptions {
   /// `with_model_files`.
   void add_to(CLI::App& app, std::initializer_list<const char*> skip, bool with_model_files);
   /// The scenario's controller section with these flags on top.
-  void apply_to(ControllerSpec& spec) const { flags.apply(spec); }
+  void apply_to(recipe::ControllerSpec& spec) const { flags.apply(spec); }
 };
 
 }  // namespace anpc::cli

@@ -22,17 +22,6 @@
 #include "anpc/recipe/run.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
-#include "cli/common.hpp"
-#include "cli/compare.hpp"
-#include "cli/controller_spec.hpp"
-#include "cli/identify.hpp"
-#include "cli/metrics_json.hpp"
-#include "cli/reproduce.hpp"
-#include "cli/run_record.hpp"
-#include "cli/simulate.hpp"
-#include "cli/study.hpp"
-#include "cli/sweep.hpp"
-#include "cli/track.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
@@ -41,6 +30,17 @@
 #include "io/scenario_yaml.hpp"
 #include "io/yaml_reader.hpp"
 #include "python_plant.hpp"
+#include "tool/common.hpp"
+#include "tool/compare.hpp"
+#include "tool/controller_spec.hpp"
+#include "tool/identify.hpp"
+#include "tool/metrics_json.hpp"
+#include "tool/reproduce.hpp"
+#include "tool/run_record.hpp"
+#include "tool/simulate.hpp"
+#include "tool/study.hpp"
+#include "tool/sweep.hpp"
+#include "tool/track.hpp"
 
 namespace py = pybind11;
 
@@ -154,7 +154,7 @@ struct Scenario {
 };
 
 Scenario scenario_from(const std::string& name_or_path) {
-  return {io::scenario_by_name_or_file(name_or_path), cli::controller_spec_from(name_or_path)};
+  return {io::scenario_by_name_or_file(name_or_path), tool::controller_spec_from(name_or_path)};
 }
 
 Scenario scenario_from_dict(const py::dict& d) {
@@ -260,25 +260,25 @@ struct TrackResult {
   py::dict trajectory;
   py::object identifier, feedforward;
   Scenario scenario;
-  std::shared_ptr<const cli::TrackResult> run;  // for save()
+  std::shared_ptr<const tool::TrackResult> run;  // for save()
 };
 
 // The run's folder as `anpc track --out FOLDER` writes it.
 void save_track(const TrackResult& r, const py::object& folder_in, bool plots, bool report) {
   const auto folder = py::module_::import("os").attr("fspath")(folder_in).cast<std::string>();
-  cli::check_output_dir(folder, "folder");
+  tool::check_output_dir(folder, "folder");
   const nlohmann::json record =
-      cli::run_record("track", {"python", "anpc.track"}, r.scenario.scenario);
+      tool::run_record("track", {"python", "anpc.track"}, r.scenario.scenario);
   py::gil_scoped_release release;
-  cli::write_track_folder(folder, *r.run, r.scenario.scenario, record, plots, report);
+  tool::write_track_folder(folder, *r.run, r.scenario.scenario, record, plots, report);
 }
 
 py::dict trajectory_arrays(const std::vector<sim::SampleRecord>& samples) {
-  const auto& columns = cli::trajectory_columns();
+  const auto& columns = tool::trajectory_columns();
   py::array_t<double> table({samples.size(), columns.size()});
   auto t = table.mutable_unchecked<2>();
   for (std::size_t k = 0; k < samples.size(); ++k) {
-    const std::vector<double> row = cli::trajectory_row(samples[k]);
+    const std::vector<double> row = tool::trajectory_row(samples[k]);
     for (std::size_t c = 0; c < columns.size(); ++c) t(k, c) = row[c];
   }
   py::dict d;
@@ -298,18 +298,18 @@ TrackResult track(const py::object& scenario_in, const py::object& horizon,
   scenario.controller =
       controller_over(scenario.controller, controller, horizon, options, "anpc.track");
   const recipe::TrainedModels given = models_of(identifier, feedforward);
-  std::optional<cli::TrackResult> result;
+  std::optional<tool::TrackResult> result;
   {
     py::gil_scoped_release release;
-    result = cli::run_track(scenario.scenario, scenario.controller, given);
+    result = tool::run_track(scenario.scenario, scenario.controller, given);
   }
   TrackResult out;
-  out.metrics = to_python(cli::track_metrics_json(*result, scenario.scenario));
+  out.metrics = to_python(tool::track_metrics_json(*result, scenario.scenario));
   out.trajectory = trajectory_arrays(result->run.samples);
   out.identifier = optional_object(result->models.identifier);
   out.feedforward = optional_object(result->models.feedforward);
   out.scenario = std::move(scenario);
-  out.run = std::make_shared<const cli::TrackResult>(std::move(*result));
+  out.run = std::make_shared<const tool::TrackResult>(std::move(*result));
   return out;
 }
 
@@ -397,7 +397,7 @@ py::dict metrics(const py::dict& trajectory, const py::object& scenario_in) {
   settings.lost_position_error_m = s.lost_position_error_m;
   settings.slip_threshold_mps = s.slip_threshold_mps;
   const sim::Metrics m = sim::metrics_of_record(samples, settings, s.robot.limits);
-  nlohmann::json j = cli::metrics_to_json(m, s.transient_s);
+  nlohmann::json j = tool::metrics_to_json(m, s.transient_s);
   // What the columns did not record is unknown, not zero.
   if (us == nullptr) j["compute_time_us"] = nullptr;
   if (between == nullptr) j["max_position_error_between_samples"] = nullptr;
@@ -511,18 +511,18 @@ SimulateResult simulate(const py::object& scenario_in, const py::object& seed,
     schedule = torque_schedule(
         torques.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
   }
-  std::optional<cli::Simulation> run;
+  std::optional<tool::Simulation> run;
   {
     py::gil_scoped_release release;
-    run = cli::run_simulation(scenario.scenario, schedule, !duration_s.has_value());
+    run = tool::run_simulation(scenario.scenario, schedule, !duration_s.has_value());
   }
   SimulateResult out;
   const auto n = static_cast<py::ssize_t>(run->rows.size());
-  for (std::size_t c = 0; c < cli::kSimulationColumns.size(); ++c) {
+  for (std::size_t c = 0; c < tool::kSimulationColumns.size(); ++c) {
     py::array_t<double> column(n);
     double* d = column.mutable_data();
     for (py::ssize_t i = 0; i < n; ++i) d[i] = run->rows[static_cast<std::size_t>(i)][c];
-    out.trajectory[py::str(cli::kSimulationColumns[c])] = column;
+    out.trajectory[py::str(tool::kSimulationColumns[c])] = column;
   }
   out.scenario = Scenario{run->scenario, scenario.controller};
   return out;
@@ -542,18 +542,19 @@ py::dict identification_columns(const ident::IdentificationData& d,
   const ident::Predictions p = ident::predict(model, d);
   std::vector<std::vector<double>> numbers;
   for (int k = 0; k < d.samples(); ++k) {
-    const auto row = cli::identification_row(d, p, k);
+    const auto row = tool::identification_row(d, p, k);
     numbers.emplace_back(row.begin(), row.end());
   }
-  const auto& all = cli::identification_columns();
+  const auto& all = tool::identification_columns();
   const std::vector<std::string> names(all.begin() + 1, all.end());  // without `set`
   return table_of(names, 0, std::vector<std::vector<py::object>>(numbers.size()), numbers).columns;
 }
 
-IdentifyResult identify_result(const cli::Identification& r, const cli::IdentifySettings& settings,
+IdentifyResult identify_result(const tool::Identification& r,
+                               const tool::IdentifySettings& settings,
                                const recipe::ControllerSpec& controller) {
   IdentifyResult out;
-  out.metrics = to_python(cli::identify_metrics_json(r, settings));
+  out.metrics = to_python(tool::identify_metrics_json(r, settings));
   out.identifier = py::cast(r.result.model);
   out.identification["training"] = identification_columns(r.training, r.result.model);
   out.identification["validation"] = identification_columns(r.validation, r.result.model);
@@ -562,18 +563,18 @@ IdentifyResult identify_result(const cli::Identification& r, const cli::Identify
 }
 
 IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
-                        const cli::IdentifySettings& settings,
+                        const tool::IdentifySettings& settings,
                         const std::optional<std::string>& log_file, const py::object& plant) {
   Scenario scenario = as_scenario(scenario_in);
   set_seed(scenario, seed);
   use_plant(scenario, plant);
-  std::optional<cli::Identification> r;
+  std::optional<tool::Identification> r;
   std::optional<io::PoseLog> log;
   if (log_file) log = io::read_log_file(*log_file);
   {
     py::gil_scoped_release release;
-    r = log ? cli::run_identify_log(scenario.scenario, settings, *log, *log_file)
-            : cli::run_identify(scenario.scenario, settings);
+    r = log ? tool::run_identify_log(scenario.scenario, settings, *log, *log_file)
+            : tool::run_identify(scenario.scenario, settings);
   }
   return identify_result(*r, settings, scenario.controller);
 }
@@ -582,7 +583,7 @@ IdentifyResult identify(const py::object& scenario_in, const py::object& seed,
 // lengths are the arrays'), the scenario giving the seed.
 IdentifyResult train_identifier(const Array& torques, const Array& poses, double sample_time_s,
                                 const Array& validation_torques, const Array& validation_poses,
-                                std::uint64_t seed, cli::IdentifySettings settings) {
+                                std::uint64_t seed, tool::IdentifySettings settings) {
   ident::IdentificationData training = data_of(torques, poses, sample_time_s, "training data");
   ident::IdentificationData validation =
       data_of(validation_torques, validation_poses, sample_time_s, "validation data");
@@ -591,11 +592,11 @@ IdentifyResult train_identifier(const Array& torques, const Array& poses, double
   Scenario scenario;
   scenario.scenario.seed = seed;
   scenario.scenario.sample_time_s = sample_time_s;
-  std::optional<cli::Identification> r;
+  std::optional<tool::Identification> r;
   {
     py::gil_scoped_release release;
-    r = cli::run_identify_data(scenario.scenario, settings, std::move(training),
-                               std::move(validation));
+    r = tool::run_identify_data(scenario.scenario, settings, std::move(training),
+                                std::move(validation));
   }
   return identify_result(*r, settings, scenario.controller);
 }
@@ -612,10 +613,10 @@ CompareResult compare(const std::vector<std::string>& scenarios,
                       const std::optional<std::uint64_t>& seed, const py::object& plant) {
   std::optional<plant::EngineSettings> engine;
   if (!plant.is_none()) engine = python_engine(plant);
-  std::optional<cli::Comparison> c;
+  std::optional<tool::Comparison> c;
   {
     py::gil_scoped_release release;
-    c = cli::run_compare(scenarios, seed, {}, [&](sim::Scenario& s) {
+    c = tool::run_compare(scenarios, seed, {}, [&](sim::Scenario& s) {
       if (engine) s.engine = *engine;
     });
   }
@@ -625,19 +626,19 @@ CompareResult compare(const std::vector<std::string>& scenarios,
     text.push_back({py::str(row.scenario), py::str(row.controller)});
     numbers.push_back(row.values);
   }
-  return {table_of(cli::compare_columns(), 2, text, numbers), to_python(c->runs), c->csv,
+  return {table_of(tool::compare_columns(), 2, text, numbers), to_python(c->runs), c->csv,
           c->markdown};
 }
 
 // sweep.csv's rows.
-Table sweep_table(const std::vector<cli::SweepRow>& rows) {
+Table sweep_table(const std::vector<tool::SweepRow>& rows) {
   std::vector<std::string> names{"scenario"};
-  for (const auto& c : cli::sweep_columns()) names.push_back(c);
+  for (const auto& c : tool::sweep_columns()) names.push_back(c);
   std::vector<std::vector<py::object>> text;
   std::vector<std::vector<double>> numbers;
   for (const auto& row : rows) {
     text.push_back({py::str(row.scenario)});
-    numbers.push_back(cli::sweep_values(row));
+    numbers.push_back(tool::sweep_values(row));
   }
   return table_of(names, 1, text, numbers);
 }
@@ -654,41 +655,41 @@ SweepResult sweep(const py::object& scenario_in, const std::vector<double>& q,
   Scenario scenario = as_scenario(scenario_in);
   scenario.controller =
       controller_over(scenario.controller, py::none(), py::none(), options, "anpc.sweep");
-  const cli::SweepGrid grid =
-      cli::complete_grid({q, r, horizon, seeds}, scenario.scenario, scenario.controller);
-  std::vector<cli::SweepRow> rows;
+  const tool::SweepGrid grid =
+      tool::complete_grid({q, r, horizon, seeds}, scenario.scenario, scenario.controller);
+  std::vector<tool::SweepRow> rows;
   {
     py::gil_scoped_release release;
-    cli::IdentifierCache cache;
-    rows = cli::run_sweep(scenario.scenario, scenario.controller, grid, cache, {});
+    tool::IdentifierCache cache;
+    rows = tool::run_sweep(scenario.scenario, scenario.controller, grid, cache, {});
   }
-  return {sweep_table(rows), cli::sweep_csv(rows), std::move(scenario)};
+  return {sweep_table(rows), tool::sweep_csv(rows), std::move(scenario)};
 }
 
 // ---- study -----------------------------------------------------------------------------------
 
 // The suite file with `seeds` ("1-5", "1,4,9"; empty: the suite's) in place of its seeds.
-cli::Suite suite_of(const std::string& path, const std::string& seeds) {
-  cli::Suite suite = cli::load_suite(path);
-  if (!seeds.empty()) suite.seeds = cli::parse_seeds(seeds, "seeds");
+tool::Suite suite_of(const std::string& path, const std::string& seeds) {
+  tool::Suite suite = tool::load_suite(path);
+  if (!seeds.empty()) suite.seeds = tool::parse_seeds(seeds, "seeds");
   return suite;
 }
 
-// Shard `index` of `count` of a study (cli::run_study on one thread): the unit a study submits
+// Shard `index` of `count` of a study (tool::run_study on one thread): the unit a study submits
 // to an executor.
-std::vector<cli::StudyRow> study_shard(const std::string& path, const std::string& seeds, int index,
-                                       int count, const py::object& plant) {
-  cli::Suite suite = suite_of(path, seeds);
+std::vector<tool::StudyRow> study_shard(const std::string& path, const std::string& seeds,
+                                        int index, int count, const py::object& plant) {
+  tool::Suite suite = suite_of(path, seeds);
   if (!plant.is_none()) {
     const plant::EngineSettings engine = python_engine(plant);
-    for (cli::StudyVariation& v : suite.variations) v.scenario.engine = engine;
+    for (tool::StudyVariation& v : suite.variations) v.scenario.engine = engine;
   }
   if (count < 1 || index < 0 || index >= count) {
     throw py::value_error("shard: expected 0 <= index < count");
   }
   py::gil_scoped_release release;
-  cli::IdentifierCache cache;
-  return cli::run_study(suite, {index, count}, 1, cache, {});
+  tool::IdentifierCache cache;
+  return tool::run_study(suite, {index, count}, 1, cache, {});
 }
 
 struct StudyResult {
@@ -697,25 +698,25 @@ struct StudyResult {
   std::string csv, summary_csv, summary_markdown;
 };
 
-// The rows of every shard, in any order, into what `anpc study` writes (cli::ordered_rows,
-// cli::summarise: `anpc merge`'s path).
+// The rows of every shard, in any order, into what `anpc study` writes (tool::ordered_rows,
+// tool::summarise: `anpc merge`'s path).
 StudyResult study_result(const std::string& path, const std::string& seeds,
-                         std::vector<cli::StudyRow> rows) {
-  const cli::Suite suite = suite_of(path, seeds);
-  rows = cli::ordered_rows(suite, std::move(rows));
-  const std::vector<cli::SummaryRow> summary = cli::summarise(suite, rows);
+                         std::vector<tool::StudyRow> rows) {
+  const tool::Suite suite = suite_of(path, seeds);
+  rows = tool::ordered_rows(suite, std::move(rows));
+  const std::vector<tool::SummaryRow> summary = tool::summarise(suite, rows);
   std::vector<std::vector<py::object>> text;
   std::vector<std::vector<double>> numbers;
   for (const auto& r : rows) {
     text.push_back({py::str(r.scenario), py::str(r.controller), py::int_(r.seed),
                     py::str(r.lost ? "lost" : "ok")});
-    numbers.push_back(cli::study_values(r));
+    numbers.push_back(tool::study_values(r));
   }
   StudyResult out;
-  out.table = table_of(cli::study_columns(), 4, text, numbers);
-  out.csv = cli::study_csv(rows);
-  out.summary_csv = cli::summary_csv(summary);
-  out.summary_markdown = cli::summary_markdown(suite, summary);
+  out.table = table_of(tool::study_columns(), 4, text, numbers);
+  out.csv = tool::study_csv(rows);
+  out.summary_csv = tool::summary_csv(summary);
+  out.summary_markdown = tool::summary_markdown(suite, summary);
   for (const auto& r : summary) {
     py::dict d;
     d["scenario"] = r.scenario;
@@ -739,7 +740,7 @@ StudyResult study_result(const std::string& path, const std::string& seeds,
   return out;
 }
 
-py::tuple study_row_state(const cli::StudyRow& r) {
+py::tuple study_row_state(const tool::StudyRow& r) {
   return py::make_tuple(r.scenario, r.controller, r.seed, r.lost, r.tracking_lost_at_s,
                         py::make_tuple(r.mse.x(), r.mse.y(), r.mse.z()),
                         py::make_tuple(r.rms_after.x(), r.rms_after.y(), r.rms_after.z()),
@@ -749,13 +750,13 @@ py::tuple study_row_state(const cli::StudyRow& r) {
                         r.step_us_median);
 }
 
-cli::StudyRow study_row_from(const py::tuple& t) {
+tool::StudyRow study_row_from(const py::tuple& t) {
   if (t.size() != 16) throw py::value_error("pickled study row: expected 16 fields");
   auto pose = [](const py::handle& h) {
     const auto p = h.cast<std::array<double, 3>>();
     return Pose(p[0], p[1], p[2]);
   };
-  cli::StudyRow r;
+  tool::StudyRow r;
   r.scenario = t[0].cast<std::string>();
   r.controller = t[1].cast<std::string>();
   r.seed = t[2].cast<std::uint64_t>();
@@ -788,19 +789,19 @@ struct ReproduceResult {
 
 ReproduceResult reproduce(const std::optional<std::uint64_t>& seed, const std::vector<double>& q,
                           const std::vector<double>& r) {
-  std::optional<cli::Reproduction> rep;
+  std::optional<tool::Reproduction> rep;
   {
     py::gil_scoped_release release;
-    rep = cli::run_reproduce(seed, q, r);
+    rep = tool::run_reproduce(seed, q, r);
   }
   ReproduceResult out;
-  for (std::size_t i = 0; i < cli::reproduce_cases(); ++i) {
-    out.cases.append(to_python(cli::reproduce_case_metrics(*rep, i)));
+  for (std::size_t i = 0; i < tool::reproduce_cases(); ++i) {
+    out.cases.append(to_python(tool::reproduce_case_metrics(*rep, i)));
     out.trajectories.append(trajectory_arrays(rep->results[i].run.samples));
   }
   out.sweep = sweep_table(rep->sweep_rows);
-  out.sweep_csv = cli::sweep_csv(rep->sweep_rows);
-  out.identification = to_python(cli::reproduce_identification_json(*rep));
+  out.sweep_csv = tool::sweep_csv(rep->sweep_rows);
+  out.identification = to_python(tool::reproduce_identification_json(*rep));
   out.identifier = optional_object(rep->models.identifier);
   out.feedforward = optional_object(rep->models.feedforward);
   return out;
@@ -856,7 +857,7 @@ class Plant {
  public:
   explicit Plant(const Scenario& s) {
     const sim::ClosedLoopSettings c =
-        sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario));
+        sim::closed_loop_settings(s.scenario, *tool::load_trajectory(s.scenario));
     robot_.emplace(c.robot);
     sample_time_s_ = c.sample_time_s;
     initial_pose_ = c.initial_pose;
@@ -930,7 +931,7 @@ class Plant {
 class Sensor {
  public:
   explicit Sensor(const Scenario& s)
-      : settings_(sim::closed_loop_settings(s.scenario, *cli::load_trajectory(s.scenario)).sensor),
+      : settings_(sim::closed_loop_settings(s.scenario, *tool::load_trajectory(s.scenario)).sensor),
         sensor_(settings_) {}
   void reset(const py::object& state, const py::object& wheel_angles) {
     sensor_.reset(state_of(state, wheel_angles, "Sensor.reset"));
@@ -989,7 +990,7 @@ class Controller {
     models_ = std::make_unique<recipe::TrainedModels>(
         recipe::train_models(s.scenario, spec_, models_of(identifier, feedforward)));
     bundle_ = recipe::build_controller(spec_, *models_);
-    const auto reference = cli::load_trajectory(s.scenario);
+    const auto reference = tool::load_trajectory(s.scenario);
     bundle_.controller->reset(sim::initial_pose(s.scenario, *reference));
   }
   void reset(const py::object& pose) { bundle_.controller->reset(pose_of(pose, "pose")); }
@@ -1054,7 +1055,7 @@ class Estimator {
     estimation::EstimatorSettings settings = spec_.anpc.estimator;
     settings.sample_time_s = spec_.anpc.sample_time_s;
     estimator_ = std::make_unique<estimation::StateEstimator>(settings, *predictor_);
-    estimator_->reset(sim::initial_pose(s.scenario, *cli::load_trajectory(s.scenario)));
+    estimator_->reset(sim::initial_pose(s.scenario, *tool::load_trajectory(s.scenario)));
   }
   void reset(const py::object& pose) { estimator_->reset(pose_of(pose, "pose")); }
   py::object update(const Array& measurement, const py::object& last_applied,
@@ -1193,9 +1194,9 @@ void bind(py::module_& m) {
              double sample_time_s) {
             const ident::PredictionCheck c =
                 ident::check_predictions(model, data_of(torques, poses, sample_time_s, "data"));
-            nlohmann::json j = cli::to_json(c);
+            nlohmann::json j = tool::to_json(c);
             j["warning"] = c.usable() ? nlohmann::json(nullptr)
-                                      : nlohmann::json(cli::poor_identifier_warning(c));
+                                      : nlohmann::json(tool::poor_identifier_warning(c));
             return to_python(j);
           },
           py::arg("torques"), py::arg("poses"), py::arg("sample_time_s"),
@@ -1298,7 +1299,7 @@ void bind(py::module_& m) {
       .def_static(
           "of",
           [](const py::object& s) {
-            return Trajectory{cli::load_trajectory(as_scenario(s).scenario)};
+            return Trajectory{tool::load_trajectory(as_scenario(s).scenario)};
           },
           py::arg("scenario"), "The reference of a scenario (a built-in curve or its CSV file).")
       .def_static(
@@ -1338,7 +1339,7 @@ void bind(py::module_& m) {
       .def(py::init([](const py::object& s) {
              const Scenario scenario = as_scenario(s);
              return sim::closed_loop_settings(scenario.scenario,
-                                              *cli::load_trajectory(scenario.scenario))
+                                              *tool::load_trajectory(scenario.scenario))
                  .robot;
            }),
            py::arg("scenario"), "A scenario's robot settings, as its closed loop has them.")
@@ -1566,10 +1567,10 @@ void bind(py::module_& m) {
   m.def("_sweep", &sweep, py::arg("scenario"), py::arg("q"), py::arg("r"), py::arg("horizon"),
         py::arg("seeds"), py::arg("options"), "anpc.sweep's compiled part.");
 
-  py::class_<cli::StudyRow>(m, "_StudyRow", "One run of a study (a row of study.csv).")
-      .def_readonly("scenario", &cli::StudyRow::scenario)
-      .def_readonly("controller", &cli::StudyRow::controller)
-      .def_readonly("seed", &cli::StudyRow::seed)
+  py::class_<tool::StudyRow>(m, "_StudyRow", "One run of a study (a row of study.csv).")
+      .def_readonly("scenario", &tool::StudyRow::scenario)
+      .def_readonly("controller", &tool::StudyRow::controller)
+      .def_readonly("seed", &tool::StudyRow::seed)
       .def(py::pickle(&study_row_state, &study_row_from));
   py::class_<StudyResult> study_result_class(m, "StudyResult", "What anpc.study returns.");
   bind_table(study_result_class, &StudyResult::table, "study.csv",
@@ -1590,7 +1591,7 @@ void bind(py::module_& m) {
   m.def(
       "_study_groups",
       [](const std::string& path, const std::string& seeds) {
-        return cli::study_groups(suite_of(path, seeds));
+        return tool::study_groups(suite_of(path, seeds));
       },
       py::arg("suite"), py::arg("seeds"),
       "The (variation, seed) groups of a study: the shards anpc.study submits to an executor.");
@@ -1672,7 +1673,7 @@ void bind(py::module_& m) {
       .def_readonly("feedforward", &ReproduceResult::feedforward,
                     "the FeedforwardModel every run shares, or None");
   m.def("reproduce", &reproduce, py::arg("seed") = py::none(),
-        py::arg("q") = cli::ReproduceGrid{}.q, py::arg("r") = cli::ReproduceGrid{}.r,
+        py::arg("q") = tool::ReproduceGrid{}.q, py::arg("r") = tool::ReproduceGrid{}.r,
         "The paper's section IV as `anpc reproduce --seed ... --q ... --r ...` computes it "
         "(without its figures and report): the identifier, the feedforward, the lemniscate and "
         "the square at N = 1 and N = 5 with the disturbance, and the sweep over q [1/m^2] x r "

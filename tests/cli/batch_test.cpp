@@ -10,11 +10,11 @@
 #include "anpc/ident/metrics.hpp"
 #include "anpc/recipe/run.hpp"
 #include "anpc_test/cli_runner.hpp"
-#include "cli/batch.hpp"
-#include "cli/parallel.hpp"
 #include "io/error.hpp"
 #include "io/table.hpp"
 #include "report/html_report.hpp"
+#include "tool/batch.hpp"
+#include "tool/parallel.hpp"
 
 namespace {
 using namespace anpc;
@@ -54,40 +54,40 @@ TEST(Batch, IdentifierKeyDependsOnTheRobotSeedAndPredictionStepOnly) {
   const recipe::ControllerSpec spec = recipe::tuned_controller();
   sim::Scenario a = sim::paper_lemniscate(), b = sim::paper_square();
   a.seed = b.seed = 1;
-  EXPECT_EQ(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
+  EXPECT_EQ(tool::identifier_key(a, spec), tool::identifier_key(b, spec));
   b.seed = 2;
-  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
+  EXPECT_NE(tool::identifier_key(a, spec), tool::identifier_key(b, spec));
   b = a;
   b.robot.parameters.mass_kg *= 2;
-  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
+  EXPECT_NE(tool::identifier_key(a, spec), tool::identifier_key(b, spec));
   b = a;
   b.robot.drivetrain.right.coulomb_Nm = 1e-3;  // an identifier learns the plant as it is
-  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
+  EXPECT_NE(tool::identifier_key(a, spec), tool::identifier_key(b, spec));
   // Two sample times on one prediction step (0.2 s) share the networks; two prediction steps at
   // one sample time do not.
   a.sample_time_s = 0.1;
   b = a;
   b.sample_time_s = 0.02;
-  EXPECT_EQ(cli::identifier_key(a, spec), cli::identifier_key(b, spec));
+  EXPECT_EQ(tool::identifier_key(a, spec), tool::identifier_key(b, spec));
   recipe::ControllerSpec coarse = spec;
   coarse.anpc.prediction_step_s = 0.5;
-  EXPECT_NE(cli::identifier_key(a, spec), cli::identifier_key(a, coarse));
+  EXPECT_NE(tool::identifier_key(a, spec), tool::identifier_key(a, coarse));
 }
 
 TEST(Parallel, EveryIndexRunsOnceOnAnyThreadCount) {
   for (unsigned threads : {1U, 2U, 7U}) {
     std::vector<std::atomic<int>> hits(53);
-    cli::parallel_for(hits.size(), threads, [&](std::size_t i) { ++hits[i]; });
+    tool::parallel_for(hits.size(), threads, [&](std::size_t i) { ++hits[i]; });
     for (const auto& h : hits) EXPECT_EQ(h.load(), 1) << threads;
   }
-  cli::parallel_for(0, 4, [](std::size_t) { FAIL(); });
+  tool::parallel_for(0, 4, [](std::size_t) { FAIL(); });
 }
 
 TEST(Parallel, ATaskExceptionReachesTheCaller) {
-  EXPECT_THROW(cli::parallel_for(20, 3,
-                                 [](std::size_t i) {
-                                   if (i == 11) throw std::runtime_error("task 11");
-                                 }),
+  EXPECT_THROW(tool::parallel_for(20, 3,
+                                  [](std::size_t i) {
+                                    if (i == 11) throw std::runtime_error("task 11");
+                                  }),
                std::runtime_error);
 }
 

@@ -12,11 +12,10 @@
 
 #include "anpc_test/cli_runner.hpp"
 #include "anpc_test/eigen_assert.hpp"
-#include "cli/metrics_json.hpp"
-#include "cli/plot.hpp"
 #include "io/error.hpp"
 #include "plot/gnuplot.hpp"
 #include "plot/track_figures.hpp"
+#include "tool/metrics_json.hpp"
 
 namespace {
 using anpc::Pose;
@@ -95,7 +94,7 @@ const anpc::plot::Series& series_titled(const anpc::plot::Figure& f, const std::
 }
 
 TEST(TrajectoryCsv, WritesTheReferenceVelocityAfterOmegaAndMotionLimitedAfterStatus) {
-  const std::string header = header_of(anpc::cli::trajectory_csv({}).str());
+  const std::string header = header_of(anpc::tool::trajectory_csv({}).str());
   EXPECT_NE(header.find(",v,omega,v_r,omega_r,tau_r,"), std::string::npos) << header;
   EXPECT_NE(header.find(",iterations,status,motion_limited,slip_speed,compute_us"),
             std::string::npos)
@@ -106,8 +105,8 @@ TEST(TrajectoryCsv, WritesTheReferenceVelocityAfterOmegaAndMotionLimitedAfterSta
 TEST(TrajectoryCsv, RoundTripsEveryColumn) {
   TempDir dir;
   const auto samples = distinct_samples(4);
-  dir.write("trajectory.csv", anpc::cli::trajectory_csv(samples).str());
-  const auto read = anpc::cli::read_trajectory_csv(dir / "trajectory.csv");
+  dir.write("trajectory.csv", anpc::tool::trajectory_csv(samples).str());
+  const auto read = anpc::tool::read_trajectory_csv(dir / "trajectory.csv");
   ASSERT_EQ(read.size(), samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
     SCOPED_TRACE("sample " + std::to_string(k));
@@ -137,7 +136,7 @@ TEST(TrajectoryCsv, RoundTripsEveryColumn) {
 TEST(TrajectoryCsv, AnOlderFileWithoutTheOptionalColumnsReadsWithDefaults) {
   TempDir dir;
   const auto samples = distinct_samples(3);
-  const std::string csv = anpc::cli::trajectory_csv(samples).str();
+  const std::string csv = anpc::tool::trajectory_csv(samples).str();
   // Before the reference velocity and motion_limited: the estimate is read.
   dir.write("before_velocity.csv", without_columns(csv, {"v_r", "omega_r", "motion_limited"}));
   // Older still, before the estimate: it is the measurement.
@@ -147,7 +146,7 @@ TEST(TrajectoryCsv, AnOlderFileWithoutTheOptionalColumnsReadsWithDefaults) {
   for (const std::string name : {"before_velocity.csv", "before_estimate.csv"}) {
     SCOPED_TRACE(name);
     ASSERT_EQ(header_of(anpc_test::read_text(dir / name)).find("v_r"), std::string::npos);
-    const auto read = anpc::cli::read_trajectory_csv(dir / name);
+    const auto read = anpc::tool::read_trajectory_csv(dir / name);
     ASSERT_EQ(read.size(), samples.size());
     for (std::size_t k = 0; k < samples.size(); ++k) {
       EXPECT_MATRIX_NEAR(read[k].reference_velocity, Eigen::Vector2d::Zero(), 0.0);
@@ -165,12 +164,12 @@ TEST(TrajectoryCsv, AnOlderFileWithoutTheOptionalColumnsReadsWithDefaults) {
 
 TEST(TrajectoryCsv, AFileWithoutARequiredColumnFailsNamingFileAndColumn) {
   TempDir dir;
-  const std::string csv = anpc::cli::trajectory_csv(distinct_samples(2)).str();
+  const std::string csv = anpc::tool::trajectory_csv(distinct_samples(2)).str();
   for (const std::string column : {"x", "omega", "tau_fb_l", "x_measured", "status"}) {
     SCOPED_TRACE(column);
     dir.write("trajectory.csv", without_columns(csv, {column}));
     try {
-      (void)anpc::cli::read_trajectory_csv(dir / "trajectory.csv");
+      (void)anpc::tool::read_trajectory_csv(dir / "trajectory.csv");
       ADD_FAILURE() << "read a file without " << column;
     } catch (const anpc::io::InputError& e) {
       const std::string message = e.what();
@@ -183,7 +182,7 @@ TEST(TrajectoryCsv, AFileWithoutARequiredColumnFailsNamingFileAndColumn) {
 
 TEST(TrajectoryCsv, AMotionLimitedOtherThanZeroOrOneFails) {
   TempDir dir;
-  std::string csv = anpc::cli::trajectory_csv(distinct_samples(1)).str();
+  std::string csv = anpc::tool::trajectory_csv(distinct_samples(1)).str();
   // The one row's motion_limited (0), slip_speed and compute_us are its last three fields.
   const std::size_t slip = csv.rfind(',', csv.size() - 2);
   const std::size_t last = csv.rfind(',', slip - 1);
@@ -191,7 +190,7 @@ TEST(TrajectoryCsv, AMotionLimitedOtherThanZeroOrOneFails) {
   ASSERT_EQ(csv.substr(before, last - before), ",0");
   csv.replace(before, last - before, ",2");
   dir.write("trajectory.csv", csv);
-  EXPECT_THROW((void)anpc::cli::read_trajectory_csv(dir / "trajectory.csv"), anpc::io::InputError);
+  EXPECT_THROW((void)anpc::tool::read_trajectory_csv(dir / "trajectory.csv"), anpc::io::InputError);
 }
 
 TEST(TrackFigures, VelocitiesBesideTheReferenceInTwoPanelsWithUnits) {

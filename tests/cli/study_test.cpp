@@ -3,7 +3,7 @@
 // the same scenario and seed, the shards merge into the files one run writes, the summary's
 // statistics and winners follow their definitions, a lost run is loud, and a bad suite is one
 // line on stderr with exit code 2.
-#include "cli/study.hpp"
+#include "tool/study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -221,27 +221,27 @@ TEST_F(Study, SummaryFollowsItsDefinitions) {
 }
 
 TEST(StudySummary, LostRunsRankLastAndDecideTheWinner) {
-  anpc::cli::Suite suite;
+  anpc::tool::Suite suite;
   suite.name = "s";
   suite.variations = {{"v", {}}};
   suite.controllers = {{"a", {}}, {"b", {}}};
   suite.seeds = {1, 2, 3, 4, 5};
-  std::vector<anpc::cli::StudyRow> rows;
+  std::vector<anpc::tool::StudyRow> rows;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    anpc::cli::StudyRow a;
+    anpc::tool::StudyRow a;
     a.scenario = "v";
     a.controller = "a";
     a.seed = seed;
     a.rms_after = anpc::Pose(0.001 * static_cast<double>(seed), 0, 0);  // 1..5 mm
     a.lost = seed == 5;                                                 // one lost run
-    anpc::cli::StudyRow b = a;
+    anpc::tool::StudyRow b = a;
     b.controller = "b";
     b.rms_after = anpc::Pose(0.01, 0, 0);  // 10 mm, never lost
     b.lost = false;
     rows.push_back(a);
     rows.push_back(b);
   }
-  const auto summary = anpc::cli::summarise(suite, anpc::cli::ordered_rows(suite, rows));
+  const auto summary = anpc::tool::summarise(suite, anpc::tool::ordered_rows(suite, rows));
   ASSERT_EQ(summary.size(), 2u);
   EXPECT_EQ(summary[0].lost, 1);
   EXPECT_DOUBLE_EQ(summary[0].median_m, 0.003);
@@ -250,22 +250,22 @@ TEST(StudySummary, LostRunsRankLastAndDecideTheWinner) {
   // b loses no run: it wins although a's median is smaller.
   EXPECT_FALSE(summary[0].winner);
   EXPECT_TRUE(summary[1].winner);
-  EXPECT_NE(anpc::cli::summary_markdown(suite, summary).find("| v | **b** | 5 | 0 | **10.00** |"),
+  EXPECT_NE(anpc::tool::summary_markdown(suite, summary).find("| v | **b** | 5 | 0 | **10.00** |"),
             std::string::npos);
 }
 
 TEST(StudyInput, SeedsAndShards) {
-  using anpc::cli::parse_seeds;
+  using anpc::tool::parse_seeds;
   EXPECT_EQ(parse_seeds("1-3,9", "--seeds"), (std::vector<std::uint64_t>{1, 2, 3, 9}));
   EXPECT_EQ(parse_seeds("7", "--seeds"), (std::vector<std::uint64_t>{7}));
   for (const char* bad : {"", "1-", "3-1", "a", "1,,2", "1,1", "-2"}) {
     EXPECT_THROW((void)parse_seeds(bad, "--seeds"), anpc::io::InputError) << bad;
   }
-  EXPECT_EQ(anpc::cli::parse_shard("2/5").index, 2);
-  EXPECT_EQ(anpc::cli::parse_shard("2/5").count, 5);
-  EXPECT_EQ(anpc::cli::parse_shard("0/1").index, 0);
+  EXPECT_EQ(anpc::tool::parse_shard("2/5").index, 2);
+  EXPECT_EQ(anpc::tool::parse_shard("2/5").count, 5);
+  EXPECT_EQ(anpc::tool::parse_shard("0/1").index, 0);
   for (const char* bad : {"2/2", "-1/2", "1", "1/0", "a/b", "1/2/3"}) {
-    EXPECT_THROW((void)anpc::cli::parse_shard(bad), anpc::io::InputError) << bad;
+    EXPECT_THROW((void)anpc::tool::parse_shard(bad), anpc::io::InputError) << bad;
   }
 }
 

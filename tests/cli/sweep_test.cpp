@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "anpc_test/cli_runner.hpp"
-#include "cli/sweep.hpp"
 #include "io/table.hpp"
+#include "tool/sweep.hpp"
 
 namespace {
 using anpc_test::read_json;
@@ -121,8 +121,8 @@ TEST(Sweep, BadInputExitsWithCode2AndWritesNothing) {
 }  // namespace
 
 namespace {
-anpc::cli::SweepRow sweep_row(double q, double r, double mse) {
-  anpc::cli::SweepRow row;
+anpc::tool::SweepRow sweep_row(double q, double r, double mse) {
+  anpc::tool::SweepRow row;
   row.scenario = "lemniscate";
   row.q = q;
   row.r = r;
@@ -135,12 +135,12 @@ anpc::cli::SweepRow sweep_row(double q, double r, double mse) {
 // Fig. 10's curves of R that the MSE hardly separates lie on top of each other: a lower panel
 // draws each one's difference from their mean. Curves apart need none.
 TEST(Sweep, CurvesOnTopOfEachOtherGetAPanelOfTheirDifferences) {
-  std::vector<anpc::cli::SweepRow> rows;
+  std::vector<anpc::tool::SweepRow> rows;
   for (const double q : {1.0, 10.0, 100.0}) {
     rows.push_back(sweep_row(q, 0.1, 1e-2 / q));
     rows.push_back(sweep_row(q, 10.0, 1.01e-2 / q));
   }
-  const auto figures = anpc::cli::sweep_figures(rows);
+  const auto figures = anpc::tool::sweep_figures(rows);
   const auto by_name = [&](const std::string& name) {
     for (const auto& f : figures)
       if (f.name == name) return f;

@@ -28,7 +28,7 @@ inline anpc::control::PredictiveSettings track_settings(
 }
 
 /// A neural identifier trained on the nominal, disturbance-free plant with the defaults, as
-/// `anpc track` does without --model (apps/cli/track.cpp); `samples` torque samples.
+/// `anpc track` does without --model (apps/tool/track.cpp); `samples` torque samples.
 inline anpc::ident::IdentifierModel trained_identifier(int samples = 1000, std::uint64_t seed = 1) {
   anpc::ident::DataSettings data;
   data.samples = samples;

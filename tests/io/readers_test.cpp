@@ -7,12 +7,12 @@
 #include <string>
 
 #include "anpc_test/cli_runner.hpp"
-#include "cli/controller_spec.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
 #include "io/model_json.hpp"
 #include "io/scenario_yaml.hpp"
+#include "tool/controller_spec.hpp"
 
 namespace {
 using anpc_test::read_text;
@@ -78,7 +78,7 @@ TEST(Readers, AScenarioKeyThatIsAListIsRefused) {
                  [&] { (void)anpc::io::load_scenario(file.string()); });
   dir.write("s.yaml", "controller:\n  {kind: anpc}: 1\n");
   expect_refusal(file, "key 'controller': expected names as keys",
-                 [&] { (void)anpc::cli::controller_spec_from(file.string()); });
+                 [&] { (void)anpc::tool::controller_spec_from(file.string()); });
 }
 
 TEST(Readers, ANestedListWhereNumbersBelongIsRefused) {
@@ -98,7 +98,7 @@ TEST(Readers, AValueWithALineBreakIsQuotedOnOneLine) {
                  [&] { (void)anpc::io::load_scenario(file.string()); });
   dir.write("s.yaml", "controller: {kind: \"an\\npc\"}\n");
   expect_refusal(file, "got 'an\\npc'",
-                 [&] { (void)anpc::cli::controller_spec_from(file.string()); });
+                 [&] { (void)anpc::tool::controller_spec_from(file.string()); });
 }
 
 TEST(Readers, AScenarioStringThatIsNotUtf8IsRefused) {

@@ -10,7 +10,7 @@
 
 #include "anpc/recipe/run.hpp"
 #include "anpc/sim/scenario.hpp"
-#include "cli/paper_figures.hpp"
+#include "tool/paper_figures.hpp"
 
 namespace {
 using namespace anpc;
@@ -52,7 +52,7 @@ TEST(Headline, ThePapersFourCasesStayBelowThePaperAndWithinTheirBounds) {
     models = r.models;
     const sim::Metrics& m = r.run.metrics;
     ASSERT_FALSE(m.lost.has_value());
-    const Pose paper = *cli::paper_mse(c.name, c.horizon);
+    const Pose paper = *tool::paper_mse(c.name, c.horizon);
     for (int i = 0; i < 3; ++i) {
       EXPECT_LT(m.mse[i], paper[i]) << "component " << i << ": the paper's figure is beaten";
       // The README rounds to 5 decimals: a figure that prints as 0.00001 may be up to 0.000015.

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "anpc/sim/closed_loop.hpp"
-#include "cli/report_builder.hpp"
 #include "report/html_report.hpp"
+#include "tool/report_builder.hpp"
 
 namespace {
 using anpc::Status;
@@ -176,7 +176,7 @@ TEST(HtmlReport, TheSetupShowsSettingsAsATable) {
       {"controller", {{"kind", "anpc"}, {"q", 100}, {"kanayama", {{"k_x", 10}}}}}};
   Document d;
   d.title = "setup";
-  d.setup = anpc::cli::report_setup(record);
+  d.setup = anpc::tool::report_setup(record);
   const std::string page = render_html(d);
   const std::size_t from = page.find("<dl class=\"setup\">");
   const std::string setup = page.substr(from, page.find("</dl>", from) - from);

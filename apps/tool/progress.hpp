@@ -6,7 +6,7 @@
 #include <iosfwd>
 #include <string>
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 class ProgressBar {
  public:
@@ -32,4 +32,4 @@ class ProgressBar {
 
 [[nodiscard]] bool stderr_is_tty();
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

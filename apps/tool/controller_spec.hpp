@@ -7,7 +7,7 @@
 #include "anpc/recipe/controller_spec.hpp"
 #include "anpc/recipe/run.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 using recipe::ControllerKind;
 using recipe::ControllerSpec;
@@ -19,4 +19,4 @@ using recipe::TrainedModels;
 /// scenario name or a file without the section gives the preset. Throws io::InputError.
 [[nodiscard]] ControllerSpec controller_spec_from(const std::string& scenario_name_or_file);
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

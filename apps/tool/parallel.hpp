@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <functional>
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 /// The machine's hardware threads (at least 1), or the environment's ANPC_THREADS when set.
 [[nodiscard]] unsigned worker_count();
@@ -14,4 +14,4 @@ namespace anpc::cli {
 void parallel_for(std::size_t count, unsigned threads,
                   const std::function<void(std::size_t)>& task);
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

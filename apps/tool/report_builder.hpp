@@ -14,7 +14,7 @@
 #include "plot/gnuplot.hpp"
 #include "report/html_report.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 /// The setup lines of a report from a run record (run.json): version, command, seed, plant,
 /// sampling, disturbance, networks, controller.
@@ -57,4 +57,4 @@ std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
                                              const nlohmann::json& record, bool with_report,
                                              const plant::EngineSettings& engine);
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,9 +1,9 @@
-#include "cli/run_record.hpp"
+#include "tool/run_record.hpp"
 
 #include "io/csv.hpp"
 #include "io/scenario_yaml.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 nlohmann::json run_record(const std::string& command, const std::vector<std::string>& arguments,
                           const sim::Scenario& scenario) {
@@ -20,4 +20,4 @@ void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
   io::write_file_atomically(path, j.dump(2) + "\n");
 }
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,19 +1,19 @@
-#include "cli/report_builder.hpp"
+#include "tool/report_builder.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
-#include "cli/metrics_json.hpp"
+#include "tool/metrics_json.hpp"
 
-#include "cli/paper_figures.hpp"
-#include "cli/parallel.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/scenario_yaml.hpp"
 #include "plot/track_figures.hpp"
 #include "report/mujoco_frames.hpp"
+#include "tool/paper_figures.hpp"
+#include "tool/parallel.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 namespace {
 // One line of JSON with a space after each separator, so that a browser can wrap it.
@@ -245,4 +245,4 @@ std::vector<std::string> write_track_outputs(const std::filesystem::path& dir,
   return names;
 }
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -4,25 +4,21 @@
 // A study can be cut into shards (--shard K/N, e.g. one per Slurm array task) and the shards
 // merged into the same files a single run writes.
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "anpc/sim/scenario.hpp"
-#include "cli/batch.hpp"
-#include "cli/controller_spec.hpp"
 #include "plot/gnuplot.hpp"
 #include "report/html_report.hpp"
+#include "tool/batch.hpp"
+#include "tool/controller_spec.hpp"
 
-namespace anpc::cli {
-
-/// Registers the subcommand; the returned function runs it.
-std::function<void(const std::vector<std::string>&)> add_study(CLI::App& app);
-/// `anpc merge --out DIR SHARD_DIR...`: the shards of a study into the files one run writes.
-std::function<void(const std::vector<std::string>&)> add_merge(CLI::App& app);
+namespace anpc::tool {
 
 struct StudyVariation {
   std::string name;
@@ -137,4 +133,27 @@ struct SummaryRow {
 /// missing, repeated, or not of the suite.
 [[nodiscard]] std::vector<StudyRow> ordered_rows(const Suite& suite, std::vector<StudyRow> rows);
 
-}  // namespace anpc::cli
+/// The suite as run.json records it (as it reads back: an infinite limit is null there): what
+/// each run was, so that the shards can be checked against each other before they are merged.
+[[nodiscard]] nlohmann::json suite_json(const Suite& suite);
+/// The names and seeds of a recorded suite (suite_json): what merging, the summary and the
+/// figures need. Throws io::InputError naming `file`.
+[[nodiscard]] Suite suite_names(const nlohmann::json& j, const std::string& file);
+/// A run.json read back; throws io::InputError when it cannot be read or is not JSON.
+[[nodiscard]] nlohmann::json read_record(const std::filesystem::path& file);
+
+/// What a study writes besides its tables.
+struct StudyOutputs {
+  bool plots = true;   ///< the box plot and the heat map in OUT/figures
+  bool report = true;  ///< OUT/report.html
+};
+/// Writes a study's files into `out` from its rows and prints its summary: study.csv, run.json
+/// (`record` with the runs and the lost runs), the scenario files (`write_scenarios` into
+/// OUT/scenarios), and unless `partial` (a shard) summary.csv, summary.md and the `outputs`.
+/// Throws RunLost after writing when a run lost the robot.
+void write_study(const std::filesystem::path& out, const Suite& suite,
+                 const std::vector<StudyRow>& rows, nlohmann::json record, bool partial,
+                 const StudyOutputs& outputs,
+                 const std::function<void(const std::filesystem::path&)>& write_scenarios);
+
+}  // namespace anpc::tool

@@ -3,7 +3,6 @@
 // feedforward training, the lemniscate and the square at N = 1 and N = 5 with the disturbance,
 // the Q/R sweep; every figure, DIR/results.json and DIR/report.html.
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -15,12 +14,11 @@
 
 #include "anpc/ident/metrics.hpp"
 #include "anpc/recipe/run.hpp"
-#include "cli/batch.hpp"
-#include "cli/sweep.hpp"
+#include "plot/gnuplot.hpp"
+#include "tool/batch.hpp"
+#include "tool/sweep.hpp"
 
-namespace anpc::cli {
-
-std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app);
+namespace anpc::tool {
 
 /// The sweep's default grid (`anpc reproduce --q --r`).
 struct ReproduceGrid {
@@ -58,9 +56,24 @@ struct Reproduction {
                                          const std::optional<std::string>& robot = std::nullopt);
 /// How many of Reproduction::jobs are the paper's cases.
 [[nodiscard]] std::size_t reproduce_cases();
+
+/// One of the paper's tracking cases (section IV): a scenario at a horizon.
+struct ReproduceCase {
+  std::string scenario;  ///< "lemniscate" or "square"
+  int horizon;           ///< N
+  /// "lemniscate-n5": the case's name in results.json and the report.
+  [[nodiscard]] std::string id() const { return scenario + "-n" + std::to_string(horizon); }
+};
+/// The paper's cases in the order reproduce runs them: each scenario at N = 1 and N = 5.
+[[nodiscard]] const std::vector<ReproduceCase>& reproduce_case_list();
+/// The figures of one scenario with its runs at each of `horizons` overlaid (the desired curves
+/// once), named and titled after the paper's figures.
+[[nodiscard]] std::vector<plot::Figure> overlaid_track_figures(
+    const std::string& scenario, const std::vector<int>& horizons,
+    const std::vector<const sim::RunResult*>& runs);
 /// runs/CASE/metrics.json of case i.
 [[nodiscard]] nlohmann::json reproduce_case_metrics(const Reproduction& rep, std::size_t i);
 /// results.json's "identification".
 [[nodiscard]] nlohmann::json reproduce_identification_json(const Reproduction& rep);
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,20 +1,16 @@
 #pragma once
 // `anpc sweep`: the predictive controller over a grid of Q, R, N and seeds (the paper's fig. 10).
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "anpc/sim/closed_loop.hpp"
-#include "cli/batch.hpp"
 #include "plot/gnuplot.hpp"
+#include "tool/batch.hpp"
 
-namespace anpc::cli {
-
-/// Registers the subcommand; the returned function runs it.
-std::function<void(const std::vector<std::string>&)> add_sweep(CLI::App& app);
+namespace anpc::tool {
 
 struct SweepGrid {
   std::vector<double> q;  ///< [1/m^2]
@@ -61,4 +57,4 @@ struct SweepRow {
 /// against log10 R, one line per Q; averaged over the seeds.
 [[nodiscard]] std::vector<plot::Figure> sweep_figures(const std::vector<SweepRow>& rows);
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,5 +1,4 @@
 #pragma once
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -14,12 +13,9 @@
 #include "anpc/recipe/run.hpp"
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
-#include "cli/controller_spec.hpp"
+#include "tool/controller_spec.hpp"
 
-namespace anpc::cli {
-/// `anpc track`: closed-loop tracking with a chosen controller; writes trajectory.csv,
-/// metrics.json and run.json. Registers the subcommand; the returned function runs it.
-std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app);
+namespace anpc::tool {
 
 struct TrackResult : recipe::Run {
   /// The controller's settings for records: its `controller:` section (io::controller_to_json)
@@ -56,4 +52,4 @@ void write_track_folder(const std::filesystem::path& out, const TrackResult& res
                         const sim::Scenario& scenario, nlohmann::json record, bool plots,
                         bool report, const std::string& model_file = {},
                         const std::string& feedforward_file = {});
-}  // namespace anpc::cli
+}  // namespace anpc::tool

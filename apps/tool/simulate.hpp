@@ -1,5 +1,4 @@
 #pragma once
-#include <CLI/CLI.hpp>
 #include <array>
 #include <functional>
 #include <optional>
@@ -9,7 +8,7 @@
 #include "anpc/sim/scenario.hpp"
 #include "io/csv.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 /// simulation.csv's columns: t [s], the pose x, y [m], theta [rad], the speeds v [m/s],
 /// omega [rad/s] and the torques applied tau_r, tau_l [N m].
@@ -29,7 +28,4 @@ struct Simulation {
                                         const std::optional<io::TorqueSchedule>& schedule,
                                         bool duration_from_schedule);
 
-/// `anpc simulate`: the plant open loop under a PRBS or a torque file.
-/// Registers the subcommand; the returned function runs it.
-std::function<void(const std::vector<std::string>&)> add_simulate(CLI::App& app);
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,4 +1,4 @@
-#include "cli/parallel.hpp"
+#include "tool/parallel.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 unsigned worker_count() {
   // ANPC_THREADS overrides the machine's count (e.g. 1 to run everything in turn).
@@ -48,4 +48,4 @@ void parallel_for(std::size_t count, unsigned threads,
   if (first_error) std::rethrow_exception(first_error);
 }
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,5 +1,4 @@
 #pragma once
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -11,9 +10,7 @@
 #include "anpc/sim/scenario.hpp"
 #include "plot/gnuplot.hpp"
 
-namespace anpc::cli {
-/// `anpc compare`: every controller on each scenario; writes compare.csv and compare.md.
-std::function<void(const std::vector<std::string>&)> add_compare(CLI::App& app);
+namespace anpc::tool {
 
 /// One run of a comparison: compare.csv's row, its numbers in compare_columns()[2..].
 struct CompareRow {
@@ -42,4 +39,4 @@ struct Comparison {
                                      const std::optional<std::uint64_t>& seed,
                                      const std::function<void(const std::string&)>& progress = {},
                                      const std::function<void(sim::Scenario&)>& adjust = {});
-}  // namespace anpc::cli
+}  // namespace anpc::tool

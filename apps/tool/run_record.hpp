@@ -9,7 +9,7 @@
 
 #include "anpc/sim/scenario.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 [[nodiscard]] nlohmann::json run_record(const std::string& command,
                                         const std::vector<std::string>& arguments,
@@ -24,4 +24,4 @@ void write_scenario(const std::filesystem::path& file, const sim::Scenario& scen
 /// Writes JSON (indented, trailing newline) atomically.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

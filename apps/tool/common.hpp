@@ -1,10 +1,10 @@
 #pragma once
-// Options shared by the commands, and how they override a scenario.
+// What the commands share: the robot file, the output folder, the trajectory, the warnings.
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -15,31 +15,14 @@
 #include "anpc/sim/closed_loop.hpp"
 #include "anpc/sim/scenario.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
-struct ScenarioOptions {
-  std::string scenario;  ///< file, or a built-in name
-  std::optional<std::uint64_t> seed;
-  std::optional<double> duration_s;
-  std::optional<double> sample_time_s;
-  std::optional<std::string> disturbance;  ///< none | paper
-  std::optional<std::string> trajectory;   ///< name or CSV file
-  std::optional<std::string> estimator;    ///< auto | none | ekf
-  std::optional<std::string> robot;        ///< an MJCF robot file to drive in MuJoCo
-  std::string out;
-
-  /// Adds --scenario, --seed, --duration, --ts, --disturbance, --estimator, --robot, --out (and
-  /// --trajectory when `with_trajectory`).
-  void add_to(CLI::App& app, const std::string& default_out, bool with_trajectory);
-  /// The scenario file (or built-in) with the flags applied; throws io::InputError.
-  [[nodiscard]] sim::Scenario resolve(const sim::Scenario& fallback) const;
-};
+/// A value a run does not have, such as the loss time of a run that was not lost.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Makes `s` drive the MJCF robot file at `path` in MuJoCo (--robot); throws io::InputError
 /// naming the flag and the file.
 void use_robot_file(sim::Scenario& s, const std::string& path);
-/// Adds --robot FILE.xml to a command.
-void add_robot_option(CLI::App& app, std::optional<std::string>& robot);
 
 /// Checks, before any work, that a command can write into the folder `dir` (named `flag` in the
 /// message, e.g. "--out"): it is a folder or can be made one, and a file can be written in it.
@@ -82,7 +65,4 @@ inline constexpr double kSpeedLimitTolerance = 0.01;
 /// 10 s), peak speed 0.50 m/s (1.9x the reference's)".
 [[nodiscard]] std::string motion_summary(const sim::Metrics& m, double transient_s);
 
-/// The arguments as strings, for the run record.
-[[nodiscard]] std::vector<std::string> arguments_of(int argc, char** argv);
-
-}  // namespace anpc::cli
+}  // namespace anpc::tool

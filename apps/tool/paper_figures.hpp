@@ -7,7 +7,7 @@
 
 #include "anpc/core/types.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 /// (e_x, e_y, e_theta) MSE the paper reports for "lemniscate" or "square" at N = 1 or 5.
 [[nodiscard]] inline std::optional<Pose> paper_mse(const std::string& scenario, int horizon) {
@@ -18,4 +18,4 @@ namespace anpc::cli {
   return std::nullopt;
 }
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

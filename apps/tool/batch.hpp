@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "anpc/sim/scenario.hpp"
-#include "cli/controller_spec.hpp"
-#include "cli/parallel.hpp"
-#include "cli/track.hpp"
+#include "tool/controller_spec.hpp"
+#include "tool/parallel.hpp"
+#include "tool/track.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 struct Job {
   sim::Scenario scenario;
@@ -38,4 +38,4 @@ using IdentifierCache = std::map<std::string, TrainedModels>;
                                                  const BatchProgress& progress,
                                                  unsigned threads = worker_count());
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

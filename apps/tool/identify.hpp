@@ -1,5 +1,4 @@
 #pragma once
-#include <CLI/CLI.hpp>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -15,10 +14,7 @@
 #include "anpc/sim/scenario.hpp"
 #include "io/csv.hpp"
 
-namespace anpc::cli {
-/// `anpc identify`: learns the posture identifier from excitation data; writes model.json,
-/// identification.csv and metrics.json. Registers the subcommand; the returned function runs it.
-std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app);
+namespace anpc::tool {
 
 /// The bounds of --samples and --validation-samples.
 inline constexpr int kMinIdentifySamples = 10;
@@ -83,4 +79,4 @@ inline constexpr int kFewestLogValidationSamples = 50;
 /// predictions of it (identification_columns()[1..]).
 [[nodiscard]] std::array<double, 14> identification_row(const ident::IdentificationData& d,
                                                         const ident::Predictions& p, int k);
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,4 +1,4 @@
-#include "cli/progress.hpp"
+#include "tool/progress.hpp"
 
 #include <unistd.h>
 
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <ostream>
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
 
@@ -47,4 +47,4 @@ void ProgressBar::finish() {
   last_decile_ = -1;
 }
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,12 +1,12 @@
-#include "cli/batch.hpp"
+#include "tool/batch.hpp"
 
 #include <mutex>
 
 #include "anpc/ident/identifier.hpp"
-#include "cli/parallel.hpp"
 #include "io/scenario_yaml.hpp"
+#include "tool/parallel.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 std::string identifier_key(const sim::Scenario& scenario, const ControllerSpec& spec) {
   const nlohmann::json j = io::to_json(recipe::at_prediction_step(scenario, spec));
@@ -74,4 +74,4 @@ std::vector<TrackResult> run_batch(const std::vector<Job>& jobs, IdentifierCache
   return results;
 }
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool

@@ -1,6 +1,7 @@
 #pragma once
 // Run metrics and trajectories in the files users read: metrics.json and trajectory.csv.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -9,7 +10,7 @@
 #include "anpc/sim/closed_loop.hpp"
 #include "io/csv.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 [[nodiscard]] nlohmann::json pose_json(const Pose& p);
 [[nodiscard]] nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s);
@@ -30,4 +31,7 @@ namespace anpc::cli {
 /// One row per sample (trajectory_row).
 [[nodiscard]] io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples);
 
-}  // namespace anpc::cli
+/// The samples of a trajectory.csv written by  (every column trajectory_csv writes).
+[[nodiscard]] std::vector<sim::SampleRecord> read_trajectory_csv(const std::filesystem::path& path);
+
+}  // namespace anpc::tool

@@ -1,10 +1,10 @@
-#include "cli/controller_spec.hpp"
+#include "tool/controller_spec.hpp"
 
 #include "io/controller_yaml.hpp"
 #include "io/scenario_yaml.hpp"
 #include "io/yaml_reader.hpp"
 
-namespace anpc::cli {
+namespace anpc::tool {
 
 ControllerSpec controller_spec_from(const std::string& scenario_name_or_file) {
   ControllerSpec spec = recipe::tuned_controller();
@@ -16,4 +16,4 @@ ControllerSpec controller_spec_from(const std::string& scenario_name_or_file) {
   return spec;
 }
 
-}  // namespace anpc::cli
+}  // namespace anpc::tool
