@@ -20,7 +20,16 @@ endif()
 file(GLOB_RECURSE ANPC_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/tool/*.cpp)
-add_library(anpc_tool STATIC ${ANPC_TOOL_SOURCES})
+# The report's page and script are asset files (report/assets/), compiled in as string literals
+# (report/assets.hpp); editing one configures again.
+set(ANPC_REPORT_ASSETS ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/page.html
+                       ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/animation.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ANPC_REPORT_ASSETS})
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/page.html ANPC_REPORT_PAGE)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/animation.js ANPC_REPORT_SCRIPT)
+configure_file(report/assets/report_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
+               @ONLY)
+add_library(anpc_tool STATIC ${ANPC_TOOL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
 target_include_directories(anpc_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anpc_tool PUBLIC anpc::anpc yaml-cpp nlohmann_json::nlohmann_json
                                        Threads::Threads PRIVATE anpc_options)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "io/error.hpp"
+#include "report/assets.hpp"
 
 namespace anpc::report {
 
@@ -67,132 +68,6 @@ std::string fill(std::string text, const std::map<std::string, std::string>& val
   }
   return text;
 }
-
-constexpr const char* kPage = R"(<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>{{title}}</title>
-<style>
-body { font-family: system-ui, sans-serif; margin: 0 auto; max-width: 1100px; padding: 1em 2em;
-       color: #222; line-height: 1.4; }
-h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
-table { border-collapse: collapse; font-size: 0.9em; margin: 1em 0; }
-th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
-th { background: #f2f2f2; } td.text, th.text { text-align: left; }
-dl.setup { display: grid; grid-template-columns: max-content minmax(0, 1fr); gap: 0.2em 1.2em; }
-dl.setup dt { font-weight: 600; } dl.setup dd { margin: 0; overflow-wrap: anywhere; }
-table.settings { margin: 0; font-size: 0.9em; } table.settings td { padding: 0.05em 0.8em 0.05em 0; }
-figure { margin: 1.5em 0; } figure img { width: 100%; max-width: 900px; border: 1px solid #ddd; }
-figcaption { font-size: 0.9em; color: #555; }
-.animation { border: 1px solid #ccc; padding: 0.5em 1em; margin: 1.5em 0; }
-.animation svg { width: 100%; max-height: 560px; background: #fcfcfc; border: 1px solid #eee; }
-.controls { display: flex; gap: 1em; align-items: center; }
-.controls input[type=range] { flex: 1; }
-.ref { fill: none; stroke: #999; stroke-dasharray: 0.03 0.02; }
-.trail { fill: none; stroke: #1f77b4; }
-.body { fill: #ffcc66; stroke: #333; } .wheel { fill: #333; } .mark { stroke: #ddd; }
-.nose { fill: #c0392b; } .target { fill: #2ca02c; }
-.notes { font-size: 0.9em; color: #444; }
-.warning { border: 2px solid #c0392b; background: #fdecea; color: #7b1f16; padding: 0.5em 1em;
-           margin: 0.5em 0; font-weight: 600; }
-{{style}}</style>
-</head>
-<body>
-<h1>{{title}}</h1>
-{{warnings}}<h2>Setup</h2>
-<dl class="setup">
-{{setup}}</dl>
-{{table}}
-<p class="notes">{{notes}}</p>
-{{animations}}
-<h2>Figures</h2>
-{{figures}}
-<script type="application/json" id="report-data">{{data}}</script>
-<script>
-{{script}}
-</script>
-</body>
-</html>
-)";
-
-// The animations: each run's poses and wheel distances from the JSON blob; the slider sets the
-// time, play advances it at five times real time.
-constexpr const char* kScript = R"JS(
-"use strict";
-(function () {
-  const data = JSON.parse(document.getElementById("report-data").textContent);
-  const speed = 5;
-  function setup(a) {
-    const robot = document.getElementById("robot-" + a.id);
-    const trail = document.getElementById("trail-" + a.id);
-    const target = document.getElementById("target-" + a.id);
-    const slider = document.getElementById("slider-" + a.id);
-    const play = document.getElementById("play-" + a.id);
-    const label = document.getElementById("time-" + a.id);
-    const marks = [0, 1].map(w => Array.from(robot.querySelectorAll(".mark-" + w)));
-    const n = a.t.length;
-    const spacing = (2 * a.wheel_radius) / marks[0].length;
-    function at(values, i, f) { return i + 1 < n ? values[i] + f * (values[i + 1] - values[i]) : values[i]; }
-    function angleAt(values, i, f) {
-      if (i + 1 >= n) return values[i];
-      let d = values[i + 1] - values[i];
-      d = Math.atan2(Math.sin(d), Math.cos(d));
-      return values[i] + f * d;
-    }
-    function draw(t) {
-      const ts = a.t[1] - a.t[0];
-      const u = Math.max(0, Math.min(n - 1, (t - a.t[0]) / ts));
-      const i = Math.min(n - 1, Math.floor(u));
-      const f = u - i;
-      const x = at(a.x, i, f), y = at(a.y, i, f), th = angleAt(a.theta, i, f);
-      robot.setAttribute("transform", "translate(" + x.toFixed(4) + " " + y.toFixed(4) +
-                         ") rotate(" + (th * 180 / Math.PI).toFixed(2) + ")");
-      target.setAttribute("cx", at(a.x_r, i, f).toFixed(4));
-      target.setAttribute("cy", at(a.y_r, i, f).toFixed(4));
-      [a.wheel_r, a.wheel_l].forEach((d, w) => {
-        const travelled = at(d, i, f);
-        marks[w].forEach((m, k) => {
-          const offset = ((travelled % spacing) + spacing) % spacing;
-          const p = -a.wheel_radius + offset + k * spacing;
-          m.setAttribute("x1", p.toFixed(4));
-          m.setAttribute("x2", p.toFixed(4));
-        });
-      });
-      const points = [];
-      for (let k = 0; k <= i; ++k) points.push(a.x[k].toFixed(4) + "," + a.y[k].toFixed(4));
-      points.push(x.toFixed(4) + "," + y.toFixed(4));
-      trail.setAttribute("points", points.join(" "));
-      label.textContent = "t = " + t.toFixed(1) + " s";
-    }
-    let playing = false, last = null;
-    function frame(now) {
-      if (!playing) return;
-      if (last !== null) {
-        let t = Number(slider.value) + speed * (now - last) / 1000;
-        if (t >= a.t[n - 1]) { t = a.t[n - 1]; playing = false; play.textContent = "play"; }
-        slider.value = t;
-        draw(t);
-      }
-      last = now;
-      if (playing) requestAnimationFrame(frame);
-    }
-    play.addEventListener("click", () => {
-      playing = !playing;
-      play.textContent = playing ? "pause" : "play";
-      if (playing) {
-        if (Number(slider.value) >= a.t[n - 1]) slider.value = a.t[0];
-        last = null;
-        requestAnimationFrame(frame);
-      }
-    });
-    slider.addEventListener("input", () => draw(Number(slider.value)));
-    draw(Number(slider.value));
-  }
-  data.animations.forEach(setup);
-})();
-)JS";
 
 // A value of "key\tvalue" lines is a table of settings; any other value is text.
 std::string setup_value_html(const std::string& value) {
@@ -516,7 +391,7 @@ std::string render_html(const Document& d) {
   for (std::size_t at = blob.find("</"); at != std::string::npos; at = blob.find("</", at + 3)) {
     blob.replace(at, 2, "<\\/");
   }
-  return fill(kPage, {{"title", escape(d.title)},
+  return fill(assets::kPage, {{"title", escape(d.title)},
                       {"warnings", warnings_html(d.results)},
                       {"setup", setup_html(d)},
                       {"table", table_html(d.results) + tables_html(d.tables)},
@@ -525,7 +400,7 @@ std::string render_html(const Document& d) {
                       {"figures", figures_html(d.figures, d.frame_strips)},
                       {"style", d.frame_strips.empty() ? "" : kStripStyle},
                       {"data", blob},
-                      {"script", kScript}});
+                      {"script", assets::kScript}});
 }
 
 }  // namespace anpc::report
