@@ -19,6 +19,7 @@ namespace anpc::tool {
 
 /// A value a run does not have, such as the loss time of a run that was not lost.
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Makes `s` drive the MJCF robot file at `path` in MuJoCo (--robot); throws io::InputError
 /// naming the flag and the file.
