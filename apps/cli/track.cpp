@@ -1,4 +1,5 @@
 #include "tool/track.hpp"
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -66,15 +67,15 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
     if (!o.controller.feedforward_model.empty()) {
       given.feedforward = io::load_feedforward(o.controller.feedforward_model);
     }
+    std::vector<std::string> start_warnings;
     {
       // Before the run, which may take a while.
       const auto reference = load_trajectory(s);
       sim::require_sample_count(sim::duration(s, *reference), s.sample_time_s);
       ControllerSpec resolved = spec;
       resolved.apply_scenario(s);
-      for (const std::string& w : recipe::start_warnings(s, resolved, *reference)) {
-        std::cerr << "warning: " << w << "\n";
-      }
+      start_warnings = recipe::start_warnings(s, resolved, *reference);
+      for (const std::string& w : start_warnings) std::cerr << "warning: " << w << "\n";
     }
     const TrackResult result = run_track(s, spec, given);
 
@@ -109,6 +110,12 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
           "%.2g of the distance covered\n",
           c.steps, c.steps == 1 ? "" : "s", 1e3 * c.rms_position_error_m, c.relative_error());
       if (!c.usable()) warn_poor_identifier(c);
+    }
+    // What the run itself found to warn of (recipe::lift_adaptation_holds).
+    for (const std::string& w : result.warnings) {
+      if (std::find(start_warnings.begin(), start_warnings.end(), w) == start_warnings.end()) {
+        std::cerr << "warning: " << w << "\n";
+      }
     }
     if (result.adaptation_updates) {
       const ident::AdaptationSettings& a = result.spec.adaptation;

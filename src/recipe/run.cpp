@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -290,6 +291,24 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
   return out;
 }
 
+void lift_adaptation_holds(const ident::PredictionCheck& check, ControllerSpec& spec,
+                           std::vector<std::string>& warnings) {
+  control::PredictiveSettings& a = spec.anpc;
+  if (check.usable() || !spec.adaptation.enabled ||
+      (!a.adapt_hold_at_limits && !std::isfinite(a.adapt_hold_error_m))) {
+    return;
+  }
+  a.adapt_hold_at_limits = false;
+  a.adapt_hold_error_m = std::numeric_limits<double>::infinity();
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the identifier fails its check (%.2g of the distance covered, %d samples "
+                "ahead): its online adaptation runs from the first sample, without the holds "
+                "at the limits and over the start (adapt_hold_at_limits, adapt_hold_error_m)",
+                check.relative_error(), check.steps);
+  warnings.emplace_back(text);
+}
+
 Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
         const ControllerSpec& spec_in, const TrainedModels& given) {
   Run result;
@@ -300,12 +319,13 @@ Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
   if (result.spec.kind == ControllerKind::Anpc) result.spec.anpc.validate();
   result.warnings = start_warnings(scenario, result.spec, reference);
   result.models = train_models(scenario, result.spec, given);
-  ControllerBundle bundle = build_controller(result.spec, result.models);
   if (needs_trained_identifier(result.spec) && result.models.identifier) {
     result.identifier_check = ident::check_predictions(
         *result.models.identifier, validation_set(at_prediction_step(scenario, result.spec)),
         result.spec.anpc.horizon);
+    lift_adaptation_holds(*result.identifier_check, result.spec, result.warnings);
   }
+  ControllerBundle bundle = build_controller(result.spec, result.models);
   result.run = sim::run_closed_loop(sim::closed_loop_settings(scenario, reference), reference,
                                     *bundle.controller);
   if (const auto* identifier =

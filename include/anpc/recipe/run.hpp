@@ -140,6 +140,14 @@ struct Run {
   std::optional<long> changes_detected;
 };
 
+/// The adaptation holds (control::PredictiveSettings::adapt_hold_at_limits and
+/// adapt_hold_error_m) keep a model that predicts well from learning what is not the plant's;
+/// one that fails its check (`check`, ident::PredictionCheck::usable) has the plant to learn,
+/// from the first sample. For such a model with adaptation on, this lifts the holds in `spec`
+/// and says so in `warnings`; otherwise it leaves both alone. run() calls it.
+void lift_adaptation_holds(const ident::PredictionCheck& check, ControllerSpec& spec,
+                           std::vector<std::string>& warnings);
+
 /// One closed-loop run of `scenario` against `reference` with the controller of `spec`, training
 /// what `given` lacks (train_models).
 [[nodiscard]] Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
