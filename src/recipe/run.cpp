@@ -294,7 +294,9 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
 void lift_adaptation_holds(const ident::PredictionCheck& check, ControllerSpec& spec,
                            std::vector<std::string>& warnings) {
   control::PredictiveSettings& a = spec.anpc;
-  if (check.usable() || !spec.adaptation.enabled ||
+  // Predicting that the robot stays where it is scores a relative error of 1.
+  constexpr double kStandingStill = 1.0;
+  if (check.relative_error() < kStandingStill || !spec.adaptation.enabled ||
       (!a.adapt_hold_at_limits && !std::isfinite(a.adapt_hold_error_m))) {
     return;
   }
@@ -302,9 +304,10 @@ void lift_adaptation_holds(const ident::PredictionCheck& check, ControllerSpec& 
   a.adapt_hold_error_m = std::numeric_limits<double>::infinity();
   char text[320];
   std::snprintf(text, sizeof text,
-                "the identifier fails its check (%.2g of the distance covered, %d samples "
-                "ahead): its online adaptation runs from the first sample, without the holds "
-                "at the limits and over the start (adapt_hold_at_limits, adapt_hold_error_m)",
+                "the identifier predicts no better than standing still (an error of %.2g of "
+                "the distance covered, %d samples ahead): its online adaptation runs from the "
+                "first sample, without the holds at the limits and over the start "
+                "(adapt_hold_at_limits, adapt_hold_error_m)",
                 check.relative_error(), check.steps);
   warnings.emplace_back(text);
 }

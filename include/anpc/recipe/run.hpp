@@ -141,10 +141,11 @@ struct Run {
 };
 
 /// The adaptation holds (control::PredictiveSettings::adapt_hold_at_limits and
-/// adapt_hold_error_m) keep a model that predicts well from learning what is not the plant's;
-/// one that fails its check (`check`, ident::PredictionCheck::usable) has the plant to learn,
-/// from the first sample. For such a model with adaptation on, this lifts the holds in `spec`
-/// and says so in `warnings`; otherwise it leaves both alone. run() calls it.
+/// adapt_hold_error_m) keep a model from learning what is not the plant's. A model that
+/// predicts no better than standing still (`check`'s relative error at least 1, what predicting
+/// no motion scores) cannot bring the robot to the reference by itself, and has everything to
+/// learn. For such a model with adaptation on, this lifts the holds in `spec` and says so in
+/// `warnings`; otherwise it leaves both alone. run() calls it.
 void lift_adaptation_holds(const ident::PredictionCheck& check, ControllerSpec& spec,
                            std::vector<std::string>& warnings);
 
