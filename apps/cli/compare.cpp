@@ -1,6 +1,6 @@
-#include "tool/compare.hpp"
 #include <iostream>
 #include <memory>
+
 #include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
 #include "cli/scenario_options.hpp"
@@ -9,6 +9,7 @@
 #include "io/scenario_yaml.hpp"
 #include "plot/track_figures.hpp"
 #include "tool/common.hpp"
+#include "tool/compare.hpp"
 #include "tool/controller_spec.hpp"
 #include "tool/run_record.hpp"
 

@@ -1,8 +1,8 @@
-#include "tool/identify.hpp"
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <sstream>
+
 #include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
 #include "cli/scenario_options.hpp"
@@ -10,6 +10,7 @@
 #include "io/model_json.hpp"
 #include "io/scenario_yaml.hpp"
 #include "tool/common.hpp"
+#include "tool/identify.hpp"
 #include "tool/progress.hpp"
 #include "tool/run_record.hpp"
 #include "tool/track.hpp"

@@ -1,8 +1,8 @@
-#include "tool/reproduce.hpp"
 #include <chrono>
 #include <iostream>
 #include <memory>
 #include <sstream>
+
 #include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
 #include "cli/scenario_options.hpp"
@@ -17,6 +17,7 @@
 #include "tool/metrics_json.hpp"
 #include "tool/progress.hpp"
 #include "tool/report_builder.hpp"
+#include "tool/reproduce.hpp"
 #include "tool/run_record.hpp"
 
 namespace anpc::cli {

@@ -1,8 +1,8 @@
-#include "tool/study.hpp"
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <set>
+
 #include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
 #include "io/controller_yaml.hpp"
@@ -13,6 +13,7 @@
 #include "tool/parallel.hpp"
 #include "tool/progress.hpp"
 #include "tool/run_record.hpp"
+#include "tool/study.hpp"
 
 namespace anpc::cli {
 

@@ -1,7 +1,7 @@
-#include "tool/sweep.hpp"
 #include <cstdio>
 #include <iostream>
 #include <memory>
+
 #include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
 #include "cli/scenario_options.hpp"
@@ -14,6 +14,7 @@
 #include "tool/parallel.hpp"
 #include "tool/progress.hpp"
 #include "tool/run_record.hpp"
+#include "tool/sweep.hpp"
 
 namespace anpc::cli {
 

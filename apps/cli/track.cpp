@@ -1,9 +1,9 @@
-#include "tool/track.hpp"
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <sstream>
+
 #include "cli/commands.hpp"
 #include "cli/flag_checks.hpp"
 #include "cli/scenario_options.hpp"
@@ -15,6 +15,7 @@
 #include "tool/controller_spec.hpp"
 #include "tool/paper_figures.hpp"
 #include "tool/run_record.hpp"
+#include "tool/track.hpp"
 
 namespace anpc::cli {
 
