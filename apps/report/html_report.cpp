@@ -392,15 +392,15 @@ std::string render_html(const Document& d) {
     blob.replace(at, 2, "<\\/");
   }
   return fill(assets::kPage, {{"title", escape(d.title)},
-                      {"warnings", warnings_html(d.results)},
-                      {"setup", setup_html(d)},
-                      {"table", table_html(d.results) + tables_html(d.tables)},
-                      {"notes", escape(d.notes)},
-                      {"animations", animations},
-                      {"figures", figures_html(d.figures, d.frame_strips)},
-                      {"style", d.frame_strips.empty() ? "" : kStripStyle},
-                      {"data", blob},
-                      {"script", assets::kScript}});
+                              {"warnings", warnings_html(d.results)},
+                              {"setup", setup_html(d)},
+                              {"table", table_html(d.results) + tables_html(d.tables)},
+                              {"notes", escape(d.notes)},
+                              {"animations", animations},
+                              {"figures", figures_html(d.figures, d.frame_strips)},
+                              {"style", d.frame_strips.empty() ? "" : kStripStyle},
+                              {"data", blob},
+                              {"script", assets::kScript}});
 }
 
 }  // namespace anpc::report

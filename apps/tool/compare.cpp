@@ -2,7 +2,6 @@
 
 #include <iomanip>
 #include <iostream>
-#include <limits>
 #include <sstream>
 
 #include "io/controller_yaml.hpp"
@@ -140,12 +139,11 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
       const TrackResult r = run_track(s, e.spec, models);
       const sim::Metrics& m = r.run.metrics;
       CompareRow row{s.name, e.label, error_values(m)};
-      row.values.insert(
-          row.values.end(),
-          {m.control_effort, m.torque_total_variation,
-           static_cast<double>(m.velocity_reversals_whole_run),
-           static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
-           m.compute_us_median, m.lost ? m.lost->t_s : std::numeric_limits<double>::quiet_NaN()});
+      row.values.insert(row.values.end(),
+                        {m.control_effort, m.torque_total_variation,
+                         static_cast<double>(m.velocity_reversals_whole_run),
+                         static_cast<double>(m.velocity_reversals_after_transient),
+                         m.peak_speed_mps, m.compute_us_median, m.lost ? m.lost->t_s : kNaN});
       csv.row({row.scenario, row.controller}, row.values);
       c.rows.push_back(std::move(row));
       if (m.lost) c.lost_runs.push_back(s.name + " / " + e.label + ": " + sim::describe(*m.lost));
