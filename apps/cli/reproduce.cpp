@@ -9,6 +9,7 @@
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/metrics_table.hpp"
 #include "io/scenario_yaml.hpp"
 #include "plot/identification_figures.hpp"
 #include "plot/track_figures.hpp"
@@ -236,7 +237,7 @@ std::function<void(const std::vector<std::string>&)> add_reproduce(CLI::App& app
     }
     nlohmann::json sweep = nlohmann::json::array();
     for (const auto& row : sweep_rows) {
-      nlohmann::json j = metrics_to_json(row.metrics, lemniscate.transient_s);
+      nlohmann::json j = io::metrics_to_json(row.metrics, lemniscate.transient_s);
       j.update({{"q", row.q}, {"r", row.r}, {"horizon", row.horizon}, {"seed", row.seed}});
       sweep.push_back(j);
     }

@@ -8,7 +8,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "anpc/sim/metric_table.hpp"
 #include "io/error.hpp"
+#include "io/metrics_table.hpp"
 #include "report/assets.hpp"
 
 namespace anpc::report {
@@ -96,26 +98,43 @@ std::string setup_html(const Document& d) {
   return s;
 }
 
+// The figures the results table shows after the paper's MSE, in its order.
+const std::vector<const sim::MetricColumn*>& result_columns() {
+  static const std::vector<const sim::MetricColumn*> c = [] {
+    std::vector<const sim::MetricColumn*> columns;
+    for (const char* name :
+         {"rms_after_x", "rms_after_y", "rms_after_theta", "max_after_x", "max_after_y",
+          "max_after_theta", "control_effort", "velocity_reversals_whole_run",
+          "velocity_reversals_after_transient", "peak_speed_mps"}) {
+      columns.push_back(sim::find_metric(name));
+    }
+    return columns;
+  }();
+  return c;
+}
+
 std::string table_html(const std::vector<ResultRow>& rows) {
   if (rows.empty()) return "";
   std::string s =
       "<h2>Mean-square errors beside the paper's</h2>\n<table id=\"results\">\n<tr><th "
       "class=\"text\">case</th><th>N</th><th>seed</th>"
       "<th>MSE x, y [m²], θ [rad²]</th><th>paper's MSE</th><th>ratio (ours / paper)</th>"
-      "<th>RMS after the transient x, y [m], θ [rad]</th><th>max |error| after the transient"
-      "</th><th>control effort Σ τ² [N² m²]</th><th>velocity reversals, whole run (after the "
-      "transient)</th><th>peak speed [m/s]</th><th class=\"text\">tracking</th></tr>\n";
+      "<th>transient [s]</th>";
+  for (const sim::MetricColumn* c : result_columns()) {
+    s += "<th title=\"" + escape(std::string(c->what)) + "\">" + escape(std::string(c->name)) +
+         (c->unit.empty() || c->unit == "1" ? "" : " [" + escape(std::string(c->unit)) + "]") +
+         "</th>";
+  }
+  s += "<th class=\"text\">tracking</th></tr>\n";
   for (const auto& r : rows) {
     const sim::Metrics& m = r.metrics;
     s += "<tr><td class=\"text\">" + escape(r.scenario) + "</td><td>" + std::to_string(r.horizon) +
          "</td><td>" + std::to_string(r.seed) + "</td><td>" + triple(m.mse) + "</td><td>" +
          (r.paper_mse ? triple(*r.paper_mse) : "–") + "</td><td>" +
          (r.paper_mse ? triple(m.mse.cwiseQuotient(*r.paper_mse), "%.2f") : "–") + "</td><td>" +
-         triple(m.rms_after_transient) + " (t ≥ " + number(r.transient_s) + " s)</td><td>" +
-         triple(m.max_abs_error_after_transient) + "</td><td>" + number(m.control_effort) +
-         "</td><td>" + std::to_string(m.velocity_reversals_whole_run) + " (" +
-         std::to_string(m.velocity_reversals_after_transient) + ")</td><td>" +
-         number(m.peak_speed_mps) + "</td><td class=\"text\">" +
+         number(r.transient_s) + "</td>";
+    for (const sim::MetricColumn* c : result_columns()) s += "<td>" + number(c->get(m)) + "</td>";
+    s += "<td class=\"text\">" +
          (m.lost ? "<strong>lost at " + number(m.lost->t_s, "%g") + " s</strong>"
                  : std::string("ok")) +
          "</td></tr>\n";
@@ -347,22 +366,11 @@ nlohmann::json result_json(const ResultRow& row) {
   auto pose = [](const Pose& p) {
     return nlohmann::json{{"x", p.x()}, {"y", p.y()}, {"theta", p.z()}};
   };
-  nlohmann::json j{
-      {"scenario", row.scenario},
-      {"horizon", row.horizon},
-      {"seed", row.seed},
-      {"mse", pose(m.mse)},
-      {"transient_s", row.transient_s},
-      {"rms_after_transient", pose(m.rms_after_transient)},
-      {"max_abs_error_after_transient", pose(m.max_abs_error_after_transient)},
-      {"control_effort", m.control_effort},
-      {"torque_total_variation", m.torque_total_variation},
-      {"velocity_reversals_whole_run", m.velocity_reversals_whole_run},
-      {"velocity_reversals_after_transient", m.velocity_reversals_after_transient},
-      {"peak_speed_mps", m.peak_speed_mps},
-      {"tracking_lost_at_s", m.lost ? nlohmann::json(m.lost->t_s) : nlohmann::json(nullptr)},
-      {"samples", m.samples},
-      {"settings", row.settings}};
+  nlohmann::json j = io::metrics_to_json(m, row.transient_s);
+  j["scenario"] = row.scenario;
+  j["horizon"] = row.horizon;
+  j["seed"] = row.seed;
+  j["settings"] = row.settings;
   if (row.paper_mse) {
     j["paper_mse"] = pose(*row.paper_mse);
     j["ratio"] = pose(m.mse.cwiseQuotient(*row.paper_mse));

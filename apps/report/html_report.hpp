@@ -86,8 +86,8 @@ struct Document {
 /// The page. Throws io::InputError when a figure file cannot be read.
 [[nodiscard]] std::string render_html(const Document& document);
 
-/// A row as results.json records it: MSE, paper's MSE and ratio, RMS after the transient,
-/// control effort, reversals, seed and settings.
+/// A row as results.json records it: its metrics as metrics.json has them, the case, N, seed
+/// and settings, the paper's MSE and the ratio of ours to it.
 [[nodiscard]] nlohmann::json result_json(const ResultRow& row);
 
 /// Standard base64 of `bytes` (for data: URIs).

@@ -4,9 +4,11 @@
 #include <iostream>
 #include <sstream>
 
+#include "anpc/sim/metric_table.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/metrics_table.hpp"
 #include "io/scenario_yaml.hpp"
 #include "plot/track_figures.hpp"
 #include "tool/common.hpp"
@@ -81,6 +83,37 @@ std::vector<Entry> controllers(const std::string& scenario) {
   return out;
 }
 
+// The figures compare.md shows, in its order (compare.csv has them all).
+const std::vector<const sim::MetricColumn*>& markdown_columns() {
+  static const std::vector<const sim::MetricColumn*> c = [] {
+    std::vector<const sim::MetricColumn*> columns;
+    for (const char* name :
+         {"mse_x", "mse_y", "mse_theta", "rms_after_x", "rms_after_y", "rms_after_theta",
+          "max_after_position_m", "max_between_samples_m", "control_effort",
+          "torque_total_variation", "velocity_reversals_whole_run",
+          "velocity_reversals_after_transient", "peak_speed_mps"}) {
+      columns.push_back(sim::find_metric(name));
+    }
+    return columns;
+  }();
+  return c;
+}
+
+// A heading's unit, " [m²]" for m^2; none for a count or a code.
+std::string unit_text(std::string_view unit) {
+  if (unit.empty() || unit == "1") return "";
+  std::string s = " [";
+  for (std::size_t i = 0; i < unit.size(); ++i) {
+    if (unit[i] == '^' && i + 1 < unit.size() && unit[i + 1] == '2') {
+      s += "²";
+      ++i;
+    } else {
+      s += unit[i];
+    }
+  }
+  return s + "]";
+}
+
 std::string fixed(double v, int digits) {
   std::ostringstream s;
   s << std::setprecision(digits) << v;
@@ -92,12 +125,7 @@ std::string fixed(double v, int digits) {
 const std::vector<std::string>& compare_columns() {
   static const std::vector<std::string> c = [] {
     std::vector<std::string> names{"scenario", "controller"};
-    for (const auto& name : error_columns()) names.push_back(name);
-    for (const char* name : {"control_effort", "torque_total_variation",
-                             "velocity_reversals_whole_run", "velocity_reversals_after_transient",
-                             "peak_speed_mps", "step_us_median", "tracking_lost_at_s"}) {
-      names.emplace_back(name);
-    }
+    for (const auto& name : io::metric_names()) names.push_back(name);
     return names;
   }();
   return c;
@@ -111,11 +139,13 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
   Comparison c;
   io::CsvText csv(compare_columns());
   std::string& md = c.markdown;
-  md = "| scenario | controller | MSE x [m²] | MSE y [m²] | MSE θ [rad²] | RMS after transient "
-       "x, y [m], θ [rad] | max after transient x, y [m], θ [rad] | max between samples [m] | "
-       "effort Σ τ² [N² m²] | torque TV [N m] | reversals, whole run (after transient) | "
-       "peak speed [m/s] | tracking |\n"
-       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md = "| scenario | controller |";
+  for (const sim::MetricColumn* col : markdown_columns()) {
+    md += " " + std::string(col->name) + unit_text(col->unit) + " |";
+  }
+  md += " tracking |\n|";
+  for (std::size_t k = 0; k < markdown_columns().size() + 3; ++k) md += " --- |";
+  md += "\n";
   c.runs = nlohmann::json::array();
   for (const auto& name : scenarios) {
     sim::Scenario s = io::scenario_by_name_or_file(name);
@@ -138,30 +168,17 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
       if (progress) progress(s.name + " / " + e.label);
       const TrackResult r = run_track(s, e.spec, models);
       const sim::Metrics& m = r.run.metrics;
-      CompareRow row{s.name, e.label, error_values(m)};
-      row.values.insert(row.values.end(),
-                        {m.control_effort, m.torque_total_variation,
-                         static_cast<double>(m.velocity_reversals_whole_run),
-                         static_cast<double>(m.velocity_reversals_after_transient),
-                         m.peak_speed_mps, m.compute_us_median, m.lost ? m.lost->t_s : kNaN});
+      CompareRow row{s.name, e.label, io::metric_values(m)};
       csv.row({row.scenario, row.controller}, row.values);
       c.rows.push_back(std::move(row));
       if (m.lost) c.lost_runs.push_back(s.name + " / " + e.label + ": " + sim::describe(*m.lost));
       warn_about_run(m, s.name + " / " + e.label);
-      md += "| " + s.name + " | " + e.label + " | " + fixed(m.mse.x(), 3) + " | " +
-            fixed(m.mse.y(), 3) + " | " + fixed(m.mse.z(), 3) + " | " +
-            fixed(m.rms_after_transient.x(), 2) + ", " + fixed(m.rms_after_transient.y(), 2) +
-            ", " + fixed(m.rms_after_transient.z(), 2) + " | " +
-            fixed(m.max_abs_error_after_transient.x(), 2) + ", " +
-            fixed(m.max_abs_error_after_transient.y(), 2) + ", " +
-            fixed(m.max_abs_error_after_transient.z(), 2) + " | " +
-            fixed(m.max_position_error_between_samples_m, 2) + " | " + fixed(m.control_effort, 3) +
-            " | " + fixed(m.torque_total_variation, 3) + " | " +
-            std::to_string(m.velocity_reversals_whole_run) + " (" +
-            std::to_string(m.velocity_reversals_after_transient) + ") | " +
-            fixed(m.peak_speed_mps, 3) + " | " +
-            (m.lost ? "**lost at " + fixed(m.lost->t_s, 4) + " s**" : std::string("ok")) + " |\n";
-      nlohmann::json run = metrics_to_json(m, s.transient_s);
+      md += "| " + s.name + " | " + e.label + " |";
+      for (const sim::MetricColumn* col : markdown_columns()) {
+        md += " " + fixed(col->get(m), 3) + " |";
+      }
+      md += (m.lost ? " **lost at " + fixed(m.lost->t_s, 4) + " s**" : std::string(" ok")) + " |\n";
+      nlohmann::json run = io::metrics_to_json(m, s.transient_s);
       run["scenario"] = s.name;
       run["controller"] = r.controller_json;
       run["label"] = e.label;

@@ -13,42 +13,6 @@ namespace anpc::tool {
 
 nlohmann::json pose_json(const Pose& p) { return {{"x", p.x()}, {"y", p.y()}, {"theta", p.z()}}; }
 
-nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s) {
-  nlohmann::json statuses;
-  for (auto s : {Status::Ok, Status::MaxIterations, Status::TimeBudget, Status::NonFinite,
-                 Status::InvalidInput}) {
-    statuses[std::string(to_string(s))] = m.status_counts[static_cast<std::size_t>(s)];
-  }
-  return {
-      {"samples", m.samples},
-      {"transient_s", transient_s},
-      {"mse", pose_json(m.mse)},
-      {"max_abs_error_after_transient", pose_json(m.max_abs_error_after_transient)},
-      {"rms_after_transient", pose_json(m.rms_after_transient)},
-      {"max_abs_torque", {{"right", m.max_abs_torque.x()}, {"left", m.max_abs_torque.y()}}},
-      {"control_effort", m.control_effort},
-      {"torque_total_variation", m.torque_total_variation},
-      {"max_position_error_at_samples_after_transient",
-       m.max_position_error_at_samples_after_transient_m},
-      {"max_position_error_between_samples", m.max_position_error_between_samples_m},
-      {"velocity_reversals_whole_run", m.velocity_reversals_whole_run},
-      {"velocity_reversals_after_transient", m.velocity_reversals_after_transient},
-      {"peak_speed_mps", m.peak_speed_mps},
-      {"peak_angular_speed_radps", m.peak_angular_speed_radps},
-      {"reference_peak_speed_mps", m.reference_peak_speed_mps},
-      {"motion_limited_samples", m.motion_limited_samples},
-      {"wheel_slip_samples", m.wheel_slip_samples},
-      {"peak_slip_speed_mps", m.peak_slip_speed_mps},
-      {"max_iterations_fraction", m.max_iterations_fraction()},
-      {"tracking_lost_at_s", m.lost ? nlohmann::json(m.lost->t_s) : nlohmann::json(nullptr)},
-      {"tracking_lost_reason", m.lost ? nlohmann::json(std::string(sim::to_string(m.lost->reason)))
-                                      : nlohmann::json(nullptr)},
-      {"tracking_lost", m.lost ? nlohmann::json(sim::describe(*m.lost)) : nlohmann::json(nullptr)},
-      {"compute_time_us",
-       {{"median", m.compute_us_median}, {"p99", m.compute_us_p99}, {"max", m.compute_us_max}}},
-      {"status_counts", statuses}};
-}
-
 nlohmann::json loss_to_json(const std::optional<sim::TrackingLoss>& loss) {
   if (!loss) return nullptr;
   return {{"t_s", loss->t_s},
@@ -73,27 +37,6 @@ std::optional<sim::TrackingLoss> loss_from_json(const nlohmann::json& j, const s
     }
   }
   throw io::input_error(file, "lost.reason", "unknown reason '" + reason + "'");
-}
-
-const std::vector<std::string>& error_columns() {
-  static const std::vector<std::string> c = [] {
-    std::vector<std::string> names;
-    for (const char* quantity : {"mse", "rms_after", "max_after"}) {
-      for (auto& name : io::pose_columns(quantity)) names.push_back(std::move(name));
-    }
-    names.emplace_back("max_between_samples_m");
-    return names;
-  }();
-  return c;
-}
-
-std::vector<double> error_values(const sim::Metrics& m) {
-  std::vector<double> v;
-  for (const Pose& p : {m.mse, m.rms_after_transient, m.max_abs_error_after_transient}) {
-    v.insert(v.end(), {p.x(), p.y(), p.z()});
-  }
-  v.push_back(m.max_position_error_between_samples_m);
-  return v;
 }
 
 const std::vector<std::string>& trajectory_columns() {

@@ -13,7 +13,6 @@
 namespace anpc::tool {
 
 [[nodiscard]] nlohmann::json pose_json(const Pose& p);
-[[nodiscard]] nlohmann::json metrics_to_json(const sim::Metrics& m, double transient_s);
 /// A run's loss as run.json records it ({t_s, reason, position_error_m, bound_m}, or null), and
 /// back; throws io::InputError on an unknown reason.
 [[nodiscard]] nlohmann::json loss_to_json(const std::optional<sim::TrackingLoss>& loss);
@@ -21,17 +20,12 @@ namespace anpc::tool {
                                                               const std::string& file);
 /// The columns of trajectory.csv, and one sample's values of them: t, reference, true state,
 /// measurement, torques, errors, status.
-/// The errors a summary table gives of a run (compare.csv, sweep.csv): MSE, RMS and largest
-/// error after the transient per component, the largest position error between samples.
-[[nodiscard]] const std::vector<std::string>& error_columns();
-[[nodiscard]] std::vector<double> error_values(const sim::Metrics& m);
-
 [[nodiscard]] const std::vector<std::string>& trajectory_columns();
 [[nodiscard]] std::vector<double> trajectory_row(const sim::SampleRecord& r);
 /// One row per sample (trajectory_row).
 [[nodiscard]] io::CsvText trajectory_csv(const std::vector<sim::SampleRecord>& samples);
 
-/// The samples of a trajectory.csv written by  (every column trajectory_csv writes).
+/// The samples of a trajectory.csv written by trajectory_csv (every column trajectory_csv writes).
 [[nodiscard]] std::vector<sim::SampleRecord> read_trajectory_csv(const std::filesystem::path& path);
 
 }  // namespace anpc::tool

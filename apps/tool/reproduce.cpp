@@ -10,6 +10,7 @@
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/metrics_table.hpp"
 #include "io/scenario_yaml.hpp"
 #include "plot/identification_figures.hpp"
 #include "plot/track_figures.hpp"
@@ -174,7 +175,7 @@ std::size_t reproduce_cases() { return reproduce_case_list().size(); }
 
 nlohmann::json reproduce_case_metrics(const Reproduction& rep, std::size_t i) {
   const sim::Scenario& s = rep.jobs[i].scenario;
-  nlohmann::json metrics = metrics_to_json(rep.results[i].run.metrics, s.transient_s);
+  nlohmann::json metrics = io::metrics_to_json(rep.results[i].run.metrics, s.transient_s);
   metrics["controller"] = rep.results[i].controller_json;
   metrics["scenario"] = s.name;
   metrics["seed"] = s.seed;

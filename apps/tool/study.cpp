@@ -30,7 +30,7 @@ void write_study(const std::filesystem::path& out, const Suite& suite,
   io::make_output_dir(out);
   io::write_file_atomically(out / "study.csv", study_csv(rows));
   int lost = 0;
-  for (const auto& r : rows) lost += r.lost ? 1 : 0;
+  for (const auto& r : rows) lost += r.lost() ? 1 : 0;
   record["runs"] = rows.size();
   record["lost"] = lost;
   io::make_output_dir(out / "scenarios");

@@ -64,23 +64,13 @@ struct Shard {
 /// "K/N" with 0 <= K < N; throws io::InputError.
 [[nodiscard]] Shard parse_shard(const std::string& text);
 
-/// One run of a study: its figures as study.csv holds them.
+/// One run of a study: what it was, and its metrics as study.csv holds them (those of
+/// sim::metric_columns(); a loss's detail apart from its time and reason is not kept).
 struct StudyRow {
   std::string scenario, controller;
   std::uint64_t seed = 0;
-  bool lost = false;
-  double tracking_lost_at_s = 0.0;  ///< NaN when the run tracked to its end
-  Pose mse{0, 0, 0};
-  Pose rms_after{0, 0, 0};
-  double max_after_position_m = 0.0;
-  int velocity_reversals = 0;  ///< over the whole run
-  int velocity_reversals_after_transient = 0;
-  double peak_speed_mps = 0.0;
-  double control_effort = 0.0;
-  int motion_limited_samples = 0;
-  int max_iteration_steps = 0;
-  int samples = 0;
-  double step_us_median = 0.0;
+  sim::Metrics metrics;
+  [[nodiscard]] bool lost() const { return metrics.lost.has_value(); }
   /// |(e_x, e_y)| RMS after the transient; +inf for a lost run, so that it ranks last.
   [[nodiscard]] double position_rms_after_m() const;
 };
@@ -96,7 +86,8 @@ struct StudyRow {
                                               unsigned threads, IdentifierCache& cache,
                                               const BatchProgress& progress);
 
-/// study.csv's header: the text columns (study_text), then the numbers (study_values).
+/// study.csv's header: the text columns (study_text: scenario, controller, seed, status), then the
+/// metrics (study_values, metric_names()).
 [[nodiscard]] const std::vector<std::string>& study_columns();
 [[nodiscard]] std::vector<std::string> study_text(const StudyRow& r);
 [[nodiscard]] std::vector<double> study_values(const StudyRow& r);
@@ -105,6 +96,11 @@ struct StudyRow {
 [[nodiscard]] std::string study_csv(const std::vector<StudyRow>& rows);
 /// Reads study.csv back; throws io::InputError naming the file, the line and the column.
 [[nodiscard]] std::vector<StudyRow> read_study_csv(const std::filesystem::path& path);
+/// A row from study_text's and study_values' values; throws io::InputError naming `file` and
+/// `line` where they are not those of a run.
+[[nodiscard]] StudyRow study_row_from(const std::vector<std::string>& text,
+                                      const std::vector<double>& values, const std::string& file,
+                                      std::size_t line);
 
 /// Per (variation, controller): the position RMS after the transient over the seeds.
 struct SummaryRow {

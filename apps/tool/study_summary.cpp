@@ -91,8 +91,8 @@ std::vector<SummaryRow> summarise(const Suite& suite, const std::vector<StudyRow
       for (const auto& r : rows) {
         if (r.scenario != v.name || r.controller != c.name) continue;
         ++s.runs;
-        if (r.lost) ++s.lost;
-        s.velocity_reversals += r.velocity_reversals;
+        if (r.lost()) ++s.lost;
+        s.velocity_reversals += r.metrics.velocity_reversals_whole_run;
         rms.push_back(r.position_rms_after_m());
       }
       if (rms.empty()) continue;
@@ -166,7 +166,7 @@ plot::BoxPlot study_box_plot(const Suite& suite, const std::vector<StudyRow>& ro
       plot::Box& b = f.boxes[v][c];
       for (const auto& r : rows) {
         if (r.scenario != f.groups[v] || r.controller != f.series[c]) continue;
-        if (r.lost) {
+        if (r.lost()) {
           ++b.left_out;
         } else {
           mm.push_back(r.position_rms_after_m() * 1e3);

@@ -1,14 +1,15 @@
 // study.csv: a row per run, written and read back (for merging shards).
 #include "tool/study.hpp"
 
-#include <cmath>
-#include <map>
-#include <utility>
+#include <string>
+#include <vector>
 
+#include "anpc/sim/metric_table.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/metrics_table.hpp"
 #include "io/table.hpp"
-#include "tool/common.hpp"
+#include "tool/metrics_json.hpp"
 
 namespace anpc::tool {
 
@@ -19,61 +20,26 @@ const std::vector<std::string>& study_text_columns() {
   return c;
 }
 
-const std::vector<std::string>& study_number_columns() {
-  static const std::vector<std::string> c = [] {
-    std::vector<std::string> names{"tracking_lost_at_s"};
-    for (const char* pose : {"mse", "rms_after"}) {
-      for (auto& name : io::pose_columns(pose)) names.push_back(std::move(name));
-    }
-    for (const char* name :
-         {"position_rms_after_m", "max_after_position_m", "velocity_reversals",
-          "velocity_reversals_after_transient", "peak_speed_mps", "control_effort",
-          "motion_limited_samples", "max_iteration_steps", "samples", "step_us_median"}) {
-      names.emplace_back(name);
-    }
-    return names;
-  }();
-  return c;
-}
-
 }  // namespace
 
 double StudyRow::position_rms_after_m() const {
-  return lost ? kInf : std::hypot(rms_after.x(), rms_after.y());
+  return sim::find_metric("position_rms_after_m")->get(metrics);
 }
 
 const std::vector<std::string>& study_columns() {
   static const std::vector<std::string> c = [] {
     std::vector<std::string> columns = study_text_columns();
-    for (const auto& name : study_number_columns()) columns.push_back(name);
+    for (const auto& name : io::metric_names()) columns.push_back(name);
     return columns;
   }();
   return c;
 }
 
 std::vector<std::string> study_text(const StudyRow& r) {
-  return {r.scenario, r.controller, std::to_string(r.seed), r.lost ? "lost" : "ok"};
+  return {r.scenario, r.controller, std::to_string(r.seed), r.lost() ? "lost" : "ok"};
 }
 
-std::vector<double> study_values(const StudyRow& r) {
-  return {r.tracking_lost_at_s,
-          r.mse.x(),
-          r.mse.y(),
-          r.mse.z(),
-          r.rms_after.x(),
-          r.rms_after.y(),
-          r.rms_after.z(),
-          r.position_rms_after_m(),
-          r.max_after_position_m,
-          static_cast<double>(r.velocity_reversals),
-          static_cast<double>(r.velocity_reversals_after_transient),
-          r.peak_speed_mps,
-          r.control_effort,
-          static_cast<double>(r.motion_limited_samples),
-          static_cast<double>(r.max_iteration_steps),
-          static_cast<double>(r.samples),
-          r.step_us_median};
-}
+std::vector<double> study_values(const StudyRow& r) { return io::metric_values(r.metrics); }
 
 std::string study_csv(const std::vector<StudyRow>& rows) {
   io::CsvText csv(study_columns());
@@ -81,49 +47,49 @@ std::string study_csv(const std::vector<StudyRow>& rows) {
   return csv.str();
 }
 
+StudyRow study_row_from(const std::vector<std::string>& text, const std::vector<double>& values,
+                        const std::string& file, std::size_t line) {
+  const auto at = [&](const std::string& column, const std::string& expected) {
+    return io::input_error(file, column, "line " + std::to_string(line) + ": expected " + expected);
+  };
+  if (text.size() != study_text_columns().size()) throw at("scenario", "4 text fields");
+  if (values.size() != io::metric_names().size()) {
+    throw at(io::metric_names().front(), std::to_string(io::metric_names().size()) + " metrics");
+  }
+  StudyRow r;
+  r.scenario = text[0];
+  r.controller = text[1];
+  const std::string& seed = text[2];
+  if (seed.empty() || seed.size() > 19 ||
+      seed.find_first_not_of("0123456789") != std::string::npos) {
+    throw at("seed", "a seed");
+  }
+  r.seed = std::stoull(seed);
+  r.metrics = io::metrics_from_values([&](std::size_t i) { return values[i]; }, file, line);
+  if (text[3] != "ok" && text[3] != "lost") throw at("status", "ok or lost");
+  if ((text[3] == "lost") != r.lost()) {
+    throw at("status", std::string(r.lost() ? "lost" : "ok") + " (tracking_lost_at_s)");
+  }
+  return r;
+}
+
 std::vector<StudyRow> read_study_csv(const std::filesystem::path& path) {
   const io::Table t = io::Table::read(path);
-  std::map<std::string, std::vector<double>> c;
-  for (const auto& name : study_number_columns()) c[name] = t.numbers(name);
-  const auto scenarios = t.text("scenario");
-  const auto controllers = t.text("controller");
-  const auto seeds = t.numbers("seed");
-  const auto statuses = t.text("status");
-  std::vector<StudyRow> rows(t.rows());
-  auto as_int = [&](const std::string& column, std::size_t i) {
-    const double v = c[column][i];
-    if (!(v >= 0 && v <= 1e9) || v != std::floor(v)) {
-      throw io::input_error(path.string(), column,
-                            "line " + std::to_string(i + 2) + ": expected a count");
-    }
-    return static_cast<int>(v);
-  };
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    StudyRow& r = rows[i];
-    r.scenario = scenarios[i];
-    r.controller = controllers[i];
-    if (!(seeds[i] >= 0) || seeds[i] != std::floor(seeds[i])) {
-      throw io::input_error(path.string(), "seed",
-                            "line " + std::to_string(i + 2) + ": expected a seed");
-    }
-    r.seed = static_cast<std::uint64_t>(seeds[i]);
-    if (statuses[i] != "ok" && statuses[i] != "lost") {
-      throw io::input_error(path.string(), "status",
-                            "line " + std::to_string(i + 2) + ": expected ok or lost");
-    }
-    r.lost = statuses[i] == "lost";
-    r.tracking_lost_at_s = c["tracking_lost_at_s"][i];
-    r.mse = Pose(c["mse_x"][i], c["mse_y"][i], c["mse_theta"][i]);
-    r.rms_after = Pose(c["rms_after_x"][i], c["rms_after_y"][i], c["rms_after_theta"][i]);
-    r.max_after_position_m = c["max_after_position_m"][i];
-    r.velocity_reversals = as_int("velocity_reversals", i);
-    r.velocity_reversals_after_transient = as_int("velocity_reversals_after_transient", i);
-    r.peak_speed_mps = c["peak_speed_mps"][i];
-    r.control_effort = c["control_effort"][i];
-    r.motion_limited_samples = as_int("motion_limited_samples", i);
-    r.max_iteration_steps = as_int("max_iteration_steps", i);
-    r.samples = as_int("samples", i);
-    r.step_us_median = c["step_us_median"][i];
+  std::vector<std::vector<std::string>> text;
+  for (const auto& name : study_text_columns()) text.push_back(t.text(name));
+  std::vector<std::vector<double>> numbers;
+  for (const auto& name : io::metric_names()) {
+    numbers.push_back(sim::find_metric(name)->set != nullptr ? t.numbers(name)
+                                                             : std::vector<double>(t.rows(), 0.0));
+  }
+  std::vector<StudyRow> rows;
+  rows.reserve(t.rows());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    std::vector<std::string> row_text;
+    for (const auto& column : text) row_text.push_back(column[i]);
+    std::vector<double> row_values;
+    for (const auto& column : numbers) row_values.push_back(column[i]);
+    rows.push_back(study_row_from(row_text, row_values, path.string(), i + 2));
   }
   return rows;
 }

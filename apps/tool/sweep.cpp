@@ -1,7 +1,6 @@
 #include "tool/sweep.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +11,7 @@
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "io/metrics_table.hpp"
 #include "io/table.hpp"
 #include "plot/track_figures.hpp"
 #include "tool/common.hpp"
@@ -24,20 +24,10 @@ namespace anpc::tool {
 
 namespace {
 
-constexpr std::array kStatuses{Status::Ok, Status::MaxIterations, Status::TimeBudget,
-                               Status::NonFinite, Status::InvalidInput};
-
 const std::vector<std::string>& numeric_columns() {
   static const std::vector<std::string> columns = [] {
     std::vector<std::string> c{"q", "r", "N", "seed"};
-    for (const auto& name : error_columns()) c.push_back(name);
-    for (const char* name : {"velocity_reversals_whole_run", "velocity_reversals_after_transient",
-                             "peak_speed_mps", "tracking_lost_at_s", "tracking_lost_reason",
-                             "control_effort", "torque_total_variation", "samples"}) {
-      c.emplace_back(name);
-    }
-    for (Status s : kStatuses) c.push_back("status_" + std::string(to_string(s)));
-    c.emplace_back("step_us_median");
+    for (const auto& name : io::metric_names()) c.push_back(name);
     return c;
   }();
   return columns;
@@ -155,19 +145,9 @@ std::vector<SweepRow> run_sweep(const sim::Scenario& scenario, const ControllerS
 }
 
 std::vector<double> sweep_values(const SweepRow& row) {
-  const sim::Metrics& m = row.metrics;
   std::vector<double> v{row.q, row.r, static_cast<double>(row.horizon),
                         static_cast<double>(row.seed)};
-  for (double e : error_values(m)) v.push_back(e);
-  v.insert(v.end(),
-           {static_cast<double>(m.velocity_reversals_whole_run),
-            static_cast<double>(m.velocity_reversals_after_transient), m.peak_speed_mps,
-            m.lost ? m.lost->t_s : kNaN, m.lost ? static_cast<double>(m.lost->reason) : kNaN,
-            m.control_effort, m.torque_total_variation, static_cast<double>(m.samples)});
-  for (Status s : kStatuses) {
-    v.push_back(static_cast<double>(m.status_counts[static_cast<std::size_t>(s)]));
-  }
-  v.push_back(m.compute_us_median);
+  for (double x : io::metric_values(row.metrics)) v.push_back(x);
   return v;
 }
 
@@ -206,8 +186,9 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
 std::vector<SweepRow> read_sweep_csv(const std::filesystem::path& path) {
   const io::Table t = io::Table::read(path);
   std::map<std::string, std::vector<double>> c;
-  for (const auto& name : numeric_columns()) c[name] = t.numbers(name);
+  for (const char* name : {"q", "r", "N", "seed"}) c[name] = t.numbers(name);
   const auto names = t.text("scenario");
+  std::vector<sim::Metrics> metrics = io::read_metrics(t, path.string());
   std::vector<SweepRow> rows(t.rows());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     SweepRow& row = rows[i];
@@ -216,34 +197,7 @@ std::vector<SweepRow> read_sweep_csv(const std::filesystem::path& path) {
     row.r = c["r"][i];
     row.horizon = static_cast<int>(c["N"][i]);
     row.seed = static_cast<std::uint64_t>(c["seed"][i]);
-    sim::Metrics& m = row.metrics;
-    m.mse = Pose(c["mse_x"][i], c["mse_y"][i], c["mse_theta"][i]);
-    m.rms_after_transient = Pose(c["rms_after_x"][i], c["rms_after_y"][i], c["rms_after_theta"][i]);
-    m.max_abs_error_after_transient =
-        Pose(c["max_after_x"][i], c["max_after_y"][i], c["max_after_theta"][i]);
-    m.max_position_error_between_samples_m = c["max_between_samples_m"][i];
-    m.velocity_reversals_whole_run = static_cast<int>(c["velocity_reversals_whole_run"][i]);
-    m.velocity_reversals_after_transient =
-        static_cast<int>(c["velocity_reversals_after_transient"][i]);
-    m.peak_speed_mps = c["peak_speed_mps"][i];
-    const double lost_at = c["tracking_lost_at_s"][i];
-    const double reason = c["tracking_lost_reason"][i];
-    if (std::isfinite(lost_at)) {
-      if (!(reason >= 0 && reason <= static_cast<double>(sim::LossReason::NonFiniteState))) {
-        throw io::input_error(path.string(), "",
-                              "line " + std::to_string(i + 2) + ": unknown tracking_lost_reason");
-      }
-      m.lost = sim::TrackingLoss{lost_at, static_cast<sim::LossReason>(static_cast<int>(reason)),
-                                 kNaN, kNaN};
-    }
-    m.control_effort = c["control_effort"][i];
-    m.torque_total_variation = c["torque_total_variation"][i];
-    m.samples = static_cast<int>(c["samples"][i]);
-    for (Status s : kStatuses) {
-      m.status_counts[static_cast<std::size_t>(s)] =
-          static_cast<int>(c["status_" + std::string(to_string(s))][i]);
-    }
-    m.compute_us_median = c["step_us_median"][i];
+    row.metrics = std::move(metrics[i]);
   }
   return rows;
 }

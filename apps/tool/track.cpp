@@ -14,6 +14,7 @@
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
+#include "io/metrics_table.hpp"
 #include "io/model_json.hpp"
 #include "io/scenario_yaml.hpp"
 #include "tool/batch.hpp"
@@ -61,7 +62,7 @@ TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
 }
 
 nlohmann::json track_metrics_json(const TrackResult& result, const sim::Scenario& scenario) {
-  nlohmann::json metrics = metrics_to_json(result.run.metrics, scenario.transient_s);
+  nlohmann::json metrics = io::metrics_to_json(result.run.metrics, scenario.transient_s);
   metrics["controller"] = result.controller_json;
   metrics["scenario"] = scenario.name;
   metrics["seed"] = scenario.seed;

@@ -31,6 +31,7 @@ from ._anpc import (  # noqa: F401
     __version__,
     compare,
     identification_data,
+    metric_columns,
     metrics,
     reproduce,
 )
@@ -58,6 +59,7 @@ __all__ = [
     "compare",
     "identification_data",
     "identify",
+    "metric_columns",
     "metrics",
     "reproduce",
     "simulate",

@@ -9,8 +9,8 @@ from ._anpc import Estimator as _Estimator
 from ._anpc import (CompareResult, Controller, FeedforwardModel, IdentifierModel,
                     IdentifyResult, InputError, Plant, PlantLike, PlantSettings, ReproduceResult,
                     Scenario, Sensor, SimulateResult, Status, StudyResult, SweepResult,
-                    TrackResult, Trajectory, __version__, compare, identification_data, metrics,
-                    reproduce)
+                    TrackResult, Trajectory, __version__, compare, identification_data,
+                    metric_columns, metrics, reproduce)
 
 Numbers = Union[float, Sequence[float]]
 

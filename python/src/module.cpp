@@ -20,11 +20,13 @@
 #include "anpc/plant/kinematics.hpp"
 #include "anpc/recipe/run.hpp"
 #include "anpc/sim/closed_loop.hpp"
+#include "anpc/sim/metric_table.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "convert.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
+#include "io/metrics_table.hpp"
 #include "io/model_json.hpp"
 #include "io/number_text.hpp"
 #include "io/scenario_yaml.hpp"
@@ -230,7 +232,7 @@ py::dict metrics(const py::dict& trajectory, const py::object& scenario_in) {
   settings.lost_position_error_m = s.lost_position_error_m;
   settings.slip_threshold_mps = s.slip_threshold_mps;
   const sim::Metrics m = sim::metrics_of_record(samples, settings, s.robot.limits);
-  nlohmann::json j = tool::metrics_to_json(m, s.transient_s);
+  nlohmann::json j = io::metrics_to_json(m, s.transient_s);
   // What the columns did not record is unknown, not zero.
   if (us == nullptr) j["compute_time_us"] = nullptr;
   if (between == nullptr) j["max_position_error_between_samples"] = nullptr;
@@ -542,7 +544,7 @@ StudyResult study_result(const std::string& path, const std::string& seeds,
   std::vector<std::vector<double>> numbers;
   for (const auto& r : rows) {
     text.push_back({py::str(r.scenario), py::str(r.controller), py::int_(r.seed),
-                    py::str(r.lost ? "lost" : "ok")});
+                    py::str(r.lost() ? "lost" : "ok")});
     numbers.push_back(tool::study_values(r));
   }
   StudyResult out;
@@ -573,40 +575,15 @@ StudyResult study_result(const std::string& path, const std::string& seeds,
   return out;
 }
 
+// A study row pickled: its text and its metrics, study.csv's fields.
 py::tuple study_row_state(const tool::StudyRow& r) {
-  return py::make_tuple(r.scenario, r.controller, r.seed, r.lost, r.tracking_lost_at_s,
-                        py::make_tuple(r.mse.x(), r.mse.y(), r.mse.z()),
-                        py::make_tuple(r.rms_after.x(), r.rms_after.y(), r.rms_after.z()),
-                        r.max_after_position_m, r.velocity_reversals,
-                        r.velocity_reversals_after_transient, r.peak_speed_mps, r.control_effort,
-                        r.motion_limited_samples, r.max_iteration_steps, r.samples,
-                        r.step_us_median);
+  return py::make_tuple(tool::study_text(r), tool::study_values(r));
 }
 
 tool::StudyRow study_row_from(const py::tuple& t) {
-  if (t.size() != 16) throw py::value_error("pickled study row: expected 16 fields");
-  auto pose = [](const py::handle& h) {
-    const auto p = h.cast<std::array<double, 3>>();
-    return Pose(p[0], p[1], p[2]);
-  };
-  tool::StudyRow r;
-  r.scenario = t[0].cast<std::string>();
-  r.controller = t[1].cast<std::string>();
-  r.seed = t[2].cast<std::uint64_t>();
-  r.lost = t[3].cast<bool>();
-  r.tracking_lost_at_s = t[4].cast<double>();
-  r.mse = pose(t[5]);
-  r.rms_after = pose(t[6]);
-  r.max_after_position_m = t[7].cast<double>();
-  r.velocity_reversals = t[8].cast<int>();
-  r.velocity_reversals_after_transient = t[9].cast<int>();
-  r.peak_speed_mps = t[10].cast<double>();
-  r.control_effort = t[11].cast<double>();
-  r.motion_limited_samples = t[12].cast<int>();
-  r.max_iteration_steps = t[13].cast<int>();
-  r.samples = t[14].cast<int>();
-  r.step_us_median = t[15].cast<double>();
-  return r;
+  if (t.size() != 2) throw py::value_error("pickled study row: expected (text, values)");
+  return tool::study_row_from(t[0].cast<std::vector<std::string>>(),
+                              t[1].cast<std::vector<double>>(), "pickled study row", 1);
 }
 
 // ---- reproduce -------------------------------------------------------------------------------
@@ -870,6 +847,28 @@ void bind(py::module_& m) {
                     "numpy arrays (t [s], torques [N m], poses and predictions [m, rad])")
       .def_readonly("scenario", &IdentifyResult::scenario,
                     "the scenario, with the disturbance the data was generated with");
+  m.def(
+      "metric_columns",
+      [] {
+        py::list out;
+        for (const sim::MetricColumn& c : sim::metric_columns()) {
+          py::dict d;
+          d["name"] = std::string(c.name);
+          d["json_pointer"] = std::string(c.json_pointer);
+          d["unit"] = std::string(c.unit);
+          d["what"] = std::string(c.what);
+          d["kind"] = c.kind == sim::MetricKind::Count        ? "count"
+                      : c.kind == sim::MetricKind::Optional   ? "optional"
+                      : c.kind == sim::MetricKind::LossReason ? "loss_reason"
+                                                              : "real";
+          d["derived"] = c.set == nullptr;
+          out.append(d);
+        }
+        return out;
+      },
+      "The metrics table (docs/metrics.md): per figure of a run, its name (the column of the "
+      "compare, sweep and study tables), json_pointer (its place in metrics.json), unit, what it "
+      "is, kind (real, count, optional, loss_reason) and whether it is derived from the others.");
   m.def(
       "_identify",
       [](const py::object& scenario, const py::object& seed, const std::string& form,

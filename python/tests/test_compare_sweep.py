@@ -9,7 +9,7 @@ from conftest import cell, read_csv, read_json, same_number, short_scenario
 
 import anpc
 
-TIMINGS = ("step_us_median",)
+TIMINGS = ("step_us_median", "step_us_p99", "step_us_max")  # the wall-clock figures
 
 
 def assert_table_equals_file(result, path):

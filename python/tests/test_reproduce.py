@@ -38,9 +38,9 @@ def test_the_sweep_and_the_identifier_equal_the_tool(both):
     assert [(r["q"], r["r"], r["N"]) for r in result.sweep] == [(1, 0.1, 5), (100, 0.1, 5)]
     for mine, theirs in zip(result.sweep, rows):
         for column, text in theirs.items():
-            if column not in ("scenario", "step_us_median"):
+            if column != "scenario" and not column.startswith("step_us_"):
                 assert same_number(mine[column], float(text)), column
-    strip = lambda text: [line.rsplit(",", 1)[0] for line in text.splitlines()]  # noqa: E731
+    strip = lambda text: [line.rsplit(",", 3)[0] for line in text.splitlines()]  # noqa: E731
     assert strip(result.sweep_csv) == strip((out / "sweep" / "sweep.csv").read_text())
     assert result.identification == read_json(out / "results.json")["identification"]
     again = anpc.track("lemniscate", horizon=5, seed=2, model=result.identifier,

@@ -27,8 +27,8 @@ variations:
 
 
 def without_timing(text):
-    """study.csv without its last column, the steps' median wall time."""
-    return [line.rsplit(",", 1)[0] for line in text.splitlines()]
+    """study.csv without its last three columns, the steps' wall times (step_us_*)."""
+    return [line.rsplit(",", 3)[0] for line in text.splitlines()]
 
 
 def comparable(result):
@@ -37,7 +37,7 @@ def comparable(result):
         return None if isinstance(v, float) and math.isnan(v) else v
     return (result.summary, result.summary_csv, result.summary_markdown,
             without_timing(result.csv),
-            [{k: number(v) for k, v in r.items() if k != "step_us_median"} for r in result.rows])
+            [{k: number(v) for k, v in r.items() if not k.startswith("step_us_")} for r in result.rows])
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +67,7 @@ def test_study_equals_the_tool(suite, serial, cli_run):
     header, rows = read_csv(out / "study.csv")
     assert list(serial.columns) == header
     assert serial.columns["seed"] == [3, 4, 3, 4, 3, 4, 3, 4]
-    for i, column in enumerate(header[4:-1], start=4):
+    for i, column in enumerate(header[4:-3], start=4):  # the wall times apart
         values = serial.columns[column]
         assert isinstance(values, np.ndarray) and values.shape == (len(rows),)
         assert all(same_number(a, float(r[i])) for a, r in zip(values.tolist(), rows)), column

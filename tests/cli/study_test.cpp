@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "anpc/sim/metric_table.hpp"
 #include "anpc_test/cli_runner.hpp"
 #include "io/error.hpp"
 
@@ -45,11 +46,16 @@ std::vector<std::map<std::string, std::string>> cells(const std::filesystem::pat
   return rows;
 }
 
-// study.csv without the wall-clock column: what two runs of the same suite share bit for bit.
+// study.csv without the wall-clock columns (the last three, step_us_*): what two runs of the same
+// suite share bit for bit.
 std::string without_timing(const std::filesystem::path& p) {
   std::istringstream in(read_text(p));
   std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  while (std::getline(in, line)) {
+    std::size_t end = line.size();
+    for (int k = 0; k < 3; ++k) end = line.rfind(',', end - 1);
+    out += line.substr(0, end) + "\n";
+  }
   return out;
 }
 
@@ -91,12 +97,14 @@ TempDir* Study::dir_ = nullptr;
 TEST_F(Study, OneRowPerRunWithTheDocumentedColumns) {
   const auto rows = cells(*dir_ / "all" / "study.csv");
   ASSERT_EQ(rows.size(), 3u * 3u * 2u);
-  for (const char* column :
-       {"scenario", "controller", "seed", "status", "tracking_lost_at_s", "mse_x", "mse_y",
-        "mse_theta", "rms_after_x", "rms_after_y", "rms_after_theta", "max_after_position_m",
-        "velocity_reversals", "peak_speed_mps", "control_effort", "step_us_median"}) {
+  // The run's text, then every figure of the metrics table.
+  for (const char* column : {"scenario", "controller", "seed", "status"}) {
     EXPECT_TRUE(rows.front().count(column)) << column;
   }
+  for (const auto& c : anpc::sim::metric_columns()) {
+    EXPECT_TRUE(rows.front().count(std::string(c.name))) << c.name;
+  }
+  EXPECT_EQ(rows.front().size(), 4 + anpc::sim::metric_columns().size());
   // Variations, then controllers, then seeds.
   EXPECT_EQ(rows[0].at("scenario"), "clean");
   EXPECT_EQ(rows[0].at("controller"), "fast");
@@ -232,12 +240,12 @@ TEST(StudySummary, LostRunsRankLastAndDecideTheWinner) {
     a.scenario = "v";
     a.controller = "a";
     a.seed = seed;
-    a.rms_after = anpc::Pose(0.001 * static_cast<double>(seed), 0, 0);  // 1..5 mm
-    a.lost = seed == 5;                                                 // one lost run
+    a.metrics.rms_after_transient = anpc::Pose(0.001 * static_cast<double>(seed), 0, 0);  // mm
+    if (seed == 5) a.metrics.lost = anpc::sim::TrackingLoss{};  // one lost run
     anpc::tool::StudyRow b = a;
     b.controller = "b";
-    b.rms_after = anpc::Pose(0.01, 0, 0);  // 10 mm, never lost
-    b.lost = false;
+    b.metrics.rms_after_transient = anpc::Pose(0.01, 0, 0);  // 10 mm, never lost
+    b.metrics.lost.reset();
     rows.push_back(a);
     rows.push_back(b);
   }

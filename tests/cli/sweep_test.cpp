@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "anpc/sim/metric_table.hpp"
 #include "anpc_test/cli_runner.hpp"
 #include "io/table.hpp"
 #include "tool/sweep.hpp"
@@ -45,18 +46,17 @@ TEST(Sweep, RowsAreTheNumbersOfTrackForTheSameSettingsAndSeed) {
               dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json m = read_json(track / "metrics.json");
-  EXPECT_EQ(table.numbers("mse_x")[row], m["mse"]["x"].get<double>());
-  EXPECT_EQ(table.numbers("mse_y")[row], m["mse"]["y"].get<double>());
-  EXPECT_EQ(table.numbers("mse_theta")[row], m["mse"]["theta"].get<double>());
-  EXPECT_EQ(table.numbers("rms_after_y")[row], m["rms_after_transient"]["y"].get<double>());
-  EXPECT_EQ(table.numbers("control_effort")[row], m["control_effort"].get<double>());
-  EXPECT_EQ(table.numbers("velocity_reversals_whole_run")[row],
-            m["velocity_reversals_whole_run"].get<double>());
-  EXPECT_EQ(table.numbers("velocity_reversals_after_transient")[row],
-            m["velocity_reversals_after_transient"].get<double>());
-  EXPECT_EQ(table.numbers("peak_speed_mps")[row], m["peak_speed_mps"].get<double>());
-  EXPECT_TRUE(std::isnan(table.numbers("tracking_lost_at_s")[row]));
-  EXPECT_EQ(table.numbers("status_ok")[row], m["status_counts"]["ok"].get<double>());
+  // Every figure of the metrics table but the wall times, as metrics.json has it.
+  for (const auto& c : anpc::sim::metric_columns()) {
+    const double v = table.numbers(std::string(c.name))[row];
+    const json& expected = m.at(json::json_pointer(std::string(c.json_pointer)));
+    if (c.name.starts_with("step_us_")) continue;
+    if (expected.is_null()) {
+      EXPECT_TRUE(std::isnan(v)) << c.name;  // not lost: no loss time or reason
+    } else {
+      EXPECT_EQ(v, expected.get<double>()) << c.name;
+    }
+  }
   // Different seeds are different runs.
   EXPECT_NE(table.numbers("mse_x")[0], table.numbers("mse_x")[2]);
 

@@ -3,13 +3,19 @@
 // writing them; its input is in the seed corpus fuzz/corpus/<target>/ as well.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "anpc/sim/metric_table.hpp"
 #include "anpc_test/cli_runner.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/feedforward_json.hpp"
+#include "io/metrics_table.hpp"
 #include "io/model_json.hpp"
 #include "io/scenario_yaml.hpp"
 #include "tool/controller_spec.hpp"
@@ -159,4 +165,72 @@ TEST(Readers, ACsvFieldWithALineBreakIsQuotedOnOneLine) {
   expect_refusal(file, "line 3, column 'y': expected a finite number, got '1\\n2'",
                  [&] { (void)read_trajectory_file(file.string()); });
 }
+
+// A run's metrics whose every stored figure has its own value (a loss at t = 12.5 s, flipped).
+anpc::sim::Metrics distinct_metrics() {
+  anpc::sim::Metrics m;
+  double value = 1.0;
+  for (const auto& c : anpc::sim::metric_columns()) {
+    if (c.set == nullptr) continue;
+    c.set(m, c.kind == anpc::sim::MetricKind::LossReason ? 3.0
+             : c.name == "tracking_lost_at_s"            ? 12.5
+                                                         : (value += 1.0));
+  }
+  return m;
+}
+
+TEST(MetricsFiles, MetricsJsonHoldsEveryFigureAtItsPlace) {
+  const anpc::sim::Metrics m = distinct_metrics();
+  const nlohmann::json j = anpc::io::metrics_to_json(m, 10.0);
+  for (const auto& c : anpc::sim::metric_columns()) {
+    const nlohmann::json& v = j.at(nlohmann::json::json_pointer(std::string(c.json_pointer)));
+    switch (c.kind) {
+      case anpc::sim::MetricKind::Count:
+        EXPECT_TRUE(v.is_number_integer()) << c.name;
+        EXPECT_EQ(v.get<double>(), c.get(m)) << c.name;
+        break;
+      case anpc::sim::MetricKind::LossReason:
+        EXPECT_EQ(v, "flipped") << c.name;
+        break;
+      default:
+        if (std::isfinite(c.get(m))) {
+          EXPECT_EQ(v.get<double>(), c.get(m)) << c.name;
+        } else {
+          EXPECT_TRUE(v.is_null()) << c.name;  // the lost run's position RMS, +inf
+        }
+    }
+  }
+  EXPECT_EQ(j["transient_s"], 10.0);
+  EXPECT_EQ(j["tracking_lost"], anpc::sim::describe(*m.lost));
+  anpc::sim::Metrics tracked = m;
+  tracked.lost.reset();
+  const nlohmann::json t = anpc::io::metrics_to_json(tracked, 10.0);
+  EXPECT_TRUE(t["tracking_lost_at_s"].is_null());
+  EXPECT_TRUE(t["tracking_lost_reason"].is_null());
+  EXPECT_TRUE(t["tracking_lost"].is_null());
+}
+
+TEST(MetricsFiles, ARowOfMetricsReadsBackOrIsRefusedNamingTheColumnAndLine) {
+  const anpc::sim::Metrics m = distinct_metrics();
+  std::vector<double> values = anpc::io::metric_values(m);
+  ASSERT_EQ(values.size(), anpc::io::metric_names().size());
+  const auto at = [&](std::size_t i) { return values[i]; };
+  const std::vector<double> back =
+      anpc::io::metric_values(anpc::io::metrics_from_values(at, "study.csv", 7));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    EXPECT_EQ(back[i], values[i]) << anpc::io::metric_names()[i];
+  }
+  const auto index = [](const std::string& name) {
+    const auto& names = anpc::io::metric_names();
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  values[index("velocity_reversals_whole_run")] = 2.5;
+  expect_refusal("study.csv", "velocity_reversals_whole_run",
+                 [&] { (void)anpc::io::metrics_from_values(at, "study.csv", 7); });
+  values[index("velocity_reversals_whole_run")] = 2;
+  values[index("tracking_lost_reason")] = std::nan("");  // a time without a reason
+  expect_refusal("study.csv", "line 7",
+                 [&] { (void)anpc::io::metrics_from_values(at, "study.csv", 7); });
+}
+
 }  // namespace

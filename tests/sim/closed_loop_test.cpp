@@ -5,9 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <set>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "../control/predictive_support.hpp"
@@ -18,6 +23,7 @@
 #include "anpc/control/predictive_controller.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/sim/closed_loop.hpp"
+#include "anpc/sim/metric_table.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "anpc/trajectory/trajectory.hpp"
 
@@ -54,6 +60,76 @@ TEST(ClosedLoopMetrics, ReversalsAreCountedOverTheWholeRunAndAfterTheTransient) 
   EXPECT_EQ(
       sim::compute_metrics(samples_with_speeds(v, 0.5), 100.0).velocity_reversals_after_transient,
       0);
+}
+
+// The metrics table: one row per figure, names and places unique, every stored figure set back
+// as it was read, the derived ones computed from the others.
+TEST(MetricTable, EveryStoredFigureReadsBackAsItWasSet) {
+  std::set<std::string_view> names, places;
+  sim::Metrics m;
+  double value = 1.0;
+  for (const auto& c : sim::metric_columns()) {
+    EXPECT_TRUE(names.insert(c.name).second) << c.name;
+    EXPECT_TRUE(places.insert(c.json_pointer).second) << c.json_pointer;
+    EXPECT_EQ(c.json_pointer.front(), '/') << c.name;
+    EXPECT_FALSE(c.what.empty()) << c.name;
+    EXPECT_EQ(c.what.find('|'), std::string_view::npos) << c.name;  // a cell of the docs' table
+    ASSERT_NE(c.get, nullptr) << c.name;
+    EXPECT_EQ(sim::find_metric(c.name), &c);
+    if (c.set == nullptr) continue;
+    // A value of the figure's kind that no other figure has.
+    const double v = c.kind == sim::MetricKind::LossReason ? 3.0 : (value += 1.0);
+    ASSERT_TRUE(c.accepts(v)) << c.name;
+    c.set(m, v);
+  }
+  EXPECT_EQ(sim::find_metric("no_such_figure"), nullptr);
+  ASSERT_TRUE(m.lost.has_value());  // tracking_lost_at_s and its reason make a loss
+  EXPECT_EQ(m.lost->reason, sim::LossReason::Flipped);
+  value = 1.0;
+  for (const auto& c : sim::metric_columns()) {
+    if (c.set == nullptr) continue;
+    const double v = c.kind == sim::MetricKind::LossReason ? 3.0 : (value += 1.0);
+    EXPECT_EQ(c.get(m), v) << c.name;
+  }
+  // Derived: the position RMS (+inf once lost) and the iteration-limit fraction.
+  EXPECT_EQ(sim::find_metric("position_rms_after_m")->get(m),
+            std::numeric_limits<double>::infinity());
+  m.lost.reset();
+  EXPECT_DOUBLE_EQ(sim::find_metric("position_rms_after_m")->get(m),
+                   std::hypot(m.rms_after_transient.x(), m.rms_after_transient.y()));
+  EXPECT_DOUBLE_EQ(sim::find_metric("max_iterations_fraction")->get(m),
+                   m.max_iterations_fraction());
+  EXPECT_TRUE(std::isnan(sim::find_metric("tracking_lost_at_s")->get(m)));
+  EXPECT_TRUE(std::isnan(sim::find_metric("tracking_lost_reason")->get(m)));
+}
+
+TEST(MetricTable, AValueOutsideItsKindIsRefused) {
+  const auto* reversals = sim::find_metric("velocity_reversals_whole_run");
+  EXPECT_TRUE(reversals->accepts(3));
+  for (double bad : {-1.0, 2.5, std::nan("")}) EXPECT_FALSE(reversals->accepts(bad)) << bad;
+  const auto* reason = sim::find_metric("tracking_lost_reason");
+  EXPECT_TRUE(reason->accepts(std::nan("")));
+  EXPECT_TRUE(reason->accepts(static_cast<double>(sim::LossReason::LeftFloor)));
+  EXPECT_FALSE(reason->accepts(static_cast<double>(sim::LossReason::LeftFloor) + 1));
+  EXPECT_TRUE(sim::find_metric("mse_x")->accepts(std::numeric_limits<double>::infinity()));
+}
+
+// docs/metrics.md's table is the metrics table: a row per figure, in its order, with its name,
+// its place in metrics.json, its unit and what it is. On a difference the test prints the rows.
+TEST(MetricTable, TheDocsListEveryFigure) {
+  std::string expected;
+  for (const auto& c : sim::metric_columns()) {
+    expected += "| `" + std::string(c.name) + "` | `" + std::string(c.json_pointer) + "` | " +
+                (c.unit.empty() ? std::string("–") : std::string(c.unit)) + " | " +
+                std::string(c.what) + " |\n";
+  }
+  std::ifstream in(std::filesystem::path(ANPC_SOURCE_DIR) / "docs" / "metrics.md");
+  ASSERT_TRUE(in) << "docs/metrics.md";
+  std::string documented, line;
+  while (std::getline(in, line)) {
+    if (line.rfind("| `", 0) == 0) documented += line + "\n";
+  }
+  EXPECT_EQ(documented, expected) << "docs/metrics.md's rows should be:\n" << expected;
 }
 
 TEST(ClosedLoopMetrics, TheIterationLimitFractionCountsTheSteps) {

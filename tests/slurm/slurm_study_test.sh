@@ -3,7 +3,7 @@
 # (munged, slurmctld and slurmd in a scratch folder, on their own socket and ports, with
 # proctrack/linuxproc and task/none): the study cut into three shards, run as an array job and
 # merged by the dependent job it submits, writes the files one `anpc study` run writes, file by
-# file (study.csv without its wall-clock column), and a merge missing a shard fails loudly.
+# file (study.csv without its wall-clock columns), and a merge missing a shard fails loudly.
 #   tests/slurm/slurm_study_test.sh ANPC_BINARY
 # Needs root (the daemons) and slurm-wlm and munge (scripts/install-deps.sh); exits 77 (skipped)
 # without root.
@@ -112,7 +112,7 @@ done
 grep -q '"command": "merge"' "$t/out/run.json" || fail "run.json is not the merge's"
 
 "$anpc" study --suite "$t/suite.yaml" --out "$t/serial" >/dev/null 2>&1 || fail "the serial study failed"
-without_timing() { sed 's/,[^,]*$//' "$1"; }
+without_timing() { sed 's/,[^,]*,[^,]*,[^,]*$//' "$1"; }
 [ "$(without_timing "$t/out/study.csv")" = "$(without_timing "$t/serial/study.csv")" ] ||
   fail "study.csv on Slurm differs from the serial run's"
 for file in summary.csv summary.md $(cd "$t/serial" && ls scenarios/*); do
