@@ -38,7 +38,7 @@ BENCHMARK(BM_KanayamaStep);
 void BM_LinearMpcStep(benchmark::State& state) {
   control::LinearMpcSettings settings;
   settings.horizon = static_cast<int>(state.range(0));
-  control::LinearMpc controller(settings);
+  control::LinearMpc controller({}, settings);
   run_steps(state, controller);
 }
 BENCHMARK(BM_LinearMpcStep)->Arg(5)->Arg(10)->Unit(benchmark::kMicrosecond);
@@ -47,8 +47,9 @@ BENCHMARK(BM_LinearMpcStep)->Arg(5)->Arg(10)->Unit(benchmark::kMicrosecond);
 void BM_LinearMpcStepLimited(benchmark::State& state) {
   control::LinearMpcSettings settings;
   settings.horizon = static_cast<int>(state.range(0));
-  settings.limits = {0.005, 0.005};
-  control::LinearMpc controller(settings);
+  control::ControlContext limited;
+  limited.limits = {0.005, 0.005};
+  control::LinearMpc controller(limited, settings);
   run_steps(state, controller);
 }
 BENCHMARK(BM_LinearMpcStepLimited)->Arg(5)->Arg(10)->Unit(benchmark::kMicrosecond);

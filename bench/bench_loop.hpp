@@ -99,7 +99,7 @@ class Loop {
         predictor_(make_predictor(setup, scenario_.sample_time_s)),
         pristine_(make_predictor(setup, scenario_.sample_time_s)),
         feedforward_(make_feedforward(setup, scenario_.sample_time_s)),
-        controller_(settings(horizon, setup), *predictor_, *feedforward_),
+        controller_(context(setup), settings(horizon, setup), *predictor_, *feedforward_),
         robot_(scenario_.robot),
         sensor_(sensor_for(setup)),
         window_(static_cast<std::size_t>(controller_.horizon()) + 1) {
@@ -113,13 +113,17 @@ class Loop {
     s.max_iterations = setup.max_iterations;
     if (!setup.plan_limits) s.motion_limit_weight = 0.0;
     if (setup.tail_steps >= 0) s.tail_steps = setup.tail_steps;
-    if (!setup.speed_terms) {
-      s.q_v = 0.0;
-      s.motion = control::MotionLimits::none();
-    }
-    s.estimator =
-        estimation::EstimatorSettings::from_sensor(sensor_for(setup), s.sample_time_s, {});
+    if (!setup.speed_terms) s.q_v = 0.0;
     return s;
+  }
+  /// `anpc track`'s context, without speed limits when the setup has no speed terms, behind the
+  /// setup's sensor.
+  static control::ControlContext context(const Setup& setup) {
+    const control::ControlContext c = bench::track_context();
+    return control::ControlContext::make(
+        c.sample_time_s, c.limits, setup.speed_terms ? c.motion : control::MotionLimits::none(),
+        c.nominal,
+        estimation::EstimatorSettings::from_sensor(sensor_for(setup), c.sample_time_s, {}));
   }
 
   /// One sample of the loop.

@@ -41,5 +41,11 @@ inline control::PredictiveSettings track_settings(int horizon, control::Optimize
   spec.apply_scenario(sim::paper_lemniscate());
   return spec.anpc;
 }
+/// The context `anpc track` gives the controller on the paper's lemniscate.
+inline control::ControlContext track_context() {
+  recipe::ControllerSpec spec = recipe::tuned_controller();
+  spec.apply_scenario(sim::paper_lemniscate());
+  return spec.context;
+}
 
 }  // namespace anpc::bench

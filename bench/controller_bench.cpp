@@ -228,7 +228,8 @@ void BM_ClosedLoopLemniscate(benchmark::State& state, PredictorKind predictor) {
     state.PauseTiming();
     auto model = make_predictor(setup, scenario.sample_time_s);
     auto feedforward = make_feedforward(setup, scenario.sample_time_s);
-    control::PredictiveController controller(bench::track_settings(5, Optimizer::GaussNewton),
+    control::PredictiveController controller(bench::track_context(),
+                                             bench::track_settings(5, Optimizer::GaussNewton),
                                              *model, *feedforward);
     state.ResumeTiming();
     const sim::RunResult run = sim::run_closed_loop(settings, *reference, controller);

@@ -102,10 +102,10 @@ void print_paper_cases() {
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   control::Kanayama kanayama;
   control::LinearMpc mpc;
-  control::LinearMpc kinematic(control::LinearMpcSettings::kinematic());
+  control::LinearMpc kinematic({}, control::LinearMpcSettings::kinematic());
   control::LinearMpcSettings short_settings;
   short_settings.horizon = 5;
-  control::LinearMpc mpc5(short_settings);
+  control::LinearMpc mpc5({}, short_settings);
   std::pair<const char*, control::Controller*> controllers[] = {
       {"kanayama", &kanayama},
       {"linear_mpc N 10", &mpc},
@@ -151,7 +151,7 @@ int main() {
         s.k_x_per_s = kx;
         s.k_y_per_m2 = ky;
         s.k_theta_per_m = kth;
-        control::Kanayama controller(s);
+        control::Kanayama controller({}, s);
         std::snprintf(label, sizeof label, "k_x %.1f, k_y %.0f, k_theta %.0f", kx, ky, kth);
         kanayama.push_back(evaluate(label, controller, cases));
       }
@@ -168,7 +168,7 @@ int main() {
         s.pose_weight = {1.0, 1.0, q_theta};
         s.velocity_weight = {q_velocity, q_velocity};
         s.input_weight = {r, r};
-        control::LinearMpc controller(s);
+        control::LinearMpc controller({}, s);
         std::snprintf(label, sizeof label, "N 10, Q (1, 1, %.2f, %.1f, %.1f), R %.1f", q_theta,
                       q_velocity, q_velocity, r);
         augmented.push_back(evaluate(label, controller, cases));
@@ -184,7 +184,7 @@ int main() {
       s.horizon = 10;
       s.pose_weight = {1.0, 1.0, q_theta};
       s.input_weight = {r, r};
-      control::LinearMpc controller(s);
+      control::LinearMpc controller({}, s);
       std::snprintf(label, sizeof label, "N 10, Q (1, 1, %.2f), R %.2f", q_theta, r);
       kinematic.push_back(evaluate(label, controller, cases));
     }
@@ -195,7 +195,7 @@ int main() {
   for (int n : {1, 2, 5, 10, 20}) {
     control::LinearMpcSettings s;
     s.horizon = n;
-    control::LinearMpc controller(s);
+    control::LinearMpc controller({}, s);
     std::snprintf(label, sizeof label, "augmented defaults, N %d", n);
     horizons.push_back(evaluate(label, controller, cases));
   }

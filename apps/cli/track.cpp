@@ -102,7 +102,8 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
           "  horizon lengthened from %d to %d steps: the robot needs %.2g s at its torque "
           "limits to turn by 45 degrees (--horizon-to-limits false keeps N)\n",
           unlengthened.anpc.horizon, result.spec.anpc.horizon,
-          recipe::settling_time_at_limits(result.spec.nominal, s.robot.limits, result.spec.motion));
+          recipe::settling_time_at_limits(result.spec.context.nominal, s.robot.limits,
+                                          result.spec.context.motion));
     }
     if (result.identifier_check) {
       const ident::PredictionCheck& c = *result.identifier_check;
@@ -158,7 +159,7 @@ std::function<void(const std::vector<std::string>&)> add_track(CLI::App& app) {
                       ? ",feedforward.json"
                       : "")
               << (o.plots ? ",figures/" : "") << (report ? ",report.html" : "") << "}\n";
-    warn_about_run(m, s.name, &result.spec.motion);
+    warn_about_run(m, s.name, &result.spec.context.motion);
     if (m.lost) {
       throw RunLost("tracking lost: " + sim::describe(*m.lost) + "; the outputs in " +
                     out.string() + " stop there");

@@ -57,7 +57,7 @@ TrackResult run_track(const sim::Scenario& scenario, const ControllerSpec& spec,
   TrackResult result;
   static_cast<recipe::Run&>(result) = recipe::run(scenario, *reference, spec, given);
   result.controller_json = io::controller_to_json(result.spec);
-  result.controller_json["estimator"] = estimation::to_string(result.spec.anpc.estimator.kind);
+  result.controller_json["estimator"] = estimation::to_string(result.spec.context.estimator.kind);
   return result;
 }
 
@@ -68,8 +68,9 @@ nlohmann::json track_metrics_json(const TrackResult& result, const sim::Scenario
   metrics["seed"] = scenario.seed;
   if (result.identifier_check) metrics["identifier_check"] = to_json(*result.identifier_check);
   metrics["warnings"] = result.warnings;
-  metrics["max_speed_mps"] = result.spec.motion.max_speed_mps;
-  metrics["speed_limit_exceeded"] = speed_limit_exceeded(result.run.metrics, result.spec.motion);
+  metrics["max_speed_mps"] = result.spec.context.motion.max_speed_mps;
+  metrics["speed_limit_exceeded"] =
+      speed_limit_exceeded(result.run.metrics, result.spec.context.motion);
   metrics["adaptation_updates"] = result.adaptation_updates
                                       ? nlohmann::json(*result.adaptation_updates)
                                       : nlohmann::json(nullptr);

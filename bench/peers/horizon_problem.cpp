@@ -51,7 +51,7 @@ HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
   const control::PredictiveSettings& s = controller.settings();
   horizon = s.horizon;
   state_size = neural ? neural->state_size() : 5;
-  sample_time_s = s.sample_time_s;
+  sample_time_s = controller.context().sample_time_s;
   z0 = Eigen::VectorXd::Zero(state_size);
   steps = controller.prediction_steps();
   speed_row = Access::speed_rows(controller);
@@ -64,8 +64,9 @@ HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
   sq_r_rate = std::sqrt(s.r_rate);
   sq_speed = {std::sqrt(s.q_v), std::sqrt(s.q_omega)};
   sq_limit = std::sqrt(s.motion_limit_weight);
-  high = {s.motion.max_speed_mps, s.motion.max_angular_speed_radps};
-  low = {-s.motion.max_reverse_speed_mps, -s.motion.max_angular_speed_radps};
+  const control::MotionLimits& motion = controller.context().motion;
+  high = {motion.max_speed_mps, motion.max_angular_speed_radps};
+  low = {-motion.max_reverse_speed_mps, -motion.max_angular_speed_radps};
   tau_ref.assign(static_cast<std::size_t>(steps), Torques::Zero());
   reference.assign(static_cast<std::size_t>(steps) + 1, Pose::Zero());
   reference_speed.assign(static_cast<std::size_t>(steps), Eigen::Vector2d::Zero());

@@ -30,7 +30,8 @@ void BM_PeerStep(benchmark::State& state, SolverKind kind, const Setup& setup) {
   const auto predictor = make_predictor(setup, ts);
   const auto pristine = make_predictor(setup, ts);
   const auto feedforward = make_feedforward(setup, ts);
-  peers::PeerController peer(kind, Loop::settings(horizon, setup), *predictor, *feedforward);
+  peers::PeerController peer(kind, Loop::context(setup), Loop::settings(horizon, setup), *predictor,
+                             *feedforward);
   // As Loop::restore: at each lap the identifier is put back as trained, then the loop restarts.
   time_lap(state, lap, peer, [&] {
     restore_identifier(*predictor, *pristine);

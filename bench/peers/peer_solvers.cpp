@@ -306,11 +306,12 @@ std::unique_ptr<Solver> make_solver(SolverKind kind, const HorizonProblem& probl
 
 using Access = control::PredictiveControllerTestAccess;
 
-PeerController::PeerController(SolverKind kind, const control::PredictiveSettings& settings,
+PeerController::PeerController(SolverKind kind, const control::ControlContext& context,
+                               const control::PredictiveSettings& settings,
                                control::Predictor& predictor, control::Feedforward& feedforward,
                                Stopping stopping)
     : kind_(kind),
-      inner_(settings, predictor, feedforward),
+      inner_(context, settings, predictor, feedforward),
       problem_(inner_, predictor),
       solver_(make_solver(kind, problem_, stopping)) {}
 

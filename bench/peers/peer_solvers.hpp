@@ -64,9 +64,9 @@ class PeerController final : public control::Controller {
  public:
   /// `predictor` and `feedforward` must outlive the controller. Throws std::invalid_argument for
   /// another predictor (HorizonProblem).
-  PeerController(SolverKind kind, const control::PredictiveSettings& settings,
-                 control::Predictor& predictor, control::Feedforward& feedforward,
-                 Stopping stopping = Stopping::Defaults);
+  PeerController(SolverKind kind, const control::ControlContext& context,
+                 const control::PredictiveSettings& settings, control::Predictor& predictor,
+                 control::Feedforward& feedforward, Stopping stopping = Stopping::Defaults);
 
   void reset(const Pose& initial_pose) override { inner_.reset(initial_pose); }
   Status step(const control::ControlInput& input, control::ControlOutput& output) noexcept override;

@@ -266,10 +266,8 @@ class Estimator {
     models_ = std::make_unique<recipe::TrainedModels>(
         recipe::train_models(s.scenario, no_feedforward, models_of(identifier, py::none())));
     predictor_ = recipe::build_predictor(spec_, *models_);
-    // The sampling time is the controller's, as control::PredictiveController sets it.
-    estimation::EstimatorSettings settings = spec_.anpc.estimator;
-    settings.sample_time_s = spec_.anpc.sample_time_s;
-    estimator_ = std::make_unique<estimation::StateEstimator>(settings, *predictor_);
+    // The controller's estimator, at its sample time (control::ControlContext).
+    estimator_ = std::make_unique<estimation::StateEstimator>(spec_.context.estimator, *predictor_);
     estimator_->reset(sim::initial_pose(s.scenario, *tool::load_trajectory(s.scenario)));
   }
   void reset(const py::object& pose) { estimator_->reset(pose_of(pose, "pose")); }

@@ -74,10 +74,9 @@ SampleSpeed sample_speed(const Pose& from, const Pose& to, double ts) {
 }
 }  // namespace
 
-void PredictiveSettings::validate() const {
+void PredictiveSettings::validate(double sample_time_s) const {
   require(horizon >= 1 && horizon <= 50, "horizon must be in [1, 50]");
   require(tail_steps >= 0 && tail_steps <= 50, "tail_steps must be in [0, 50]");
-  require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s must be positive");
   require(std::isfinite(prediction_step_s) && prediction_step_s >= 0,
           "prediction_step_s must be finite and >= 0");
   if (prediction_step_s > 0) {
@@ -102,43 +101,39 @@ void PredictiveSettings::validate() const {
   require(std::isfinite(q_omega) && q_omega >= 0, "q_omega must be finite and >= 0");
   require(std::isfinite(motion_limit_weight) && motion_limit_weight >= 0,
           "motion_limit_weight must be finite and >= 0");
-  motion.validate();
   require(max_iterations >= 0 && max_iterations <= 10000, "max_iterations must be in [0, 10000]");
   require(std::isfinite(tolerance) && tolerance >= 0, "tolerance must be finite and >= 0");
   require(std::isfinite(paper_learning_rate) && paper_learning_rate > 0,
           "paper_learning_rate must be positive");
   require(std::isfinite(time_budget_us) && time_budget_us >= 0, "time_budget_us must be >= 0");
-  limits.validate();
 }
 
-PredictiveController::PredictiveController(PredictiveSettings settings, Predictor& predictor,
+PredictiveController::PredictiveController(const ControlContext& context,
+                                           PredictiveSettings settings, Predictor& predictor,
                                            Feedforward& feedforward)
-    : settings_(settings),
+    : context_(context),
+      settings_(settings),
       predictor_(predictor),
       feedforward_(feedforward),
       stride_([&] {
-        settings_.validate();
-        return settings_.stride();
+        context_.validate();
+        settings_.validate(context_.sample_time_s);
+        return settings_.stride(context_.sample_time_s);
       }()),
-      step_s_(settings_.step_s()),
+      step_s_(settings_.step_s(context_.sample_time_s)),
 
-      sample_predictor_(stride_ > 1 && settings_.estimator.kind != estimation::EstimatorKind::None
+      sample_predictor_(stride_ > 1 && context_.estimator.kind != estimation::EstimatorKind::None
                             ? std::make_unique<NominalPredictor>(NominalPredictor::Settings{
-                                  settings_.estimator.nominal, settings_.sample_time_s, 2})
+                                  context_.nominal, context_.sample_time_s, 2})
                             : nullptr),
-      estimator_(
-          [&] {
-            settings_.estimator.sample_time_s = settings_.sample_time_s;
-            return settings_.estimator;
-          }(),
-          sample_predictor_ ? *sample_predictor_ : predictor) {
+      estimator_(context_.estimator, sample_predictor_ ? *sample_predictor_ : predictor) {
   const int n = settings_.horizon;
   const int p = prediction_steps();
   nz_ = predictor_.state_size();
   require(nz_ >= 3, "the predictor's state must start with the pose");
   nu_ = 2 * n;
   // A row per term that can be nonzero: the speed errors with a weight, the limits that are set.
-  const MotionLimits& m = settings_.motion;
+  const MotionLimits& m = context_.motion;
   // The paper's optimiser follows eqs. 55-58, which have no speed terms: it keeps the paper's
   // cost (limit_motion still holds the limits on what it applies).
   const bool paper = settings_.optimizer == Optimizer::Paper;
@@ -295,10 +290,10 @@ void PredictiveController::set_up_horizon(const ControlInput& input, const Eigen
   // Bounds on the corrections so that tau_ref + tau' stays within the limits.
   for (int i = 0; i < n; ++i) {
     const Torques& ref = tau_ref_[static_cast<std::size_t>(i)];
-    lower_[2 * i] = -settings_.limits.max_abs_right_Nm - ref.x();
-    upper_[2 * i] = settings_.limits.max_abs_right_Nm - ref.x();
-    lower_[2 * i + 1] = -settings_.limits.max_abs_left_Nm - ref.y();
-    upper_[2 * i + 1] = settings_.limits.max_abs_left_Nm - ref.y();
+    lower_[2 * i] = -context_.limits.max_abs_right_Nm - ref.x();
+    upper_[2 * i] = context_.limits.max_abs_right_Nm - ref.x();
+    lower_[2 * i + 1] = -context_.limits.max_abs_left_Nm - ref.y();
+    upper_[2 * i + 1] = context_.limits.max_abs_left_Nm - ref.y();
   }
   // Warm start: the last solution moved on by one sample.
   if (settings_.warm_start && have_previous_) {
@@ -329,7 +324,7 @@ void PredictiveController::speed_rows(int i, const Pose& from, const Pose& to) {
     }
   }
   if (limit_row_[0] || limit_row_[1]) {
-    const MotionLimits& m = settings_.motion;
+    const MotionLimits& m = context_.motion;
     const Eigen::Vector2d high(m.max_speed_mps, m.max_angular_speed_radps);
     const Eigen::Vector2d low(-m.max_reverse_speed_mps, -m.max_angular_speed_radps);
     for (int j = 0; j < 2; ++j) {
@@ -728,7 +723,7 @@ void PredictiveController::hold_last_plan(ControlOutput& output, bool shift) noe
   if (shift) shift_plan(true);
   const Torques tau_ref = tau_ref_[0];
   const Torques tau_feedback = u_.segment<2>(0);
-  const Torques tau = settings_.limits.clamp(tau_ref + tau_feedback);
+  const Torques tau = context_.limits.clamp(tau_ref + tau_feedback);
   if (!tau.allFinite()) return;
   output.tau_ref = tau_ref;
   output.tau_feedback = tau_feedback;
@@ -743,20 +738,19 @@ Eigen::Vector2d PredictiveController::present_velocity() const {
   // so zero, on the first step and after a missed sample).
   Eigen::Vector2d mean;
   if (!predictor_.mean_velocity(z0_, last_applied_, mean, nullptr)) {
-    mean = sample_speed(previous_pose_, z0_.head<3>(), settings_.sample_time_s).value;
-    return mean + 0.5 * settings_.sample_time_s *
-                      plant::accelerations_for_torques(settings_.estimator.nominal, last_applied_);
+    mean = sample_speed(previous_pose_, z0_.head<3>(), context_.sample_time_s).value;
+    return mean + 0.5 * context_.sample_time_s *
+                      plant::accelerations_for_torques(context_.nominal, last_applied_);
   }
   // The predictor's mean is over its own step.
-  return mean + 0.5 * step_s_ *
-                    plant::accelerations_for_torques(settings_.estimator.nominal, last_applied_);
+  return mean + 0.5 * step_s_ * plant::accelerations_for_torques(context_.nominal, last_applied_);
 }
 
 void PredictiveController::limit_motion(ControlOutput& output) const noexcept {
-  if (!settings_.motion.active()) return;
+  if (!context_.motion.active()) return;
   const Torques limited =
-      control::limit_motion(settings_.motion, settings_.estimator.nominal, settings_.sample_time_s,
-                            present_velocity(), output.tau, settings_.limits);
+      control::limit_motion(context_.motion, context_.nominal, context_.sample_time_s,
+                            present_velocity(), output.tau, context_.limits);
   if (limited != output.tau) {
     output.motion_limited = true;
     output.tau_feedback = limited - output.tau_ref;  // not a sum: tau may be huge
@@ -786,7 +780,7 @@ bool PredictiveController::estimate_present_state(const ControlInput& input, Con
     predictor_.observe(estimator_.pose(), input.last_applied);
     predictor_.current_state(present_);
   }
-  const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
+  const bool filtered = context_.estimator.kind != estimation::EstimatorKind::None;
   const bool estimate_ok = filtered
                                ? estimate != Status::NonFinite && estimator_.state().allFinite()
                                : input.measured_pose.allFinite();
@@ -814,7 +808,7 @@ Status PredictiveController::step(const ControlInput& input, ControlOutput& outp
   if (!estimate_present_state(input, output, true)) return output.status;
 
   // The feedforward and its adaptation see the estimated pose.
-  const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
+  const bool filtered = context_.estimator.kind != estimation::EstimatorKind::None;
   ControlInput estimated = input;
   estimated.measured_pose = estimator_.pose();
   set_up_horizon(filtered ? estimated : input, present_state());
@@ -863,7 +857,7 @@ Status PredictiveController::finish_step(const ControlInput& seen, int iteration
     // make a loop with the rate weight that grows: docs/control.md).
     output.tau_ref -= (0.5 * (1.0 - 1.0 / stride_)) * (tau_ref_[1] - output.tau_ref);
   }
-  output.tau = settings_.limits.clamp(output.tau_ref + output.tau_feedback);
+  output.tau = context_.limits.clamp(output.tau_ref + output.tau_feedback);
   limit_motion(output);
   if (!output.tau.allFinite()) {
     output.tau.setZero();
@@ -884,8 +878,8 @@ Status PredictiveController::finish_step(const ControlInput& seen, int iteration
   }
   hold_adaptation_ =
       (settings_.adapt_hold_at_limits &&
-       (output.motion_limited || at_limit(output.tau.x(), settings_.limits.max_abs_right_Nm) ||
-        at_limit(output.tau.y(), settings_.limits.max_abs_left_Nm))) ||
+       (output.motion_limited || at_limit(output.tau.x(), context_.limits.max_abs_right_Nm) ||
+        at_limit(output.tau.y(), context_.limits.max_abs_left_Nm))) ||
       !reached_reference_;
   feedforward_.adapt(coarse(seen), output.tau);
   return status;
@@ -938,7 +932,7 @@ Status PredictiveController::feedback(const ControlInput& input, ControlOutput& 
     plan_ = u_;
     return output.status;
   }
-  const bool filtered = settings_.estimator.kind != estimation::EstimatorKind::None;
+  const bool filtered = context_.estimator.kind != estimation::EstimatorKind::None;
   ControlInput estimated = input;
   estimated.measured_pose = estimator_.pose();
   const ControlInput& seen = filtered ? estimated : input;

@@ -52,22 +52,10 @@ std::optional<FeedforwardKind> feedforward_kind_from_string(std::string_view s) 
 }
 
 void ControllerSpec::apply_scenario(const sim::Scenario& s) {
-  nominal = nominal_model.value_or(sim::nominal_model(s));
-  anpc.motion = kanayama.motion = linear_mpc.motion = motion;
-  anpc.sample_time_s = s.sample_time_s;
-  anpc.limits = s.robot.limits;
-  kanayama.sample_time_s = s.sample_time_s;
-  kanayama.limits = s.robot.limits;
-  kanayama.nominal = nominal;
-  linear_mpc.sample_time_s = s.sample_time_s;
-  linear_mpc.limits = s.robot.limits;
-  linear_mpc.nominal = nominal;
-  estimation::EstimatorSettings estimator = sim::estimator_settings(s);
-  estimator.nominal = nominal;
-  anpc.estimator = estimator;
-  adaptation.position_noise_std_m = estimator.pose_std_position_m;
-  kanayama.estimator = estimator;
-  linear_mpc.estimator = estimator;
+  context = control::ControlContext::make(s.sample_time_s, s.robot.limits, context.motion,
+                                          nominal_model.value_or(sim::nominal_model(s)),
+                                          sim::estimator_settings(s));
+  adaptation.position_noise_std_m = context.estimator.pose_std_position_m;
   // The time settings on the prediction step.
   if (anpc.prediction_step_s <= 0) {
     anpc.prediction_step_s = auto_prediction_step(s.sample_time_s, predictor);
@@ -85,8 +73,8 @@ void ControllerSpec::apply_scenario(const sim::Scenario& s) {
   adaptation.change_after_steps =
       adapt_change_after_s > 0.0 ? std::max(1.0, adapt_change_after_s / step_s) : 0.0;
   if (horizon_to_limits) {
-    anpc.horizon =
-        std::max(anpc.horizon, horizon_covering_limits(nominal, s.robot.limits, motion, step_s));
+    anpc.horizon = std::max(anpc.horizon, horizon_covering_limits(context.nominal, s.robot.limits,
+                                                                  context.motion, step_s));
   }
 }
 
@@ -173,7 +161,7 @@ ControllerSpec paper_controller() {
                                    .r_rate = 0.0,
                                    .q_v = 0.0,
                                    .optimizer = control::Optimizer::Paper});
-  spec.motion = control::MotionLimits::none();
+  spec.context.motion = control::MotionLimits::none();
   return spec;
 }
 

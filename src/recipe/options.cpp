@@ -142,16 +142,16 @@ const std::array kControllerOptions{
     number<C>(
         "max_speed_mps", "--max-speed",
         "speed limit |v| of every controller [m/s] (inf: none; default 0.5)", 0.0, kInf,
-        [](C& s) -> double& { return s.motion.max_speed_mps; }, true),
+        [](C& s) -> double& { return s.context.motion.max_speed_mps; }, true),
     number<C>("max_reverse_speed_mps", "--max-reverse-speed",
               "reverse speed limit -v of every controller [m/s] (inf: none; default 0, forward "
               "only)",
-              0.0, kInf, [](C& s) -> double& { return s.motion.max_reverse_speed_mps; }),
+              0.0, kInf, [](C& s) -> double& { return s.context.motion.max_reverse_speed_mps; }),
     number<C>(
         "max_angular_speed_radps", "--max-angular-speed",
         "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 pi, "
         "a turn a second)",
-        0.0, kInf, [](C& s) -> double& { return s.motion.max_angular_speed_radps; }, true),
+        0.0, kInf, [](C& s) -> double& { return s.context.motion.max_angular_speed_radps; }, true),
     number<C>("motion_limit_weight", "--motion-limit-weight",
               "anpc: weight on each predicted sample's speed beyond the limits [s^2/m^2] (0: only "
               "the applied torque keeps them)",

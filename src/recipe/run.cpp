@@ -155,38 +155,38 @@ TrainedModels train_models(const sim::Scenario& scenario_in, const ControllerSpe
 std::unique_ptr<control::Predictor> build_predictor(const ControllerSpec& spec,
                                                     const TrainedModels& models) {
   const control::PredictiveSettings& a = spec.anpc;
-  const double step_s = a.step_s();
+  const double step_s = a.step_s(spec.context.sample_time_s);
   if (spec.predictor == PredictorKind::Neural) {
     if (!models.identifier) throw std::invalid_argument("the neural predictor needs an identifier");
     require_step("identifier", models.identifier->sample_time_s, step_s);
     auto identifier =
         std::make_unique<ident::PostureIdentifier>(*models.identifier, spec.adaptation);
-    identifier->set_control_phases(a.stride());
+    identifier->set_control_phases(a.stride(spec.context.sample_time_s));
     return identifier;
   }
-  if (std::abs(step_s - a.sample_time_s) > 1e-9 * step_s) {
+  if (std::abs(step_s - spec.context.sample_time_s) > 1e-9 * step_s) {
     throw std::invalid_argument("the nominal predictor predicts at the sample time (" +
-                                number_text(a.sample_time_s) + " s), not at a step of " +
+                                number_text(spec.context.sample_time_s) + " s), not at a step of " +
                                 number_text(step_s) + " s");
   }
   return std::make_unique<control::NominalPredictor>(
-      control::NominalPredictor::Settings{spec.nominal, a.sample_time_s, 2});
+      control::NominalPredictor::Settings{spec.context.nominal, spec.context.sample_time_s, 2});
 }
 
 ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModels& models) {
   ControllerBundle b;
   switch (spec.kind) {
     case ControllerKind::Kanayama:
-      b.controller = std::make_unique<control::Kanayama>(spec.kanayama);
+      b.controller = std::make_unique<control::Kanayama>(spec.context, spec.kanayama);
       return b;
     case ControllerKind::LinearMpc:
-      b.controller = std::make_unique<control::LinearMpc>(spec.linear_mpc);
+      b.controller = std::make_unique<control::LinearMpc>(spec.context, spec.linear_mpc);
       return b;
     case ControllerKind::Anpc:
       break;
   }
   // The nominal model is what a user believes the robot is (ControllerSpec::nominal).
-  const plant::Parameters& nominal = spec.nominal;
+  const plant::Parameters& nominal = spec.context.nominal;
   b.predictor = build_predictor(spec, models);
   switch (spec.feedforward) {
     case FeedforwardKind::Neural: {
@@ -198,7 +198,7 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
       const control::PredictiveSettings& a = spec.anpc;
       if (a.prediction_step_s > 0) {
         require_step("feedforward", models.feedforward->sample_time_s, a.prediction_step_s);
-        ff.stride = a.stride();
+        ff.stride = a.stride(spec.context.sample_time_s);
       }
       // It adapts through the predictor's torque Jacobian: the neural predictor's when there is
       // one (the bundle keeps it alive beside it).
@@ -209,15 +209,15 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
       break;
     }
     case FeedforwardKind::ModelInverse:
-      b.feedforward =
-          std::make_unique<control::ModelInverseFeedforward>(nominal, spec.anpc.step_s());
+      b.feedforward = std::make_unique<control::ModelInverseFeedforward>(
+          nominal, spec.anpc.step_s(spec.context.sample_time_s));
       break;
     case FeedforwardKind::None:
       b.feedforward = std::make_unique<control::ZeroFeedforward>();
       break;
   }
-  b.controller =
-      std::make_unique<control::PredictiveController>(spec.anpc, *b.predictor, *b.feedforward);
+  b.controller = std::make_unique<control::PredictiveController>(spec.context, spec.anpc,
+                                                                 *b.predictor, *b.feedforward);
   return b;
 }
 
@@ -248,11 +248,11 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
   }
   if (spec.kind == ControllerKind::Anpc) {
     const control::PredictiveSettings& a = spec.anpc;
-    const double step_s = a.step_s();
+    const double step_s = a.step_s(spec.context.sample_time_s);
     const double horizon_s = a.horizon * step_s;
-    const double settling_s =
-        std::max(kShortestHorizon_s,
-                 settling_time_at_limits(spec.nominal, scenario.robot.limits, spec.motion));
+    const double settling_s = std::max(
+        kShortestHorizon_s,
+        settling_time_at_limits(spec.context.nominal, scenario.robot.limits, spec.context.motion));
     if (horizon_s < settling_s - 1e-9) {
       std::snprintf(line, sizeof line,
                     "the horizon is %.3g s (%d steps of %.3g s), shorter than the robot's settling "
@@ -284,7 +284,7 @@ std::vector<std::string> start_warnings(const sim::Scenario& scenario, const Con
                   what, peak, unit, span_s, limit, unit, key, flag);
     out.emplace_back(line);
   };
-  const control::MotionLimits& m = spec.motion;
+  const control::MotionLimits& m = spec.context.motion;
   above_limit(peak_v, m.max_speed_mps, "reaches", "m/s", "max_speed_mps", "--max-speed");
   above_limit(peak_omega, m.max_angular_speed_radps, "turns at", "rad/s", "max_angular_speed_radps",
               "--max-angular-speed");
@@ -319,7 +319,10 @@ Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
   sim::require_sample_count(sim::duration(scenario, reference), scenario.sample_time_s);
   result.spec.apply_scenario(scenario);
   // Settings the controller would refuse are refused before the networks are trained for it.
-  if (result.spec.kind == ControllerKind::Anpc) result.spec.anpc.validate();
+  result.spec.context.validate();
+  if (result.spec.kind == ControllerKind::Anpc) {
+    result.spec.anpc.validate(result.spec.context.sample_time_s);
+  }
   result.warnings = start_warnings(scenario, result.spec, reference);
   result.models = train_models(scenario, result.spec, given);
   if (needs_trained_identifier(result.spec) && result.models.identifier) {

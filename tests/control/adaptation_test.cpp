@@ -68,7 +68,8 @@ Figures run(const ident::IdentifierModel& model, const ident::AdaptationSettings
   const sim::Scenario s = mass_change_scenario(duration_s);
   ident::PostureIdentifier identifier(model, adaptation);
   ModelInverseFeedforward ff(s.robot.parameters, s.sample_time_s);  // believes the nominal mass
-  PredictiveController controller(anpc_test::track_settings(s), identifier, ff);
+  PredictiveController controller(anpc_test::track_context(s), anpc_test::track_settings(s),
+                                  identifier, ff);
   Recording recording(controller, identifier);
   recording.errors_.reserve(1000);
   const auto reference = sim::make_trajectory(s.trajectory);
@@ -167,7 +168,7 @@ TEST_F(Adaptation, TheControllerHoldsItAtTheLimitsAndFarOffTheReference) {
     ModelInverseFeedforward ff(s.robot.parameters, s.sample_time_s);
     PredictiveSettings settings = anpc_test::track_settings(s);
     change(s, settings);
-    PredictiveController controller(settings, identifier, ff);
+    PredictiveController controller(anpc_test::track_context(s), settings, identifier, ff);
     const auto reference = sim::make_trajectory(s.trajectory);
     (void)sim::run_closed_loop(sim::closed_loop_settings(s, *reference), *reference, controller);
     return identifier.adaptation_updates();
@@ -189,8 +190,7 @@ TEST_F(Adaptation, TheControllerHoldsItAtTheLimitsAndFarOffTheReference) {
   // Torques at their limits on every sample: held at the limits, not without.
   const auto weak = [](bool hold) {
     return [hold](sim::Scenario& s, PredictiveSettings& p) {
-      s.robot.limits = {1e-4, 1e-4};
-      p.limits = s.robot.limits;
+      s.robot.limits = {1e-4, 1e-4};  // in the context the controller is given
       p.adapt_hold_at_limits = hold;
       p.adapt_hold_error_m = std::numeric_limits<double>::infinity();
     };

@@ -125,31 +125,39 @@ TEST(BaselinesDiscretisation, MatchesAFineIntegrationOfTheContinuousModel) {
 TEST(BaselinesSettings, KanayamaRejectsBadValuesByName) {
   KanayamaSettings s;
   s.k_theta_per_m = -1.0;
-  EXPECT_NE(thrown_message([&] { Kanayama k(s); }).find("k_theta_per_m"), std::string::npos);
+  EXPECT_NE(thrown_message([&] { Kanayama k({}, s); }).find("k_theta_per_m"), std::string::npos);
   s = {};
   s.velocity_loop_gain = 1.5;
-  EXPECT_NE(thrown_message([&] { Kanayama k(s); }).find("velocity_loop_gain"), std::string::npos);
-  s = {};
-  s.sample_time_s = std::nan("");
-  EXPECT_NE(thrown_message([&] { Kanayama k(s); }).find("sample_time_s"), std::string::npos);
-  s = {};
-  s.nominal.mass_kg = 0.0;
-  EXPECT_NE(thrown_message([&] { Kanayama k(s); }).find("mass_kg"), std::string::npos);
+  EXPECT_NE(thrown_message([&] { Kanayama k({}, s); }).find("velocity_loop_gain"),
+            std::string::npos);
+  // The context's too, and an estimator that disagrees with it.
+  ControlContext c;
+  c.sample_time_s = std::nan("");
+  EXPECT_NE(thrown_message([&] { Kanayama k(c); }).find("sample_time_s"), std::string::npos);
+  c = {};
+  c.nominal.mass_kg = 0.0;
+  EXPECT_NE(thrown_message([&] { Kanayama k(c); }).find("mass_kg"), std::string::npos);
+  c = {};
+  c.sample_time_s = 0.1;  // the estimator's is 0.5 s
+  EXPECT_NE(thrown_message([&] { Kanayama k(c); }).find("estimator's sample_time_s"),
+            std::string::npos);
+  c = ControlContext::make(0.1, {}, {}, {});
+  EXPECT_NO_THROW(Kanayama k(c));
 }
 
 TEST(BaselinesSettings, LinearMpcRejectsBadValuesByName) {
   LinearMpcSettings s;
   s.horizon = 0;
-  EXPECT_NE(thrown_message([&] { LinearMpc m(s); }).find("horizon"), std::string::npos);
+  EXPECT_NE(thrown_message([&] { LinearMpc m({}, s); }).find("horizon"), std::string::npos);
   s = {};
   s.input_weight = {1.0, 0.0};
-  EXPECT_NE(thrown_message([&] { LinearMpc m(s); }).find("input_weight"), std::string::npos);
+  EXPECT_NE(thrown_message([&] { LinearMpc m({}, s); }).find("input_weight"), std::string::npos);
   s = {};
   s.pose_weight.z() = -0.1;
-  EXPECT_NE(thrown_message([&] { LinearMpc m(s); }).find("pose_weight"), std::string::npos);
-  s = {};
-  s.limits.max_abs_left_Nm = -1.0;
-  EXPECT_NE(thrown_message([&] { LinearMpc m(s); }).find("max_abs_left_Nm"), std::string::npos);
+  EXPECT_NE(thrown_message([&] { LinearMpc m({}, s); }).find("pose_weight"), std::string::npos);
+  ControlContext c;
+  c.limits.max_abs_left_Nm = -1.0;
+  EXPECT_NE(thrown_message([&] { LinearMpc m(c); }).find("max_abs_left_Nm"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -181,10 +189,12 @@ double tracking_error_after_transient(Controller& controller, const TrackingCase
                   run.metrics.max_position_error_between_samples_m);
 }
 
+// The loop at Ts = 0.05 s.
+ControlContext fast_sampling() { return ControlContext::make(0.05, {}, {}, {}); }
+
 LinearMpcSettings mpc_at_fast_sampling(MpcModel model) {
   LinearMpcSettings s =
       model == MpcModel::Kinematic ? LinearMpcSettings::kinematic() : LinearMpcSettings{};
-  s.sample_time_s = 0.05;
   s.horizon = 40;  // the same 2 s of prediction the defaults have at 0.5 s is needed
   return s;
 }
@@ -195,9 +205,7 @@ const TrackingCase kCases[] = {{"circle", false, false},
                                {"lemniscate disturbed", true, true}};
 
 TEST(BaselinesTracking, KanayamaTracksAtFastSampling) {
-  KanayamaSettings s;
-  s.sample_time_s = 0.05;
-  Kanayama controller(s);
+  Kanayama controller(fast_sampling());
   for (const TrackingCase& c : kCases) {
     const double error = tracking_error_after_transient(controller, c);
     EXPECT_LT(error, c.disturbed ? 0.02 : 0.005) << c.name;
@@ -206,7 +214,7 @@ TEST(BaselinesTracking, KanayamaTracksAtFastSampling) {
 }
 
 TEST(BaselinesTracking, LinearMpcTracksAtFastSampling) {
-  LinearMpc controller(mpc_at_fast_sampling(MpcModel::VelocityAugmented));
+  LinearMpc controller(fast_sampling(), mpc_at_fast_sampling(MpcModel::VelocityAugmented));
   for (const TrackingCase& c : kCases) {
     const double error = tracking_error_after_transient(controller, c);
     EXPECT_LT(error, c.disturbed ? 0.02 : 0.005) << c.name;
@@ -216,7 +224,7 @@ TEST(BaselinesTracking, LinearMpcTracksAtFastSampling) {
 
 TEST(BaselinesTracking, KinematicLinearMpcTracksAtFastSampling) {
   // Klancar and Skrjanc's model ignores the velocity lag; it is within 1 cm, not 5 mm.
-  LinearMpc controller(mpc_at_fast_sampling(MpcModel::Kinematic));
+  LinearMpc controller(fast_sampling(), mpc_at_fast_sampling(MpcModel::Kinematic));
   for (const TrackingCase& c : kCases) {
     const double error = tracking_error_after_transient(controller, c);
     EXPECT_LT(error, c.disturbed ? 0.02 : 0.01) << c.name;
@@ -246,7 +254,7 @@ Problem lemniscate_problem(int window_size, double ts, double t, const Pose& off
 }
 
 void expect_closed_form_is_the_minimiser(LinearMpc& mpc) {
-  const double ts = mpc.settings().sample_time_s;
+  const double ts = mpc.context().sample_time_s;
   Problem p = lemniscate_problem(mpc.horizon() + 1, ts, 6.0, Pose(0.03, -0.05, 0.2), {0.1, 0.2});
   p.input.reference = p.window;
   ControlOutput out;
@@ -301,7 +309,7 @@ TEST(BaselinesLinearMpcSolution, AugmentedClosedFormMinimisesTheCost) {
     LinearMpcSettings s;
     s.horizon = n;
     s.velocity_weight = {0.1, 0.2};
-    LinearMpc mpc(s);
+    LinearMpc mpc({}, s);
     expect_closed_form_is_the_minimiser(mpc);
   }
 }
@@ -310,7 +318,7 @@ TEST(BaselinesLinearMpcSolution, KinematicClosedFormMinimisesTheCost) {
   for (int n : {1, 5, 10}) {
     LinearMpcSettings s = LinearMpcSettings::kinematic();
     s.horizon = n;
-    LinearMpc mpc(s);
+    LinearMpc mpc({}, s);
     expect_closed_form_is_the_minimiser(mpc);
   }
 }
@@ -318,9 +326,10 @@ TEST(BaselinesLinearMpcSolution, KinematicClosedFormMinimisesTheCost) {
 TEST(BaselinesLinearMpcSolution, BoxConstrainedSolutionSatisfiesTheOptimalityConditions) {
   LinearMpcSettings s;
   s.horizon = 5;
-  s.limits = {0.01, 0.015};
-  LinearMpc mpc(s);
-  Problem p = lemniscate_problem(mpc.horizon() + 1, s.sample_time_s, 6.0, Pose(0.05, -0.1, 0.4),
+  ControlContext c;
+  c.limits = {0.01, 0.015};
+  LinearMpc mpc(c, s);
+  Problem p = lemniscate_problem(mpc.horizon() + 1, c.sample_time_s, 6.0, Pose(0.05, -0.1, 0.4),
                                  {0.0, 0.0});
   p.input.reference = p.window;
   ControlOutput out;
@@ -365,15 +374,12 @@ TEST(BaselinesLinearMpcSolution, BoxConstrainedSolutionSatisfiesTheOptimalityCon
 // Real-time properties.
 
 TEST(BaselinesRealTime, StepsAllocateNothing) {
-  KanayamaSettings ks;
-  Kanayama kanayama(ks);
-  LinearMpcSettings ms;
-  LinearMpc mpc(ms);
-  LinearMpcSettings kinematic_settings = LinearMpcSettings::kinematic();
-  LinearMpc kinematic(kinematic_settings);
-  LinearMpcSettings limited_settings;
-  limited_settings.limits = {0.01, 0.01};
-  LinearMpc limited(limited_settings);
+  Kanayama kanayama;
+  LinearMpc mpc;
+  LinearMpc kinematic({}, LinearMpcSettings::kinematic());
+  ControlContext limited_context;
+  limited_context.limits = {0.01, 0.01};
+  LinearMpc limited(limited_context);
   Controller* controllers[] = {&kanayama, &mpc, &kinematic, &limited};
   for (Controller* c : controllers) {
     Problem p = lemniscate_problem(c->horizon() + 1, 0.5, 4.0, Pose(0.05, -0.1, 0.3), {0.0, 0.0});
@@ -422,15 +428,11 @@ TEST(BaselinesRealTime, NonFiniteInputGivesAFiniteSafeTorque) {
 
 TEST(BaselinesRealTime, RandomStatesNeverGiveNonFiniteOrOutOfLimitTorques) {
   const plant::TorqueLimits limits{0.03, 0.02};
-  KanayamaSettings ks;
-  ks.limits = limits;
-  Kanayama kanayama(ks);
-  LinearMpcSettings ms;
-  ms.limits = limits;
-  LinearMpc mpc(ms);
-  LinearMpcSettings kms = LinearMpcSettings::kinematic();
-  kms.limits = limits;
-  LinearMpc kinematic(kms);
+  ControlContext c;
+  c.limits = limits;
+  Kanayama kanayama(c);
+  LinearMpc mpc(c);
+  LinearMpc kinematic(c, LinearMpcSettings::kinematic());
   Controller* controllers[] = {&kanayama, &mpc, &kinematic};
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -45,7 +45,7 @@ constexpr int kMostCounted = 1 << 30;
 // With `delay`, the controller is given the pose of that many samples before.
 Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5, int delay = 0) {
   counted = std::min(counted, kMostCounted);
-  const double ts = c.settings().sample_time_s;
+  const double ts = c.context().sample_time_s;
   plant::Robot::Settings rs;
   rs.disturbance = plant::Disturbance::paper();
   plant::Robot robot(rs);
@@ -92,6 +92,19 @@ PredictiveSettings settings_for(Optimizer o) {
   s.optimizer = o;
   return s;
 }
+// The context `anpc track` gives it on the paper's lemniscate.
+ControlContext context() { return anpc_test::track_context(anpc::sim::paper_lemniscate()); }
+// The same behind the EKF with a pose `delay` samples late, at sample time `ts`.
+ControlContext ekf_context(int delay, double position_std_m, double ts = 0.5) {
+  ControlContext c = context();
+  c.sample_time_s = c.estimator.sample_time_s = ts;
+  c.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
+  c.estimator.delay_samples = delay;
+  c.estimator.pose_std_position_m = position_std_m;
+  c.estimator.pose_std_heading_rad = 2 * position_std_m;
+  c.estimator.wheel_speed_std_radps = 0.05;
+  return c;
+}
 
 class ControllerAllocation : public ::testing::Test {
  protected:
@@ -115,7 +128,7 @@ TEST_F(ControllerAllocation, NeuralPredictorWithAdaptationAndGaussNewtonAllocate
     adaptation.method = method;
     ident::PostureIdentifier predictor(*model_, adaptation);
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-    PredictiveController c(settings_for(Optimizer::GaussNewton), predictor, ff);
+    PredictiveController c(context(), settings_for(Optimizer::GaussNewton), predictor, ff);
     ASSERT_EQ(c.settings().horizon, 5);
     const int steps =
         method == ident::AdaptationSettings::Method::RecursiveLeastSquares ? 10000 : 1000;
@@ -137,15 +150,10 @@ TEST_F(ControllerAllocation, TheStateEstimatorAllocatesNothing) {
   Predictor* predictors[] = {&neural, &nominal};
   for (Predictor* predictor : predictors) {
     SCOPED_TRACE(predictor == &neural ? "neural" : "nominal");
-    PredictiveSettings s = settings_for(Optimizer::GaussNewton);
-    s.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
-    s.estimator.delay_samples = 2;
-    s.estimator.pose_std_position_m = 0.01;
-    s.estimator.pose_std_heading_rad = 0.02;
-    s.estimator.wheel_speed_std_radps = 0.05;
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-    PredictiveController c(s, *predictor, ff);
-    const Counts counts = count_closed_loop(c, 2000, 5, s.estimator.delay_samples);
+    PredictiveController c(ekf_context(2, 0.01), settings_for(Optimizer::GaussNewton), *predictor,
+                           ff);
+    const Counts counts = count_closed_loop(c, 2000, 5, c.context().estimator.delay_samples);
     EXPECT_EQ(counts.allocations, 0);
     EXPECT_EQ(counts.bad_status, 0);
   }
@@ -158,10 +166,10 @@ TEST_F(ControllerAllocation, NeuralPredictorWithEveryOptimiserAllocatesNothing) 
     adaptation.enabled = true;
     ident::PostureIdentifier predictor(*model_, adaptation);
     ZeroFeedforward ff;
-    PredictiveSettings s = settings_for(o);
-    s.limits.max_abs_right_Nm = 0.2;  // the projection path too
-    s.limits.max_abs_left_Nm = 0.2;
-    PredictiveController c(s, predictor, ff);
+    ControlContext limited = context();
+    limited.limits.max_abs_right_Nm = 0.2;  // the projection path too
+    limited.limits.max_abs_left_Nm = 0.2;
+    PredictiveController c(limited, settings_for(o), predictor, ff);
     const Counts counts = count_closed_loop(c, 1000);
     EXPECT_EQ(counts.allocations, 0);
   }
@@ -173,7 +181,8 @@ TEST_F(ControllerAllocation, GaussNewtonWithAReusedHessianAllocatesNothing) {
   ident::PostureIdentifier predictor(*model_, adaptation);
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   // The adjoint's backward pass.
-  PredictiveController c(settings_for(Optimizer::GaussNewtonReusedHessian), predictor, ff);
+  PredictiveController c(context(), settings_for(Optimizer::GaussNewtonReusedHessian), predictor,
+                         ff);
   const Counts counts = count_closed_loop(c, 500);
   EXPECT_EQ(counts.allocations, 0);
   EXPECT_EQ(counts.bad_status, 0);
@@ -187,9 +196,9 @@ TEST_F(ControllerAllocation, TheRealTimeIterationAllocatesNothing) {
     adaptation.enabled = true;
     ident::PostureIdentifier predictor(*model_, adaptation);
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-    PredictiveSettings s = settings_for(Optimizer::RealTimeIteration);
-    if (ekf) s.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
-    PredictiveController c(s, predictor, ff);
+    ControlContext c_ekf = context();
+    if (ekf) c_ekf.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
+    PredictiveController c(c_ekf, settings_for(Optimizer::RealTimeIteration), predictor, ff);
     const Counts counts = count_closed_loop(c, 2000);
     EXPECT_EQ(counts.allocations, 0);
     EXPECT_EQ(counts.bad_status, 0);
@@ -209,9 +218,9 @@ TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
       SCOPED_TRACE(::testing::Message() << to_string(o) << (limited ? " limited" : ""));
       NominalPredictor predictor = anpc_test::nominal_predictor();
       ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-      PredictiveSettings s = settings_for(o);
-      if (limited) s.limits.max_abs_left_Nm = 0.05;
-      PredictiveController c(s, predictor, ff);
+      ControlContext k = context();
+      if (limited) k.limits.max_abs_left_Nm = 0.05;
+      PredictiveController c(k, settings_for(o), predictor, ff);
       // 10 000 steps for the default optimiser, fewer for the others (the ASan build is slow).
       const bool full = o == Optimizer::GaussNewton && !limited;
       const Counts counts = count_closed_loop(c, full ? 10000 : 2000);
@@ -226,7 +235,7 @@ TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
 TEST(ControllerAllocationNominal, UnusableInputsAllocateNothing) {
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ZeroFeedforward ff;
-  PredictiveController c(settings_for(Optimizer::GaussNewton), predictor, ff);
+  PredictiveController c(context(), settings_for(Optimizer::GaussNewton), predictor, ff);
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1, Pose::Zero());
   c.reset(Pose::Zero());
   ControlInput input;
@@ -257,16 +266,11 @@ TEST_F(ControllerAllocation, APredictionStepOfSeveralSamplesAllocatesNothing) {
     predictor.set_control_phases(5);
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
     PredictiveSettings s = settings_for(Optimizer::GaussNewton);
-    s.sample_time_s = 0.1;
     s.prediction_step_s = 0.5;
-    if (ekf) {
-      s.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
-      s.estimator.delay_samples = 2;
-      s.estimator.pose_std_position_m = 0.001;
-      s.estimator.pose_std_heading_rad = 0.002;
-      s.estimator.wheel_speed_std_radps = 0.05;
-    }
-    PredictiveController c(s, predictor, ff);
+    ControlContext k = context();
+    k.sample_time_s = k.estimator.sample_time_s = 0.1;
+    if (ekf) k = ekf_context(2, 0.001, 0.1);
+    PredictiveController c(k, s, predictor, ff);
     ASSERT_EQ(c.stride(), 5);
     const Counts counts = count_closed_loop(c, 5000, 5, ekf ? 2 : 0);
     EXPECT_EQ(counts.allocations, 0);

@@ -139,11 +139,14 @@ struct Tally {
 
 double limit_of(Random& r) { return r.log_uniform(1e-3, 0.5); }
 
-PredictiveSettings random_settings(Random& r, double ts, std::ostringstream& what) {
+// Random settings and, into `context`, random speed and torque limits at sample time `ts`.
+PredictiveSettings random_settings(Random& r, double ts, ControlContext& context,
+                                   std::ostringstream& what) {
   PredictiveSettings s;
+  MotionLimits motion;
+  plant::TorqueLimits torque_limits;
   s.horizon = r.integer(1, 8);
   s.tail_steps = r.integer(0, 2);
-  s.sample_time_s = ts;
   s.q = r.log_uniform(1e-2, 1e3);
   s.q_theta = r.log_uniform(1e-3, 1e2);
   s.r = r.chance(0.2) ? 0.0 : r.log_uniform(1e-4, 10.0);
@@ -158,39 +161,41 @@ PredictiveSettings random_settings(Random& r, double ts, std::ostringstream& wha
   s.q_v = r.chance(0.5) ? 0.0 : r.log_uniform(1e-2, 1e3);
   s.q_omega = r.chance(0.7) ? 0.0 : r.log_uniform(1e-3, 1e2);
   if (r.chance(0.3)) {
-    s.motion = MotionLimits::none();
+    motion = MotionLimits::none();
   } else {
-    s.motion.max_speed_mps = r.log_uniform(0.01, 2.0);
-    s.motion.max_reverse_speed_mps = r.chance(0.5) ? 0.0 : r.log_uniform(0.01, 2.0);
-    s.motion.max_angular_speed_radps = r.log_uniform(0.05, 10.0);
+    motion.max_speed_mps = r.log_uniform(0.01, 2.0);
+    motion.max_reverse_speed_mps = r.chance(0.5) ? 0.0 : r.log_uniform(0.01, 2.0);
+    motion.max_angular_speed_radps = r.log_uniform(0.05, 10.0);
     s.motion_limit_weight = r.log_uniform(1.0, 1e6);
   }
   const int limits = r.integer(0, 3);
-  if (limits == 1) s.limits.max_abs_right_Nm = limit_of(r);
-  if (limits == 2) s.limits.max_abs_left_Nm = limit_of(r);
+  if (limits == 1) torque_limits.max_abs_right_Nm = limit_of(r);
+  if (limits == 2) torque_limits.max_abs_left_Nm = limit_of(r);
   if (limits == 3) {
-    s.limits.max_abs_right_Nm = limit_of(r);
-    s.limits.max_abs_left_Nm = limit_of(r);
+    torque_limits.max_abs_right_Nm = limit_of(r);
+    torque_limits.max_abs_left_Nm = limit_of(r);
   }
+  context = ControlContext::make(ts, torque_limits, motion, plant::Parameters{});
   what << to_string(s.optimizer) << " N " << s.horizon << " tail " << s.tail_steps << " ts " << ts
        << " q " << s.q << " q_theta " << s.q_theta << " r " << s.r << " r_rate " << s.r_rate
        << " iterations " << s.max_iterations << " tolerance " << s.tolerance << " eta "
        << s.paper_learning_rate << " q_v " << s.q_v << " q_omega " << s.q_omega << " motion "
-       << s.motion.max_speed_mps << " " << s.motion.max_reverse_speed_mps << " "
-       << s.motion.max_angular_speed_radps << " w " << s.motion_limit_weight
+       << motion.max_speed_mps << " " << motion.max_reverse_speed_mps << " "
+       << motion.max_angular_speed_radps << " w " << s.motion_limit_weight
        << (s.apply == ApplyRule::Last ? " apply last" : "") << (s.warm_start ? "" : " cold")
-       << " limits " << s.limits.max_abs_right_Nm << " " << s.limits.max_abs_left_Nm;
+       << " limits " << torque_limits.max_abs_right_Nm << " " << torque_limits.max_abs_left_Nm;
   return s;
 }
 
 // The invariants of one step on a usable input.
 void check_step(PredictiveController& c, const ControlOutput& out, Status status) {
   const PredictiveSettings& s = c.settings();
+  const plant::TorqueLimits& limits = c.context().limits;
   ASSERT_EQ(status, out.status);
   ASSERT_NE(status, Status::InvalidInput);
   ASSERT_TRUE(out.tau.allFinite()) << out.tau.transpose();
-  ASSERT_LE(std::abs(out.tau.x()), s.limits.max_abs_right_Nm + kLimitSlack) << out.tau.x();
-  ASSERT_LE(std::abs(out.tau.y()), s.limits.max_abs_left_Nm + kLimitSlack) << out.tau.y();
+  ASSERT_LE(std::abs(out.tau.x()), limits.max_abs_right_Nm + kLimitSlack) << out.tau.x();
+  ASSERT_LE(std::abs(out.tau.y()), limits.max_abs_left_Nm + kLimitSlack) << out.tau.y();
   if (s.apply == ApplyRule::First && status != Status::NonFinite && out.tau_ref.allFinite()) {
     // The optimiser kept tau_ref + tau' within the limits itself: nothing was clipped.
     const Torques unclipped = out.tau_ref + out.tau_feedback;
@@ -220,7 +225,8 @@ void run_case(std::uint64_t seed, Shared& shared, Tally& tally) {
   const double ts_choices[4] = {0.1, 0.25, 0.5, 1.0};
   const double ts = predictor_kind >= 2 ? 0.5 : ts_choices[r.integer(0, 3)];
   std::ostringstream what;
-  PredictiveSettings s = random_settings(r, ts, what);
+  ControlContext context;
+  PredictiveSettings s = random_settings(r, ts, context, what);
 
   plant::Parameters believed;  // the model may be wrong about the robot
   believed.mass_kg = r.log_uniform(0.3, 1.5);
@@ -240,7 +246,7 @@ void run_case(std::uint64_t seed, Shared& shared, Tally& tally) {
                                  : "paper")
        << " ff " << ff.name();
 
-  PredictiveController c(s, predictor, ff);
+  PredictiveController c(context, s, predictor, ff);
   const int warm_up = r.integer(0, 3);
   const std::size_t window = static_cast<std::size_t>(c.horizon()) + 1;
   std::vector<Pose> reference(window + static_cast<std::size_t>(warm_up) + 1);
@@ -303,8 +309,8 @@ void run_case(std::uint64_t seed, Shared& shared, Tally& tally) {
   ASSERT_EQ(bad_status, Status::InvalidInput) << "defect " << defect;
   ASSERT_EQ(out.status, Status::InvalidInput);
   ASSERT_TRUE(out.tau.allFinite());
-  ASSERT_LE(std::abs(out.tau.x()), s.limits.max_abs_right_Nm + kLimitSlack);
-  ASSERT_LE(std::abs(out.tau.y()), s.limits.max_abs_left_Nm + kLimitSlack);
+  ASSERT_LE(std::abs(out.tau.x()), context.limits.max_abs_right_Nm + kLimitSlack);
+  ASSERT_LE(std::abs(out.tau.y()), context.limits.max_abs_left_Nm + kLimitSlack);
 
   // And the controller recovers on the next usable input.
   if (r.chance(0.2)) {

@@ -23,7 +23,7 @@ struct PredictiveControllerTestAccess {
     ControlInput estimated = input;
     estimated.measured_pose = c.estimator_.pose();
     c.set_up_horizon(
-        c.settings_.estimator.kind == estimation::EstimatorKind::None ? input : estimated,
+        c.context_.estimator.kind == estimation::EstimatorKind::None ? input : estimated,
         c.present_state());
   }
   /// Predicts the horizon for corrections u and returns J1; with `with_jacobian`, also the
@@ -82,7 +82,7 @@ struct PredictiveControllerTestAccess {
     c.diagnostics_ = {};
     c.diagnostics_.final_cost = cost;
     output = ControlOutput{};
-    const bool filtered = c.settings_.estimator.kind != estimation::EstimatorKind::None;
+    const bool filtered = c.context_.estimator.kind != estimation::EstimatorKind::None;
     ControlInput estimated = input;
     estimated.measured_pose = c.estimator_.pose();
     return c.finish_step(filtered ? estimated : input, iterations, output);

@@ -43,6 +43,12 @@ namespace trajectory = anpc::trajectory;
 
 constexpr double kPi = std::numbers::pi;
 
+// The loop at `ts` on the paper's robot, with `motion` and `limits`.
+ControlContext at(double ts = 0.5, const MotionLimits& motion = {},
+                  const plant::TorqueLimits& limits = {}) {
+  return ControlContext::make(ts, limits, motion, plant::Parameters{});
+}
+
 PredictiveSettings settings_with(int horizon, int tail, double r_rate = 1.0) {
   PredictiveSettings s;
   s.horizon = horizon;
@@ -67,7 +73,7 @@ struct MidRun {
          double heading_turns = 0.0, bool step_last = false)
       : reference(trajectory::Lemniscate::Settings{}),
         window(static_cast<std::size_t>(c.horizon()) + 1) {
-    const double ts = c.settings().sample_time_s;
+    const double ts = c.context().sample_time_s;
     start = reference.pose(t_s) + offset;
     start.z() += 2.0 * kPi * heading_turns;
     plant::Robot robot{plant::Robot::Settings{}};
@@ -140,7 +146,7 @@ TEST(PredictiveController, ResidualJacobianAndHorizonGradientMatchFiniteDifferen
         ZeroFeedforward zero;
         ModelInverseFeedforward inverse(heavy, 0.5);
         Feedforward& ff = model_inverse ? static_cast<Feedforward&>(inverse) : zero;
-        PredictiveController c(settings_with(horizon, tail), predictor, ff);
+        PredictiveController c(at(), settings_with(horizon, tail), predictor, ff);
         MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
         for (int trial = 0; trial < 3; ++trial) {
           check_horizon_derivatives(c, random_corrections(horizon, rng));
@@ -149,6 +155,7 @@ TEST(PredictiveController, ResidualJacobianAndHorizonGradientMatchFiniteDifferen
 }
 
 PredictiveSettings speed_settings(int horizon, int tail);
+ControlContext speed_context(double ts = 0.5);
 
 // At a prediction step of m samples (the speeds over Delta, the reference read every m samples)
 // the derivatives still match, with the tail, the speed rows and the limit rows.
@@ -160,9 +167,8 @@ TEST(PredictiveController, CoarsePredictionStepDerivativesMatchFiniteDifferences
       NominalPredictor predictor = anpc_test::nominal_predictor();  // its step: 0.5 s
       ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
       PredictiveSettings s = speed_settings(horizon, tail);
-      s.sample_time_s = 0.1;
       s.prediction_step_s = 0.5;
-      PredictiveController c(s, predictor, ff);
+      PredictiveController c(speed_context(0.1), s, predictor, ff);
       ASSERT_EQ(c.stride(), 5);
       MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
       for (int trial = 0; trial < 3; ++trial) {
@@ -179,9 +185,8 @@ TEST(PredictiveController, TheFeedforwardOfASampleIsAtItsMiddleWithinTheStep) {
     NominalPredictor predictor = anpc_test::nominal_predictor();  // its step: 0.5 s
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
     PredictiveSettings s = settings_with(3, 1);
-    s.sample_time_s = 0.5 / m;
     s.prediction_step_s = 0.5;
-    PredictiveController c(s, predictor, ff);
+    PredictiveController c(at(0.5 / m), s, predictor, ff);
     MidRun run(c, 7.0, {0.01, -0.02, 0.1}, {0.01, 0.04}, 0.0, true);
     ControlOutput out;
     const Status status = c.step(run.input, out);
@@ -199,9 +204,8 @@ TEST(PredictiveController, AWindowShortOfTheCoarseHorizonIsUnusable) {
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   PredictiveSettings s = settings_with(3, 1);
-  s.sample_time_s = 0.1;
   s.prediction_step_s = 0.5;
-  PredictiveController c(s, predictor, ff);
+  PredictiveController c(at(0.1), s, predictor, ff);
   EXPECT_EQ(c.horizon(), (3 + 1 + 1) * 5);
   const trajectory::Lemniscate reference;
   c.reset(reference.pose(0.0));
@@ -225,7 +229,7 @@ TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
     ident::PostureIdentifier predictor(
         anpc_test::random_model(form, ident::IncrementCoordinates::Arc, 5, 6));
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-    PredictiveController c(settings_with(4, 2, 0.5), predictor, ff);
+    PredictiveController c(at(), settings_with(4, 2, 0.5), predictor, ff);
     MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
     for (int trial = 0; trial < 3; ++trial) {
       check_horizon_derivatives(c, random_corrections(4, rng));
@@ -239,11 +243,16 @@ PredictiveSettings speed_settings(int horizon, int tail) {
   PredictiveSettings s = settings_with(horizon, tail);
   s.q_v = 50.0;
   s.q_omega = 3.0;
-  s.motion.max_speed_mps = 0.22;
-  s.motion.max_reverse_speed_mps = 0.0;
-  s.motion.max_angular_speed_radps = 0.31;
   s.motion_limit_weight = 40.0;
   return s;
+}
+// Tight limits for them.
+ControlContext speed_context(double ts) {
+  MotionLimits m;
+  m.max_speed_mps = 0.22;
+  m.max_reverse_speed_mps = 0.0;
+  m.max_angular_speed_radps = 0.31;
+  return at(ts, m);
 }
 
 TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
@@ -254,7 +263,7 @@ TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
       SCOPED_TRACE(::testing::Message() << "N " << horizon << " tail " << tail);
       NominalPredictor predictor = anpc_test::nominal_predictor();
       ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-      PredictiveController c(speed_settings(horizon, tail), predictor, ff);
+      PredictiveController c(speed_context(), speed_settings(horizon, tail), predictor, ff);
       MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
       for (int trial = 0; trial < 3; ++trial) {
         const Eigen::VectorXd u = random_corrections(horizon, rng);
@@ -298,9 +307,12 @@ TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {
   // Every row, and only the rows that are on: the speed error of v alone and the limit on v.
   PredictiveSettings some = speed_settings(3, 1);
   some.q_omega = 0.0;
-  some.motion.max_angular_speed_radps = std::numeric_limits<double>::infinity();
-  for (const PredictiveSettings& s : {speed_settings(3, 1), some}) {
-    PredictiveController c(s, predictor, ff);
+  ControlContext some_limits = speed_context();
+  some_limits.motion.max_angular_speed_radps = std::numeric_limits<double>::infinity();
+  const std::pair<ControlContext, PredictiveSettings> cases[] = {
+      {speed_context(), speed_settings(3, 1)}, {some_limits, some}};
+  for (const auto& [context, s] : cases) {
+    PredictiveController c(context, s, predictor, ff);
     MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
     EXPECT_EQ(Access::residuals(c).size(),
               (s.q_omega > 0 ? 7 : 5) * c.prediction_steps() + 2 * 2 * s.horizon);
@@ -315,7 +327,7 @@ TEST(PredictiveController, OrientationErrorIsMeasuredOnThePresentBranch) {
   std::mt19937 rng(23);
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveController shifted(settings_with(3, 1), predictor, ff);
+  PredictiveController shifted(at(), settings_with(3, 1), predictor, ff);
   MidRun run(shifted, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 1.0);
   const Eigen::VectorXd u = random_corrections(3, rng);
   const double cost_shifted = Access::predict_horizon(shifted, u, true);
@@ -323,7 +335,7 @@ TEST(PredictiveController, OrientationErrorIsMeasuredOnThePresentBranch) {
   check_horizon_derivatives(shifted, u);
 
   NominalPredictor predictor2 = anpc_test::nominal_predictor();
-  PredictiveController plain(settings_with(3, 1), predictor2, ff);
+  PredictiveController plain(at(), settings_with(3, 1), predictor2, ff);
   MidRun run2(plain, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 0.0);
   EXPECT_NEAR(Access::predict_horizon(plain, u, false), cost_shifted, 1e-9 * cost_shifted);
   EXPECT_MATRIX_NEAR(Access::residuals(plain), residuals_shifted, 1e-9);
@@ -371,7 +383,7 @@ TEST(PredictiveController, PaperGradientIsEquations55To58WithOneStepJacobians) {
     SCOPED_TRACE(::testing::Message() << "N " << horizon);
     NominalPredictor predictor = anpc_test::nominal_predictor();
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-    PredictiveController c(settings_with(horizon, 2), predictor, ff);
+    PredictiveController c(at(), settings_with(horizon, 2), predictor, ff);
     MidRun run(c, 31.0, {0.04, 0.03, -0.25}, {0.005, 0.03}, 1.0);
     check_paper_gradient(c, predictor, ff, run, random_corrections(horizon, rng));
   }
@@ -382,7 +394,7 @@ TEST(PredictiveController, PaperGradientIsExactForOneStepWithoutTailOrRate) {
   std::mt19937 rng(25);
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveController c(settings_with(1, 0, 0.0), predictor, ff);
+  PredictiveController c(at(), settings_with(1, 0, 0.0), predictor, ff);
   MidRun run(c, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
   const Eigen::VectorXd u = random_corrections(1, rng);
   Access::predict_horizon(c, u, true);
@@ -392,7 +404,7 @@ TEST(PredictiveController, PaperGradientIsExactForOneStepWithoutTailOrRate) {
   EXPECT_MATRIX_NEAR(paper, exact, 1e-12 * exact.norm());
   // ... and a longer horizon makes them differ (the velocity a torque leaves persists).
   NominalPredictor predictor5 = anpc_test::nominal_predictor();
-  PredictiveController c5(settings_with(5, 0, 0.0), predictor5, ff);
+  PredictiveController c5(at(), settings_with(5, 0, 0.0), predictor5, ff);
   MidRun run5(c5, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
   const Eigen::VectorXd u5 = random_corrections(5, rng);
   Access::predict_horizon(c5, u5, true);
@@ -431,7 +443,7 @@ TEST(PredictiveController, PaperFormOneStepJacobiansAreEquations69To74) {
   ident::PostureIdentifier predictor(model);
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   const int horizon = 4;
-  PredictiveController c(settings_with(horizon, 0), predictor, ff);
+  PredictiveController c(at(), settings_with(horizon, 0), predictor, ff);
   MidRun run(c, 14.0, {0.03, -0.05, 0.15}, {0.01, 0.03});
   const Eigen::VectorXd u = random_corrections(horizon, rng);
   Access::predict_horizon(c, u, true);
@@ -489,9 +501,7 @@ TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
   const int horizon = 4;
   // Without speed limits, so that the applied correction is the plan's first (limit_motion is
   // tested on its own).
-  PredictiveSettings s = settings_with(horizon, 1);
-  s.motion = MotionLimits::none();
-  PredictiveController c(s, predictor, ff);
+  PredictiveController c(at(0.5, MotionLimits::none()), settings_with(horizon, 1), predictor, ff);
   trajectory::Lemniscate reference;
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
   const Pose start = trajectory::Lemniscate::paper_initial_pose();
@@ -521,8 +531,8 @@ TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   PredictiveSettings s = settings_with(3, 0);
   s.apply = ApplyRule::Last;
-  s.motion = MotionLimits::none();  // the applied correction is the plan's, unlimited
-  PredictiveController c(s, predictor, ff);
+  // Without speed limits: the applied correction is the plan's, unlimited.
+  PredictiveController c(at(0.5, MotionLimits::none()), s, predictor, ff);
   trajectory::Lemniscate reference;
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
   reference.sample(0.0, 0.5, window);
@@ -558,7 +568,7 @@ TEST(PredictiveController, GaussNewtonConvergesToAStationaryPointWithoutLimits) 
     s.max_iterations = 50;
     s.tolerance = 0.0;
     s.optimizer = o;
-    PredictiveController c(s, predictor, ff);
+    PredictiveController c(at(), s, predictor, ff);
     MidRun run(c, 21.0, {0.05, -0.05, 0.3}, {0.01, 0.03}, 0.0, true);
     const Eigen::VectorXd u = Access::corrections(c);
     const double initial = c.diagnostics().initial_cost;
@@ -602,12 +612,10 @@ TEST(PredictiveController, GaussNewtonDescendsAlongTheBoundsWhereTorqueLimitsBin
     NominalPredictor predictor = anpc_test::nominal_predictor();
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
     PredictiveSettings s = settings_with(5, 2);
-    s.limits.max_abs_right_Nm = 0.02;
-    s.limits.max_abs_left_Nm = 0.02;
     s.max_iterations = o == Optimizer::Gradient ? 5000 : 100;
     s.tolerance = 0.0;
     s.optimizer = o;
-    PredictiveController c(s, predictor, ff);
+    PredictiveController c(at(0.5, {}, {0.02, 0.02}), s, predictor, ff);
     // 0.3 m off the path and turned away from it: the plan wants more torque than the limits.
     MidRun run(c, 21.0, {0.3, -0.3, 0.8}, {0.02, -0.02}, 0.0, true);
     const Eigen::VectorXd u = Access::corrections(c);
@@ -643,7 +651,7 @@ TEST(PredictiveController, RejectsBadSettings) {
     PredictiveSettings s;
     edit(s);
     try {
-      PredictiveController c(s, predictor, ff);
+      PredictiveController c(at(), s, predictor, ff);
       ADD_FAILURE() << "accepted " << what;
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
@@ -660,7 +668,7 @@ TEST(PredictiveController, RejectsBadSettings) {
         s.q_theta = 0.0;
       },
       "both");
-  rejects([](PredictiveSettings& s) { s.sample_time_s = 0.0; }, "sample_time_s");
+  rejects([](PredictiveSettings& s) { s.prediction_step_s = 0.7; }, "whole multiple");
   rejects([](PredictiveSettings& s) { s.paper_learning_rate = 0.0; }, "paper_learning_rate");
 }
 
@@ -679,7 +687,7 @@ NominalRun nominal_lemniscate(Optimizer optimizer, double ts_s) {
   settings.optimizer = optimizer;
   NominalPredictor predictor = anpc_test::nominal_predictor(ts_s);
   ModelInverseFeedforward ff(s.robot.parameters, ts_s);
-  PredictiveController c(settings, predictor, ff);
+  PredictiveController c(anpc_test::track_context(s), settings, predictor, ff);
   const auto reference = sim::make_trajectory(s.trajectory);
   NominalRun r;
   // Never stopped as lost: the paper's optimiser diverges, and its whole run is what is checked.
@@ -745,7 +753,8 @@ namespace {
 double worst_error_with_one_bad_sample(int bad, bool bad_reference) {
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveController c(anpc_test::track_settings(sim::paper_lemniscate()), predictor, ff);
+  PredictiveController c(anpc_test::track_context(sim::paper_lemniscate()),
+                         anpc_test::track_settings(sim::paper_lemniscate()), predictor, ff);
   plant::Robot robot{plant::Robot::Settings{}};
   const trajectory::Lemniscate reference;
   const Pose start = trajectory::Lemniscate::paper_initial_pose();

@@ -18,13 +18,24 @@ namespace anpc_test {
 
 /// The controller settings of `anpc track` for a scenario (recipe::tuned_controller with the
 /// scenario's sampling time and limits).
-inline anpc::control::PredictiveSettings track_settings(
+inline anpc::recipe::ControllerSpec track_spec(
     const anpc::sim::Scenario& s,
     anpc::recipe::PredictorKind predictor = anpc::recipe::PredictorKind::Nominal) {
   anpc::recipe::ControllerSpec spec = anpc::recipe::tuned_controller();
   spec.predictor = predictor;  // the nominal predictor predicts at the sample time
   spec.apply_scenario(s);
-  return spec.anpc;
+  return spec;
+}
+/// Its anpc settings and its context.
+inline anpc::control::PredictiveSettings track_settings(
+    const anpc::sim::Scenario& s,
+    anpc::recipe::PredictorKind predictor = anpc::recipe::PredictorKind::Nominal) {
+  return track_spec(s, predictor).anpc;
+}
+inline anpc::control::ControlContext track_context(
+    const anpc::sim::Scenario& s,
+    anpc::recipe::PredictorKind predictor = anpc::recipe::PredictorKind::Nominal) {
+  return track_spec(s, predictor).context;
 }
 
 /// A neural identifier trained on the nominal, disturbance-free plant with the defaults, as

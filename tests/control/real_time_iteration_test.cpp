@@ -90,13 +90,15 @@ PredictiveSettings linear_quadratic(Optimizer optimizer) {
   s.r = 0.1;
   s.r_rate = 1.0;
   s.q_v = 0.0;
-  s.motion = MotionLimits::none();
   s.motion_limit_weight = 0.0;
   s.optimizer = optimizer;
   s.max_iterations = 50;
   s.tolerance = 0.0;
-  s.limits.max_abs_right_Nm = s.limits.max_abs_left_Nm = 1e3;
   return s;
+}
+// Its loop: no speed limits, torque limits far beyond what it asks for.
+ControlContext linear_quadratic_context() {
+  return ControlContext::make(0.5, {1e3, 1e3}, MotionLimits::none(), plant::Parameters{});
 }
 
 // Runs `samples` samples of the lemniscate through a linear plant (the predictor's own model,
@@ -105,7 +107,7 @@ PredictiveSettings linear_quadratic(Optimizer optimizer) {
 // sample for the next one and feedback() takes the measurement; else step() does both.
 std::vector<ControlOutput> run(PredictiveController& c, LinearPredictor& plant_model, int samples,
                                bool split, const Pose& offset = {0.01, -0.02, 0.05}) {
-  const double ts = c.settings().sample_time_s;
+  const double ts = c.context().sample_time_s;
   const trajectory::Lemniscate reference;
   const Pose start = trajectory::Lemniscate::paper_initial_pose();
   plant_model.reset(start);
@@ -142,8 +144,10 @@ TEST(RealTimeIteration, NamedRti) {
 TEST(RealTimeIteration, OneStepIsTheConvergedStepOnALinearQuadraticProblem) {
   LinearPredictor model_rti(0.5), model_gn(0.5), plant_rti(0.5), plant_gn(0.5);
   ZeroFeedforward ff_rti, ff_gn;
-  PredictiveController rti(linear_quadratic(Optimizer::RealTimeIteration), model_rti, ff_rti);
-  PredictiveController gn(linear_quadratic(Optimizer::GaussNewton), model_gn, ff_gn);
+  PredictiveController rti(linear_quadratic_context(),
+                           linear_quadratic(Optimizer::RealTimeIteration), model_rti, ff_rti);
+  PredictiveController gn(linear_quadratic_context(), linear_quadratic(Optimizer::GaussNewton),
+                          model_gn, ff_gn);
   const auto a = run(rti, plant_rti, 30, false);
   const auto b = run(gn, plant_gn, 30, false);
   ASSERT_EQ(a.size(), b.size());
@@ -204,8 +208,10 @@ TEST(RealTimeIteration, PrepareThenFeedbackIsTheOneCallStepBitForBit) {
 TEST(RealTimeIteration, AnotherWindowInFeedbackPreparesAgain) {
   LinearPredictor model_a(0.5), model_b(0.5), plant_a(0.5), plant_b(0.5);
   ZeroFeedforward ff_a, ff_b;
-  PredictiveController a(linear_quadratic(Optimizer::RealTimeIteration), model_a, ff_a);
-  PredictiveController b(linear_quadratic(Optimizer::RealTimeIteration), model_b, ff_b);
+  PredictiveController a(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
+                         model_a, ff_a);
+  PredictiveController b(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
+                         model_b, ff_b);
   (void)run(a, plant_a, 10, false);
   (void)run(b, plant_b, 10, false);
   // b prepares for a window that does not come: its feedback must prepare for the one that does.
@@ -226,7 +232,8 @@ TEST(RealTimeIteration, AnotherWindowInFeedbackPreparesAgain) {
 TEST(RealTimeIteration, AnUnusableWindowPreparesNothing) {
   LinearPredictor model(0.5);
   ZeroFeedforward ff;
-  PredictiveController c(linear_quadratic(Optimizer::RealTimeIteration), model, ff);
+  PredictiveController c(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
+                         model, ff);
   c.reset(Pose::Zero());
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1, Pose::Zero());
   ControlInput input;

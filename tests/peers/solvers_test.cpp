@@ -50,6 +50,9 @@ recipe::ControllerSpec tuned_spec(int horizon, const sim::Scenario& scenario) {
 control::PredictiveSettings tuned_settings(int horizon, const sim::Scenario& scenario) {
   return tuned_spec(horizon, scenario).anpc;
 }
+control::ControlContext tuned_context(const sim::Scenario& scenario) {
+  return tuned_spec(5, scenario).context;
+}
 
 // The predictor the horizon is predicted through.
 enum class Model { Nominal, Neural };
@@ -128,8 +131,8 @@ template <typename Check>
 sim::RunResult run_ours_with(Model model, int horizon, Check check) {
   const sim::Scenario scenario = sim::paper_lemniscate();
   Rig rig(scenario, model);
-  control::PredictiveController ours(tuned_settings(horizon, scenario), *rig.predictor,
-                                     rig.feedforward);
+  control::PredictiveController ours(tuned_context(scenario), tuned_settings(horizon, scenario),
+                                     *rig.predictor, rig.feedforward);
   Probe<Check> probe(ours, *rig.predictor, check);
   return run(scenario, probe);
 }
@@ -358,11 +361,11 @@ Pose closed_loop_mse(Model model, int horizon, std::optional<SolverKind> kind,
   const control::PredictiveSettings settings = tuned_settings(horizon, scenario);
   std::unique_ptr<control::Controller> controller;
   if (kind) {
-    controller = std::make_unique<peers::PeerController>(*kind, settings, *rig.predictor,
-                                                         rig.feedforward, stopping);
+    controller = std::make_unique<peers::PeerController>(*kind, tuned_context(scenario), settings,
+                                                         *rig.predictor, rig.feedforward, stopping);
   } else {
-    controller =
-        std::make_unique<control::PredictiveController>(settings, *rig.predictor, rig.feedforward);
+    controller = std::make_unique<control::PredictiveController>(tuned_context(scenario), settings,
+                                                                 *rig.predictor, rig.feedforward);
   }
   const sim::RunResult result = run(scenario, *controller);
   EXPECT_FALSE(result.metrics.lost.has_value());

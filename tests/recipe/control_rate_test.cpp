@@ -90,17 +90,16 @@ struct Horizon {
   Horizon(double step_s, int steps, double q, double r, double r_rate)
       : predictor(control::NominalPredictor::Settings{{}, step_s, 2}),
         controller(
+            control::ControlContext::make(step_s, {}, control::MotionLimits::none(), {}),
             [&] {
               control::PredictiveSettings s;
               s.horizon = steps;
-              s.sample_time_s = step_s;
               s.weight_step_s = 0.5;
               s.q = q;
               s.q_theta = q;
               s.r = r;
               s.r_rate = r_rate;
               s.q_v = 0.0;
-              s.motion = control::MotionLimits::none();
               return s;
             }(),
             predictor, feedforward),
@@ -109,7 +108,7 @@ struct Horizon {
   // J1 of corrections tau(t) over the horizon, the robot at rest at the origin, the reference
   // `offset` from it, `last` the torques applied before.
   double cost(const Pose& offset, const Torques& last, const std::function<Torques(double)>& tau) {
-    const double step_s = controller.settings().sample_time_s;
+    const double step_s = controller.context().sample_time_s;
     controller.reset(Pose::Zero());
     for (Pose& p : window) p = offset;
     control::ControlInput input;
@@ -180,7 +179,7 @@ TEST(ControlRate, TheStartWarnsOfAShortHorizonAndOfAReferenceTooFast) {
   }
   {
     recipe::ControllerSpec resolved = spec;
-    resolved.motion.max_speed_mps = 0.1;  // the lemniscate reaches 0.27 m/s
+    resolved.context.motion.max_speed_mps = 0.1;  // the lemniscate reaches 0.27 m/s
     resolved.apply_scenario(s);
     const auto w = recipe::start_warnings(s, resolved, *reference);
     ASSERT_EQ(w.size(), 1U);
@@ -193,7 +192,7 @@ TEST(ControlRate, TheStartWarnsOfAShortHorizonAndOfAReferenceTooFast) {
     resolved.apply_scenario(square);
     EXPECT_TRUE(
         recipe::start_warnings(square, resolved, *sim::make_trajectory(square.trajectory)).empty());
-    resolved.motion.max_angular_speed_radps = 1.0;  // a corner is pi / 2 within 0.5 s
+    resolved.context.motion.max_angular_speed_radps = 1.0;  // a corner is pi / 2 within 0.5 s
     const auto w =
         recipe::start_warnings(square, resolved, *sim::make_trajectory(square.trajectory));
     ASSERT_EQ(w.size(), 1U);

@@ -80,7 +80,7 @@ TEST(Options, ControllerSectionReadsBack) {
   recipe::ControllerSpec changed = recipe::tuned_controller();
   changed.kind = recipe::ControllerKind::LinearMpc;
   changed.anpc.q = 0.1 + 0.2;  // a double that prints with 17 digits
-  changed.motion.max_speed_mps = std::numeric_limits<double>::infinity();
+  changed.context.motion.max_speed_mps = std::numeric_limits<double>::infinity();
   changed.anpc.warm_start = false;
   changed.linear_mpc = control::LinearMpcSettings::kinematic();
   changed.linear_mpc.pose_weight.z() = 1.0 / 3.0;

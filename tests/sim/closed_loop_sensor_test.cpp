@@ -30,16 +30,20 @@ struct Built {
 };
 using Factory = std::function<Built(const sim::Scenario&)>;
 
-control::PredictiveSettings predictive_settings(const sim::Scenario& s) {
+control::PredictiveSettings predictive_settings() {
   control::PredictiveSettings p;
   p.horizon = 5;
   p.tail_steps = 2;
   p.q = 100;
   p.r = 0.1;
   p.r_rate = 1;
-  p.sample_time_s = s.sample_time_s;
-  p.estimator = sim::estimator_settings(s);
   return p;
+}
+
+// The scenario's sampling, nominal robot and estimator, with no limits on the torques.
+control::ControlContext context_of(const sim::Scenario& s) {
+  return control::ControlContext::make(s.sample_time_s, {}, {}, s.robot.parameters,
+                                       sim::estimator_settings(s));
 }
 
 Built anpc_nominal(const sim::Scenario& s) {
@@ -48,20 +52,16 @@ Built anpc_nominal(const sim::Scenario& s) {
       control::NominalPredictor::Settings{s.robot.parameters, s.sample_time_s, 2});
   b.feedforward =
       std::make_unique<control::ModelInverseFeedforward>(s.robot.parameters, s.sample_time_s);
-  b.controller = std::make_unique<control::PredictiveController>(predictive_settings(s),
-                                                                 *b.predictor, *b.feedforward);
+  b.controller = std::make_unique<control::PredictiveController>(
+      context_of(s), predictive_settings(), *b.predictor, *b.feedforward);
   return b;
 }
 
 // A baseline with its defaults, on the scenario's sampling, nominal robot and estimator.
 template <typename Baseline>
 Built baseline(const sim::Scenario& s) {
-  typename Baseline::Settings settings;
-  settings.sample_time_s = s.sample_time_s;
-  settings.nominal = s.robot.parameters;
-  settings.estimator = sim::estimator_settings(s);
   Built b;
-  b.controller = std::make_unique<Baseline>(settings);
+  b.controller = std::make_unique<Baseline>(context_of(s));
   return b;
 }
 
@@ -164,10 +164,10 @@ TEST(ClosedLoopSensor, AKnownDelayIsCompensated) {
     sim::ClosedLoopSettings settings = sim::closed_loop_settings(s, *reference);
     sim::Scenario unaware = s;
     unaware.sensor.delay_samples = 0;
-    control::PredictiveSettings p = predictive_settings(unaware);
+    control::PredictiveSettings p = predictive_settings();
     control::NominalPredictor model({s.robot.parameters, s.sample_time_s, 2});
     control::ModelInverseFeedforward ff(s.robot.parameters, s.sample_time_s);
-    control::PredictiveController c(p, model, ff);
+    control::PredictiveController c(context_of(unaware), p, model, ff);
     const sim::RunResult blind = sim::run_closed_loop(settings, *reference, c);
     EXPECT_FALSE(late.metrics.lost.has_value());
     // It loses the robot (the run stops there), or tracks ten times worse.

@@ -326,6 +326,9 @@ void check_speed_limits(bool disturbed) {
   ident::PostureIdentifier identifier(model);
   control::ModelInverseFeedforward ff(robot, ts);
   // The recipe's weights without its speed weight (the limits alone are under test).
+  const auto context = [&](const control::MotionLimits& m) {
+    return control::ControlContext::make(ts, {}, m, robot);
+  };
   const auto predictive = [&](const control::MotionLimits& m, control::Predictor& through) {
     control::PredictiveSettings s;
     s.horizon = 5;
@@ -333,16 +336,10 @@ void check_speed_limits(bool disturbed) {
     s.q = 100;
     s.r = 0.1;
     s.r_rate = 1;
-    s.sample_time_s = ts;
-    s.motion = m;
-    s.estimator.nominal = robot;
-    return std::make_unique<control::PredictiveController>(s, through, ff);
+    return std::make_unique<control::PredictiveController>(context(m), s, through, ff);
   };
   const auto linear_mpc = [&](control::LinearMpcSettings s, const control::MotionLimits& m) {
-    s.sample_time_s = ts;
-    s.nominal = robot;
-    s.motion = m;
-    return std::make_unique<control::LinearMpc>(s);
+    return std::make_unique<control::LinearMpc>(context(m), s);
   };
   const std::vector<Case> cases{
       {"anpc", [&](const control::MotionLimits& m) { return predictive(m, predictor); }},
@@ -350,11 +347,7 @@ void check_speed_limits(bool disturbed) {
        [&](const control::MotionLimits& m) { return predictive(m, identifier); }},
       {"kanayama",
        [&](const control::MotionLimits& m) {
-         control::KanayamaSettings s;
-         s.sample_time_s = ts;
-         s.nominal = robot;
-         s.motion = m;
-         return std::make_unique<control::Kanayama>(s);
+         return std::make_unique<control::Kanayama>(context(m));
        }},
       {"linear-mpc",
        [&](const control::MotionLimits& m) { return linear_mpc(control::LinearMpcSettings{}, m); }},

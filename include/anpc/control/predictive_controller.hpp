@@ -31,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "anpc/control/context.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/motion_limits.hpp"
@@ -68,8 +69,7 @@ struct PredictiveSettings {
   /// also count: they judge the velocity the horizon leaves the robot with. Not in the paper
   /// (0 is the paper's cost); docs/control.md measures it.
   int tail_steps = 0;
-  double sample_time_s = 0.5;
-  /// The predictor's step Delta [s], a whole multiple m of sample_time_s (0: sample_time_s).
+  /// The predictor's step Delta [s], a whole multiple m of the sample time Ts (0: Ts).
   /// With m > 1 the horizon is N steps of Delta, the reference is read every m samples, and the
   /// plan is re-solved every sample: its first step's torques are applied over one sample, and
   /// the warm start is the last plan moved on by 1/m of a step (linear between its steps). The
@@ -92,10 +92,8 @@ struct PredictiveSettings {
   /// terms are the exact-gradient optimisers'; Optimizer::Paper (eqs. 55-58) leaves them out.
   double q_v = 0.0;
   double q_omega = 0.0;  ///< weight on (omega_r - omega)^2 of each sample [s^2/rad^2]
-  /// Speed limits, hard on the applied torques by limit_motion() on the catalogue robot
-  /// (estimator.nominal); MotionLimits::none() leaves them out, as the paper's controller does.
-  MotionLimits motion;
-  /// w_limit on each predicted sample's speed beyond the limits [s^2/m^2]: the plan keeps to them
+  /// w_limit on each predicted sample's speed beyond the context's speed limits [s^2/m^2] (which
+  /// limit_motion() makes hard on the applied torques): the plan keeps to them
   /// too, not only the applied torque (0: only the applied torque; docs/control.md measures both).
   double motion_limit_weight = 1e4;
   /// The predictor's adaptation is held (Predictor::hold_adaptation) over a sample whose
@@ -112,18 +110,19 @@ struct PredictiveSettings {
   double paper_learning_rate = 1.0;  ///< eta of eqs. 55-58
   double time_budget_us = 0.0;       ///< stop iterating after this long (0: no budget)
   bool warm_start = true;            ///< start from the last solution shifted by one sample
-  plant::TorqueLimits limits;        ///< per-wheel |tau| limits, respected by the optimiser
-  /// The present state from the measurements (None: the predictor's series-parallel observe;
-  /// Ekf: a Kalman filter on the predictor); its `sample_time_s` is this controller's.
-  estimation::EstimatorSettings estimator;
-  void validate() const;  ///< throws std::invalid_argument naming the setting
-  /// m, the control samples per prediction step (1 when prediction_step_s is 0).
-  [[nodiscard]] int stride() const {
+  /// Throws std::invalid_argument naming the setting; `sample_time_s` is the loop's, of which
+  /// prediction_step_s must be a whole multiple.
+  void validate(double sample_time_s) const;
+  /// m, the control samples per prediction step at sample time `sample_time_s` (1 when
+  /// prediction_step_s is 0).
+  [[nodiscard]] int stride(double sample_time_s) const {
     return prediction_step_s > 0 ? static_cast<int>(std::lround(prediction_step_s / sample_time_s))
                                  : 1;
   }
   /// Delta, the prediction step: the sample time at m = 1, else prediction_step_s.
-  [[nodiscard]] double step_s() const { return stride() == 1 ? sample_time_s : prediction_step_s; }
+  [[nodiscard]] double step_s(double sample_time_s) const {
+    return stride(sample_time_s) == 1 ? sample_time_s : prediction_step_s;
+  }
 };
 
 /// What the last step found, beyond ControlOutput.
@@ -137,8 +136,12 @@ struct PredictiveDiagnostics {
 
 class PredictiveController final : public Controller {
  public:
-  /// `predictor` and `feedforward` must outlive the controller. Allocates its workspace once.
-  PredictiveController(PredictiveSettings settings, Predictor& predictor, Feedforward& feedforward);
+  /// `predictor` and `feedforward` must outlive the controller. Allocates its workspace once;
+  /// throws std::invalid_argument on a bad context or settings. The state estimator is the
+  /// context's (None: the predictor's series-parallel observe; Ekf: a Kalman filter on the
+  /// predictor).
+  PredictiveController(const ControlContext& context, PredictiveSettings settings,
+                       Predictor& predictor, Feedforward& feedforward);
 
   void reset(const Pose& initial_pose) override;
   /// One sample: observe, feedforward, optimise, adapt. On an unusable input (InvalidInput) the
@@ -173,6 +176,7 @@ class PredictiveController final : public Controller {
   [[nodiscard]] int prediction_steps() const { return settings_.horizon + settings_.tail_steps; }
   [[nodiscard]] std::string_view name() const override { return "anpc"; }
 
+  [[nodiscard]] const ControlContext& context() const { return context_; }
   [[nodiscard]] const PredictiveSettings& settings() const { return settings_; }
   [[nodiscard]] const PredictiveDiagnostics& diagnostics() const { return diagnostics_; }
   [[nodiscard]] const estimation::StateEstimator& estimator() const { return estimator_; }
@@ -247,6 +251,7 @@ class PredictiveController final : public Controller {
   /// Passes output.tau through control::limit_motion (the hard speed limits).
   void limit_motion(ControlOutput& output) const noexcept;
 
+  ControlContext context_;
   PredictiveSettings settings_;
   Predictor& predictor_;
   Feedforward& feedforward_;

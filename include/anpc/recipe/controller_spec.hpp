@@ -38,9 +38,6 @@ struct ControllerSpec {
   /// dead zone: docs/study.md) and how it adapts.
   ident::AdaptationSettings adaptation;
   bool adapt_feedforward = false;  ///< online adaptation of the neural feedforward
-  /// The speed limits of every controller (they are the robot's); apply_scenario() hands them
-  /// to the three controllers' settings.
-  control::MotionLimits motion;
   /// anpc's settings. Its horizon 0 means horizon_s; its prediction_step_s 0 means the auto
   /// step (auto_prediction_step); apply_scenario resolves both, and tail_s, for the scenario.
   control::PredictiveSettings anpc;
@@ -63,14 +60,17 @@ struct ControllerSpec {
   /// scenario's nominal model (sim::nominal_model: the catalogue robot, or a MuJoCo robot file's
   /// figures). Never the simulated plant's parameters, its drivetrain or its events.
   std::optional<plant::Parameters> nominal_model;
-  /// What the model-based parts believe the robot is (the nominal predictor, the model-inverse
-  /// feedforward, the baselines and every state estimator): nominal_model, else the scenario's;
-  /// set by apply_scenario.
-  plant::Parameters nominal;
+  /// What every controller is given (control/context.hpp). Its speed limits are the user's
+  /// (the `controller:` keys max_speed_mps, max_reverse_speed_mps, max_angular_speed_radps);
+  /// apply_scenario sets the rest from the scenario: the sample time, the torque limits, the
+  /// estimator, and the nominal model (nominal_model, else the scenario's), which is what the
+  /// model-based parts believe the robot is (the nominal predictor, the model-inverse
+  /// feedforward, the baselines and every state estimator).
+  control::ControlContext context;
 
-  /// Resolves `nominal` and gives the sampling time, torque limits and estimator of the
-  /// scenario, and `motion` and `nominal`, to every controller's settings; with
-  /// horizon_to_limits, lengthens anpc's horizon to cover the limits.
+  /// Sets the context from the scenario and resolves the settings given in time for its
+  /// prediction step (horizon_s, tail_s, the adaptation's windows); with horizon_to_limits,
+  /// lengthens anpc's horizon to cover the limits.
   void apply_scenario(const sim::Scenario& s);
 };
 

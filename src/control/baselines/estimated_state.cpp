@@ -2,9 +2,9 @@
 
 namespace anpc::control::baselines {
 
-EstimatedState::EstimatedState(const estimation::EstimatorSettings& settings)
-    : model_(NominalPredictor::Settings{settings.nominal, settings.sample_time_s, 2}),
-      estimator_(settings, model_) {}
+EstimatedState::EstimatedState(const ControlContext& context)
+    : model_(NominalPredictor::Settings{context.nominal, context.sample_time_s, 2}),
+      estimator_(context.estimator, model_) {}
 
 bool EstimatedState::update(const ControlInput& input) noexcept {
   const Status status = estimator_.update(input.measurement(), input.last_applied);

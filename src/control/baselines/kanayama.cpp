@@ -22,18 +22,13 @@ void KanayamaSettings::validate() const {
   require_kanayama(
       std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
       "velocity_loop_gain", "must be in (0, 1]");
-  require_kanayama(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
-                   "must be finite and > 0");
-  nominal.validate();
-  limits.validate();
-  motion.validate();
 }
 
-Kanayama::Kanayama(Settings settings) : settings_(settings) {
-  settings_.estimator.nominal = settings_.nominal;
-  settings_.estimator.sample_time_s = settings_.sample_time_s;
+Kanayama::Kanayama(const ControlContext& context, Settings settings)
+    : context_(context), settings_(settings) {
+  context_.validate();
   settings_.validate();
-  state_ = std::make_unique<baselines::EstimatedState>(settings_.estimator);
+  state_ = std::make_unique<baselines::EstimatedState>(context_);
 }
 
 void Kanayama::reset(const Pose& initial_pose) { state_->reset(initial_pose); }
@@ -57,16 +52,16 @@ Status Kanayama::control(const Pose& pose, const Eigen::Vector2d& velocity,
     output.status = Status::InvalidInput;
     return output.status;
   }
-  const double ts = settings_.sample_time_s;
+  const double ts = context_.sample_time_s;
   const Pose e = pose_error_robot_frame(input.reference[0], pose);
   const baselines::ReferenceMotion ref = baselines::reference_motion(input.reference, 0, ts);
   const Eigen::Vector2d command =
-      baselines::clamp_velocity(velocity_command(e, ref.velocity), settings_.motion);
+      baselines::clamp_velocity(velocity_command(e, ref.velocity), context_.motion);
   const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
-      settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command, velocity,
+      context_.nominal, context_.limits, ts, settings_.velocity_loop_gain, command, velocity,
       ref.acceleration);
   output.tau =
-      limit_motion(settings_.motion, settings_.nominal, ts, velocity, t.tau, settings_.limits);
+      limit_motion(context_.motion, context_.nominal, ts, velocity, t.tau, context_.limits);
   output.motion_limited = output.tau != t.tau;
   output.tau_ref = t.tau_ref;
   output.tau_feedback = output.tau - output.tau_ref;

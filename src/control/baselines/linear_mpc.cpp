@@ -50,12 +50,7 @@ void LinearMpcSettings::validate() const {
   require_mpc(
       std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
       "velocity_loop_gain", "must be in (0, 1]");
-  require_mpc(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s",
-              "must be finite and > 0");
   require_mpc(qp_max_iterations >= 1, "qp_max_iterations", "must be >= 1");
-  nominal.validate();
-  limits.validate();
-  motion.validate();
 }
 
 void discretise_zoh(const LinearMpc::StateMatrix& a_continuous,
@@ -86,11 +81,11 @@ void discretise_zoh(const LinearMpc::StateMatrix& a_continuous,
   b_discrete = psi * b_continuous;
 }
 
-LinearMpc::LinearMpc(Settings settings) : settings_(std::move(settings)) {
-  settings_.estimator.nominal = settings_.nominal;
-  settings_.estimator.sample_time_s = settings_.sample_time_s;
+LinearMpc::LinearMpc(const ControlContext& context, Settings settings)
+    : context_(context), settings_(std::move(settings)) {
+  context_.validate();
   settings_.validate();
-  state_ = std::make_unique<baselines::EstimatedState>(settings_.estimator);
+  state_ = std::make_unique<baselines::EstimatedState>(context_);
   const auto n = static_cast<std::size_t>(settings_.horizon);
   const Eigen::Index states = kStates * settings_.horizon;
   const Eigen::Index inputs = kInputs * settings_.horizon;
@@ -135,9 +130,9 @@ std::span<const double> LinearMpc::last_upper() const {
 
 // The error model linearised about the reference of each predicted sample, discretised exactly.
 void LinearMpc::discretise_horizon(std::span<const Pose> reference) {
-  const double ts = settings_.sample_time_s;
+  const double ts = context_.sample_time_s;
   const bool augmented = settings_.model == MpcModel::VelocityAugmented;
-  const plant::Parameters& p = settings_.nominal;
+  const plant::Parameters& p = context_.nominal;
   for (int i = 0; i < settings_.horizon; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Eigen::Vector2d mean = plant::arc_velocity(reference[k], reference[k + 1], ts);
@@ -322,7 +317,7 @@ Status LinearMpc::control(const Pose& pose, const Eigen::Vector2d& velocity,
     output.status = Status::InvalidInput;
     return output.status;
   }
-  const double ts = settings_.sample_time_s;
+  const double ts = context_.sample_time_s;
   const bool augmented = settings_.model == MpcModel::VelocityAugmented;
   const Pose e = pose_error_robot_frame(input.reference[0], pose);
   const baselines::ReferenceMotion now = baselines::reference_motion(input.reference, 0, ts);
@@ -338,9 +333,8 @@ Status LinearMpc::control(const Pose& pose, const Eigen::Vector2d& velocity,
   cholesky_.solveInPlace(inputs_);
 
   Status status = Status::Ok;
-  if (augmented && settings_.limits.active()) {
-    const Eigen::Vector2d limit(settings_.limits.max_abs_right_Nm,
-                                settings_.limits.max_abs_left_Nm);
+  if (augmented && context_.limits.active()) {
+    const Eigen::Vector2d limit(context_.limits.max_abs_right_Nm, context_.limits.max_abs_left_Nm);
     for (int i = 0; i < settings_.horizon; ++i) {
       const Torques& ref = tau_ref_[static_cast<std::size_t>(i)];
       lower_.segment<2>(2 * i) = -limit - ref;
@@ -358,21 +352,21 @@ Status LinearMpc::control(const Pose& pose, const Eigen::Vector2d& velocity,
   const Eigen::Vector2d first = inputs_.head<2>();
   if (augmented) {
     output.tau_ref = tau_ref_[0];
-    output.tau = settings_.limits.clamp(tau_ref_[0] + first);  // the clamp only removes rounding
+    output.tau = context_.limits.clamp(tau_ref_[0] + first);  // the clamp only removes rounding
   } else {
     // u = (v_r cos(e_theta) - v_c, omega_r - omega_c): the commanded velocities.
     const Eigen::Vector2d command = baselines::clamp_velocity(
         {now.velocity.x() * std::cos(e.z()) - first.x(), now.velocity.y() - first.y()},
-        settings_.motion);
+        context_.motion);
     const baselines::TorqueStageResult t = baselines::velocity_torque_stage(
-        settings_.nominal, settings_.limits, ts, settings_.velocity_loop_gain, command, velocity,
+        context_.nominal, context_.limits, ts, settings_.velocity_loop_gain, command, velocity,
         now.acceleration);
     output.tau = t.tau;
     output.tau_ref = t.tau_ref;
   }
   const Torques planned = output.tau;
   output.tau =
-      limit_motion(settings_.motion, settings_.nominal, ts, velocity, planned, settings_.limits);
+      limit_motion(context_.motion, context_.nominal, ts, velocity, planned, context_.limits);
   output.motion_limited = output.tau != planned;
   output.tau_feedback = output.tau - output.tau_ref;
   output.cost = evaluate_cost(last_inputs());

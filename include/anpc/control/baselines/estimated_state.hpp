@@ -4,6 +4,7 @@
 // (control::NominalPredictor), so that they see only what the sensor gives, as the predictive
 // controller does. With EstimatorKind::None the velocity comes from the last two measured poses.
 
+#include "anpc/control/context.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/estimation/state_estimator.hpp"
@@ -12,9 +13,9 @@ namespace anpc::control::baselines {
 
 class EstimatedState {
  public:
-  /// `settings.nominal` and `settings.sample_time_s` are also the model's. Throws
+  /// The context's estimator on its nominal model at its sample time. Throws
   /// std::invalid_argument on bad settings.
-  explicit EstimatedState(const estimation::EstimatorSettings& settings);
+  explicit EstimatedState(const ControlContext& context);
   EstimatedState(const EstimatedState&) = delete;
   EstimatedState& operator=(const EstimatedState&) = delete;
 

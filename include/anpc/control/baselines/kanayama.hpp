@@ -13,6 +13,7 @@
 
 #include "anpc/control/baselines/estimated_state.hpp"
 #include "anpc/control/baselines/torque_stage.hpp"
+#include "anpc/control/context.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/control/motion_limits.hpp"
 #include "anpc/plant/robot.hpp"
@@ -24,15 +25,6 @@ struct KanayamaSettings {
   double k_y_per_m2 = 36.0;       ///< k_y [1/m^2]
   double k_theta_per_m = 8.0;     ///< k_theta [1/m]
   double velocity_loop_gain = 1;  ///< fraction of the deadbeat velocity loop, in (0, 1]
-  double sample_time_s = 0.5;     ///< Ts the controller runs at
-  plant::Parameters nominal;      ///< the model the torque stage inverts
-  plant::TorqueLimits limits;     ///< wheel torque limits the output respects
-  /// Speed limits (control/motion_limits.hpp): the velocity command is clamped to them (the
-  /// kinematic model) and the torques pass through limit_motion() on the nominal model.
-  MotionLimits motion;
-  /// How the pose and velocity are estimated from the measurements; its `nominal` and
-  /// `sample_time_s` are this controller's.
-  estimation::EstimatorSettings estimator;
   /// Throws std::invalid_argument naming the offending setting.
   void validate() const;
 };
@@ -40,8 +32,10 @@ struct KanayamaSettings {
 class Kanayama final : public Controller {
  public:
   using Settings = KanayamaSettings;
-  /// Throws std::invalid_argument on bad settings.
-  explicit Kanayama(Settings settings = {});
+  /// The context's nominal model is what the torque stage inverts; the velocity command is
+  /// clamped to its speed limits and the torques pass through limit_motion(). Throws
+  /// std::invalid_argument on a bad context or settings.
+  explicit Kanayama(const ControlContext& context = {}, Settings settings = {});
 
   void reset(const Pose& initial_pose) override;
   /// Estimates the pose and velocity from the measurement, then applies control(). Allocation-
@@ -54,6 +48,7 @@ class Kanayama final : public Controller {
   /// Two future samples: the reference velocity at now and the acceleration over the sample.
   [[nodiscard]] int horizon() const override { return 2; }
   [[nodiscard]] std::string_view name() const override { return "kanayama"; }
+  [[nodiscard]] const ControlContext& context() const { return context_; }
   [[nodiscard]] const Settings& settings() const { return settings_; }
   [[nodiscard]] const baselines::EstimatedState& estimated_state() const { return *state_; }
 
@@ -62,6 +57,7 @@ class Kanayama final : public Controller {
                                                  const Eigen::Vector2d& reference_velocity) const;
 
  private:
+  ControlContext context_;
   Settings settings_;
   std::unique_ptr<baselines::EstimatedState> state_;
 };

@@ -33,6 +33,7 @@
 
 #include "anpc/control/baselines/estimated_state.hpp"
 #include "anpc/control/baselines/torque_stage.hpp"
+#include "anpc/control/context.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/control/motion_limits.hpp"
 #include "anpc/plant/robot.hpp"
@@ -58,16 +59,7 @@ struct LinearMpcSettings {
   /// for the kinematic model. Must be > 0.
   Eigen::Vector2d input_weight{1.0, 1.0};
   double velocity_loop_gain = 1.0;  ///< torque stage of the kinematic model, in (0, 1]
-  double sample_time_s = 0.5;       ///< Ts the controller runs at
-  plant::Parameters nominal;        ///< the model the prediction and torque stage use
-  plant::TorqueLimits limits;       ///< wheel torque limits the output respects
-  /// Speed limits (control/motion_limits.hpp): the velocity command is clamped to them (the
-  /// kinematic model) and the torques pass through limit_motion() on the nominal model.
-  MotionLimits motion;
-  int qp_max_iterations = 100;  ///< box-QP: active-set changes at most
-  /// How the pose and velocity are estimated from the measurements; its `nominal` and
-  /// `sample_time_s` are this controller's.
-  estimation::EstimatorSettings estimator;
+  int qp_max_iterations = 100;      ///< box-QP: active-set changes at most
 
   /// Defaults tuned for the kinematic model (docs/baselines.md).
   [[nodiscard]] static LinearMpcSettings kinematic();
@@ -84,8 +76,11 @@ class LinearMpc final : public Controller {
   using InputMatrix = Eigen::Matrix<double, kStates, kInputs>;
   using State = Eigen::Matrix<double, kStates, 1>;
 
-  /// Throws std::invalid_argument on bad settings. Allocates the workspace for N.
-  explicit LinearMpc(Settings settings = {});
+  /// The context's nominal model is what the prediction and the torque stage use; the velocity
+  /// command is clamped to its speed limits (the kinematic model) and the torques pass through
+  /// limit_motion(). Throws std::invalid_argument on a bad context or settings. Allocates the
+  /// workspace for N.
+  explicit LinearMpc(const ControlContext& context = {}, Settings settings = {});
 
   void reset(const Pose& initial_pose) override;
   /// Allocation-free and exception-free. Non-finite input: zero torque, Status::InvalidInput.
@@ -99,6 +94,7 @@ class LinearMpc final : public Controller {
   /// N + 1: the reference accelerations over the N predicted samples need N + 2 poses.
   [[nodiscard]] int horizon() const override { return settings_.horizon + 1; }
   [[nodiscard]] std::string_view name() const override { return "linear_mpc"; }
+  [[nodiscard]] const ControlContext& context() const { return context_; }
   [[nodiscard]] const Settings& settings() const { return settings_; }
 
   // The problem of the last step, for inspection and tests.
@@ -123,6 +119,7 @@ class LinearMpc final : public Controller {
   void build_batch();
   int solve_box_qp();
 
+  ControlContext context_;
   Settings settings_;
   std::unique_ptr<baselines::EstimatedState> state_;
   // Workspace, sized at construction.
