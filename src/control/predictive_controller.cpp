@@ -102,7 +102,7 @@ void PredictiveSettings::validate(double sample_time_s) const {
   require(std::isfinite(motion_limit_weight) && motion_limit_weight >= 0,
           "motion_limit_weight must be finite and >= 0");
   require(max_iterations >= 0 && max_iterations <= 10000, "max_iterations must be in [0, 10000]");
-  require(std::isfinite(tolerance) && tolerance >= 0, "tolerance must be finite and >= 0");
+  require(tolerance >= 0 && tolerance <= 1, "tolerance must be in [0, 1]");
   require(std::isfinite(paper_learning_rate) && paper_learning_rate > 0,
           "paper_learning_rate must be positive");
   require(std::isfinite(time_budget_us) && time_budget_us >= 0, "time_budget_us must be >= 0");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -103,65 +104,30 @@ int horizon_covering_limits(const plant::Parameters& nominal, const plant::Torqu
   return static_cast<int>(std::clamp(samples, 0.0, static_cast<double>(kMaxHorizon)));
 }
 
-namespace {
-// The anpc controller at N = 5 with the cost of eq. 52 and the terms it adds.
-struct Cost {
-  double tail_s;
-  double q, q_theta, r, r_rate, q_v;
-  control::Optimizer optimizer;
-};
-ControllerSpec anpc_with(const Cost& c) {
-  ControllerSpec spec;
-  control::PredictiveSettings& a = spec.anpc;
-  // 2.5 s: the paper's N = 5 at its Ts = 0.5 s.
-  a.horizon = 0;
-  spec.horizon_s = 2.5;
-  // The weights are the paper's sample's, 0.5 s: a time integral at any other step.
-  a.weight_step_s = 0.5;
-  spec.tail_s = c.tail_s;
-  a.q = c.q;
-  a.q_theta = c.q_theta;
-  a.r = c.r;
-  a.r_rate = c.r_rate;
-  a.q_v = c.q_v;
-  a.q_omega = 0.0;
-  a.optimizer = c.optimizer;
-  a.max_iterations = 20;
-  return spec;
-}
-}  // namespace
-
-ControllerSpec tuned_controller() {
-  ControllerSpec spec = anpc_with({.tail_s = 1.0,
-                                   .q = 100.0,
-                                   .q_theta = 1.0,
-                                   .r = 0.1,
-                                   .r_rate = 1.0,
-                                   .q_v = 100.0,
-                                   .optimizer = control::Optimizer::GaussNewton});
-  // Online adaptation behind its dead zone: 3 mm, about twice the one-step error the paper's
-  // disturbance leaves the trained identifier (docs/study.md, "Gating the adaptation").
-  spec.adaptation.enabled = true;
-  spec.adaptation.dead_zone_m = 0.003;
-  // Nothing learnt at the torque or speed limits, nor over the start's transient until the robot
-  // first comes within 5 cm of the reference: there the one-step errors are the limits' and the
-  // transient's (docs/study.md, "What the adaptation learns from").
-  spec.anpc.adapt_hold_at_limits = true;
-  spec.anpc.adapt_hold_error_m = 0.05;
-  spec.horizon_to_limits = true;
-  return spec;
-}
+ControllerSpec tuned_controller() { return ControllerSpec{}; }
 
 ControllerSpec paper_controller() {
-  // Q on the three pose errors and R on the torques (eq. 52), the paper's best of fig. 10.
-  ControllerSpec spec = anpc_with({.tail_s = 0.0,
-                                   .q = 0.01,
-                                   .q_theta = 0.01,
-                                   .r = 1.0,
-                                   .r_rate = 0.0,
-                                   .q_v = 0.0,
-                                   .optimizer = control::Optimizer::Paper});
+  ControllerSpec spec;
+  control::PredictiveSettings& a = spec.anpc;
+  // Q on the three pose errors and R on the torques (eq. 52), the paper's best of fig. 10, at
+  // the paper's N = 5 and Ts = 0.5 s (2.5 s), the weights given for its sample.
+  spec.horizon_s = 2.5;
+  a.weight_step_s = 0.5;
+  a.q = 0.01;
+  a.q_theta = 0.01;
+  a.r = 1.0;
+  a.optimizer = control::Optimizer::Paper;
+  // None of the terms the paper's cost does not have, no tail, no speed limits.
+  spec.tail_s = 0.0;
+  a.r_rate = 0.0;
+  a.q_v = 0.0;
+  a.q_omega = 0.0;
   spec.context.motion = control::MotionLimits::none();
+  // Nor any of what the tuned recipe adds: no online adaptation, a horizon of the paper's length.
+  spec.adaptation = ident::AdaptationSettings{};
+  a.adapt_hold_at_limits = false;
+  a.adapt_hold_error_m = std::numeric_limits<double>::infinity();
+  spec.horizon_to_limits = false;
   return spec;
 }
 

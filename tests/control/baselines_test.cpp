@@ -428,11 +428,11 @@ TEST(BaselinesRealTime, NonFiniteInputGivesAFiniteSafeTorque) {
 
 TEST(BaselinesRealTime, RandomStatesNeverGiveNonFiniteOrOutOfLimitTorques) {
   const plant::TorqueLimits limits{0.03, 0.02};
-  ControlContext c;
-  c.limits = limits;
-  Kanayama kanayama(c);
-  LinearMpc mpc(c);
-  LinearMpc kinematic(c, LinearMpcSettings::kinematic());
+  ControlContext context;
+  context.limits = limits;
+  Kanayama kanayama(context);
+  LinearMpc mpc(context);
+  LinearMpc kinematic(context, LinearMpcSettings::kinematic());
   Controller* controllers[] = {&kanayama, &mpc, &kinematic};
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -49,14 +49,14 @@ ControlContext at(double ts = 0.5, const MotionLimits& motion = {},
   return ControlContext::make(ts, limits, motion, plant::Parameters{});
 }
 
+// The tuned weights at N and a tail, per prediction step, without the speed weight.
 PredictiveSettings settings_with(int horizon, int tail, double r_rate = 1.0) {
   PredictiveSettings s;
   s.horizon = horizon;
   s.tail_steps = tail;
-  s.q = 100.0;
-  s.q_theta = 1.0;
-  s.r = 0.1;
+  s.weight_step_s = 0.0;
   s.r_rate = r_rate;
+  s.q_v = 0.0;
   return s;
 }
 

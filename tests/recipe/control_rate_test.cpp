@@ -94,6 +94,7 @@ struct Horizon {
             [&] {
               control::PredictiveSettings s;
               s.horizon = steps;
+              s.tail_steps = 0;
               s.weight_step_s = 0.5;
               s.q = q;
               s.q_theta = q;

@@ -5,12 +5,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
+#include "anpc/recipe/controller_spec.hpp"
 #include "anpc/recipe/options.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/option_table.hpp"
@@ -92,6 +95,84 @@ TEST(Options, ControllerSectionReadsBack) {
     recipe::ControllerSpec read;
     io::read_controller(io::YamlReader(node, "test.yaml", ""), read);
     EXPECT_EQ(io::controller_to_json(read), written) << io::to_yaml(written);
+  }
+}
+
+// A library user who builds the controller's settings by default gets the tuned preset: every
+// key of the table as the tuned spec resolved for the paper's sample time has it.
+TEST(Options, TheLibrarysDefaultSettingsAreTheTunedPresets) {
+  recipe::ControllerSpec tuned = recipe::tuned_controller();
+  tuned.apply_scenario(sim::paper_lemniscate());
+  recipe::ControllerSpec library = tuned;
+  library.anpc = control::PredictiveSettings{};
+  library.anpc.prediction_step_s = tuned.anpc.prediction_step_s;  // 0: the sample time, 0.5 s
+  EXPECT_EQ(io::controller_to_json(library), io::controller_to_json(tuned));
+  EXPECT_EQ(library.anpc.tail_steps, tuned.anpc.tail_steps);  // tail_s in the table
+  EXPECT_EQ(tuned.anpc.horizon, 5);
+  // And the paper's controller is a preset apart from it.
+  const recipe::ControllerSpec paper = recipe::paper_controller();
+  EXPECT_EQ(paper.anpc.optimizer, control::Optimizer::Paper);
+  EXPECT_FALSE(paper.adaptation.enabled);
+  EXPECT_FALSE(paper.context.motion.active());
+}
+
+// The values of a Number or Integer option that its range accepts: its ends (where they are in
+// the range and finite) and a value inside.
+template <typename S>
+std::vector<double> accepted_values(const recipe::Option<S>& o) {
+  std::vector<double> v;
+  const bool bounded = std::isfinite(o.max) && o.max < recipe::kUnbounded;
+  if (!o.above_min) v.push_back(o.min);
+  if (bounded) v.push_back(o.max);
+  v.push_back(bounded ? 0.5 * (o.min + o.max) : o.min + 1.0);
+  if (o.type == recipe::OptionType::Integer) {
+    for (double& x : v) x = std::round(x);
+  }
+  return v;
+}
+
+// Every value a scenario file may give a setting, the library accepts: a run never refuses what
+// the file's reader let through (the tables' ranges and the settings' validate() agree).
+TEST(Options, EveryValueTheTablesAcceptTheControllersAccept) {
+  const sim::Scenario scenario = sim::paper_lemniscate();
+  for (const auto& o : recipe::controller_options()) {
+    if (o.type != recipe::OptionType::Number && o.type != recipe::OptionType::Integer) continue;
+    for (const double v : accepted_values(o)) {
+      SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
+      recipe::ControllerSpec spec = recipe::tuned_controller();
+      if (o.type == recipe::OptionType::Number) {
+        o.number(spec) = v;
+      } else {
+        o.integer(spec) = static_cast<int>(v);
+      }
+      EXPECT_NO_THROW({
+        spec.apply_scenario(scenario);
+        spec.context.validate();
+        spec.anpc.validate(spec.context.sample_time_s);
+        spec.adaptation.validate();
+      });
+    }
+  }
+  for (const auto& o : recipe::kanayama_options()) {
+    for (const double v : accepted_values(o)) {
+      SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
+      control::KanayamaSettings k;
+      o.number(k) = v;
+      EXPECT_NO_THROW(k.validate());
+    }
+  }
+  for (const auto& o : recipe::linear_mpc_options()) {
+    if (o.type != recipe::OptionType::Number && o.type != recipe::OptionType::Integer) continue;
+    for (const double v : accepted_values(o)) {
+      SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
+      control::LinearMpcSettings m;
+      if (o.type == recipe::OptionType::Number) {
+        o.number(m) = v;
+      } else {
+        o.integer(m) = static_cast<int>(v);
+      }
+      EXPECT_NO_THROW(m.validate());
+    }
   }
 }
 

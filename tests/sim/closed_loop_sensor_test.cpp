@@ -30,13 +30,10 @@ struct Built {
 };
 using Factory = std::function<Built(const sim::Scenario&)>;
 
+// The tuned preset's weights without its speed weight.
 control::PredictiveSettings predictive_settings() {
   control::PredictiveSettings p;
-  p.horizon = 5;
-  p.tail_steps = 2;
-  p.q = 100;
-  p.r = 0.1;
-  p.r_rate = 1;
+  p.q_v = 0.0;
   return p;
 }
 

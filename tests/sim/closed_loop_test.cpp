@@ -330,12 +330,8 @@ void check_speed_limits(bool disturbed) {
     return control::ControlContext::make(ts, {}, m, robot);
   };
   const auto predictive = [&](const control::MotionLimits& m, control::Predictor& through) {
-    control::PredictiveSettings s;
-    s.horizon = 5;
-    s.tail_steps = 2;
-    s.q = 100;
-    s.r = 0.1;
-    s.r_rate = 1;
+    control::PredictiveSettings s;  // the tuned preset's
+    s.q_v = 0.0;
     return std::make_unique<control::PredictiveController>(context(m), s, through, ff);
   };
   const auto linear_mpc = [&](control::LinearMpcSettings s, const control::MotionLimits& m) {

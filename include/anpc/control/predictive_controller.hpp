@@ -63,12 +63,17 @@ enum class ApplyRule { First, Last };
 [[nodiscard]] std::string_view to_string(ApplyRule a);
 [[nodiscard]] std::optional<ApplyRule> apply_rule_from_string(std::string_view s);
 
+/// The controller's tuning. The defaults are the tuned preset's (recipe::tuned_controller, `anpc
+/// track`'s default, docs/control.md) at the paper's sample time, 0.5 s: N = 5 and a tail of 2
+/// steps (2.5 s and 1 s), q = 100, q_theta = 1, r = 0.1, r_rate = 1, q_v = 100 with the weights
+/// given for 0.5 s, the adaptation held at the limits and until the robot is first within 5 cm.
+/// The paper's own controller is recipe::paper_controller.
 struct PredictiveSettings {
   int horizon = 5;  ///< N
   /// Samples predicted past the horizon with zero correction (tau = tau_ref), whose pose errors
   /// also count: they judge the velocity the horizon leaves the robot with. Not in the paper
   /// (0 is the paper's cost); docs/control.md measures it.
-  int tail_steps = 0;
+  int tail_steps = 2;
   /// The predictor's step Delta [s], a whole multiple m of the sample time Ts (0: Ts).
   /// With m > 1 the horizon is N steps of Delta, the reference is read every m samples, and the
   /// plan is re-solved every sample: its first step's torques are applied over one sample, and
@@ -83,14 +88,14 @@ struct PredictiveSettings {
   /// prediction step Delta the weights on errors, effort, speeds and limits count Delta /
   /// weight_step_s of theirs per step and the rate weight weight_step_s / Delta, so that the cost
   /// is the same time integral at every step (a rate is a difference over Delta).
-  double weight_step_s = 0.0;
-  double q = 1.0;        ///< weight on ex^2 + ey^2 [1/m^2]
+  double weight_step_s = 0.5;
+  double q = 100.0;      ///< weight on ex^2 + ey^2 [1/m^2]
   double q_theta = 1.0;  ///< weight on etheta^2 [1/rad^2]
-  double r = 1e-3;       ///< weight on |tau'|^2 [1/(N m)^2]
-  double r_rate = 0.0;   ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
+  double r = 0.1;        ///< weight on |tau'|^2 [1/(N m)^2]
+  double r_rate = 1.0;   ///< weight on |tau(n) - tau(n-1)|^2 [1/(N m)^2]
   /// Weight on the speed error (v_r - v)^2 of each predicted sample [s^2/m^2]. The speed and limit
   /// terms are the exact-gradient optimisers'; Optimizer::Paper (eqs. 55-58) leaves them out.
-  double q_v = 0.0;
+  double q_v = 100.0;
   double q_omega = 0.0;  ///< weight on (omega_r - omega)^2 of each sample [s^2/rad^2]
   /// w_limit on each predicted sample's speed beyond the context's speed limits [s^2/m^2] (which
   /// limit_motion() makes hard on the applied torques): the plan keeps to them
@@ -101,8 +106,8 @@ struct PredictiveSettings {
   /// adapt_hold_at_limits), and over the start's transient, until the robot first comes within
   /// adapt_hold_error_m of the reference: what the model learns there is the limits' and the
   /// transient's, not the plant's.
-  bool adapt_hold_at_limits = false;
-  double adapt_hold_error_m = std::numeric_limits<double>::infinity();
+  bool adapt_hold_at_limits = true;
+  double adapt_hold_error_m = 0.05;
   Optimizer optimizer = Optimizer::GaussNewton;
   ApplyRule apply = ApplyRule::First;
   int max_iterations = 20;           ///< not read by RealTimeIteration (one step per sample)

@@ -30,30 +30,37 @@ enum class FeedforwardKind { Neural, ModelInverse, None };
 [[nodiscard]] std::string_view to_string(FeedforwardKind k);
 [[nodiscard]] std::optional<FeedforwardKind> feedforward_kind_from_string(std::string_view s);
 
+/// A default ControllerSpec is the tuned preset (tuned_controller()).
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::Anpc;
   PredictorKind predictor = PredictorKind::Neural;
   FeedforwardKind feedforward = FeedforwardKind::Neural;
-  /// Online adaptation of the neural identifier: whether (on in tuned_controller(), behind its
-  /// dead zone: docs/study.md) and how it adapts.
-  ident::AdaptationSettings adaptation;
+  /// Online adaptation of the neural identifier: whether and how it adapts. On, behind its dead
+  /// zone: 3 mm, about twice the one-step error the paper's disturbance leaves the trained
+  /// identifier (docs/study.md, "Gating the adaptation").
+  ident::AdaptationSettings adaptation{.enabled = true, .dead_zone_m = 0.003};
   bool adapt_feedforward = false;  ///< online adaptation of the neural feedforward
-  /// anpc's settings. Its horizon 0 means horizon_s; its prediction_step_s 0 means the auto
-  /// step (auto_prediction_step); apply_scenario resolves both, and tail_s, for the scenario.
-  control::PredictiveSettings anpc;
+  /// anpc's settings: control::PredictiveSettings' defaults with the horizon in time. Its
+  /// horizon 0 means horizon_s; its prediction_step_s 0 means the auto step
+  /// (auto_prediction_step); apply_scenario resolves both, and tail_s, for the scenario.
+  control::PredictiveSettings anpc = [] {
+    control::PredictiveSettings a;
+    a.horizon = 0;
+    return a;
+  }();
   /// The horizon [s] when anpc.horizon is 0: N = horizon_s / Delta steps, rounded, in [1, 50].
   double horizon_s = 2.5;
   /// The samples judged past the horizon with tau' = 0, in seconds: tail_s / Delta steps.
-  double tail_s = 0.0;
+  double tail_s = 1.0;
   /// The adaptation gate's window [s]: adaptation.gate_window = this / Delta steps, at least 1.
   double adapt_gate_window_s = 2.5;
   /// The change detector's time [s]: adaptation.change_after_steps = this / Delta steps (0: no
   /// detection).
   double adapt_change_after_s = 0.0;
-  /// Lengthen anpc's horizon to horizon_covering_limits() when that is longer (on in
-  /// tuned_controller()): a robot whose torques are limited needs longer to correct an error, and
-  /// a horizon shorter than that sees no way to.
-  bool horizon_to_limits = false;
+  /// Lengthen anpc's horizon to horizon_covering_limits() when that is longer: a robot whose
+  /// torques are limited needs longer to correct an error, and a horizon shorter than that sees
+  /// no way to.
+  bool horizon_to_limits = true;
   control::KanayamaSettings kanayama;
   control::LinearMpcSettings linear_mpc;
   /// What the user says the robot is (the scenario's `controller.nominal_model`); unset: the
@@ -91,7 +98,7 @@ inline constexpr double kAutoPredictionStep_s = 0.2;
                                           const plant::TorqueLimits& limits,
                                           const control::MotionLimits& motion, double ts_s);
 
-/// The tuned controller, `anpc track`'s default: from the sweep of docs/control.md, smooth (no
+/// The tuned controller (a default ControllerSpec), `anpc track`'s default: from the sweep of docs/control.md, smooth (no
 /// reversals, no ripple between samples) on both of the paper's cases at N = 1 and N = 5 and
 /// below the paper's MSE in all twelve figures; the speed-error weight q_v and the speed limits
 /// of control::MotionLimits' defaults give a start without a reversal from 0.5 m / 45 degrees
