@@ -204,35 +204,43 @@ bool PredictiveController::estimate_present_state(const ControlInput& input, Con
   return true;
 }
 
+bool PredictiveController::estimate_and_set_up(const ControlInput& input, ControlOutput& output,
+                                               ControlInput& seen) noexcept {
+  if (!estimate_present_state(input, output, true)) return false;
+  // The feedforward and its adaptation see the estimated pose.
+  seen = input;
+  if (context_.estimator.kind != estimation::EstimatorKind::None) {
+    seen.measured_pose = estimator_.pose();
+  }
+  set_up_horizon(seen, present_state());
+  return true;
+}
+
+int PredictiveController::solve(std::chrono::steady_clock::time_point start) {
+  switch (settings_.optimizer) {
+    case Optimizer::GaussNewton:
+    case Optimizer::GaussNewtonReusedHessian:
+      return optimise_gauss_newton(start);
+    case Optimizer::Gradient:
+      return optimise_gradient(start);
+    case Optimizer::Paper:
+      return optimise_paper(start);
+    case Optimizer::RealTimeIteration:
+      break;  // feedback()
+  }
+  return 0;
+}
+
 Status PredictiveController::step(const ControlInput& input, ControlOutput& output) noexcept {
   if (settings_.optimizer == Optimizer::RealTimeIteration) return feedback(input, output);
   const auto start = std::chrono::steady_clock::now();
   diagnostics_ = {};
   output = ControlOutput{};
-  if (!estimate_present_state(input, output, true)) return output.status;
-
-  // The feedforward and its adaptation see the estimated pose.
-  const bool filtered = context_.estimator.kind != estimation::EstimatorKind::None;
-  ControlInput estimated = input;
-  estimated.measured_pose = estimator_.pose();
-  set_up_horizon(filtered ? estimated : input, present_state());
-  int iterations = 0;
-  switch (settings_.optimizer) {
-    case Optimizer::GaussNewton:
-    case Optimizer::GaussNewtonReusedHessian:
-      iterations = optimise_gauss_newton(start);
-      break;
-    case Optimizer::Gradient:
-      iterations = optimise_gradient(start);
-      break;
-    case Optimizer::Paper:
-      iterations = optimise_paper(start);
-      break;
-    case Optimizer::RealTimeIteration:
-      break;  // feedback(), above
-  }
+  ControlInput seen;
+  if (!estimate_and_set_up(input, output, seen)) return output.status;
+  const int iterations = solve(start);
   have_previous_ = true;
-  return finish_step(filtered ? estimated : input, iterations, output);
+  return finish_step(seen, iterations, output);
 }
 
 Status PredictiveController::finish_step(const ControlInput& seen, int iterations,

@@ -18,13 +18,9 @@ struct PredictiveControllerTestAccess {
   /// reference for the horizon: the first part of step().
   static void prepare(Controller& c, const ControlInput& input) {
     ControlOutput unused;
+    ControlInput seen;
     c.diagnostics_ = {};
-    (void)c.estimate_present_state(input, unused, true);
-    ControlInput estimated = input;
-    estimated.measured_pose = c.estimator_.pose();
-    c.set_up_horizon(
-        c.context_.estimator.kind == estimation::EstimatorKind::None ? input : estimated,
-        c.present_state());
+    (void)c.estimate_and_set_up(input, unused, seen);
   }
   /// Predicts the horizon for corrections u and returns J1; with `with_jacobian`, also the
   /// residual Jacobian and the one-step torque Jacobians along the prediction.

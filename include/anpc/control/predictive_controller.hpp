@@ -213,6 +213,13 @@ class PredictiveController final : public Controller {
   /// filled (hold_last_plan; the plan shifted first when `shift_plan`) and InvalidInput.
   bool estimate_present_state(const ControlInput& input, ControlOutput& output,
                               bool shift_plan) noexcept;
+  /// The first part of step(): the estimate, then the horizon set up from it. `seen` is the
+  /// input the feedforward sees (its pose the estimate's when there is a filter). False as
+  /// estimate_present_state is.
+  bool estimate_and_set_up(const ControlInput& input, ControlOutput& output,
+                           ControlInput& seen) noexcept;
+  /// The optimiser of the settings on the set-up horizon; returns its iterations.
+  int solve(std::chrono::steady_clock::time_point start);
   /// The rest of a step after the optimisation that took `iterations`: the status, the output,
   /// the speed limits and the feedforward's adaptation (which sees `seen`).
   Status finish_step(const ControlInput& seen, int iterations, ControlOutput& output) noexcept;
