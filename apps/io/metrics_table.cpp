@@ -55,10 +55,12 @@ sim::Metrics metrics_from_values(const std::function<double(std::size_t)>& value
     if (c.set == nullptr) continue;
     const double v = value(i);
     if (!c.accepts(v)) {
+      const char* expected = c.kind == sim::MetricKind::Count        ? "a count"
+                             : c.kind == sim::MetricKind::LossReason ? "a loss reason's code"
+                                                                     : "a finite number or nan";
       throw input_error(
           file, std::string(c.name),
-          "line " + std::to_string(line) + ": " + number_text(v) +
-              (c.kind == sim::MetricKind::Count ? " is not a count" : " is not a loss reason"));
+          "line " + std::to_string(line) + ": expected " + expected + ", got " + number_text(v));
     }
     c.set(m, v);
     if (c.name == "tracking_lost_at_s") has_time = !std::isnan(v);
@@ -73,11 +75,10 @@ sim::Metrics metrics_from_values(const std::function<double(std::size_t)>& value
 }
 
 std::vector<sim::Metrics> read_metrics(const Table& table, const std::string& file) {
-  std::vector<std::vector<double>> columns;
-  for (const auto& name : metric_names()) {
-    const sim::MetricColumn* c = sim::find_metric(name);
-    columns.push_back(c->set != nullptr ? table.numbers(name)
-                                        : std::vector<double>(table.rows(), 0.0));
+  std::vector<std::vector<double>> columns;  // the derived ones are not read
+  for (const sim::MetricColumn& c : sim::metric_columns()) {
+    columns.push_back(c.set != nullptr ? table.numbers(std::string(c.name))
+                                       : std::vector<double>(table.rows(), 0.0));
   }
   std::vector<sim::Metrics> out;
   out.reserve(table.rows());

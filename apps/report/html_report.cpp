@@ -106,7 +106,7 @@ const std::vector<const sim::MetricColumn*>& result_columns() {
          {"rms_after_x", "rms_after_y", "rms_after_theta", "max_after_x", "max_after_y",
           "max_after_theta", "control_effort", "velocity_reversals_whole_run",
           "velocity_reversals_after_transient", "peak_speed_mps"}) {
-      columns.push_back(sim::find_metric(name));
+      columns.push_back(&sim::metric(name));
     }
     return columns;
   }();
@@ -133,7 +133,10 @@ std::string table_html(const std::vector<ResultRow>& rows) {
          (r.paper_mse ? triple(*r.paper_mse) : "–") + "</td><td>" +
          (r.paper_mse ? triple(m.mse.cwiseQuotient(*r.paper_mse), "%.2f") : "–") + "</td><td>" +
          number(r.transient_s) + "</td>";
-    for (const sim::MetricColumn* c : result_columns()) s += "<td>" + number(c->get(m)) + "</td>";
+    for (const sim::MetricColumn* c : result_columns()) {
+      const double v = c->get(m);
+      s += "<td>" + (c->kind == sim::MetricKind::Count ? number(v, "%.0f") : number(v)) + "</td>";
+    }
     s += "<td class=\"text\">" +
          (m.lost ? "<strong>lost at " + number(m.lost->t_s, "%g") + " s</strong>"
                  : std::string("ok")) +

@@ -1,5 +1,6 @@
 #include "tool/compare.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -92,7 +93,7 @@ const std::vector<const sim::MetricColumn*>& markdown_columns() {
           "max_after_position_m", "max_between_samples_m", "control_effort",
           "torque_total_variation", "velocity_reversals_whole_run",
           "velocity_reversals_after_transient", "peak_speed_mps"}) {
-      columns.push_back(sim::find_metric(name));
+      columns.push_back(&sim::metric(name));
     }
     return columns;
   }();
@@ -139,12 +140,15 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
   Comparison c;
   io::CsvText csv(compare_columns());
   std::string& md = c.markdown;
-  md = "| scenario | controller |";
+  std::vector<std::string> header{"scenario", "controller"};
   for (const sim::MetricColumn* col : markdown_columns()) {
-    md += " " + std::string(col->name) + unit_text(col->unit) + " |";
+    header.push_back(std::string(col->name) + unit_text(col->unit));
   }
-  md += " tracking |\n|";
-  for (std::size_t k = 0; k < markdown_columns().size() + 3; ++k) md += " --- |";
+  header.emplace_back("tracking");
+  md = "|";
+  for (const auto& h : header) md += " " + h + " |";
+  md += "\n|";
+  for (std::size_t k = 0; k < header.size(); ++k) md += " --- |";
   md += "\n";
   c.runs = nlohmann::json::array();
   for (const auto& name : scenarios) {
@@ -175,7 +179,10 @@ Comparison run_compare(const std::vector<std::string>& scenarios,
       warn_about_run(m, s.name + " / " + e.label);
       md += "| " + s.name + " | " + e.label + " |";
       for (const sim::MetricColumn* col : markdown_columns()) {
-        md += " " + fixed(col->get(m), 3) + " |";
+        const double v = col->get(m);
+        md += " " +
+              (col->kind == sim::MetricKind::Count ? std::to_string(std::lround(v)) : fixed(v, 3)) +
+              " |";
       }
       md += (m.lost ? " **lost at " + fixed(m.lost->t_s, 4) + " s**" : std::string(" ok")) + " |\n";
       nlohmann::json run = io::metrics_to_json(m, s.transient_s);

@@ -1,6 +1,8 @@
 // study.csv: a row per run, written and read back (for merging shards).
 #include "tool/study.hpp"
 
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,7 +25,7 @@ const std::vector<std::string>& study_text_columns() {
 }  // namespace
 
 double StudyRow::position_rms_after_m() const {
-  return sim::find_metric("position_rms_after_m")->get(metrics);
+  return sim::metric("position_rms_after_m").get(metrics);
 }
 
 const std::vector<std::string>& study_columns() {
@@ -52,7 +54,9 @@ StudyRow study_row_from(const std::vector<std::string>& text, const std::vector<
   const auto at = [&](const std::string& column, const std::string& expected) {
     return io::input_error(file, column, "line " + std::to_string(line) + ": expected " + expected);
   };
-  if (text.size() != study_text_columns().size()) throw at("scenario", "4 text fields");
+  if (text.size() != study_text_columns().size()) {
+    throw at("scenario", std::to_string(study_text_columns().size()) + " text fields");
+  }
   if (values.size() != io::metric_names().size()) {
     throw at(io::metric_names().front(), std::to_string(io::metric_names().size()) + " metrics");
   }
@@ -60,7 +64,8 @@ StudyRow study_row_from(const std::vector<std::string>& text, const std::vector<
   r.scenario = text[0];
   r.controller = text[1];
   const std::string& seed = text[2];
-  if (seed.empty() || seed.size() > 19 ||
+  // Decimal digits only, and few enough for any of them to fit.
+  if (seed.empty() || seed.size() > std::numeric_limits<std::uint64_t>::digits10 ||
       seed.find_first_not_of("0123456789") != std::string::npos) {
     throw at("seed", "a seed");
   }
@@ -79,8 +84,8 @@ std::vector<StudyRow> read_study_csv(const std::filesystem::path& path) {
   for (const auto& name : study_text_columns()) text.push_back(t.text(name));
   std::vector<std::vector<double>> numbers;
   for (const auto& name : io::metric_names()) {
-    numbers.push_back(sim::find_metric(name)->set != nullptr ? t.numbers(name)
-                                                             : std::vector<double>(t.rows(), 0.0));
+    numbers.push_back(sim::metric(name).set != nullptr ? t.numbers(name)
+                                                       : std::vector<double>(t.rows(), 0.0));
   }
   std::vector<StudyRow> rows;
   rows.reserve(t.rows());

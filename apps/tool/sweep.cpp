@@ -7,11 +7,14 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
+#include "anpc/recipe/options.hpp"
 #include "io/controller_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/metrics_table.hpp"
+#include "io/number_text.hpp"
 #include "io/table.hpp"
 #include "plot/track_figures.hpp"
 #include "tool/common.hpp"
@@ -31,6 +34,14 @@ const std::vector<std::string>& numeric_columns() {
     return c;
   }();
   return columns;
+}
+
+// The `horizon` option (recipe/options.hpp): its range is N's.
+const recipe::Option<ControllerSpec>& horizon_option() {
+  for (const auto& o : recipe::controller_options()) {
+    if (o.key == "horizon") return o;
+  }
+  throw std::logic_error("no horizon option");
 }
 
 // The mean position MSE (e_x + e_y) over the seeds, per (N, the other weight) and weight.
@@ -195,8 +206,19 @@ std::vector<SweepRow> read_sweep_csv(const std::filesystem::path& path) {
     row.scenario = names[i];
     row.q = c["q"][i];
     row.r = c["r"][i];
-    row.horizon = static_cast<int>(c["N"][i]);
-    row.seed = static_cast<std::uint64_t>(c["seed"][i]);
+    const auto whole = [&](const char* column, double most) {
+      const double v = c[column][i];
+      if (!(v >= 0 && v <= most) || v != std::floor(v)) {
+        throw io::input_error(path.string(), column,
+                              "line " + std::to_string(i + 2) +
+                                  ": expected a whole number in [0, " + io::number_text(most) +
+                                  "], got " + io::number_text(v));
+      }
+      return v;
+    };
+    row.horizon = static_cast<int>(whole("N", horizon_option().max));
+    // Seeds of up to 2^53, the whole numbers a double holds exactly.
+    row.seed = static_cast<std::uint64_t>(whole("seed", 9007199254740992.0));
     row.metrics = std::move(metrics[i]);
   }
   return rows;

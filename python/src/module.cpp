@@ -862,13 +862,16 @@ void bind(py::module_& m) {
                       : c.kind == sim::MetricKind::LossReason ? "loss_reason"
                                                               : "real";
           d["derived"] = c.set == nullptr;
+          d["wall_clock"] = c.wall_clock;
           out.append(d);
         }
         return out;
       },
       "The metrics table (docs/metrics.md): per figure of a run, its name (the column of the "
       "compare, sweep and study tables), json_pointer (its place in metrics.json), unit, what it "
-      "is, kind (real, count, optional, loss_reason) and whether it is derived from the others.");
+      "is, kind (real, count, optional, loss_reason), whether it is derived from the others, and "
+      "whether it is a wall-clock time (wall_clock: the figures that differ between two runs of "
+      "the same thing).");
   m.def(
       "_identify",
       [](const py::object& scenario, const py::object& seed, const std::string& form,
@@ -895,8 +898,8 @@ void bind(py::module_& m) {
 
   py::class_<CompareResult> compare_result(m, "CompareResult", "What anpc.compare returns.");
   bind_table(compare_result, &CompareResult::table, "compare.csv",
-             "errors in m and rad, MSEs in m^2 and rad^2, effort in N^2 m^2, speeds in m/s, "
-             "step_us_median in us, tracking_lost_at_s in s or NaN");
+             "scenario, controller, then the metrics of anpc.metric_columns() in their units "
+             "(docs/metrics.md)");
   compare_result
       .def_readonly("runs", &CompareResult::runs,
                     "compare.json's runs: each run's metrics, scenario, label and controller")
@@ -914,8 +917,8 @@ void bind(py::module_& m) {
 
   py::class_<SweepResult> sweep_result(m, "SweepResult", "What anpc.sweep returns.");
   bind_table(sweep_result, &SweepResult::table, "sweep.csv",
-             "q [1/m^2], r [1/(N m)^2], N, seed, the errors in m and rad, the MSEs in m^2 and "
-             "rad^2, step_us_median in us");
+             "q [1/m^2], r [1/(N m)^2], N, seed, then the metrics of anpc.metric_columns() in "
+             "their units (docs/metrics.md)");
   sweep_result.def_readonly("csv", &SweepResult::csv, "the text of sweep.csv")
       .def_readonly("scenario", &SweepResult::scenario, "the scenario and controller swept");
   m.def("_sweep", &sweep, py::arg("scenario"), py::arg("q"), py::arg("r"), py::arg("horizon"),
@@ -928,8 +931,8 @@ void bind(py::module_& m) {
       .def(py::pickle(&study_row_state, &study_row_from));
   py::class_<StudyResult> study_result_class(m, "StudyResult", "What anpc.study returns.");
   bind_table(study_result_class, &StudyResult::table, "study.csv",
-             "one per (variation, controller, seed): errors in m and rad, MSEs in m^2 and "
-             "rad^2, step_us_median in us");
+             "one per (variation, controller, seed): scenario, controller, seed, status, then "
+             "the metrics of anpc.metric_columns() in their units (docs/metrics.md)");
   study_result_class
       .def_property_readonly(
           "summary", [](const StudyResult& r) { return r.summary.rows; },
@@ -961,8 +964,7 @@ void bind(py::module_& m) {
       .def_property_readonly(
           "sweep", [](const ReproduceResult& r) { return r.sweep.rows; },
           "sweep/sweep.csv's rows as dicts: the Q/R sweep at N = 5 on the lemniscate (q "
-          "[1/m^2], r [1/(N m)^2], the errors in m and rad, the MSEs in m^2 and rad^2, "
-          "step_us_median in us)")
+          "[1/m^2], r [1/(N m)^2], N, seed and the metrics of anpc.metric_columns())")
       .def_property_readonly(
           "sweep_columns", [](const ReproduceResult& r) { return r.sweep.columns; },
           "sweep/sweep.csv's columns: a list of names, numpy arrays of numbers")

@@ -86,6 +86,11 @@ def short_scenario(tmp_path, base, duration_s):
     return path
 
 
+# The columns of the tables of runs that are wall-clock times (anpc.metric_columns()): the only
+# ones that differ between two runs of the same thing.
+WALL_CLOCK = tuple(c["name"] for c in anpc.metric_columns() if c["wall_clock"])
+
+
 def without_timings(metrics):
     """metrics.json without the wall times of the steps, which differ from run to run."""
     return {k: v for k, v in metrics.items() if k != "compute_time_us"}

@@ -5,11 +5,11 @@ import math
 
 import numpy as np
 import pytest
-from conftest import cell, read_csv, read_json, same_number, short_scenario
+from conftest import WALL_CLOCK, cell, read_csv, read_json, same_number, short_scenario
 
 import anpc
 
-TIMINGS = ("step_us_median", "step_us_p99", "step_us_max")  # the wall-clock figures
+TIMINGS = WALL_CLOCK
 
 
 def assert_table_equals_file(result, path):

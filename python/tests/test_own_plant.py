@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import read_json
+from conftest import WALL_CLOCK, read_json
 
 import anpc
 
@@ -134,7 +134,7 @@ def test_compare_and_study_drive_the_plant(tmp_path):
     tool = anpc.compare(["lemniscate"])
     def numbers(row):  # the wall time apart; NaN (not lost) as None
         return {k: None if isinstance(v, float) and math.isnan(v) else v
-                for k, v in row.items() if not k.startswith("step_us_")}
+                for k, v in row.items() if k not in WALL_CLOCK}
 
     assert [numbers(row) for row in own.rows] == [numbers(row) for row in tool.rows]
     suite = tmp_path / "suite.yaml"

@@ -4,7 +4,7 @@ trajectory.csv, the sweep's sweep.csv and results.json's identification, bar the
 import csv
 
 import pytest
-from conftest import read_json, same_number, without_timings
+from conftest import WALL_CLOCK, read_json, same_number, without_timings
 
 import anpc
 
@@ -38,9 +38,10 @@ def test_the_sweep_and_the_identifier_equal_the_tool(both):
     assert [(r["q"], r["r"], r["N"]) for r in result.sweep] == [(1, 0.1, 5), (100, 0.1, 5)]
     for mine, theirs in zip(result.sweep, rows):
         for column, text in theirs.items():
-            if column != "scenario" and not column.startswith("step_us_"):
+            if column != "scenario" and column not in WALL_CLOCK:
                 assert same_number(mine[column], float(text)), column
-    strip = lambda text: [line.rsplit(",", 3)[0] for line in text.splitlines()]  # noqa: E731
+    strip = lambda text: [line.rsplit(",", len(WALL_CLOCK))[0]  # noqa: E731
+                          for line in text.splitlines()]
     assert strip(result.sweep_csv) == strip((out / "sweep" / "sweep.csv").read_text())
     assert result.identification == read_json(out / "results.json")["identification"]
     again = anpc.track("lemniscate", horizon=5, seed=2, model=result.identifier,

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import cell, read_csv, same_number
+from conftest import WALL_CLOCK, cell, read_csv, same_number
 
 import anpc
 
@@ -27,8 +27,8 @@ variations:
 
 
 def without_timing(text):
-    """study.csv without its last three columns, the steps' wall times (step_us_*)."""
-    return [line.rsplit(",", 3)[0] for line in text.splitlines()]
+    """study.csv without its last columns, the steps' wall times."""
+    return [line.rsplit(",", len(WALL_CLOCK))[0] for line in text.splitlines()]
 
 
 def comparable(result):
@@ -37,7 +37,7 @@ def comparable(result):
         return None if isinstance(v, float) and math.isnan(v) else v
     return (result.summary, result.summary_csv, result.summary_markdown,
             without_timing(result.csv),
-            [{k: number(v) for k, v in r.items() if not k.startswith("step_us_")} for r in result.rows])
+            [{k: number(v) for k, v in r.items() if k not in WALL_CLOCK} for r in result.rows])
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +67,7 @@ def test_study_equals_the_tool(suite, serial, cli_run):
     header, rows = read_csv(out / "study.csv")
     assert list(serial.columns) == header
     assert serial.columns["seed"] == [3, 4, 3, 4, 3, 4, 3, 4]
-    for i, column in enumerate(header[4:-3], start=4):  # the wall times apart
+    for i, column in enumerate(header[4:-len(WALL_CLOCK)], start=4):  # the wall times apart
         values = serial.columns[column]
         assert isinstance(values, np.ndarray) and values.shape == (len(rows),)
         assert all(same_number(a, float(r[i])) for a, r in zip(values.tolist(), rows)), column

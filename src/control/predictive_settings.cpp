@@ -43,6 +43,7 @@ std::optional<ApplyRule> apply_rule_from_string(std::string_view s) {
 
 void PredictiveSettings::validate(double sample_time_s) const {
   using predictive_detail::require;
+  require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s must be positive");
   require(horizon >= 1 && horizon <= 50, "horizon must be in [1, 50]");
   require(tail_steps >= 0 && tail_steps <= 50, "tail_steps must be in [0, 50]");
   require(std::isfinite(prediction_step_s) && prediction_step_s >= 0,

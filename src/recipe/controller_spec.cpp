@@ -110,9 +110,8 @@ ControllerSpec paper_controller() {
   ControllerSpec spec;
   control::PredictiveSettings& a = spec.anpc;
   // Q on the three pose errors and R on the torques (eq. 52), the paper's best of fig. 10, at
-  // the paper's N = 5 and Ts = 0.5 s (2.5 s), the weights given for its sample.
-  spec.horizon_s = 2.5;
-  a.weight_step_s = 0.5;
+  // the paper's N = 5 at Ts = 0.5 s (the default horizon_s, 2.5 s; the weights are given for
+  // 0.5 s, as the defaults' are).
   a.q = 0.01;
   a.q_theta = 0.01;
   a.r = 1.0;

@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace anpc::sim {
 
@@ -62,6 +64,11 @@ template <Status S>
 constexpr MetricColumn status(std::string_view name, std::string_view json_pointer,
                               std::string_view what) {
   return {name, json_pointer, "1", what, MetricKind::Count, &get_status<S>, &set_status<S>};
+}
+
+constexpr MetricColumn wall_clock(MetricColumn c) {
+  c.wall_clock = true;
+  return c;
 }
 
 TrackingLoss& loss_of(Metrics& m) {
@@ -168,12 +175,13 @@ const std::array kColumns{
                    if (!std::isnan(v))
                      loss_of(m).reason = static_cast<LossReason>(static_cast<int>(v));
                  }},
-    real<&Metrics::compute_us_median>("step_us_median", "/compute_time_us/median", "us",
-                                      "the controller's step, wall clock, median"),
-    real<&Metrics::compute_us_p99>("step_us_p99", "/compute_time_us/p99", "us",
-                                   "the controller's step, wall clock, 99th percentile"),
-    real<&Metrics::compute_us_max>("step_us_max", "/compute_time_us/max", "us",
-                                   "the controller's step, wall clock, largest"),
+    wall_clock(real<&Metrics::compute_us_median>("step_us_median", "/compute_time_us/median", "us",
+                                                 "the controller's step, wall clock, median")),
+    wall_clock(
+        real<&Metrics::compute_us_p99>("step_us_p99", "/compute_time_us/p99", "us",
+                                       "the controller's step, wall clock, 99th percentile")),
+    wall_clock(real<&Metrics::compute_us_max>("step_us_max", "/compute_time_us/max", "us",
+                                              "the controller's step, wall clock, largest")),
 };
 
 }  // namespace
@@ -181,10 +189,11 @@ const std::array kColumns{
 bool MetricColumn::accepts(double value) const {
   switch (kind) {
     case MetricKind::Real:
-    case MetricKind::Optional:
       return true;
+    case MetricKind::Optional:
+      return std::isnan(value) || std::isfinite(value);
     case MetricKind::Count:
-      return value >= 0 && value <= 1e9 && value == std::floor(value);
+      return value >= 0 && value <= kMaxCount && value == std::floor(value);
     case MetricKind::LossReason:
       return std::isnan(value) ||
              (value >= 0 && value <= static_cast<double>(LossReason::LeftFloor) &&
@@ -200,6 +209,12 @@ const MetricColumn* find_metric(std::string_view name) {
     if (c.name == name) return &c;
   }
   return nullptr;
+}
+
+const MetricColumn& metric(std::string_view name) {
+  const MetricColumn* c = find_metric(name);
+  if (c == nullptr) throw std::out_of_range("no metric named " + std::string(name));
+  return *c;
 }
 
 }  // namespace anpc::sim

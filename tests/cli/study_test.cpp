@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -46,14 +47,18 @@ std::vector<std::map<std::string, std::string>> cells(const std::filesystem::pat
   return rows;
 }
 
-// study.csv without the wall-clock columns (the last three, step_us_*): what two runs of the same
-// suite share bit for bit.
+// study.csv without the wall-clock columns (the last ones, MetricColumn::wall_clock): what two
+// runs of the same suite share bit for bit.
 std::string without_timing(const std::filesystem::path& p) {
+  const auto columns = anpc::sim::metric_columns();
+  const auto timing =
+      std::count_if(columns.begin(), columns.end(), [](const auto& c) { return c.wall_clock; });
+  EXPECT_TRUE(columns.back().wall_clock);  // they come last
   std::istringstream in(read_text(p));
   std::string line, out;
   while (std::getline(in, line)) {
     std::size_t end = line.size();
-    for (int k = 0; k < 3; ++k) end = line.rfind(',', end - 1);
+    for (long k = 0; k < timing; ++k) end = line.rfind(',', end - 1);
     out += line.substr(0, end) + "\n";
   }
   return out;

@@ -147,6 +147,7 @@ PredictiveSettings random_settings(Random& r, double ts, ControlContext& context
   plant::TorqueLimits torque_limits;
   s.horizon = r.integer(1, 8);
   s.tail_steps = r.integer(0, 2);
+  s.weight_step_s = 0.0;  // the weights per prediction step
   s.q = r.log_uniform(1e-2, 1e3);
   s.q_theta = r.log_uniform(1e-3, 1e2);
   s.r = r.chance(0.2) ? 0.0 : r.log_uniform(1e-4, 10.0);

@@ -55,6 +55,9 @@ PredictiveSettings settings_with(int horizon, int tail, double r_rate = 1.0) {
   s.horizon = horizon;
   s.tail_steps = tail;
   s.weight_step_s = 0.0;
+  s.q = 100.0;
+  s.q_theta = 1.0;
+  s.r = 0.1;
   s.r_rate = r_rate;
   s.q_v = 0.0;
   return s;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "anpc/sim/metric_table.hpp"
@@ -177,6 +178,53 @@ anpc::sim::Metrics distinct_metrics() {
                                                          : (value += 1.0));
   }
   return m;
+}
+
+// metrics.json's schema, written out: every figure's place, which readers of the file (scripts,
+// notebooks, the report) rely on.
+TEST(MetricsFiles, EveryFigureHasItsPlaceInMetricsJson) {
+  const std::vector<std::pair<std::string, std::string>> expected{
+      {"samples", "/samples"},
+      {"mse_x", "/mse/x"},
+      {"mse_y", "/mse/y"},
+      {"mse_theta", "/mse/theta"},
+      {"rms_after_x", "/rms_after_transient/x"},
+      {"rms_after_y", "/rms_after_transient/y"},
+      {"rms_after_theta", "/rms_after_transient/theta"},
+      {"position_rms_after_m", "/position_rms_after_transient"},
+      {"max_after_x", "/max_abs_error_after_transient/x"},
+      {"max_after_y", "/max_abs_error_after_transient/y"},
+      {"max_after_theta", "/max_abs_error_after_transient/theta"},
+      {"max_after_position_m", "/max_position_error_at_samples_after_transient"},
+      {"max_between_samples_m", "/max_position_error_between_samples"},
+      {"max_abs_torque_right", "/max_abs_torque/right"},
+      {"max_abs_torque_left", "/max_abs_torque/left"},
+      {"control_effort", "/control_effort"},
+      {"torque_total_variation", "/torque_total_variation"},
+      {"velocity_reversals_whole_run", "/velocity_reversals_whole_run"},
+      {"velocity_reversals_after_transient", "/velocity_reversals_after_transient"},
+      {"peak_speed_mps", "/peak_speed_mps"},
+      {"peak_angular_speed_radps", "/peak_angular_speed_radps"},
+      {"reference_peak_speed_mps", "/reference_peak_speed_mps"},
+      {"motion_limited_samples", "/motion_limited_samples"},
+      {"wheel_slip_samples", "/wheel_slip_samples"},
+      {"peak_slip_speed_mps", "/peak_slip_speed_mps"},
+      {"status_ok", "/status_counts/ok"},
+      {"status_max_iterations", "/status_counts/max_iterations"},
+      {"status_time_budget", "/status_counts/time_budget"},
+      {"status_non_finite", "/status_counts/non_finite"},
+      {"status_invalid_input", "/status_counts/invalid_input"},
+      {"max_iterations_fraction", "/max_iterations_fraction"},
+      {"tracking_lost_at_s", "/tracking_lost_at_s"},
+      {"tracking_lost_reason", "/tracking_lost_reason"},
+      {"step_us_median", "/compute_time_us/median"},
+      {"step_us_p99", "/compute_time_us/p99"},
+      {"step_us_max", "/compute_time_us/max"}};
+  std::vector<std::pair<std::string, std::string>> table;
+  for (const auto& c : anpc::sim::metric_columns()) {
+    table.emplace_back(std::string(c.name), std::string(c.json_pointer));
+  }
+  EXPECT_EQ(table, expected);
 }
 
 TEST(MetricsFiles, MetricsJsonHoldsEveryFigureAtItsPlace) {

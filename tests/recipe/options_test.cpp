@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -174,6 +175,57 @@ TEST(Options, EveryValueTheTablesAcceptTheControllersAccept) {
       EXPECT_NO_THROW(m.validate());
     }
   }
+}
+
+// The two presets' figures, written out: the tuned one's (docs/control.md says how they were
+// chosen) and the paper's (section III.C, fig. 10's best weights).
+TEST(Options, ThePresetsHoldTheirFigures) {
+  const nlohmann::json tuned = io::controller_to_json(recipe::tuned_controller());
+  const nlohmann::json expected_tuned{{"kind", "anpc"},
+                                      {"predictor", "neural"},
+                                      {"feedforward", "neural"},
+                                      {"horizon", 0},
+                                      {"horizon_s", 2.5},
+                                      {"prediction_step_s", 0.0},
+                                      {"weight_step_s", 0.5},
+                                      {"tail_s", 1.0},
+                                      {"horizon_to_limits", true},
+                                      {"q", 100.0},
+                                      {"q_theta", 1.0},
+                                      {"r", 0.1},
+                                      {"r_rate", 1.0},
+                                      {"q_v", 100.0},
+                                      {"q_omega", 0.0},
+                                      {"optimizer", "gauss-newton"},
+                                      {"max_iterations", 20},
+                                      {"tolerance", 1e-9},
+                                      {"max_speed_mps", 0.5},
+                                      {"adapt", true},
+                                      {"adapt_dead_zone_m", 0.003},
+                                      {"adapt_hold_at_limits", true},
+                                      {"adapt_hold_error_m", 0.05}};
+  for (const auto& [key, value] : expected_tuned.items()) EXPECT_EQ(tuned.at(key), value) << key;
+  const nlohmann::json paper = io::controller_to_json(recipe::paper_controller());
+  const double inf = std::numeric_limits<double>::infinity();
+  const nlohmann::json expected_paper{{"horizon", 0},
+                                      {"horizon_s", 2.5},
+                                      {"weight_step_s", 0.5},
+                                      {"tail_s", 0.0},
+                                      {"horizon_to_limits", false},
+                                      {"q", 0.01},
+                                      {"q_theta", 0.01},
+                                      {"r", 1.0},
+                                      {"r_rate", 0.0},
+                                      {"q_v", 0.0},
+                                      {"q_omega", 0.0},
+                                      {"optimizer", "paper"},
+                                      {"max_speed_mps", inf},
+                                      {"max_angular_speed_radps", inf},
+                                      {"adapt", false},
+                                      {"adapt_dead_zone_m", 0.0},
+                                      {"adapt_hold_at_limits", false},
+                                      {"adapt_hold_error_m", inf}};
+  for (const auto& [key, value] : expected_paper.items()) EXPECT_EQ(paper.at(key), value) << key;
 }
 
 TEST(Options, OutOfRangeValueNamesTheKeyAndTheRange) {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -83,6 +84,14 @@ TEST(MetricTable, EveryStoredFigureReadsBackAsItWasSet) {
     c.set(m, v);
   }
   EXPECT_EQ(sim::find_metric("no_such_figure"), nullptr);
+  EXPECT_THROW((void)sim::metric("no_such_figure"), std::out_of_range);
+  // The wall-clock figures come last, so that a table without them is its first columns.
+  bool clock = false;
+  for (const auto& c : sim::metric_columns()) {
+    EXPECT_TRUE(c.wall_clock || !clock) << c.name << " after a wall-clock figure";
+    clock = clock || c.wall_clock;
+  }
+  EXPECT_TRUE(clock);
   ASSERT_TRUE(m.lost.has_value());  // tracking_lost_at_s and its reason make a loss
   EXPECT_EQ(m.lost->reason, sim::LossReason::Flipped);
   value = 1.0;

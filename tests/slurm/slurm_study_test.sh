@@ -112,6 +112,7 @@ done
 grep -q '"command": "merge"' "$t/out/run.json" || fail "run.json is not the merge's"
 
 "$anpc" study --suite "$t/suite.yaml" --out "$t/serial" >/dev/null 2>&1 || fail "the serial study failed"
+# The last three columns are the wall-clock ones (docs/metrics.md).
 without_timing() { sed 's/,[^,]*,[^,]*,[^,]*$//' "$1"; }
 [ "$(without_timing "$t/out/study.csv")" = "$(without_timing "$t/serial/study.csv")" ] ||
   fail "study.csv on Slurm differs from the serial run's"

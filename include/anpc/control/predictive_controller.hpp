@@ -64,10 +64,8 @@ enum class ApplyRule { First, Last };
 [[nodiscard]] std::optional<ApplyRule> apply_rule_from_string(std::string_view s);
 
 /// The controller's tuning. The defaults are the tuned preset's (recipe::tuned_controller, `anpc
-/// track`'s default, docs/control.md) at the paper's sample time, 0.5 s: N = 5 and a tail of 2
-/// steps (2.5 s and 1 s), q = 100, q_theta = 1, r = 0.1, r_rate = 1, q_v = 100 with the weights
-/// given for 0.5 s, the adaptation held at the limits and until the robot is first within 5 cm.
-/// The paper's own controller is recipe::paper_controller.
+/// track`'s default, docs/control.md) at the paper's sample time, 0.5 s (tests/recipe/
+/// options_test.cpp holds them to it). The paper's own controller is recipe::paper_controller.
 struct PredictiveSettings {
   int horizon = 5;  ///< N
   /// Samples predicted past the horizon with zero correction (tau = tau_ref), whose pose errors

@@ -98,11 +98,11 @@ inline constexpr double kAutoPredictionStep_s = 0.2;
                                           const plant::TorqueLimits& limits,
                                           const control::MotionLimits& motion, double ts_s);
 
-/// The tuned controller (a default ControllerSpec), `anpc track`'s default: from the sweep of docs/control.md, smooth (no
-/// reversals, no ripple between samples) on both of the paper's cases at N = 1 and N = 5 and
-/// below the paper's MSE in all twelve figures; the speed-error weight q_v and the speed limits
-/// of control::MotionLimits' defaults give a start without a reversal from 0.5 m / 45 degrees
-/// off (docs/control.md, "A start a robot can take").
+/// The tuned controller (a default ControllerSpec), `anpc track`'s default: from the sweep of
+/// docs/control.md, smooth (no reversals, no ripple between samples) on both of the paper's cases
+/// at N = 1 and N = 5 and below the paper's MSE in all twelve figures; the speed-error weight q_v
+/// and the speed limits of control::MotionLimits' defaults give a start without a reversal from 0.5
+/// m / 45 degrees off (docs/control.md, "A start a robot can take").
 [[nodiscard]] ControllerSpec tuned_controller();
 
 /// The paper's controller as section III.C writes it: the cost of eq. 52 without the rate,

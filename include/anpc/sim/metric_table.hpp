@@ -14,10 +14,12 @@ namespace anpc::sim {
 /// How a figure is held: what values it takes, and how metrics.json writes it.
 enum class MetricKind {
   Real,        ///< a number; metrics.json writes a non-finite one as null
-  Count,       ///< a whole number >= 0; metrics.json writes an integer
-  Optional,    ///< a number, or NaN where there is none (null in metrics.json)
+  Count,       ///< a whole number in [0, kMaxCount]; metrics.json writes an integer
+  Optional,    ///< a finite number, or NaN where there is none (null in metrics.json)
   LossReason,  ///< a LossReason's code, NaN for a run not lost; its name in metrics.json
 };
+/// The largest count a file may give (a run's samples, statuses, reversals).
+inline constexpr double kMaxCount = 1e9;
 
 struct MetricColumn {
   /// The column of compare.csv, sweep.csv and study.csv, and the key of Python's tables.
@@ -30,6 +32,8 @@ struct MetricColumn {
   double (*get)(const Metrics&) = nullptr;
   /// Sets the figure from the value `get` gives; null for a figure derived from the others.
   void (*set)(Metrics&, double) = nullptr;
+  /// A wall-clock time: the only figures that differ between two runs of the same thing.
+  bool wall_clock = false;
   /// Whether `value` is one this figure takes (a whole number for a count, a known code).
   [[nodiscard]] bool accepts(double value) const;
 };
@@ -38,5 +42,8 @@ struct MetricColumn {
 [[nodiscard]] std::span<const MetricColumn> metric_columns();
 /// The figure named `name` (MetricColumn::name), or null.
 [[nodiscard]] const MetricColumn* find_metric(std::string_view name);
+/// The figure named `name`, which must be one: throws std::out_of_range otherwise (a name
+/// written in code, not read from a file).
+[[nodiscard]] const MetricColumn& metric(std::string_view name);
 
 }  // namespace anpc::sim
