@@ -219,12 +219,15 @@ const std::array kControllerOptions{
 
 using K = control::KanayamaSettings;
 const std::array kKanayamaOptions{
-    number<K>("k_x_per_s", {}, "gain k_x [1/s]", 0.0, kBig,
-              [](K& s) -> double& { return s.k_x_per_s; }, true),
-    number<K>("k_y_per_m2", {}, "gain k_y [1/m^2]", 0.0, kBig,
-              [](K& s) -> double& { return s.k_y_per_m2; }, true),
-    number<K>("k_theta_per_m", {}, "gain k_theta [1/m]", 0.0, kBig,
-              [](K& s) -> double& { return s.k_theta_per_m; }, true),
+    number<K>(
+        "k_x_per_s", {}, "gain k_x [1/s]", 0.0, kBig, [](K& s) -> double& { return s.k_x_per_s; },
+        true),
+    number<K>(
+        "k_y_per_m2", {}, "gain k_y [1/m^2]", 0.0, kBig,
+        [](K& s) -> double& { return s.k_y_per_m2; }, true),
+    number<K>(
+        "k_theta_per_m", {}, "gain k_theta [1/m]", 0.0, kBig,
+        [](K& s) -> double& { return s.k_theta_per_m; }, true),
     number<K>("velocity_loop_gain", {}, "fraction of the deadbeat velocity loop, in (0, 1]", 1e-6,
               1.0, [](K& s) -> double& { return s.velocity_loop_gain; }),
 };
