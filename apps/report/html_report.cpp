@@ -100,16 +100,10 @@ std::string setup_html(const Document& d) {
 
 // The figures the results table shows after the paper's MSE, in its order.
 const std::vector<const sim::MetricColumn*>& result_columns() {
-  static const std::vector<const sim::MetricColumn*> c = [] {
-    std::vector<const sim::MetricColumn*> columns;
-    for (const char* name :
-         {"rms_after_x", "rms_after_y", "rms_after_theta", "max_after_x", "max_after_y",
-          "max_after_theta", "control_effort", "velocity_reversals_whole_run",
-          "velocity_reversals_after_transient", "peak_speed_mps"}) {
-      columns.push_back(&sim::metric(name));
-    }
-    return columns;
-  }();
+  static const std::vector<const sim::MetricColumn*> c = sim::metrics_named(
+      {"rms_after_x", "rms_after_y", "rms_after_theta", "max_after_x", "max_after_y",
+       "max_after_theta", "control_effort", "velocity_reversals_whole_run",
+       "velocity_reversals_after_transient", "peak_speed_mps"});
   return c;
 }
 

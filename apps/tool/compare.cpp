@@ -86,17 +86,10 @@ std::vector<Entry> controllers(const std::string& scenario) {
 
 // The figures compare.md shows, in its order (compare.csv has them all).
 const std::vector<const sim::MetricColumn*>& markdown_columns() {
-  static const std::vector<const sim::MetricColumn*> c = [] {
-    std::vector<const sim::MetricColumn*> columns;
-    for (const char* name :
-         {"mse_x", "mse_y", "mse_theta", "rms_after_x", "rms_after_y", "rms_after_theta",
-          "max_after_position_m", "max_between_samples_m", "control_effort",
-          "torque_total_variation", "velocity_reversals_whole_run",
-          "velocity_reversals_after_transient", "peak_speed_mps"}) {
-      columns.push_back(&sim::metric(name));
-    }
-    return columns;
-  }();
+  static const std::vector<const sim::MetricColumn*> c = sim::metrics_named(
+      {"mse_x", "mse_y", "mse_theta", "rms_after_x", "rms_after_y", "rms_after_theta",
+       "max_after_position_m", "max_between_samples_m", "control_effort", "torque_total_variation",
+       "velocity_reversals_whole_run", "velocity_reversals_after_transient", "peak_speed_mps"});
   return c;
 }
 

@@ -857,10 +857,7 @@ void bind(py::module_& m) {
           d["json_pointer"] = std::string(c.json_pointer);
           d["unit"] = std::string(c.unit);
           d["what"] = std::string(c.what);
-          d["kind"] = c.kind == sim::MetricKind::Count        ? "count"
-                      : c.kind == sim::MetricKind::Optional   ? "optional"
-                      : c.kind == sim::MetricKind::LossReason ? "loss_reason"
-                                                              : "real";
+          d["kind"] = std::string(sim::to_string(c.kind));
           d["derived"] = c.set == nullptr;
           d["wall_clock"] = c.wall_clock;
           out.append(d);

@@ -52,7 +52,7 @@ int PredictiveController::optimise_gauss_newton(std::chrono::steady_clock::time_
         it.have_hessian = false;
         continue;
       }
-      it.have_hessian = false;  // a J^T J from an earlier point no longer fits: form it at u_
+      it.have_hessian = false;  // a J^T J from an earlier point does not fit u_: form it there
       continue;
     }
     if (gauss_newton_accept(it)) {
@@ -108,7 +108,7 @@ void PredictiveController::gauss_newton_solve(GaussNewtonIterate& it, int iterat
 }
 
 bool PredictiveController::gauss_newton_line_search(GaussNewtonIterate& it) {
-  // With a J^T J from an earlier point, a failed full step means it no longer fits: no line
+  // With a J^T J from an earlier point, a failed full step means it does not fit u_: no line
   // search on it, a new one instead.
   const int searches = it.hessian_at_u ? 12 : 1;
   if (!delta_.allFinite()) return false;

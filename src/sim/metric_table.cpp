@@ -211,6 +211,26 @@ const MetricColumn* find_metric(std::string_view name) {
   return nullptr;
 }
 
+std::vector<const MetricColumn*> metrics_named(std::initializer_list<std::string_view> names) {
+  std::vector<const MetricColumn*> out;
+  for (const std::string_view name : names) out.push_back(&metric(name));
+  return out;
+}
+
+std::string_view to_string(MetricKind kind) {
+  switch (kind) {
+    case MetricKind::Real:
+      return "real";
+    case MetricKind::Count:
+      return "count";
+    case MetricKind::Optional:
+      return "optional";
+    case MetricKind::LossReason:
+      return "loss_reason";
+  }
+  return "unknown";
+}
+
 const MetricColumn& metric(std::string_view name) {
   const MetricColumn* c = find_metric(name);
   if (c == nullptr) throw std::out_of_range("no metric named " + std::string(name));

@@ -63,8 +63,8 @@ TEST(ClosedLoopMetrics, ReversalsAreCountedOverTheWholeRunAndAfterTheTransient) 
       0);
 }
 
-// The metrics table: one row per figure, names and places unique, every stored figure set back
-// as it was read, the derived ones computed from the others.
+// The metrics table: one row per figure, names and places unique, every stored figure's getter
+// returning what its setter was given, the derived ones computed from the others.
 TEST(MetricTable, EveryStoredFigureReadsBackAsItWasSet) {
   std::set<std::string_view> names, places;
   sim::Metrics m;

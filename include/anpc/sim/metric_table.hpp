@@ -4,8 +4,10 @@
 // metrics (metrics.json, the report, the CSVs of compare, sweep and study, Python) loops over it,
 // so that a metric added here appears in all of them.
 
+#include <initializer_list>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "anpc/sim/closed_loop.hpp"
 
@@ -45,5 +47,10 @@ struct MetricColumn {
 /// The figure named `name`, which must be one: throws std::out_of_range otherwise (a name
 /// written in code, not read from a file).
 [[nodiscard]] const MetricColumn& metric(std::string_view name);
+/// The figures named `names`, in their order (a table's selection; metric() for each).
+[[nodiscard]] std::vector<const MetricColumn*> metrics_named(
+    std::initializer_list<std::string_view> names);
+/// "real", "count", "optional", "loss_reason".
+[[nodiscard]] std::string_view to_string(MetricKind kind);
 
 }  // namespace anpc::sim
