@@ -12,6 +12,8 @@
 
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/nominal_predictor.hpp"
+#include "anpc/control/predictive_controller.hpp"
+#include "anpc/control/real_time_iteration.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
 #include "anpc/sim/closed_loop.hpp"
@@ -99,10 +101,11 @@ class Loop {
         predictor_(make_predictor(setup, scenario_.sample_time_s)),
         pristine_(make_predictor(setup, scenario_.sample_time_s)),
         feedforward_(make_feedforward(setup, scenario_.sample_time_s)),
-        controller_(context(setup), settings(horizon, setup), *predictor_, *feedforward_),
+        controller_(
+            make_controller(context(setup), settings(horizon, setup), *predictor_, *feedforward_)),
         robot_(scenario_.robot),
         sensor_(sensor_for(setup)),
-        window_(static_cast<std::size_t>(controller_.horizon()) + 1) {
+        window_(static_cast<std::size_t>(controller_->horizon()) + 1) {
     input_.reference = window_;
     restart();
   }
@@ -126,6 +129,19 @@ class Loop {
         estimation::EstimatorSettings::from_sensor(sensor_for(setup), c.sample_time_s, {}));
   }
 
+  /// The controller of `settings`: RealTimeIteration for its optimiser, else
+  /// PredictiveController.
+  static std::unique_ptr<control::Controller> make_controller(
+      const control::ControlContext& context, const control::PredictiveSettings& settings,
+      control::Predictor& predictor, control::Feedforward& feedforward) {
+    if (settings.optimizer == Optimizer::RealTimeIteration) {
+      return std::make_unique<control::RealTimeIteration>(context, settings, predictor,
+                                                          feedforward);
+    }
+    return std::make_unique<control::PredictiveController>(context, settings, predictor,
+                                                           feedforward);
+  }
+
   /// One sample of the loop.
   void sample() {
     if (k_ > kSamplesPerLap) restart();
@@ -134,7 +150,7 @@ class Loop {
     reference_.sample_window(k_, ts, window_);
     input_.t_s = t;
     input_.measured_pose = sensor_.measure(robot_.state().pose());
-    controller_.step(input_, output_);
+    controller_->step(input_, output_);
     input_.last_applied = robot_.step(output_.tau, ts);
     ++k_;
   }
@@ -144,7 +160,15 @@ class Loop {
     restore_identifier(*predictor_, *pristine_);
     restart();
   }
-  control::PredictiveController& controller() { return controller_; }
+  control::Controller& controller() { return *controller_; }
+  /// The controller as a PredictiveController, or as a RealTimeIteration (the setup's optimiser
+  /// says which; std::bad_cast for the other).
+  control::PredictiveController& predictive() {
+    return dynamic_cast<control::PredictiveController&>(*controller_);
+  }
+  control::RealTimeIteration& real_time_iteration() {
+    return dynamic_cast<control::RealTimeIteration&>(*controller_);
+  }
   const control::ControlInput& input() const { return input_; }
   const control::ControlOutput& output() const { return output_; }
 
@@ -154,7 +178,7 @@ class Loop {
   void restart() {
     const Pose start = trajectory::Lemniscate::paper_initial_pose();
     robot_.reset({start.x(), start.y(), start.z(), 0.0, 0.0});
-    controller_.reset(start);
+    controller_->reset(start);
     sensor_.reset(start);
     input_.last_applied.setZero();
     k_ = 0;
@@ -163,7 +187,7 @@ class Loop {
   sim::Scenario scenario_;
   std::unique_ptr<control::Predictor> predictor_, pristine_;
   std::unique_ptr<control::Feedforward> feedforward_;
-  control::PredictiveController controller_;
+  std::unique_ptr<control::Controller> controller_;
   plant::Robot robot_;
   plant::PoseSensor sensor_;
   trajectory::Lemniscate reference_;

@@ -14,8 +14,8 @@
 #include <memory>
 #include <vector>
 
-#include "../tests/control/predictive_controller_access.hpp"
 #include "anpc/control/feedforward.hpp"
+#include "anpc/control/horizon_problem.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/plant/sensor.hpp"
@@ -27,19 +27,18 @@ namespace {
 using namespace anpc;
 using namespace anpc::bench;
 using control::Optimizer;
-using Access = control::PredictiveControllerTestAccess;
 
-// Times body(controller, u) at a state of the closed loop (after 20 samples of the lemniscate),
-// with u the corrections the controller starts from there.
+// Times body(problem, u) on the horizon problem of a state of the closed loop (the 20th sample
+// of the lemniscate), with u the corrections the controller found there.
 template <typename Body>
 void at_closed_loop_state(benchmark::State& state, Body body) {
   Loop loop(static_cast<int>(state.range(0)), Setup{});
   for (int k = 0; k < 20; ++k) loop.sample();
-  control::PredictiveController& c = loop.controller();
-  Access::prepare(c, loop.input());
-  const Eigen::VectorXd u = Access::corrections(c);
+  control::PredictiveController& c = loop.predictive();
+  control::HorizonProblem& problem = c.problem();
+  const Eigen::VectorXd u = c.corrections();
   for (auto _ : state) {
-    body(c, u);
+    body(problem, u);
     benchmark::ClobberMemory();
   }
 }
@@ -47,9 +46,9 @@ void at_closed_loop_state(benchmark::State& state, Body body) {
 // One prediction with the residual Jacobian, and the gradient J^T r.
 void BM_HorizonGradient(benchmark::State& state) {
   Eigen::VectorXd gradient(2 * state.range(0));
-  at_closed_loop_state(state, [&](control::PredictiveController& c, const Eigen::VectorXd& u) {
-    benchmark::DoNotOptimize(Access::predict_horizon(c, u, true));
-    Access::horizon_gradient(c, gradient);
+  at_closed_loop_state(state, [&](control::HorizonProblem& problem, const Eigen::VectorXd& u) {
+    benchmark::DoNotOptimize(problem.evaluate(u, control::HorizonProblem::Derivatives::Full));
+    problem.gradient(gradient);
     benchmark::DoNotOptimize(gradient.data());
   });
 }
@@ -59,9 +58,9 @@ BENCHMARK(BM_HorizonGradient)->Arg(1)->Arg(5)->Arg(10);
 // an iteration with a reused J^T J pays.
 void BM_AdjointGradient(benchmark::State& state) {
   Eigen::VectorXd gradient(2 * state.range(0));
-  at_closed_loop_state(state, [&](control::PredictiveController& c, const Eigen::VectorXd& u) {
-    benchmark::DoNotOptimize(Access::predict_horizon(c, u, false));
-    benchmark::DoNotOptimize(Access::adjoint_gradient(c, u, gradient));
+  at_closed_loop_state(state, [&](control::HorizonProblem& problem, const Eigen::VectorXd& u) {
+    benchmark::DoNotOptimize(problem.evaluate(u, control::HorizonProblem::Derivatives::None));
+    benchmark::DoNotOptimize(problem.adjoint_gradient(u, gradient));
     benchmark::DoNotOptimize(gradient.data());
   });
 }
@@ -69,8 +68,8 @@ BENCHMARK(BM_AdjointGradient)->Arg(1)->Arg(5)->Arg(10);
 
 // One prediction over the horizon without derivatives (a line-search trial).
 void BM_HorizonPrediction(benchmark::State& state) {
-  at_closed_loop_state(state, [](control::PredictiveController& c, const Eigen::VectorXd& u) {
-    benchmark::DoNotOptimize(Access::predict_horizon(c, u, false));
+  at_closed_loop_state(state, [](control::HorizonProblem& problem, const Eigen::VectorXd& u) {
+    benchmark::DoNotOptimize(problem.evaluate(u, control::HorizonProblem::Derivatives::None));
   });
 }
 BENCHMARK(BM_HorizonPrediction)->Arg(1)->Arg(5)->Arg(10);
@@ -140,7 +139,7 @@ void BM_RealTimeIterationFeedback(benchmark::State& state, const Setup& setup) {
   const int horizon = static_cast<int>(state.range(0));
   std::vector<LapSample> lap = recorded_lap(horizon, setup);
   Loop loop(horizon, setup);
-  control::PredictiveController& c = loop.controller();
+  control::RealTimeIteration& c = loop.real_time_iteration();
   control::ControlOutput output;
   std::size_t k = 0;
   for (auto _ : state) {

@@ -3,13 +3,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "anpc/control/horizon_problem.hpp"
 #include "anpc/ident/identifier.hpp"
 
-#include "../../tests/control/predictive_controller_access.hpp"
-
 namespace anpc::peers {
-
-using Access = control::PredictiveControllerTestAccess;
 
 NominalModel NominalModel::of(const control::NominalPredictor& predictor) {
   const control::NominalPredictor::Settings& s = predictor.settings();
@@ -54,10 +51,10 @@ HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
   sample_time_s = controller.context().sample_time_s;
   z0 = Eigen::VectorXd::Zero(state_size);
   steps = controller.prediction_steps();
-  speed_row = Access::speed_rows(controller);
-  limit_row = Access::limit_rows(controller);
+  speed_row = controller.problem().speed_rows();
+  limit_row = controller.problem().limit_rows();
   rows_per_sample = 3 + speed_row[0] + speed_row[1] + limit_row[0] + limit_row[1];
-  residual_count = Access::residual_count(controller);
+  residual_count = controller.problem().residual_count();
   sq_q = std::sqrt(s.q);
   sq_q_theta = std::sqrt(s.q_theta);
   sq_r = std::sqrt(s.r);
@@ -74,15 +71,15 @@ HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
   upper.setConstant(2 * horizon, std::numeric_limits<double>::infinity());
 }
 
-void HorizonProblem::load(const control::PredictiveController& controller) {
-  z0 = Access::present_state(controller);
-  tau_ref = Access::reference_torques(controller);
-  reference = Access::reference(controller);
-  reference_speed = Access::reference_speed(controller);
-  theta_branch = Access::theta_branch(controller);
-  last_applied = Access::last_applied(controller);
-  lower = Access::lower_bounds(controller);
-  upper = Access::upper_bounds(controller);
+void HorizonProblem::load(const control::HorizonProblem& problem) {
+  z0 = problem.present_state();
+  tau_ref = problem.reference_torques();
+  reference = problem.reference();
+  reference_speed = problem.reference_speed();
+  theta_branch = problem.theta_branch();
+  last_applied = problem.last_applied();
+  lower = problem.lower_bounds();
+  upper = problem.upper_bounds();
 }
 
 double HorizonProblem::cost(const Eigen::VectorXd& u) const {

@@ -3,9 +3,9 @@
 // (include/anpc/control/predictive_controller.hpp: J1 of eq. 52 with the tail, rate, speed and
 // limit terms) through the nominal predictor or the neural one (neural_step.hpp), written once as
 // a template on the scalar so that other solvers can differentiate it automatically (Ceres's
-// Jets): the same residuals, in the same order, as PredictiveController::predict. The data of a
-// sample come from the controller after its set-up (load()); tests/peers/ checks the residuals
-// and their Jacobian against the controller's.
+// Jets): the same residuals, in the same order, as control::HorizonProblem::evaluate. The data
+// of a sample come from the controller's problem after its set-up (load()); tests/peers/ checks
+// the residuals and their Jacobian against the controller's.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -76,9 +76,9 @@ struct HorizonProblem {
   /// any other predictor.
   HorizonProblem(const control::PredictiveController& controller,
                  const control::Predictor& predictor);
-  /// The sample's data from the controller after its set-up (PredictiveControllerTestAccess::
-  /// prepare, or a step); allocates nothing.
-  void load(const control::PredictiveController& controller);
+  /// The sample's data from the controller's horizon problem after its set-up (in a
+  /// HorizonSolver's solve, or after a step); allocates nothing.
+  void load(const control::HorizonProblem& problem);
 
   /// r(u) (residual_count entries): the pose errors of the N + tail samples, each followed by
   /// its speed and limit rows, then the effort rows sqrt(r) u and the rate rows.

@@ -13,8 +13,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "../../tests/control/predictive_controller_access.hpp"
-
 namespace anpc::peers {
 
 std::string_view to_string(SolverKind kind) {
@@ -304,32 +302,27 @@ std::unique_ptr<Solver> make_solver(SolverKind kind, const HorizonProblem& probl
   }
 }
 
-using Access = control::PredictiveControllerTestAccess;
-
 PeerController::PeerController(SolverKind kind, const control::ControlContext& context,
                                const control::PredictiveSettings& settings,
                                control::Predictor& predictor, control::Feedforward& feedforward,
                                Stopping stopping)
     : kind_(kind),
-      inner_(context, settings, predictor, feedforward),
+      inner_(context, settings, predictor, feedforward, *this),
       problem_(inner_, predictor),
       solver_(make_solver(kind, problem_, stopping)) {}
 
-Status PeerController::step(const control::ControlInput& input,
-                            control::ControlOutput& output) noexcept {
-  // Our set-up (estimate, feedforward, reference, bounds, the warm start from the last
-  // solution), their solve, our output.
-  Access::prepare(inner_, input);
-  problem_.load(inner_);
-  u_ = Access::corrections(inner_);
+int PeerController::solve(control::HorizonProblem& problem, Eigen::VectorXd& u,
+                          control::PredictiveDiagnostics& diagnostics,
+                          std::chrono::steady_clock::time_point /*step_start*/) noexcept {
+  problem_.load(problem);
   SolveResult result;
   try {
-    result = solver_->solve(problem_, u_);
+    result = solver_->solve(problem_, u);
   } catch (...) {
     result.ok = false;
   }
-  if (!result.ok) result.cost = std::numeric_limits<double>::quiet_NaN();
-  return Access::finish_step(inner_, input, u_, result.cost, result.iterations, output);
+  diagnostics.final_cost = result.ok ? result.cost : std::numeric_limits<double>::quiet_NaN();
+  return result.iterations;
 }
 
 }  // namespace anpc::peers

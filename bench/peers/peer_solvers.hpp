@@ -6,6 +6,7 @@
 // tests that compare them (docs/performance.md, "Other solvers on the same problem").
 
 #include <Eigen/Core>
+#include <chrono>
 #include <memory>
 #include <string_view>
 
@@ -56,11 +57,11 @@ class Solver {
 [[nodiscard]] std::unique_ptr<Solver> make_solver(SolverKind kind, const HorizonProblem& problem,
                                                   Stopping stopping = Stopping::Defaults);
 
-/// PredictiveController with its optimisation done by `kind`, on the nominal predictor or the
-/// neural one (a PostureIdentifier of the default form; the residuals are templated on both,
-/// HorizonProblem). The predictor's estimate and online adaptation are ours, as the rest of the
-/// step. The input must be valid (no lost samples).
-class PeerController final : public control::Controller {
+/// PredictiveController with its optimisation done by `kind` (a HorizonSolver handed to it), on
+/// the nominal predictor or the neural one (a PostureIdentifier of the default form; the
+/// residuals are templated on both, HorizonProblem). The predictor's estimate and online
+/// adaptation are ours, as the rest of the step.
+class PeerController final : public control::Controller, private control::HorizonSolver {
  public:
   /// `predictor` and `feedforward` must outlive the controller. Throws std::invalid_argument for
   /// another predictor (HorizonProblem).
@@ -69,17 +70,25 @@ class PeerController final : public control::Controller {
                  control::Feedforward& feedforward, Stopping stopping = Stopping::Defaults);
 
   void reset(const Pose& initial_pose) override { inner_.reset(initial_pose); }
-  Status step(const control::ControlInput& input, control::ControlOutput& output) noexcept override;
+  Status step(const control::ControlInput& input,
+              control::ControlOutput& output) noexcept override {
+    return inner_.step(input, output);
+  }
   [[nodiscard]] int horizon() const override { return inner_.horizon(); }
   [[nodiscard]] std::string_view name() const override { return to_string(kind_); }
   [[nodiscard]] const HorizonProblem& problem() const { return problem_; }
 
  private:
+  /// Our set-up (estimate, feedforward, reference, bounds, the warm start from the last
+  /// solution) is loaded into the peer's problem, their solve, our output.
+  int solve(control::HorizonProblem& problem, Eigen::VectorXd& u,
+            control::PredictiveDiagnostics& diagnostics,
+            std::chrono::steady_clock::time_point step_start) noexcept override;
+
   SolverKind kind_;
   control::PredictiveController inner_;
   HorizonProblem problem_;
   std::unique_ptr<Solver> solver_;
-  Eigen::VectorXd u_;
 };
 
 }  // namespace anpc::peers

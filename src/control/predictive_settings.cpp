@@ -4,7 +4,7 @@
 #include <optional>
 #include <string_view>
 
-#include "anpc/control/predictive_controller.hpp"
+#include "anpc/control/predictive_settings.hpp"
 #include "predictive_internal.hpp"
 
 namespace anpc::control {

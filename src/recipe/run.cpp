@@ -11,6 +11,7 @@
 #include "anpc/control/baselines/linear_mpc.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/control/predictive_controller.hpp"
+#include "anpc/control/real_time_iteration.hpp"
 #include "anpc/ident/identifier.hpp"
 
 namespace anpc::recipe {
@@ -216,8 +217,13 @@ ControllerBundle build_controller(const ControllerSpec& spec, const TrainedModel
       b.feedforward = std::make_unique<control::ZeroFeedforward>();
       break;
   }
-  b.controller = std::make_unique<control::PredictiveController>(spec.context, spec.anpc,
-                                                                 *b.predictor, *b.feedforward);
+  if (spec.anpc.optimizer == control::Optimizer::RealTimeIteration) {
+    b.controller = std::make_unique<control::RealTimeIteration>(spec.context, spec.anpc,
+                                                                *b.predictor, *b.feedforward);
+  } else {
+    b.controller = std::make_unique<control::PredictiveController>(spec.context, spec.anpc,
+                                                                   *b.predictor, *b.feedforward);
+  }
   return b;
 }
 

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "anpc/control/nominal_predictor.hpp"
+#include "anpc/control/predictive_controller.hpp"
+#include "anpc/control/real_time_iteration.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/trajectory/trajectory.hpp"
 #include "anpc_test/allocation_counter.hpp"
@@ -43,7 +45,9 @@ constexpr int kMostCounted = 1 << 30;
 // Runs `warm_up` steps, then counts the allocations of `counted` steps of the closed loop on the
 // lemniscate (the paper's disturbance on; laps repeat) with the given controller.
 // With `delay`, the controller is given the pose of that many samples before.
-Counts count_closed_loop(PredictiveController& c, int counted, int warm_up = 5, int delay = 0) {
+// (`c` is a PredictiveController or a RealTimeIteration.)
+template <typename C>
+Counts count_closed_loop(C& c, int counted, int warm_up = 5, int delay = 0) {
   counted = std::min(counted, kMostCounted);
   const double ts = c.context().sample_time_s;
   plant::Robot::Settings rs;
@@ -198,7 +202,7 @@ TEST_F(ControllerAllocation, TheRealTimeIterationAllocatesNothing) {
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
     ControlContext c_ekf = context();
     if (ekf) c_ekf.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
-    PredictiveController c(c_ekf, settings_for(Optimizer::RealTimeIteration), predictor, ff);
+    RealTimeIteration c(c_ekf, settings_for(Optimizer::RealTimeIteration), predictor, ff);
     const Counts counts = count_closed_loop(c, 2000);
     EXPECT_EQ(counts.allocations, 0);
     EXPECT_EQ(counts.bad_status, 0);
@@ -220,10 +224,16 @@ TEST(ControllerAllocationNominal, EveryOptimiserAllocatesNothing) {
       ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
       ControlContext k = context();
       if (limited) k.limits.max_abs_left_Nm = 0.05;
-      PredictiveController c(k, settings_for(o), predictor, ff);
       // 10 000 steps for the default optimiser, fewer for the others (the ASan build is slow).
       const bool full = o == Optimizer::GaussNewton && !limited;
-      const Counts counts = count_closed_loop(c, full ? 10000 : 2000);
+      Counts counts;
+      if (o == Optimizer::RealTimeIteration) {
+        RealTimeIteration c(k, settings_for(o), predictor, ff);
+        counts = count_closed_loop(c, 2000);
+      } else {
+        PredictiveController c(k, settings_for(o), predictor, ff);
+        counts = count_closed_loop(c, full ? 10000 : 2000);
+      }
       EXPECT_EQ(counts.allocations, 0);
       if (o != Optimizer::Paper) {
         EXPECT_EQ(counts.bad_status, 0);

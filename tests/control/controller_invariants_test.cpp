@@ -30,7 +30,7 @@
 #include "anpc/control/predictive_controller.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/plant/robot.hpp"
-#include "predictive_controller_access.hpp"
+#include "probe_solver.hpp"
 
 namespace {
 using anpc::PlantState;
@@ -38,7 +38,6 @@ using anpc::Pose;
 using anpc::Status;
 using anpc::Torques;
 using namespace anpc::control;
-using Access = PredictiveControllerTestAccess;
 namespace ident = anpc::ident;
 namespace plant = anpc::plant;
 
@@ -208,7 +207,7 @@ void check_step(PredictiveController& c, const ControlOutput& out, Status status
     // The reported cost is the cost of the corrections the step returns.
     const double final_cost = c.diagnostics().final_cost;
     ASSERT_EQ(out.cost, final_cost);
-    ASSERT_EQ(Access::predict_horizon(c, Access::corrections(c), false), final_cost);
+    ASSERT_EQ(c.problem().evaluate(c.corrections(), HorizonProblem::Derivatives::None), final_cost);
   }
   if (s.optimizer != Optimizer::Paper && status != Status::NonFinite) {
     const PredictiveDiagnostics& d = c.diagnostics();

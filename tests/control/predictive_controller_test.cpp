@@ -25,8 +25,8 @@
 #include "anpc/trajectory/trajectory.hpp"
 #include "anpc_test/eigen_assert.hpp"
 #include "anpc_test/finite_difference.hpp"
-#include "predictive_controller_access.hpp"
 #include "predictive_support.hpp"
+#include "probe_solver.hpp"
 
 namespace {
 using anpc::PlantState;
@@ -35,7 +35,7 @@ using anpc::Status;
 using anpc::Torques;
 using anpc::wrap_angle;
 using namespace anpc::control;
-using Access = PredictiveControllerTestAccess;
+using Probed = anpc_test::ProbedController;
 namespace ident = anpc::ident;
 namespace plant = anpc::plant;
 namespace sim = anpc::sim;
@@ -72,7 +72,7 @@ struct MidRun {
   ControlInput input;
   Pose start;
 
-  MidRun(PredictiveController& c, double t_s, const Pose& offset, const Torques& first,
+  MidRun(Probed& c, double t_s, const Pose& offset, const Torques& first,
          double heading_turns = 0.0, bool step_last = false)
       : reference(trajectory::Lemniscate::Settings{}),
         window(static_cast<std::size_t>(c.horizon()) + 1) {
@@ -86,7 +86,7 @@ struct MidRun {
     input.t_s = t_s - ts;
     input.measured_pose = start;
     input.reference = window;
-    Access::prepare(c, input);
+    c.set_up(input);
     const Torques applied = robot.step(first, ts);
     reference.sample(t_s, ts, window);
     input.t_s = t_s;
@@ -96,7 +96,7 @@ struct MidRun {
       ControlOutput out;
       c.step(input, out);
     } else {
-      Access::prepare(c, input);
+      c.set_up(input);
     }
   }
 };
@@ -112,27 +112,30 @@ Eigen::VectorXd random_corrections(int horizon, std::mt19937& rng) {
   return c;
 }
 
-// Checks residual_jacobian() and horizon_gradient() at u against central differences of
+// Checks residual_jacobian() and gradient() at u against central differences of
 // residuals() and of the cost.
-void check_horizon_derivatives(PredictiveController& c, const Eigen::VectorXd& u) {
-  Access::predict_horizon(c, u, true);
-  const Eigen::MatrixXd jacobian = Access::residual_jacobian(c);
+void check_horizon_derivatives(HorizonProblem& problem, const Eigen::VectorXd& u) {
+  problem.evaluate(u, HorizonProblem::Derivatives::Full);
+  const Eigen::MatrixXd jacobian = problem.residual_jacobian();
   Eigen::VectorXd gradient(u.size());
-  Access::horizon_gradient(c, gradient);
+  problem.gradient(gradient);
   EXPECT_TRUE(anpc_test::check_jacobian(
       [&](const Eigen::VectorXd& v) {
-        Access::predict_horizon(c, v, false);
-        return Eigen::VectorXd(Access::residuals(c));
+        problem.evaluate(v, HorizonProblem::Derivatives::None);
+        return Eigen::VectorXd(problem.residuals());
       },
       u, jacobian, 1e-6, 1e-9));
   const Eigen::VectorXd numeric = anpc_test::central_difference_gradient(
-      [&](const Eigen::VectorXd& v) { return Access::predict_horizon(c, v, false); }, u);
+      [&](const Eigen::VectorXd& v) {
+        return problem.evaluate(v, HorizonProblem::Derivatives::None);
+      },
+      u);
   EXPECT_TRUE(anpc_test::derivative_matches(gradient, numeric, 1e-6, 1e-9));
   EXPECT_GT(gradient.norm(), 1e-3);  // not a check of zeros
   // The same gradient by the backward pass, after a prediction without derivatives.
-  Access::predict_horizon(c, u, false);
+  problem.evaluate(u, HorizonProblem::Derivatives::None);
   Eigen::VectorXd adjoint(u.size());
-  ASSERT_TRUE(Access::adjoint_gradient(c, u, adjoint));
+  ASSERT_TRUE(problem.adjoint_gradient(u, adjoint));
   EXPECT_MATRIX_NEAR(adjoint, gradient, 1e-12 * gradient.norm());
 }
 
@@ -149,12 +152,45 @@ TEST(PredictiveController, ResidualJacobianAndHorizonGradientMatchFiniteDifferen
         ZeroFeedforward zero;
         ModelInverseFeedforward inverse(heavy, 0.5);
         Feedforward& ff = model_inverse ? static_cast<Feedforward&>(inverse) : zero;
-        PredictiveController c(at(), settings_with(horizon, tail), predictor, ff);
+        Probed c(at(), settings_with(horizon, tail), predictor, ff);
         MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
         for (int trial = 0; trial < 3; ++trial) {
-          check_horizon_derivatives(c, random_corrections(horizon, rng));
+          check_horizon_derivatives(c.problem(), random_corrections(horizon, rng));
         }
       }
+}
+
+// The horizon problem on its own, without a controller: set up at a state of the robot's,
+// its derivatives match finite differences and its bounds keep tau_ref + u within the limits.
+TEST(HorizonProblem, StandsAloneWithoutAController) {
+  std::mt19937 rng(27);
+  NominalPredictor predictor = anpc_test::nominal_predictor();
+  ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+  const ControlContext context = at(0.5, MotionLimits::none(), {0.05, 0.04});
+  HorizonProblem problem(context, settings_with(4, 2), predictor);
+  EXPECT_EQ(problem.corrections(), 8);
+  EXPECT_EQ(problem.steps(), 6);
+  EXPECT_EQ(problem.residual_count(), 3 * 6 + 2 * 8);
+  const trajectory::Lemniscate reference;
+  std::vector<Pose> window(8);
+  reference.sample(5.0, 0.5, window);
+  ControlInput input;
+  input.t_s = 5.0;
+  input.reference = window;
+  input.last_applied = {0.01, 0.02};
+  Eigen::VectorXd present(5);
+  present << window[0].x() + 0.03, window[0].y() - 0.02, window[0].z() + 2.0 * kPi + 0.1, 0.2, 0.1;
+  problem.set_up(input, present, ff);
+  EXPECT_MATRIX_NEAR(problem.present_state(), present, 0.0);
+  EXPECT_NEAR(problem.theta_branch(), -2.0 * kPi, 1e-12);
+  for (int i = 0; i < 4; ++i) {
+    const Torques& ref = problem.reference_torques()[static_cast<std::size_t>(i)];
+    EXPECT_DOUBLE_EQ(problem.upper_bounds()[2 * i], 0.05 - ref.x());
+    EXPECT_DOUBLE_EQ(problem.lower_bounds()[2 * i + 1], -0.04 - ref.y());
+  }
+  for (int trial = 0; trial < 3; ++trial) {
+    check_horizon_derivatives(problem, random_corrections(4, rng));
+  }
 }
 
 PredictiveSettings speed_settings(int horizon, int tail);
@@ -171,11 +207,11 @@ TEST(PredictiveController, CoarsePredictionStepDerivativesMatchFiniteDifferences
       ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
       PredictiveSettings s = speed_settings(horizon, tail);
       s.prediction_step_s = 0.5;
-      PredictiveController c(speed_context(0.1), s, predictor, ff);
+      Probed c(speed_context(0.1), s, predictor, ff);
       ASSERT_EQ(c.stride(), 5);
       MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
       for (int trial = 0; trial < 3; ++trial) {
-        check_horizon_derivatives(c, random_corrections(horizon, rng));
+        check_horizon_derivatives(c.problem(), random_corrections(horizon, rng));
       }
     }
 }
@@ -189,12 +225,12 @@ TEST(PredictiveController, TheFeedforwardOfASampleIsAtItsMiddleWithinTheStep) {
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
     PredictiveSettings s = settings_with(3, 1);
     s.prediction_step_s = 0.5;
-    PredictiveController c(at(0.5 / m), s, predictor, ff);
+    Probed c(at(0.5 / m), s, predictor, ff);
     MidRun run(c, 7.0, {0.01, -0.02, 0.1}, {0.01, 0.04}, 0.0, true);
     ControlOutput out;
     const Status status = c.step(run.input, out);
     ASSERT_TRUE(status == Status::Ok || status == Status::MaxIterations) << to_string(status);
-    const std::vector<Torques>& tau_ref = Access::reference_torques(c);
+    const std::vector<Torques>& tau_ref = c.problem().reference_torques();
     const Torques expected = tau_ref[0] - 0.5 * (1.0 - 1.0 / m) * (tau_ref[1] - tau_ref[0]);
     EXPECT_GT((tau_ref[1] - tau_ref[0]).norm(), 1e-4);  // a feedforward that changes
     EXPECT_MATRIX_NEAR(out.tau_ref, expected, 1e-15);
@@ -208,7 +244,7 @@ TEST(PredictiveController, AWindowShortOfTheCoarseHorizonIsUnusable) {
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   PredictiveSettings s = settings_with(3, 1);
   s.prediction_step_s = 0.5;
-  PredictiveController c(at(0.1), s, predictor, ff);
+  Probed c(at(0.1), s, predictor, ff);
   EXPECT_EQ(c.horizon(), (3 + 1 + 1) * 5);
   const trajectory::Lemniscate reference;
   c.reset(reference.pose(0.0));
@@ -232,10 +268,10 @@ TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
     ident::PostureIdentifier predictor(
         anpc_test::random_model(form, ident::IncrementCoordinates::Arc, 5, 6));
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-    PredictiveController c(at(), settings_with(4, 2, 0.5), predictor, ff);
+    Probed c(at(), settings_with(4, 2, 0.5), predictor, ff);
     MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
     for (int trial = 0; trial < 3; ++trial) {
-      check_horizon_derivatives(c, random_corrections(4, rng));
+      check_horizon_derivatives(c.problem(), random_corrections(4, rng));
     }
   }
 }
@@ -266,17 +302,17 @@ TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
       SCOPED_TRACE(::testing::Message() << "N " << horizon << " tail " << tail);
       NominalPredictor predictor = anpc_test::nominal_predictor();
       ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-      PredictiveController c(speed_context(), speed_settings(horizon, tail), predictor, ff);
+      Probed c(speed_context(), speed_settings(horizon, tail), predictor, ff);
       MidRun run(c, 7.0, {0.05, -0.08, 0.3}, {0.01, 0.04});
       for (int trial = 0; trial < 3; ++trial) {
         const Eigen::VectorXd u = random_corrections(horizon, rng);
-        check_horizon_derivatives(c, u);
+        check_horizon_derivatives(c.problem(), u);
         // Each sample's rows: the pose (3), the speeds (2), the excess over the limits (2).
-        Access::predict_horizon(c, u, false);
+        c.problem().evaluate(u, HorizonProblem::Derivatives::None);
         const PredictiveSettings& s = c.settings();
         for (int i = 0; i < c.prediction_steps(); ++i) {
-          const Pose from = i == 0 ? Pose(run.input.measured_pose) : Access::predicted_pose(c, i);
-          const Pose to = Access::predicted_pose(c, i + 1);
+          const Pose from = i == 0 ? Pose(run.input.measured_pose) : c.problem().predicted_pose(i);
+          const Pose to = c.problem().predicted_pose(i + 1);
           const double mid = 0.5 * (from.z() + to.z());
           const double v =
               ((to.x() - from.x()) * std::cos(mid) + (to.y() - from.y()) * std::sin(mid)) / 0.5;
@@ -288,13 +324,13 @@ TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
               ((b.x() - a.x()) * std::cos(ref_mid) + (b.y() - a.y()) * std::sin(ref_mid)) / 0.5;
           const double omega_r = (b.z() - a.z()) / 0.5;
           const auto row = static_cast<Eigen::Index>(7 * i);
-          EXPECT_NEAR(Access::residuals(c)[row + 3], std::sqrt(s.q_v) * (v - v_r), 1e-12) << i;
-          EXPECT_NEAR(Access::residuals(c)[row + 4], std::sqrt(s.q_omega) * (omega - omega_r),
+          EXPECT_NEAR(c.problem().residuals()[row + 3], std::sqrt(s.q_v) * (v - v_r), 1e-12) << i;
+          EXPECT_NEAR(c.problem().residuals()[row + 4], std::sqrt(s.q_omega) * (omega - omega_r),
                       1e-12);
           const double excess_v = std::max({v - 0.22, -v, 0.0});
           const double excess_omega = std::max(std::abs(omega) - 0.31, 0.0);
-          EXPECT_NEAR(Access::residuals(c)[row + 5], std::sqrt(40.0) * excess_v, 1e-12) << i;
-          EXPECT_NEAR(Access::residuals(c)[row + 6], std::sqrt(40.0) * excess_omega, 1e-12) << i;
+          EXPECT_NEAR(c.problem().residuals()[row + 5], std::sqrt(40.0) * excess_v, 1e-12) << i;
+          EXPECT_NEAR(c.problem().residuals()[row + 6], std::sqrt(40.0) * excess_omega, 1e-12) << i;
           active += (excess_v > 0) + (excess_omega > 0);
         }
       }
@@ -315,12 +351,12 @@ TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {
   const std::pair<ControlContext, PredictiveSettings> cases[] = {
       {speed_context(), speed_settings(3, 1)}, {some_limits, some}};
   for (const auto& [context, s] : cases) {
-    PredictiveController c(context, s, predictor, ff);
+    Probed c(context, s, predictor, ff);
     MidRun run(c, 12.0, {-0.03, 0.04, -0.2}, {0.02, -0.03});
-    EXPECT_EQ(Access::residuals(c).size(),
+    EXPECT_EQ(c.problem().residuals().size(),
               (s.q_omega > 0 ? 7 : 5) * c.prediction_steps() + 2 * 2 * s.horizon);
     for (int trial = 0; trial < 3; ++trial)
-      check_horizon_derivatives(c, random_corrections(3, rng));
+      check_horizon_derivatives(c.problem(), random_corrections(3, rng));
   }
 }
 
@@ -330,29 +366,30 @@ TEST(PredictiveController, OrientationErrorIsMeasuredOnThePresentBranch) {
   std::mt19937 rng(23);
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveController shifted(at(), settings_with(3, 1), predictor, ff);
+  Probed shifted(at(), settings_with(3, 1), predictor, ff);
   MidRun run(shifted, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 1.0);
   const Eigen::VectorXd u = random_corrections(3, rng);
-  const double cost_shifted = Access::predict_horizon(shifted, u, true);
-  const Eigen::VectorXd residuals_shifted = Access::residuals(shifted);
-  check_horizon_derivatives(shifted, u);
+  const double cost_shifted = shifted.problem().evaluate(u, HorizonProblem::Derivatives::Full);
+  const Eigen::VectorXd residuals_shifted = shifted.problem().residuals();
+  check_horizon_derivatives(shifted.problem(), u);
 
   NominalPredictor predictor2 = anpc_test::nominal_predictor();
-  PredictiveController plain(at(), settings_with(3, 1), predictor2, ff);
+  Probed plain(at(), settings_with(3, 1), predictor2, ff);
   MidRun run2(plain, 9.0, {0.02, 0.01, 0.1}, {0.01, 0.02}, 0.0);
-  EXPECT_NEAR(Access::predict_horizon(plain, u, false), cost_shifted, 1e-9 * cost_shifted);
-  EXPECT_MATRIX_NEAR(Access::residuals(plain), residuals_shifted, 1e-9);
+  EXPECT_NEAR(plain.problem().evaluate(u, HorizonProblem::Derivatives::None), cost_shifted,
+              1e-9 * cost_shifted);
+  EXPECT_MATRIX_NEAR(plain.problem().residuals(), residuals_shifted, 1e-9);
 }
 
 // Predicts the horizon independently through the predictor and checks predicted_pose,
 // one_step_jacobian and paper_gradient against eqs. 55-58 with B_n = dq(t+n+1)/dtau(t+n).
-void check_paper_gradient(PredictiveController& c, Predictor& predictor, Feedforward& ff,
-                          const MidRun& run, const Eigen::VectorXd& u) {
+void check_paper_gradient(Probed& c, Predictor& predictor, Feedforward& ff, const MidRun& run,
+                          const Eigen::VectorXd& u) {
   const PredictiveSettings& s = c.settings();
   const int n_steps = c.prediction_steps();
-  Access::predict_horizon(c, u, true);
+  c.problem().evaluate(u, HorizonProblem::Derivatives::Full);
   Eigen::VectorXd gradient(u.size());
-  Access::paper_gradient(c, u, gradient);
+  c.problem().paper_gradient(u, gradient);
 
   std::vector<Torques> tau_ref(static_cast<std::size_t>(n_steps));
   ff.reference_torques(run.input, tau_ref);
@@ -367,8 +404,8 @@ void check_paper_gradient(PredictiveController& c, Predictor& predictor, Feedfor
     predictor.step(z, tau, z_next, nullptr, &b);
     z = z_next;
     const Eigen::Matrix<double, 3, 2> b_pose = b.topRows<3>();
-    EXPECT_MATRIX_NEAR(Access::one_step_jacobian(c, n), b_pose, 1e-14);
-    EXPECT_MATRIX_NEAR(Access::predicted_pose(c, n + 1), Pose(z.head<3>()), 1e-14);
+    EXPECT_MATRIX_NEAR(c.problem().one_step_jacobian(n), b_pose, 1e-14);
+    EXPECT_MATRIX_NEAR(c.problem().predicted_pose(n + 1), Pose(z.head<3>()), 1e-14);
     Eigen::Vector3d e = run.window[static_cast<std::size_t>(n) + 1] - Pose(z.head<3>());
     e.z() -= branch;
     const Eigen::Vector3d weights(s.q, s.q, s.q_theta);
@@ -386,7 +423,7 @@ TEST(PredictiveController, PaperGradientIsEquations55To58WithOneStepJacobians) {
     SCOPED_TRACE(::testing::Message() << "N " << horizon);
     NominalPredictor predictor = anpc_test::nominal_predictor();
     ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-    PredictiveController c(at(), settings_with(horizon, 2), predictor, ff);
+    Probed c(at(), settings_with(horizon, 2), predictor, ff);
     MidRun run(c, 31.0, {0.04, 0.03, -0.25}, {0.005, 0.03}, 1.0);
     check_paper_gradient(c, predictor, ff, run, random_corrections(horizon, rng));
   }
@@ -397,23 +434,23 @@ TEST(PredictiveController, PaperGradientIsExactForOneStepWithoutTailOrRate) {
   std::mt19937 rng(25);
   NominalPredictor predictor = anpc_test::nominal_predictor();
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
-  PredictiveController c(at(), settings_with(1, 0, 0.0), predictor, ff);
+  Probed c(at(), settings_with(1, 0, 0.0), predictor, ff);
   MidRun run(c, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
   const Eigen::VectorXd u = random_corrections(1, rng);
-  Access::predict_horizon(c, u, true);
+  c.problem().evaluate(u, HorizonProblem::Derivatives::Full);
   Eigen::VectorXd paper(2), exact(2);
-  Access::paper_gradient(c, u, paper);
-  Access::horizon_gradient(c, exact);
+  c.problem().paper_gradient(u, paper);
+  c.problem().gradient(exact);
   EXPECT_MATRIX_NEAR(paper, exact, 1e-12 * exact.norm());
   // ... and a longer horizon makes them differ (the velocity a torque leaves persists).
   NominalPredictor predictor5 = anpc_test::nominal_predictor();
-  PredictiveController c5(at(), settings_with(5, 0, 0.0), predictor5, ff);
+  Probed c5(at(), settings_with(5, 0, 0.0), predictor5, ff);
   MidRun run5(c5, 18.0, {0.04, -0.03, 0.2}, {0.01, 0.0});
   const Eigen::VectorXd u5 = random_corrections(5, rng);
-  Access::predict_horizon(c5, u5, true);
+  c5.problem().evaluate(u5, HorizonProblem::Derivatives::Full);
   Eigen::VectorXd paper5(10), exact5(10);
-  Access::paper_gradient(c5, u5, paper5);
-  Access::horizon_gradient(c5, exact5);
+  c5.problem().paper_gradient(u5, paper5);
+  c5.problem().gradient(exact5);
   EXPECT_GT((paper5 - exact5).norm(), 0.1 * exact5.norm());
 }
 
@@ -446,10 +483,10 @@ TEST(PredictiveController, PaperFormOneStepJacobiansAreEquations69To74) {
   ident::PostureIdentifier predictor(model);
   ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
   const int horizon = 4;
-  PredictiveController c(at(), settings_with(horizon, 0), predictor, ff);
+  Probed c(at(), settings_with(horizon, 0), predictor, ff);
   MidRun run(c, 14.0, {0.03, -0.05, 0.15}, {0.01, 0.03});
   const Eigen::VectorXd u = random_corrections(horizon, rng);
-  Access::predict_horizon(c, u, true);
+  c.problem().evaluate(u, HorizonProblem::Derivatives::Full);
   check_paper_gradient(c, predictor, ff, run, u);
 
   // By hand from the weights: net = VH G~ + VC ctx + Vb (65), h = 2 / (1 + e^-net) - 1 (67),
@@ -489,9 +526,9 @@ TEST(PredictiveController, PaperFormOneStepJacobiansAreEquations69To74) {
         by_hand(k, i) = sc.output_scale[k] * sum / sc.input_scale[i];
       }
     }
-    EXPECT_MATRIX_NEAR(Access::one_step_jacobian(c, n), by_hand, 1e-12 * by_hand.norm())
+    EXPECT_MATRIX_NEAR(c.problem().one_step_jacobian(n), by_hand, 1e-12 * by_hand.norm())
         << "n " << n;
-    EXPECT_MATRIX_NEAR(Access::predicted_pose(c, n + 1), next, 1e-12) << "n " << n;
+    EXPECT_MATRIX_NEAR(c.problem().predicted_pose(n + 1), next, 1e-12) << "n " << n;
     EXPECT_GT(by_hand.norm(), 1e-3);
     context = net.alpha().cwiseProduct(context) + net.beta().cwiseProduct(h);
     pose = next;
@@ -504,7 +541,7 @@ TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
   const int horizon = 4;
   // Without speed limits, so that the applied correction is the plan's first (limit_motion is
   // tested on its own).
-  PredictiveController c(at(0.5, MotionLimits::none()), settings_with(horizon, 1), predictor, ff);
+  Probed c(at(0.5, MotionLimits::none()), settings_with(horizon, 1), predictor, ff);
   trajectory::Lemniscate reference;
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
   const Pose start = trajectory::Lemniscate::paper_initial_pose();
@@ -515,7 +552,7 @@ TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
   input.reference = window;
   ControlOutput out;
   ASSERT_NE(c.step(input, out), Status::InvalidInput);
-  const Eigen::VectorXd solution = Access::corrections(c);
+  const Eigen::VectorXd solution = c.corrections();
   EXPECT_GT(solution.norm(), 1e-4);
   EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(solution.head<2>()), 0.0);
   EXPECT_MATRIX_NEAR(out.tau, Torques(out.tau_ref + out.tau_feedback), 1e-15);
@@ -523,10 +560,10 @@ TEST(PredictiveController, WarmStartShiftsTheLastSolutionByOneSample) {
   input.t_s = 0.5;
   input.measured_pose = start + Pose(0.001, 0.002, 0.0);
   input.last_applied = out.tau;
-  Access::prepare(c, input);
+  c.set_up(input);
   Eigen::VectorXd shifted = solution;
   for (int i = 0; i + 1 < horizon; ++i) shifted.segment<2>(2 * i) = solution.segment<2>(2 * i + 2);
-  EXPECT_MATRIX_NEAR(Access::corrections(c), shifted, 0.0);
+  EXPECT_MATRIX_NEAR(c.corrections(), shifted, 0.0);
 }
 
 TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
@@ -535,7 +572,7 @@ TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
   PredictiveSettings s = settings_with(3, 0);
   s.apply = ApplyRule::Last;
   // Without speed limits: the applied correction is the plan's, unlimited.
-  PredictiveController c(at(0.5, MotionLimits::none()), s, predictor, ff);
+  Probed c(at(0.5, MotionLimits::none()), s, predictor, ff);
   trajectory::Lemniscate reference;
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1);
   reference.sample(0.0, 0.5, window);
@@ -545,8 +582,8 @@ TEST(PredictiveController, LiteralApplyRuleAppliesTheLastCorrection) {
   input.reference = window;
   ControlOutput out;
   c.step(input, out);
-  EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(Access::corrections(c).tail<2>()), 0.0);
-  EXPECT_GT((Access::corrections(c).tail<2>() - Access::corrections(c).head<2>()).norm(), 1e-6);
+  EXPECT_MATRIX_NEAR(out.tau_feedback, Torques(c.corrections().tail<2>()), 0.0);
+  EXPECT_GT((c.corrections().tail<2>() - c.corrections().head<2>()).norm(), 1e-6);
 }
 
 TEST(PredictiveController, OptimizerNamesReadBackAsTheirOptimizer) {
@@ -571,15 +608,15 @@ TEST(PredictiveController, GaussNewtonConvergesToAStationaryPointWithoutLimits) 
     s.max_iterations = 50;
     s.tolerance = 0.0;
     s.optimizer = o;
-    PredictiveController c(at(), s, predictor, ff);
+    Probed c(at(), s, predictor, ff);
     MidRun run(c, 21.0, {0.05, -0.05, 0.3}, {0.01, 0.03}, 0.0, true);
-    const Eigen::VectorXd u = Access::corrections(c);
+    const Eigen::VectorXd u = c.corrections();
     const double initial = c.diagnostics().initial_cost;
     Eigen::VectorXd gradient(u.size()), at_zero(u.size());
-    Access::predict_horizon(c, u, true);
-    Access::horizon_gradient(c, gradient);
-    Access::predict_horizon(c, Eigen::VectorXd::Zero(u.size()), true);
-    Access::horizon_gradient(c, at_zero);
+    c.problem().evaluate(u, HorizonProblem::Derivatives::Full);
+    c.problem().gradient(gradient);
+    c.problem().evaluate(Eigen::VectorXd::Zero(u.size()), HorizonProblem::Derivatives::Full);
+    c.problem().gradient(at_zero);
     EXPECT_LT(c.diagnostics().final_cost, 0.5 * initial);
     EXPECT_LT(gradient.norm(), 1e-6 * at_zero.norm())
         << "gradient " << gradient.transpose() << " at zero " << at_zero.transpose();
@@ -618,22 +655,22 @@ TEST(PredictiveController, GaussNewtonDescendsAlongTheBoundsWhereTorqueLimitsBin
     s.max_iterations = o == Optimizer::Gradient ? 5000 : 100;
     s.tolerance = 0.0;
     s.optimizer = o;
-    PredictiveController c(at(0.5, {}, {0.02, 0.02}), s, predictor, ff);
+    Probed c(at(0.5, {}, {0.02, 0.02}), s, predictor, ff);
     // 0.3 m off the path and turned away from it: the plan wants more torque than the limits.
     MidRun run(c, 21.0, {0.3, -0.3, 0.8}, {0.02, -0.02}, 0.0, true);
-    const Eigen::VectorXd u = Access::corrections(c);
-    const Eigen::VectorXd& lower = Access::lower_bounds(c);
-    const Eigen::VectorXd& upper = Access::upper_bounds(c);
+    const Eigen::VectorXd u = c.corrections();
+    const Eigen::VectorXd& lower = c.problem().lower_bounds();
+    const Eigen::VectorXd& upper = c.problem().upper_bounds();
     Eigen::VectorXd gradient(u.size()), at_zero(u.size());
-    const double cost = Access::predict_horizon(c, u, true);
-    Access::horizon_gradient(c, gradient);
+    const double cost = c.problem().evaluate(u, HorizonProblem::Derivatives::Full);
+    c.problem().gradient(gradient);
     if (o == Optimizer::Gradient) {
       gradient_cost = cost;
       continue;
     }
     Eigen::VectorXd zero = Eigen::VectorXd::Zero(u.size());
-    Access::predict_horizon(c, zero, true);
-    Access::horizon_gradient(c, at_zero);
+    c.problem().evaluate(zero, HorizonProblem::Derivatives::Full);
+    c.problem().gradient(at_zero);
     int bound = 0;
     for (Eigen::Index i = 0; i < u.size(); ++i) {
       ASSERT_GE(u[i], lower[i]);
@@ -673,6 +710,9 @@ TEST(PredictiveController, RejectsBadSettings) {
       "both");
   rejects([](PredictiveSettings& s) { s.prediction_step_s = 0.7; }, "whole multiple");
   rejects([](PredictiveSettings& s) { s.paper_learning_rate = 0.0; }, "paper_learning_rate");
+  // The real-time iteration is a controller of its own.
+  rejects([](PredictiveSettings& s) { s.optimizer = Optimizer::RealTimeIteration; },
+          "RealTimeIteration");
 }
 
 // ---- Closed loop ----------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-// The real-time iteration (Optimizer::RealTimeIteration) against its definition: on a
+// The real-time iteration (control::RealTimeIteration) against its definition: on a
 // linear-quadratic problem, where one Gauss-Newton step is the minimum, one step per sample
 // equals the converged Gauss-Newton step; the split API (prepare() between samples, then
 // feedback()) equals the one-call step() bit for bit; and in closed loop on the paper's cases it
@@ -7,17 +7,19 @@
 
 #include <cmath>
 #include <span>
+#include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "anpc/control/predictive_controller.hpp"
+#include "anpc/control/real_time_iteration.hpp"
 #include "anpc/plant/robot.hpp"
 #include "anpc/recipe/controller_spec.hpp"
 #include "anpc/recipe/run.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "anpc/trajectory/trajectory.hpp"
 #include "anpc_test/eigen_assert.hpp"
-#include "predictive_controller_access.hpp"
 #include "predictive_support.hpp"
 
 namespace {
@@ -25,7 +27,6 @@ using anpc::Pose;
 using anpc::Status;
 using anpc::Torques;
 using namespace anpc::control;
-using Access = PredictiveControllerTestAccess;
 namespace plant = anpc::plant;
 namespace recipe = anpc::recipe;
 namespace sim = anpc::sim;
@@ -105,8 +106,10 @@ ControlContext linear_quadratic_context() {
 // with the measurement off by `offset` so that the prepared prediction is not the measured
 // state) and returns the corrections of each sample. With `split`, prepare() runs after each
 // sample for the next one and feedback() takes the measurement; else step() does both.
-std::vector<ControlOutput> run(PredictiveController& c, LinearPredictor& plant_model, int samples,
-                               bool split, const Pose& offset = {0.01, -0.02, 0.05}) {
+// (`c` is a PredictiveController, or with `split` a RealTimeIteration.)
+template <typename C>
+std::vector<ControlOutput> run(C& c, LinearPredictor& plant_model, int samples, bool split,
+                               const Pose& offset = {0.01, -0.02, 0.05}) {
   const double ts = c.context().sample_time_s;
   const trajectory::Lemniscate reference;
   const Pose start = trajectory::Lemniscate::paper_initial_pose();
@@ -121,12 +124,17 @@ std::vector<ControlOutput> run(PredictiveController& c, LinearPredictor& plant_m
   for (int k = 0; k < samples; ++k) {
     reference.sample_window(k, ts, window);
     input.t_s = k * ts;
-    if (split && k > 0) {
-      EXPECT_EQ(c.prepare(input), Status::Ok);  // before the measurement
-    }
     input.measured_pose = z.head<3>() + (k % 2 == 0 ? offset : Pose(-offset));
     ControlOutput out;
-    const Status status = split ? c.feedback(input, out) : c.step(input, out);
+    Status status = Status::Ok;
+    if constexpr (std::is_same_v<C, RealTimeIteration>) {
+      if (split && k > 0) {
+        EXPECT_EQ(c.prepare(input), Status::Ok);  // before the measurement (not read)
+      }
+      status = split ? c.feedback(input, out) : c.step(input, out);
+    } else {
+      status = c.step(input, out);
+    }
     EXPECT_EQ(status, Status::Ok) << "k " << k;
     outputs.push_back(out);
     plant_model.step(z, out.tau, next, nullptr, nullptr);
@@ -141,11 +149,22 @@ TEST(RealTimeIteration, NamedRti) {
   EXPECT_EQ(optimizer_from_string("rti"), Optimizer::RealTimeIteration);
 }
 
+TEST(RealTimeIteration, RunsTheRealTimeIterationOnly) {
+  LinearPredictor model(0.5);
+  ZeroFeedforward ff;
+  EXPECT_THROW(RealTimeIteration(linear_quadratic_context(),
+                                 linear_quadratic(Optimizer::GaussNewton), model, ff),
+               std::invalid_argument);
+  EXPECT_THROW(PredictiveController(linear_quadratic_context(),
+                                    linear_quadratic(Optimizer::RealTimeIteration), model, ff),
+               std::invalid_argument);
+}
+
 TEST(RealTimeIteration, OneStepIsTheConvergedStepOnALinearQuadraticProblem) {
   LinearPredictor model_rti(0.5), model_gn(0.5), plant_rti(0.5), plant_gn(0.5);
   ZeroFeedforward ff_rti, ff_gn;
-  PredictiveController rti(linear_quadratic_context(),
-                           linear_quadratic(Optimizer::RealTimeIteration), model_rti, ff_rti);
+  RealTimeIteration rti(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
+                        model_rti, ff_rti);
   PredictiveController gn(linear_quadratic_context(), linear_quadratic(Optimizer::GaussNewton),
                           model_gn, ff_gn);
   const auto a = run(rti, plant_rti, 30, false);
@@ -175,7 +194,7 @@ TEST(RealTimeIteration, PrepareThenFeedbackIsTheOneCallStepBitForBit) {
   std::vector<std::vector<std::pair<Torques, double>>> runs;  // torques and cost of each sample
   for (const bool split : {false, true}) {
     recipe::ControllerBundle bundle = recipe::build_controller(spec, models);
-    auto& c = dynamic_cast<PredictiveController&>(*bundle.controller);
+    auto& c = dynamic_cast<RealTimeIteration&>(*bundle.controller);
     plant::Robot robot(scenario.robot);
     const trajectory::Lemniscate reference;
     const Pose start = trajectory::Lemniscate::paper_initial_pose();
@@ -208,10 +227,10 @@ TEST(RealTimeIteration, PrepareThenFeedbackIsTheOneCallStepBitForBit) {
 TEST(RealTimeIteration, AnotherWindowInFeedbackPreparesAgain) {
   LinearPredictor model_a(0.5), model_b(0.5), plant_a(0.5), plant_b(0.5);
   ZeroFeedforward ff_a, ff_b;
-  PredictiveController a(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
-                         model_a, ff_a);
-  PredictiveController b(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
-                         model_b, ff_b);
+  RealTimeIteration a(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
+                      model_a, ff_a);
+  RealTimeIteration b(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
+                      model_b, ff_b);
   (void)run(a, plant_a, 10, false);
   (void)run(b, plant_b, 10, false);
   // b prepares for a window that does not come: its feedback must prepare for the one that does.
@@ -232,8 +251,8 @@ TEST(RealTimeIteration, AnotherWindowInFeedbackPreparesAgain) {
 TEST(RealTimeIteration, AnUnusableWindowPreparesNothing) {
   LinearPredictor model(0.5);
   ZeroFeedforward ff;
-  PredictiveController c(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
-                         model, ff);
+  RealTimeIteration c(linear_quadratic_context(), linear_quadratic(Optimizer::RealTimeIteration),
+                      model, ff);
   c.reset(Pose::Zero());
   std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1, Pose::Zero());
   ControlInput input;

@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "../control/predictive_controller_access.hpp"
 #include "../control/predictive_support.hpp"
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/nominal_predictor.hpp"
@@ -30,7 +29,6 @@
 namespace {
 
 using namespace anpc;
-using Access = control::PredictiveControllerTestAccess;
 using peers::SolverKind;
 
 constexpr SolverKind kSolvers[] = {SolverKind::CeresDocumented, SolverKind::CeresTuned,
@@ -106,13 +104,13 @@ class Probe final : public control::Controller {
   }
   Status step(const control::ControlInput& input,
               control::ControlOutput& output) noexcept override {
-    Eigen::VectorXd warm = Access::corrections(c_);
+    Eigen::VectorXd warm = c_.corrections();
     const int n = c_.settings().horizon;
     for (int i = 0; i + 1 < n; ++i) warm.segment<2>(2 * i) = warm.segment<2>(2 * i + 2);
     if (first_ || !warm.allFinite()) warm.setZero();
     first_ = false;
     const Status status = c_.step(input, output);
-    problem_.load(c_);
+    problem_.load(c_.problem());
     warm = warm.cwiseMax(problem_.lower).cwiseMin(problem_.upper);
     check_(c_, problem_, warm, output);
     return status;
@@ -182,7 +180,7 @@ TEST(PeersNeuralStep, IsTheIdentifiersStepAndItsJacobians) {
         ASSERT_EQ(n, identifier.state_size());
         using Jet = ceres::Jet<double, peers::NeuralModel::kMaxState + 2>;  // (z, tau)
         ASSERT_LE(n + 2, Jet::DIMENSION);
-        const Eigen::VectorXd& u = Access::corrections(c);
+        const Eigen::VectorXd& u = c.corrections();
         Eigen::VectorXd z = problem.z0, next(n), directed(n);
         const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
         Eigen::MatrixXd d_next_d_state(n, n), d_next_d_tau(n, 2);
@@ -240,8 +238,8 @@ TEST(PeersHorizonProblem, ResidualsAndJacobianAreTheControllers) {
         model, horizon,
         [&](control::PredictiveController& c, const peers::HorizonProblem& problem,
             const Eigen::VectorXd& /*warm*/, const control::ControlOutput& /*output*/) {
-          const Eigen::VectorXd u = Access::corrections(c);
-          const double cost = Access::predict_horizon(c, u, true);
+          const Eigen::VectorXd u = c.corrections();
+          const double cost = c.problem().evaluate(u, control::HorizonProblem::Derivatives::Full);
           const int p = 2 * horizon;
           using Jet = ceres::Jet<double, 20>;
           std::vector<Jet> uj(static_cast<std::size_t>(p));
@@ -254,8 +252,8 @@ TEST(PeersHorizonProblem, ResidualsAndJacobianAreTheControllers) {
             value[k] = r[static_cast<std::size_t>(k)].a;
             jacobian.row(k) = r[static_cast<std::size_t>(k)].v.head(p).transpose();
           }
-          ASSERT_MATRIX_NEAR(value, Access::residuals(c), 1e-12);
-          ASSERT_MATRIX_NEAR(jacobian, Access::residual_jacobian(c), 1e-9);
+          ASSERT_MATRIX_NEAR(value, c.problem().residuals(), 1e-12);
+          ASSERT_MATRIX_NEAR(jacobian, c.problem().residual_jacobian(), 1e-9);
           EXPECT_NEAR(problem.cost(u), cost, 1e-12 * (1.0 + cost));
           ++checked;
         });
@@ -288,7 +286,7 @@ Agreement agreement_over_lap(Model model, SolverKind kind, int horizon, peers::S
                         } else {
                           a.max_correction_difference =
                               std::max(a.max_correction_difference,
-                                       (u - Access::corrections(c)).cwiseAbs().maxCoeff());
+                                       (u - c.corrections()).cwiseAbs().maxCoeff());
                           a.max_relative_cost_difference =
                               std::max(a.max_relative_cost_difference,
                                        std::abs(problem.cost(u) - output.cost) / output.cost);

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "../control/predictive_controller_access.hpp"
+#include "../control/probe_solver.hpp"
 #include "anpc/control/feedforward.hpp"
 #include "anpc/control/nominal_predictor.hpp"
 #include "anpc/control/predictive_controller.hpp"
@@ -21,7 +21,6 @@
 
 namespace {
 using namespace anpc;
-using Access = control::PredictiveControllerTestAccess;
 
 // The table of docs/control.md: RMS after 10 s per axis [mm], measured with
 // `anpc track --scenario NAME --ts TS`; the bounds are 1.3 times these.
@@ -84,7 +83,7 @@ TEST(ControlRate, TheTunedControllerTracksAtEverySampleTime) {
 struct Horizon {
   control::NominalPredictor predictor;
   control::ZeroFeedforward feedforward;
-  control::PredictiveController controller;
+  anpc_test::ProbedController controller;
   std::vector<Pose> window;
 
   Horizon(double step_s, int steps, double q, double r, double r_rate)
@@ -115,10 +114,10 @@ struct Horizon {
     control::ControlInput input;
     input.reference = window;
     input.last_applied = last;
-    Access::prepare(controller, input);
+    controller.set_up(input);
     Eigen::VectorXd u(2 * controller.settings().horizon);
     for (int i = 0; i < controller.settings().horizon; ++i) u.segment<2>(2 * i) = tau(i * step_s);
-    return Access::predict_horizon(controller, u, false);
+    return controller.problem().evaluate(u, control::HorizonProblem::Derivatives::None);
   }
 };
 

@@ -10,7 +10,7 @@
 #include "anpc/control/baselines/kanayama.hpp"
 #include "anpc/control/baselines/linear_mpc.hpp"
 #include "anpc/control/motion_limits.hpp"
-#include "anpc/control/predictive_controller.hpp"
+#include "anpc/control/predictive_settings.hpp"
 #include "anpc/ident/identifier.hpp"
 #include "anpc/sim/scenario.hpp"
 
