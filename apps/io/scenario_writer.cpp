@@ -9,14 +9,14 @@
 #include <filesystem>
 #include <limits>
 
+#include "anpc/recipe/scenario_options.hpp"
+#include "io/option_table.hpp"
+
 namespace anpc::io {
 
 namespace {
 nlohmann::json to_json(const plant::Parameters& p) {
-  return {{"mass_kg", p.mass_kg},
-          {"inertia_kgm2", p.inertia_kgm2},
-          {"axle_length_m", p.axle_length_m},
-          {"wheel_radius_m", p.wheel_radius_m}};
+  return options_to_json(recipe::robot_parameter_options(), p);
 }
 
 nlohmann::json to_json(const std::vector<plant::DisturbanceTerm>& terms) {
@@ -25,11 +25,9 @@ nlohmann::json to_json(const std::vector<plant::DisturbanceTerm>& terms) {
     const char* kind = t.kind == plant::DisturbanceTerm::Kind::Constant ? "constant"
                        : t.kind == plant::DisturbanceTerm::Kind::Step   ? "step"
                                                                         : "sine";
-    out.push_back({{"kind", kind},
-                   {"amplitude", t.amplitude},
-                   {"frequency_radps", t.frequency_radps},
-                   {"phase_rad", t.phase_rad},
-                   {"start_s", t.start_s}});
+    nlohmann::json term = options_to_json(recipe::disturbance_term_options(), t);
+    term["kind"] = kind;
+    out.push_back(term);
   }
   return out;
 }
@@ -97,51 +95,25 @@ std::string scenario_yaml(const sim::Scenario& s, const nlohmann::json& controll
 }
 
 nlohmann::json to_json(const sim::Scenario& s) {
-  nlohmann::json j;
+  nlohmann::json j = options_to_json(recipe::scenario_options(), s);
   j["name"] = s.name;
-  j["sample_time_s"] = s.sample_time_s;
   j["duration_s"] = s.duration_s ? nlohmann::json(*s.duration_s) : nlohmann::json(nullptr);
-  j["transient_s"] = s.transient_s;
-  j["lost_position_error_m"] = s.lost_position_error_m;
   j["seed"] = s.seed;
   nlohmann::json t;
   t["kind"] = std::string(sim::to_string(s.trajectory.kind));
   switch (s.trajectory.kind) {
-    case sim::TrajectorySpec::Kind::Lemniscate: {
-      const auto& l = s.trajectory.lemniscate;
-      t.update({{"center_x_m", l.center_x_m},
-                {"center_y_m", l.center_y_m},
-                {"amplitude_x_m", l.amplitude_x_m},
-                {"amplitude_y_m", l.amplitude_y_m},
-                {"period_s", l.period_s}});
+    case sim::TrajectorySpec::Kind::Lemniscate:
+      t.update(options_to_json(recipe::lemniscate_options(), s.trajectory.lemniscate));
       break;
-    }
-    case sim::TrajectorySpec::Kind::Square: {
-      const auto& q = s.trajectory.square;
-      t.update({{"origin_x_m", q.origin_x_m},
-                {"origin_y_m", q.origin_y_m},
-                {"side_m", q.side_m},
-                {"speed_mps", q.speed_mps}});
+    case sim::TrajectorySpec::Kind::Square:
+      t.update(options_to_json(recipe::square_options(), s.trajectory.square));
       break;
-    }
-    case sim::TrajectorySpec::Kind::Circle: {
-      const auto& c = s.trajectory.circle;
-      t.update({{"center_x_m", c.center_x_m},
-                {"center_y_m", c.center_y_m},
-                {"radius_m", c.radius_m},
-                {"period_s", c.period_s},
-                {"phase_rad", c.phase_rad}});
+    case sim::TrajectorySpec::Kind::Circle:
+      t.update(options_to_json(recipe::circle_options(), s.trajectory.circle));
       break;
-    }
-    case sim::TrajectorySpec::Kind::Line: {
-      const auto& l = s.trajectory.line;
-      t.update({{"start_x_m", l.start_x_m},
-                {"start_y_m", l.start_y_m},
-                {"heading_rad", l.heading_rad},
-                {"speed_mps", l.speed_mps},
-                {"length_m", l.length_m}});
+    case sim::TrajectorySpec::Kind::Line:
+      t.update(options_to_json(recipe::line_options(), s.trajectory.line));
       break;
-    }
     case sim::TrajectorySpec::Kind::File:
       t["file"] = s.trajectory.file;
       break;
@@ -151,7 +123,6 @@ nlohmann::json to_json(const sim::Scenario& s) {
       s.initial_pose
           ? nlohmann::json({s.initial_pose->x(), s.initial_pose->y(), s.initial_pose->z()})
           : nlohmann::json(nullptr);
-  j["slip_threshold_mps"] = s.slip_threshold_mps;
   if (s.engine.engine == plant::Engine::Mujoco) {
     const plant::MujocoSettings& m = s.engine.mujoco;
     j["plant"] = {{"engine", "mujoco"},
@@ -161,7 +132,7 @@ nlohmann::json to_json(const sim::Scenario& s) {
                   {"left_joint", m.left_joint}};
   } else {
     j["plant"] = to_json(s.robot.parameters);
-    j["plant"]["panels_per_sample"] = s.robot.panels_per_sample;
+    j["plant"].update(options_to_json(recipe::robot_options(), s.robot));
     // A plant of one's own is named, so that its record is not read as the catalogue robot's.
     if (s.engine.engine == plant::Engine::Custom) j["plant"]["engine"] = "custom";
   }
@@ -170,47 +141,29 @@ nlohmann::json to_json(const sim::Scenario& s) {
   if (const plant::Drivetrain& d = s.robot.drivetrain;
       !d.ideal() && s.engine.engine == plant::Engine::Catalogue) {
     nlohmann::json& p = j["plant"];
+    p.update(options_to_json(recipe::drivetrain_options(), s.robot));
     p["viscous_friction_Nms"] = {d.right.viscous_Nms, d.left.viscous_Nms};
     p["coulomb_friction_Nm"] = {d.right.coulomb_Nm, d.left.coulomb_Nm};
-    p["actuator_time_constant_s"] = d.actuator_time_constant_s;
     if (d.wheel_radius_right_m) p["wheel_radius_right_m"] = *d.wheel_radius_right_m;
     if (d.wheel_radius_left_m) p["wheel_radius_left_m"] = *d.wheel_radius_left_m;
-    p["rk4_steps_per_panel"] = s.robot.rk4_steps_per_panel;
   }
   j["disturbance"] = {{"linear", to_json(s.robot.disturbance.linear)},
                       {"angular", to_json(s.robot.disturbance.angular)}};
-  j["torque_limits"] = {{"right_Nm", s.robot.limits.max_abs_right_Nm},
-                        {"left_Nm", s.robot.limits.max_abs_left_Nm}};
-  j["sensor"] = {{"noise_std_position_m", s.sensor.noise_std_position_m},
-                 {"noise_std_heading_rad", s.sensor.noise_std_heading_rad},
-                 {"delay_samples", s.sensor.delay_samples},
-                 {"dropout_probability", s.sensor.dropout_probability}};
+  j["torque_limits"] = options_to_json(recipe::torque_limit_options(), s.robot.limits);
+  j["sensor"] = options_to_json(recipe::sensor_options(), s.sensor);
   if (s.sensor.encoders.enabled) {
-    j["sensor"]["encoders"] = {{"noise_std_radps", s.sensor.encoders.noise_std_radps},
-                               {"counts_per_revolution", s.sensor.encoders.counts_per_revolution}};
+    j["sensor"]["encoders"] = options_to_json(recipe::encoder_options(), s.sensor.encoders);
   }
-  const estimation::EstimatorSettings& f = s.estimator;
-  j["estimator"] = {
-      {"kind", s.estimator_kind ? std::string(estimation::to_string(*s.estimator_kind)) : "auto"},
-      {"use_encoders", f.use_encoders},
-      {"process_linear_acceleration_std_mps2", f.process_linear_acceleration_std_mps2},
-      {"process_angular_acceleration_std_radps2", f.process_angular_acceleration_std_radps2},
-      {"process_position_std_m", f.process_position_std_m},
-      {"process_heading_std_rad", f.process_heading_std_rad},
-      {"initial_position_std_m", f.initial_position_std_m},
-      {"initial_heading_std_rad", f.initial_heading_std_rad}};
+  j["estimator"] = options_to_json(recipe::estimator_options(), s.estimator);
+  j["estimator"]["kind"] =
+      s.estimator_kind ? std::string(estimation::to_string(*s.estimator_kind)) : "auto";
   j["events"] = nlohmann::json::array();
   for (const auto& e : s.robot.events) {
     nlohmann::json ej = to_json(e.parameters);
     ej["time_s"] = e.time_s;
     j["events"].push_back(ej);
   }
-  const auto& x = s.excitation;
-  j["excitation"] = {{"sample_time_s", x.sample_time_s},
-                     {"amplitude_Nm", {x.amplitude_Nm.x(), x.amplitude_Nm.y()}},
-                     {"offset_Nm", {x.offset_Nm.x(), x.offset_Nm.y()}},
-                     {"switch_probability", x.switch_probability},
-                     {"min_hold_samples", x.min_hold_samples}};
+  j["excitation"] = options_to_json(recipe::excitation_options(), s.excitation);
   return j;
 }
 

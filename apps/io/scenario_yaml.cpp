@@ -12,36 +12,53 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "anpc/recipe/scenario_options.hpp"
 #include "io/builtin_files.hpp"
+#include "io/option_table.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace anpc::io {
 
 namespace {
 
+// The keys of option tables followed by `by_hand`, the keys read and written by hand.
+template <typename... Tables>
+std::vector<std::string> keys(std::initializer_list<const char*> by_hand, const Tables&... tables) {
+  std::vector<std::string> out;
+  (
+      [&] {
+        for (const auto& o : tables) out.emplace_back(o.key);
+      }(),
+      ...);
+  for (const char* k : by_hand) out.emplace_back(k);
+  return out;
+}
+
+// The keys of the catalogue robot read by hand: a MuJoCo robot's physics comes from its file.
+constexpr std::array kCatalogueKeysByHand{"viscous_friction_Nms", "coulomb_friction_Nm",
+                                          "wheel_radius_right_m", "wheel_radius_left_m"};
+constexpr std::array kMujocoKeys{"model", "body", "right_joint", "left_joint"};
+
 const std::vector<ScenarioSection> kSections{
-    {"disturbance term", {"kind", "amplitude", "frequency_radps", "phase_rad", "start_s"}},
+    {"disturbance term", keys({"kind"}, recipe::disturbance_term_options())},
     {"top level",
-     {"name", "sample_time_s", "duration_s", "transient_s", "lost_position_error_m",
-      "slip_threshold_mps", "seed", "trajectory", "initial_pose", "plant", "disturbance",
-      "torque_limits", "sensor", "events", "excitation", "estimator", "controller"}},
+     keys({"name", "duration_s", "seed", "trajectory", "initial_pose", "plant", "disturbance",
+           "torque_limits", "sensor", "events", "excitation", "estimator", "controller"},
+          recipe::scenario_options())},
     {"plant",
-     {"engine", "model", "body", "right_joint", "left_joint", "mass_kg", "inertia_kgm2",
-      "axle_length_m", "wheel_radius_m", "panels_per_sample", "viscous_friction_Nms",
-      "coulomb_friction_Nm", "actuator_time_constant_s", "wheel_radius_right_m",
-      "wheel_radius_left_m", "rk4_steps_per_panel"}},
-    {"torque_limits", {"right_Nm", "left_Nm"}},
-    {"sensor",
-     {"noise_std_position_m", "noise_std_heading_rad", "delay_samples", "dropout_probability",
-      "encoders"}},
-    {"sensor.encoders", {"noise_std_radps", "counts_per_revolution"}},
-    {"estimator",
-     {"kind", "use_encoders", "process_linear_acceleration_std_mps2",
-      "process_angular_acceleration_std_radps2", "process_position_std_m",
-      "process_heading_std_rad", "initial_position_std_m", "initial_heading_std_rad"}},
-    {"events", {"time_s", "mass_kg", "inertia_kgm2", "axle_length_m", "wheel_radius_m"}},
-    {"excitation",
-     {"sample_time_s", "amplitude_Nm", "offset_Nm", "switch_probability", "min_hold_samples"}},
+     [] {
+       std::vector<std::string> k = keys({"engine", "model", "body", "right_joint", "left_joint"},
+                                         recipe::robot_parameter_options(), recipe::robot_options(),
+                                         recipe::drivetrain_options());
+       k.insert(k.end(), kCatalogueKeysByHand.begin(), kCatalogueKeysByHand.end());
+       return k;
+     }()},
+    {"torque_limits", keys({}, recipe::torque_limit_options())},
+    {"sensor", keys({"encoders"}, recipe::sensor_options())},
+    {"sensor.encoders", keys({}, recipe::encoder_options())},
+    {"estimator", keys({"kind"}, recipe::estimator_options())},
+    {"events", keys({"time_s"}, recipe::robot_parameter_options())},
+    {"excitation", keys({}, recipe::excitation_options())},
 };
 
 const std::vector<std::string>& keys_of(const std::string& section) {
@@ -55,10 +72,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kBig = 1e9;
 
 void read_parameters(const YamlReader& r, plant::Parameters& p) {
-  p.mass_kg = r.number_or("mass_kg", p.mass_kg, 1e-6, kBig);
-  p.inertia_kgm2 = r.number_or("inertia_kgm2", p.inertia_kgm2, 1e-9, kBig);
-  p.axle_length_m = r.number_or("axle_length_m", p.axle_length_m, 1e-6, kBig);
-  p.wheel_radius_m = r.number_or("wheel_radius_m", p.wheel_radius_m, 1e-6, kBig);
+  read_options(r, recipe::robot_parameter_options(), p);
 }
 
 // A (right, left) pair of numbers >= 0, e.g. each wheel's friction.
@@ -77,27 +91,10 @@ void read_drivetrain(const YamlReader& p, plant::Robot::Settings& robot) {
   plant::Drivetrain& d = robot.drivetrain;
   read_wheel_pair(p, "viscous_friction_Nms", d.right.viscous_Nms, d.left.viscous_Nms);
   read_wheel_pair(p, "coulomb_friction_Nm", d.right.coulomb_Nm, d.left.coulomb_Nm);
-  d.actuator_time_constant_s =
-      p.number_or("actuator_time_constant_s", d.actuator_time_constant_s, 0.0, 1e3);
+  read_options(p, recipe::drivetrain_options(), robot);
   if (auto r = p.number("wheel_radius_right_m", 1e-6, kBig)) d.wheel_radius_right_m = *r;
   if (auto r = p.number("wheel_radius_left_m", 1e-6, kBig)) d.wheel_radius_left_m = *r;
-  if (auto n = p.integer("rk4_steps_per_panel", 1, 10000)) {
-    robot.rk4_steps_per_panel = static_cast<int>(*n);
-  }
 }
-
-// The keys of the catalogue robot alone: a MuJoCo robot's come from its file.
-constexpr std::array kCatalogueKeys{"mass_kg",
-                                    "inertia_kgm2",
-                                    "axle_length_m",
-                                    "wheel_radius_m",
-                                    "panels_per_sample",
-                                    "viscous_friction_Nms",
-                                    "coulomb_friction_Nm",
-                                    "actuator_time_constant_s",
-                                    "wheel_radius_right_m",
-                                    "wheel_radius_left_m",
-                                    "rk4_steps_per_panel"};
 
 }  // namespace
 
@@ -137,7 +134,13 @@ namespace {
 
 // The robot file of a MuJoCo plant, relative to the scenario file, read whole.
 plant::MujocoSettings read_mujoco(const YamlReader& p) {
-  for (const char* key : kCatalogueKeys) {
+  for (const std::string& key : keys({}, recipe::robot_parameter_options(), recipe::robot_options(),
+                                     recipe::drivetrain_options())) {
+    if (p.has(key)) {
+      throw p.error(key, "is a key of the catalogue robot; a MuJoCo robot's physics is its file's");
+    }
+  }
+  for (const char* key : kCatalogueKeysByHand) {
     if (p.has(key)) {
       throw p.error(key, "is a key of the catalogue robot; a MuJoCo robot's physics is its file's");
     }
@@ -173,14 +176,12 @@ void read_plant(const YamlReader& r, sim::Scenario& s) {
     }
     return;
   }
-  for (const char* key : {"model", "body", "right_joint", "left_joint"}) {
+  for (const char* key : kMujocoKeys) {
     if (p.has(key)) throw p.error(key, "is a key of a MuJoCo robot (engine: mujoco)");
   }
   s.engine = {};
   read_parameters(p, s.robot.parameters);
-  if (auto n = p.integer("panels_per_sample", 1, 10000)) {
-    s.robot.panels_per_sample = static_cast<int>(*n);
-  }
+  read_options(p, recipe::robot_options(), s.robot);
   read_drivetrain(p, s.robot);
 }
 
@@ -198,10 +199,7 @@ plant::DisturbanceTerm read_term(const YamlReader& r) {
   } else {
     throw r.error("kind", "expected one of: constant, step, sine, got '" + *kind + "'");
   }
-  t.amplitude = r.number_or("amplitude", 0.0, -kBig, kBig);
-  t.frequency_radps = r.number_or("frequency_radps", 0.0, 0.0, kBig);
-  t.phase_rad = r.number_or("phase_rad", 0.0, -kBig, kBig);
-  t.start_s = r.number_or("start_s", 0.0, -kBig, kBig);
+  read_options(r, recipe::disturbance_term_options(), t);
   return t;
 }
 
@@ -250,43 +248,23 @@ void read_trajectory(const YamlReader& root, sim::TrajectorySpec& spec) {
   spec.kind = *kind;
   switch (*kind) {
     case sim::TrajectorySpec::Kind::Lemniscate: {
-      r.allow_only(
-          {"kind", "center_x_m", "center_y_m", "amplitude_x_m", "amplitude_y_m", "period_s"});
-      auto& s = spec.lemniscate;
-      s.center_x_m = r.number_or("center_x_m", s.center_x_m, -kBig, kBig);
-      s.center_y_m = r.number_or("center_y_m", s.center_y_m, -kBig, kBig);
-      s.amplitude_x_m = r.number_or("amplitude_x_m", s.amplitude_x_m, -kBig, kBig);
-      s.amplitude_y_m = r.number_or("amplitude_y_m", s.amplitude_y_m, -kBig, kBig);
-      s.period_s = r.number_or("period_s", s.period_s, 1e-3, kBig);
+      r.allow_only(keys({"kind"}, recipe::lemniscate_options()));
+      read_options(r, recipe::lemniscate_options(), spec.lemniscate);
       break;
     }
     case sim::TrajectorySpec::Kind::Square: {
-      r.allow_only({"kind", "origin_x_m", "origin_y_m", "side_m", "speed_mps"});
-      auto& s = spec.square;
-      s.origin_x_m = r.number_or("origin_x_m", s.origin_x_m, -kBig, kBig);
-      s.origin_y_m = r.number_or("origin_y_m", s.origin_y_m, -kBig, kBig);
-      s.side_m = r.number_or("side_m", s.side_m, 1e-6, kBig);
-      s.speed_mps = r.number_or("speed_mps", s.speed_mps, 1e-6, kBig);
+      r.allow_only(keys({"kind"}, recipe::square_options()));
+      read_options(r, recipe::square_options(), spec.square);
       break;
     }
     case sim::TrajectorySpec::Kind::Circle: {
-      r.allow_only({"kind", "center_x_m", "center_y_m", "radius_m", "period_s", "phase_rad"});
-      auto& s = spec.circle;
-      s.center_x_m = r.number_or("center_x_m", s.center_x_m, -kBig, kBig);
-      s.center_y_m = r.number_or("center_y_m", s.center_y_m, -kBig, kBig);
-      s.radius_m = r.number_or("radius_m", s.radius_m, 1e-6, kBig);
-      s.period_s = r.number_or("period_s", s.period_s, 1e-3, kBig);
-      s.phase_rad = r.number_or("phase_rad", s.phase_rad, -kBig, kBig);
+      r.allow_only(keys({"kind"}, recipe::circle_options()));
+      read_options(r, recipe::circle_options(), spec.circle);
       break;
     }
     case sim::TrajectorySpec::Kind::Line: {
-      r.allow_only({"kind", "start_x_m", "start_y_m", "heading_rad", "speed_mps", "length_m"});
-      auto& s = spec.line;
-      s.start_x_m = r.number_or("start_x_m", s.start_x_m, -kBig, kBig);
-      s.start_y_m = r.number_or("start_y_m", s.start_y_m, -kBig, kBig);
-      s.heading_rad = r.number_or("heading_rad", s.heading_rad, -kBig, kBig);
-      s.speed_mps = r.number_or("speed_mps", s.speed_mps, 1e-6, kBig);
-      s.length_m = r.number_or("length_m", s.length_m, 1e-6, kBig);
+      r.allow_only(keys({"kind"}, recipe::line_options()));
+      read_options(r, recipe::line_options(), spec.line);
       break;
     }
     case sim::TrajectorySpec::Kind::File: {
@@ -315,14 +293,9 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
   // `controller` is read by the commands that use it (cli::controller_spec_from).
   sim::Scenario s = base;
   s.name = r.string("name").value_or(name);
-  s.sample_time_s =
-      r.number_or("sample_time_s", s.sample_time_s, kSampleTimeRange.min, kSampleTimeRange.max);
+  read_options(r, recipe::scenario_options(), s);
   // Without duration_s, one lap of the file's own trajectory (sim::duration), not the base's.
   s.duration_s = r.number("duration_s", kDurationRange.min, kDurationRange.max);
-  s.transient_s =
-      r.number_or("transient_s", s.transient_s, kTransientRange.min, kTransientRange.max);
-  s.lost_position_error_m = r.number_or("lost_position_error_m", s.lost_position_error_m, 1e-6,
-                                        std::numeric_limits<double>::infinity());
   if (auto seed = r.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) {
     s.seed = static_cast<std::uint64_t>(*seed);
   }
@@ -333,30 +306,27 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
     if (s.trajectory.kind != previous && !r.has("initial_pose")) s.initial_pose.reset();
   }
   if (auto q = r.numbers("initial_pose", 3)) s.initial_pose = Pose((*q)[0], (*q)[1], (*q)[2]);
-  s.slip_threshold_mps = r.number_or("slip_threshold_mps", s.slip_threshold_mps, 1e-6, 1e3);
   if (r.has("plant")) read_plant(r, s);
   if (r.has("disturbance")) s.robot.disturbance = read_disturbance(r);
   if (r.has("torque_limits")) {
     const YamlReader l = r.child("torque_limits");
     l.allow_only(keys_of("torque_limits"));
-    s.robot.limits.max_abs_right_Nm = l.number_or("right_Nm", kInf, 1e-9, kInf);
-    s.robot.limits.max_abs_left_Nm = l.number_or("left_Nm", kInf, 1e-9, kInf);
+    s.robot.limits = {};  // a wheel it does not name has no limit
+    read_options(l, recipe::torque_limit_options(), s.robot.limits);
   }
   if (r.has("sensor")) {
     const YamlReader n = r.child("sensor");
     n.allow_only(keys_of("sensor"));
-    s.sensor.noise_std_position_m = n.number_or("noise_std_position_m", 0.0, 0.0, 100.0);
-    s.sensor.noise_std_heading_rad = n.number_or("noise_std_heading_rad", 0.0, 0.0, 100.0);
-    s.sensor.delay_samples = static_cast<int>(n.integer("delay_samples", 0, 1000).value_or(0));
-    s.sensor.dropout_probability = n.number_or("dropout_probability", 0.0, 0.0, 0.99);
-    s.sensor.encoders = {};
+    // The section is the whole sensor: what it does not name is ideal (the seed is the run's).
+    const std::uint64_t seed = s.sensor.seed;
+    s.sensor = {};
+    s.sensor.seed = seed;
+    read_options(n, recipe::sensor_options(), s.sensor);
     if (n.has("encoders")) {
       const YamlReader e = n.child("encoders");
       e.allow_only(keys_of("sensor.encoders"));
       s.sensor.encoders.enabled = true;
-      s.sensor.encoders.noise_std_radps = e.number_or("noise_std_radps", 0.0, 0.0, 1e3);
-      s.sensor.encoders.counts_per_revolution =
-          static_cast<int>(e.integer("counts_per_revolution", 0, 100000000).value_or(0));
+      read_options(e, recipe::encoder_options(), s.sensor.encoders);
     }
   }
   if (r.has("estimator")) {
@@ -371,21 +341,7 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
         throw e.error("kind", "expected one of: auto, none, ekf, got '" + *kind + "'");
       }
     }
-    auto& f = s.estimator;
-    f.use_encoders = e.boolean("use_encoders").value_or(f.use_encoders);
-    f.process_linear_acceleration_std_mps2 = e.number_or(
-        "process_linear_acceleration_std_mps2", f.process_linear_acceleration_std_mps2, 0.0, 1e3);
-    f.process_angular_acceleration_std_radps2 =
-        e.number_or("process_angular_acceleration_std_radps2",
-                    f.process_angular_acceleration_std_radps2, 0.0, 1e3);
-    f.process_position_std_m =
-        e.number_or("process_position_std_m", f.process_position_std_m, 0.0, 100.0);
-    f.process_heading_std_rad =
-        e.number_or("process_heading_std_rad", f.process_heading_std_rad, 0.0, 100.0);
-    f.initial_position_std_m =
-        e.number_or("initial_position_std_m", f.initial_position_std_m, 0.0, 100.0);
-    f.initial_heading_std_rad =
-        e.number_or("initial_heading_std_rad", f.initial_heading_std_rad, 0.0, 100.0);
+    read_options(e, recipe::estimator_options(), s.estimator);
   }
   if (r.has("events")) {
     const YamlReader list = r.child("events");
@@ -407,16 +363,7 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
   if (r.has("excitation")) {
     const YamlReader x = r.child("excitation");
     x.allow_only(keys_of("excitation"));
-    auto& e = s.excitation;
-    e.sample_time_s = x.number_or("sample_time_s", e.sample_time_s, 1e-4, 1e4);
-    if (auto a = x.numbers("amplitude_Nm", 2)) e.amplitude_Nm = Torques((*a)[0], (*a)[1]);
-    if (auto o = x.numbers("offset_Nm", 2)) e.offset_Nm = Torques((*o)[0], (*o)[1]);
-    if ((e.amplitude_Nm.array() < 0).any()) {
-      throw x.error("amplitude_Nm", "expected two amplitudes >= 0");
-    }
-    e.switch_probability = x.number_or("switch_probability", e.switch_probability, 1e-6, 1.0);
-    e.min_hold_samples =
-        static_cast<int>(x.integer("min_hold_samples", 1, 1000000).value_or(e.min_hold_samples));
+    read_options(x, recipe::excitation_options(), s.excitation);
   }
   return s;
 }

@@ -7,20 +7,17 @@
 #include <string>
 #include <vector>
 
+#include "anpc/recipe/scenario_options.hpp"
 #include "anpc/sim/scenario.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace anpc::io {
 
-/// The range of a scenario key that a flag sets too (--ts, --duration, --transient): the file and
-/// the flag check against the same one, so that the scenario.yaml a run writes reads back.
-struct NumberRange {
-  double min;
-  double max;
-};
-inline constexpr NumberRange kSampleTimeRange{1e-4, 100.0};
-inline constexpr NumberRange kDurationRange{0.0, 1e6};
-inline constexpr NumberRange kTransientRange{0.0, 1e6};
+/// The ranges of the scenario keys that a flag sets too (--ts, --duration, --transient): the file
+/// and the flag check against the same one, so that the scenario.yaml a run writes reads back.
+using recipe::kDurationRange;
+using recipe::kSampleTimeRange;
+using recipe::kTransientRange;
 
 /// Reads a scenario file; unknown keys, wrong types and out-of-range values throw InputError
 /// naming the file, the key and what was expected. Keys absent from the file keep the defaults
@@ -36,8 +33,9 @@ inline constexpr NumberRange kTransientRange{0.0, 1e6};
 
 /// The keys load_scenario accepts in each mapping of a scenario file, by section: "top level",
 /// "plant", "disturbance term", "torque_limits", "sensor", "sensor.encoders", "estimator",
-/// "events" (one event) and "excitation" (tests/recipe/options_test.cpp compares them with
-/// docs/scenarios.md).
+/// "events" (one event) and "excitation": the keys of the section's option tables
+/// (recipe/scenario_options.hpp) and those read by hand (tests/recipe/options_test.cpp compares
+/// them with docs/scenarios.md).
 struct ScenarioSection {
   std::string name;
   std::vector<std::string> keys;

@@ -339,9 +339,9 @@ INSTANTIATE_TEST_SUITE_P(
                  ": key 'controllers[0]': expected one of: anpc, anpc-adaptive, anpc-offline, "
                  "anpc-nominal, kanayama, linear-mpc, got 'pid' (line 2)"},
         BadSuite{"scenario_key", "seeds: [1]\nvariations: [{name: a, scenario: {sensr: {}}}]\n",
-                 ": key 'variations[0].scenario.sensr': unknown key; expected one of: name, "
-                 "sample_time_s, duration_s, transient_s, lost_position_error_m, "
-                 "slip_threshold_mps, seed, trajectory, initial_pose, plant, disturbance, "
+                 ": key 'variations[0].scenario.sensr': unknown key; expected one of: "
+                 "sample_time_s, transient_s, lost_position_error_m, slip_threshold_mps, name, "
+                 "duration_s, seed, trajectory, initial_pose, plant, disturbance, "
                  "torque_limits, sensor, events, excitation, "
                  "estimator, controller (line 2)"},
         BadSuite{"controller_in_variation",
