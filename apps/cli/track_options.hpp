@@ -1,6 +1,7 @@
 #pragma once
 // The controller flags shared by `track`, `compare` and `sweep`: one per key of the scenario's
-// `controller:` section (recipe::controller_options), with the model files.
+// `controller:` section (recipe::controller_options and recipe::predictive_options), with the
+// model files.
 
 #include <CLI/CLI.hpp>
 #include <initializer_list>
@@ -13,6 +14,7 @@ namespace anpc::cli {
 
 struct ControllerOptions {
   OptionFlags<recipe::ControllerSpec> flags;
+  OptionFlags<control::PredictiveSettings> anpc_flags;  ///< ControllerSpec::anpc's
   std::string model;              ///< identifier model file (model.json of anpc identify)
   std::string feedforward_model;  ///< feedforward model file (feedforward.json of anpc track)
 
@@ -20,7 +22,10 @@ struct ControllerOptions {
   /// `with_model_files`.
   void add_to(CLI::App& app, std::initializer_list<const char*> skip, bool with_model_files);
   /// The scenario's controller section with these flags on top.
-  void apply_to(recipe::ControllerSpec& spec) const { flags.apply(spec); }
+  void apply_to(recipe::ControllerSpec& spec) const {
+    flags.apply(spec);
+    anpc_flags.apply(spec.anpc);
+  }
 };
 
 }  // namespace anpc::cli

@@ -6,9 +6,12 @@
 namespace anpc::io {
 
 void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
-  r.allow_only(
-      option_keys(recipe::controller_options(), {"kanayama", "linear_mpc", "nominal_model"}));
+  std::vector<std::string> keys =
+      option_keys(recipe::controller_options(), {"kanayama", "linear_mpc", "nominal_model"});
+  for (const std::string& k : option_keys(recipe::predictive_options())) keys.push_back(k);
+  r.allow_only(keys);
   read_options(r, recipe::controller_options(), spec);
+  read_options(r, recipe::predictive_options(), spec.anpc);
   if (r.has("kanayama")) {
     const YamlReader k = r.child("kanayama");
     k.allow_only(option_keys(recipe::kanayama_options()));
@@ -30,6 +33,7 @@ void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
 
 nlohmann::json controller_to_json(const recipe::ControllerSpec& spec) {
   nlohmann::json j = options_to_json(recipe::controller_options(), spec);
+  j.update(options_to_json(recipe::predictive_options(), spec.anpc));
   j["kanayama"] = options_to_json(recipe::kanayama_options(), spec.kanayama);
   j["linear_mpc"] = options_to_json(recipe::linear_mpc_options(), spec.linear_mpc);
   // Written when the scenario gave it: otherwise the scenario's own nominal model applies.

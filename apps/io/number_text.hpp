@@ -1,12 +1,10 @@
 #pragma once
-// Numbers in messages as a person writes them.
+// Numbers in messages as a person writes them (the library's, anpc/core/number_text.hpp).
 
-#include <string>
+#include "anpc/core/number_text.hpp"
 
 namespace anpc::io {
 
-/// The shortest text that reads back as `v`, with the exponent as a person writes it (1e6,
-/// 1e-12, not 1e+06); "inf" and "-inf" for the infinities.
-[[nodiscard]] std::string number_text(double v);
+using anpc::number_text;
 
 }  // namespace anpc::io

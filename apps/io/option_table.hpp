@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "anpc/recipe/options.hpp"
-#include "io/number_text.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace anpc::io {
@@ -29,35 +28,8 @@ std::vector<std::string> option_keys(std::span<const recipe::Option<S>> table,
 }
 
 /// What a value of `o` must be, worded as the command line's checks word it
-/// (cli/flag_checks.hpp): "a number >= 0", "a number > 0 or inf", "an integer in [1, 50]",
-/// "a number in [1e-12, 1e6]", "one of: a, b", "a list of 3 numbers >= 0".
-template <typename S>
-std::string expectation(const recipe::Option<S>& o) {
-  std::string what;
-  switch (o.type) {
-    case recipe::OptionType::Boolean:
-      return "true or false";
-    case recipe::OptionType::Choice: {
-      what = "one of: ";
-      for (std::size_t i = 0; i < o.choices.size(); ++i) {
-        what += (i ? ", " : "") + std::string(o.choices[i]);
-      }
-      return what;
-    }
-    case recipe::OptionType::Integer:
-      return "an integer in [" + number_text(o.min) + ", " + number_text(o.max) + "]";
-    case recipe::OptionType::Numbers:
-      what = "a list of " + std::to_string(o.count) + " numbers";
-      break;
-    case recipe::OptionType::Number:
-      what = "a number";
-      break;
-  }
-  const std::string low = number_text(o.min);
-  if (std::isinf(o.max)) return what + (o.above_min ? " > " : " >= ") + low + " or inf";
-  if (o.max >= recipe::kUnbounded) return what + (o.above_min ? " > " : " >= ") + low;
-  return what + " in " + (o.above_min ? "(" : "[") + low + ", " + number_text(o.max) + "]";
-}
+/// (cli/flag_checks.hpp): the library's wording (anpc/core/option.hpp).
+using anpc::expectation;
 
 /// Reads every key of `table` that the mapping `r` has into `settings`, in the table's order;
 /// throws InputError (file, key, line, expectation) on a bad value. The caller checks the
@@ -68,9 +40,7 @@ void read_options(const YamlReader& r, std::span<const recipe::Option<S>> table,
     const std::string key(o.key);
     if (!r.has(key)) continue;
     const auto check = [&](double v) {
-      if (std::isnan(v) || v < o.min || v > o.max || (o.above_min && v <= o.min)) {
-        throw r.error(key, "expected " + expectation(o));
-      }
+      if (!accepts(o, v)) throw r.error(key, "expected " + expectation(o));
       return v;
     };
     switch (o.type) {

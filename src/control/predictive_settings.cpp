@@ -1,6 +1,8 @@
 // The predictive controller's settings: the names of its choices and validate().
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string_view>
 
@@ -41,6 +43,88 @@ std::optional<ApplyRule> apply_rule_from_string(std::string_view s) {
   return std::nullopt;
 }
 
+namespace {
+using PredictiveRow = PredictiveSettings;
+// Each choice's names are its enum's own to_string, so that a name is written once.
+const std::array kOptimizers{
+    to_string(Optimizer::Paper), to_string(Optimizer::Gradient), to_string(Optimizer::GaussNewton),
+    to_string(Optimizer::GaussNewtonReusedHessian), to_string(Optimizer::RealTimeIteration)};
+const std::array kApplyRules{to_string(ApplyRule::First), to_string(ApplyRule::Last)};
+const std::array kPredictiveOptions{
+    options::number<PredictiveRow>(
+        "weight_step_s", "--weight-step",
+        "the step anpc's weights are given for [s]: at another prediction step they are "
+        "scaled so that the cost is the same time integral; 0: per prediction step",
+        0.0, kUnbounded, [](PredictiveRow& s) -> double& { return s.weight_step_s; }),
+    options::choice<PredictiveRow>(
+        "optimizer", "--optimizer",
+        "anpc's optimiser: paper, gradient, gauss-newton, gauss-newton-reused-hessian or rti "
+        "(one Gauss-Newton step per sample, real-time iteration)",
+        kOptimizers, [](const PredictiveRow& s) { return to_string(s.optimizer); },
+        [](PredictiveRow& s, std::string_view n) { s.optimizer = *optimizer_from_string(n); }),
+    options::number<PredictiveRow>("q", "--q", "weight Q on the position errors [1/m^2]", 0.0,
+                                   kUnbounded, [](PredictiveRow& s) -> double& { return s.q; }),
+    options::number<PredictiveRow>("q_theta", "--q-theta",
+                                   "weight on the orientation error [1/rad^2]", 0.0, kUnbounded,
+                                   [](PredictiveRow& s) -> double& { return s.q_theta; }),
+    options::number<PredictiveRow>("r", "--r", "weight R on the feedback torques [1/(N m)^2]", 0.0,
+                                   kUnbounded, [](PredictiveRow& s) -> double& { return s.r; }),
+    options::number<PredictiveRow>(
+        "r_rate", "--r-rate", "weight on the torque rate [1/(N m)^2] (not in the paper)", 0.0,
+        kUnbounded, [](PredictiveRow& s) -> double& { return s.r_rate; }),
+    options::number<PredictiveRow>(
+        "q_v", "--q-v",
+        "weight on each predicted sample's speed error (v_r - v)^2 [s^2/m^2] (not in the "
+        "paper)",
+        0.0, kUnbounded, [](PredictiveRow& s) -> double& { return s.q_v; }),
+    options::number<PredictiveRow>(
+        "q_omega", "--q-omega",
+        "weight on each predicted sample's (omega_r - omega)^2 [s^2/rad^2] (not in the "
+        "paper)",
+        0.0, kUnbounded, [](PredictiveRow& s) -> double& { return s.q_omega; }),
+    options::number<PredictiveRow>(
+        "motion_limit_weight", "--motion-limit-weight",
+        "anpc: weight on each predicted sample's speed beyond the limits [s^2/m^2] (0: only "
+        "the applied torque keeps them)",
+        0.0, kUnbounded, [](PredictiveRow& s) -> double& { return s.motion_limit_weight; }),
+    options::integer<PredictiveRow>("max_iterations", "--max-iterations",
+                                    "optimiser iterations per step at most", 0, 10000,
+                                    [](PredictiveRow& s) -> int& { return s.max_iterations; }),
+    options::number<PredictiveRow>(
+        "tolerance", "--tolerance", "stop when an iteration lowers J by less than this fraction",
+        0.0, 1.0, [](PredictiveRow& s) -> double& { return s.tolerance; }),
+    options::number<PredictiveRow>(
+        "paper_learning_rate", "--paper-learning-rate",
+        "the paper optimiser's step eta (eqs. 55-58)", 1e-12, kUnbounded,
+        [](PredictiveRow& s) -> double& { return s.paper_learning_rate; }),
+    options::choice<PredictiveRow>(
+        "apply", "--apply", "first (receding horizon) or last (literal eq. 75)", kApplyRules,
+        [](const PredictiveRow& s) { return to_string(s.apply); },
+        [](PredictiveRow& s, std::string_view n) { s.apply = *apply_rule_from_string(n); }),
+    options::number<PredictiveRow>("time_budget_us", "--time-budget-us",
+                                   "stop optimising after this long per step [us] (0: no budget)",
+                                   0.0, 1e9,
+                                   [](PredictiveRow& s) -> double& { return s.time_budget_us; }),
+    options::boolean<PredictiveRow>(
+        "warm_start", "--warm-start",
+        "start from the last solution shifted by one sample (true/false)",
+        [](PredictiveRow& s) -> bool& { return s.warm_start; }),
+    options::boolean<PredictiveRow>(
+        "adapt_hold_at_limits", "--adapt-hold-at-limits",
+        "no adaptation from a sample whose torques were at the torque limits or changed "
+        "by the speed limits (true/false)",
+        [](PredictiveRow& s) -> bool& { return s.adapt_hold_at_limits; }),
+    options::number<PredictiveRow>(
+        "adapt_hold_error_m", "--adapt-hold-error",
+        "no adaptation over the start's transient, until the robot first comes within this "
+        "of the reference [m] (.inf: no such hold)",
+        0.0, std::numeric_limits<double>::infinity(),
+        [](PredictiveRow& s) -> double& { return s.adapt_hold_error_m; }),
+};
+}  // namespace
+
+std::span<const Option<PredictiveSettings>> predictive_options() { return kPredictiveOptions; }
+
 void PredictiveSettings::validate(double sample_time_s) const {
   using predictive_detail::require;
   require(std::isfinite(sample_time_s) && sample_time_s > 0, "sample_time_s must be positive");
@@ -59,22 +143,8 @@ void PredictiveSettings::validate(double sample_time_s) const {
     require(std::round(ratio) == 1 || optimizer != Optimizer::RealTimeIteration,
             "the real-time iteration needs prediction_step_s equal to sample_time_s");
   }
-  require(std::isfinite(q) && q >= 0, "q must be finite and >= 0");
-  require(std::isfinite(q_theta) && q_theta >= 0, "q_theta must be finite and >= 0");
-  require(std::isfinite(r) && r >= 0, "r must be finite and >= 0");
-  require(std::isfinite(r_rate) && r_rate >= 0, "r_rate must be finite and >= 0");
+  check_options(predictive_options(), *this, "predictive controller");
   require(q + q_theta > 0, "q and q_theta cannot both be 0");
-  require(std::isfinite(weight_step_s) && weight_step_s >= 0,
-          "weight_step_s must be finite and >= 0");
-  require(std::isfinite(q_v) && q_v >= 0, "q_v must be finite and >= 0");
-  require(std::isfinite(q_omega) && q_omega >= 0, "q_omega must be finite and >= 0");
-  require(std::isfinite(motion_limit_weight) && motion_limit_weight >= 0,
-          "motion_limit_weight must be finite and >= 0");
-  require(max_iterations >= 0 && max_iterations <= 10000, "max_iterations must be in [0, 10000]");
-  require(tolerance >= 0 && tolerance <= 1, "tolerance must be in [0, 1]");
-  require(std::isfinite(paper_learning_rate) && paper_learning_rate > 0,
-          "paper_learning_rate must be positive");
-  require(std::isfinite(time_budget_us) && time_budget_us >= 0, "time_budget_us must be >= 0");
 }
 
 }  // namespace anpc::control

@@ -3,15 +3,13 @@
 #include <array>
 #include <limits>
 
-#include "option_builders.hpp"
-
 namespace anpc::recipe {
 
 namespace {
-using detail::boolean;
-using detail::integer;
-using detail::number;
-using detail::numbers;
+using options::boolean;
+using options::integer;
+using options::number;
+using options::numbers;
 constexpr double kUnlimited = std::numeric_limits<double>::infinity();
 constexpr double kAnyValue = 1e9;  // "any value of the quantity"
 

@@ -5,12 +5,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,7 @@ void expect_consistent(std::span<const recipe::Option<S>> table) {
 
 TEST(Options, TablesAreConsistent) {
   expect_consistent(recipe::controller_options());
+  expect_consistent(recipe::predictive_options());
   expect_consistent(recipe::kanayama_options());
   expect_consistent(recipe::linear_mpc_options());
 }
@@ -154,6 +157,19 @@ TEST(Options, EveryValueTheTablesAcceptTheControllersAccept) {
       });
     }
   }
+  for (const auto& o : recipe::predictive_options()) {
+    if (o.type != recipe::OptionType::Number && o.type != recipe::OptionType::Integer) continue;
+    for (const double v : accepted_values(o)) {
+      SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
+      control::PredictiveSettings p;
+      if (o.type == recipe::OptionType::Number) {
+        o.number(p) = v;
+      } else {
+        o.integer(p) = static_cast<int>(v);
+      }
+      EXPECT_NO_THROW(p.validate(0.5));
+    }
+  }
   for (const auto& o : recipe::kanayama_options()) {
     for (const double v : accepted_values(o)) {
       SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
@@ -175,6 +191,52 @@ TEST(Options, EveryValueTheTablesAcceptTheControllersAccept) {
       EXPECT_NO_THROW(m.validate());
     }
   }
+}
+
+// The values just outside a Number or Integer option's range: below its low end (at it when the
+// end is excluded), above its high end when it has one, and NaN for a Number.
+template <typename S>
+std::vector<double> refused_values(const recipe::Option<S>& o) {
+  const double step = o.type == recipe::OptionType::Integer ? 1.0 : std::max(1e-9, 1e-6 * o.min);
+  std::vector<double> v{o.above_min ? o.min : o.min - step};
+  if (std::isfinite(o.max)) v.push_back(o.max + std::max(step, 1e-6 * o.max));
+  if (o.type == recipe::OptionType::Number) v.push_back(std::nan(""));
+  return v;
+}
+
+// The settings' validate() is their table: each value outside a row's range is refused with a
+// message that names the row's key, and each value inside is taken (above).
+template <typename S, typename Validate>
+void expect_refused_outside(std::span<const recipe::Option<S>> table, const S& valid,
+                            Validate validate) {
+  for (const auto& o : table) {
+    if (o.type != recipe::OptionType::Number && o.type != recipe::OptionType::Integer) continue;
+    for (const double v : refused_values(o)) {
+      SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
+      S s = valid;
+      if (o.type == recipe::OptionType::Number) {
+        o.number(s) = v;
+      } else {
+        o.integer(s) = static_cast<int>(v);
+      }
+      try {
+        validate(s);
+        ADD_FAILURE() << "accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string(o.key) + " must be"), std::string::npos)
+            << e.what();
+      }
+    }
+  }
+}
+
+TEST(Options, TheControllersRefuseWhatTheirTablesRefuse) {
+  expect_refused_outside(recipe::predictive_options(), control::PredictiveSettings{},
+                         [](const control::PredictiveSettings& s) { s.validate(0.5); });
+  expect_refused_outside(recipe::kanayama_options(), control::KanayamaSettings{},
+                         [](const control::KanayamaSettings& s) { s.validate(); });
+  expect_refused_outside(recipe::linear_mpc_options(), control::LinearMpcSettings{},
+                         [](const control::LinearMpcSettings& s) { s.validate(); });
 }
 
 // The two presets' figures, written out: the tuned one's (docs/control.md says how they were
@@ -273,6 +335,7 @@ std::set<std::string> table_keys(std::span<const recipe::Option<S>> table) {
 
 TEST(Options, KeysAreTheDocumentedOnes) {
   std::set<std::string> controller = table_keys(recipe::controller_options());
+  for (const std::string& k : table_keys(recipe::predictive_options())) controller.insert(k);
   controller.insert({"kanayama", "linear_mpc", "nominal_model"});
   EXPECT_EQ(documented_keys("## `controller`"), controller);
   EXPECT_EQ(documented_keys("### `controller.kanayama`"), table_keys(recipe::kanayama_options()));

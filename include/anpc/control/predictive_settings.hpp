@@ -5,7 +5,10 @@
 
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string_view>
+
+#include "anpc/core/option.hpp"
 
 namespace anpc::control {
 
@@ -80,8 +83,9 @@ struct PredictiveSettings {
   double paper_learning_rate = 1.0;  ///< eta of eqs. 55-58
   double time_budget_us = 0.0;       ///< stop iterating after this long (0: no budget)
   bool warm_start = true;            ///< start from the last solution shifted by one sample
-  /// Throws std::invalid_argument naming the setting; `sample_time_s` is the loop's, of which
-  /// prediction_step_s must be a whole multiple.
+  /// Throws std::invalid_argument naming the setting: its row of predictive_options(), or
+  /// horizon in [1, 50], tail_steps in [0, 50], prediction_step_s a whole multiple of the loop's
+  /// `sample_time_s`, q + q_theta > 0.
   void validate(double sample_time_s) const;
   /// m, the control samples per prediction step at sample time `sample_time_s` (1 when
   /// prediction_step_s is 0).
@@ -94,6 +98,12 @@ struct PredictiveSettings {
     return stride(sample_time_s) == 1 ? sample_time_s : prediction_step_s;
   }
 };
+
+/// The table of the settings that a scenario's `controller:` section sets as they are (its key,
+/// flag, help, range and place): every setting but horizon, tail_steps and prediction_step_s,
+/// which the section gives in its own terms (recipe/options.hpp: horizon 0 means horizon_s,
+/// tail_s is in seconds, prediction_step_s 0 is the automatic step). validate() checks against it.
+[[nodiscard]] std::span<const Option<PredictiveSettings>> predictive_options();
 
 /// What the last step found, beyond ControlOutput.
 struct PredictiveDiagnostics {

@@ -1,5 +1,6 @@
 #include "anpc/control/baselines/kanayama.hpp"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,21 +8,27 @@
 namespace anpc::control {
 
 namespace {
-void require_kanayama(bool ok, const char* setting, const char* expected) {
-  if (!ok) throw std::invalid_argument(std::string("KanayamaSettings.") + setting + " " + expected);
-}
+using KanayamaRow = KanayamaSettings;
+const std::array kKanayamaOptions{
+    options::number<KanayamaRow>(
+        "k_x_per_s", {}, "gain k_x [1/s]", 0.0, kUnbounded,
+        [](KanayamaRow& s) -> double& { return s.k_x_per_s; }, true),
+    options::number<KanayamaRow>(
+        "k_y_per_m2", {}, "gain k_y [1/m^2]", 0.0, kUnbounded,
+        [](KanayamaRow& s) -> double& { return s.k_y_per_m2; }, true),
+    options::number<KanayamaRow>(
+        "k_theta_per_m", {}, "gain k_theta [1/m]", 0.0, kUnbounded,
+        [](KanayamaRow& s) -> double& { return s.k_theta_per_m; }, true),
+    options::number<KanayamaRow>("velocity_loop_gain", {},
+                                 "fraction of the deadbeat velocity loop, in (0, 1]", 1e-6, 1.0,
+                                 [](KanayamaRow& s) -> double& { return s.velocity_loop_gain; }),
+};
 }  // namespace
 
+std::span<const Option<KanayamaSettings>> kanayama_options() { return kKanayamaOptions; }
+
 void KanayamaSettings::validate() const {
-  require_kanayama(std::isfinite(k_x_per_s) && k_x_per_s > 0, "k_x_per_s",
-                   "must be finite and > 0");
-  require_kanayama(std::isfinite(k_y_per_m2) && k_y_per_m2 > 0, "k_y_per_m2",
-                   "must be finite and > 0");
-  require_kanayama(std::isfinite(k_theta_per_m) && k_theta_per_m > 0, "k_theta_per_m",
-                   "must be finite and > 0");
-  require_kanayama(
-      std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
-      "velocity_loop_gain", "must be in (0, 1]");
+  check_options(kanayama_options(), *this, "KanayamaSettings");
 }
 
 Kanayama::Kanayama(const ControlContext& context, Settings settings)

@@ -1,6 +1,7 @@
 #include "anpc/control/baselines/linear_mpc.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -16,8 +17,6 @@ void require_mpc(bool ok, const char* setting, const char* expected) {
   if (!ok)
     throw std::invalid_argument(std::string("LinearMpcSettings.") + setting + " " + expected);
 }
-
-bool finite_nonnegative(const auto& v) { return v.allFinite() && (v.array() >= 0.0).all(); }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -41,15 +40,39 @@ LinearMpcSettings LinearMpcSettings::kinematic() {
   return s;
 }
 
+namespace {
+using MpcRow = LinearMpcSettings;
+const std::array kMpcModels{to_string(MpcModel::Kinematic), to_string(MpcModel::VelocityAugmented)};
+const std::array kLinearMpcOptions{
+    options::choice<MpcRow>(
+        "model", {}, "kinematic or velocity-augmented", kMpcModels,
+        [](const MpcRow& s) { return to_string(s.model); },
+        [](MpcRow& s, std::string_view n) {
+          const MpcModel model = *mpc_model_from_string(n);
+          // The kinematic model's own defaults (docs/baselines.md) replace the augmented one's.
+          if (model != s.model && model == MpcModel::Kinematic) s = MpcRow::kinematic();
+          s.model = model;
+        }),
+    options::integer<MpcRow>("horizon", {}, "prediction steps N", 1, 100,
+                             [](MpcRow& s) -> int& { return s.horizon; }),
+    options::numbers<MpcRow>("pose_weight", "Q on (e_x [m], e_y [m], e_theta [rad])", 3, 0.0,
+                             kUnbounded, [](MpcRow& s) -> double* { return s.pose_weight.data(); }),
+    options::numbers<MpcRow>("velocity_weight", "Q on (v_r - v [m/s], omega_r - omega [rad/s])", 2,
+                             0.0, kUnbounded,
+                             [](MpcRow& s) -> double* { return s.velocity_weight.data(); }),
+    options::numbers<MpcRow>(
+        "input_weight", "R on the two inputs, each > 0", 2, 0.0, kUnbounded,
+        [](MpcRow& s) -> double* { return s.input_weight.data(); }, true),
+    options::number<MpcRow>("velocity_loop_gain", {},
+                            "torque stage of the kinematic model, in (0, 1]", 1e-6, 1.0,
+                            [](MpcRow& s) -> double& { return s.velocity_loop_gain; }),
+};
+}  // namespace
+
+std::span<const Option<LinearMpcSettings>> linear_mpc_options() { return kLinearMpcOptions; }
+
 void LinearMpcSettings::validate() const {
-  require_mpc(horizon >= 1 && horizon <= 200, "horizon", "must be in [1, 200]");
-  require_mpc(finite_nonnegative(pose_weight), "pose_weight", "must be finite and >= 0");
-  require_mpc(finite_nonnegative(velocity_weight), "velocity_weight", "must be finite and >= 0");
-  require_mpc(input_weight.allFinite() && (input_weight.array() > 0.0).all(), "input_weight",
-              "must be finite and > 0");
-  require_mpc(
-      std::isfinite(velocity_loop_gain) && velocity_loop_gain > 0 && velocity_loop_gain <= 1,
-      "velocity_loop_gain", "must be in (0, 1]");
+  check_options(linear_mpc_options(), *this, "LinearMpcSettings");
   require_mpc(qp_max_iterations >= 1, "qp_max_iterations", "must be >= 1");
 }
 

@@ -9,6 +9,7 @@
 // then the torque stage of torque_stage.hpp turns (v_c, omega_c) into wheel torques.
 
 #include <memory>
+#include <span>
 #include <string_view>
 
 #include "anpc/control/baselines/estimated_state.hpp"
@@ -16,6 +17,7 @@
 #include "anpc/control/context.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/control/motion_limits.hpp"
+#include "anpc/core/option.hpp"
 #include "anpc/plant/robot.hpp"
 
 namespace anpc::control {
@@ -25,9 +27,13 @@ struct KanayamaSettings {
   double k_y_per_m2 = 36.0;       ///< k_y [1/m^2]
   double k_theta_per_m = 8.0;     ///< k_theta [1/m]
   double velocity_loop_gain = 1;  ///< fraction of the deadbeat velocity loop, in (0, 1]
-  /// Throws std::invalid_argument naming the offending setting.
+  /// Throws std::invalid_argument naming the offending setting: its row of kanayama_options().
   void validate() const;
 };
+
+/// The settings' table: each gain's key (a scenario's `controller.kanayama` mapping), range and
+/// place; validate() checks against it.
+[[nodiscard]] std::span<const Option<KanayamaSettings>> kanayama_options();
 
 class Kanayama final : public Controller {
  public:

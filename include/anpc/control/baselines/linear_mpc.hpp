@@ -36,6 +36,7 @@
 #include "anpc/control/context.hpp"
 #include "anpc/control/controller.hpp"
 #include "anpc/control/motion_limits.hpp"
+#include "anpc/core/option.hpp"
 #include "anpc/plant/robot.hpp"
 
 namespace anpc::control {
@@ -63,9 +64,15 @@ struct LinearMpcSettings {
 
   /// Defaults tuned for the kinematic model (docs/baselines.md).
   [[nodiscard]] static LinearMpcSettings kinematic();
-  /// Throws std::invalid_argument naming the offending setting.
+  /// Throws std::invalid_argument naming the offending setting: its row of linear_mpc_options(),
+  /// or qp_max_iterations (>= 1, not a scenario key).
   void validate() const;
 };
+
+/// The settings' table (a scenario's `controller.linear_mpc` mapping); validate() checks against
+/// it. `model` comes first: choosing the kinematic model resets the other settings to
+/// LinearMpcSettings::kinematic() before they are read.
+[[nodiscard]] std::span<const Option<LinearMpcSettings>> linear_mpc_options();
 
 class LinearMpc final : public Controller {
  public:

@@ -1,10 +1,10 @@
-#include "io/number_text.hpp"
+#include "anpc/core/number_text.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-namespace anpc::io {
+namespace anpc {
 
 std::string number_text(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -26,4 +26,4 @@ std::string number_text(double v) {
   return s.substr(0, e) + (negative ? "e-" : "e") + s.substr(digits);
 }
 
-}  // namespace anpc::io
+}  // namespace anpc
