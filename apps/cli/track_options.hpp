@@ -1,20 +1,24 @@
 #pragma once
 // The controller flags shared by `track`, `compare` and `sweep`: one per key of the scenario's
-// `controller:` section (recipe::controller_options and recipe::predictive_options), with the
-// model files.
+// `controller:` section (recipe::for_each_controller_table), with the model files.
 
 #include <CLI/CLI.hpp>
 #include <initializer_list>
 #include <string>
 
+#include "anpc/control/motion_limits.hpp"
+#include "anpc/ident/identifier.hpp"
 #include "anpc/recipe/controller_spec.hpp"
 #include "cli/option_flags.hpp"
 
 namespace anpc::cli {
 
 struct ControllerOptions {
+  // One set of flags per table of the section (recipe::for_each_controller_table).
   OptionFlags<recipe::ControllerSpec> flags;
-  OptionFlags<control::PredictiveSettings> anpc_flags;  ///< ControllerSpec::anpc's
+  OptionFlags<control::PredictiveSettings> anpc_flags;
+  OptionFlags<control::MotionLimits> motion_flags;
+  OptionFlags<ident::AdaptationSettings> adaptation_flags;
   std::string model;              ///< identifier model file (model.json of anpc identify)
   std::string feedforward_model;  ///< feedforward model file (feedforward.json of anpc track)
 
@@ -25,6 +29,8 @@ struct ControllerOptions {
   void apply_to(recipe::ControllerSpec& spec) const {
     flags.apply(spec);
     anpc_flags.apply(spec.anpc);
+    motion_flags.apply(spec.context.motion);
+    adaptation_flags.apply(spec.adaptation);
   }
 };
 

@@ -6,12 +6,13 @@
 namespace anpc::io {
 
 void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
-  std::vector<std::string> keys =
-      option_keys(recipe::controller_options(), {"kanayama", "linear_mpc", "nominal_model"});
-  for (const std::string& k : option_keys(recipe::predictive_options())) keys.push_back(k);
+  std::vector<std::string> keys{"kanayama", "linear_mpc", "nominal_model"};
+  recipe::for_each_controller_table(spec, [&](auto table, auto&) {
+    for (const auto& o : table) keys.emplace_back(o.key);
+  });
   r.allow_only(keys);
-  read_options(r, recipe::controller_options(), spec);
-  read_options(r, recipe::predictive_options(), spec.anpc);
+  recipe::for_each_controller_table(spec,
+                                    [&](auto table, auto& part) { read_options(r, table, part); });
   if (r.has("kanayama")) {
     const YamlReader k = r.child("kanayama");
     k.allow_only(option_keys(recipe::kanayama_options()));
@@ -32,8 +33,9 @@ void read_controller(const YamlReader& r, recipe::ControllerSpec& spec) {
 }
 
 nlohmann::json controller_to_json(const recipe::ControllerSpec& spec) {
-  nlohmann::json j = options_to_json(recipe::controller_options(), spec);
-  j.update(options_to_json(recipe::predictive_options(), spec.anpc));
+  nlohmann::json j = nlohmann::json::object();
+  recipe::for_each_controller_table(
+      spec, [&](auto table, const auto& part) { j.update(options_to_json(table, part)); });
   j["kanayama"] = options_to_json(recipe::kanayama_options(), spec.kanayama);
   j["linear_mpc"] = options_to_json(recipe::linear_mpc_options(), spec.linear_mpc);
   // Written when the scenario gave it: otherwise the scenario's own nominal model applies.

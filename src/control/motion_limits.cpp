@@ -1,7 +1,9 @@
 #include "anpc/control/motion_limits.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "anpc/control/baselines/torque_stage.hpp"
@@ -9,16 +11,31 @@
 
 namespace anpc::control {
 
+namespace {
+using MotionRow = MotionLimits;
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+const std::array kMotionLimitOptions{
+    options::number<MotionRow>(
+        "max_speed_mps", "--max-speed",
+        "speed limit |v| of every controller [m/s] (inf: none; default 0.5)", 0.0, kNoLimit,
+        [](MotionRow& s) -> double& { return s.max_speed_mps; }, true),
+    options::number<MotionRow>(
+        "max_reverse_speed_mps", "--max-reverse-speed",
+        "reverse speed limit -v of every controller [m/s] (inf: none; default 0, forward "
+        "only)",
+        0.0, kNoLimit, [](MotionRow& s) -> double& { return s.max_reverse_speed_mps; }),
+    options::number<MotionRow>(
+        "max_angular_speed_radps", "--max-angular-speed",
+        "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 pi, "
+        "a turn a second)",
+        0.0, kNoLimit, [](MotionRow& s) -> double& { return s.max_angular_speed_radps; }, true),
+};
+}  // namespace
+
+std::span<const Option<MotionLimits>> motion_limit_options() { return kMotionLimitOptions; }
+
 void MotionLimits::validate() const {
-  if (!(max_speed_mps > 0)) {
-    throw std::invalid_argument("motion limits: max_speed_mps must be positive");
-  }
-  if (!(max_reverse_speed_mps >= 0)) {
-    throw std::invalid_argument("motion limits: max_reverse_speed_mps must be >= 0");
-  }
-  if (!(max_angular_speed_radps > 0)) {
-    throw std::invalid_argument("motion limits: max_angular_speed_radps must be positive");
-  }
+  check_options(motion_limit_options(), *this, "motion limits");
 }
 
 Torques limit_motion(const MotionLimits& limits, const plant::Parameters& nominal, double ts_s,

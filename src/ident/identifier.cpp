@@ -1,35 +1,61 @@
 #include "anpc/ident/identifier.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
 namespace anpc::ident {
 
+namespace {
+using AdaptationRow = AdaptationSettings;
+const std::array kAdaptationOptions{
+    options::boolean<AdaptationRow>(
+        "adapt", "--adapt",
+        "online adaptation of the neural identifier (true/false; default true, behind its dead "
+        "zone)",
+        [](AdaptationRow& s) -> bool& { return s.enabled; }),
+    options::number<AdaptationRow>(
+        "adapt_forgetting", "--adapt-forgetting",
+        "forgetting factor of the identifier's recursive least squares, in (0, 1]", 1e-3, 1.0,
+        [](AdaptationRow& s) -> double& { return s.forgetting; }),
+    options::number<AdaptationRow>(
+        "adapt_initial_covariance", "--adapt-p0",
+        "initial covariance of the recursive least squares (trust in the offline weights: "
+        "smaller is more trust)",
+        1e-12, 1e6, [](AdaptationRow& s) -> double& { return s.initial_covariance; }),
+    options::number<AdaptationRow>(
+        "adapt_dead_zone_m", "--adapt-dead-zone",
+        "adapt only while the identifier's smoothed one-step position error exceeds this "
+        "and the sensor's position noise [m] (default 0.003; 0 and an ideal sensor: "
+        "always adapt)",
+        0.0, kUnbounded, [](AdaptationRow& s) -> double& { return s.dead_zone_m; }),
+    options::number<AdaptationRow>(
+        "adapt_change_covariance", "--adapt-change-p",
+        "the recursive least squares' covariance after a detected change", 1e-12, 1e6,
+        [](AdaptationRow& s) -> double& { return s.change_covariance; }),
+};
+}  // namespace
+
+std::span<const Option<AdaptationSettings>> adaptation_options() { return kAdaptationOptions; }
+
 void AdaptationSettings::validate() const {
+  check_options(adaptation_options(), *this, "adaptation");
   if (!(std::isfinite(learning_rate) && learning_rate >= 0.0)) {
     throw std::invalid_argument("adaptation: learning_rate must be finite and >= 0");
   }
   if (!(std::isfinite(gradient_clip) && gradient_clip > 0.0)) {
     throw std::invalid_argument("adaptation: gradient_clip must be finite and > 0");
   }
-  if (!(forgetting > 0.0 && forgetting <= 1.0)) {
-    throw std::invalid_argument("adaptation: forgetting must be in (0, 1]");
+  if (!(std::isfinite(max_covariance_trace) && max_covariance_trace > 0.0)) {
+    throw std::invalid_argument("adaptation: max_covariance_trace must be finite and > 0");
   }
-  if (!(std::isfinite(initial_covariance) && initial_covariance > 0.0) ||
-      !(std::isfinite(max_covariance_trace) && max_covariance_trace > 0.0)) {
-    throw std::invalid_argument("adaptation: covariances must be finite and > 0");
+  if (!(std::isfinite(position_noise_std_m) && position_noise_std_m >= 0.0)) {
+    throw std::invalid_argument("adaptation: position_noise_std_m must be finite and >= 0");
   }
-  if (!(std::isfinite(dead_zone_m) && dead_zone_m >= 0.0) ||
-      !(std::isfinite(position_noise_std_m) && position_noise_std_m >= 0.0)) {
-    throw std::invalid_argument(
-        "adaptation: dead_zone_m and position_noise_std_m must be finite and >= 0");
-  }
-  if (!(std::isfinite(change_after_steps) && change_after_steps >= 0.0) ||
-      !(std::isfinite(change_covariance) && change_covariance > 0.0)) {
-    throw std::invalid_argument(
-        "adaptation: change_after_steps must be finite and >= 0, change_covariance > 0");
+  if (!(std::isfinite(change_after_steps) && change_after_steps >= 0.0)) {
+    throw std::invalid_argument("adaptation: change_after_steps must be finite and >= 0");
   }
   if (!(std::isfinite(gate_window) && gate_window >= 1.0)) {
     throw std::invalid_argument("adaptation: gate_window must be finite and >= 1");

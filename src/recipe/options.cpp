@@ -55,36 +55,6 @@ const std::array kControllerOptions{
                [](C& s) -> bool& { return s.horizon_to_limits; }),
     number<C>("tail_s", "--tail", "time judged past the horizon with tau' = 0 [s]", 0.0, kBig,
               [](C& s) -> double& { return s.tail_s; }),
-    number<C>(
-        "max_speed_mps", "--max-speed",
-        "speed limit |v| of every controller [m/s] (inf: none; default 0.5)", 0.0, kInf,
-        [](C& s) -> double& { return s.context.motion.max_speed_mps; }, true),
-    number<C>("max_reverse_speed_mps", "--max-reverse-speed",
-              "reverse speed limit -v of every controller [m/s] (inf: none; default 0, forward "
-              "only)",
-              0.0, kInf, [](C& s) -> double& { return s.context.motion.max_reverse_speed_mps; }),
-    number<C>(
-        "max_angular_speed_radps", "--max-angular-speed",
-        "angular speed limit |omega| of every controller [rad/s] (inf: none; default 2 pi, "
-        "a turn a second)",
-        0.0, kInf, [](C& s) -> double& { return s.context.motion.max_angular_speed_radps; }, true),
-    boolean<C>(
-        "adapt", "--adapt",
-        "online adaptation of the neural identifier (true/false; default true, behind its dead "
-        "zone)",
-        [](C& s) -> bool& { return s.adaptation.enabled; }),
-    number<C>("adapt_forgetting", "--adapt-forgetting",
-              "forgetting factor of the identifier's recursive least squares, in (0, 1]", 1e-3, 1.0,
-              [](C& s) -> double& { return s.adaptation.forgetting; }),
-    number<C>("adapt_initial_covariance", "--adapt-p0",
-              "initial covariance of the recursive least squares (trust in the offline weights: "
-              "smaller is more trust)",
-              1e-12, 1e6, [](C& s) -> double& { return s.adaptation.initial_covariance; }),
-    number<C>("adapt_dead_zone_m", "--adapt-dead-zone",
-              "adapt only while the identifier's smoothed one-step position error exceeds this "
-              "and the sensor's position noise [m] (default 0.003; 0 and an ideal sensor: "
-              "always adapt)",
-              0.0, kBig, [](C& s) -> double& { return s.adaptation.dead_zone_m; }),
     number<C>("adapt_gate_window_s", "--adapt-gate-window",
               "the time the gate's one-step error is smoothed over [s] (at least one "
               "prediction step)",
@@ -94,9 +64,6 @@ const std::array kControllerOptions{
               "least squares' covariance is then set to adapt_change_covariance, to relearn "
               "quickly (0: no detection)",
               0.0, kBig, [](C& s) -> double& { return s.adapt_change_after_s; }),
-    number<C>("adapt_change_covariance", "--adapt-change-p",
-              "the recursive least squares' covariance after a detected change", 1e-12, 1e6,
-              [](C& s) -> double& { return s.adaptation.change_covariance; }),
     boolean<C>("adapt_feedforward", "--adapt-feedforward",
                "online adaptation of the neural feedforward (true/false; default false)",
                [](C& s) -> bool& { return s.adapt_feedforward; }),

@@ -14,6 +14,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "anpc/recipe/controller_spec.hpp"
@@ -50,6 +51,8 @@ void expect_consistent(std::span<const recipe::Option<S>> table) {
 TEST(Options, TablesAreConsistent) {
   expect_consistent(recipe::controller_options());
   expect_consistent(recipe::predictive_options());
+  expect_consistent(recipe::motion_limit_options());
+  expect_consistent(recipe::adaptation_options());
   expect_consistent(recipe::kanayama_options());
   expect_consistent(recipe::linear_mpc_options());
 }
@@ -135,28 +138,43 @@ std::vector<double> accepted_values(const recipe::Option<S>& o) {
   return v;
 }
 
+// Sets the Number or Integer option `o` to `v` on the part of `spec` its table reads.
+template <typename S>
+void set_in(recipe::ControllerSpec& spec, const recipe::Option<S>& o, double v) {
+  recipe::for_each_controller_table(spec, [&](auto, auto& part) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(part)>, S>) {
+      if (o.type == recipe::OptionType::Number) {
+        o.number(part) = v;
+      } else {
+        o.integer(part) = static_cast<int>(v);
+      }
+    }
+  });
+}
+
 // Every value a scenario file may give a setting, the library accepts: a run never refuses what
 // the file's reader let through (the tables' ranges and the settings' validate() agree).
 TEST(Options, EveryValueTheTablesAcceptTheControllersAccept) {
   const sim::Scenario scenario = sim::paper_lemniscate();
-  for (const auto& o : recipe::controller_options()) {
-    if (o.type != recipe::OptionType::Number && o.type != recipe::OptionType::Integer) continue;
-    for (const double v : accepted_values(o)) {
-      SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
-      recipe::ControllerSpec spec = recipe::tuned_controller();
-      if (o.type == recipe::OptionType::Number) {
-        o.number(spec) = v;
-      } else {
-        o.integer(spec) = static_cast<int>(v);
+  // Each value of each table of the controller section, set on the tuned spec, which is then
+  // resolved for the scenario and checked as a run checks it.
+  recipe::ControllerSpec shape;
+  recipe::for_each_controller_table(shape, [&](auto table, auto&) {
+    for (const auto& o : table) {
+      if (o.type != recipe::OptionType::Number && o.type != recipe::OptionType::Integer) continue;
+      for (const double v : accepted_values(o)) {
+        SCOPED_TRACE(std::string(o.key) + " = " + std::to_string(v));
+        recipe::ControllerSpec spec = recipe::tuned_controller();
+        set_in(spec, o, v);
+        EXPECT_NO_THROW({
+          spec.apply_scenario(scenario);
+          spec.context.validate();
+          spec.anpc.validate(spec.context.sample_time_s);
+          spec.adaptation.validate();
+        });
       }
-      EXPECT_NO_THROW({
-        spec.apply_scenario(scenario);
-        spec.context.validate();
-        spec.anpc.validate(spec.context.sample_time_s);
-        spec.adaptation.validate();
-      });
     }
-  }
+  });
   for (const auto& o : recipe::predictive_options()) {
     if (o.type != recipe::OptionType::Number && o.type != recipe::OptionType::Integer) continue;
     for (const double v : accepted_values(o)) {
@@ -233,6 +251,10 @@ void expect_refused_outside(std::span<const recipe::Option<S>> table, const S& v
 TEST(Options, TheControllersRefuseWhatTheirTablesRefuse) {
   expect_refused_outside(recipe::predictive_options(), control::PredictiveSettings{},
                          [](const control::PredictiveSettings& s) { s.validate(0.5); });
+  expect_refused_outside(recipe::motion_limit_options(), control::MotionLimits{},
+                         [](const control::MotionLimits& s) { s.validate(); });
+  expect_refused_outside(recipe::adaptation_options(), ident::AdaptationSettings{},
+                         [](const ident::AdaptationSettings& s) { s.validate(); });
   expect_refused_outside(recipe::kanayama_options(), control::KanayamaSettings{},
                          [](const control::KanayamaSettings& s) { s.validate(); });
   expect_refused_outside(recipe::linear_mpc_options(), control::LinearMpcSettings{},
@@ -334,8 +356,11 @@ std::set<std::string> table_keys(std::span<const recipe::Option<S>> table) {
 }
 
 TEST(Options, KeysAreTheDocumentedOnes) {
-  std::set<std::string> controller = table_keys(recipe::controller_options());
-  for (const std::string& k : table_keys(recipe::predictive_options())) controller.insert(k);
+  std::set<std::string> controller;
+  recipe::ControllerSpec spec;
+  recipe::for_each_controller_table(spec, [&](auto table, auto&) {
+    for (const std::string& k : table_keys(table)) controller.insert(k);
+  });
   controller.insert({"kanayama", "linear_mpc", "nominal_model"});
   EXPECT_EQ(documented_keys("## `controller`"), controller);
   EXPECT_EQ(documented_keys("### `controller.kanayama`"), table_keys(recipe::kanayama_options()));

@@ -13,7 +13,9 @@
 
 #include <limits>
 #include <numbers>
+#include <span>
 
+#include "anpc/core/option.hpp"
 #include "anpc/core/types.hpp"
 #include "anpc/plant/robot.hpp"
 
@@ -41,9 +43,13 @@ struct MotionLimits {
     return max_speed_mps < inf || max_reverse_speed_mps < inf || max_angular_speed_radps < inf;
   }
   /// Throws std::invalid_argument unless the speeds are positive and the reverse speed is >= 0
-  /// (infinite is allowed).
+  /// (infinite is allowed): the rows of motion_limit_options().
   void validate() const;
 };
+
+/// The limits' table (keys of a scenario's `controller:` section, read into the context's
+/// limits); validate() checks against it.
+[[nodiscard]] std::span<const Option<MotionLimits>> motion_limit_options();
 
 /// The torques closest to `tau` (in the robot's linear and angular acceleration, each clamped on
 /// its own) whose end-of-sample velocity on the `nominal` model, from `velocity` = (v, omega) at

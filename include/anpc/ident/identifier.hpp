@@ -13,9 +13,11 @@
 // and exception-free after construction.
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
 
 #include "anpc/control/predictor.hpp"
+#include "anpc/core/option.hpp"
 #include "anpc/ident/model.hpp"
 #include "anpc/ident/step.hpp"
 
@@ -59,8 +61,16 @@ struct AdaptationSettings {
   [[nodiscard]] double effective_dead_zone_m() const {
     return dead_zone_m > position_noise_std_m ? dead_zone_m : position_noise_std_m;
   }
-  void validate() const;  ///< throws std::invalid_argument
+  /// Throws std::invalid_argument naming the setting: its row of adaptation_options(), or one of
+  /// the settings that are not scenario keys (learning_rate, gradient_clip, max_covariance_trace,
+  /// position_noise_std_m, gate_window, change_after_steps).
+  void validate() const;
 };
+
+/// The table of the adaptation's settings that a scenario's `controller:` section sets as they
+/// are (`adapt`, `adapt_forgetting`, `adapt_initial_covariance`, `adapt_dead_zone_m`,
+/// `adapt_change_covariance`): key, flag, help, range and place. validate() checks against it.
+[[nodiscard]] std::span<const Option<AdaptationSettings>> adaptation_options();
 
 class PostureIdentifier final : public control::Predictor {
  public:
