@@ -172,8 +172,12 @@ bool GaussNewtonSolver::accept(Iterate& it) {
   if (it.last || decrease < tolerance_) return true;
   if (it.derivatives_at_u) {
     it.problem.gradient(gradient_);
-  } else if (reuse_hessian_) {
-    (void)it.problem.adjoint_gradient(it.u, gradient_);  // the predictor has one (the factory)
+  } else if (reuse_hessian_ && !it.problem.adjoint_gradient(it.u, gradient_)) {
+    // A problem through a predictor without the adjoint make_horizon_solver found: the gradient
+    // from a full evaluation instead.
+    it.cost = it.problem.evaluate(it.u, HorizonProblem::Derivatives::Full);
+    it.problem.gradient(gradient_);
+    it.derivatives_at_u = true;
   }
   return false;
 }

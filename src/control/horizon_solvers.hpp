@@ -22,6 +22,11 @@ class GaussNewtonSolver final : public HorizonSolver {
   GaussNewtonSolver(const PredictiveSettings& settings, bool reuse_hessian);
   int solve(HorizonProblem& problem, Eigen::VectorXd& u, PredictiveDiagnostics& diagnostics,
             std::chrono::steady_clock::time_point step_start) noexcept override;
+  /// Sizes the real-time step's workspace for `problem`'s residuals (once, before the first
+  /// real_time_step, so that the step allocates nothing).
+  void size_for(const HorizonProblem& problem) {
+    model_residuals_.setZero(problem.residual_count());
+  }
   /// The full evaluation at u, its gradient and the factored J^T J (with its active set).
   void linearise(HorizonProblem& problem, const Eigen::VectorXd& u) noexcept;
   /// The real-time iteration's Gauss-Newton step from the factor of the last linearise() at the

@@ -27,6 +27,7 @@ RealTimeIteration::RealTimeIteration(const ControlContext& context, PredictiveSe
     : core_(std::make_unique<detail::PredictiveCore>(context, real_time(settings), predictor,
                                                      feedforward)),
       solver_(std::make_unique<detail::GaussNewtonSolver>(settings, false)) {
+  solver_->size_for(core_->problem_);
   predicted_.setZero(core_->problem_.state_size());
   plan_.setZero(core_->problem_.corrections());
   prepared_window_.assign(static_cast<std::size_t>(core_->prediction_steps()) + 2, Pose::Zero());

@@ -17,7 +17,7 @@
 namespace anpc::recipe {
 
 namespace {
-std::string number_text(double v) {
+std::string g_text(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", v);
   return text;
@@ -57,11 +57,11 @@ ident::IdentificationData identification_set(const sim::Scenario& scenario, bool
   const int samples = static_cast<int>(std::lround(kIdentificationDuration_s / step_s));
   if (samples < kFewestIdentificationSamples) {
     throw std::invalid_argument(
-        "a prediction step of " + number_text(step_s) + " s leaves " + std::to_string(samples) +
-        (samples == 1 ? " sample" : " samples") + " in the " +
-        number_text(kIdentificationDuration_s) + " s of identification data; the networks need " +
+        "a prediction step of " + g_text(step_s) + " s leaves " + std::to_string(samples) +
+        (samples == 1 ? " sample" : " samples") + " in the " + g_text(kIdentificationDuration_s) +
+        " s of identification data; the networks need " +
         std::to_string(kFewestIdentificationSamples) + " (a step of at most " +
-        number_text(kIdentificationDuration_s / kFewestIdentificationSamples) +
+        g_text(kIdentificationDuration_s / kFewestIdentificationSamples) +
         " s): lower the sample time or prediction_step_s");
   }
   ident::DataSettings data = identification_data_settings(scenario, samples);
@@ -123,8 +123,8 @@ namespace {
 void require_step(const char* what, double model_step_s, double step_s) {
   if (std::abs(model_step_s - step_s) <= 1e-9 * step_s) return;
   throw std::invalid_argument(std::string("the ") + what + " model was trained at a step of " +
-                              number_text(model_step_s) + " s; the controller predicts at " +
-                              number_text(step_s) +
+                              g_text(model_step_s) + " s; the controller predicts at " +
+                              g_text(step_s) +
                               " s (set prediction_step_s to the model's, or train anew)");
 }
 }  // namespace
@@ -167,8 +167,8 @@ std::unique_ptr<control::Predictor> build_predictor(const ControllerSpec& spec,
   }
   if (std::abs(step_s - spec.context.sample_time_s) > 1e-9 * step_s) {
     throw std::invalid_argument("the nominal predictor predicts at the sample time (" +
-                                number_text(spec.context.sample_time_s) + " s), not at a step of " +
-                                number_text(step_s) + " s");
+                                g_text(spec.context.sample_time_s) + " s), not at a step of " +
+                                g_text(step_s) + " s");
   }
   return std::make_unique<control::NominalPredictor>(
       control::NominalPredictor::Settings{spec.context.nominal, spec.context.sample_time_s, 2});

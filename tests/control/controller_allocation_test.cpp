@@ -203,7 +203,8 @@ TEST_F(ControllerAllocation, TheRealTimeIterationAllocatesNothing) {
     ControlContext c_ekf = context();
     if (ekf) c_ekf.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
     RealTimeIteration c(c_ekf, settings_for(Optimizer::RealTimeIteration), predictor, ff);
-    const Counts counts = count_closed_loop(c, 2000);
+    // From the first sample on: the first real-time step comes at the second.
+    const Counts counts = count_closed_loop(c, 2000, 0);
     EXPECT_EQ(counts.allocations, 0);
     EXPECT_EQ(counts.bad_status, 0);
     std::vector<Pose> window(static_cast<std::size_t>(c.horizon()) + 1, Pose(0.1, 0.2, 0.3));

@@ -126,15 +126,17 @@ class HorizonSolver {
   /// Lowers J1 of `problem` (set up for the sample) over `u`: in, the warm start within the
   /// bounds; out, the corrections to apply, within them. Fills `diagnostics` (cleared before the
   /// call; final_cost is J1 at the returned u, non-finite on failure) and returns the iterations
-  /// taken. The step began at `step_start`: a solver with a time budget counts from there (and
-  /// sets diagnostics.stopped_on_budget when it stops on it). Allocation-free and exception-free
-  /// in a real-time loop.
+  /// taken. It evaluates the problem as it likes but does not set it up again (the controller
+  /// reads the set-up after it). The step began at `step_start`: a solver with a time budget
+  /// counts from there (and sets diagnostics.stopped_on_budget when it stops on it).
+  /// Allocation-free and exception-free in a real-time loop.
   virtual int solve(HorizonProblem& problem, Eigen::VectorXd& u, PredictiveDiagnostics& diagnostics,
                     std::chrono::steady_clock::time_point step_start) noexcept = 0;
 };
 
 /// The optimiser `settings.optimizer` names, for problems of `settings` through `predictor`
-/// (GaussNewtonReusedHessian is GaussNewton when the predictor has no adjoint). Throws
+/// (GaussNewtonReusedHessian is GaussNewton when the predictor has no adjoint), for one
+/// controller: Gauss-Newton keeps its damping from one sample to the next. Throws
 /// std::invalid_argument for RealTimeIteration, which is a controller of its own
 /// (real_time_iteration.hpp), and on bad settings.
 [[nodiscard]] std::unique_ptr<HorizonSolver> make_horizon_solver(const PredictiveSettings& settings,

@@ -4,8 +4,9 @@
 // on the shifted warm start, linearised at the state predicted for the sample before its
 // measurement arrives. prepare() does everything that does not need the measurement; feedback()
 // then costs a prediction without derivatives, J^T r and two triangular solves. No line search,
-// no iteration limit, no time budget. The first sample after a reset, with no plan to continue,
-// is solved to convergence.
+// no iteration limit, no time budget, except on the first sample after a reset: with no plan to
+// continue, it is solved to convergence, as Optimizer::GaussNewton would (max_iterations,
+// tolerance and time_budget_us apply to it alone).
 
 #include <Eigen/Core>
 #include <memory>
