@@ -34,9 +34,8 @@ std::vector<std::string> keys(std::initializer_list<const char*> by_hand, const 
   return out;
 }
 
-// The keys of the catalogue robot read by hand: a MuJoCo robot's physics comes from its file.
-constexpr std::array kCatalogueKeysByHand{"viscous_friction_Nms", "coulomb_friction_Nm",
-                                          "wheel_radius_right_m", "wheel_radius_left_m"};
+// The plant's keys of a MuJoCo robot; every other plant key but `engine` is the catalogue
+// robot's (a MuJoCo robot's physics comes from its file).
 constexpr std::array kMujocoKeys{"model", "body", "right_joint", "left_joint"};
 
 const std::vector<ScenarioSection> kSections{
@@ -47,10 +46,14 @@ const std::vector<ScenarioSection> kSections{
           recipe::scenario_options())},
     {"plant",
      [] {
-       std::vector<std::string> k = keys({"engine", "model", "body", "right_joint", "left_joint"},
-                                         recipe::robot_parameter_options(), recipe::robot_options(),
-                                         recipe::drivetrain_options());
-       k.insert(k.end(), kCatalogueKeysByHand.begin(), kCatalogueKeysByHand.end());
+       std::vector<std::string> k = keys({"engine"}, recipe::robot_parameter_options(),
+                                         recipe::robot_options(), recipe::drivetrain_options());
+       k.insert(k.end(), kMujocoKeys.begin(), kMujocoKeys.end());
+       // The catalogue robot's keys read by hand.
+       for (const char* key : {"viscous_friction_Nms", "coulomb_friction_Nm",
+                               "wheel_radius_right_m", "wheel_radius_left_m"}) {
+         k.emplace_back(key);
+       }
        return k;
      }()},
     {"torque_limits", keys({}, recipe::torque_limit_options())},
@@ -70,10 +73,6 @@ const std::vector<std::string>& keys_of(const std::string& section) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kBig = 1e9;
-
-void read_parameters(const YamlReader& r, plant::Parameters& p) {
-  read_options(r, recipe::robot_parameter_options(), p);
-}
 
 // A (right, left) pair of numbers >= 0, e.g. each wheel's friction.
 void read_wheel_pair(const YamlReader& r, const char* key, double& right, double& left) {
@@ -134,14 +133,10 @@ namespace {
 
 // The robot file of a MuJoCo plant, relative to the scenario file, read whole.
 plant::MujocoSettings read_mujoco(const YamlReader& p) {
-  for (const std::string& key : keys({}, recipe::robot_parameter_options(), recipe::robot_options(),
-                                     recipe::drivetrain_options())) {
-    if (p.has(key)) {
-      throw p.error(key, "is a key of the catalogue robot; a MuJoCo robot's physics is its file's");
-    }
-  }
-  for (const char* key : kCatalogueKeysByHand) {
-    if (p.has(key)) {
+  for (const std::string& key : keys_of("plant")) {
+    const bool mujoco = key == "engine" ||
+                        std::find(kMujocoKeys.begin(), kMujocoKeys.end(), key) != kMujocoKeys.end();
+    if (!mujoco && p.has(key)) {
       throw p.error(key, "is a key of the catalogue robot; a MuJoCo robot's physics is its file's");
     }
   }
@@ -180,7 +175,7 @@ void read_plant(const YamlReader& r, sim::Scenario& s) {
     if (p.has(key)) throw p.error(key, "is a key of a MuJoCo robot (engine: mujoco)");
   }
   s.engine = {};
-  read_parameters(p, s.robot.parameters);
+  read_options(p, recipe::robot_parameter_options(), s.robot.parameters);
   read_options(p, recipe::robot_options(), s.robot);
   read_drivetrain(p, s.robot);
 }
@@ -356,7 +351,8 @@ sim::Scenario read_scenario(const YamlReader& r, const std::string& name,
       if (!t) throw e.error("time_s", "expected the time of the change [s]");
       if (*t < last_time) throw e.error("time_s", "expected events in time order");
       last_time = *t;
-      read_parameters(e, current);  // a change keeps what it does not name
+      read_options(e, recipe::robot_parameter_options(),
+                   current);  // it keeps what it does not name
       s.robot.events.push_back({*t, current});
     }
   }

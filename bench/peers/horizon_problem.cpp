@@ -53,7 +53,7 @@ HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
   steps = controller.prediction_steps();
   speed_row = controller.problem().speed_rows();
   limit_row = controller.problem().limit_rows();
-  rows_per_sample = 3 + speed_row[0] + speed_row[1] + limit_row[0] + limit_row[1];
+  rows_per_sample = controller.problem().rows_per_sample();
   residual_count = controller.problem().residual_count();
   sq_q = std::sqrt(s.q);
   sq_q_theta = std::sqrt(s.q_theta);

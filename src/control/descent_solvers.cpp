@@ -9,10 +9,7 @@
 
 namespace anpc::control::detail {
 
-GradientSolver::GradientSolver(const PredictiveSettings& settings)
-    : max_iterations_(settings.max_iterations),
-      tolerance_(settings.tolerance),
-      time_budget_us_(settings.time_budget_us) {
+GradientSolver::GradientSolver(const PredictiveSettings& settings) : settings_(settings) {
   u_trial_.setZero(2 * settings.horizon);
   gradient_.setZero(2 * settings.horizon);
 }
@@ -27,8 +24,8 @@ int GradientSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
   const double curvature = problem.residual_jacobian().squaredNorm() / problem.corrections();
   step_size_ = curvature > 0 ? 1.0 / curvature : 1.0;
   int iterations = 0;
-  for (; iterations < max_iterations_; ++iterations) {
-    if (over_budget(time_budget_us_, step_start)) {
+  for (; iterations < settings_.max_iterations; ++iterations) {
+    if (over_budget(settings_.time_budget_us, step_start)) {
       diagnostics.stopped_on_budget = true;
       break;
     }
@@ -53,7 +50,7 @@ int GradientSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
     cost = problem.evaluate(u, HorizonProblem::Derivatives::Full);
     problem.gradient(gradient_);
     ++diagnostics.accepted_iterations;
-    if (decrease < tolerance_) {
+    if (decrease < settings_.tolerance) {
       ++iterations;
       break;
     }
@@ -62,10 +59,7 @@ int GradientSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
   return iterations;
 }
 
-PaperSolver::PaperSolver(const PredictiveSettings& settings)
-    : max_iterations_(settings.max_iterations),
-      learning_rate_(settings.paper_learning_rate),
-      time_budget_us_(settings.time_budget_us) {
+PaperSolver::PaperSolver(const PredictiveSettings& settings) : settings_(settings) {
   u_trial_.setZero(2 * settings.horizon);
   gradient_.setZero(2 * settings.horizon);
 }
@@ -77,13 +71,13 @@ int PaperSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
   diagnostics.initial_cost = cost;
   int iterations = 0;
   // Eqs. 53-58 as written: a fixed step along the one-step-Jacobian gradient, no line search.
-  for (; iterations < max_iterations_; ++iterations) {
-    if (over_budget(time_budget_us_, step_start)) {
+  for (; iterations < settings_.max_iterations; ++iterations) {
+    if (over_budget(settings_.time_budget_us, step_start)) {
       diagnostics.stopped_on_budget = true;
       break;
     }
     problem.paper_gradient(u, gradient_);
-    u_trial_ = u - learning_rate_ * gradient_;
+    u_trial_ = u - settings_.paper_learning_rate * gradient_;
     problem.project(u_trial_);
     // Eqs. 55-58 need only the one-step Jacobians B_n.
     const double trial_cost = problem.evaluate(u_trial_, HorizonProblem::Derivatives::OneStep);

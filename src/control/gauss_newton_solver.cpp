@@ -30,10 +30,7 @@ struct GaussNewtonSolver::Iterate {
 };
 
 GaussNewtonSolver::GaussNewtonSolver(const PredictiveSettings& settings, bool reuse_hessian)
-    : max_iterations_(settings.max_iterations),
-      tolerance_(settings.tolerance),
-      time_budget_us_(settings.time_budget_us),
-      reuse_hessian_(reuse_hessian) {
+    : settings_(settings), reuse_hessian_(reuse_hessian) {
   const int nu = 2 * settings.horizon;
   u_trial_.setZero(nu);
   gradient_.setZero(nu);
@@ -54,8 +51,8 @@ int GaussNewtonSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
   diagnostics.initial_cost = it.cost;
   problem.gradient(gradient_);
   int iterations = 0;
-  for (; iterations < max_iterations_; ++iterations) {
-    if (over_budget(time_budget_us_, step_start)) {
+  for (; iterations < settings_.max_iterations; ++iterations) {
+    if (over_budget(settings_.time_budget_us, step_start)) {
       diagnostics.stopped_on_budget = true;
       break;
     }
@@ -122,7 +119,8 @@ void GaussNewtonSolver::solve_step(Iterate& it, int iteration) {
   // The last iteration needs no derivatives at its trial: the one the bound allows, or one
   // whose full step the Gauss-Newton model, J ~ J(u) + g^T d + 1/2 d^T H d, says lowers J by
   // less than the tolerance (1/2 g^T H^-1 g, with the damped H).
-  it.last = iteration + 1 == max_iterations_ || -0.5 * gradient_.dot(delta_) < tolerance_ * it.cost;
+  it.last = iteration + 1 == settings_.max_iterations ||
+            -0.5 * gradient_.dot(delta_) < settings_.tolerance * it.cost;
 }
 
 bool GaussNewtonSolver::line_search(Iterate& it) {
@@ -169,7 +167,7 @@ bool GaussNewtonSolver::accept(Iterate& it) {
   it.derivatives_at_u = !reuse_hessian_ && it.first_trial && !it.last;
   it.hessian_at_u = false;
   ++it.diagnostics.accepted_iterations;
-  if (it.last || decrease < tolerance_) return true;
+  if (it.last || decrease < settings_.tolerance) return true;
   if (it.derivatives_at_u) {
     it.problem.gradient(gradient_);
   } else if (reuse_hessian_ && !it.problem.adjoint_gradient(it.u, gradient_)) {

@@ -51,9 +51,7 @@ class GaussNewtonSolver final : public HorizonSolver {
   /// Zeroes the right-hand side of the factored system at the held corrections (no step there).
   void hold_active(Eigen::VectorXd& rhs) const noexcept;
 
-  int max_iterations_;
-  double tolerance_;
-  double time_budget_us_;
+  PredictiveSettings settings_;  // its stopping: max_iterations, tolerance, time_budget_us
   bool reuse_hessian_;
   double damping_ = 1e-6;
   Eigen::VectorXd u_trial_, gradient_, delta_, model_residuals_;
@@ -71,10 +69,8 @@ class GradientSolver final : public HorizonSolver {
             std::chrono::steady_clock::time_point step_start) noexcept override;
 
  private:
-  int max_iterations_;
-  double tolerance_;
-  double time_budget_us_;
-  double step_size_ = 1.0;  // remembered between iterations
+  PredictiveSettings settings_;  // its stopping: max_iterations, tolerance, time_budget_us
+  double step_size_ = 1.0;       // remembered between iterations
   Eigen::VectorXd u_trial_, gradient_;
 };
 
@@ -86,9 +82,7 @@ class PaperSolver final : public HorizonSolver {
             std::chrono::steady_clock::time_point step_start) noexcept override;
 
  private:
-  int max_iterations_;
-  double learning_rate_;
-  double time_budget_us_;
+  PredictiveSettings settings_;  // max_iterations, paper_learning_rate, time_budget_us
   Eigen::VectorXd u_trial_, gradient_;
 };
 
