@@ -59,7 +59,8 @@ HorizonProblem::HorizonProblem(const control::PredictiveController& controller,
   sq_q_theta = std::sqrt(s.q_theta);
   sq_r = std::sqrt(s.r);
   sq_r_rate = std::sqrt(s.r_rate);
-  sq_speed = {std::sqrt(s.q_v), std::sqrt(s.q_omega)};
+  sq_speed_full = {std::sqrt(s.q_v), std::sqrt(s.q_omega)};
+  sq_speed = sq_speed_full;
   sq_limit = std::sqrt(s.motion_limit_weight);
   const control::MotionLimits& motion = controller.context().motion;
   high = {motion.max_speed_mps, motion.max_angular_speed_radps};
@@ -76,6 +77,7 @@ void HorizonProblem::load(const control::HorizonProblem& problem) {
   tau_ref = problem.reference_torques();
   reference = problem.reference();
   reference_speed = problem.reference_speed();
+  sq_speed = std::sqrt(problem.speed_weight_scale()) * sq_speed_full;
   theta_branch = problem.theta_branch();
   last_applied = problem.last_applied();
   lower = problem.lower_bounds();

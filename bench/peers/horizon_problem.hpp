@@ -96,7 +96,8 @@ struct HorizonProblem {
   int state_size = 5;                 ///< entries of z
   double sample_time_s = 0.5;         ///< the controller's, as its speed rows read it
   double sq_q = 0, sq_q_theta = 0, sq_r = 0, sq_r_rate = 0, sq_limit = 0;
-  Eigen::Vector2d sq_speed{0, 0};  ///< sqrt(q_v), sqrt(q_omega)
+  Eigen::Vector2d sq_speed{0, 0};       ///< sqrt(q_v), sqrt(q_omega) at this sample's scale
+  Eigen::Vector2d sq_speed_full{0, 0};  ///< sqrt(q_v), sqrt(q_omega)
   std::array<bool, 2> speed_row{}, limit_row{};
   Eigen::Vector2d high{0, 0}, low{0, 0};  ///< the speed limits (v, omega)
 

@@ -26,7 +26,9 @@ struct HorizonProblem::Workspace {
   double step_s = 0.0;              // Delta
   double sq_q = 0, sq_q_theta = 0, sq_r = 0, sq_r_rate = 0, sq_q_v = 0, sq_q_omega = 0;
   double sq_limit = 0;
-  double r_step = 0;  // r per prediction step
+  double r_step = 0;                // r per prediction step
+  double speed_weight_scale = 1.0;  // set_speed_weight_scale's factor on q_v and q_omega
+  double speed_scale = 1.0;         // its square root, on their rows
 
   Eigen::VectorXd z0;
   Eigen::MatrixXd states;            // nz x (N + tail + 1)
@@ -172,6 +174,13 @@ void HorizonProblem::shift_reference_torques(int stride) noexcept {
   }
 }
 
+void HorizonProblem::set_speed_weight_scale(double scale) noexcept {
+  w_->speed_weight_scale = scale;
+  w_->speed_scale = std::sqrt(scale);
+}
+
+double HorizonProblem::speed_weight_scale() const noexcept { return w_->speed_weight_scale; }
+
 void HorizonProblem::Workspace::speed_rows(int i, const Pose& from, const Pose& to) {
   if (extra_rows == 0) return;
   const auto k = static_cast<std::size_t>(i);
@@ -181,7 +190,7 @@ void HorizonProblem::Workspace::speed_rows(int i, const Pose& from, const Pose& 
   int e = 0;
   if (speed_row[0] || speed_row[1]) {
     const Eigen::Vector2d& ref = reference_speed[k];
-    const Eigen::Vector2d weight(sq_q_v, sq_q_omega);
+    const Eigen::Vector2d weight = speed_scale * Eigen::Vector2d(sq_q_v, sq_q_omega);
     for (int j = 0; j < 2; ++j) {
       if (!speed_row[j]) continue;
       residuals[row + e] = weight[j] * (speed.value[j] - ref[j]);

@@ -50,6 +50,7 @@ void PredictiveCore::reset(const Pose& initial_pose) {
   missed_samples_ = 0;
   hold_adaptation_ = true;  // no step has driven the first sample: nothing in it to learn
   reached_reference_ = false;
+  start_over_ = false;
   diagnostics_ = {};
 }
 
@@ -146,6 +147,12 @@ void PredictiveCore::set_up_horizon(const ControlInput& input, const Eigen::Vect
   for (std::size_t i = 0; i < coarse_window_.size(); ++i) {
     coarse_window_[i] = input.reference[i * static_cast<std::size_t>(stride_)];
   }
+  // The real-time iteration's one Gauss-Newton step a sample needs the speed weights' damping
+  // after the start too: at a third of them the paper's lemniscate at N = 1 rings
+  // (docs/control.md).
+  const bool full_speed_weight =
+      !start_over_ || settings_.optimizer == Optimizer::RealTimeIteration;
+  problem_.set_speed_weight_scale(full_speed_weight ? 1.0 : settings_.speed_weight_after_start);
   problem_.set_up(coarse(input), z0, feedforward_);
   last_applied_ = input.last_applied;
   // The last step's pose, unless a sample was missed since (then none: a speed over two samples
@@ -242,10 +249,10 @@ Status PredictiveCore::finish_step(const ControlInput& seen_input, int iteration
   };
   // The start's transient lasts until the robot first comes within adapt_hold_error_m of the
   // reference; a large error later is the plant's change, which the model has to learn.
-  if ((seen_input.reference[0].head<2>() - output.estimated_pose.head<2>()).norm() <=
-      settings_.adapt_hold_error_m) {
-    reached_reference_ = true;
-  }
+  const double distance =
+      (seen_input.reference[0].head<2>() - output.estimated_pose.head<2>()).norm();
+  if (distance <= settings_.adapt_hold_error_m) reached_reference_ = true;
+  if (distance <= settings_.start_radius_m) start_over_ = true;
   hold_adaptation_ =
       (settings_.adapt_hold_at_limits &&
        (output.motion_limited || at_limit(output.tau.x(), context_.limits.max_abs_right_Nm) ||

@@ -82,6 +82,7 @@ struct PredictiveCore {
   int missed_samples_ = 0;          // consecutive unusable inputs
   bool hold_adaptation_ = true;     // over the sample the last step's torques drive (reset: true)
   bool reached_reference_ = false;  // within adapt_hold_error_m of it once since reset
+  bool start_over_ = false;         // within start_radius_m of it once since reset
   PredictiveDiagnostics diagnostics_;
 };
 

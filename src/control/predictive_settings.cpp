@@ -83,6 +83,17 @@ const std::array kPredictiveOptions{
         "paper)",
         0.0, kUnbounded, [](PredictiveRow& s) -> double& { return s.q_omega; }),
     options::number<PredictiveRow>(
+        "speed_weight_after_start", "--speed-weight-after-start",
+        "q_v and q_omega once the start is over, as a fraction of their value over it (rti: "
+        "always 1)",
+        0.0, 1.0, [](PredictiveRow& s) -> double& { return s.speed_weight_after_start; }),
+    options::number<PredictiveRow>(
+        "start_radius_m", "--start-radius",
+        "the start lasts until the robot first comes within this of the reference [m] "
+        "(.inf: no start; the speed weights' switch)",
+        0.0, std::numeric_limits<double>::infinity(),
+        [](PredictiveRow& s) -> double& { return s.start_radius_m; }),
+    options::number<PredictiveRow>(
         "motion_limit_weight", "--motion-limit-weight",
         "anpc: weight on each predicted sample's speed beyond the limits [s^2/m^2] (0: only "
         "the applied torque keeps them)",

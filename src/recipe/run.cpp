@@ -318,6 +318,24 @@ void lift_adaptation_holds(const ident::PredictionCheck& check, ControllerSpec& 
   warnings.emplace_back(text);
 }
 
+void keep_speed_weights(const ident::PredictionCheck& check, ControllerSpec& spec,
+                        std::vector<std::string>& warnings) {
+  control::PredictiveSettings& a = spec.anpc;
+  if (spec.kind != ControllerKind::Anpc || spec.predictor != PredictorKind::Neural ||
+      a.speed_weight_after_start >= 1.0 || (a.q_v <= 0.0 && a.q_omega <= 0.0) ||
+      check.relative_error() <= kSpeedWeightsDropBelow) {
+    return;
+  }
+  a.speed_weight_after_start = 1.0;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the identifier's error %d samples ahead is %.2g of the distance covered (more "
+                "than %.2g): the speed weights stay in full after the start "
+                "(speed_weight_after_start)",
+                check.steps, check.relative_error(), kSpeedWeightsDropBelow);
+  warnings.emplace_back(text);
+}
+
 Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
         const ControllerSpec& spec_in, const TrainedModels& given) {
   Run result;
@@ -336,6 +354,7 @@ Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
         *result.models.identifier, validation_set(at_prediction_step(scenario, result.spec)),
         result.spec.anpc.horizon);
     lift_adaptation_holds(*result.identifier_check, result.spec, result.warnings);
+    keep_speed_weights(*result.identifier_check, result.spec, result.warnings);
   }
   ControllerBundle bundle = build_controller(result.spec, result.models);
   result.run = sim::run_closed_loop(sim::closed_loop_settings(scenario, reference), reference,

@@ -277,14 +277,14 @@ TEST(HonestFailure, CompareMarksTheLostRowsAndCountsThem) {
 
 namespace {
 // The README lists the paper's gradient-descent optimisers (eqs. 55-58) with the tuned cost as
-// losing the robot on the lemniscate: exit 3, at 3 s (paper) and 39 s (gradient).
+// losing the robot on the lemniscate: exit 3, at 3 s (paper) and 38 s (gradient).
 TEST(HonestFailure, ThePapersOptimisersLoseTheLemniscateAsTheReadmeSays) {
   TempDir dir;
   const std::string readme =
       anpc_test::read_text(std::filesystem::path(ANPC_SOURCE_DIR) / "README.md");
-  EXPECT_NE(readme.find("both lose the robot (exit 3, at 3 s and 39 s on the lemniscate)"),
+  EXPECT_NE(readme.find("both lose the robot (exit 3, at 3 s and 38 s on the lemniscate)"),
             std::string::npos);
-  for (const auto& [optimizer, lost_at] : {std::pair{"paper", 3.0}, std::pair{"gradient", 39.0}}) {
+  for (const auto& [optimizer, lost_at] : {std::pair{"paper", 3.0}, std::pair{"gradient", 38.0}}) {
     const auto out = dir / optimizer;
     const auto r = run_cli(
         std::string("track --optimizer ") + optimizer + " --no-plots --out " + quoted(out), dir);

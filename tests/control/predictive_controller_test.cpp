@@ -276,6 +276,13 @@ TEST(PredictiveController, HorizonDerivativesThroughTheNeuralPredictor) {
   }
 }
 
+// (v, omega) between two poses a prediction step of 0.5 s apart, at the mid-sample heading.
+Eigen::Vector2d speed_between(const Pose& from, const Pose& to) {
+  const double mid = 0.5 * (from.z() + to.z());
+  return {((to.x() - from.x()) * std::cos(mid) + (to.y() - from.y()) * std::sin(mid)) / 0.5,
+          (to.z() - from.z()) / 0.5};
+}
+
 // The speed and limit rows: q_v, q_omega on each sample's speed error and the penalty beyond
 // tight limits (active on some samples, so that both sides of the hinge are checked).
 PredictiveSettings speed_settings(int horizon, int tail) {
@@ -312,17 +319,10 @@ TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
         const PredictiveSettings& s = c.settings();
         for (int i = 0; i < c.prediction_steps(); ++i) {
           const Pose from = i == 0 ? Pose(run.input.measured_pose) : c.problem().predicted_pose(i);
-          const Pose to = c.problem().predicted_pose(i + 1);
-          const double mid = 0.5 * (from.z() + to.z());
-          const double v =
-              ((to.x() - from.x()) * std::cos(mid) + (to.y() - from.y()) * std::sin(mid)) / 0.5;
-          const double omega = (to.z() - from.z()) / 0.5;
-          const Pose& a = run.window[static_cast<std::size_t>(i)];
-          const Pose& b = run.window[static_cast<std::size_t>(i) + 1];
-          const double ref_mid = 0.5 * (a.z() + b.z());
-          const double v_r =
-              ((b.x() - a.x()) * std::cos(ref_mid) + (b.y() - a.y()) * std::sin(ref_mid)) / 0.5;
-          const double omega_r = (b.z() - a.z()) / 0.5;
+          const Eigen::Vector2d speed = speed_between(from, c.problem().predicted_pose(i + 1));
+          const Eigen::Vector2d ref = speed_between(run.window[static_cast<std::size_t>(i)],
+                                                    run.window[static_cast<std::size_t>(i) + 1]);
+          const double v = speed[0], omega = speed[1], v_r = ref[0], omega_r = ref[1];
           const auto row = static_cast<Eigen::Index>(7 * i);
           EXPECT_NEAR(c.problem().residuals()[row + 3], std::sqrt(s.q_v) * (v - v_r), 1e-12) << i;
           EXPECT_NEAR(c.problem().residuals()[row + 4], std::sqrt(s.q_omega) * (omega - omega_r),
@@ -336,6 +336,43 @@ TEST(PredictiveController, SpeedAndLimitRowsMatchFiniteDifferences) {
       }
     }
   EXPECT_GT(active, 5);  // the hinge was on for some rows
+}
+
+// The speed weights over the start and after it: in full until the robot first comes within
+// start_radius_m of the reference, then at speed_weight_after_start of themselves.
+TEST(PredictiveController, SpeedWeightsDropOnceTheStartIsOver) {
+  struct Case {
+    Pose offset;
+    double start_radius_m;
+    double scale;
+  };
+  // 1.4 cm off: within the default 5 cm after the first step; 9.4 cm off: still in the start;
+  // a radius of 0: the start never ends.
+  for (const Case& k : {Case{{0.01, -0.01, 0.1}, 0.05, 0.3}, Case{{0.05, -0.08, 0.3}, 0.05, 1.0},
+                        Case{{0.01, -0.01, 0.1}, 0.0, 1.0}}) {
+    SCOPED_TRACE(::testing::Message()
+                 << "offset " << k.offset.transpose() << " radius " << k.start_radius_m);
+    PredictiveSettings s = speed_settings(3, 1);
+    s.motion_limit_weight = 0.0;
+    s.speed_weight_after_start = 0.3;
+    s.start_radius_m = k.start_radius_m;
+    NominalPredictor predictor = anpc_test::nominal_predictor();
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    Probed c(at(), s, predictor, ff);
+    MidRun run(c, 7.0, k.offset, {0.01, 0.04});
+    c.problem().evaluate(Eigen::VectorXd::Zero(6), HorizonProblem::Derivatives::None);
+    for (int i = 0; i < c.prediction_steps(); ++i) {
+      const Pose from = i == 0 ? Pose(run.input.measured_pose) : c.problem().predicted_pose(i);
+      const Eigen::Vector2d speed = speed_between(from, c.problem().predicted_pose(i + 1));
+      const double v = speed[0], omega = speed[1];
+      const Eigen::Vector2d& ref = c.problem().reference_speed()[static_cast<std::size_t>(i)];
+      const auto row = static_cast<Eigen::Index>(5 * i);
+      EXPECT_NEAR(c.problem().residuals()[row + 3], std::sqrt(k.scale * s.q_v) * (v - ref[0]),
+                  1e-12);
+      EXPECT_NEAR(c.problem().residuals()[row + 4],
+                  std::sqrt(k.scale * s.q_omega) * (omega - ref[1]), 1e-12);
+    }
+  }
 }
 
 TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {

@@ -271,7 +271,8 @@ TEST(RealTimeIteration, AnUnusableWindowPreparesNothing) {
 // The position RMS after the transient, rti against converged Gauss-Newton, with `anpc track`'s
 // controller (the neural identifier and feedforward) on the paper's four cases. Measured
 // (docs/performance.md): within 1 % at N = 5, 12.5 % above on the lemniscate at N = 1 and 5 %
-// below on the square at N = 1; the tolerance is 15 %, and no reversal is added.
+// below on the square at N = 1; the tolerance is 15 %, and no reversal is added. Both on the same
+// cost: rti keeps the speed weights in full after the start, so the converged step does here.
 TEST(RealTimeIteration, ClosedLoopStaysNearTheConvergedStepOnThePapersCases) {
   for (const sim::Scenario& scenario : {sim::paper_lemniscate(), sim::paper_square()}) {
     recipe::TrainedModels models;
@@ -282,6 +283,7 @@ TEST(RealTimeIteration, ClosedLoopStaysNearTheConvergedStepOnThePapersCases) {
         recipe::ControllerSpec spec = recipe::tuned_controller();
         spec.anpc.horizon = horizon;
         spec.anpc.optimizer = o;
+        spec.anpc.speed_weight_after_start = 1.0;
         runs.push_back(recipe::run(scenario, spec, models));
         models = runs.back().models;
       }

@@ -1,5 +1,8 @@
-// recipe::lift_adaptation_holds: the holds stay for a model that predicts better than standing
-// still, even one that fails its check, and are lifted, with a warning, for one that does not.
+// What a run does with its identifier's check. recipe::lift_adaptation_holds: the holds stay for
+// a model that predicts better than standing still, even one that fails its check, and are lifted,
+// with a warning, for one that does not. recipe::keep_speed_weights: the speed weights drop after
+// the start for a model that predicts its speeds, and stay in full, with a warning, for one that
+// errs by more than kSpeedWeightsDropBelow of the distance covered.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -66,6 +69,46 @@ TEST(AdaptationHolds, AreLeftAloneWithoutAdaptationOrWithoutHolds) {
   ASSERT_TRUE(std::isinf(paper.anpc.adapt_hold_error_m));
   anpc::recipe::lift_adaptation_holds(check_of(1.3), paper, warnings);
   EXPECT_TRUE(warnings.empty()) << "nothing lifted, nothing said";
+}
+
+TEST(SpeedWeights, DropForAModelThatPredictsItsSpeeds) {
+  ControllerSpec spec = anpc::recipe::tuned_controller();
+  const double fraction = spec.anpc.speed_weight_after_start;
+  ASSERT_LT(fraction, 1.0);
+  std::vector<std::string> warnings;
+  // The catalogue robot's model (about 1e-3) and the MuJoCo robots' (at most 0.011).
+  for (double relative_error : {1e-3, 0.011, anpc::recipe::kSpeedWeightsDropBelow}) {
+    anpc::recipe::keep_speed_weights(check_of(relative_error), spec, warnings);
+    EXPECT_EQ(spec.anpc.speed_weight_after_start, fraction) << relative_error;
+    EXPECT_TRUE(warnings.empty()) << relative_error;
+  }
+}
+
+TEST(SpeedWeights, StayInFullWithAWarningForAPoorerModel) {
+  // A model learnt from a Kanayama log (0.09) and the catalogue robot's friction variation (0.21).
+  for (double relative_error : {0.09, 0.21}) {
+    ControllerSpec spec = anpc::recipe::tuned_controller();
+    std::vector<std::string> warnings;
+    anpc::recipe::keep_speed_weights(check_of(relative_error), spec, warnings);
+    EXPECT_EQ(spec.anpc.speed_weight_after_start, 1.0) << relative_error;
+    ASSERT_EQ(warnings.size(), 1U);
+    EXPECT_NE(warnings[0].find("6 samples ahead"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("speed_weight_after_start"), std::string::npos) << warnings[0];
+  }
+}
+
+TEST(SpeedWeights, AreLeftAloneOnTheNominalModelOrWithoutThem) {
+  std::vector<std::string> warnings;
+  ControllerSpec nominal = anpc::recipe::tuned_controller();
+  nominal.predictor = anpc::recipe::PredictorKind::Nominal;
+  anpc::recipe::keep_speed_weights(check_of(0.5), nominal, warnings);
+  EXPECT_LT(nominal.anpc.speed_weight_after_start, 1.0);
+  ControllerSpec paper = anpc::recipe::paper_controller();  // no speed weights at all
+  anpc::recipe::keep_speed_weights(check_of(0.5), paper, warnings);
+  ControllerSpec baseline = anpc::recipe::tuned_controller();
+  baseline.kind = anpc::recipe::ControllerKind::LinearMpc;
+  anpc::recipe::keep_speed_weights(check_of(0.5), baseline, warnings);
+  EXPECT_TRUE(warnings.empty()) << "nothing kept, nothing said";
 }
 
 }  // namespace

@@ -30,12 +30,12 @@ struct Row {
   double x_mm, y_mm;
 };
 constexpr Row kTable[] = {
-    {"lemniscate", 0.5, 1.13, 1.88},  {"lemniscate", 0.2, 0.51, 0.71},
-    {"lemniscate", 0.1, 0.61, 0.72},  {"lemniscate", 0.05, 0.68, 0.74},
-    {"lemniscate", 0.02, 0.73, 0.75}, {"lemniscate", 0.01, 0.74, 0.76},
-    {"square", 0.5, 2.37, 2.79},      {"square", 0.2, 1.33, 1.50},
-    {"square", 0.1, 1.47, 1.49},      {"square", 0.05, 1.59, 1.51},
-    {"square", 0.02, 1.67, 1.54},     {"square", 0.01, 1.70, 1.55},
+    {"lemniscate", 0.5, 1.08, 1.84},  {"lemniscate", 0.2, 0.45, 0.62},
+    {"lemniscate", 0.1, 0.50, 0.67},  {"lemniscate", 0.05, 0.56, 0.71},
+    {"lemniscate", 0.02, 0.60, 0.74}, {"lemniscate", 0.01, 0.61, 0.75},
+    {"square", 0.5, 2.22, 2.73},      {"square", 0.2, 1.21, 1.34},
+    {"square", 0.1, 1.26, 1.31},      {"square", 0.05, 1.34, 1.35},
+    {"square", 0.02, 1.40, 1.38},     {"square", 0.01, 1.42, 1.39},
 };
 constexpr double kBound = 1.3;
 

@@ -38,10 +38,10 @@ struct PaperCase {
 
 TEST(Headline, ThePapersFourCasesStayBelowThePaperAndWithinTheirBounds) {
   const std::vector<PaperCase> cases = {
-      {"lemniscate", 1, Pose(0.00014, 0.00215, 0.00265), 3.62, 0.442},
-      {"lemniscate", 5, Pose(0.00003, 0.00160, 0.00199), 2.19, 0.502},
-      {"square", 1, Pose(0.00003, 0.00063, 0.02064), 10.33, 0.067},
-      {"square", 5, Pose(0.00001, 0.00021, 0.02031), 3.66, 0.092},
+      {"lemniscate", 1, Pose(0.00014, 0.00215, 0.00266), 3.20, 0.442},
+      {"lemniscate", 5, Pose(0.00003, 0.00160, 0.00200), 2.13, 0.502},
+      {"square", 1, Pose(0.00003, 0.00062, 0.02069), 9.73, 0.067},
+      {"square", 5, Pose(0.00001, 0.00021, 0.02019), 3.52, 0.092},
   };
   recipe::TrainedModels models;  // the two cases share the robot, its seed and Ts: one training
   for (const PaperCase& c : cases) {
@@ -73,11 +73,11 @@ struct SensorRow {
 
 TEST(Headline, BehindARealSensorAnpcStaysAheadOfTheBaselinesAndWithinItsBounds) {
   // Measured at seed 1 (N = 5): anpc, then the best of linear MPC and Kanayama, |(x, y)| [mm]:
-  // noise 1 cm: lemniscate 7.30 against 8.62, square 5.59 against 7.46; one sample late:
-  // lemniscate 4.47 against 5.08, square 6.10 against 7.63.
+  // noise 1 cm: lemniscate 7.28 against 8.62, square 5.47 against 7.46; one sample late:
+  // lemniscate 4.96 against 5.08, square 5.59 against 7.63.
   const std::vector<SensorRow> rows = {
-      {"pose noise 1 cm / 0.02 rad", 0.01, 0.02, 0, 7.30, 5.59},
-      {"pose 1 sample late", 0.0, 0.0, 1, 4.47, 6.10},
+      {"pose noise 1 cm / 0.02 rad", 0.01, 0.02, 0, 7.28, 5.47},
+      {"pose 1 sample late", 0.0, 0.0, 1, 4.96, 5.59},
   };
   for (const SensorRow& row : rows) {
     recipe::TrainedModels models;

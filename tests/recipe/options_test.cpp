@@ -280,6 +280,8 @@ TEST(Options, ThePresetsHoldTheirFigures) {
                                       {"r_rate", 1.0},
                                       {"q_v", 100.0},
                                       {"q_omega", 0.0},
+                                      {"speed_weight_after_start", 0.1},
+                                      {"start_radius_m", 0.02},
                                       {"optimizer", "gauss-newton"},
                                       {"max_iterations", 20},
                                       {"tolerance", 1e-9},

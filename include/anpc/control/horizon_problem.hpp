@@ -73,6 +73,9 @@ class HorizonProblem {
   /// sees only the pose error at t+n+1, through dq(t+n+1)/dtau(t+n) (after an evaluation at `u`
   /// with Derivatives::OneStep or Full).
   void paper_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const noexcept;
+  /// Scales the speed rows' weights (q_v, q_omega) by `scale` from the next evaluation on (1 at
+  /// construction): the controller's weights after the start.
+  void set_speed_weight_scale(double scale) noexcept;
   /// u clamped to the bounds.
   void project(Eigen::VectorXd& u) const noexcept;
 
@@ -101,6 +104,8 @@ class HorizonProblem {
   [[nodiscard]] const Torques& last_applied() const noexcept;
   [[nodiscard]] const Eigen::VectorXd& lower_bounds() const noexcept;
   [[nodiscard]] const Eigen::VectorXd& upper_bounds() const noexcept;
+  /// The factor on q_v and q_omega that set_speed_weight_scale() set (1 at construction).
+  [[nodiscard]] double speed_weight_scale() const noexcept;
 
   // What the last evaluation computed.
   [[nodiscard]] const Eigen::VectorXd& residuals() const noexcept;

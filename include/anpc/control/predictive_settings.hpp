@@ -65,6 +65,14 @@ struct PredictiveSettings {
   /// terms are the exact-gradient optimisers'; Optimizer::Paper (eqs. 55-58) leaves them out.
   double q_v = 100.0;
   double q_omega = 0.0;  ///< weight on (omega_r - omega)^2 of each sample [s^2/rad^2]
+  /// The speed weights hold in full over the start, until the robot first comes within
+  /// start_radius_m of the reference (they keep the start smooth), and at this fraction of
+  /// q_v and q_omega after it, so that they do not hold back the speed a robot that has fallen
+  /// behind (a payload, a bump) needs to win the ground back (docs/control.md, "The speed
+  /// weight after the start"). Optimizer::RealTimeIteration keeps them in full throughout: its one
+  /// Gauss-Newton step a sample needs their damping.
+  double speed_weight_after_start = 0.1;
+  double start_radius_m = 0.02;
   /// w_limit on each predicted sample's speed beyond the context's speed limits [s^2/m^2] (which
   /// limit_motion() makes hard on the applied torques): the plan keeps to them
   /// too, not only the applied torque (0: only the applied torque; docs/control.md measures both).

@@ -149,6 +149,17 @@ struct Run {
 void lift_adaptation_holds(const ident::PredictionCheck& check, ControllerSpec& spec,
                            std::vector<std::string>& warnings);
 
+/// The speed weights drop after the start (control::PredictiveSettings::speed_weight_after_start)
+/// so that a robot that has fallen behind may catch up on a model that predicts its speeds. A
+/// model whose error over the horizon is more than kSpeedWeightsDropBelow of the distance
+/// covered plans speeds the robot does not make, and the speed weights' pull to the reference's
+/// speeds is what steadies it (docs/control.md, "The speed weight after the start"). For such a
+/// model as the predictor, this keeps the weights in full in `spec` and says so in `warnings`;
+/// otherwise it leaves them alone. run() calls it.
+inline constexpr double kSpeedWeightsDropBelow = 0.03;
+void keep_speed_weights(const ident::PredictionCheck& check, ControllerSpec& spec,
+                        std::vector<std::string>& warnings);
+
 /// One closed-loop run of `scenario` against `reference` with the controller of `spec`, training
 /// what `given` lacks (train_models).
 [[nodiscard]] Run run(const sim::Scenario& scenario, const trajectory::Trajectory& reference,
