@@ -25,10 +25,7 @@ int GradientSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
   step_size_ = curvature > 0 ? 1.0 / curvature : 1.0;
   int iterations = 0;
   for (; iterations < settings_.max_iterations; ++iterations) {
-    if (over_budget(settings_.time_budget_us, step_start)) {
-      diagnostics.stopped_on_budget = true;
-      break;
-    }
+    if (stop_on_budget(settings_.time_budget_us, step_start, diagnostics)) break;
     bool accepted = false;
     double trial_cost = cost;
     double alpha = step_size_;
@@ -72,10 +69,7 @@ int PaperSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
   int iterations = 0;
   // Eqs. 53-58 as written: a fixed step along the one-step-Jacobian gradient, no line search.
   for (; iterations < settings_.max_iterations; ++iterations) {
-    if (over_budget(settings_.time_budget_us, step_start)) {
-      diagnostics.stopped_on_budget = true;
-      break;
-    }
+    if (stop_on_budget(settings_.time_budget_us, step_start, diagnostics)) break;
     problem.paper_gradient(u, gradient_);
     u_trial_ = u - settings_.paper_learning_rate * gradient_;
     problem.project(u_trial_);

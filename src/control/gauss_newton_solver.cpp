@@ -52,10 +52,7 @@ int GaussNewtonSolver::solve(HorizonProblem& problem, Eigen::VectorXd& u,
   problem.gradient(gradient_);
   int iterations = 0;
   for (; iterations < settings_.max_iterations; ++iterations) {
-    if (over_budget(settings_.time_budget_us, step_start)) {
-      diagnostics.stopped_on_budget = true;
-      break;
-    }
+    if (stop_on_budget(settings_.time_budget_us, step_start, diagnostics)) break;
     linearise_at(it);
     solve_step(it, iterations);
     if (!line_search(it)) {

@@ -12,10 +12,13 @@ namespace anpc::control {
 
 namespace detail {
 
-bool over_budget(double budget_us, std::chrono::steady_clock::time_point start) {
+bool stop_on_budget(double budget_us, std::chrono::steady_clock::time_point start,
+                    PredictiveDiagnostics& diagnostics) {
   if (budget_us <= 0.0) return false;
   const auto elapsed = std::chrono::steady_clock::now() - start;
-  return std::chrono::duration<double, std::micro>(elapsed).count() >= budget_us;
+  if (std::chrono::duration<double, std::micro>(elapsed).count() < budget_us) return false;
+  diagnostics.stopped_on_budget = true;
+  return true;
 }
 
 }  // namespace detail

@@ -12,8 +12,10 @@
 
 namespace anpc::control::detail {
 
-/// Whether a step that began at `start` has spent `budget_us` (0: no budget).
-[[nodiscard]] bool over_budget(double budget_us, std::chrono::steady_clock::time_point start);
+/// Whether a step that began at `start` has spent `budget_us` (0: no budget); when it has, the
+/// step's diagnostics say it stopped on its budget.
+[[nodiscard]] bool stop_on_budget(double budget_us, std::chrono::steady_clock::time_point start,
+                                  PredictiveDiagnostics& diagnostics);
 
 /// Levenberg-Marquardt on the residuals: Optimizer::GaussNewton, and GaussNewtonReusedHessian
 /// when `reuse_hessian`; its linearisation and single step are the real-time iteration's.

@@ -24,6 +24,12 @@ PredictiveCore::PredictiveCore(const ControlContext& context, const PredictiveSe
         return settings_.stride(context_.sample_time_s);
       }()),
       step_s_(settings_.step_s(context_.sample_time_s)),
+      // The real-time iteration's one Gauss-Newton step a sample needs the speed weights'
+      // damping after the start too: at a third of them the paper's lemniscate at N = 1 rings
+      // (docs/control.md).
+      speed_weight_after_start_(settings_.optimizer == Optimizer::RealTimeIteration
+                                    ? 1.0
+                                    : settings_.speed_weight_after_start),
       sample_predictor_(stride_ > 1 && context_.estimator.kind != estimation::EstimatorKind::None
                             ? std::make_unique<NominalPredictor>(NominalPredictor::Settings{
                                   context_.nominal, context_.sample_time_s, 2})
@@ -147,12 +153,7 @@ void PredictiveCore::set_up_horizon(const ControlInput& input, const Eigen::Vect
   for (std::size_t i = 0; i < coarse_window_.size(); ++i) {
     coarse_window_[i] = input.reference[i * static_cast<std::size_t>(stride_)];
   }
-  // The real-time iteration's one Gauss-Newton step a sample needs the speed weights' damping
-  // after the start too: at a third of them the paper's lemniscate at N = 1 rings
-  // (docs/control.md).
-  const bool full_speed_weight =
-      !start_over_ || settings_.optimizer == Optimizer::RealTimeIteration;
-  problem_.set_speed_weight_scale(full_speed_weight ? 1.0 : settings_.speed_weight_after_start);
+  problem_.set_speed_weight_scale(start_over_ ? speed_weight_after_start_ : 1.0);
   problem_.set_up(coarse(input), z0, feedforward_);
   last_applied_ = input.last_applied;
   // The last step's pose, unless a sample was missed since (then none: a speed over two samples

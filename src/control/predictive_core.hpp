@@ -66,8 +66,9 @@ struct PredictiveCore {
   PredictiveSettings settings_;
   Predictor& predictor_;
   Feedforward& feedforward_;
-  int stride_ = 1;       // m
-  double step_s_ = 0.0;  // Delta
+  int stride_ = 1;                         // m
+  double step_s_ = 0.0;                    // Delta
+  double speed_weight_after_start_ = 1.0;  // the speed weights' scale once the start is over
   /// The EKF's model at m > 1: the nominal robot at the sample time.
   std::unique_ptr<Predictor> sample_predictor_;
   estimation::StateEstimator estimator_;
