@@ -28,6 +28,14 @@ struct IdentifyOptions {
   std::string log;
   std::string out = "out/identify";
 };
+
+// "2 torques back (from the data), " for the increment form; nothing for the paper's.
+std::string torque_history_text(const ident::TrainingResult& result) {
+  if (result.model.form != ident::ModelForm::Increment) return "";
+  const int h = result.model.torque_history;
+  return std::to_string(h) + (h == 1 ? " torque" : " torques") + " back" +
+         (result.torque_history_from_data ? " (from the data)" : "") + ", ";
+}
 }  // namespace
 
 std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app) {
@@ -47,6 +55,13 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
   cmd->add_option("--coordinates", i.coordinates,
                   "increment form: arc (default) or robot_frame (docs/identification.md)")
       ->check(CLI::IsMember({"arc", "robot_frame"}));
+  cmd->add_option("--torque-history", i.torque_history,
+                  "increment form: the previous torques in the identifier's input, 1-" +
+                      std::to_string(ident::kMaxTorqueHistory) +
+                      ", or 0 (default) to choose from the data (2 for a motor lag; "
+                      "docs/identification.md)")
+      ->check(integer_in(0, ident::kMaxTorqueHistory))
+      ->capture_default_str();
   cmd->add_option("--optimizer", i.optimizer,
                   "lm (Levenberg-Marquardt, default), adam, or gd (the paper's gradient descent "
                   "at 0.1 and its schedule)")
@@ -102,7 +117,8 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
         {"optimizer", set.optimizer},
         {"samples", log ? r.training.samples() : set.samples},
         {"validation_samples", log ? r.validation.samples() : set.validation_samples},
-        {"disturbance", set.disturbance.value_or("none")}};
+        {"disturbance", set.disturbance.value_or("none")},
+        {"torque_history", set.torque_history}};
     if (log) record["identification"]["log"] = opt.log;
 
     const std::filesystem::path out(opt.out);
@@ -114,7 +130,8 @@ std::function<void(const std::vector<std::string>&)> add_identify(CLI::App& app)
     write_scenario(out / "scenario.yaml", s);
     std::cout << "wrote " << (out / "model.json").string() << ", identification.csv, "
               << "metrics.json, run.json and scenario.yaml (" << set.form << " form, "
-              << r.training.samples() << " samples, " << r.result.seconds << " s)\n"
+              << torque_history_text(r.result) << r.training.samples() << " samples, "
+              << r.result.seconds << " s)\n"
               << "parallel MSE over " << ident::kPaperWindow << " samples: training ("
               << m.train_mse_parallel.transpose() << "), validation ("
               << m.validation_mse_parallel.transpose() << "); jacobian error ("

@@ -24,6 +24,7 @@ json model_to_json(const ident::IdentifierModel& m) {
       {"form", std::string(ident::to_string(m.form))},
       {"coordinates", std::string(ident::to_string(m.coordinates))},
       {"sample_time_s", m.sample_time_s},
+      {"torque_history", m.torque_history},
       {"sizes", sizes_json(net)},
       {"alpha", to_vector(net.alpha())},
       {"beta", to_vector(net.beta())},
@@ -59,11 +60,17 @@ ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
   const double ts = r.number("sample_time_s");
   if (!(ts > 0.0)) throw r.error("sample_time_s", "expected a number > 0");
 
+  // A model file without the key takes one torque back (the increment form's default).
+  const int torque_history =
+      j.contains("torque_history")
+          ? static_cast<int>(r.integer("torque_history", 1, ident::kMaxTorqueHistory))
+          : 1;
   const Reader sizes = r.child("sizes");
   const auto topology = read_topology<nn::ElmanTopology>(sizes);
-  if (topology.inputs != ident::input_count(*form)) {
-    throw sizes.error("inputs", "expected " + std::to_string(ident::input_count(*form)) +
-                                    " for the " + form_name + " form");
+  const Eigen::Index inputs = ident::input_count(*form, torque_history);
+  if (topology.inputs != inputs) {
+    throw sizes.error("inputs", "expected " + std::to_string(inputs) + " for the " + form_name +
+                                    " form with torque_history " + std::to_string(torque_history));
   }
   if (topology.outputs != ident::kOutputs) throw sizes.error("outputs", "expected 3");
   const nn::ElmanLayout layout(topology);
@@ -83,6 +90,7 @@ ident::IdentifierModel model_from_json(const json& j, const std::string& file) {
   m.form = *form;
   m.coordinates = *coordinates;
   m.sample_time_s = ts;
+  m.torque_history = torque_history;
   m.network = nn::ElmanNetwork(topology, alpha, beta);
   m.network.set_parameters(weights);
   read_scaling(scaling, topology.inputs, ident::kOutputs, m.scaling);

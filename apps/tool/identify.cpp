@@ -70,6 +70,12 @@ ident::TrainingSettings training_settings(const IdentifySettings& o, std::uint64
   // The paper's form is the paper's network (no direct connection); the increment form uses D.
   s.direct_input_output = *form == ident::ModelForm::Increment;
   s.least_squares_initialisation = o.optimizer != "gd";
+  if (o.torque_history < 0 || o.torque_history > ident::kMaxTorqueHistory) {
+    throw io::input_error("--torque-history", "",
+                          "expected an integer in [0, " + std::to_string(ident::kMaxTorqueHistory) +
+                              "], got " + std::to_string(o.torque_history));
+  }
+  s.torque_history = o.torque_history;
   s.seed = seed;
   return s;
 }
@@ -204,12 +210,31 @@ std::string identification_csv(const Identification& r) {
   return csv;
 }
 
+namespace {
+// The increment form's torque history, and when the data chose it, the validation residual of
+// the linear model of each history, 1 to kMaxTorqueHistory (torque_history.hpp), per component
+// of the increment.
+nlohmann::json torque_history_json(const ident::TrainingResult& result) {
+  nlohmann::json j = {{"previous_torques", result.model.torque_history},
+                      {"chosen_from_data", result.torque_history_from_data}};
+  if (result.torque_history_from_data) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const Eigen::Vector3d& rms : result.torque_history.residual_rms) {
+      rows.push_back({{"forward_m", rms.x()}, {"lateral_m", rms.y()}, {"heading_rad", rms.z()}});
+    }
+    j["linear_residual_rms"] = rows;
+  }
+  return j;
+}
+}  // namespace
+
 nlohmann::json identify_metrics_json(const Identification& r, const IdentifySettings& opt) {
   const ident::IdentificationMetrics& m = r.metrics;
   return {
       {"check", to_json(r.check)},
       {"form", opt.form},
       {"coordinates", std::string(ident::to_string(r.result.model.coordinates))},
+      {"torque_history", torque_history_json(r.result)},
       {"optimizer", std::string(ident::to_string(r.settings.optimizer))},
       {"window_samples", ident::kPaperWindow},
       {"train_mse_series_parallel", components(m.train_mse_series_parallel)},

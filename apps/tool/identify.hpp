@@ -28,6 +28,7 @@ struct IdentifySettings {
   int samples = 1000;
   int validation_samples = 1000;
   std::optional<std::string> disturbance;  ///< none (unset) | paper
+  int torque_history = 0;  ///< previous torques in the increment form's input; 0: from the data
 };
 
 /// What `anpc identify` computes: the data, the trained identifier and its figures.

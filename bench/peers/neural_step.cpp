@@ -19,9 +19,13 @@ NeuralModel NeuralModel::of(const ident::IdentifierModel& model) {
                                 std::to_string(kMaxHidden) + " hidden units, not " +
                                 std::to_string(model.network.hidden()));
   }
+  if (model.form == ident::ModelForm::Increment && model.torque_history != 1) {
+    throw std::invalid_argument("peers: the neural step takes one torque back, not " +
+                                std::to_string(model.torque_history));
+  }
   NeuralModel m;
   m.model = &model;
-  m.layout = ident::StateLayout::of(model.form, model.network.hidden());
+  m.layout = ident::StateLayout::of(model);
   m.direct = model.network.topology().direct_input_output;
   return m;
 }

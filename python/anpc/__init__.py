@@ -162,7 +162,7 @@ def simulate(scenario="lemniscate", seed=None, *, torques=None, duration_s=None,
 
 def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="lm",
              coordinates="arc", samples=1000, validation_samples=1000, disturbance=None,
-             log=None, plant=None):
+             log=None, plant=None, torque_history=0):
     """Learns the posture identifier from PRBS excitation data, or from a robot's log, as `anpc
     identify` does it; returns an IdentifyResult (the GIL released while it trains).
 
@@ -178,13 +178,15 @@ def identify(scenario="lemniscate", seed=None, *, form="increment", optimizer="l
         trajectory.csv of `anpc track` reads as one), as `anpc identify --log`: its first three
         quarters train, the last validates; samples and validation_samples are not used.
     plant: a plant of one's own to excite and learn, as anpc.track's.
+    torque_history: the previous torques in the increment form's input, 1 to 4, or 0 (default)
+        to choose them from the data (docs/identification.md: 2 for a motor lag).
 
     .metrics is `anpc identify`'s metrics.json as a dict, .identifier its model.json as an
     IdentifierModel, .identification its identification.csv's columns per set.
     """
     result = _anpc._identify(scenario, seed, form, optimizer, coordinates, samples,
                              validation_samples, disturbance,
-                             None if log is None else os.fspath(log), plant)
+                             None if log is None else os.fspath(log), plant, torque_history)
     _warn(result.metrics, stacklevel=3)
     return result
 

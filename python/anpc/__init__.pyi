@@ -30,7 +30,7 @@ def identify(scenario: Union[Scenario, str] = "lemniscate", seed: Optional[int] 
              samples: int = 1000, validation_samples: int = 1000,
              disturbance: Optional[str] = None,
              log: Union[None, str, os.PathLike[str]] = None,
-             plant: Optional[PlantLike] = None) -> IdentifyResult: ...
+             plant: Optional[PlantLike] = None, torque_history: int = 0) -> IdentifyResult: ...
 
 def sweep(scenario: Union[Scenario, str] = "lemniscate", q: Numbers = ...,
           r: Numbers = ..., horizon: Union[None, int, Sequence[int]] = None,

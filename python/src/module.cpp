@@ -675,6 +675,10 @@ void bind(py::module_& m) {
             io::save_model(path, model);
           },
           py::arg("path"), "Writes the model file `anpc track --model` reads.")
+      .def_property_readonly(
+          "torque_history",
+          [](const ident::IdentifierModel& model) { return model.torque_history; },
+          "the previous torques in the increment form's input (docs/identification.md)")
       .def(py::pickle(  // as its file, for a process pool's workers
           [](const ident::IdentifierModel& model) { return io::model_to_json(model).dump(); },
           [](const std::string& text) {
@@ -707,21 +711,22 @@ void bind(py::module_& m) {
           "train",
           [](const Array& torques, const Array& poses, double sample_time_s,
              const Array& validation_torques, const Array& validation_poses, std::uint64_t seed,
-             const std::string& form, const std::string& optimizer,
-             const std::string& coordinates) {
-            return train_identifier(torques, poses, sample_time_s, validation_torques,
-                                    validation_poses, seed,
-                                    {form, optimizer, coordinates, 0, 0, std::nullopt});
+             const std::string& form, const std::string& optimizer, const std::string& coordinates,
+             int torque_history) {
+            return train_identifier(
+                torques, poses, sample_time_s, validation_torques, validation_poses, seed,
+                {form, optimizer, coordinates, 0, 0, std::nullopt, torque_history});
           },
           py::arg("torques"), py::arg("poses"), py::arg("sample_time_s"),
           py::arg("validation_torques"), py::arg("validation_poses"), py::arg("seed") = 1,
           py::kw_only(), py::arg("form") = "increment", py::arg("optimizer") = "lm",
-          py::arg("coordinates") = "arc",
+          py::arg("coordinates") = "arc", py::arg("torque_history") = 0,
           "Trains the posture identifier on torques (n, 2) [N m] held over each sample and the "
           "poses (n + 1, 3) measured at its ends, at sample_time_s [s], as `anpc identify` "
           "trains it (the defaults are the recipe's: anpc.track's identifier, with the "
-          "scenario's seed); the validation set decides when to stop. form, optimizer and "
-          "coordinates as anpc.identify's. Returns an IdentifyResult: .identifier the model, "
+          "scenario's seed); the validation set decides when to stop. form, optimizer, "
+          "coordinates and torque_history as anpc.identify's. Returns an IdentifyResult: "
+          ".identifier the model, "
           ".metrics the report of `anpc identify` (MSEs, the identifier check and its warning, "
           "epochs; the Jacobian check is NaN: arrays have no plant to differentiate). The GIL "
           "is released while it trains.")
@@ -874,15 +879,16 @@ void bind(py::module_& m) {
       [](const py::object& scenario, const py::object& seed, const std::string& form,
          const std::string& optimizer, const std::string& coordinates, int samples,
          int validation_samples, const std::optional<std::string>& disturbance,
-         const std::optional<std::string>& log, const py::object& plant) {
+         const std::optional<std::string>& log, const py::object& plant, int torque_history) {
         return identify(scenario, seed,
-                        {form, optimizer, coordinates, samples, validation_samples, disturbance},
+                        {form, optimizer, coordinates, samples, validation_samples, disturbance,
+                         torque_history},
                         log, plant);
       },
       py::arg("scenario"), py::arg("seed"), py::arg("form"), py::arg("optimizer"),
       py::arg("coordinates"), py::arg("samples"), py::arg("validation_samples"),
       py::arg("disturbance"), py::arg("log"), py::arg("plant") = py::none(),
-      "anpc.identify's compiled part.");
+      py::arg("torque_history") = 0, "anpc.identify's compiled part.");
 
   py::class_<SimulateResult>(m, "SimulateResult", "What anpc.simulate returns.")
       .def_readonly("trajectory", &SimulateResult::trajectory,

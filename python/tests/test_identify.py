@@ -17,6 +17,9 @@ CASES = [
       "--validation-samples", "100", "--disturbance", "paper"],
      dict(scenario="square", form="paper", optimizer="adam", samples=150,
           validation_samples=100, disturbance="paper")),
+    (["--scenario", "lemniscate", "--torque-history", "2", "--samples", "200",
+      "--validation-samples", "200"],
+     dict(scenario="lemniscate", torque_history=2, samples=200, validation_samples=200)),
 ]
 
 
@@ -52,6 +55,15 @@ def test_identify_equals_the_tool(args, kwargs, cli_run, tmp_path):
             assert values.tolist() == [float(r[i]) for r in mine], (name, column)
 
 
+def test_the_torque_history_is_chosen_or_given():
+    chosen = anpc.identify("lemniscate", samples=200, validation_samples=200)
+    assert chosen.identifier.torque_history == 1
+    assert chosen.metrics["torque_history"]["chosen_from_data"]
+    given = anpc.identify("lemniscate", samples=200, validation_samples=200, torque_history=3)
+    assert given.identifier.torque_history == 3
+    assert given.metrics["torque_history"] == {"previous_torques": 3, "chosen_from_data": False}
+
+
 def test_identify_result_runs_in_track():
     result = anpc.identify("square", seed=2, samples=200, validation_samples=200)
     run = anpc.track("square", horizon=1, seed=2, model=result.identifier)
@@ -66,6 +78,7 @@ def test_identify_result_runs_in_track():
     (dict(samples=5), "--samples"),
     (dict(validation_samples=2000000), "--validation-samples"),
     (dict(disturbance="wind"), "--disturbance"),
+    (dict(torque_history=5), "--torque-history"),
     (dict(seed=-1), "seed"),
 ])
 def test_identify_rejects_bad_settings(kwargs, message):

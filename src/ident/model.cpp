@@ -44,19 +44,21 @@ std::optional<IncrementCoordinates> increment_coordinates_from_string(std::strin
   return std::nullopt;
 }
 
-Eigen::Index input_count(ModelForm form) { return form == ModelForm::Paper ? 5 : 7; }
+Eigen::Index input_count(ModelForm form, int torque_history) {
+  return form == ModelForm::Paper ? 5 : kPreviousTorqueInput + 2 * Eigen::Index{torque_history};
+}
 
-Scaling Scaling::identity(ModelForm form) {
-  const Eigen::Index n = input_count(form);
+Scaling Scaling::identity(ModelForm form, int torque_history) {
+  const Eigen::Index n = input_count(form, torque_history);
   return {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), Eigen::VectorXd::Zero(kOutputs),
           Eigen::VectorXd::Ones(kOutputs)};
 }
 
 IdentifierModel IdentifierModel::untrained(ModelForm form, IncrementCoordinates coordinates,
                                            Eigen::Index hidden, bool direct, double sample_time_s,
-                                           std::uint64_t seed) {
+                                           std::uint64_t seed, int torque_history) {
   nn::ElmanTopology topology;
-  topology.inputs = input_count(form);
+  topology.inputs = input_count(form, torque_history);
   topology.hidden = hidden;
   topology.outputs = kOutputs;
   topology.direct_input_output = direct;
@@ -64,8 +66,9 @@ IdentifierModel IdentifierModel::untrained(ModelForm form, IncrementCoordinates 
   m.form = form;
   m.coordinates = coordinates;
   m.sample_time_s = sample_time_s;
+  m.torque_history = torque_history;
   m.network = nn::ElmanNetwork(topology, seed);
-  m.scaling = Scaling::identity(form);
+  m.scaling = Scaling::identity(form, torque_history);
   return m;
 }
 
@@ -74,7 +77,10 @@ void IdentifierModel::validate() const {
     throw std::invalid_argument("identifier model: " + what);
   };
   if (!(std::isfinite(sample_time_s) && sample_time_s > 0.0)) fail("sample_time_s must be > 0");
-  const Eigen::Index n = input_count(form);
+  if (torque_history < 1 || torque_history > kMaxTorqueHistory) {
+    fail("torque_history must be in [1, " + std::to_string(kMaxTorqueHistory) + "]");
+  }
+  const Eigen::Index n = inputs();
   if (network.inputs() != n) {
     fail("the " + std::string(to_string(form)) + " form needs " + std::to_string(n) +
          " network inputs, got " + std::to_string(network.inputs()));
@@ -93,14 +99,15 @@ void IdentifierModel::validate() const {
 }
 
 void raw_input(ModelForm form, const Torques& tau, const Pose& pose,
-               const Eigen::Vector3d& previous_increment, const Torques& previous_tau,
+               const Eigen::Vector3d& previous_increment,
+               const Eigen::Ref<const Eigen::VectorXd>& previous_taus,
                Eigen::Ref<Eigen::VectorXd> g) {
   g.head<2>() = tau;
   if (form == ModelForm::Paper) {
     g.segment<3>(kFedBackInput) = pose;
   } else {
     g.segment<3>(kFedBackInput) = previous_increment;
-    g.segment<2>(kPreviousTorqueInput) = previous_tau;
+    g.segment(kPreviousTorqueInput, previous_taus.size()) = previous_taus;
   }
 }
 

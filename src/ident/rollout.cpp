@@ -24,6 +24,14 @@ PreparedSet prepare(const IdentificationData& data, ModelForm form,
   return s;
 }
 
+TorqueHistory previous_torques(const PreparedSet& set, Eigen::Index k, int torque_history) {
+  TorqueHistory taus = TorqueHistory::Zero(2 * torque_history);
+  for (Eigen::Index h = 1; h <= torque_history && h <= k; ++h) {
+    taus.segment<2>(2 * (h - 1)) = set.torque.col(k - h);
+  }
+  return taus;
+}
+
 namespace {
 void mean_and_scale(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Ref<Eigen::VectorXd> mean,
                     Eigen::Ref<Eigen::VectorXd> scale) {
@@ -36,8 +44,8 @@ void mean_and_scale(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Ref<Eigen
 }
 }  // namespace
 
-Scaling fit_scaling(const PreparedSet& set, ModelForm form) {
-  Scaling s = Scaling::identity(form);
+Scaling fit_scaling(const PreparedSet& set, ModelForm form, int torque_history) {
+  Scaling s = Scaling::identity(form, torque_history);
   Eigen::VectorXd torque_mean(2), torque_scale(2);
   mean_and_scale(set.torque, torque_mean, torque_scale);
   mean_and_scale(set.target, s.output_offset, s.output_scale);
@@ -46,8 +54,10 @@ Scaling fit_scaling(const PreparedSet& set, ModelForm form) {
   s.input_offset.segment<3>(kFedBackInput) = s.output_offset;
   s.input_scale.segment<3>(kFedBackInput) = s.output_scale;
   if (form == ModelForm::Increment) {
-    s.input_offset.segment<2>(kPreviousTorqueInput) = torque_mean;
-    s.input_scale.segment<2>(kPreviousTorqueInput) = torque_scale;
+    for (int h = 0; h < torque_history; ++h) {
+      s.input_offset.segment<2>(kPreviousTorqueInput + 2 * h) = torque_mean;
+      s.input_scale.segment<2>(kPreviousTorqueInput + 2 * h) = torque_scale;
+    }
   }
   return s;
 }
@@ -99,7 +109,7 @@ double Rollout::run(const IdentifierModel& model, const PreparedSet& set, Eigen:
   for (Eigen::Index i = 0; i < steps; ++i) {
     const Eigen::Index k = begin + i;
     const Torques tau = set.torque.col(k);
-    const Torques tau_prev = k > 0 ? Torques(set.torque.col(k - 1)) : Torques::Zero();
+    const TorqueHistory tau_prev = previous_torques(set, k, model.torque_history);
     Eigen::Vector3d o_prev = Eigen::Vector3d::Zero();
     if (parallel && i > 0) {
       o_prev = raw_.col(i - 1);

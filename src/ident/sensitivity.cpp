@@ -49,7 +49,8 @@ void measured_state(const StateLayout& layout, const PreparedSet& set, Eigen::In
   if (layout.has_increment()) {
     z.segment<3>(layout.increment) =
         k > 0 ? Eigen::Vector3d(set.increment.col(k - 1)) : Eigen::Vector3d::Zero();
-    z.segment<2>(layout.previous_torque) = k > 0 ? Torques(set.torque.col(k - 1)) : Torques::Zero();
+    z.segment(layout.previous_torque, 2 * layout.torque_history) =
+        previous_torques(set, k, static_cast<int>(layout.torque_history));
   }
 }
 

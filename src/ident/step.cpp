@@ -6,13 +6,14 @@
 
 namespace anpc::ident {
 
-StateLayout StateLayout::of(ModelForm form, Eigen::Index hidden) {
+StateLayout StateLayout::of(ModelForm form, Eigen::Index hidden, int torque_history) {
   StateLayout l;
   l.hidden = hidden;
   if (form == ModelForm::Increment) {
     l.increment = kPose + 3;
     l.previous_torque = l.increment + 3;
-    l.context = l.previous_torque + 2;
+    l.torque_history = torque_history;
+    l.context = l.previous_torque + 2 * l.torque_history;
     l.fed_back = l.increment;
   } else {
     l.context = kPose + 3;
@@ -22,6 +23,10 @@ StateLayout StateLayout::of(ModelForm form, Eigen::Index hidden) {
   return l;
 }
 
+StateLayout StateLayout::of(const IdentifierModel& model) {
+  return of(model.form, model.network.hidden(), model.torque_history);
+}
+
 // Eqs. 66 (or the increment form's G), 65, 67, 11 on the scaled input, then eq. 12, the output
 // unscaled and the composition.
 Pose step_forward(const IdentifierModel& model, const StepState& state, const Torques& tau,
@@ -29,7 +34,8 @@ Pose step_forward(const IdentifierModel& model, const StepState& state, const To
                   Eigen::Matrix3d* d_next_d_pose, Eigen::Matrix3d* d_next_d_output) noexcept {
   const nn::ElmanNetwork& net = model.network;
   const Scaling& sc = model.scaling;
-  raw_input(model.form, tau, state.pose, state.previous_increment, state.previous_tau, trace.input);
+  raw_input(model.form, tau, state.pose, state.previous_increment, state.previous_taus,
+            trace.input);
   trace.input = (trace.input - sc.input_offset).cwiseQuotient(sc.input_scale);
   net.forward_step(trace.input, context, trace.hidden, trace.output);
   net.update_context(context, trace.hidden, trace.next_context);
@@ -42,7 +48,7 @@ IdentifierStep::IdentifierStep(IdentifierModel model) : model_(std::move(model))
   model_.validate();
   const nn::ElmanNetwork& net = model_.network;
   const Eigen::Index ni = net.inputs(), nh = net.hidden(), np = net.parameter_count();
-  layout_ = StateLayout::of(model_.form, nh);
+  layout_ = StateLayout::of(model_);
   input_ = Eigen::VectorXd::Zero(ni);
   hidden_ = Eigen::VectorXd::Zero(nh);
   output_ = Eigen::VectorXd::Zero(kOutputs);
@@ -88,20 +94,26 @@ Pose IdentifierStep::forward(const Eigen::Ref<const Eigen::VectorXd>& z, const T
   state.pose = z.segment<3>(StateLayout::kPose);
   if (layout_.has_increment()) {
     state.previous_increment = z.segment<3>(layout_.increment);
-    state.previous_tau = z.segment<2>(layout_.previous_torque);
+    state.previous_taus = z.segment(layout_.previous_torque, 2 * layout_.torque_history);
   }
   return step_forward(model_, state, tau, z.segment(layout_.context, layout_.hidden),
                       StepTrace{input_, hidden_, output_, raw_output_, next_context_},
                       d_next_d_pose, d_next_d_output);
 }
 
-void IdentifierStep::write_next(const Pose& next, const Torques& tau,
+void IdentifierStep::write_next(const Eigen::Ref<const Eigen::VectorXd>& z, const Pose& next,
+                                const Torques& tau,
                                 Eigen::Ref<Eigen::VectorXd> z_next) const noexcept {
-  z_next.segment<3>(StateLayout::kPose) = next;
   if (layout_.has_increment()) {
+    // tau(k-h) -> tau(k-h-1), from the oldest, so that z_next may be z.
+    const Eigen::Index first = layout_.previous_torque;
+    for (Eigen::Index i = 2 * layout_.torque_history - 1; i >= 2; --i) {
+      z_next[first + i] = z[first + i - 2];
+    }
+    z_next.segment<2>(first) = tau;
     z_next.segment<3>(layout_.increment) = raw_output_;
-    z_next.segment<2>(layout_.previous_torque) = tau;
   }
+  z_next.segment<3>(StateLayout::kPose) = next;
   z_next.segment(layout_.context, layout_.hidden) = next_context_;
 }
 
@@ -120,7 +132,7 @@ void IdentifierStep::step(const Eigen::Ref<const Eigen::VectorXd>& z, const Torq
     torque_jacobian(d_next_d_output, *jacobians.d_next_d_tau);
   }
   if (jacobians.d_next_d_weights) weight_jacobian(z, d_next_d_output, *jacobians.d_next_d_weights);
-  write_next(next, tau, z_next);  // last, so that z_next may be z
+  write_next(z, next, tau, z_next);  // last, so that z_next may be z
 }
 
 // dF/dz from the network's step Jacobians in scaled units (at the hidden outputs forward() left),
@@ -146,7 +158,13 @@ void IdentifierStep::state_jacobian(const Eigen::Matrix3d& d_next_d_pose,
   jx.block(co, co, nh, nh) = j.d_next_context_d_context;
   jx.middleRows<3>(StateLayout::kPose).noalias() = d_next_d_output * d_output_d_state_;
   jx.block<3, 3>(StateLayout::kPose, StateLayout::kPose) += d_next_d_pose;
-  if (layout_.has_increment()) jx.middleRows<3>(layout_.increment) = d_output_d_state_;
+  if (layout_.has_increment()) {
+    jx.middleRows<3>(layout_.increment) = d_output_d_state_;
+    for (Eigen::Index h = 1; h < layout_.torque_history; ++h) {
+      const Eigen::Index row = layout_.previous_torque + 2 * h;
+      jx.block<2, 2>(row, row - 2).setIdentity();  // tau(k-h) is the next state's tau(k-h-1)
+    }
+  }
 }
 
 // dF/dtau through the layers in raw units, at the point forward() left (slope_ current):
@@ -160,6 +178,7 @@ void IdentifierStep::torque_jacobian(const Eigen::Matrix3d& d_next_d_output,
   ju.middleRows<3>(StateLayout::kPose).noalias() = d_next_d_output * d_output;
   if (layout_.has_increment()) {
     ju.middleRows<3>(layout_.increment) = d_output;
+    ju.middleRows(layout_.previous_torque, 2 * layout_.torque_history).setZero();
     ju.middleRows<2>(layout_.previous_torque).setIdentity();
   }
   d_next_context.array().colwise() *= model_.network.beta().array();
@@ -253,7 +272,10 @@ void tangent_columns(const TangentLayers& l, const StateLayout& z,
         l.d_next_d_output * d_output + l.d_next_d_pose * d_pose;
     if (increment) {
       Eigen::Map<Eigen::Vector3d>(out + z.increment) = d_output;
-      out[z.previous_torque] = out[z.previous_torque + 1] = 0.0;
+      const Eigen::Index first = z.previous_torque;
+      for (Eigen::Index i = 2 * z.torque_history - 1; i >= 2; --i)
+        out[first + i] = in[first + i - 2];
+      out[first] = out[first + 1] = 0.0;
     }
     Eigen::Map<Hidden>(out + z.context, nh) = alpha.cwiseProduct(d_context) + beta.cwiseProduct(dh);
   }
@@ -279,9 +301,12 @@ void IdentifierStep::tangent(const Eigen::Ref<const Eigen::VectorXd>& z, const T
   slope_ = nn::bipolar_sigmoid_derivative_from_output(hidden_.array()).matrix();
   const TangentLayers layers{vh_fed_,     net.VC(),   w_out_,        d_fed_,         slope_,
                              net.alpha(), net.beta(), d_next_d_pose, d_next_d_output};
-  // Fixed sizes for the default topology (7-6-3 increment form) and the paper's (5-6-3).
+  // Fixed sizes for the default topology (7-6-3 increment form), its form with two torques back
+  // (9-6-3) and the paper's (5-6-3).
   if (nh == 6 && fed == 5) {
     tangent_columns<6, 5>(layers, layout_, d_state_d_u, d_next_d_u, hidden_work_);
+  } else if (nh == 6 && fed == 7) {
+    tangent_columns<6, 7>(layers, layout_, d_state_d_u, d_next_d_u, hidden_work_);
   } else if (nh == 6 && fed == 3) {
     tangent_columns<6, 3>(layers, layout_, d_state_d_u, d_next_d_u, hidden_work_);
   } else {
@@ -289,7 +314,7 @@ void IdentifierStep::tangent(const Eigen::Ref<const Eigen::VectorXd>& z, const T
                                                     hidden_work_);
   }
   if (d_next_d_tau) torque_jacobian(d_next_d_output, *d_next_d_tau);
-  write_next(next, tau, z_next);
+  write_next(z, next, tau, z_next);
 }
 
 // The transpose of the chain above, for weights w on z_next:
@@ -322,7 +347,11 @@ void IdentifierStep::adjoint(const Eigen::Ref<const Eigen::VectorXd>& z, const T
       net.alpha().cwiseProduct(w_context_next) + net.VC().transpose().lazyProduct(w_hidden);
   w_tau.noalias() =
       d_tau_.transpose().lazyProduct(w_output) + vh_tau_.transpose().lazyProduct(w_hidden);
-  if (increment) w_tau += w_next.segment<2>(layout_.previous_torque);
+  if (increment) {
+    const Eigen::Index first = layout_.previous_torque, shifted = 2 * (layout_.torque_history - 1);
+    w_tau += w_next.segment<2>(first);
+    w_state.segment(first, shifted) += w_next.segment(first + 2, shifted);
+  }
 }
 
 }  // namespace anpc::ident

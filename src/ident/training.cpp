@@ -1,6 +1,7 @@
 #include "anpc/ident/training.hpp"
 
 #include "anpc/ident/sensitivity.hpp"
+#include "anpc/ident/torque_history.hpp"
 #include "anpc/training/training.hpp"
 
 #include <Eigen/Cholesky>
@@ -49,6 +50,10 @@ void TrainingSettings::validate() const {
     throw std::invalid_argument("training settings: " + what);
   };
   if (hidden < 1) fail("hidden must be >= 1");
+  if (torque_history < 0 || torque_history > kMaxTorqueHistory) {
+    fail("torque_history must be 0 (chosen from the data) or in [1, " +
+         std::to_string(kMaxTorqueHistory) + "]");
+  }
   for (const PhaseSettings* p : {&series_parallel, &parallel}) {
     if (p->epochs < 0) fail("epochs must be >= 0");
     if (!(p->learning_rate > 0.0 && p->final_learning_rate > 0.0) ||
@@ -248,12 +253,18 @@ TrainingResult train(const IdentificationData& training, const IdentificationDat
   const auto start = std::chrono::steady_clock::now();
   TrainingResult result;
   IdentifierModel& model = result.model;
-  model = IdentifierModel::untrained(settings.form, settings.coordinates, settings.hidden,
-                                     settings.direct_input_output, training.sample_time_s,
-                                     settings.seed);
   const PreparedSet train_set = prepare(training, settings.form, settings.coordinates);
   const PreparedSet validation_set = prepare(validation, settings.form, settings.coordinates);
-  model.scaling = fit_scaling(train_set, settings.form);
+  int torque_history = settings.torque_history == 0 ? 1 : settings.torque_history;
+  if (settings.torque_history == 0 && settings.form == ModelForm::Increment) {
+    result.torque_history = choose_torque_history(train_set, validation_set);
+    result.torque_history_from_data = true;
+    torque_history = result.torque_history.torque_history;
+  }
+  model = IdentifierModel::untrained(settings.form, settings.coordinates, settings.hidden,
+                                     settings.direct_input_output, training.sample_time_s,
+                                     settings.seed, torque_history);
+  model.scaling = fit_scaling(train_set, settings.form, torque_history);
 
   SetLoss train_loss(model, train_set, settings.parallel_window, settings.rollout);
   SetLoss validation_loss(model, validation_set, settings.parallel_window, settings.rollout);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -73,12 +74,46 @@ TEST(Identify, PaperFormRunsAndReportsItsFigures) {
   EXPECT_TRUE(m["jacobian_error"]["theta"].is_number());
 }
 
+// A motor lag (the suite's actuator-lag, 0.05 s) takes a second torque in the identifier's input,
+// chosen from the data and said so; one torque back, when asked for, errs several times more five
+// samples ahead (docs/identification.md: 3.9 against 0.5 mm with 1000 samples).
+TEST(Identify, AMotorLagTakesTwoTorquesBack) {
+  TempDir dir;
+  const std::string scenario = (dir / "lag.yaml").string();
+  {
+    std::ofstream(scenario) << "sample_time_s: 0.5\n"
+                               "plant: {mass_kg: 0.65, inertia_kgm2: 0.36, axle_length_m: 0.105,\n"
+                               "        wheel_radius_m: 0.033, actuator_time_constant_s: 0.05}\n";
+  }
+  double error[2] = {};
+  for (const int given : {0, 1}) {
+    const auto out = dir / ("h" + std::to_string(given));
+    const auto r =
+        run_cli("identify --scenario '" + scenario + "' --torque-history " + std::to_string(given) +
+                    " --samples 500 --out '" + out.string() + "'",
+                dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json m = read_json(out / "metrics.json");
+    const int expected = given == 0 ? 2 : 1;
+    EXPECT_EQ(m["torque_history"]["previous_torques"], expected);
+    EXPECT_EQ(m["torque_history"]["chosen_from_data"], given == 0);
+    EXPECT_EQ(anpc::io::load_model((out / "model.json").string()).torque_history, expected);
+    EXPECT_EQ(read_json(out / "run.json")["identification"]["torque_history"], given);
+    EXPECT_NE(r.out.find(given == 0 ? "2 torques back (from the data)" : "1 torque back"),
+              std::string::npos)
+        << r.out;
+    error[given] = m["check"]["rms_position_error_m"].get<double>();
+  }
+  EXPECT_LT(error[0], 0.5 * error[1]) << error[0] << " m against " << error[1] << " m";
+}
+
 TEST(Identify, BadInputExitsWithCode2AndWritesNothing) {
   TempDir dir;
   const auto out = dir / "never";
   for (const std::string args :
        {"--form absolute", "--samples 3", "--samples many", "--optimizer newton",
-        "--scenario no_such_file.yaml", "--disturbance strong", "--seed -1"}) {
+        "--scenario no_such_file.yaml", "--disturbance strong", "--seed -1", "--torque-history 5",
+        "--torque-history -1"}) {
     const auto r = run_cli("identify " + args + " --out '" + out.string() + "'", dir);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_FALSE(r.signaled);

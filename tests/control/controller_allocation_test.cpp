@@ -163,6 +163,25 @@ TEST_F(ControllerAllocation, TheStateEstimatorAllocatesNothing) {
   }
 }
 
+// Two torques back (a motor lag's identifier): the state carries one more torque, shifted by
+// every step, through the horizon, the adaptation and the EKF a sample late.
+TEST(ControllerAllocationTorqueHistory, AnIdentifierWithTwoTorquesBackAllocatesNothing) {
+  const ident::IdentifierModel model = anpc_test::trained_identifier(400, 3, 2);
+  ASSERT_EQ(model.torque_history, 2);
+  ident::AdaptationSettings adaptation;
+  adaptation.enabled = true;
+  for (const int delay : {0, 1}) {
+    SCOPED_TRACE(delay);
+    ident::PostureIdentifier predictor(model, adaptation);
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    PredictiveController c(delay == 0 ? context() : ekf_context(delay, 0.01),
+                           settings_for(Optimizer::GaussNewton), predictor, ff);
+    const Counts counts = count_closed_loop(c, 2000, 5, delay);
+    EXPECT_EQ(counts.allocations, 0);
+    EXPECT_EQ(counts.bad_status, 0);
+  }
+}
+
 TEST_F(ControllerAllocation, NeuralPredictorWithEveryOptimiserAllocatesNothing) {
   for (const Optimizer o : {Optimizer::Paper, Optimizer::Gradient, Optimizer::GaussNewton}) {
     SCOPED_TRACE(to_string(o));

@@ -39,8 +39,10 @@ inline anpc::control::ControlContext track_context(
 }
 
 /// A neural identifier trained on the nominal, disturbance-free plant with the defaults, as
-/// `anpc track` does without --model (apps/tool/track.cpp); `samples` torque samples.
-inline anpc::ident::IdentifierModel trained_identifier(int samples = 1000, std::uint64_t seed = 1) {
+/// `anpc track` does without --model (apps/tool/track.cpp); `samples` torque samples, the torque
+/// history chosen from the data unless `torque_history` is given.
+inline anpc::ident::IdentifierModel trained_identifier(int samples = 1000, std::uint64_t seed = 1,
+                                                       int torque_history = 0) {
   anpc::ident::DataSettings data;
   data.samples = samples;
   data.seed = seed;
@@ -49,6 +51,7 @@ inline anpc::ident::IdentifierModel trained_identifier(int samples = 1000, std::
   const anpc::ident::IdentificationData validation = anpc::ident::generate_data(data);
   anpc::ident::TrainingSettings settings;
   settings.seed = seed;
+  settings.torque_history = torque_history;
   return anpc::ident::train(training, validation, settings).model;
 }
 

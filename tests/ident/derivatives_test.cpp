@@ -20,11 +20,16 @@ using namespace anpc;
 using namespace anpc::ident;
 using anpc_test::check_jacobian;
 
-using Case = std::tuple<ModelForm, IncrementCoordinates>;
+// The form, its coordinates and the torque history H (increment form).
+using Case = std::tuple<ModelForm, IncrementCoordinates, int>;
 class Derivatives : public ::testing::TestWithParam<Case> {
  protected:
   [[nodiscard]] ModelForm form() const { return std::get<0>(GetParam()); }
   [[nodiscard]] IncrementCoordinates coordinates() const { return std::get<1>(GetParam()); }
+  [[nodiscard]] int history() const { return std::get<2>(GetParam()); }
+  [[nodiscard]] IdentifierModel make_model(unsigned seed, Eigen::Index hidden = 4) const {
+    return anpc_test::random_model(form(), coordinates(), seed, hidden, history());
+  }
 };
 
 TEST_P(Derivatives, PoseCompositionJacobians) {
@@ -52,7 +57,7 @@ TEST_P(Derivatives, IncrementEncodingInvertsTheComposition) {
 }
 
 TEST_P(Derivatives, PredictorStepJacobians) {
-  const PostureIdentifier id(anpc_test::random_model(form(), coordinates(), 7));
+  const PostureIdentifier id(make_model(7));
   const int n = id.state_size();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
@@ -82,7 +87,7 @@ TEST_P(Derivatives, PredictorStepJacobians) {
 // The step's weight Jacobian dF/dw at fixed z (what the sensitivities of Levenberg-Marquardt
 // chain); asking for it changes neither the step nor its other Jacobians.
 TEST_P(Derivatives, StepWeightJacobian) {
-  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 13);
+  const IdentifierModel model = make_model(13);
   const IdentifierStep step(model);
   const Eigen::Index n = step.layout().size, np = model.network.parameter_count();
   std::mt19937 rng(14);
@@ -115,7 +120,7 @@ TEST_P(Derivatives, StepWeightJacobian) {
 // The named layout is where the step writes the pose, the increment, the torques and the
 // context, and what the predictor reports of its state.
 TEST_P(Derivatives, TheLayoutNamesWhatTheStepWrites) {
-  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 15, 5);
+  const IdentifierModel model = make_model(15, 5);
   const PostureIdentifier id(model);
   const StateLayout& l = id.layout();
   EXPECT_EQ(l.hidden, 5);
@@ -127,10 +132,16 @@ TEST_P(Derivatives, TheLayoutNamesWhatTheStepWrites) {
   id.step(z, tau, z_next, nullptr, nullptr);
   const Pose pose = z.segment<3>(StateLayout::kPose), next = z_next.segment<3>(StateLayout::kPose);
   if (form() == ModelForm::Increment) {
-    EXPECT_EQ(l.size, 8 + 5);
+    const int h = history();
+    EXPECT_EQ(l.torque_history, h);
+    EXPECT_EQ(l.size, 6 + 2 * h + 5);
     EXPECT_EQ(l.fed_back, l.increment);
-    EXPECT_EQ(id.torque_entries(), (std::pair<int, int>{static_cast<int>(l.previous_torque), 2}));
+    EXPECT_EQ(id.torque_entries(),
+              (std::pair<int, int>{static_cast<int>(l.previous_torque), 2 * h}));
     EXPECT_EQ(Torques(z_next.segment<2>(l.previous_torque)), tau);
+    // The older torques move down by one sample.
+    EXPECT_EQ(Eigen::VectorXd(z_next.segment(l.previous_torque + 2, 2 * (h - 1))),
+              Eigen::VectorXd(z.segment(l.previous_torque, 2 * (h - 1))));
     EXPECT_LT((encode_increment(coordinates(), pose, next) -
                Eigen::Vector3d(z_next.segment<3>(l.increment)))
                   .norm(),
@@ -144,10 +155,10 @@ TEST_P(Derivatives, TheLayoutNamesWhatTheStepWrites) {
   // The context follows eq. 12 from the one in z.
   Eigen::VectorXd input(model.network.inputs()), hidden(l.hidden), output(3);
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
-  Torques previous_tau = Torques::Zero();
+  Eigen::VectorXd previous_tau = Eigen::VectorXd::Zero(2);
   if (l.has_increment()) {
     previous = z.segment<3>(l.increment);
-    previous_tau = z.segment<2>(l.previous_torque);
+    previous_tau = z.segment(l.previous_torque, 2 * l.torque_history);
   }
   raw_input(form(), tau, pose, previous, previous_tau, input);
   input = (input - model.scaling.input_offset).cwiseQuotient(model.scaling.input_scale);
@@ -164,7 +175,8 @@ TEST_P(Derivatives, PredictorTangentStepIsTheStepJacobianTimesTheDirections) {
     SCOPED_TRACE(adapted ? "after adaptation" : "trained weights");
     AdaptationSettings adaptation;
     adaptation.enabled = adapted;
-    PostureIdentifier id(anpc_test::random_model(form(), coordinates(), 9), adaptation);
+    // 6 hidden units: the fixed-size paths of the tangent step.
+    PostureIdentifier id(make_model(9, adapted ? 6 : 4), adaptation);
     id.reset({0.1, -0.2, 0.4});
     if (adapted) {
       id.observe({0.12, -0.19, 0.45}, {0.02, 0.01});
@@ -204,7 +216,7 @@ TEST_P(Derivatives, PredictorTangentStepIsTheStepJacobianTimesTheDirections) {
 }
 
 TEST_P(Derivatives, BpttGradientsOfBothConfigurations) {
-  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 5, 3);
+  const IdentifierModel model = make_model(5, 3);
   const PreparedSet set = prepare(anpc_test::small_data(24), form(), coordinates());
   RolloutSettings rs;
   rs.pose_weights = {1.0, 2.0, 0.5};
@@ -226,7 +238,7 @@ TEST_P(Derivatives, BpttGradientsOfBothConfigurations) {
 }
 
 TEST_P(Derivatives, SensitivityJacobianOfTheResiduals) {
-  const IdentifierModel model = anpc_test::random_model(form(), coordinates(), 9, 3);
+  const IdentifierModel model = make_model(9, 3);
   const PreparedSet set = prepare(anpc_test::small_data(20), form(), coordinates());
   for (const auto c : {Configuration::SeriesParallel, Configuration::Parallel}) {
     Eigen::VectorXd r;
@@ -259,14 +271,17 @@ TEST(Residuals, SeriesParallelCostIsTheRolloutLoss) {
       1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(Forms, Derivatives,
-                         ::testing::Values(Case{ModelForm::Paper, IncrementCoordinates::Arc},
-                                           Case{ModelForm::Increment, IncrementCoordinates::Arc},
-                                           Case{ModelForm::Increment,
-                                                IncrementCoordinates::RobotFrame}),
-                         [](const auto& param_info) {
-                           return std::string(to_string(std::get<0>(param_info.param))) + "_" +
-                                  std::string(to_string(std::get<1>(param_info.param)));
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Forms, Derivatives,
+    ::testing::Values(Case{ModelForm::Paper, IncrementCoordinates::Arc, 1},
+                      Case{ModelForm::Increment, IncrementCoordinates::Arc, 1},
+                      Case{ModelForm::Increment, IncrementCoordinates::RobotFrame, 1},
+                      Case{ModelForm::Increment, IncrementCoordinates::Arc, 2},
+                      Case{ModelForm::Increment, IncrementCoordinates::Arc, 3}),
+    [](const auto& param_info) {
+      return std::string(to_string(std::get<0>(param_info.param))) + "_" +
+             std::string(to_string(std::get<1>(param_info.param))) + "_history" +
+             std::to_string(std::get<2>(param_info.param));
+    });
 
 }  // namespace

@@ -31,6 +31,7 @@ TEST(ModelFile, RoundTripIsBitExact) {
   EXPECT_EQ(back.form, m.form);
   EXPECT_EQ(back.coordinates, m.coordinates);
   EXPECT_EQ(back.sample_time_s, m.sample_time_s);
+  EXPECT_EQ(back.torque_history, m.torque_history);
   EXPECT_EQ(back.network.topology(), m.network.topology());
   EXPECT_EQ(back.network.parameters(), m.network.parameters());
   EXPECT_EQ(back.network.alpha(), m.network.alpha());
@@ -63,6 +64,7 @@ TEST(ModelFile, EveryMissingFieldIsNamed) {
   const json good = io::model_to_json(sample_model());
   for (const auto& [key, value] : good.items()) {
     if (key == "weights_layout") continue;  // a comment for readers
+    if (key == "torque_history") continue;  // optional (OptionalTorqueHistory)
     json j = good;
     j.erase(key);
     expect_rejected(j, key, "missing");
@@ -73,6 +75,27 @@ TEST(ModelFile, EveryMissingFieldIsNamed) {
         expect_rejected(k, key + "." + inner, "missing");
       }
     }
+  }
+}
+
+// A file without torque_history is a model with one torque back; a history the inputs do not
+// fit, or one out of range, is named.
+TEST(ModelFile, OptionalTorqueHistory) {
+  json j = io::model_to_json(sample_model());
+  j.erase("torque_history");
+  EXPECT_EQ(io::model_from_json(j, "m.json").torque_history, 1);
+  auto two = anpc_test::random_model(ident::ModelForm::Increment, ident::IncrementCoordinates::Arc,
+                                     12, 5, 2);
+  const json good = io::model_to_json(two);
+  EXPECT_EQ(io::model_from_json(good, "m.json").torque_history, 2);
+  EXPECT_EQ(io::model_to_json(io::model_from_json(good, "m.json")), good);
+  j = good;
+  j["torque_history"] = 1;
+  expect_rejected(j, "sizes.inputs", "torque_history 1");
+  for (const int bad : {0, ident::kMaxTorqueHistory + 1}) {
+    j = good;
+    j["torque_history"] = bad;
+    expect_rejected(j, "torque_history", "expected an integer in [1, ");
   }
 }
 

@@ -12,8 +12,10 @@ namespace anpc_test {
 /// derivative hides behind a zero.
 inline anpc::ident::IdentifierModel random_model(anpc::ident::ModelForm form,
                                                  anpc::ident::IncrementCoordinates coordinates,
-                                                 unsigned seed, Eigen::Index hidden = 4) {
-  auto m = anpc::ident::IdentifierModel::untrained(form, coordinates, hidden, true, 0.5, seed);
+                                                 unsigned seed, Eigen::Index hidden = 4,
+                                                 int torque_history = 1) {
+  auto m = anpc::ident::IdentifierModel::untrained(form, coordinates, hidden, true, 0.5, seed,
+                                                   torque_history);
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal(0.0, 0.5);
   std::uniform_real_distribution<double> positive(0.5, 2.0);

@@ -105,9 +105,10 @@ class PostureIdentifier final : public control::Predictor {
                      Eigen::Vector2d& velocity,
                      Eigen::MatrixXd* d_velocity_d_state) const noexcept override;
 
-  /// tau(k-1) in the increment form; none in the paper form.
+  /// tau(k-1), ..., tau(k-H) in the increment form; none in the paper form.
   [[nodiscard]] std::pair<int, int> torque_entries() const override {
-    return layout().has_increment() ? std::pair{static_cast<int>(layout().previous_torque), 2}
+    return layout().has_increment() ? std::pair{static_cast<int>(layout().previous_torque),
+                                                static_cast<int>(2 * layout().torque_history)}
                                     : std::pair{0, 0};
   }
 

@@ -29,9 +29,13 @@ struct PreparedSet {
 [[nodiscard]] PreparedSet prepare(const IdentificationData& data, ModelForm form,
                                   IncrementCoordinates coordinates);
 
+/// tau(k-1), ..., tau(k-H) of a set [2H], zero before its first sample.
+[[nodiscard]] TorqueHistory previous_torques(const PreparedSet& set, Eigen::Index k,
+                                             int torque_history);
+
 /// Scaling from a training set: mean and standard deviation of each input and output; the
-/// fed-back slots of G take the scaling of the outputs.
-[[nodiscard]] Scaling fit_scaling(const PreparedSet& set, ModelForm form);
+/// fed-back slots of G take the scaling of the outputs, every previous torque that of the torques.
+[[nodiscard]] Scaling fit_scaling(const PreparedSet& set, ModelForm form, int torque_history = 1);
 
 enum class Configuration { SeriesParallel, Parallel };
 

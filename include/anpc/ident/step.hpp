@@ -24,21 +24,25 @@
 namespace anpc::ident {
 
 /// Where each part of the state z sits (pose first, theta continuous):
-///   increment form: z = (x, y, theta, o(k-1) [3], tau_R(k-1), tau_L(k-1), ctx(k) [hidden]),
-///                   o(k-1) the last increment in the model's coordinates (model.hpp), raw units;
+///   increment form: z = (x, y, theta, o(k-1) [3], tau(k-1), ..., tau(k-H) [2H], ctx(k) [hidden]),
+///                   o(k-1) the last increment in the model's coordinates (model.hpp), raw units,
+///                   H the model's torque history (a step shifts the torques down by one);
 ///   paper form:     z = (x, y, theta, ctx(k) [hidden]).
 struct StateLayout {
   static constexpr Eigen::Index kPose = 0;  ///< (x, y, theta) [3]
   Eigen::Index increment = -1;              ///< o(k-1) [3]; -1 in the paper form
-  Eigen::Index previous_torque = -1;        ///< tau(k-1) [2]; -1 in the paper form
+  Eigen::Index previous_torque = -1;        ///< tau(k-1), ..., tau(k-H) [2H]; -1 in the paper form
+  Eigen::Index torque_history = 0;          ///< H; 0 in the paper form
   Eigen::Index context = 0;                 ///< ctx(k) [hidden]
   Eigen::Index hidden = 0;
   /// First entry of z read by the fed-back inputs G(kFedBackInput..): the pose (paper form) or
-  /// o(k-1), then tau(k-1) (increment form), one entry per input, in order.
+  /// o(k-1), then the torques (increment form), one entry per input, in order.
   Eigen::Index fed_back = kPose;
   Eigen::Index size = 0;
 
-  [[nodiscard]] static StateLayout of(ModelForm form, Eigen::Index hidden);
+  [[nodiscard]] static StateLayout of(ModelForm form, Eigen::Index hidden, int torque_history = 1);
+  /// The layout of a model's state.
+  [[nodiscard]] static StateLayout of(const IdentifierModel& model);
   [[nodiscard]] bool has_increment() const { return increment >= 0; }
 };
 
@@ -47,7 +51,7 @@ struct StateLayout {
 struct StepState {
   Pose pose = Pose::Zero();
   Eigen::Vector3d previous_increment = Eigen::Vector3d::Zero();
-  Torques previous_tau = Torques::Zero();
+  TorqueHistory previous_taus = TorqueHistory::Zero(2);  ///< tau(k-1), ..., tau(k-H) [2H]
 };
 
 /// Where a step writes what it computes: the point at which its derivatives are taken. Views,
@@ -112,7 +116,7 @@ class IdentifierStep {
   Pose forward(const Eigen::Ref<const Eigen::VectorXd>& z, const Torques& tau,
                Eigen::Matrix3d* d_next_d_pose, Eigen::Matrix3d* d_next_d_output) const noexcept;
   /// Writes the state after forward() (z_next may be the z it read).
-  void write_next(const Pose& next, const Torques& tau,
+  void write_next(const Eigen::Ref<const Eigen::VectorXd>& z, const Pose& next, const Torques& tau,
                   Eigen::Ref<Eigen::VectorXd> z_next) const noexcept;
   void state_jacobian(const Eigen::Matrix3d& d_next_d_pose, const Eigen::Matrix3d& d_next_d_output,
                       Eigen::MatrixXd& jx) const noexcept;

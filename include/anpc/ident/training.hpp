@@ -12,6 +12,7 @@
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/model.hpp"
 #include "anpc/ident/rollout.hpp"
+#include "anpc/ident/torque_history.hpp"
 
 namespace anpc::ident {
 
@@ -35,6 +36,9 @@ struct TrainingSettings {
   IncrementCoordinates coordinates = IncrementCoordinates::Arc;
   Eigen::Index hidden = 6;
   bool direct_input_output = true;  ///< the linear connection D (increment form default)
+  /// H, the previous torques in the increment form's input (model.hpp), 1..kMaxTorqueHistory;
+  /// 0: chosen from the data by choose_torque_history (torque_history.hpp).
+  int torque_history = 0;
   /// Initialise the output layer (W, Wb and D) by linear least squares on the series-parallel
   /// data: the output layer enters the loss linearly, so this is its exact optimum.
   bool least_squares_initialisation = true;
@@ -71,6 +75,10 @@ struct TrainingResult {
   int series_parallel_epochs = 0;  ///< run (fewer than configured on early stopping)
   int parallel_epochs = 0;
   double seconds = 0.0;
+  /// What the data said of the torque history, when it was chosen from them (torque_history 0 in
+  /// the settings, increment form); otherwise `torque_history_from_data` is false.
+  TorqueHistoryChoice torque_history;
+  bool torque_history_from_data = false;
 };
 
 /// Trains a model on `training`, early-stopping on `validation`. Throws std::invalid_argument on
