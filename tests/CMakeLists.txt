@@ -12,6 +12,10 @@ set(ANPC_TEST_DEFINITIONS ANPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
 if(TARGET anpc_cli)
   list(APPEND ANPC_TEST_DEFINITIONS ANPC_CLI="$<TARGET_FILE:anpc_cli>")
 endif()
+# A test whose table of whole runs the Release build checks in full may run part of it here.
+if(ANPC_SANITIZE)
+  list(APPEND ANPC_TEST_DEFINITIONS ANPC_SANITIZED=1)
+endif()
 add_library(anpc_test_pch STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/pch.cpp)
 target_link_libraries(anpc_test_pch PRIVATE anpc::anpc anpc_test_support anpc_options GTest::gtest)
 if(TARGET anpc_cli_lib)

@@ -45,10 +45,22 @@ sim::Scenario scenario_named(const std::string& name, double ts_s) {
   return s;
 }
 
+// Under the sanitizers, one row per trajectory: the paper's rate and 10 Hz, whose controller
+// samples twice per model step (the phases); the whole table is the Release build's (at 100 Hz a
+// run takes minutes there).
+#ifdef ANPC_SANITIZED
+constexpr bool kWholeTable = false;
+#else
+constexpr bool kWholeTable = true;
+#endif
+
 TEST(ControlRate, TheTunedControllerTracksAtEverySampleTime) {
   // The networks are learnt at the prediction step; the runs at one step share them.
   std::map<std::pair<std::string, double>, recipe::TrainedModels> models;
   for (const Row& row : kTable) {
+    const bool sampled = (row.ts_s == 0.5 && row.scenario == std::string("lemniscate")) ||
+                         (row.ts_s == 0.1 && row.scenario == std::string("square"));
+    if (!kWholeTable && !sampled) continue;
     SCOPED_TRACE(::testing::Message() << row.scenario << " Ts " << row.ts_s);
     const sim::Scenario s = scenario_named(row.scenario, row.ts_s);
     const recipe::ControllerSpec spec = recipe::tuned_controller();
