@@ -25,9 +25,11 @@ PredictiveCore::PredictiveCore(const ControlContext& context, const PredictiveSe
       }()),
       step_s_(settings_.step_s(context_.sample_time_s)),
       // The real-time iteration's one Gauss-Newton step a sample needs the speed weights'
-      // damping after the start too: at a third of them the paper's lemniscate at N = 1 rings
-      // (docs/control.md).
-      speed_weight_after_start_(settings_.optimizer == Optimizer::RealTimeIteration
+      // damping after the start too: at a third of them the paper's lemniscate at N = 1 rings.
+      // So does a plan from a late pose, which the estimator extrapolates through the model: the
+      // weights damp the plan's answer to the extrapolation's error (docs/control.md).
+      speed_weight_after_start_(settings_.optimizer == Optimizer::RealTimeIteration ||
+                                        context_.estimator.delay_samples > 0
                                     ? 1.0
                                     : settings_.speed_weight_after_start),
       sample_predictor_(stride_ > 1 && context_.estimator.kind != estimation::EstimatorKind::None

@@ -84,8 +84,8 @@ const std::array kPredictiveOptions{
         0.0, kUnbounded, [](PredictiveRow& s) -> double& { return s.q_omega; }),
     options::number<PredictiveRow>(
         "speed_weight_after_start", "--speed-weight-after-start",
-        "q_v and q_omega once the start is over, as a fraction of their value over it (rti: "
-        "always 1)",
+        "q_v and q_omega once the start is over, as a fraction of their value over it (rti "
+        "and a late pose: always 1)",
         0.0, 1.0, [](PredictiveRow& s) -> double& { return s.speed_weight_after_start; }),
     options::number<PredictiveRow>(
         "start_radius_m", "--start-radius",

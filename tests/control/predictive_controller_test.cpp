@@ -375,6 +375,29 @@ TEST(PredictiveController, SpeedWeightsDropOnceTheStartIsOver) {
   }
 }
 
+// Behind a late pose (the estimator compensating a delay) the weights hold in full after the
+// start too; with a current pose they drop.
+TEST(PredictiveController, SpeedWeightsHoldInFullBehindALatePose) {
+  for (const int delay_samples : {0, 1, 2}) {
+    SCOPED_TRACE(::testing::Message() << "delay " << delay_samples);
+    PredictiveSettings s = speed_settings(3, 1);
+    s.speed_weight_after_start = 0.3;
+    s.start_radius_m = 0.05;
+    ControlContext context = at();
+    if (delay_samples > 0) {
+      context.estimator.kind = anpc::estimation::EstimatorKind::Ekf;
+      context.estimator.delay_samples = delay_samples;
+      context.estimator.pose_std_position_m = 0.001;
+      context.estimator.pose_std_heading_rad = 0.002;
+    }
+    NominalPredictor predictor = anpc_test::nominal_predictor();
+    ModelInverseFeedforward ff(plant::Parameters{}, 0.5);
+    Probed c(context, s, predictor, ff);
+    MidRun run(c, 7.0, {0.01, -0.01, 0.1}, {0.01, 0.04});
+    EXPECT_EQ(c.problem().speed_weight_scale(), delay_samples == 0 ? 0.3 : 1.0);
+  }
+}
+
 TEST(PredictiveController, SpeedRowsThroughTheNeuralPredictor) {
   std::mt19937 rng(29);
   ident::PostureIdentifier predictor(

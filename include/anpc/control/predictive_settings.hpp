@@ -70,7 +70,8 @@ struct PredictiveSettings {
   /// q_v and q_omega after it, so that they do not hold back the speed a robot that has fallen
   /// behind (a payload, a bump) needs to win the ground back (docs/control.md, "The speed
   /// weight after the start"). Optimizer::RealTimeIteration keeps them in full throughout: its one
-  /// Gauss-Newton step a sample needs their damping.
+  /// Gauss-Newton step a sample needs their damping; so does a controller behind a late pose
+  /// (the context's estimator.delay_samples > 0), which plans from an extrapolated pose.
   double speed_weight_after_start = 0.1;
   double start_radius_m = 0.02;
   /// w_limit on each predicted sample's speed beyond the context's speed limits [s^2/m^2] (which
