@@ -73,11 +73,11 @@ struct SensorRow {
 
 TEST(Headline, BehindARealSensorAnpcStaysAheadOfTheBaselinesAndWithinItsBounds) {
   // Measured at seed 1 (N = 5): anpc, then the best of linear MPC and Kanayama, |(x, y)| [mm]:
-  // noise 1 cm: lemniscate 7.28 against 8.62, square 5.47 against 7.46; one sample late:
-  // lemniscate 4.96 against 5.08, square 5.59 against 7.63.
+  // noise 1 cm: lemniscate 7.28 against 8.62, square 5.47 against 7.46; one sample late (the
+  // speed weights in full behind it): lemniscate 4.47 against 5.08, square 5.32 against 7.63.
   const std::vector<SensorRow> rows = {
       {"pose noise 1 cm / 0.02 rad", 0.01, 0.02, 0, 7.28, 5.47},
-      {"pose 1 sample late", 0.0, 0.0, 1, 4.96, 5.59},
+      {"pose 1 sample late", 0.0, 0.0, 1, 4.47, 5.32},
   };
   for (const SensorRow& row : rows) {
     recipe::TrainedModels models;
