@@ -34,7 +34,7 @@ std::string torque_history_text(const ident::TrainingResult& result) {
   if (result.model.form != ident::ModelForm::Increment) return "";
   const int h = result.model.torque_history;
   return std::to_string(h) + (h == 1 ? " torque" : " torques") + " back" +
-         (result.torque_history_from_data ? " (from the data)" : "") + ", ";
+         (result.torque_history_choice ? " (from the data)" : "") + ", ";
 }
 }  // namespace
 

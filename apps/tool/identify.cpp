@@ -216,10 +216,10 @@ namespace {
 // of the increment.
 nlohmann::json torque_history_json(const ident::TrainingResult& result) {
   nlohmann::json j = {{"previous_torques", result.model.torque_history},
-                      {"chosen_from_data", result.torque_history_from_data}};
-  if (result.torque_history_from_data) {
+                      {"chosen_from_data", result.torque_history_choice.has_value()}};
+  if (result.torque_history_choice) {
     nlohmann::json rows = nlohmann::json::array();
-    for (const Eigen::Vector3d& rms : result.torque_history.residual_rms) {
+    for (const Eigen::Vector3d& rms : result.torque_history_choice->residual_rms) {
       rows.push_back({{"forward_m", rms.x()}, {"lateral_m", rms.y()}, {"heading_rad", rms.z()}});
     }
     j["linear_residual_rms"] = rows;

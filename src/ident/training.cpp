@@ -257,9 +257,8 @@ TrainingResult train(const IdentificationData& training, const IdentificationDat
   const PreparedSet validation_set = prepare(validation, settings.form, settings.coordinates);
   int torque_history = settings.torque_history == 0 ? 1 : settings.torque_history;
   if (settings.torque_history == 0 && settings.form == ModelForm::Increment) {
-    result.torque_history = choose_torque_history(train_set, validation_set);
-    result.torque_history_from_data = true;
-    torque_history = result.torque_history.torque_history;
+    result.torque_history_choice = choose_torque_history(train_set, validation_set);
+    torque_history = result.torque_history_choice->torque_history;
   }
   model = IdentifierModel::untrained(settings.form, settings.coordinates, settings.hidden,
                                      settings.direct_input_output, training.sample_time_s,

@@ -78,11 +78,11 @@ TEST(TorqueHistory, TheSecondTorqueCutsTheLaggingRobotsFiveStepError) {
   const IdentificationData validation = generate_data(validation_settings);
   TrainingSettings settings;
   const TrainingResult chosen = train(data, validation, settings);
-  EXPECT_TRUE(chosen.torque_history_from_data);
+  EXPECT_TRUE(chosen.torque_history_choice.has_value());
   EXPECT_EQ(chosen.model.torque_history, 2);
   settings.torque_history = 1;
   const TrainingResult one = train(data, validation, settings);
-  EXPECT_FALSE(one.torque_history_from_data);
+  EXPECT_FALSE(one.torque_history_choice.has_value());
   EXPECT_EQ(one.model.torque_history, 1);
   const double error_one = check_predictions(one.model, validation).rms_position_error_m;
   const double error_two = check_predictions(chosen.model, validation).rms_position_error_m;

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 
 #include "anpc/ident/data.hpp"
 #include "anpc/ident/model.hpp"
@@ -75,10 +76,9 @@ struct TrainingResult {
   int series_parallel_epochs = 0;  ///< run (fewer than configured on early stopping)
   int parallel_epochs = 0;
   double seconds = 0.0;
-  /// What the data said of the torque history, when it was chosen from them (torque_history 0 in
-  /// the settings, increment form); otherwise `torque_history_from_data` is false.
-  TorqueHistoryChoice torque_history;
-  bool torque_history_from_data = false;
+  /// What the data said of the torque history, when they chose it (torque_history 0 in the
+  /// settings, increment form).
+  std::optional<TorqueHistoryChoice> torque_history_choice;
 };
 
 /// Trains a model on `training`, early-stopping on `validation`. Throws std::invalid_argument on
