@@ -13,7 +13,7 @@ Eigen::VectorXd regressors(const PreparedSet& set, Eigen::Index k, int h) {
   x[0] = 1.0;
   x.segment<2>(1) = set.torque.col(k);
   x.segment<3>(3) = set.increment.col(k - 1);
-  for (int j = 1; j <= h; ++j) x.segment<2>(4 + 2 * j) = set.torque.col(k - j);
+  x.tail(2 * h) = previous_torques(set, k, h);
   return x;
 }
 
@@ -45,8 +45,8 @@ TorqueHistoryChoice choose_torque_history(const PreparedSet& training,
       normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
       rhs.noalias() += x * training.target.col(k).transpose();
     }
-    normal = normal.selfadjointView<Eigen::Lower>();
     normal.diagonal().array() += 1e-12 * (1.0 + normal.diagonal().array());
+    // The LDLT reads the lower triangle, the one rankUpdate fills.
     const Eigen::MatrixXd weights = normal.ldlt().solve(rhs);  // p x 3
     Eigen::Vector3d square = Eigen::Vector3d::Zero();
     for (Eigen::Index k = kFirst; k < validation.samples(); ++k) {
